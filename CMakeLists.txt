@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.22)
+project(foresight VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(FORESIGHT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(FORESIGHT_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(FORESIGHT_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+if(FORESIGHT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(assimp REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+set(FORESIGHT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+# The library: everything but the command's entry point. Sources are listed by directory so that
+# a new concept is one new file pair, not a CMake edit.
+file(GLOB_RECURSE FORESIGHT_LIB_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(FILTER FORESIGHT_LIB_SOURCES EXCLUDE REGEX "/src/cli/")
+add_library(foresight ${FORESIGHT_LIB_SOURCES})
+add_library(foresight::foresight ALIAS foresight)
+target_include_directories(foresight
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${urdfdom_INCLUDE_DIRS})
+target_compile_options(foresight PRIVATE ${FORESIGHT_WARNINGS})
+target_link_libraries(foresight
+  PUBLIC Threads::Threads
+  PRIVATE Eigen3::Eigen ${urdfdom_LIBRARIES} assimp::assimp yaml-cpp)
+target_compile_definitions(foresight PUBLIC
+  FORESIGHT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+# The command.
+file(GLOB FORESIGHT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
+add_executable(foresight_cli ${FORESIGHT_CLI_SOURCES})
+set_target_properties(foresight_cli PROPERTIES OUTPUT_NAME foresight)
+target_include_directories(foresight_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_options(foresight_cli PRIVATE ${FORESIGHT_WARNINGS})
+target_link_libraries(foresight_cli PRIVATE foresight::foresight CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+if(FORESIGHT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FORESIGHT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

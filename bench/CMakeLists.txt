@@ -1,0 +1,5 @@
+find_package(benchmark REQUIRED)
+file(GLOB FORESIGHT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(foresight_bench ${FORESIGHT_BENCH_SOURCES})
+target_include_directories(foresight_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(foresight_bench PRIVATE foresight::foresight benchmark::benchmark_main)

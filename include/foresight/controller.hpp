@@ -1,0 +1,69 @@
+#pragma once
+/// \file The robot's controller: eight proximity readings in, two wheel commands out.
+#include <array>
+#include <string>
+
+#include "foresight/robot_model.hpp"
+
+namespace foresight {
+
+/// The eight proximity readings of one control step: 12-bit ADC counts in [0, 4095], larger
+/// means closer; index i is IR i (clockwise seen from above, starting front-right).
+using ProximityReadings = std::array<int, kIrSensorCount>;
+
+/// Wheel speed commands in motor steps per second, in [-1000, 1000] for the e-puck.
+struct WheelCommand {
+  int left_steps_s = 0;
+  int right_steps_s = 0;
+  bool operator==(const WheelCommand& o) const {
+    return left_steps_s == o.left_steps_s && right_steps_s == o.right_steps_s;
+  }
+};
+
+/// The control period of the robot: 10 ms (100 Hz); a command holds until the next step.
+inline constexpr double kControlPeriodS = 0.01;
+
+/// A controller maps one step's readings to that step's commands. Implementations are immutable
+/// and shared by all rollouts (step is const and thread-safe); the hot path: no allocation.
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  /// The commands for readings `p`.
+  virtual WheelCommand step(const ProximityReadings& p) const = 0;
+};
+
+/// Rounds half away from zero (2.5 -> 3, -2.5 -> -3), as the robot's firmware does.
+int round_half_away_from_zero(double value);
+
+/// The obstacle-avoidance Braitenberg controller of ../shared/spec/controller.md (normative):
+///   left  = base + sum_{i: p[i] > threshold} WL[i] p[i],  right likewise with WR[i] = WL[7-i],
+///   each clamped to [-1000, 1000] and rounded half away from zero;
+/// threshold 300 counts, base 200 steps/s, WL = [-2.2, -1.4, -0.3, 0, 0, 0.1, 0.7, 1.1].
+class ObstacleAvoidanceController final : public Controller {
+ public:
+  WheelCommand step(const ProximityReadings& p) const override;
+
+  static constexpr int kThreshold = 300;
+  static constexpr double kBaseSteps = 200.0;
+  static constexpr int kMaxCommand = 1000;
+  static constexpr std::array<double, kIrSensorCount> kLeftWeights{-2.2, -1.4, -0.3, 0.0,
+                                                                   0.0,  0.1,  0.7,  1.1};
+};
+
+/// A partial motor failure: each wheel's command is multiplied by its scale after the control
+/// law and rounded again half away from zero. Healthy is 1 and 1; the recorded fault is
+/// left_scale = 0.85.
+struct WheelFault {
+  double left_scale = 1.0;
+  double right_scale = 1.0;
+  bool healthy() const { return left_scale == 1.0 && right_scale == 1.0; }
+};
+
+/// Applies `fault` to `command` (unchanged when healthy).
+WheelCommand apply_fault(const WheelCommand& command, const WheelFault& fault);
+
+/// Parses a fault description such as "left=0.85", "right=0.9" or "left=0.85,right=0.95";
+/// "none" or "" is healthy. Scales must lie in [0, 2]. Throws InputError otherwise.
+WheelFault parse_fault(const std::string& text);
+
+}  // namespace foresight

@@ -1,0 +1,53 @@
+#pragma once
+/// \file Fidelity: how faithfully a rollout simulates the robot. A value, not a class hierarchy:
+/// every axis can be set on its own, and named presets bundle them.
+#include <string>
+
+namespace foresight {
+
+/// How the robot moves.
+enum class Dynamics {
+  kinematic,   ///< 2D differential-drive kinematics, the wall as a hard boundary
+  rigid_body,  ///< Bullet rigid bodies: wheels on a floor, contacts with walls
+};
+
+/// How IR readings are produced.
+enum class SensorModel {
+  lookup,  ///< one ray per sensor, distance-only face-on lookup table
+  ray,     ///< a cone of rays with incidence-angle and reflectance terms
+};
+
+/// Every axis of fidelity. Defaults are the `minimal` preset (the paper's model).
+struct Fidelity {
+  std::string name = "minimal";  ///< preset name, or the file it was loaded from
+  Dynamics dynamics = Dynamics::kinematic;
+  SensorModel sensor = SensorModel::lookup;
+  int rays_per_sensor = 1;        ///< rays in each sensor's cone (ray model)
+  double dt_s = 0.01;             ///< simulation step; the 10 ms control period is a multiple
+  int substeps = 1;               ///< physics sub-steps per simulation step (rigid body)
+  double sensor_refresh_hz = 0.0; ///< 0: fresh readings every control step; else held between
+  bool reading_noise = true;      ///< uniform noise on IR readings
+  bool wheel_noise = true;        ///< uniform noise on wheel speeds
+};
+
+/// The named presets: "minimal", "raycast", "dynamic" (see ../shared/design.md).
+/// Throws InputError for an unknown name.
+Fidelity fidelity_preset(const std::string& name);
+
+/// A preset name, or a YAML file of settings (`preset: NAME` first, then any axis to override).
+/// Throws InputError naming the file and line for an unknown key, a wrong type or an
+/// out-of-range value.
+Fidelity load_fidelity(const std::string& name_or_file);
+
+/// Throws InputError (prefixed with `origin`) unless every axis is in range and the 10 ms
+/// control period is a whole number of steps.
+void validate(const Fidelity& fidelity, const std::string& origin);
+
+/// Simulation steps per 10 ms control period.
+int steps_per_control_period(const Fidelity& fidelity);
+
+/// "kinematic"/"rigid_body" and "lookup"/"ray".
+std::string to_string(Dynamics d);
+std::string to_string(SensorModel s);
+
+}  // namespace foresight

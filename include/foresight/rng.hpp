@@ -1,0 +1,48 @@
+#pragma once
+/// \file The random number generator of a rollout: xoshiro256++ (Blackman and Vigna), seeded
+/// through SplitMix64 from (seed, stream). Its output is fixed by the algorithm on every platform
+/// and compiler, unlike std:: distributions, so a seed fixes the result bit for bit.
+#include <cstdint>
+
+namespace foresight {
+
+/// A small, fast generator owned by one rollout; never shared between threads.
+class Rng {
+ public:
+  /// Stream `stream` of seed `seed`: rollout i of a prediction uses stream i.
+  Rng(std::uint64_t seed, std::uint64_t stream) {
+    std::uint64_t h = seed;
+    std::uint64_t x = splitmix64(h) + stream * 0xD1B54A32D192ED03ULL;
+    for (auto& s : s_) s = splitmix64(x);
+  }
+
+  /// 64 random bits.
+  std::uint64_t next() {
+    const std::uint64_t result = rotl(s_[0] + s_[3], 23) + s_[0];
+    const std::uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 45);
+    return result;
+  }
+
+  /// Uniform in [0, 1), 53 random bits.
+  double uniform01() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  /// Uniform in [-half_width, half_width).
+  double uniform_symmetric(double half_width) { return half_width * (2.0 * uniform01() - 1.0); }
+
+ private:
+  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  static std::uint64_t splitmix64(std::uint64_t& x) {
+    std::uint64_t z = (x += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+  }
+  std::uint64_t s_[4];
+};
+
+}  // namespace foresight

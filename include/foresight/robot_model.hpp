@@ -1,0 +1,42 @@
+#pragma once
+/// \file The robot's geometry as every simulator sees it, read from a URDF.
+#include <array>
+#include <string>
+
+#include "foresight/mesh.hpp"
+
+namespace foresight {
+
+/// Number of IR proximity sensors of the e-puck (IR0..IR7, clockwise from front-right).
+inline constexpr int kIrSensorCount = 8;
+
+/// Where one IR sensor sits on the robot: position and heading of its axis in the robot frame
+/// B (x forward, y left, z up, origin at the middle of the wheel axle on the floor).
+struct IrMount {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double z_m = 0.0;
+  double heading_rad = 0.0;  ///< direction of the sensor axis, counter-clockwise from +x
+};
+
+/// Immutable description of a differential-drive robot. Loaded once; shared by all rollouts.
+struct RobotModel {
+  std::string source;  ///< the URDF it came from
+  double wheel_radius_m = 0.0;
+  double wheel_separation_m = 0.0;  ///< distance between the two wheel contact points
+  double body_radius_m = 0.0;       ///< radius of the body's footprint about the robot origin
+  double body_height_m = 0.0;
+  double mass_kg = 0.0;  ///< total mass of all links
+  std::array<IrMount, kIrSensorCount> ir{};
+  TriangleMesh body_mesh;  ///< the base link's collision mesh in the robot frame
+};
+
+/// Reads a robot from a URDF file through urdfdom: the base link's collision mesh (through
+/// assimp; its footprint gives the body radius), the two wheels (links on continuous joints
+/// whose collision is a cylinder; the one with the larger y is the left wheel), and the fixed
+/// links `ir0`..`ir7`. Relative mesh paths resolve against the URDF's directory.
+/// Throws InputError (`file: what`) for a missing or malformed URDF, a missing or empty mesh,
+/// missing wheels or sensors, or implausible dimensions.
+RobotModel load_robot(const std::string& urdf_path);
+
+}  // namespace foresight

@@ -1,0 +1,76 @@
+#include "foresight/calibration.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include "foresight/error.hpp"
+#include "io/yaml_map.hpp"
+
+namespace foresight {
+namespace {
+
+IrLookupModel read_ir_lookup(io::YamlMap map) {
+  IrLookupModel model;
+  model.surface = map.text("surface", model.surface);
+  model.pooled = map.boolean("pooled", false);
+  const std::vector<double> distances = map.numbers("distances_m", 0.0, 10.0);
+  const YAML::Node sensors = map.sequence("sensors");
+  if (sensors.size() != kIrSensorCount)
+    throw InputError(map.where(sensors) + ": ir_lookup.sensors must list " +
+                     std::to_string(kIrSensorCount) + " tables, found " +
+                     std::to_string(sensors.size()));
+  for (int i = 0; i < kIrSensorCount; ++i) {
+    io::YamlMap table(sensors[static_cast<std::size_t>(i)], map.file(), "ir_lookup.sensors[" + std::to_string(i) + "]");
+    std::vector<double> reading = table.numbers("reading", 0.0, kIrMaxReading);
+    std::vector<double> noise = table.numbers("noise_amplitude", 0.0, kIrMaxReading);
+    table.finish();
+    model.sensors[i] = IrLookupTable(distances, std::move(reading), std::move(noise),
+                                     map.where(sensors[static_cast<std::size_t>(i)]));
+  }
+  map.finish();
+  return model;
+}
+
+}  // namespace
+
+Calibration load_calibration(const std::string& path) {
+  io::YamlMap root(io::load_yaml_file(path), path, "calibration");
+  Calibration c;
+  c.source = path;
+  c.produced_by = root.text("produced_by", "");
+  io::YamlMap motor = root.map("motor");
+  c.motor.steps_per_revolution = motor.number("steps_per_revolution", 1.0, 1e6);
+  c.motor.max_speed_steps_s = motor.number("max_speed_steps_s", 1.0, 1e6);
+  c.motor.wheel_speed_noise_steps_s = motor.number("wheel_speed_noise_steps_s", 0.0, 1e4);
+  motor.finish();
+  c.ir_lookup = read_ir_lookup(root.map("ir_lookup"));
+  root.finish();
+  return c;
+}
+
+std::string format_calibration_yaml(const Calibration& c) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(10);
+  out << YAML::BeginMap;
+  out << YAML::Key << "produced_by" << YAML::Value << YAML::DoubleQuoted << c.produced_by;
+  out << YAML::Key << "motor" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "steps_per_revolution" << YAML::Value << c.motor.steps_per_revolution;
+  out << YAML::Key << "max_speed_steps_s" << YAML::Value << c.motor.max_speed_steps_s;
+  out << YAML::Key << "wheel_speed_noise_steps_s" << YAML::Value << c.motor.wheel_speed_noise_steps_s;
+  out << YAML::EndMap;
+  const IrLookupModel& ir = c.ir_lookup;
+  out << YAML::Key << "ir_lookup" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "surface" << YAML::Value << ir.surface;
+  out << YAML::Key << "pooled" << YAML::Value << ir.pooled;
+  out << YAML::Key << "distances_m" << YAML::Value << YAML::Flow << ir.sensors[0].distance_m();
+  out << YAML::Key << "sensors" << YAML::Value << YAML::BeginSeq;
+  for (const IrLookupTable& t : ir.sensors) {
+    out << YAML::BeginMap;
+    out << YAML::Key << "reading" << YAML::Value << YAML::Flow << t.reading();
+    out << YAML::Key << "noise_amplitude" << YAML::Value << YAML::Flow << t.noise_amplitude();
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq << YAML::EndMap << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace foresight

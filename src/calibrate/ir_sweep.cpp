@@ -1,0 +1,99 @@
+#include "foresight/ir_sweep.hpp"
+
+#include <cmath>
+#include <map>
+
+#include "foresight/error.hpp"
+#include "io/csv_reader.hpp"
+
+namespace foresight {
+
+std::vector<SweepReading> read_sweep(const std::string& path) {
+  io::CsvReader csv(path);
+  std::vector<std::string> f;
+  const std::vector<std::string> header{"sensor", "distance_mm", "angle_deg", "surface", "reading"};
+  if (!csv.next(f)) throw InputError::in_file(path, "empty file (expected a sweep header)");
+  if (f != header)
+    throw InputError::at_line(path, csv.line(),
+                              "expected header sensor,distance_mm,angle_deg,surface,reading");
+  std::vector<SweepReading> rows;
+  while (csv.next(f)) {
+    if (f.size() == 1 && f[0].empty()) continue;
+    if (f.size() != header.size())
+      throw InputError::at_line(path, csv.line(),
+                                "expected 5 fields, found " + std::to_string(f.size()));
+    SweepReading r;
+    const long sensor = csv.integer(f[0], "sensor");
+    if (sensor < 0 || sensor >= kIrSensorCount)
+      throw InputError::at_line(path, csv.line(), "sensor index " + f[0] + " is outside 0..7");
+    r.sensor = static_cast<int>(sensor);
+    const double d_mm = csv.number(f[1], "distance_mm");
+    if (d_mm < 0.0) throw InputError::at_line(path, csv.line(), "distance_mm is negative: " + f[1]);
+    r.distance_m = d_mm * 1e-3;
+    const double a_deg = csv.number(f[2], "angle_deg");
+    if (std::abs(a_deg) > 90.0)
+      throw InputError::at_line(path, csv.line(), "angle_deg outside [-90, 90]: " + f[2]);
+    r.angle_rad = a_deg * M_PI / 180.0;
+    if (f[3].empty()) throw InputError::at_line(path, csv.line(), "surface is empty");
+    r.surface = f[3];
+    const long reading = csv.integer(f[4], "reading");
+    if (reading < 0 || reading > kIrMaxReading)
+      throw InputError::at_line(path, csv.line(), "reading " + f[4] + " is outside 0..4095");
+    r.reading = static_cast<int>(reading);
+    rows.push_back(std::move(r));
+  }
+  if (rows.empty()) throw InputError::in_file(path, "sweep holds no readings");
+  return rows;
+}
+
+namespace {
+
+struct Moments {
+  double n = 0, sum = 0, sum_sq = 0;
+  void add(double x) { n += 1, sum += x, sum_sq += x * x; }
+  double mean() const { return sum / n; }
+  double variance() const { return n > 1 ? std::max(0.0, (sum_sq - sum * sum / n) / (n - 1)) : 0.0; }
+};
+
+// Distances in whole micrometres, so that equal sweep distances compare equal.
+long distance_key(double d_m) { return std::lround(d_m * 1e6); }
+
+IrLookupTable table_from(const std::map<long, Moments>& cells, const std::string& origin) {
+  std::vector<double> d, reading, noise;
+  for (const auto& [key, m] : cells) {
+    d.push_back(double(key) * 1e-6);
+    reading.push_back(m.mean());
+    noise.push_back(std::sqrt(3.0 * m.variance()));
+  }
+  return IrLookupTable(d, reading, noise, origin);
+}
+
+}  // namespace
+
+IrLookupModel fit_lookup_model(const std::vector<SweepReading>& sweep, const std::string& surface,
+                               bool pooled, const std::string& origin) {
+  std::array<std::map<long, Moments>, kIrSensorCount> per_sensor;
+  std::map<long, Moments> all;
+  for (const SweepReading& r : sweep) {
+    if (r.surface != surface || r.angle_rad != 0.0) continue;
+    per_sensor[r.sensor][distance_key(r.distance_m)].add(r.reading);
+    all[distance_key(r.distance_m)].add(r.reading);
+  }
+  IrLookupModel model;
+  model.surface = surface;
+  model.pooled = pooled;
+  for (int i = 0; i < kIrSensorCount; ++i) {
+    const auto& cells = per_sensor[i];
+    if (cells.size() < 2)
+      throw InputError::in_file(origin, "sensor " + std::to_string(i) +
+                                            " has face-on readings on '" + surface +
+                                            "' at fewer than 2 distances");
+    if (cells.size() != all.size())
+      throw InputError::in_file(origin, "sensor " + std::to_string(i) +
+                                            " was not measured at the same distances as the others");
+    model.sensors[i] = table_from(pooled ? all : cells, origin);
+  }
+  return model;
+}
+
+}  // namespace foresight

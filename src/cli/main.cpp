@@ -1,0 +1,41 @@
+// The `foresight` command: parses the verb, runs it, and turns bad input into one line on stderr
+// and exit status 2 (see ../shared/spec/cli.md).
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+
+#include "cli/verbs.hpp"
+#include "foresight/error.hpp"
+
+int main(int argc, char** argv) {
+  foresight::cli::set_command_line(argc, argv);
+  CLI::App app{"foresight: predict an e-puck by simulation, study the reality gap, detect faults"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "foresight 0.1.0");
+  foresight::cli::add_simulate_verb(app);
+  foresight::cli::add_predict_verb(app);
+  foresight::cli::add_calibrate_verb(app);
+  foresight::cli::add_track_verb(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "foresight: " << e.what() << "\n";
+    return 2;
+  } catch (const foresight::InputError& e) {
+    std::cerr << "foresight: " << e.what() << "\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "foresight: out of memory\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "foresight: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

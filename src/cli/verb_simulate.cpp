@@ -1,0 +1,79 @@
+// `foresight simulate`: one rollout, optionally its whole trace as CSV.
+#include <cstdio>
+#include <sstream>
+
+#include "cli/verbs.hpp"
+#include "foresight/atomic_file.hpp"
+#include "foresight/error.hpp"
+#include "foresight/predictor.hpp"
+
+namespace foresight::cli {
+namespace {
+
+struct SimulateOptions {
+  CommonOptions common;
+  std::string pose;
+  double duration_s = 10.0;
+  std::string fault;
+  std::string out_csv;
+};
+
+std::string trace_csv(const Pose2& start, const std::vector<TraceRow>& trace) {
+  std::ostringstream s;
+  s.precision(10);
+  s << "t_s,x_m,y_m,theta_rad,ir0,ir1,ir2,ir3,ir4,ir5,ir6,ir7,left_steps_s,right_steps_s\n";
+  s << 0.0 << "," << start.x_m << "," << start.y_m << "," << start.theta_rad << ",,,,,,,,,,\n";
+  for (const TraceRow& r : trace) {
+    s << double(r.step) * kControlPeriodS << "," << r.pose.x_m << "," << r.pose.y_m << ","
+      << r.pose.theta_rad;
+    for (int v : r.ir) s << "," << v;
+    s << "," << r.command.left_steps_s << "," << r.command.right_steps_s << "\n";
+  }
+  return s.str();
+}
+
+void run(const SimulateOptions& o) {
+  if (!o.out_csv.empty()) require_writable(o.out_csv);
+  PredictionRequest request;  // one rollout: the same validation as a prediction of one sample
+  request.start = parse_pose(o.pose, "--pose");
+  request.horizon_s = o.duration_s;
+  request.samples = 1;
+  if (!(o.duration_s > 0.0 && o.duration_s <= 3600.0))
+    throw InputError("--duration: must be in (0, 3600] s");
+  validate(request);
+  Scene scene = load_scene(o.common);
+  scene.fault = parse_fault(o.fault);
+  const auto simulator = make_simulator(scene);
+  simulator->check_start(request.start);
+  const std::int64_t steps = std::llround(o.duration_s / kControlPeriodS);
+  std::vector<TraceRow> trace;
+  trace.reserve(static_cast<std::size_t>(steps));
+  const Pose2 end = simulator->rollout(request.start, steps, o.common.seed, 0, &trace);
+  if (!o.out_csv.empty()) write_file_atomically(o.out_csv, trace_csv(request.start, trace));
+  if (o.common.json) {
+    nlohmann::json j = settings_json(o.common, scene);
+    j["start"] = {request.start.x_m, request.start.y_m, request.start.theta_rad};
+    j["final_pose"] = {end.x_m, end.y_m, end.theta_rad};
+    j["duration_s"] = double(steps) * kControlPeriodS;
+    j["fidelity"] = scene.fidelity.name;
+    print_json(j);
+  } else {
+    std::printf("after %.2f s: x = %.4f m, y = %.4f m, heading %.1f deg\n",
+                double(steps) * kControlPeriodS, end.x_m, end.y_m, end.theta_rad * 180.0 / M_PI);
+  }
+}
+
+}  // namespace
+
+void add_simulate_verb(CLI::App& app) {
+  auto o = std::make_shared<SimulateOptions>();
+  CLI::App* cmd = app.add_subcommand("simulate", "one rollout of the controller in the simulated robot");
+  add_common_options(*cmd, o->common);
+  cmd->add_option("--pose", o->pose, "start pose X,Y,DEG (m, m, deg)")->required();
+  cmd->add_option("--duration", o->duration_s, "simulated time (s)")->capture_default_str();
+  cmd->add_option("--fault", o->fault, "a faulty robot, e.g. left=0.85");
+  cmd->add_option("--out", o->out_csv, "write the trace (pose, readings, commands) to FILE.csv");
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace foresight::cli

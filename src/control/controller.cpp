@@ -1,0 +1,57 @@
+#include "foresight/controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "foresight/error.hpp"
+
+namespace foresight {
+
+int round_half_away_from_zero(double value) { return static_cast<int>(std::round(value)); }
+
+WheelCommand ObstacleAvoidanceController::step(const ProximityReadings& p) const {
+  double left = kBaseSteps;
+  double right = kBaseSteps;
+  for (int i = 0; i < kIrSensorCount; ++i) {
+    if (p[i] > kThreshold) {
+      left += kLeftWeights[i] * p[i];
+      right += kLeftWeights[kIrSensorCount - 1 - i] * p[i];
+    }
+  }
+  const double lim = kMaxCommand;
+  return {round_half_away_from_zero(std::clamp(left, -lim, lim)),
+          round_half_away_from_zero(std::clamp(right, -lim, lim))};
+}
+
+WheelCommand apply_fault(const WheelCommand& command, const WheelFault& fault) {
+  if (fault.healthy()) return command;
+  return {round_half_away_from_zero(command.left_steps_s * fault.left_scale),
+          round_half_away_from_zero(command.right_steps_s * fault.right_scale)};
+}
+
+WheelFault parse_fault(const std::string& text) {
+  WheelFault fault;
+  if (text.empty() || text == "none") return fault;
+  std::stringstream items(text);
+  std::string item;
+  while (std::getline(items, item, ',')) {
+    const auto eq = item.find('=');
+    const std::string wheel = item.substr(0, eq);
+    if (eq == std::string::npos || (wheel != "left" && wheel != "right"))
+      throw InputError("--fault: expected left=SCALE and/or right=SCALE, got '" + item + "'");
+    std::size_t used = 0;
+    double scale = NAN;
+    try {
+      scale = std::stod(item.substr(eq + 1), &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() - eq - 1 || !(scale >= 0.0 && scale <= 2.0))
+      throw InputError("--fault: scale must be a number in [0, 2], got '" + item + "'");
+    (wheel == "left" ? fault.left_scale : fault.right_scale) = scale;
+  }
+  return fault;
+}
+
+}  // namespace foresight

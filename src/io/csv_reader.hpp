@@ -1,0 +1,45 @@
+#pragma once
+// Line-by-line CSV reading for every importer: quoted fields, CRLF, line numbers for messages,
+// and strict number parsing (no NaN text, no trailing garbage). Internal to the library.
+#include <cstdint>
+#include <fstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace foresight::io {
+
+/// Reads a CSV file one record at a time. A file that cannot be opened, or that holds NUL bytes
+/// (binary), throws InputError naming it.
+class CsvReader {
+ public:
+  explicit CsvReader(std::string path);
+
+  /// Reads the next line into `fields` (unquoted). Returns false at end of file. Blank lines are
+  /// returned as a single empty field.
+  bool next(std::vector<std::string>& fields);
+
+  /// 1-based number of the line last returned by next().
+  long line() const { return line_; }
+  const std::string& path() const { return path_; }
+
+  /// Parses a finite number from `field`; throws InputError `path:line: <what> ...` otherwise.
+  double number(const std::string& field, const std::string& what) const;
+  /// Parses an integer from `field`; throws InputError otherwise.
+  long integer(const std::string& field, const std::string& what) const;
+
+ private:
+  std::string path_;
+  std::ifstream in_;
+  std::string buffer_;
+  long line_ = 0;
+};
+
+/// Splits one CSV line into fields, removing surrounding quotes and undoubling "" inside them.
+void split_csv_line(std::string_view line, std::vector<std::string>& fields);
+
+/// Parses a finite double; false when `text` is empty, not a number, NaN/inf or has trailing
+/// characters (surrounding spaces are allowed).
+bool parse_finite(std::string_view text, double& value);
+
+}  // namespace foresight::io

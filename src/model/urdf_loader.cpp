@@ -1,0 +1,228 @@
+// URDF reading: the only file that sees urdfdom. Builds RobotModel and Arena values.
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "foresight/arena.hpp"
+#include "foresight/error.hpp"
+#include "foresight/pose.hpp"
+#include "foresight/robot_model.hpp"
+
+namespace foresight {
+namespace {
+
+/// Captures urdfdom's console_bridge errors so that they become one InputError line.
+class CapturingHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty()) first_error = text;
+  }
+  std::string first_error;
+};
+
+urdf::ModelInterfaceSharedPtr parse_urdf_file(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError::in_file(path, "file not found");
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in && !in.eof()) throw InputError::in_file(path, "cannot read file");
+  CapturingHandler handler;
+  console_bridge::useOutputHandler(&handler);
+  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.str());
+  console_bridge::restorePreviousOutputHandler();
+  if (!model) {
+    std::string why = handler.first_error.empty() ? "not a valid URDF" : handler.first_error;
+    std::replace(why.begin(), why.end(), '\n', ' ');
+    throw InputError::in_file(path, "malformed URDF: " + why);
+  }
+  return model;
+}
+
+Eigen::Isometry3d to_eigen(const urdf::Pose& p) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translate(Eigen::Vector3d(p.position.x, p.position.y, p.position.z));
+  t.rotate(Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z));
+  return t;
+}
+
+/// Pose of `link` in the frame of the root link, composed along its chain of parent joints.
+Eigen::Isometry3d pose_in_root(const urdf::LinkConstSharedPtr& link) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  for (urdf::LinkConstSharedPtr l = link; l && l->parent_joint; l = l->getParent())
+    t = to_eigen(l->parent_joint->parent_to_joint_origin_transform) * t;
+  return t;
+}
+
+std::string resolve_mesh_path(const std::string& urdf_path, const std::string& filename) {
+  std::string f = filename;
+  const std::string file_scheme = "file://";
+  const std::string package_scheme = "package://";
+  if (f.rfind(file_scheme, 0) == 0) return f.substr(file_scheme.size());
+  const std::filesystem::path dir = std::filesystem::path(urdf_path).parent_path();
+  if (f.rfind(package_scheme, 0) == 0) {
+    // package://NAME/rest: NAME is taken to be a directory at or above the URDF's directory.
+    const std::string rest = f.substr(package_scheme.size());
+    const std::string package = rest.substr(0, rest.find('/'));
+    const std::string inside = rest.find('/') == std::string::npos ? "" : rest.substr(rest.find('/') + 1);
+    for (std::filesystem::path p = std::filesystem::absolute(dir); !p.empty(); p = p.parent_path()) {
+      if (p.filename() == package) return (p / inside).string();
+      if (p == p.parent_path()) break;
+    }
+    throw InputError::in_file(urdf_path, "cannot resolve mesh '" + filename + "'");
+  }
+  const std::filesystem::path p(f);
+  return p.is_absolute() ? f : (dir / p).string();
+}
+
+/// The collision mesh of `link` (or its visual mesh when it has no collision), in the root frame.
+TriangleMesh link_mesh(const std::string& urdf_path, const urdf::LinkConstSharedPtr& link) {
+  urdf::GeometrySharedPtr geometry;
+  urdf::Pose origin;
+  if (link->collision && link->collision->geometry) {
+    geometry = link->collision->geometry;
+    origin = link->collision->origin;
+  } else if (link->visual && link->visual->geometry) {
+    geometry = link->visual->geometry;
+    origin = link->visual->origin;
+  }
+  if (!geometry || geometry->type != urdf::Geometry::MESH)
+    throw InputError::in_file(urdf_path, "link '" + link->name + "' has no mesh geometry");
+  const auto& mesh = static_cast<const urdf::Mesh&>(*geometry);
+  if (mesh.filename.empty())
+    throw InputError::in_file(urdf_path, "link '" + link->name + "' names an empty mesh file");
+  TriangleMesh out = load_mesh(resolve_mesh_path(urdf_path, mesh.filename),
+                               {mesh.scale.x, mesh.scale.y, mesh.scale.z});
+  const Eigen::Isometry3d t = pose_in_root(link) * to_eigen(origin);
+  for (auto& v : out.vertices_m) {
+    const Eigen::Vector3d p = t * Eigen::Vector3d(v[0], v[1], v[2]);
+    v = {p.x(), p.y(), p.z()};
+  }
+  return out;
+}
+
+bool has_mesh(const urdf::LinkConstSharedPtr& link) {
+  for (const auto& c : link->collision_array)
+    if (c && c->geometry && c->geometry->type == urdf::Geometry::MESH) return true;
+  return false;
+}
+
+void require_in_range(const std::string& path, const std::string& what, double value_m,
+                      double lo_m, double hi_m) {
+  if (!(value_m >= lo_m && value_m <= hi_m)) {
+    std::ostringstream s;
+    s << what << " " << value_m << " m is outside the plausible range [" << lo_m << ", " << hi_m
+      << "] m (units must be metres)";
+    throw InputError::in_file(path, s.str());
+  }
+}
+
+struct Wheel {
+  double y_m = 0.0;
+  double z_m = 0.0;
+  double radius_m = 0.0;
+};
+
+std::vector<Wheel> find_wheels(const std::string& path, const urdf::ModelInterface& model) {
+  std::vector<Wheel> wheels;
+  for (const auto& [name, joint] : model.joints_) {
+    if (joint->type != urdf::Joint::CONTINUOUS) continue;
+    const urdf::LinkConstSharedPtr child = model.getLink(joint->child_link_name);
+    if (!child || !child->collision || !child->collision->geometry ||
+        child->collision->geometry->type != urdf::Geometry::CYLINDER)
+      throw InputError::in_file(path, "wheel joint '" + name + "' has no cylinder collision");
+    const auto& cylinder = static_cast<const urdf::Cylinder&>(*child->collision->geometry);
+    const Eigen::Vector3d at = pose_in_root(child).translation();
+    wheels.push_back({at.y(), at.z(), cylinder.radius});
+  }
+  if (wheels.size() != 2)
+    throw InputError::in_file(path, "expected 2 wheels on continuous joints, found " +
+                                        std::to_string(wheels.size()));
+  std::sort(wheels.begin(), wheels.end(), [](const Wheel& a, const Wheel& b) { return a.y_m > b.y_m; });
+  return wheels;
+}
+
+}  // namespace
+
+RobotModel load_robot(const std::string& urdf_path) {
+  const urdf::ModelInterfaceSharedPtr model = parse_urdf_file(urdf_path);
+  RobotModel robot;
+  robot.source = urdf_path;
+  const urdf::LinkConstSharedPtr root = model->getRoot();
+  if (!root) throw InputError::in_file(urdf_path, "URDF has no root link");
+  robot.body_mesh = link_mesh(urdf_path, root);
+  double z_min = INFINITY, z_max = -INFINITY;
+  for (const auto& v : robot.body_mesh.vertices_m) {
+    robot.body_radius_m = std::max(robot.body_radius_m, std::hypot(v[0], v[1]));
+    z_min = std::min(z_min, v[2]);
+    z_max = std::max(z_max, v[2]);
+  }
+  robot.body_height_m = z_max;
+  if (!(z_max > z_min)) throw InputError::in_file(urdf_path, "body mesh is flat");
+
+  const std::vector<Wheel> wheels = find_wheels(urdf_path, *model);
+  if (std::abs(wheels[0].radius_m - wheels[1].radius_m) > 1e-9)
+    throw InputError::in_file(urdf_path, "the two wheels have different radii");
+  robot.wheel_radius_m = wheels[0].radius_m;
+  robot.wheel_separation_m = wheels[0].y_m - wheels[1].y_m;
+
+  for (int i = 0; i < kIrSensorCount; ++i) {
+    const std::string name = "ir" + std::to_string(i);
+    const urdf::LinkConstSharedPtr link = model->getLink(name);
+    if (!link) throw InputError::in_file(urdf_path, "missing IR sensor link '" + name + "'");
+    const Eigen::Isometry3d t = pose_in_root(link);
+    const Eigen::Vector3d axis = t.linear() * Eigen::Vector3d::UnitX();
+    robot.ir[i] = {t.translation().x(), t.translation().y(), t.translation().z(),
+                   std::atan2(axis.y(), axis.x())};
+    require_in_range(urdf_path, name + " distance from the robot centre",
+                     std::hypot(robot.ir[i].x_m, robot.ir[i].y_m), 0.0, 1.0);
+  }
+  for (const auto& [name, link] : model->links_)
+    if (link->inertial) robot.mass_kg += link->inertial->mass;
+
+  require_in_range(urdf_path, "wheel radius", robot.wheel_radius_m, 1e-3, 1.0);
+  require_in_range(urdf_path, "wheel separation", robot.wheel_separation_m, 1e-3, 2.0);
+  require_in_range(urdf_path, "body radius", robot.body_radius_m, 1e-3, 2.0);
+  return robot;
+}
+
+Arena load_arena(const std::string& urdf_path) {
+  const urdf::ModelInterfaceSharedPtr model = parse_urdf_file(urdf_path);
+  Arena arena;
+  arena.source = urdf_path;
+  arena.radius_m = INFINITY;
+  for (const auto& [name, link] : model->links_) {
+    if (!has_mesh(link)) continue;
+    if (!link->visual || link->visual->material_name.empty())
+      throw InputError::in_file(urdf_path, "wall link '" + name + "' names no surface material");
+    WallPanel panel;
+    panel.surface = link->visual->material_name;
+    panel.mesh = link_mesh(urdf_path, link);
+    // Azimuth span, unwrapped about the first vertex so that a panel may cross +-180 deg.
+    const auto& v0 = panel.mesh.vertices_m.front();
+    const double ref = std::atan2(v0[1], v0[0]);
+    double lo = INFINITY, hi = -INFINITY;
+    for (const auto& v : panel.mesh.vertices_m) {
+      arena.radius_m = std::min(arena.radius_m, std::hypot(v[0], v[1]));
+      arena.wall_height_m = std::max(arena.wall_height_m, v[2]);
+      const double a = ref + wrap_angle(std::atan2(v[1], v[0]) - ref);
+      lo = std::min(lo, a);
+      hi = std::max(hi, a);
+    }
+    panel.from_rad = lo;
+    panel.to_rad = hi;
+    arena.panels.push_back(std::move(panel));
+  }
+  if (arena.panels.empty()) throw InputError::in_file(urdf_path, "arena has no wall (no mesh link)");
+  require_in_range(urdf_path, "arena inner radius", arena.radius_m, 0.05, 100.0);
+  return arena;
+}
+
+}  // namespace foresight

@@ -1,0 +1,98 @@
+#include "foresight/predictor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <thread>
+
+#include "foresight/controller.hpp"
+#include "foresight/error.hpp"
+
+namespace foresight {
+
+void validate(const PredictionRequest& r) {
+  if (!std::isfinite(r.start.x_m) || !std::isfinite(r.start.y_m) || !std::isfinite(r.start.theta_rad))
+    throw InputError("--pose: start pose must be finite");
+  if (!(r.horizon_s > 0.0 && r.horizon_s <= 3600.0))
+    throw InputError("--horizon: must be in (0, 3600] s");
+  if (std::llround(r.horizon_s / kControlPeriodS) < 1)
+    throw InputError("--horizon: shorter than one 10 ms control step");
+  if (r.samples < 1 || r.samples > 1000000) throw InputError("--samples: must be in [1, 1000000]");
+  if (r.threads < 0 || r.threads > 1024) throw InputError("--threads: must be in [0, 1024] (0: all cores)");
+}
+
+int resolve_threads(int threads, int samples) {
+  int n = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return std::max(1, std::min(n, samples));
+}
+
+void position_statistics(const std::vector<Pose2>& poses, std::array<double, 2>& mean_m,
+                         std::array<std::array<double, 2>, 2>& cov_m2) {
+  mean_m = {0.0, 0.0};
+  cov_m2 = {{{0.0, 0.0}, {0.0, 0.0}}};
+  const double n = static_cast<double>(poses.size());
+  if (poses.empty()) return;
+  for (const Pose2& p : poses) {
+    mean_m[0] += p.x_m;
+    mean_m[1] += p.y_m;
+  }
+  mean_m[0] /= n;
+  mean_m[1] /= n;
+  if (poses.size() < 2) return;
+  for (const Pose2& p : poses) {
+    const double dx = p.x_m - mean_m[0], dy = p.y_m - mean_m[1];
+    cov_m2[0][0] += dx * dx;
+    cov_m2[0][1] += dx * dy;
+    cov_m2[1][1] += dy * dy;
+  }
+  for (auto* c : {&cov_m2[0][0], &cov_m2[0][1], &cov_m2[1][1]}) *c /= (n - 1.0);
+  cov_m2[1][0] = cov_m2[0][1];
+}
+
+Prediction predict(const Simulator& simulator, const PredictionRequest& request) {
+  validate(request);
+  simulator.check_start(request.start);
+  Prediction out;
+  out.control_steps = std::llround(request.horizon_s / kControlPeriodS);
+  out.horizon_s = double(out.control_steps) * kControlPeriodS;
+  out.endpoints.resize(static_cast<std::size_t>(request.samples));
+  out.threads_used = resolve_threads(request.threads, request.samples);
+
+  // Rollout i always uses stream i and writes slot i, so the split does not change any bit.
+  const auto run_range = [&](int begin, int end) {
+    for (int i = begin; i < end; ++i)
+      out.endpoints[i] = simulator.rollout(request.start, out.control_steps, request.seed,
+                                           static_cast<std::uint64_t>(i), nullptr);
+  };
+  if (out.threads_used == 1) {
+    run_range(0, request.samples);
+  } else {
+    std::vector<std::thread> workers;
+    std::vector<std::exception_ptr> errors(out.threads_used);
+    for (int t = 0; t < out.threads_used; ++t) {
+      const int begin = static_cast<int>(static_cast<long long>(request.samples) * t / out.threads_used);
+      const int end = static_cast<int>(static_cast<long long>(request.samples) * (t + 1) / out.threads_used);
+      workers.emplace_back([&, t, begin, end] {
+        try {
+          run_range(begin, end);
+        } catch (...) {
+          errors[t] = std::current_exception();
+        }
+      });
+    }
+    for (auto& w : workers) w.join();
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);
+  }
+
+  position_statistics(out.endpoints, out.mean_m, out.cov_m2);
+  double s = 0.0, c = 0.0;
+  for (const Pose2& p : out.endpoints) {
+    s += std::sin(p.theta_rad);
+    c += std::cos(p.theta_rad);
+  }
+  out.mean_theta_rad = std::atan2(s, c);
+  return out;
+}
+
+}  // namespace foresight

@@ -1,0 +1,16 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Every tests/**/*_test.cpp is one GoogleTest program, named after the file.
+file(GLOB_RECURSE FORESIGHT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(src ${FORESIGHT_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${name} PRIVATE foresight::foresight GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    FORESIGHT_CLI_PATH="$<TARGET_FILE:foresight_cli>"
+    FORESIGHT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  add_dependencies(${name} foresight_cli)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endforeach()
