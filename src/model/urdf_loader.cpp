@@ -124,6 +124,22 @@ void require_in_range(const std::string& path, const std::string& what, double v
   }
 }
 
+/// The arc [from, to] (to > from, from in (-pi, pi]) that a set of azimuths covers: the
+/// complement of the largest gap between neighbouring azimuths around the circle.
+std::pair<double, double> azimuth_span(std::vector<double> a) {
+  std::sort(a.begin(), a.end());
+  double gap = a.front() + 2.0 * M_PI - a.back();  // the gap that wraps past +-pi
+  std::size_t after = 0;                            // index of the azimuth that ends the gap
+  for (std::size_t k = 1; k < a.size(); ++k) {
+    if (a[k] - a[k - 1] > gap) {
+      gap = a[k] - a[k - 1];
+      after = k;
+    }
+  }
+  const double from = a[after];
+  return {from, from + 2.0 * M_PI - gap};
+}
+
 struct Wheel {
   double y_m = 0.0;
   double z_m = 0.0;
@@ -205,17 +221,13 @@ Arena load_arena(const std::string& urdf_path) {
     WallPanel panel;
     panel.surface = link->visual->material_name;
     panel.mesh = link_mesh(urdf_path, link);
-    // Azimuth span, unwrapped about the first vertex so that a panel may cross +-180 deg.
-    const auto& v0 = panel.mesh.vertices_m.front();
-    const double ref = std::atan2(v0[1], v0[0]);
-    double lo = INFINITY, hi = -INFINITY;
+    std::vector<double> azimuths;
     for (const auto& v : panel.mesh.vertices_m) {
       arena.radius_m = std::min(arena.radius_m, std::hypot(v[0], v[1]));
       arena.wall_height_m = std::max(arena.wall_height_m, v[2]);
-      const double a = ref + wrap_angle(std::atan2(v[1], v[0]) - ref);
-      lo = std::min(lo, a);
-      hi = std::max(hi, a);
+      azimuths.push_back(std::atan2(v[1], v[0]));
     }
+    const auto [lo, hi] = azimuth_span(azimuths);
     panel.from_rad = lo;
     panel.to_rad = hi;
     arena.panels.push_back(std::move(panel));

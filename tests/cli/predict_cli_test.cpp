@@ -1,0 +1,90 @@
+// The command line contract of `simulate` and `predict` (../shared/spec/cli.md) and its bad input.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "support/test_support.hpp"
+
+namespace foresight {
+namespace {
+
+using test::run_foresight;
+
+TEST(PredictCli, PrintsTheContractFields) {
+  const auto r = run_foresight("predict --pose 0.2,-0.2,45 --horizon 5 --samples 20 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["mean_m"].size(), 2u);
+  EXPECT_EQ(j["cov_m2"].size(), 2u);
+  EXPECT_EQ(j["samples"], 20);
+  EXPECT_DOUBLE_EQ(j["horizon_s"].get<double>(), 5.0);
+  EXPECT_EQ(j["fidelity"], "minimal");
+  EXPECT_EQ(j["seed"], 1);
+  EXPECT_TRUE(j["wall_time_s"].is_number());
+  EXPECT_EQ(j["fidelity_settings"]["dt_s"], 0.01);
+}
+
+TEST(PredictCli, SameSeedSameResultWhateverTheThreads) {
+  const auto a = run_foresight("predict --pose 0.2,-0.2,45 --horizon 12 --samples 9 --threads 1 --seed 5 --json");
+  const auto b = run_foresight("predict --pose 0.2,-0.2,45 --horizon 12 --samples 9 --threads 2 --seed 5 --json");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  EXPECT_EQ(ja["mean_m"], jb["mean_m"]);
+  EXPECT_EQ(ja["cov_m2"], jb["cov_m2"]);
+}
+
+TEST(SimulateCli, WritesTheTraceAndTheFinalPose) {
+  test::ScratchDir dir;
+  const auto r = run_foresight("simulate --pose 0,0,0 --duration 1 --fault left=0.85 --json --out " + dir.file("t.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["final_pose"].size(), 3u);
+  EXPECT_GT(j["final_pose"][0].get<double>(), 0.02);      // it drove forwards
+  EXPECT_GT(j["final_pose"][2].get<double>(), 0.0);       // and turned left: slow left wheel
+  const std::string trace = test::read_file(dir.file("t.csv"));
+  EXPECT_EQ(std::count(trace.begin(), trace.end(), '\n'), 1 + 1 + 100);  // header, start, 100 steps
+  EXPECT_NE(trace.find(",170,200\n"), std::string::npos);  // the faulty left command
+}
+
+struct BadCase {
+  const char* args;
+  const char* fragment;
+};
+
+class BadInput : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadInput, ExitsTwoWithOneLineAndNoOutputFile) {
+  test::ScratchDir dir;
+  dir.write("broken.urdf", "<robot name='x'><link name='a'/>");
+  dir.write("bad.yaml", "motor: {steps_per_revolution: 1000}\nextra: 1\n");
+  std::string args = GetParam().args;
+  for (std::string::size_type p; (p = args.find("DIR")) != std::string::npos;) args.replace(p, 3, dir.path());
+  const auto r = run_foresight(args + " --out " + dir.file("out.csv"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(GetParam().fragment), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("out.csv")));
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Predict, BadInput,
+    ::testing::Values(
+        BadCase{"predict --pose 0,0,0 --horizon 1 --samples 0", "--samples"},
+        BadCase{"predict --pose 0,0,0 --horizon 1 --samples 100000000", "--samples"},
+        BadCase{"predict --pose 0,0,0 --horizon -1", "--horizon"},
+        BadCase{"predict --pose 0,0,0 --horizon nan", "--horizon"},
+        BadCase{"predict --pose 0.5,0,0 --horizon 1", "outside the arena"},
+        BadCase{"predict --pose 0,0 --horizon 1", "--pose"},
+        BadCase{"predict --pose 0,0,0 --robot DIR/missing.urdf", "missing.urdf: file not found"},
+        BadCase{"predict --pose 0,0,0 --robot DIR/broken.urdf", "broken.urdf: malformed URDF"},
+        BadCase{"predict --pose 0,0,0 --calibration DIR/bad.yaml", "bad.yaml:1"},
+        BadCase{"predict --pose 0,0,0 --fidelity fancy", "unknown fidelity 'fancy'"},
+        BadCase{"predict --pose 0,0,0 --fault left=2.5", "--fault"},
+        BadCase{"simulate --pose 0,0,0 --duration 0", "--duration"}));
+
+}  // namespace
+}  // namespace foresight

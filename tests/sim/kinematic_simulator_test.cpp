@@ -1,0 +1,127 @@
+#include "sim/kinematic_simulator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "foresight/error.hpp"
+#include "foresight/rng.hpp"
+
+namespace foresight {
+namespace {
+
+/// A controller that ignores its readings.
+class ConstantController final : public Controller {
+ public:
+  explicit ConstantController(WheelCommand c) : c_(c) {}
+  WheelCommand step(const ProximityReadings&) const override { return c_; }
+
+ private:
+  WheelCommand c_;
+};
+
+Scene noiseless_scene() {
+  Scene scene = load_scene(SceneFiles{});
+  scene.fidelity.reading_noise = false;
+  scene.fidelity.wheel_noise = false;
+  return scene;
+}
+
+double metres_per_second(const Scene& s, int steps_s) {
+  return steps_s * 2.0 * M_PI / s.calibration.motor.steps_per_revolution * s.robot.wheel_radius_m;
+}
+
+TEST(KinematicSimulator, DrivesStraightAt200StepsPerSecond) {
+  const Scene scene = noiseless_scene();
+  const KinematicSimulator sim(scene);
+  const Pose2 end = sim.rollout({-0.1, 0.05, 0.3}, 200, 1, 0, nullptr);  // 2 s
+  const double d = 2.0 * metres_per_second(scene, 200);
+  EXPECT_NEAR(d, 2.0 * 0.2 * 2 * M_PI * 0.0205, 1e-12);  // 200 steps/s of 1000 per turn
+  EXPECT_NEAR(end.x_m, -0.1 + d * std::cos(0.3), 1e-12);
+  EXPECT_NEAR(end.y_m, 0.05 + d * std::sin(0.3), 1e-12);
+  EXPECT_NEAR(end.theta_rad, 0.3, 1e-14);
+}
+
+TEST(KinematicSimulator, SpinsInPlace) {
+  Scene scene = noiseless_scene();
+  scene.controller = std::make_shared<ConstantController>(WheelCommand{-200, 200});
+  const KinematicSimulator sim(scene);
+  const Pose2 end = sim.rollout({0.1, 0.1, 0.0}, 100, 1, 0, nullptr);  // 1 s
+  const double w = 2.0 * metres_per_second(scene, 200) / scene.robot.wheel_separation_m;
+  EXPECT_NEAR(end.x_m, 0.1, 1e-14);
+  EXPECT_NEAR(end.y_m, 0.1, 1e-14);
+  EXPECT_NEAR(end.theta_rad, w, 1e-12);
+}
+
+TEST(KinematicSimulator, FollowsTheExactArc) {
+  Scene scene = noiseless_scene();
+  scene.controller = std::make_shared<ConstantController>(WheelCommand{100, 300});
+  const KinematicSimulator sim(scene);
+  const Pose2 end = sim.rollout({0.0, 0.0, 0.0}, 150, 1, 0, nullptr);  // 1.5 s
+  const double v = (metres_per_second(scene, 100) + metres_per_second(scene, 300)) / 2.0;
+  const double w = (metres_per_second(scene, 300) - metres_per_second(scene, 100)) /
+                   scene.robot.wheel_separation_m;
+  const double t = 1.5;
+  EXPECT_NEAR(end.x_m, v / w * std::sin(w * t), 1e-12);
+  EXPECT_NEAR(end.y_m, v / w * (1.0 - std::cos(w * t)), 1e-12);
+  EXPECT_NEAR(end.theta_rad, w * t, 1e-12);
+}
+
+TEST(KinematicSimulator, TheWallIsAHardBoundary) {
+  Scene scene = noiseless_scene();
+  scene.controller = std::make_shared<ConstantController>(WheelCommand{500, 500});
+  const KinematicSimulator sim(scene);
+  std::vector<TraceRow> trace;
+  sim.rollout({0.0, 0.0, 1.0}, 3000, 1, 0, &trace);
+  const double limit = scene.arena.radius_m - scene.robot.body_radius_m;
+  double closest = 0.0;
+  for (const TraceRow& r : trace) {
+    ASSERT_LE(std::hypot(r.pose.x_m, r.pose.y_m), limit + 1e-12) << "step " << r.step;
+    closest = std::max(closest, std::hypot(r.pose.x_m, r.pose.y_m));
+  }
+  EXPECT_NEAR(closest, limit, 1e-12);  // it did reach the wall
+}
+
+TEST(KinematicSimulator, SensorsSeeTheWallFaceOnAtTheTableDistance) {
+  const Scene scene = noiseless_scene();
+  const KinematicSimulator sim(scene);
+  const IrMount& m = scene.robot.ir[7];  // front-left, heading 17.1 deg
+  // Put the robot so that IR7's axis is radial and its sensor sits 15 mm from the wall.
+  const double sensor_radius = scene.arena.radius_m - 0.015;
+  const double heading = 0.0;  // the sensor's axis points along +x in the world
+  const double theta = heading - m.heading_rad;
+  const Pose2 pose{sensor_radius - (std::cos(theta) * m.x_m - std::sin(theta) * m.y_m),
+                   -(std::sin(theta) * m.x_m + std::cos(theta) * m.y_m), theta};
+  Rng rng(1, 0);
+  ProximityReadings p{};
+  sim.read_sensors(pose, rng, p);
+  const double expected = scene.calibration.ir_lookup.sensors[7].reading_at(0.015);
+  EXPECT_EQ(p[7], static_cast<int>(std::lround(expected)));
+  EXPECT_GT(p[7], 300);  // close enough to steer
+  // IR3 looks backwards across the arena: it sees only ambient light.
+  EXPECT_EQ(p[3], static_cast<int>(std::lround(scene.calibration.ir_lookup.sensors[3].reading().back())));
+}
+
+TEST(KinematicSimulator, RefusesAStartOutsideTheArena) {
+  const Scene scene = noiseless_scene();
+  const KinematicSimulator sim(scene);
+  EXPECT_NO_THROW(sim.check_start({0.2, -0.2, 0.0}));
+  EXPECT_THROW(sim.check_start({0.39, 0.0, 0.0}), InputError);
+  EXPECT_THROW(sim.check_start({2.0, 2.0, 0.0}), InputError);
+  EXPECT_THROW(sim.check_start({NAN, 0.0, 0.0}), InputError);
+}
+
+TEST(KinematicSimulator, SensorRefreshHoldsReadingsBetweenRefreshes) {
+  Scene scene = load_scene(SceneFiles{});
+  scene.fidelity.sensor_refresh_hz = 64.0;
+  const KinematicSimulator sim(scene);
+  std::vector<TraceRow> trace;
+  sim.rollout({0.0, 0.0, 0.0}, 100, 3, 0, &trace);
+  int changes = 0;
+  for (std::size_t k = 1; k < trace.size(); ++k) changes += trace[k].ir != trace[k - 1].ir;
+  // 64 refreshes in the first second, the one at t = 0 included; noise makes every one differ.
+  EXPECT_EQ(changes, 63);
+}
+
+}  // namespace
+}  // namespace foresight
