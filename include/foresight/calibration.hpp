@@ -3,6 +3,7 @@
 #include <string>
 
 #include "foresight/ir_lookup.hpp"
+#include "foresight/ir_ray_model.hpp"
 
 namespace foresight {
 
@@ -21,6 +22,8 @@ struct Calibration {
   std::string produced_by;  ///< the command line that produced it
   MotorCalibration motor;
   IrLookupModel ir_lookup;
+  bool has_ir_ray = false;  ///< whether the file holds an `ir_ray` section
+  IrRayModel ir_ray;        ///< the ray model (raycast, dynamic); defaults when !has_ir_ray
 };
 
 /// Reads a calibration YAML file. Throws InputError `file:line: what` for a missing file,

@@ -11,6 +11,11 @@ namespace foresight {
 /// means closer; index i is IR i (clockwise seen from above, starting front-right).
 using ProximityReadings = std::array<int, kIrSensorCount>;
 
+/// Largest value of the e-puck's 12-bit proximity ADC.
+inline constexpr int kIrMaxReading = 4095;
+/// Largest wheel command magnitude of the e-puck, steps/s.
+inline constexpr int kMaxWheelCommandStepsS = 1000;
+
 /// Wheel speed commands in motor steps per second, in [-1000, 1000] for the e-puck.
 struct WheelCommand {
   int left_steps_s = 0;
@@ -45,7 +50,6 @@ class ObstacleAvoidanceController final : public Controller {
 
   static constexpr int kThreshold = 300;
   static constexpr double kBaseSteps = 200.0;
-  static constexpr int kMaxCommand = 1000;
   static constexpr std::array<double, kIrSensorCount> kLeftWeights{-2.2, -1.4, -0.3, 0.0,
                                                                    0.0,  0.1,  0.7,  1.1};
 };

@@ -14,12 +14,10 @@
 #include <string>
 #include <vector>
 
+#include "foresight/controller.hpp"
 #include "foresight/robot_model.hpp"
 
 namespace foresight {
-
-/// Largest value of the e-puck's 12-bit proximity ADC.
-inline constexpr int kIrMaxReading = 4095;
 
 /// One sensor's table. Values, not behaviour: built by calibration, validated on load.
 class IrLookupTable {

@@ -2,6 +2,7 @@
 /// \file The random number generator of a rollout: xoshiro256++ (Blackman and Vigna), seeded
 /// through SplitMix64 from (seed, stream). Its output is fixed by the algorithm on every platform
 /// and compiler, unlike std:: distributions, so a seed fixes the result bit for bit.
+#include <cmath>
 #include <cstdint>
 
 namespace foresight {
@@ -31,6 +32,15 @@ class Rng {
 
   /// Uniform in [0, 1), 53 random bits.
   double uniform01() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  /// Standard normal, by the Marsaglia polar method (two uniforms per try, one value kept, so
+  /// the stream depends only on the calls made).
+  double normal() {
+    for (;;) {
+      const double u = 2.0 * uniform01() - 1.0, v = 2.0 * uniform01() - 1.0;
+      const double s = u * u + v * v;
+      if (s > 0.0 && s < 1.0) return u * std::sqrt(-2.0 * std::log(s) / s);
+    }
+  }
   /// Uniform in [-half_width, half_width).
   double uniform_symmetric(double half_width) { return half_width * (2.0 * uniform01() - 1.0); }
 

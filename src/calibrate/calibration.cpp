@@ -30,6 +30,40 @@ IrLookupModel read_ir_lookup(io::YamlMap map) {
   return model;
 }
 
+const char* const kRayKeys[] = {"gain_counts",        "offset_counts",   "falloff_distance_m",
+                                "falloff_exponent",   "angle_exponent",  "beam_sd_rad",
+                                "mounting_error_rad", "noise_floor_counts", "noise_fraction"};
+
+double* ray_field(IrRayParameters& p, int k) {
+  double* fields[] = {&p.gain_counts,        &p.offset_counts,      &p.falloff_distance_m,
+                      &p.falloff_exponent,   &p.angle_exponent,     &p.beam_sd_rad,
+                      &p.mounting_error_rad, &p.noise_floor_counts, &p.noise_fraction};
+  return fields[k];
+}
+constexpr int kRayFieldCount = 9;
+
+IrRayModel read_ir_ray(io::YamlMap map) {
+  IrRayModel model;
+  model.max_range_m = map.number("max_range_m", 1e-3, 2.0, model.max_range_m);
+  io::YamlMap surfaces = map.map("reflectance");
+  model.reflectance.clear();
+  for (const auto& kv : map.keys_of("reflectance"))
+    model.reflectance[kv] = surfaces.number(kv, 0.0, 10.0);
+  surfaces.finish();
+  const YAML::Node sensors = map.sequence("sensors");
+  if (sensors.size() != kIrSensorCount)
+    throw InputError(map.where(sensors) + ": ir_ray.sensors must list 8 sensors, found " +
+                     std::to_string(sensors.size()));
+  for (int i = 0; i < kIrSensorCount; ++i) {
+    io::YamlMap s(sensors[static_cast<std::size_t>(i)], map.file(), "ir_ray.sensors[" + std::to_string(i) + "]");
+    for (int k = 0; k < kRayFieldCount; ++k) *ray_field(model.sensors[i], k) = s.number(kRayKeys[k], -1e7, 1e7);
+    s.finish();
+  }
+  map.finish();
+  model.validate(map.where(sensors));
+  return model;
+}
+
 }  // namespace
 
 Calibration load_calibration(const std::string& path) {
@@ -43,6 +77,10 @@ Calibration load_calibration(const std::string& path) {
   c.motor.wheel_speed_noise_steps_s = motor.number("wheel_speed_noise_steps_s", 0.0, 1e4);
   motor.finish();
   c.ir_lookup = read_ir_lookup(root.map("ir_lookup"));
+  if (root.has("ir_ray")) {
+    c.ir_ray = read_ir_ray(root.map("ir_ray"));
+    c.has_ir_ray = true;
+  }
   root.finish();
   return c;
 }
@@ -69,7 +107,23 @@ std::string format_calibration_yaml(const Calibration& c) {
     out << YAML::Key << "noise_amplitude" << YAML::Value << YAML::Flow << t.noise_amplitude();
     out << YAML::EndMap;
   }
-  out << YAML::EndSeq << YAML::EndMap << YAML::EndMap;
+  out << YAML::EndSeq << YAML::EndMap;
+  if (c.has_ir_ray) {
+    IrRayModel ray = c.ir_ray;
+    out << YAML::Key << "ir_ray" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "max_range_m" << YAML::Value << ray.max_range_m;
+    out << YAML::Key << "reflectance" << YAML::Value << YAML::BeginMap;
+    for (const auto& [name, rho] : ray.reflectance) out << YAML::Key << name << YAML::Value << rho;
+    out << YAML::EndMap;
+    out << YAML::Key << "sensors" << YAML::Value << YAML::BeginSeq;
+    for (IrRayParameters& p : ray.sensors) {
+      out << YAML::Flow << YAML::BeginMap;
+      for (int k = 0; k < kRayFieldCount; ++k) out << YAML::Key << kRayKeys[k] << YAML::Value << *ray_field(p, k);
+      out << YAML::EndMap;
+    }
+    out << YAML::EndSeq << YAML::EndMap;
+  }
+  out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }
 

@@ -1,4 +1,7 @@
+#include <algorithm>
 #include <iostream>
+#include <utility>
+#include <vector>
 #include <sstream>
 
 #include "cli/verbs.hpp"
@@ -72,6 +75,25 @@ void set_command_line(int argc, char** argv) {
 }
 
 const std::string& command_line() { return recorded_command_line(); }
+
+namespace {
+std::vector<std::pair<int, AddVerb>>& verb_registry() {
+  static std::vector<std::pair<int, AddVerb>> verbs;
+  return verbs;
+}
+}  // namespace
+
+bool register_verb(int order, AddVerb add) {
+  verb_registry().emplace_back(order, add);
+  return true;
+}
+
+void add_registered_verbs(CLI::App& app) {
+  auto verbs = verb_registry();
+  std::stable_sort(verbs.begin(), verbs.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& v : verbs) v.second(app);
+}
 
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << "\n"; }
 

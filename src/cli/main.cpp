@@ -12,10 +12,7 @@ int main(int argc, char** argv) {
   CLI::App app{"foresight: predict an e-puck by simulation, study the reality gap, detect faults"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "foresight 0.1.0");
-  foresight::cli::add_simulate_verb(app);
-  foresight::cli::add_predict_verb(app);
-  foresight::cli::add_calibrate_verb(app);
-  foresight::cli::add_track_verb(app);
+  foresight::cli::add_registered_verbs(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

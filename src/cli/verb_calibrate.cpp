@@ -64,8 +64,6 @@ void run_ir(const CalibrateIrOptions& o) {
   }
 }
 
-}  // namespace
-
 void add_calibrate_verb(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("calibrate", "fit sensor or motion models to recorded data");
   cmd->require_subcommand(1);
@@ -83,5 +81,9 @@ void add_calibrate_verb(CLI::App& app) {
   ir_cmd->add_flag("--json", ir->json, "print one JSON object on stdout");
   ir_cmd->callback([ir] { run_ir(*ir); });
 }
+
+const bool registered = register_verb(70, add_calibrate_verb);
+
+}  // namespace
 
 }  // namespace foresight::cli

@@ -70,8 +70,6 @@ void run(const PredictOptions& o) {
   }
 }
 
-}  // namespace
-
 void add_predict_verb(CLI::App& app) {
   auto o = std::make_shared<PredictOptions>();
   CLI::App* cmd = app.add_subcommand("predict", "N noisy rollouts from one pose: the predicted distribution");
@@ -83,5 +81,9 @@ void add_predict_verb(CLI::App& app) {
   cmd->add_option("--out", o->out_csv, "write every rollout's endpoint to FILE.csv");
   cmd->callback([o] { run(*o); });
 }
+
+const bool registered = register_verb(20, add_predict_verb);
+
+}  // namespace
 
 }  // namespace foresight::cli

@@ -63,8 +63,6 @@ void run(const SimulateOptions& o) {
   }
 }
 
-}  // namespace
-
 void add_simulate_verb(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand("simulate", "one rollout of the controller in the simulated robot");
@@ -75,5 +73,9 @@ void add_simulate_verb(CLI::App& app) {
   cmd->add_option("--out", o->out_csv, "write the trace (pose, readings, commands) to FILE.csv");
   cmd->callback([o] { run(*o); });
 }
+
+const bool registered = register_verb(10, add_simulate_verb);
+
+}  // namespace
 
 }  // namespace foresight::cli

@@ -45,9 +45,15 @@ const std::string& command_line();
 /// Prints `j` on stdout (with --json: one object, nothing else).
 void print_json(const nlohmann::json& j);
 
-void add_simulate_verb(CLI::App& app);
-void add_predict_verb(CLI::App& app);
-void add_calibrate_verb(CLI::App& app);
-void add_track_verb(CLI::App& app);
+/// Adds one verb's subcommand to the app.
+using AddVerb = void (*)(CLI::App& app);
+
+/// Registers a verb; each verb_NAME.cpp calls it from a namespace-scope initialiser:
+///   const bool registered = register_verb(40, add_my_verb);
+/// `order` fixes the order of the verbs in --help. Returns true.
+bool register_verb(int order, AddVerb add);
+
+/// Adds every registered verb to `app`, in order.
+void add_registered_verbs(CLI::App& app);
 
 }  // namespace foresight::cli

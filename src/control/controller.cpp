@@ -19,7 +19,7 @@ WheelCommand ObstacleAvoidanceController::step(const ProximityReadings& p) const
       right += kLeftWeights[kIrSensorCount - 1 - i] * p[i];
     }
   }
-  const double lim = kMaxCommand;
+  const double lim = kMaxWheelCommandStepsS;
   return {round_half_away_from_zero(std::clamp(left, -lim, lim)),
           round_half_away_from_zero(std::clamp(right, -lim, lim))};
 }

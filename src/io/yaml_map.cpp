@@ -123,6 +123,14 @@ YAML::Node YamlMap::sequence(const std::string& key) {
   return n;
 }
 
+std::vector<std::string> YamlMap::keys_of(const std::string& key) {
+  const YAML::Node n = get(key);
+  if (!n || !n.IsMap()) throw InputError(where(node_) + ": " + key + " must be a mapping");
+  std::vector<std::string> keys;
+  for (const auto& kv : n) keys.push_back(kv.first.Scalar());
+  return keys;
+}
+
 void YamlMap::finish() const {
   for (const auto& kv : node_) {
     const std::string key = kv.first.Scalar();

@@ -37,6 +37,8 @@ class YamlMap {
   YamlMap map(const std::string& key);
   /// A required sequence node (its items are read by the caller).
   YAML::Node sequence(const std::string& key);
+  /// The keys of the sub-mapping `key` (required), in file order.
+  std::vector<std::string> keys_of(const std::string& key);
   /// Throws InputError for the first key that no getter asked for.
   void finish() const;
 

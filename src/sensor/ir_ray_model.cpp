@@ -1,0 +1,83 @@
+#include "foresight/ir_ray_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "foresight/error.hpp"
+#include "foresight/ir_lookup.hpp"
+#include "foresight/rng.hpp"
+
+namespace foresight {
+
+void IrRayModel::validate(const std::string& origin) const {
+  const auto require = [&](bool ok, int i, const char* what) {
+    if (!ok) throw InputError(origin + ": ir_ray sensor " + std::to_string(i) + ": " + what);
+  };
+  for (int i = 0; i < kIrSensorCount; ++i) {
+    const IrRayParameters& p = sensors[i];
+    require(std::isfinite(p.gain_counts) && p.gain_counts >= 0 && p.gain_counts <= 1e7, i,
+            "gain_counts must be in [0, 1e7]");
+    require(std::isfinite(p.offset_counts) && std::abs(p.offset_counts) <= kIrMaxReading, i,
+            "offset_counts must be in [-4095, 4095]");
+    require(p.falloff_distance_m > 0 && p.falloff_distance_m <= 1.0, i,
+            "falloff_distance_m must be in (0, 1]");
+    require(p.falloff_exponent >= 0 && p.falloff_exponent <= 20, i, "falloff_exponent must be in [0, 20]");
+    require(p.angle_exponent >= 0 && p.angle_exponent <= 20, i, "angle_exponent must be in [0, 20]");
+    require(p.beam_sd_rad >= 0 && p.beam_sd_rad <= 1.0, i, "beam_sd_rad must be in [0, 1]");
+    require(std::abs(p.mounting_error_rad) <= 0.5, i, "mounting_error_rad must be within +-0.5");
+    require(p.noise_floor_counts >= 0 && p.noise_floor_counts <= 1000, i,
+            "noise_floor_counts must be in [0, 1000]");
+    require(p.noise_fraction >= 0 && p.noise_fraction <= 1, i, "noise_fraction must be in [0, 1]");
+  }
+  for (const auto& [name, rho] : reflectance)
+    if (!(rho >= 0.0 && rho <= 10.0))
+      throw InputError(origin + ": reflectance of '" + name + "' must be in [0, 10]");
+  if (!(max_range_m > 0.0 && max_range_m <= 2.0))
+    throw InputError(origin + ": ir_ray max_range_m must be in (0, 2]");
+}
+
+double IrRayModel::reflectance_of(const std::string& surface) const {
+  const auto it = reflectance.find(surface);
+  if (it == reflectance.end())
+    throw InputError("surface '" + surface + "' has no reflectance in the calibration");
+  return it->second;
+}
+
+RayFan make_ray_fan(const IrRayParameters& p, int rays) {
+  RayFan fan;
+  const int n = std::max(1, rays);
+  double total = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double phi = n == 1 ? 0.0 : p.beam_sd_rad * (-2.0 + 4.0 * j / double(n - 1));
+    const double w = p.beam_sd_rad > 0.0 ? std::exp(-phi * phi / (2.0 * p.beam_sd_rad * p.beam_sd_rad)) : 1.0;
+    fan.angle_rad.push_back(phi + p.mounting_error_rad);
+    fan.weight.push_back(w);
+    total += w;
+  }
+  for (double& w : fan.weight) w /= total;
+  return fan;
+}
+
+double mean_ray_reading(const IrRayParameters& p, const RayFan& fan, const RayHit* hits) {
+  double signal = 0.0;
+  for (std::size_t j = 0; j < fan.weight.size(); ++j) {
+    const RayHit& h = hits[j];
+    if (!h.hit) continue;
+    const double angle = p.angle_exponent == 0.0 ? 1.0 : std::pow(std::max(0.0, h.cos_incidence), p.angle_exponent);
+    signal += fan.weight[j] * h.reflectance * angle *
+              std::pow(1.0 + h.distance_m / p.falloff_distance_m, -p.falloff_exponent);
+  }
+  return p.offset_counts + p.gain_counts * signal;
+}
+
+int noisy_ray_reading(const IrRayParameters& p, double mean_counts, bool noise, Rng& rng) {
+  double r = mean_counts;
+  if (noise) {
+    const double sd = p.noise_floor_counts + p.noise_fraction * std::max(0.0, mean_counts - p.offset_counts);
+    r += sd * rng.normal();
+  }
+  if (!(r > 0.0)) return 0;
+  return r >= kIrMaxReading ? kIrMaxReading : static_cast<int>(std::lround(r));
+}
+
+}  // namespace foresight

@@ -1,0 +1,93 @@
+// The robot's on-board log (see foresight/onboard_log.hpp).
+#include "foresight/onboard_log.hpp"
+
+#include <string>
+#include <vector>
+
+#include "foresight/error.hpp"
+#include "io/csv_reader.hpp"
+#include "track/file_checks.hpp"
+
+namespace foresight {
+namespace {
+
+constexpr std::size_t kFields = 1 + kIrSensorCount + 2;
+
+std::vector<std::string> expected_header() {
+  std::vector<std::string> names{"time_s"};
+  for (int i = 0; i < kIrSensorCount; ++i) names.push_back("ir" + std::to_string(i));
+  names.push_back("left_steps_s");
+  names.push_back("right_steps_s");
+  return names;
+}
+
+std::string joined(const std::vector<std::string>& fields) {
+  std::string s;
+  for (std::size_t i = 0; i < fields.size(); ++i) s += (i ? "," : "") + fields[i];
+  return s;
+}
+
+bool is_blank(const std::vector<std::string>& fields) {
+  return fields.size() == 1 && fields[0].find_first_not_of(" \t\r") == std::string::npos;
+}
+
+/// Parses an integer field and checks it lies in [lo, hi].
+int bounded_integer(const io::CsvReader& in, const std::string& field, const std::string& what,
+                    long lo, long hi) {
+  const long v = in.integer(field, what);
+  if (v < lo || v > hi) {
+    throw InputError::at_line(in.path(), in.line(),
+                              what + " " + std::to_string(v) + " is outside " + std::to_string(lo) +
+                                  ".." + std::to_string(hi));
+  }
+  return static_cast<int>(v);
+}
+
+void read_row(const io::CsvReader& in, const std::vector<std::string>& f,
+              const std::vector<std::string>& names, OnboardLog& log) {
+  if (f.size() != kFields) {
+    throw InputError::at_line(
+        in.path(), in.line(),
+        "row has " + std::to_string(f.size()) + " fields, expected " + std::to_string(kFields));
+  }
+  const double t_s = in.number(f[0], "time_s");
+  if (!log.t_s.empty() && !(t_s > log.t_s.back())) {
+    throw InputError::at_line(in.path(), in.line(),
+                              "time_s " + f[0] + " does not increase (previous row at " +
+                                  std::to_string(log.t_s.back()) + " s)");
+  }
+  std::array<int, kIrSensorCount> ir{};
+  for (std::size_t i = 0; i < ir.size(); ++i)
+    ir[i] = bounded_integer(in, f[1 + i], names[1 + i], 0, kIrMaxReading);
+  const int left = bounded_integer(in, f[kFields - 2], names[kFields - 2],
+                                   -kMaxWheelCommandStepsS, kMaxWheelCommandStepsS);
+  const int right = bounded_integer(in, f[kFields - 1], names[kFields - 1],
+                                    -kMaxWheelCommandStepsS, kMaxWheelCommandStepsS);
+  log.t_s.push_back(t_s);
+  log.ir.push_back(ir);
+  log.left_steps_s.push_back(left);
+  log.right_steps_s.push_back(right);
+}
+
+}  // namespace
+
+OnboardLog read_onboard_log(const std::string& path) {
+  track::require_non_empty_file(path);
+  io::CsvReader in(path);
+  const std::vector<std::string> names = expected_header();
+  std::vector<std::string> fields;
+  if (!in.next(fields)) throw InputError::in_file(path, "file is empty");
+  if (fields != names) {
+    throw InputError::at_line(
+        path, in.line(), "header is '" + joined(fields) + "', expected '" + joined(names) + "'");
+  }
+  OnboardLog log;
+  log.source_file = path;
+  while (in.next(fields))
+    if (!is_blank(fields)) read_row(in, fields, names, log);
+  if (log.size() == 0) throw InputError::at_line(path, in.line(), "no data rows after the header");
+  track::require_final_line_break(path, in.line());
+  return log;
+}
+
+}  // namespace foresight

@@ -1,0 +1,526 @@
+// Reading OptiTrack Motive CSV exports: a third-party export, the recorded sample, the floor
+// mapping, and every kind of broken file the importer must refuse with `file:line: what`.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "foresight/error.hpp"
+#include "foresight/tracking.hpp"
+#include "io/csv_reader.hpp"
+#include "support/test_support.hpp"
+
+namespace foresight {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+/// A recorded file from data/sample, else from ../shared/data/recorded, else "".
+std::string recorded(const std::string& relative) {
+  const std::string sample = test::repo_path("data/sample/" + relative);
+  if (std::filesystem::exists(sample)) return sample;
+  return test::shared_path("data/recorded/" + relative);
+}
+
+/// Runs `read` and checks it throws InputError whose message starts with `file:line: ` and
+/// contains `what`.
+template <typename F>
+void expect_input_error(F read, const std::string& file, long line, const std::string& what) {
+  try {
+    read();
+    ADD_FAILURE() << "no InputError for " << file;
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    const std::string prefix = file + ":" + std::to_string(line) + ": ";
+    EXPECT_EQ(message.rfind(prefix, 0), 0u) << message;
+    EXPECT_NE(message.find(what), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  }
+}
+
+// A small Motive export: rigid bodies `epuck` and `arena`, a rigid-body marker and a loose
+// marker. Lines: 1 settings, 2 blank, 3 Type, 4 Name, 5 ID, 6 groups, 7 Frame, 8.. data.
+struct Synthetic {
+  std::string units = "Meters";
+  std::string rotation_type = "Quaternion";
+  double scale = 1.0;  ///< file units per metre
+  bool trailing_comma = false;
+  long first_frame = 500;
+
+  std::string header() const {
+    std::ostringstream s;
+    s << "Format Version,1.23,Take Name,synthetic,Take Notes,,Capture Frame Rate,120.000000,"
+         "Export Frame Rate,120.000000,Capture Start Time,2013-05-14 11.02.07.512 AM,"
+         "Total Frames in Take,9999,Total Exported Frames,3,Rotation Type,"
+      << rotation_type << ",Length Units," << units << ",Coordinate Space,Global\n\n";
+    s << ",Type" << repeat(",Rigid Body", 16) << repeat(",Rigid Body Marker", 4)
+      << repeat(",Marker", 3) << "\n";
+    s << ",Name" << repeat(",epuck", 8) << repeat(",arena", 8) << repeat(",epuck:Marker1", 4)
+      << repeat(",Unlabeled 1000", 3) << "\n";
+    s << ",ID" << repeat(",\"5C1D04E3A7B311E2B1F1AF0B2D3C4E01\"", 8)
+      << repeat(",\"5C1D04E2A7B311E2B1F1AF0B2D3C4E01\"", 8) << repeat(",\"1\"", 4)
+      << repeat(",\"2\"", 3) << "\n";
+    const std::string body =
+        ",Rotation,Rotation,Rotation,Rotation,Position,Position,Position,Mean Marker Error";
+    s << "," << body << body << ",Position,Position,Position,Marker Quality"
+      << ",Position,Position,Position\n";
+    s << "Frame,Time (Seconds)" << repeat(",X,Y,Z,W,X,Y,Z,", 2) << ",X,Y,Z,,X,Y,Z\n";
+    return s.str();
+  }
+
+  /// A data row: epuck at (x, 0.02, z) m turned by yaw about +Y; arena at rest at the origin.
+  std::string row(long frame, double t_s, double x_m, double z_m, double yaw_rad) const {
+    std::ostringstream s;
+    s.precision(12);
+    s << frame << "," << t_s << ",0," << std::sin(yaw_rad / 2) << ",0," << std::cos(yaw_rad / 2)
+      << "," << x_m * scale << "," << 0.02 * scale << "," << z_m * scale << ",0.0001"
+      << ",0,0,0,1," << 0.001 * scale << ",0,0,0.0002," << x_m * scale << "," << 0.05 * scale << ","
+      << z_m * scale << ",1,3,4,5" << (trailing_comma ? ",," : "") << "\n";
+    return s.str();
+  }
+
+  std::string text() const {
+    return header() + row(first_frame, 4.2, 0.1, -0.2, 30 * kDeg) +
+           row(first_frame + 1, 4.25, 0.11, -0.21, 31 * kDeg) +
+           row(first_frame + 2, 4.3, 0.12, -0.22, 32 * kDeg);
+  }
+
+  static std::string repeat(const std::string& s, int n) {
+    std::string out;
+    for (int i = 0; i < n; ++i) out += s;
+    return out;
+  }
+};
+
+/// `text` with the first occurrence of `from` replaced by `to`.
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+TEST(MotiveCsv, ThirdPartyExportHasItsThreeBodies) {
+  const std::string path = test::shared_path("data/thirdparty/motive_pathviewr_example.csv");
+  if (path.empty()) GTEST_SKIP() << "../shared/data/thirdparty is absent";
+  const MotiveTake take = read_motive_csv(path);
+  EXPECT_EQ(take.take_name, "sept-18_mixed-group_16-30");
+  EXPECT_DOUBLE_EQ(take.export_frame_rate_hz, 100.0);
+  ASSERT_EQ(take.bodies.size(), 3u);
+  const std::vector<std::string> names{"device02", "device03", "device05"};
+  const std::vector<std::size_t> valid{933, 932, 748};  // measured independently (Python csv)
+  for (std::size_t b = 0; b < 3; ++b) {
+    const TrackedBody& body = take.bodies[b];
+    EXPECT_EQ(body.name, names[b]);
+    ASSERT_EQ(body.samples.size(), 934u);
+    EXPECT_EQ(body.valid_count(), valid[b]) << body.name;
+    EXPECT_EQ(body.samples.front().frame, 72210);
+    EXPECT_DOUBLE_EQ(body.samples.front().t_s, 722.1);
+    EXPECT_EQ(body.samples.back().frame, 105100);
+    EXPECT_DOUBLE_EQ(body.samples.back().t_s, 1051.0);
+  }
+  EXPECT_EQ(take.bodies[0].id, "9E207518D8A311E969D7AB6B1FACE49B");  // quotes removed
+  const TrackedSample& first = take.bodies[0].samples.front();
+  EXPECT_TRUE(first.valid);
+  EXPECT_DOUBLE_EQ(first.x_m, 0.142319);
+  EXPECT_DOUBLE_EQ(first.y_m, 0.160392);
+  EXPECT_DOUBLE_EQ(first.z_m, 2.000101);
+  EXPECT_NEAR(first.qy, -0.97705, 1e-5);
+}
+
+TEST(MotiveCsv, ThirdPartyUntrackedFrameIsInvalid) {
+  const std::string path = test::shared_path("data/thirdparty/motive_pathviewr_example.csv");
+  if (path.empty()) GTEST_SKIP() << "../shared/data/thirdparty is absent";
+  const MotiveTake take = read_motive_csv(path);
+  const TrackedBody& body = find_body(take, "device02");
+  std::vector<std::size_t> untracked;
+  for (std::size_t i = 0; i < body.samples.size(); ++i)
+    if (!body.samples[i].valid) untracked.push_back(i);
+  ASSERT_EQ(untracked.size(), 1u);
+  const FloorTrack track = to_floor_track(body, UpAxis::Y);
+  EXPECT_EQ(track.size(), 934u);
+  EXPECT_EQ(track.valid_count(), 933u);
+  EXPECT_FALSE(track.valid[untracked[0]]);
+}
+
+TEST(MotiveCsv, RecordedHealthyRunStartsAtTheDocumentedPose) {
+  const std::string path = recorded("repeats/healthy_00.tracking.csv");
+  if (path.empty()) GTEST_SKIP() << "no recorded sample";
+  const MotiveTake take = read_motive_csv(path);
+  EXPECT_DOUBLE_EQ(take.export_frame_rate_hz, 120.0);
+  ASSERT_EQ(take.bodies.size(), 2u);
+  EXPECT_EQ(take.bodies[0].name, "arena");
+  EXPECT_EQ(take.bodies[1].name, "epuck");
+  const TrackedBody& epuck = find_body(take, "epuck");
+  ASSERT_EQ(epuck.samples.size(), 2401u);
+  EXPECT_EQ(epuck.valid_count(), 2394u);
+  EXPECT_EQ(find_body(take, "arena").valid_count(), 2401u);
+  EXPECT_DOUBLE_EQ(epuck.samples.front().t_s, 0.0);
+  EXPECT_DOUBLE_EQ(epuck.samples.back().t_s, 20.0);
+  const FloorTrack track = to_floor_track(epuck, UpAxis::Y);
+  ASSERT_TRUE(track.valid[0]);
+  EXPECT_NEAR(track.pose[0].x_m, 0.203, 0.002);
+  EXPECT_NEAR(track.pose[0].y_m, -0.201, 0.002);
+  EXPECT_NEAR(track.pose[0].theta_rad, 43.2 * kDeg, 0.1 * kDeg);
+  const double dt = track.t_s[1] - track.t_s[0];
+  EXPECT_NEAR(dt, 1.0 / 120.0, 1e-6);
+}
+
+TEST(MotiveCsv, RecordedLongRun) {
+  const std::string path = recorded("long/fault_at_60s_a.tracking.csv");
+  if (path.empty()) GTEST_SKIP() << "no recorded sample";
+  const MotiveTake take = read_motive_csv(path);
+  const TrackedBody& epuck = find_body(take, "epuck");
+  ASSERT_EQ(epuck.samples.size(), 14401u);
+  EXPECT_EQ(epuck.valid_count(), 14351u);
+  EXPECT_DOUBLE_EQ(epuck.samples.back().t_s, 120.0);
+  const FloorTrack track = to_floor_track(epuck, UpAxis::Y);
+  ASSERT_TRUE(track.valid[0]);
+  EXPECT_NEAR(track.pose[0].x_m, 0.0, 0.02);  // README: start about (0, 0) mm, 30 deg
+  EXPECT_NEAR(track.pose[0].y_m, 0.0, 0.02);
+  EXPECT_NEAR(track.pose[0].theta_rad, 30 * kDeg, 2 * kDeg);
+}
+
+TEST(MotiveCsv, SyntheticTakeSkipsMarkersAndStartsMidway) {
+  test::ScratchDir dir;
+  const std::string path = dir.write("take.csv", Synthetic{}.text());
+  const MotiveTake take = read_motive_csv(path);
+  ASSERT_EQ(take.bodies.size(), 2u);  // the markers are not bodies
+  EXPECT_EQ(take.name_row_line, 4);
+  const TrackedBody& epuck = find_body(take, "epuck");
+  EXPECT_EQ(epuck.id, "5C1D04E3A7B311E2B1F1AF0B2D3C4E01");
+  ASSERT_EQ(epuck.samples.size(), 3u);
+  EXPECT_EQ(epuck.samples[0].frame, 500);
+  EXPECT_DOUBLE_EQ(epuck.samples[0].t_s, 4.2);
+  EXPECT_DOUBLE_EQ(epuck.samples[0].x_m, 0.1);
+  EXPECT_DOUBLE_EQ(epuck.samples[0].y_m, 0.02);
+  EXPECT_DOUBLE_EQ(epuck.samples[0].z_m, -0.2);
+  const FloorTrack track = to_floor_track(epuck, UpAxis::Y);
+  EXPECT_DOUBLE_EQ(track.pose[0].x_m, 0.1);
+  EXPECT_DOUBLE_EQ(track.pose[0].y_m, 0.2);
+  EXPECT_NEAR(track.pose[0].theta_rad, 30 * kDeg, 1e-9);
+  EXPECT_NEAR(track.pose[2].theta_rad, 32 * kDeg, 1e-9);
+}
+
+TEST(MotiveCsv, TrailingCommasAreAccepted) {
+  test::ScratchDir dir;
+  Synthetic with;
+  with.trailing_comma = true;
+  const MotiveTake a = read_motive_csv(dir.write("a.csv", with.text()));
+  const MotiveTake b = read_motive_csv(dir.write("b.csv", Synthetic{}.text()));
+  ASSERT_EQ(a.bodies[0].samples.size(), 3u);
+  EXPECT_DOUBLE_EQ(a.bodies[0].samples[2].x_m, b.bodies[0].samples[2].x_m);
+}
+
+TEST(MotiveCsv, CrlfLineEndingsAreAccepted) {
+  test::ScratchDir dir;
+  std::string text = Synthetic{}.text(), crlf;
+  for (const char c : text) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  EXPECT_EQ(read_motive_csv(dir.write("crlf.csv", crlf)).bodies[0].valid_count(), 3u);
+}
+
+TEST(MotiveCsv, MillimetresEqualMetresAfterConversion) {
+  test::ScratchDir dir;
+  Synthetic mm;
+  mm.units = "Millimeters";
+  mm.scale = 1000.0;
+  const MotiveTake a = read_motive_csv(dir.write("m.csv", Synthetic{}.text()));
+  const MotiveTake b = read_motive_csv(dir.write("mm.csv", mm.text()));
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_NEAR(a.bodies[0].samples[i].x_m, b.bodies[0].samples[i].x_m, 1e-12);
+    EXPECT_NEAR(a.bodies[0].samples[i].y_m, b.bodies[0].samples[i].y_m, 1e-12);
+    EXPECT_NEAR(a.bodies[0].samples[i].z_m, b.bodies[0].samples[i].z_m, 1e-12);
+    EXPECT_DOUBLE_EQ(a.bodies[0].samples[i].qy, b.bodies[0].samples[i].qy);
+  }
+}
+
+TEST(MotiveCsv, RecordedFileInMillimetresGivesTheSameTrack) {
+  const std::string path = recorded("repeats/healthy_00.tracking.csv");
+  if (path.empty()) GTEST_SKIP() << "no recorded sample";
+  std::istringstream in(test::read_file(path));
+  std::string line, converted;
+  std::vector<std::string> f;
+  long n = 0;
+  while (std::getline(in, line)) {
+    if (++n == 1) line = replaced(line, "Length Units,Meters", "Length Units,Millimeters");
+    if (n >= 8) {  // data rows: scale the Position cells (columns 7-9 and 15-17)
+      io::split_csv_line(line, f);
+      for (const std::size_t c : {6u, 7u, 8u, 14u, 15u, 16u}) {
+        double v = 0;
+        if (io::parse_finite(f[c], v)) {
+          std::ostringstream s;
+          s.precision(17);
+          s << v * 1000.0;
+          f[c] = s.str();
+        }
+      }
+      line.clear();
+      for (std::size_t c = 0; c < f.size(); ++c) line += (c ? "," : "") + f[c];
+    }
+    converted += line + "\n";
+  }
+  test::ScratchDir dir;
+  const MotiveTake metres = read_motive_csv(path);
+  const MotiveTake millimetres = read_motive_csv(dir.write("mm.csv", converted));
+  const FloorTrack m = to_floor_track(find_body(metres, "epuck"), UpAxis::Y);
+  const FloorTrack mm = to_floor_track(find_body(millimetres, "epuck"), UpAxis::Y);
+  ASSERT_EQ(m.size(), mm.size());
+  EXPECT_EQ(m.valid_count(), mm.valid_count());
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    ASSERT_EQ(m.valid[i], mm.valid[i]);
+    EXPECT_NEAR(m.pose[i].x_m, mm.pose[i].x_m, 1e-12);
+    EXPECT_NEAR(m.pose[i].y_m, mm.pose[i].y_m, 1e-12);
+    EXPECT_DOUBLE_EQ(m.pose[i].theta_rad, mm.pose[i].theta_rad);
+  }
+}
+
+TEST(FloorTrack, YawAboutTheUpAxisIsTheHeading) {
+  for (const double a : {-179.9, -135.0, -90.0, -10.0, 0.0, 43.0, 90.0, 170.0, 180.0}) {
+    TrackedBody y_up{"b", "", {}};
+    TrackedSample s;
+    s.valid = true;
+    s.x_m = 0.3;
+    s.y_m = 0.04;
+    s.z_m = -0.1;
+    s.qy = std::sin(a * kDeg / 2);
+    s.qw = std::cos(a * kDeg / 2);
+    y_up.samples.push_back(s);
+    const FloorTrack ty = to_floor_track(y_up, UpAxis::Y);
+    ASSERT_TRUE(ty.valid[0]);
+    EXPECT_NEAR(std::remainder(ty.pose[0].theta_rad - a * kDeg, 2 * M_PI), 0.0, 1e-12) << a;
+    EXPECT_DOUBLE_EQ(ty.pose[0].x_m, 0.3);
+    EXPECT_DOUBLE_EQ(ty.pose[0].y_m, 0.1);
+
+    TrackedBody z_up = y_up;
+    z_up.samples[0].qy = 0.0;
+    z_up.samples[0].qz = std::sin(a * kDeg / 2);
+    const FloorTrack tz = to_floor_track(z_up, UpAxis::Z);
+    ASSERT_TRUE(tz.valid[0]);
+    EXPECT_NEAR(std::remainder(tz.pose[0].theta_rad - a * kDeg, 2 * M_PI), 0.0, 1e-12) << a;
+    EXPECT_DOUBLE_EQ(tz.pose[0].x_m, 0.3);
+    EXPECT_DOUBLE_EQ(tz.pose[0].y_m, 0.04);
+  }
+}
+
+TEST(FloorTrack, TiltDoesNotChangeTheHeading) {
+  // Yaw 60 deg about +Y, then a 20 deg roll about the body's own forward axis (+x).
+  const double yaw = 60 * kDeg, roll = 20 * kDeg;
+  const double ay = yaw / 2, ar = roll / 2;
+  // q = q_yaw(+Y) * q_roll(+X)
+  TrackedSample s;
+  s.valid = true;
+  s.qw = std::cos(ay) * std::cos(ar);
+  s.qx = std::cos(ay) * std::sin(ar);
+  s.qy = std::sin(ay) * std::cos(ar);
+  s.qz = -std::sin(ay) * std::sin(ar);
+  const FloorTrack t = to_floor_track(TrackedBody{"b", "", {s}}, UpAxis::Y);
+  ASSERT_TRUE(t.valid[0]);
+  EXPECT_NEAR(t.pose[0].theta_rad, yaw, 1e-12);
+}
+
+TEST(FloorTrack, UntrackedAndVerticalFramesAreInvalid) {
+  TrackedSample untracked;
+  TrackedSample vertical;  // forward axis rotated 90 deg about +Z: points up in a Y-up frame
+  vertical.valid = true;
+  vertical.qz = std::sin(M_PI / 4);
+  vertical.qw = std::cos(M_PI / 4);
+  const FloorTrack t = to_floor_track(TrackedBody{"b", "", {untracked, vertical}}, UpAxis::Y);
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_FALSE(t.valid[0]);
+  EXPECT_FALSE(t.valid[1]);
+  EXPECT_EQ(t.valid_count(), 0u);
+}
+
+TEST(UpAxis, ParsesYAndZ) {
+  EXPECT_EQ(parse_up_axis("y"), UpAxis::Y);
+  EXPECT_EQ(parse_up_axis("Z"), UpAxis::Z);
+  EXPECT_THROW(parse_up_axis("x"), InputError);
+}
+
+// ---- broken files -------------------------------------------------------------------------
+
+class BrokenMotive : public ::testing::Test {
+ protected:
+  test::ScratchDir dir;
+  std::string good = Synthetic{}.text();
+  std::string write(const std::string& text) { return dir.write("broken.csv", text); }
+};
+
+TEST_F(BrokenMotive, EmptyFile) {
+  const std::string p = write("");
+  try {
+    read_motive_csv(p);
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), p + ": file is empty");
+  }
+}
+
+TEST_F(BrokenMotive, MissingFile) {
+  const std::string p = dir.file("absent.csv");
+  EXPECT_THROW(read_motive_csv(p), InputError);
+}
+
+TEST_F(BrokenMotive, Directory) {
+  try {
+    read_motive_csv(dir.path());
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), dir.path() + ": is a directory, not a file");
+  }
+}
+
+TEST_F(BrokenMotive, BinaryFile) {
+  const std::string p = write(std::string("\x1f\x8b\x08\x00\x00\x00\x00", 7) + "\x03xyz\n");
+  expect_input_error([&] { read_motive_csv(p); }, p, 1, "binary");
+}
+
+TEST_F(BrokenMotive, NotAMotiveExport) {
+  const std::string p = write("t_s,x_m,y_m,theta_rad\n0,0,0,0\n");
+  expect_input_error([&] { read_motive_csv(p); }, p, 1, "Format Version");
+}
+
+TEST_F(BrokenMotive, TruncatedLastRowIsShort) {
+  const std::string p = write(good.substr(0, good.size() - 30));
+  expect_input_error([&] { read_motive_csv(p); }, p, 10, "fields");
+}
+
+TEST_F(BrokenMotive, TruncatedInTheLastField) {
+  const std::string p = write(good.substr(0, good.size() - 2));  // "...,4,5\n" -> "...,4,"
+  expect_input_error([&] { read_motive_csv(p); }, p, 10, "truncated");
+}
+
+TEST_F(BrokenMotive, TruncatedRecordedFile) {
+  const std::string path = recorded("repeats/healthy_00.tracking.csv");
+  if (path.empty()) GTEST_SKIP() << "no recorded sample";
+  const std::string text = test::read_file(path);
+  const std::string p = write(text.substr(0, text.size() - 40));
+  expect_input_error([&] { read_motive_csv(p); }, p, 2408, "fields");
+}
+
+TEST_F(BrokenMotive, ShortRow) {
+  const std::string p = write(replaced(good, ",1,3,4,5\n501,", ",1\n501,"));
+  expect_input_error([&] { read_motive_csv(p); }, p, 8, "row has 22 fields, the header 25");
+}
+
+TEST_F(BrokenMotive, NanText) {
+  const std::string p = write(replaced(good, "501,4.25,0,", "501,4.25,nan,"));
+  expect_input_error([&] { read_motive_csv(p); }, p, 9, "epuck Rotation X is not a finite number");
+}
+
+TEST_F(BrokenMotive, GarbageInAPosition) {
+  const std::string p = write(replaced(good, ",0.11,", ",0.11abc,"));
+  expect_input_error([&] { read_motive_csv(p); }, p, 9, "epuck Position X");
+}
+
+TEST_F(BrokenMotive, GarbageInTheMeanMarkerError) {
+  const std::string p = write(replaced(good, ",0.0001,", ",oops,"));
+  expect_input_error([&] { read_motive_csv(p); }, p, 8, "epuck Mean Marker Error");
+}
+
+TEST_F(BrokenMotive, TimeGoesBackwards) {
+  const std::string p = write(replaced(good, "502,4.3,", "502,4.1,"));
+  expect_input_error([&] { read_motive_csv(p); }, p, 10, "time 4.1 s does not increase");
+}
+
+TEST_F(BrokenMotive, TimeRepeats) {
+  const std::string p = write(replaced(good, "502,4.3,", "502,4.25,"));
+  expect_input_error([&] { read_motive_csv(p); }, p, 10, "does not increase");
+}
+
+TEST_F(BrokenMotive, FrameNumberRepeats) {
+  const std::string p = write(replaced(good, "502,4.3,", "501,4.3,"));
+  expect_input_error([&] { read_motive_csv(p); }, p, 10, "frame number 501 does not increase");
+}
+
+TEST_F(BrokenMotive, MissingFrameRow) {
+  const std::string p = write(replaced(good, "Frame,Time (Seconds)", ",Time (Seconds)"));
+  expect_input_error([&] { read_motive_csv(p); }, p, 10, "no 'Frame' header row");
+}
+
+TEST_F(BrokenMotive, HeaderOnly) {
+  const std::string p = write(Synthetic{}.header());
+  expect_input_error([&] { read_motive_csv(p); }, p, 7, "no data rows");
+}
+
+TEST_F(BrokenMotive, MissingNameRow) {
+  const std::string p = write(replaced(good, ",Name,", ",Label,"));
+  expect_input_error([&] { read_motive_csv(p); }, p, 7, "no 'Name' header row");
+}
+
+TEST_F(BrokenMotive, MissingBodyListsTheBodies) {
+  const std::string p = write(good);
+  const MotiveTake take = read_motive_csv(p);
+  expect_input_error([&] { find_body(take, "robot"); }, p, 4,
+                     "no rigid body named 'robot' (bodies: epuck, arena)");
+}
+
+TEST_F(BrokenMotive, NoRigidBodies) {
+  std::string text = good;
+  while (text.find(",Rigid Body,") != std::string::npos)
+    text = replaced(text, ",Rigid Body,", ",Bone,");
+  const std::string p = write(text);
+  expect_input_error([&] { read_motive_csv(p); }, p, 3, "no 'Rigid Body' columns");
+}
+
+TEST_F(BrokenMotive, EulerRotationsAreRefused) {
+  Synthetic euler;
+  euler.rotation_type = "XYZ";
+  const std::string p = write(euler.text());
+  expect_input_error([&] { read_motive_csv(p); }, p, 1,
+                     "Rotation Type 'XYZ' (Euler angles) is not supported");
+}
+
+TEST_F(BrokenMotive, EulerColumnsWithoutRotationTypeAreRefused) {
+  std::string text = replaced(good, "Rotation Type,Quaternion,", "");
+  text = replaced(text, "Frame,Time (Seconds),X,Y,Z,W,", "Frame,Time (Seconds),X,Y,Z,,");
+  const std::string p = write(text);
+  expect_input_error([&] { read_motive_csv(p); }, p, 7, "Euler rotations are not supported");
+}
+
+TEST_F(BrokenMotive, OtherLengthUnitsAreRefused) {
+  Synthetic inches;
+  inches.units = "Inches";
+  const std::string p = write(inches.text());
+  expect_input_error([&] { read_motive_csv(p); }, p, 1, "Length Units 'Inches' is not supported");
+}
+
+TEST_F(BrokenMotive, AbsurdCoordinates) {
+  Synthetic mm_as_m;  // millimetre values in a file that says Meters
+  mm_as_m.scale = 1e4;
+  const std::string p = write(mm_as_m.text());
+  expect_input_error([&] { read_motive_csv(p); }, p, 8, "not a plausible coordinate");
+}
+
+TEST_F(BrokenMotive, PartlyTrackedBody) {
+  const std::string p = write(replaced(good, "501,4.25,0,", "501,4.25,,"));
+  expect_input_error([&] { read_motive_csv(p); }, p, 9, "only partly tracked");
+}
+
+TEST_F(BrokenMotive, NonUnitQuaternion) {
+  const std::string p = write(replaced(good, "501,4.25,0,", "501,4.25,0.5,"));
+  expect_input_error([&] { read_motive_csv(p); }, p, 9, "quaternion has length");
+}
+
+TEST_F(BrokenMotive, ExtraNonEmptyFieldBeyondTheHeader) {
+  const std::string p = write(replaced(good, ",1,3,4,5\n501,", ",1,3,4,5,7\n501,"));
+  expect_input_error([&] { read_motive_csv(p); }, p, 8, "beyond the header");
+}
+
+TEST_F(BrokenMotive, UntrackedFrameIsNotAnError) {
+  // All of epuck's cells empty (its Mean Marker Error too): valid = false, not an error.
+  const std::string row = Synthetic{}.row(501, 4.25, 0.11, -0.21, 31 * kDeg);
+  const std::string untracked =
+      "501,4.25," + std::string(8, ',') + row.substr(row.find(",0,0,0,1,") + 1);
+  const std::string p = write(replaced(good, row, untracked));
+  const MotiveTake take = read_motive_csv(p);
+  EXPECT_EQ(find_body(take, "epuck").valid_count(), 2u);
+  EXPECT_FALSE(find_body(take, "epuck").samples[1].valid);
+  EXPECT_EQ(find_body(take, "arena").valid_count(), 3u);
+}
+
+}  // namespace
+}  // namespace foresight

@@ -1,0 +1,161 @@
+// The robot's on-board log: recorded files read, broken files refused with `file:line: what`.
+#include "foresight/onboard_log.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+
+#include "foresight/error.hpp"
+#include "support/test_support.hpp"
+
+namespace foresight {
+namespace {
+
+std::string recorded(const std::string& relative) {
+  const std::string sample = test::repo_path("data/sample/" + relative);
+  if (std::filesystem::exists(sample)) return sample;
+  return test::shared_path("data/recorded/" + relative);
+}
+
+template <typename F>
+void expect_input_error(F read, const std::string& file, long line, const std::string& what) {
+  try {
+    read();
+    ADD_FAILURE() << "no InputError for " << file;
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.rfind(file + ":" + std::to_string(line) + ": ", 0), 0u) << message;
+    EXPECT_NE(message.find(what), std::string::npos) << message;
+  }
+}
+
+constexpr const char* kHead = "time_s,ir0,ir1,ir2,ir3,ir4,ir5,ir6,ir7,left_steps_s,right_steps_s\n";
+constexpr const char* kRow0 = "0.000,59,72,66,58,68,65,74,61,200,200\n";
+
+TEST(OnboardLog, RecordedHealthyRun) {
+  const std::string path = recorded("repeats/healthy_00.onboard.csv");
+  if (path.empty()) GTEST_SKIP() << "no recorded sample";
+  const OnboardLog log = read_onboard_log(path);
+  ASSERT_EQ(log.size(), 2000u);  // 20 s at 10 ms
+  ASSERT_EQ(log.ir.size(), 2000u);
+  ASSERT_EQ(log.left_steps_s.size(), 2000u);
+  ASSERT_EQ(log.right_steps_s.size(), 2000u);
+  EXPECT_DOUBLE_EQ(log.t_s.front(), 0.0);
+  EXPECT_DOUBLE_EQ(log.t_s.back(), 19.99);
+  const std::array<int, kIrSensorCount> first{59, 72, 66, 58, 68, 65, 74, 61};
+  EXPECT_EQ(log.ir.front(), first);
+  EXPECT_EQ(log.left_steps_s.front(), 200);
+  EXPECT_EQ(log.right_steps_s.front(), 200);
+  EXPECT_EQ(log.left_steps_s.back(), 102);
+  EXPECT_EQ(log.right_steps_s.back(), 233);
+  int lo = kIrMaxReading, hi = 0;
+  for (const auto& r : log.ir) {
+    lo = std::min(lo, *std::min_element(r.begin(), r.end()));
+    hi = std::max(hi, *std::max_element(r.begin(), r.end()));
+  }
+  EXPECT_EQ(lo, 35);  // measured independently (Python csv)
+  EXPECT_EQ(hi, 579);
+}
+
+TEST(OnboardLog, RecordedLongRun) {
+  const std::string path = recorded("long/fault_at_60s_a.onboard.csv");
+  if (path.empty()) GTEST_SKIP() << "no recorded sample";
+  const OnboardLog log = read_onboard_log(path);
+  ASSERT_EQ(log.size(), 12000u);
+  EXPECT_DOUBLE_EQ(log.t_s.back(), 119.99);
+  int lo = 0, hi = 0;
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    lo = std::min({lo, log.left_steps_s[i], log.right_steps_s[i]});
+    hi = std::max({hi, log.left_steps_s[i], log.right_steps_s[i]});
+  }
+  EXPECT_EQ(lo, -669);  // measured independently (Python csv)
+  EXPECT_EQ(hi, 635);
+}
+
+class BrokenOnboardLog : public ::testing::Test {
+ protected:
+  test::ScratchDir dir;
+  std::string write(const std::string& text) { return dir.write("bad.onboard.csv", text); }
+  std::string with_row(const std::string& row) {
+    return write(std::string(kHead) + kRow0 + row + "\n");
+  }
+};
+
+TEST_F(BrokenOnboardLog, Empty) {
+  const std::string p = write("");
+  try {
+    read_onboard_log(p);
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), p + ": file is empty");
+  }
+}
+
+TEST_F(BrokenOnboardLog, Binary) {
+  const std::string p =
+      write(std::string("\x7f"
+                        "ELF\x02\x01\x01\0\0\0",
+                        10));
+  expect_input_error([&] { read_onboard_log(p); }, p, 1, "binary");
+}
+
+TEST_F(BrokenOnboardLog, WrongHeader) {
+  const std::string p = write("time_s,ir0,ir1,ir2,ir3,ir4,ir5,ir6,ir7,left,right\n");
+  expect_input_error([&] { read_onboard_log(p); }, p, 1, "expected 'time_s,ir0,");
+}
+
+TEST_F(BrokenOnboardLog, HeaderOnly) {
+  const std::string p = write(kHead);
+  expect_input_error([&] { read_onboard_log(p); }, p, 1, "no data rows");
+}
+
+TEST_F(BrokenOnboardLog, ShortRow) {
+  const std::string p = with_row("0.010,59,72,66,58,68,65,74,61,200");
+  expect_input_error([&] { read_onboard_log(p); }, p, 3, "row has 10 fields, expected 11");
+}
+
+TEST_F(BrokenOnboardLog, Truncated) {
+  const std::string p = write(std::string(kHead) + kRow0 + "0.010,59,72,66,58,68,65,74,61,200,20");
+  expect_input_error([&] { read_onboard_log(p); }, p, 3, "truncated");
+}
+
+TEST_F(BrokenOnboardLog, ReadingOutOfRange) {
+  const std::string p = with_row("0.010,59,72,66,4096,68,65,74,61,200,200");
+  expect_input_error([&] { read_onboard_log(p); }, p, 3, "ir3 4096 is outside 0..4095");
+}
+
+TEST_F(BrokenOnboardLog, NegativeReading) {
+  const std::string p = with_row("0.010,-1,72,66,58,68,65,74,61,200,200");
+  expect_input_error([&] { read_onboard_log(p); }, p, 3, "ir0 -1 is outside 0..4095");
+}
+
+TEST_F(BrokenOnboardLog, FractionalReading) {
+  const std::string p = with_row("0.010,59,72.5,66,58,68,65,74,61,200,200");
+  expect_input_error([&] { read_onboard_log(p); }, p, 3, "ir1 is not an integer");
+}
+
+TEST_F(BrokenOnboardLog, CommandOutOfRange) {
+  const std::string p = with_row("0.010,59,72,66,58,68,65,74,61,200,-1001");
+  expect_input_error([&] { read_onboard_log(p); }, p, 3,
+                     "right_steps_s -1001 is outside -1000..1000");
+}
+
+TEST_F(BrokenOnboardLog, NanTime) {
+  const std::string p = with_row("nan,59,72,66,58,68,65,74,61,200,200");
+  expect_input_error([&] { read_onboard_log(p); }, p, 3, "time_s is not a finite number");
+}
+
+TEST_F(BrokenOnboardLog, TimeBackwards) {
+  const std::string p = with_row("-0.010,59,72,66,58,68,65,74,61,200,200");
+  expect_input_error([&] { read_onboard_log(p); }, p, 3, "time_s -0.010 does not increase");
+}
+
+TEST_F(BrokenOnboardLog, TimeRepeats) {
+  const std::string p = with_row("0.000,59,72,66,58,68,65,74,61,200,200");
+  expect_input_error([&] { read_onboard_log(p); }, p, 3, "does not increase");
+}
+
+}  // namespace
+}  // namespace foresight

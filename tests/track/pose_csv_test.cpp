@@ -1,0 +1,149 @@
+// The plain pose CSV: exact round trip, untracked frames skipped, broken files refused.
+#include "foresight/pose_csv.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "foresight/error.hpp"
+#include "foresight/tracking.hpp"
+#include "support/test_support.hpp"
+
+namespace foresight {
+namespace {
+
+std::string recorded(const std::string& relative) {
+  const std::string sample = test::repo_path("data/sample/" + relative);
+  if (std::filesystem::exists(sample)) return sample;
+  return test::shared_path("data/recorded/" + relative);
+}
+
+template <typename F>
+void expect_input_error(F read, const std::string& file, long line, const std::string& what) {
+  try {
+    read();
+    ADD_FAILURE() << "no InputError for " << file;
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.rfind(file + ":" + std::to_string(line) + ": ", 0), 0u) << message;
+    EXPECT_NE(message.find(what), std::string::npos) << message;
+  }
+}
+
+TEST(PoseCsv, RoundTripIsExact) {
+  const std::vector<TimedPose> poses{{0.0, {0.2030721, -0.2011563, 0.7539}},
+                                     {1.0 / 120.0, {-1e-7, 0.4, -M_PI + 1e-9}},
+                                     {0.1, {0.0, 0.0, M_PI}}};
+  test::ScratchDir dir;
+  const std::string text = format_pose_csv(poses);
+  EXPECT_EQ(text.rfind("t_s,x_m,y_m,theta_rad\n", 0), 0u);
+  const std::vector<TimedPose> back = read_pose_csv(dir.write("p.csv", text));
+  ASSERT_EQ(back.size(), poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    EXPECT_EQ(back[i].t_s, poses[i].t_s);
+    EXPECT_EQ(back[i].pose.x_m, poses[i].pose.x_m);
+    EXPECT_EQ(back[i].pose.y_m, poses[i].pose.y_m);
+    EXPECT_EQ(back[i].pose.theta_rad, poses[i].pose.theta_rad);
+  }
+}
+
+TEST(PoseCsv, UntrackedFramesAreSkipped) {
+  FloorTrack track;
+  track.t_s = {0.0, 0.5, 1.0};
+  track.pose = {{1, 2, 0.5}, {}, {3, 4, -0.5}};
+  track.valid = {true, false, true};
+  EXPECT_EQ(format_pose_csv(track), "t_s,x_m,y_m,theta_rad\n0,1,2,0.5\n1,3,4,-0.5\n");
+}
+
+TEST(PoseCsv, HeaderOnlyGivesNoPoses) {
+  test::ScratchDir dir;
+  EXPECT_TRUE(read_pose_csv(dir.write("p.csv", "t_s,x_m,y_m,theta_rad\n")).empty());
+}
+
+TEST(PoseCsv, CrlfAndTrailingBlankLinesAreAccepted) {
+  test::ScratchDir dir;
+  const auto p = read_pose_csv(dir.write("p.csv", "t_s,x_m,y_m,theta_rad\r\n0,1,2,3\r\n\r\n"));
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].pose.theta_rad, 3.0);
+}
+
+TEST(PoseCsv, RecordedTrackRoundTrips) {
+  const std::string path = recorded("repeats/healthy_00.tracking.csv");
+  if (path.empty()) GTEST_SKIP() << "no recorded sample";
+  const MotiveTake take = read_motive_csv(path);
+  const FloorTrack track = to_floor_track(find_body(take, "epuck"), UpAxis::Y);
+  test::ScratchDir dir;
+  const std::vector<TimedPose> poses = read_pose_csv(dir.write("e.csv", format_pose_csv(track)));
+  ASSERT_EQ(poses.size(), 2394u);  // the 2401 frames less 7 untracked
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < track.size(); ++i) {
+    if (!track.valid[i]) continue;
+    ASSERT_EQ(poses[k].t_s, track.t_s[i]);
+    ASSERT_EQ(poses[k].pose.x_m, track.pose[i].x_m);
+    ASSERT_EQ(poses[k].pose.theta_rad, track.pose[i].theta_rad);
+    ++k;
+  }
+}
+
+class BrokenPoseCsv : public ::testing::Test {
+ protected:
+  test::ScratchDir dir;
+  std::string write(const std::string& text) { return dir.write("bad.csv", text); }
+  static constexpr const char* kHead = "t_s,x_m,y_m,theta_rad\n";
+};
+
+TEST_F(BrokenPoseCsv, Empty) {
+  const std::string p = write("");
+  try {
+    read_pose_csv(p);
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), p + ": file is empty");
+  }
+}
+
+TEST_F(BrokenPoseCsv, Binary) {
+  const std::string p = write(std::string("t_s\0\x01\x02", 6));
+  expect_input_error([&] { read_pose_csv(p); }, p, 1, "binary");
+}
+
+TEST_F(BrokenPoseCsv, WrongHeader) {
+  const std::string p = write("t,x,y,theta\n0,0,0,0\n");
+  expect_input_error([&] { read_pose_csv(p); }, p, 1, "expected 't_s,x_m,y_m,theta_rad'");
+}
+
+TEST_F(BrokenPoseCsv, ShortRow) {
+  const std::string p = write(std::string(kHead) + "0,0,0,0\n0.1,0,0\n");
+  expect_input_error([&] { read_pose_csv(p); }, p, 3, "row has 3 fields, expected 4");
+}
+
+TEST_F(BrokenPoseCsv, EmptyField) {
+  const std::string p = write(std::string(kHead) + "0,0,,0\n");
+  expect_input_error([&] { read_pose_csv(p); }, p, 2, "y_m is not a finite number");
+}
+
+TEST_F(BrokenPoseCsv, NanText) {
+  const std::string p = write(std::string(kHead) + "0,0,0,0\n0.1,NaN,0,0\n");
+  expect_input_error([&] { read_pose_csv(p); }, p, 3, "x_m is not a finite number");
+}
+
+TEST_F(BrokenPoseCsv, TimeBackwards) {
+  const std::string p = write(std::string(kHead) + "0,0,0,0\n0.2,0,0,0\n0.1,0,0,0\n");
+  expect_input_error([&] { read_pose_csv(p); }, p, 4, "t_s 0.1 does not increase");
+}
+
+TEST_F(BrokenPoseCsv, TimeRepeats) {
+  const std::string p = write(std::string(kHead) + "0,0,0,0\n0,0,0,0\n");
+  expect_input_error([&] { read_pose_csv(p); }, p, 3, "does not increase");
+}
+
+TEST_F(BrokenPoseCsv, AbsurdCoordinate) {
+  const std::string p = write(std::string(kHead) + "0,2000,0,0\n");
+  expect_input_error([&] { read_pose_csv(p); }, p, 2, "beyond 1000 m");
+}
+
+}  // namespace
+}  // namespace foresight
