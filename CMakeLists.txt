@@ -25,6 +25,16 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Ceres REQUIRED)
+# Bullet in double precision: Debian's libbullet-dev ships the -float64 builds beside the float
+# ones. Millimetre contacts over a 0.8 m arena and long runs want double; Bullet types never
+# leave src/sim/bullet/, so the define stays private to the library.
+set(FORESIGHT_BULLET_LIBRARIES)
+foreach(lib BulletDynamics BulletCollision LinearMath)
+  find_library(FORESIGHT_${lib}_LIBRARY NAMES ${lib}-float64 REQUIRED)
+  list(APPEND FORESIGHT_BULLET_LIBRARIES ${FORESIGHT_${lib}_LIBRARY})
+endforeach()
+find_path(FORESIGHT_BULLET_INCLUDE_DIR btBulletDynamicsCommon.h PATH_SUFFIXES bullet REQUIRED)
 
 set(FORESIGHT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
@@ -38,10 +48,13 @@ add_library(foresight::foresight ALIAS foresight)
 target_include_directories(foresight
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${urdfdom_INCLUDE_DIRS})
+target_include_directories(foresight SYSTEM PRIVATE ${FORESIGHT_BULLET_INCLUDE_DIR})
+target_compile_definitions(foresight PRIVATE BT_USE_DOUBLE_PRECISION)
 target_compile_options(foresight PRIVATE ${FORESIGHT_WARNINGS})
 target_link_libraries(foresight
   PUBLIC Threads::Threads
-  PRIVATE Eigen3::Eigen ${urdfdom_LIBRARIES} assimp::assimp yaml-cpp)
+  PRIVATE Eigen3::Eigen ${urdfdom_LIBRARIES} assimp::assimp yaml-cpp Ceres::ceres
+          ${FORESIGHT_BULLET_LIBRARIES})
 target_compile_definitions(foresight PUBLIC
   FORESIGHT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 

@@ -75,7 +75,22 @@ Calibration load_calibration(const std::string& path) {
   c.motor.steps_per_revolution = motor.number("steps_per_revolution", 1.0, 1e6);
   c.motor.max_speed_steps_s = motor.number("max_speed_steps_s", 1.0, 1e6);
   c.motor.wheel_speed_noise_steps_s = motor.number("wheel_speed_noise_steps_s", 0.0, 1e4);
+  c.motor.lag_time_constant_s = motor.number("lag_time_constant_s", 0.0, 10.0, 0.0);
   motor.finish();
+  if (root.has("wheels")) {
+    io::YamlMap wheels = root.map("wheels");
+    c.wheels.present = true;
+    c.wheels.left_wheel_radius_m = wheels.number("left_wheel_radius_m", 1e-3, 1.0);
+    c.wheels.right_wheel_radius_m = wheels.number("right_wheel_radius_m", 1e-3, 1.0);
+    c.wheels.wheel_separation_m = wheels.number("wheel_separation_m", 1e-3, 2.0);
+    wheels.finish();
+  }
+  if (root.has("tracking")) {
+    io::YamlMap tracking = root.map("tracking");
+    c.tracking.pivot_x_m = tracking.number("pivot_x_m", -1.0, 1.0, 0.0);
+    c.tracking.pivot_y_m = tracking.number("pivot_y_m", -1.0, 1.0, 0.0);
+    tracking.finish();
+  }
   c.ir_lookup = read_ir_lookup(root.map("ir_lookup"));
   if (root.has("ir_ray")) {
     c.ir_ray = read_ir_ray(root.map("ir_ray"));
@@ -94,6 +109,18 @@ std::string format_calibration_yaml(const Calibration& c) {
   out << YAML::Key << "steps_per_revolution" << YAML::Value << c.motor.steps_per_revolution;
   out << YAML::Key << "max_speed_steps_s" << YAML::Value << c.motor.max_speed_steps_s;
   out << YAML::Key << "wheel_speed_noise_steps_s" << YAML::Value << c.motor.wheel_speed_noise_steps_s;
+  out << YAML::Key << "lag_time_constant_s" << YAML::Value << c.motor.lag_time_constant_s;
+  out << YAML::EndMap;
+  if (c.wheels.present) {
+    out << YAML::Key << "wheels" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "left_wheel_radius_m" << YAML::Value << c.wheels.left_wheel_radius_m;
+    out << YAML::Key << "right_wheel_radius_m" << YAML::Value << c.wheels.right_wheel_radius_m;
+    out << YAML::Key << "wheel_separation_m" << YAML::Value << c.wheels.wheel_separation_m;
+    out << YAML::EndMap;
+  }
+  out << YAML::Key << "tracking" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "pivot_x_m" << YAML::Value << c.tracking.pivot_x_m;
+  out << YAML::Key << "pivot_y_m" << YAML::Value << c.tracking.pivot_y_m;
   out << YAML::EndMap;
   const IrLookupModel& ir = c.ir_lookup;
   out << YAML::Key << "ir_lookup" << YAML::Value << YAML::BeginMap;
