@@ -15,7 +15,11 @@
 ///     R = offset_i + gain_i * sum_j w_j S_j,
 /// and the reading is R plus Gaussian noise of standard deviation
 ///     sigma = noise_floor_i + noise_fraction_i * (R - offset_i),
-/// rounded to an integer count and clamped to [0, 4095] (the ADC saturates).
+/// rounded to an integer count and clamped to [0, 4095] (the ADC saturates). The expected
+/// value of that clamped reading (what a sweep's cell mean estimates) is, for X ~ N(R, sigma),
+///     E[clamp(X, 0, M)] = g(R) - g(R - M),  g(m) = m Phi(m / sigma) + sigma phi(m / sigma),
+/// with M = 4095 and Phi, phi the standard normal distribution and density (rounding to whole
+/// counts leaves the mean unchanged to well below a count).
 /// All parameters are calibration data (calibration/*.yaml, `ir_ray` section).
 #include <array>
 #include <map>
@@ -77,5 +81,13 @@ double mean_ray_reading(const IrRayParameters& p, const RayFan& fan, const RayHi
 /// The noisy integer reading for mean `mean_counts`: adds Gaussian noise (when `noise`),
 /// rounds and clamps to [0, 4095].
 int noisy_ray_reading(const IrRayParameters& p, double mean_counts, bool noise, Rng& rng);
+
+/// Noise standard deviation (counts) of a reading whose mean is `mean_counts`:
+/// noise_floor + noise_fraction * max(0, mean - offset).
+double ray_reading_sd(const IrRayParameters& p, double mean_counts);
+
+/// Expected value (counts) of noisy_ray_reading(p, mean_counts, true, .): the mean of the
+/// clamped Gaussian reading (see the equation above); equals clamp(mean, 0, 4095) without noise.
+double expected_ray_reading(const IrRayParameters& p, double mean_counts);
 
 }  // namespace foresight

@@ -1,7 +1,10 @@
 #include "foresight/ir_sweep.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
+#include <tuple>
 
 #include "foresight/error.hpp"
 #include "io/csv_reader.hpp"
@@ -94,6 +97,89 @@ IrLookupModel fit_lookup_model(const std::vector<SweepReading>& sweep, const std
     model.sensors[i] = table_from(pooled ? all : cells, origin);
   }
   return model;
+}
+
+double SweepCell::mean() const {
+  double sum = 0.0;
+  for (int r : readings) sum += r;
+  return readings.empty() ? 0.0 : sum / double(readings.size());
+}
+
+double SweepCell::sum_sq_dev() const {
+  const double m = mean();
+  double sum = 0.0;
+  for (int r : readings) sum += (r - m) * (r - m);
+  return sum;
+}
+
+double SweepCell::sd() const {
+  return readings.size() > 1 ? std::sqrt(sum_sq_dev() / double(readings.size() - 1)) : 0.0;
+}
+
+int SweepCell::clamped_count() const {
+  return static_cast<int>(std::count_if(readings.begin(), readings.end(),
+                                        [](int r) { return r <= 0 || r >= kIrMaxReading; }));
+}
+
+namespace {
+// Angles in whole microradians, for the same reason as distances.
+long angle_key(double a_rad) { return std::lround(a_rad * 1e6); }
+using CellKey = std::tuple<int, std::string, long, long>;
+CellKey key_of(const SweepReading& r) {
+  return {r.sensor, r.surface, distance_key(r.distance_m), angle_key(r.angle_rad)};
+}
+}  // namespace
+
+std::vector<SweepCell> sweep_cells(const std::vector<SweepReading>& sweep) {
+  std::map<CellKey, SweepCell> cells;
+  for (const SweepReading& r : sweep) {
+    SweepCell& c = cells[key_of(r)];
+    if (c.readings.empty()) c = SweepCell{r.sensor, r.distance_m, r.angle_rad, r.surface, {}};
+    c.readings.push_back(r.reading);
+  }
+  std::vector<SweepCell> out;
+  out.reserve(cells.size());
+  for (auto& kv : cells) out.push_back(std::move(kv.second));
+  return out;
+}
+
+double sweep_noise_floor(const std::vector<SweepCell>& cells, int sensor) {
+  double sum_sq = 0.0, dof = 0.0;
+  for (const SweepCell& c : cells) {
+    if (sensor >= 0 && sensor < kIrSensorCount && c.sensor != sensor) continue;
+    if (c.readings.size() < 2) continue;
+    sum_sq += c.sum_sq_dev();
+    dof += double(c.readings.size() - 1);
+  }
+  return dof > 0.0 ? std::sqrt(sum_sq / dof) : 0.0;
+}
+
+std::vector<SweepReading> split_sweep(const std::vector<SweepReading>& sweep, SweepSplit split,
+                                      int half) {
+  std::vector<SweepReading> out;
+  if (split == SweepSplit::repeats) {
+    std::map<CellKey, int> seen;
+    for (const SweepReading& r : sweep)
+      if (seen[key_of(r)]++ % 2 == half) out.push_back(r);
+    return out;
+  }
+  // Ranks of distances and angles, per sensor and surface.
+  std::map<std::pair<int, std::string>, std::pair<std::set<long>, std::set<long>>> grids;
+  for (const SweepReading& r : sweep) {
+    auto& g = grids[{r.sensor, r.surface}];
+    g.first.insert(distance_key(r.distance_m));
+    g.second.insert(angle_key(r.angle_rad));
+  }
+  const auto rank = [](const std::set<long>& s, long k) {
+    return std::distance(s.begin(), s.find(k));
+  };
+  for (const SweepReading& r : sweep) {
+    const auto& g = grids[{r.sensor, r.surface}];
+    const long parity =
+        (rank(g.first, distance_key(r.distance_m)) + rank(g.second, angle_key(r.angle_rad))) % 2;
+    if (parity == half) out.push_back(r);
+  }
+  return out;
 }
 
 }  // namespace foresight

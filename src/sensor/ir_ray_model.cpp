@@ -70,12 +70,27 @@ double mean_ray_reading(const IrRayParameters& p, const RayFan& fan, const RayHi
   return p.offset_counts + p.gain_counts * signal;
 }
 
+double ray_reading_sd(const IrRayParameters& p, double mean_counts) {
+  return p.noise_floor_counts + p.noise_fraction * std::max(0.0, mean_counts - p.offset_counts);
+}
+
+namespace {
+// E[max(X - c, 0)] for X ~ N(mu, sd): m Phi(m / sd) + sd phi(m / sd) with m = mu - c.
+double expected_excess(double m, double sd) {
+  const double z = m / sd;
+  return m * 0.5 * std::erfc(-z / std::sqrt(2.0)) + sd * std::exp(-0.5 * z * z) / std::sqrt(2.0 * M_PI);
+}
+}  // namespace
+
+double expected_ray_reading(const IrRayParameters& p, double mean_counts) {
+  const double sd = ray_reading_sd(p, mean_counts);
+  if (!(sd > 0.0)) return std::clamp(mean_counts, 0.0, double(kIrMaxReading));
+  return expected_excess(mean_counts, sd) - expected_excess(mean_counts - kIrMaxReading, sd);
+}
+
 int noisy_ray_reading(const IrRayParameters& p, double mean_counts, bool noise, Rng& rng) {
   double r = mean_counts;
-  if (noise) {
-    const double sd = p.noise_floor_counts + p.noise_fraction * std::max(0.0, mean_counts - p.offset_counts);
-    r += sd * rng.normal();
-  }
+  if (noise) r += ray_reading_sd(p, mean_counts) * rng.normal();
   if (!(r > 0.0)) return 0;
   return r >= kIrMaxReading ? kIrMaxReading : static_cast<int>(std::lround(r));
 }

@@ -1,0 +1,13 @@
+// Fuzz target: the OptiTrack Motive CSV importer and the floor mapping.
+#include "foresight/tracking.hpp"
+#include "fuzz_support.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return foresight::fuzz::run_parser("take.csv", data, size, [](const std::string& path) {
+    const foresight::MotiveTake take = foresight::read_motive_csv(path);
+    for (const auto& body : take.bodies) {
+      (void)foresight::to_floor_track(body, foresight::UpAxis::Y);
+      (void)foresight::to_floor_track(body, foresight::UpAxis::Z);
+    }
+  });
+}

@@ -1,0 +1,61 @@
+#pragma once
+// What the fault-detection verbs (detect, repeats, roc, figures) share: their detector flags,
+// the JSON of a detection window, and drawing figures with scripts/plot_figures.py.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "foresight/detector.hpp"
+#include "foresight/tracked_pose.hpp"
+#include "foresight/tracking.hpp"
+
+namespace foresight::cli {
+
+/// The detector's flags as typed on the command line.
+struct DetectorFlags {
+  std::string body;  ///< rigid body of a Motive export ("" for a pose CSV)
+  std::string up = "y";
+  double period_s = 10.0;
+  int samples = 100;
+  int smooth_windows = 3;
+  std::string score = "smoothed";
+  std::optional<double> threshold;  ///< unset: default_threshold(score)
+  double max_gap_s = 0.2;
+  double position_noise_m = 1e-3;
+};
+
+/// Adds --body, --up, --max-gap, --position-noise and --samples to `cmd`.
+void add_tracking_flags(CLI::App& cmd, DetectorFlags& flags);
+/// Adds --period, --smooth, --score and --threshold to `cmd`.
+void add_window_flags(CLI::App& cmd, DetectorFlags& flags);
+
+/// The detector settings of `flags` with the seed and threads of the common options.
+/// Throws InputError for a bad value.
+DetectorSettings detector_settings(const DetectorFlags& flags, std::uint64_t seed, int threads);
+
+/// Reads one tracked run with the flags' body and up axis (see load_robot_track).
+RobotTrack load_track(const std::string& path, const DetectorFlags& flags,
+                      const TrackingCalibration& pivot);
+
+/// [x, y, theta] of a pose.
+nlohmann::json pose_json(const Pose2& p);
+
+/// The JSON of one window (the fields of ../shared/spec/cli.md plus index, seed, skipped and
+/// skip_reason); scores are null for a skipped window. With `endpoints`, also the predicted
+/// endpoints as `endpoints_m` [[x, y]...].
+nlohmann::json window_json(const DetectionWindow& w, bool endpoints);
+
+/// Throws InputError unless figures can be drawn into `dir`: the directory exists and is
+/// writable, and python3 with matplotlib runs. Called before long work starts.
+void require_figures_possible(const std::string& dir);
+
+/// Draws the figures of `kind` (detect, repeats, roc) from `data` into `dir` as PNG and SVG,
+/// with the data itself saved as DIR/KIND_data.json (so `foresight figures` can redraw it).
+/// Everything is drawn in a temporary directory first and moved into `dir` only when the
+/// script succeeded; throws InputError (nothing written) when it fails. Returns the files
+/// written.
+std::vector<std::string> write_figures(const std::string& kind, const nlohmann::json& data,
+                                       const std::string& dir);
+
+}  // namespace foresight::cli

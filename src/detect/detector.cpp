@@ -1,0 +1,200 @@
+// The run-time fault detector (see foresight/detector.hpp).
+#include "foresight/detector.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "foresight/controller.hpp"
+#include "foresight/error.hpp"
+#include "foresight/predictor.hpp"
+#include "foresight/rng.hpp"
+
+namespace foresight {
+namespace {
+
+/// Slack on the last window's end, so that a run of exactly k periods has k windows although
+/// its times are rounded to the microsecond.
+constexpr double kEndTolerance_s = 1e-6;
+
+std::string text(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+/// Predicts window `w` (its t0, t1 and index set) and fills its scores, or marks it skipped.
+void predict_window(const Simulator& simulator, const RobotTrack& track,
+                    const DetectorSettings& settings, DetectionWindow& w) {
+  const PoseAtTime start = pose_at(track, w.t0_s, settings.max_gap_s);
+  const PoseAtTime end = pose_at(track, w.t1_s, settings.max_gap_s);
+  if (!start.available || !end.available) {
+    w.skipped = true;
+    w.skip_reason = !start.available ? "no pose at t0 = " + text(w.t0_s) + " s: " + start.reason
+                                     : "no pose at t1 = " + text(w.t1_s) + " s: " + end.reason;
+    return;
+  }
+  w.start = start.pose;
+  w.observed = end.pose;
+  try {
+    simulator.check_start(w.start);
+  } catch (const InputError& e) {
+    w.skipped = true;
+    w.skip_reason = std::string("the model refuses the start pose: ") + e.what();
+    return;
+  }
+  PredictionRequest request;
+  request.start = w.start;
+  request.horizon_s = settings.period_s;
+  request.samples = settings.samples;
+  request.seed = w.seed;
+  request.threads = settings.threads;
+  Prediction p = predict(simulator, request);
+  w.predicted_mean_m = p.mean_m;
+  w.predicted_cov_m2 = p.cov_m2;
+  w.endpoints = std::move(p.endpoints);
+  const std::array<double, 2> o{w.observed.x_m, w.observed.y_m};
+  w.distance_m = std::hypot(o[0] - p.mean_m[0], o[1] - p.mean_m[1]);
+  w.mahalanobis = mahalanobis_distance(o, p.mean_m, p.cov_m2, settings.position_noise_m);
+}
+
+}  // namespace
+
+std::string to_string(DetectionScore score) {
+  switch (score) {
+    case DetectionScore::distance:
+      return "distance";
+    case DetectionScore::smoothed:
+      return "smoothed";
+    case DetectionScore::mahalanobis:
+      return "mahalanobis";
+  }
+  return "distance";
+}
+
+DetectionScore parse_detection_score(const std::string& t, const std::string& flag) {
+  for (DetectionScore s :
+       {DetectionScore::distance, DetectionScore::smoothed, DetectionScore::mahalanobis})
+    if (t == to_string(s)) return s;
+  throw InputError(flag + ": expected distance, smoothed or mahalanobis, got '" + t + "'");
+}
+
+bool score_in_metres(DetectionScore score) { return score != DetectionScore::mahalanobis; }
+
+double default_threshold(DetectionScore score) {
+  switch (score) {
+    case DetectionScore::distance:
+      return kDefaultDistanceThreshold_m;
+    case DetectionScore::smoothed:
+      return kDefaultSmoothedThreshold_m;
+    case DetectionScore::mahalanobis:
+      return kDefaultMahalanobisThreshold;
+  }
+  return kDefaultDistanceThreshold_m;
+}
+
+void validate(const DetectorSettings& s) {
+  if (!(s.period_s > 0.0 && s.period_s <= 3600.0))
+    throw InputError("--period: must be in (0, 3600] s, got " + text(s.period_s));
+  const double steps = s.period_s / kControlPeriodS;
+  if (std::llround(steps) < 1 || std::abs(steps - double(std::llround(steps))) > 1e-6)
+    throw InputError("--period: must be a whole number of 10 ms control steps, got " +
+                     text(s.period_s) + " s");
+  if (s.samples < 1 || s.samples > 1000000) throw InputError("--samples: must be in [1, 1000000]");
+  if (s.smooth_windows < 1 || s.smooth_windows > 1000)
+    throw InputError("--smooth: must be in [1, 1000] windows");
+  if (!std::isfinite(s.threshold) || s.threshold < 0.0)
+    throw InputError("--threshold: must be a finite number >= 0");
+  if (!std::isfinite(s.max_gap_s) || s.max_gap_s < 0.0)
+    throw InputError("--max-gap: must be a finite number of seconds >= 0");
+  if (!(s.position_noise_m > 0.0 && s.position_noise_m <= 1.0))
+    throw InputError("--position-noise: must be in (0, 1] m");
+  if (s.start_s && !std::isfinite(*s.start_s)) throw InputError("--start: must be finite");
+  if (s.threads < 0 || s.threads > 1024)
+    throw InputError("--threads: must be in [0, 1024] (0: all cores)");
+}
+
+std::uint64_t window_seed(std::uint64_t seed, int index) {
+  Rng rng(seed, static_cast<std::uint64_t>(index));
+  return rng.next();
+}
+
+double mahalanobis_distance(const std::array<double, 2>& o, const std::array<double, 2>& mu,
+                            const std::array<std::array<double, 2>, 2>& cov, double sigma) {
+  const double s2 = sigma * sigma;
+  const double a = cov[0][0] + s2, b = 0.5 * (cov[0][1] + cov[1][0]), d = cov[1][1] + s2;
+  const double det = a * d - b * b;
+  const double dx = o[0] - mu[0], dy = o[1] - mu[1];
+  // (S + s2 I)^-1 = [d -b; -b a] / det; det > 0 since S is positive semi-definite and s2 > 0.
+  const double q = (d * dx * dx - 2.0 * b * dx * dy + a * dy * dy) / det;
+  return std::sqrt(std::max(0.0, q));
+}
+
+double window_score(const DetectionWindow& w, DetectionScore score) {
+  switch (score) {
+    case DetectionScore::distance:
+      return w.distance_m;
+    case DetectionScore::smoothed:
+      return w.smoothed_m;
+    case DetectionScore::mahalanobis:
+      return w.mahalanobis;
+  }
+  return w.distance_m;
+}
+
+void rescore(DetectionRun& run, int smooth_windows, DetectionScore score, double threshold) {
+  run.settings.smooth_windows = smooth_windows;
+  run.settings.score = score;
+  run.settings.threshold = threshold;
+  run.first_alarm_s.reset();
+  std::vector<DetectionWindow>& ws = run.windows;
+  for (std::size_t i = 0; i < ws.size(); ++i) {
+    DetectionWindow& w = ws[i];
+    w.fault = false;
+    if (w.skipped) continue;
+    double sum = 0.0;
+    int n = 0;
+    const std::size_t first = i + 1 >= std::size_t(smooth_windows) ? i + 1 - smooth_windows : 0;
+    for (std::size_t j = first; j <= i; ++j) {
+      if (ws[j].skipped) continue;
+      sum += ws[j].distance_m;
+      ++n;
+    }
+    w.smoothed_m = sum / double(n);
+    w.score = window_score(w, score);
+    w.fault = w.score >= threshold;
+    if (w.fault && !run.first_alarm_s) run.first_alarm_s = w.t1_s;
+  }
+}
+
+DetectionRun detect(const Simulator& simulator, const RobotTrack& track,
+                    const DetectorSettings& settings) {
+  validate(settings);
+  if (track.size() < 2) throw InputError::in_file(track.source, "the run holds fewer than two frames");
+  const double start = settings.start_s ? *settings.start_s : track.t_s.front();
+  const double end = track.t_s.back();
+  if (start + settings.period_s > end + kEndTolerance_s) {
+    throw InputError::in_file(track.source, "the run (tracked from " + text(start) + " to " +
+                                                text(end) + " s) is shorter than one " +
+                                                text(settings.period_s) + " s period");
+  }
+  DetectionRun run;
+  run.source = track.source;
+  run.settings = settings;
+  run.horizon_s = double(std::llround(settings.period_s / kControlPeriodS)) * kControlPeriodS;
+  for (int i = 0;; ++i) {
+    DetectionWindow w;
+    w.index = i;
+    // Times as start + i P (not by accumulation), so that window i is the same in every run.
+    w.t0_s = start + double(i) * settings.period_s;
+    w.t1_s = w.t0_s + settings.period_s;
+    if (w.t1_s > end + kEndTolerance_s) break;
+    w.seed = window_seed(settings.seed, i);
+    predict_window(simulator, track, settings, w);
+    run.windows.push_back(std::move(w));
+  }
+  rescore(run, settings.smooth_windows, settings.score, settings.threshold);
+  return run;
+}
+
+}  // namespace foresight
