@@ -1,8 +1,16 @@
-produced_by: "foresight calibrate ir --sweep data/sample/ir_sweep.csv --calibration none --out calibration/epuck.yaml"
+produced_by: "foresight calibrate ir --sweep data/sample/ir_sweep.csv --calibration none --out calibration/epuck.yaml && foresight calibrate motion --tracking ../shared/data/recorded/repeats/healthy_00.tracking.csv ../shared/data/recorded/repeats/healthy_01.tracking.csv ../shared/data/recorded/repeats/healthy_02.tracking.csv ../shared/data/recorded/repeats/healthy_03.tracking.csv ../shared/data/recorded/repeats/healthy_04.tracking.csv ../shared/data/recorded/repeats/healthy_05.tracking.csv ../shared/data/recorded/repeats/healthy_06.tracking.csv ../shared/data/recorded/repeats/healthy_07.tracking.csv ../shared/data/recorded/repeats/healthy_08.tracking.csv ../shared/data/recorded/repeats/healthy_09.tracking.csv ../shared/data/recorded/repeats/healthy_10.tracking.csv ../shared/data/recorded/repeats/healthy_11.tracking.csv ../shared/data/recorded/repeats/healthy_12.tracking.csv ../shared/data/recorded/repeats/healthy_13.tracking.csv ../shared/data/recorded/repeats/healthy_14.tracking.csv ../shared/data/recorded/long/healthy_a.tracking.csv ../shared/data/recorded/long/healthy_b.tracking.csv --onboard ../shared/data/recorded/repeats/healthy_00.onboard.csv ../shared/data/recorded/repeats/healthy_01.onboard.csv ../shared/data/recorded/repeats/healthy_02.onboard.csv ../shared/data/recorded/repeats/healthy_03.onboard.csv ../shared/data/recorded/repeats/healthy_04.onboard.csv ../shared/data/recorded/repeats/healthy_05.onboard.csv ../shared/data/recorded/repeats/healthy_06.onboard.csv ../shared/data/recorded/repeats/healthy_07.onboard.csv ../shared/data/recorded/repeats/healthy_08.onboard.csv ../shared/data/recorded/repeats/healthy_09.onboard.csv ../shared/data/recorded/repeats/healthy_10.onboard.csv ../shared/data/recorded/repeats/healthy_11.onboard.csv ../shared/data/recorded/repeats/healthy_12.onboard.csv ../shared/data/recorded/repeats/healthy_13.onboard.csv ../shared/data/recorded/repeats/healthy_14.onboard.csv ../shared/data/recorded/long/healthy_a.onboard.csv ../shared/data/recorded/long/healthy_b.onboard.csv --calibration calibration/epuck.yaml --out calibration/epuck.yaml"
 motor:
   steps_per_revolution: 1000
   max_speed_steps_s: 1000
-  wheel_speed_noise_steps_s: 0
+  wheel_speed_noise_steps_s: 16.18795185
+  lag_time_constant_s: 0.04098436659
+wheels:
+  left_wheel_radius_m: 0.02031066359
+  right_wheel_radius_m: 0.020254406
+  wheel_separation_m: 0.05257042606
+tracking:
+  pivot_x_m: 0.002929166774
+  pivot_y_m: -0.001311800203
 ir_lookup:
   surface: arena_wall
   pooled: false
@@ -24,3 +32,17 @@ ir_lookup:
       noise_amplitude: [0, 0, 0, 178.3685324, 121.1775557, 79.19785351, 71.27505407, 35.11362509, 52.08838642, 19.71801207, 29.71868099, 29.88254786, 33.24655371, 31.04029639, 21.99166509, 12.96276719, 11.13702534, 15.1095996, 14.99444342, 13.41765007, 12.13260071, 11.27829774, 16.18744369, 12.78149704, 11.14899099, 15.68863708, 13.61983847, 11.20119041, 13.22245565, 5.477225575, 11.95686693, 11.69045194, 11.22645685, 11.41490254, 12.49533246, 8.899438185, 15.77445192, 12.94089126, 10.29724882, 10.8012345]
     - reading: [4095, 4095, 3033.8, 1934, 1324.4, 982.3, 744.1, 580.1, 487.9, 390.7, 336.4, 282.8, 247.5, 224.3, 196.4, 178.3, 164.1, 145.6, 143.3, 131.1, 120.5, 117.5, 109.5, 100.2, 98.4, 95.4, 90, 89.4, 89.4, 86.2, 80.6, 81.4, 76.9, 76.3, 77.8, 74.1, 71, 72.2, 73.1, 70.6]
       noise_amplitude: [0, 0, 96.45309741, 117.9830496, 95.57963521, 77.70478321, 27.01172585, 36.26246912, 25.50098037, 32.5888529, 23.97498697, 17.29739865, 7.22264956, 24.13917977, 20.69138307, 9.093954036, 16.74216235, 19.71801207, 11.94571053, 16.72224068, 17.01469953, 12.38951169, 6.013872851, 16.26448073, 9.244818369, 10.23718711, 12.40967365, 15.34492316, 10.20457414, 12.87892335, 9.06274425, 10.83820403, 10.93770238, 12.54458715, 7.865536642, 8.060190238, 13.95229969, 4.305035811, 7.850689991, 13.04351691]
+ir_ray:
+  max_range_m: 0.12
+  reflectance:
+    arena_wall: 1
+    grey_panel: 0.4205603083
+  sensors:
+    - {gain_counts: 296677.8139, offset_counts: 57.43550059, falloff_distance_m: 0.03797873628, falloff_exponent: 4.830942324, falloff_shape: 0.4262290213, angle_exponent: 1.164298519, angle_knee_exponent: 1.036805178, beam_sd_rad: 0.1386061138, mounting_error_rad: 0.03739253748, noise_floor_counts: 5.748283577, noise_fraction: 0.03002526439}
+    - {gain_counts: 94536.47887, offset_counts: 64.29098169, falloff_distance_m: 0.01139395764, falloff_exponent: 3.626835694, falloff_shape: 0.5447869626, angle_exponent: 1.107684491, angle_knee_exponent: 1.092884074, beam_sd_rad: 0.1443617731, mounting_error_rad: -0.04509912019, noise_floor_counts: 5.942742187, noise_fraction: 0.03018110574}
+    - {gain_counts: 246042.2693, offset_counts: 51.31519459, falloff_distance_m: 0.02371417074, falloff_exponent: 4.339679426, falloff_shape: 0.452455097, angle_exponent: 1.191200539, angle_knee_exponent: 1.008103017, beam_sd_rad: 0.1364686514, mounting_error_rad: 0.01966924668, noise_floor_counts: 5.610639604, noise_fraction: 0.02893688025}
+    - {gain_counts: 103232.9206, offset_counts: 69.45438922, falloff_distance_m: 0.01243994495, falloff_exponent: 3.714682906, falloff_shape: 0.5390628254, angle_exponent: 1.092505401, angle_knee_exponent: 1.097208348, beam_sd_rad: 0.1434086608, mounting_error_rad: 0.03055278774, noise_floor_counts: 6.126769118, noise_fraction: 0.03052461733}
+    - {gain_counts: 189777.0834, offset_counts: 61.55720808, falloff_distance_m: 0.01985650911, falloff_exponent: 4.174699409, falloff_shape: 0.4780787241, angle_exponent: 1.145189812, angle_knee_exponent: 1.046816145, beam_sd_rad: 0.1368992556, mounting_error_rad: -0.02508762459, noise_floor_counts: 5.824017824, noise_fraction: 0.03022995143}
+    - {gain_counts: 102717.4983, offset_counts: 54.75992192, falloff_distance_m: 0.0153894534, falloff_exponent: 3.924386798, falloff_shape: 0.5109063917, angle_exponent: 1.093549046, angle_knee_exponent: 1.04580969, beam_sd_rad: 0.1331424661, mounting_error_rad: -0.01768816274, noise_floor_counts: 5.523195262, noise_fraction: 0.02940317519}
+    - {gain_counts: 391711.4066, offset_counts: 67.51643569, falloff_distance_m: 0.1039029705, falloff_exponent: 6.033653618, falloff_shape: 0.3870174129, angle_exponent: 1.059606714, angle_knee_exponent: 1.13319733, beam_sd_rad: 0.1454294946, mounting_error_rad: 0.04657171838, noise_floor_counts: 6.063086505, noise_fraction: 0.02983485135}
+    - {gain_counts: 127349.582, offset_counts: 59.32932063, falloff_distance_m: 0.01578654262, falloff_exponent: 3.944016876, falloff_shape: 0.5057909261, angle_exponent: 1.117518264, angle_knee_exponent: 1.089497472, beam_sd_rad: 0.1448728942, mounting_error_rad: -0.03232810821, noise_floor_counts: 5.777260018, noise_fraction: 0.03097614624}

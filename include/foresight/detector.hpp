@@ -38,24 +38,33 @@ DetectionScore parse_detection_score(const std::string& text, const std::string&
 /// Whether a score is a length in metres (distance, smoothed) rather than dimensionless.
 bool score_in_metres(DetectionScore score);
 
-/// The documented default thresholds, measured on the recorded healthy long runs with the
-/// minimal model, 10 s period, 100 rollouts (see README, "Choosing the threshold"): a little
-/// above the largest healthy score seen there.
-inline constexpr double kDefaultDistanceThreshold_m = 0.03;
-inline constexpr double kDefaultSmoothedThreshold_m = 0.03;
-inline constexpr double kDefaultMahalanobisThreshold = 8.0;
+/// The default thresholds, by the rule of suggested_threshold() (roc.hpp: 1.2 times the largest
+/// healthy score, rounded up to 5 mm or 5) applied to the 36 healthy windows of the recorded
+/// long runs (../shared/data/recorded/long: healthy_a, healthy_b, and fault_at_60s_a/b before
+/// 60 s) with the minimal model and the calibration of calibration/epuck.yaml that has the
+/// fitted motion model (wheel noise 16.2 steps/s, lag, wheel geometry, pivot), P = 10 s, K = 3,
+/// N = 100, seed 1. Largest healthy scores measured: distance 57.8 mm, smoothed 30.5 mm,
+/// Mahalanobis 33.9. `foresight roc --runs MANIFEST --period 10` prints them again
+/// (healthy_max, suggested_threshold) for another calibration, fidelity or period; the
+/// defaults belong to P = 10 s.
+inline constexpr double kDefaultDistanceThreshold_m = 0.070;
+inline constexpr double kDefaultSmoothedThreshold_m = 0.040;
+inline constexpr double kDefaultMahalanobisThreshold = 45.0;
 /// The default threshold for `score`.
 double default_threshold(DetectionScore score);
 
 /// Everything the detector is told. Plain values with defaults; validate() checks them.
 struct DetectorSettings {
-  double period_s = 10.0;          ///< P: window length and re-initialisation period
-  int samples = 100;               ///< N: rollouts per window
-  int smooth_windows = 3;          ///< K: windows in the moving average (1: no smoothing)
+  double period_s = 10.0;  ///< P: window length and re-initialisation period
+  int samples = 100;       ///< N: rollouts per window
+  int smooth_windows = 3;  ///< K: windows in the moving average (1: no smoothing)
   DetectionScore score = DetectionScore::smoothed;
   double threshold = kDefaultSmoothedThreshold_m;  ///< on `score`, in its unit
-  double max_gap_s = 0.2;          ///< longest tracking gap bridged by interpolation
-  double position_noise_m = 1e-3;  ///< sigma of the Mahalanobis score, > 0
+  double max_gap_s = 0.2;  ///< longest tracking gap bridged by interpolation
+  /// sigma of the Mahalanobis score, > 0: four times the tracking jitter measured on the recorded
+  /// runs (0.25 mm, from second differences of the tracked positions), for what the tracking
+  /// adds to the observed position beyond the predicted spread.
+  double position_noise_m = 1e-3;
   /// Start of the first window; unset: the first tracked frame of the run.
   std::optional<double> start_s;
   std::uint64_t seed = 1;
@@ -92,7 +101,7 @@ struct DetectionWindow {
 struct DetectionRun {
   std::string source;  ///< the tracking file
   DetectorSettings settings;
-  double horizon_s = 0.0;  ///< the horizon actually predicted (whole control steps)
+  double horizon_s = 0.0;                ///< the horizon actually predicted (whole control steps)
   std::vector<DetectionWindow> windows;  ///< every window, skipped ones included, by index
   /// t1 of the first window that raised the fault flag; unset when none did.
   std::optional<double> first_alarm_s;

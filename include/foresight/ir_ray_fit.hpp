@@ -6,7 +6,7 @@
 /// ray model with the ray count of the simulators:
 ///     mu(cell) = E[clamp(R_i(d, a, rho_s) + sigma_i(R) N(0, 1), 0, 4095)]
 /// (expected_ray_reading; saturated cells thereby pull only as far as the clamp allows).
-/// 1. Mean parameters (gain, offset, falloff knee and exponent, angle exponent, beam width,
+/// 1. Mean parameters (gain, offset, falloff knee, exponent and shape, angle exponents, beam width,
 ///    mounting error) of every sensor and the reflectance of every surface but the reference
 ///    one (rho = 1) are fitted jointly by nonlinear least squares (Ceres, Levenberg-Marquardt)
 ///    on the cell residuals
@@ -15,10 +15,13 @@
 ///    ignored); sigma_i is the current noise model, held fixed during this step.
 /// 2. The noise model sigma = floor_i + fraction_i (R - offset_i) of every sensor is fitted to
 ///    the cells with no clamped reading and at least 3 readings, on the residuals
-///        r = (sd - sigma_i(y)) / (sigma_i(y) / sqrt(2 (n - 1)))
-///    (the large-sample standard error of a sample standard deviation), same robust loss.
-/// Steps 1 and 2 alternate `passes` times. Standard errors come from ceres::Covariance at the
-/// optimum, multiplied by sqrt(max(1, chi^2 / dof)) so that a misfit widens them honestly.
+///        r = (sd - c4(n) sigma_i(y)) / (sigma'_i(y) / sqrt(2 (n - 1)))
+///    (c4(n) sigma is the mean of the sample standard deviation of n normal readings, and
+///    sigma' / sqrt(2 (n - 1)) its large-sample standard error, with sigma' the previous round's
+///    estimate, held fixed; three rounds), same robust loss.
+/// Steps 1 and 2 alternate `passes` times. Standard errors come from the Jacobian at the
+/// optimum ((J^T J)^-1, equilibrated, pseudo-inverse), multiplied by sqrt(max(1, chi^2 / dof)) so
+/// that a misfit widens them honestly.
 #include <array>
 #include <map>
 #include <string>
@@ -31,12 +34,12 @@ namespace foresight {
 
 /// Settings of the fit.
 struct IrRayFitOptions {
-  int rays_per_sensor = 7;                 ///< rays of the fan (take the fidelity's)
-  double max_range_m = 0.12;               ///< rays beyond this see nothing
+  int rays_per_sensor = 7;                       ///< rays of the fan (take the fidelity's)
+  double max_range_m = 0.12;                     ///< rays beyond this see nothing
   std::string reference_surface = "arena_wall";  ///< reflectance 1 by definition
-  double robust_scale = 3.0;               ///< Huber scale, in standard errors of a cell
-  int passes = 3;                          ///< mean fit / noise fit alternations
-  int max_iterations = 200;                ///< per Ceres solve
+  double robust_scale = 3.0;                     ///< Huber scale, in standard errors of a cell
+  int passes = 2;                                ///< mean fit / noise fit alternations
+  int max_iterations = 200;                      ///< per Ceres solve
 };
 
 /// What a fit found.
@@ -44,9 +47,9 @@ struct IrRayFit {
   IrRayModel model;  ///< the fitted parameters, every sensor and surface of the sweep
   /// One standard error for each parameter of each sensor (same fields, same units).
   std::array<IrRayParameters, kIrSensorCount> standard_error{};
-  std::map<std::string, double> reflectance_standard_error;  ///< reference surface: 0
+  std::map<std::string, double> reflectance_standard_error;    ///< reference surface: 0
   std::array<double, kIrSensorCount> per_sensor_rms_counts{};  ///< readings about mu, per sensor
-  double residual_rms_counts = 0.0;                          ///< all readings about mu
+  double residual_rms_counts = 0.0;                            ///< all readings about mu
   double noise_floor_counts = 0.0;  ///< the sweep's RMS within-cell spread (the best possible)
   double reduced_chi2 = 0.0;        ///< of the last mean fit (un-robustified), chi^2 / dof
   int cells = 0;                    ///< cells fitted

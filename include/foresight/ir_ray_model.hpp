@@ -9,9 +9,12 @@
 /// A ray that hits a surface at distance d_j (metres, from the sensor), with incidence angle
 /// alpha_j (between the reversed ray and the surface normal) on a material of reflectance rho_j
 /// (relative to the white arena wall, rho = 1), returns the signal
-///     S_j = rho_j * cos(alpha_j)^k_i * (1 + d_j / c_i)^(-p_i)
-/// (Lambert-like angle term with exponent k_i; a distance falloff with knee c_i and exponent
-/// p_i); a ray that hits nothing within range returns 0. The mean reading is
+///     S_j = rho_j * cos(alpha_j)^k_i * (1 + (d_j / (c_i cos(alpha_j)^m_i))^n_i)^(-p_i / n_i)
+/// (Lambert-like angle term with exponent k_i; a distance falloff that is flat well inside the
+/// knee c_i and falls as d^-p_i well beyond it, n_i setting how gradual the bend is; an oblique
+/// ray's knee shrinks as cos(alpha)^m_i, so that tilting the surface costs little close up and
+/// cos^(k + m p) far away, as the recorded sweeps show). n = 1, m = 0 give the plain
+/// (1 + d / c)^-p. A ray that hits nothing within range returns 0. The mean reading is
 ///     R = offset_i + gain_i * sum_j w_j S_j,
 /// and the reading is R plus Gaussian noise of standard deviation
 ///     sigma = noise_floor_i + noise_fraction_i * (R - offset_i),
@@ -38,7 +41,9 @@ struct IrRayParameters {
   double offset_counts = 60.0;          ///< reading with nothing in range (ambient, bias)
   double falloff_distance_m = 0.008;    ///< c: knee of the distance falloff
   double falloff_exponent = 3.0;        ///< p
+  double falloff_shape = 1.0;           ///< n: sharpness of the knee (> 0)
   double angle_exponent = 1.0;          ///< k: 1 is Lambertian; 0 ignores the incidence angle
+  double angle_knee_exponent = 0.0;     ///< m: how the knee shrinks with incidence; 0: it does not
   double beam_sd_rad = 0.2;             ///< s: angular standard deviation of the beam
   double mounting_error_rad = 0.0;      ///< delta: true axis minus nominal heading (CCW +)
   double noise_floor_counts = 4.0;      ///< noise SD with no signal

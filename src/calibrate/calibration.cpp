@@ -30,17 +30,21 @@ IrLookupModel read_ir_lookup(io::YamlMap map) {
   return model;
 }
 
-const char* const kRayKeys[] = {"gain_counts",        "offset_counts",   "falloff_distance_m",
-                                "falloff_exponent",   "angle_exponent",  "beam_sd_rad",
-                                "mounting_error_rad", "noise_floor_counts", "noise_fraction"};
+const char* const kRayKeys[] = {"gain_counts",        "offset_counts",      "falloff_distance_m",
+                                "falloff_exponent",   "falloff_shape",      "angle_exponent",
+                                "angle_knee_exponent", "beam_sd_rad",       "mounting_error_rad",
+                                "noise_floor_counts", "noise_fraction"};
 
 double* ray_field(IrRayParameters& p, int k) {
   double* fields[] = {&p.gain_counts,        &p.offset_counts,      &p.falloff_distance_m,
-                      &p.falloff_exponent,   &p.angle_exponent,     &p.beam_sd_rad,
-                      &p.mounting_error_rad, &p.noise_floor_counts, &p.noise_fraction};
+                      &p.falloff_exponent,   &p.falloff_shape,      &p.angle_exponent,
+                      &p.angle_knee_exponent, &p.beam_sd_rad,       &p.mounting_error_rad,
+                      &p.noise_floor_counts, &p.noise_fraction};
   return fields[k];
 }
-constexpr int kRayFieldCount = 9;
+constexpr int kRayFieldCount = 11;
+// Keys added after the first files were written: optional, their defaults give the old model.
+bool ray_field_optional(int k) { return k == 4 || k == 6; }
 
 IrRayModel read_ir_ray(io::YamlMap map) {
   IrRayModel model;
@@ -56,7 +60,11 @@ IrRayModel read_ir_ray(io::YamlMap map) {
                      std::to_string(sensors.size()));
   for (int i = 0; i < kIrSensorCount; ++i) {
     io::YamlMap s(sensors[static_cast<std::size_t>(i)], map.file(), "ir_ray.sensors[" + std::to_string(i) + "]");
-    for (int k = 0; k < kRayFieldCount; ++k) *ray_field(model.sensors[i], k) = s.number(kRayKeys[k], -1e7, 1e7);
+    for (int k = 0; k < kRayFieldCount; ++k) {
+      double* field = ray_field(model.sensors[i], k);
+      *field = ray_field_optional(k) ? s.number(kRayKeys[k], -1e7, 1e7, *field)
+                                     : s.number(kRayKeys[k], -1e7, 1e7);
+    }
     s.finish();
   }
   map.finish();

@@ -52,9 +52,8 @@ IrEvaluation evaluate(const std::string& name, const std::vector<SweepReading>& 
 
 IrEvaluation evaluate_ray_model(const IrRayModel& model, int rays,
                                 const std::vector<SweepReading>& sweep) {
-  return evaluate("ray", sweep, [&](const SweepCell& c) {
-    return expected_sweep_reading(model, rays, c);
-  });
+  return evaluate("ray", sweep,
+                  [&](const SweepCell& c) { return expected_sweep_reading(model, rays, c); });
 }
 
 IrEvaluation evaluate_lookup_model(const IrLookupModel& model,

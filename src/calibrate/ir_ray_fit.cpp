@@ -2,34 +2,55 @@
 
 #include <ceres/ceres.h>
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <memory>
 
 #include "foresight/error.hpp"
 #include "foresight/sweep_geometry.hpp"
+#include "sensor/ir_ray_equation.hpp"
 
 namespace foresight {
 namespace {
 
-// The mean parameters of one sensor, in the order of their Ceres block.
-constexpr int kMeanParams = 7;
-enum MeanParam { kGain, kOffset, kKnee, kFalloff, kAngle, kBeam, kMounting };
+// The mean parameters of one sensor, in the order of their Ceres block. The gain and the knee
+// are solved for as logarithms: the falloff makes gain, knee and exponent trade against each
+// other along a curved valley that is nearly straight in these coordinates.
+constexpr int kMeanParams = 9;
+enum MeanParam { kGain, kOffset, kKnee, kFalloff, kShape, kAngle, kKneeAngle, kBeam, kMounting };
 
 IrRayParameters with_mean(IrRayParameters p, const double* x) {
-  p.gain_counts = x[kGain];
+  p.gain_counts = std::exp(x[kGain]);
   p.offset_counts = x[kOffset];
-  p.falloff_distance_m = x[kKnee];
+  p.falloff_distance_m = std::exp(x[kKnee]);
   p.falloff_exponent = x[kFalloff];
+  p.falloff_shape = x[kShape];
   p.angle_exponent = x[kAngle];
+  p.angle_knee_exponent = x[kKneeAngle];
   p.beam_sd_rad = x[kBeam];
   p.mounting_error_rad = x[kMounting];
   return p;
 }
 
 std::array<double, kMeanParams> mean_of(const IrRayParameters& p) {
-  return {p.gain_counts,      p.offset_counts, p.falloff_distance_m, p.falloff_exponent,
-          p.angle_exponent, p.beam_sd_rad,   p.mounting_error_rad};
+  return {std::log(p.gain_counts), p.offset_counts, std::log(p.falloff_distance_m),
+          p.falloff_exponent,      p.falloff_shape, p.angle_exponent,
+          p.angle_knee_exponent,   p.beam_sd_rad,   p.mounting_error_rad};
+}
+
+// Standard errors of the parameters `p` from those of the block `s` (first order for the logs).
+void set_standard_errors(IrRayParameters& se, const IrRayParameters& p,
+                         const std::vector<double>& s) {
+  se.gain_counts = p.gain_counts * s[kGain];
+  se.offset_counts = s[kOffset];
+  se.falloff_distance_m = p.falloff_distance_m * s[kKnee];
+  se.falloff_exponent = s[kFalloff];
+  se.falloff_shape = s[kShape];
+  se.angle_exponent = s[kAngle];
+  se.angle_knee_exponent = s[kKneeAngle];
+  se.beam_sd_rad = s[kBeam];
+  se.mounting_error_rad = s[kMounting];
 }
 
 double mu_of(const IrRayParameters& p, int rays, double rho, double max_range_m,
@@ -39,67 +60,129 @@ double mu_of(const IrRayParameters& p, int rays, double rho, double max_range_m,
       p, flat_sheet_mean_reading(p, fan, c.distance_m, c.angle_rad, rho, max_range_m));
 }
 
-// Residual of one cell's mean; the noise parameters (in `base`) and the weight are fixed.
+// The fan's ray angles in units of the beam width, and their weights: for a given ray count the
+// weights do not depend on the width (make_ray_fan).
+struct FanShape {
+  std::vector<double> unit_angle;
+  std::vector<double> weight;
+};
+
+FanShape fan_shape(int rays) {
+  IrRayParameters unit;
+  unit.beam_sd_rad = 1.0;
+  unit.mounting_error_rad = 0.0;
+  const RayFan fan = make_ray_fan(unit, rays);
+  return {fan.angle_rad, fan.weight};
+}
+
+// Residual of one cell's mean, differentiated automatically: the sweep geometry
+// (sweep_geometry.hpp), the signal of ir_ray_equation.hpp and expected_ray_reading, with the
+// noise parameters and the weight held fixed.
 struct CellMeanResidual {
-  const SweepCell* cell;
-  IrRayParameters base;
-  int rays;
-  double max_range_m;
+  const FanShape* fan;
+  double distance_m, angle_rad, max_range_m;
+  double noise_floor, noise_fraction;
   double mean;
   double inv_se;  // sqrt(n) / sigma(y)
 
-  bool operator()(const double* x, double* r) const { return eval(x, 1.0, r); }
-  bool operator()(const double* x, const double* rho, double* r) const { return eval(x, rho[0], r); }
-  bool eval(const double* x, double rho, double* r) const {
-    r[0] = (mean - mu_of(with_mean(base, x), rays, rho, max_range_m, *cell)) * inv_se;
-    return std::isfinite(r[0]);
-  }
-};
-
-// Residual of one cell's standard deviation about the noise model (floor, fraction).
-struct CellNoiseResidual {
-  double signal;  // y - offset, clamped at 0
-  double sd;
-  double dof;
-
   template <class T>
-  bool operator()(const T* q, T* r) const {
-    const T sigma = q[0] + q[1] * signal;
-    r[0] = (T(sd) - sigma) / (sigma / std::sqrt(2.0 * dof));
+  T expected(const T* x, const T& rho) const {
+    using std::cos;
+    using std::erfc;
+    using std::exp;
+    using std::sqrt;
+    T sum(0.0);
+    const double normal_distance_m = distance_m * std::cos(angle_rad);
+    for (std::size_t j = 0; j < fan->weight.size(); ++j) {
+      const T cos_incidence = cos(x[kBeam] * fan->unit_angle[j] + x[kMounting] - angle_rad);
+      if (!(cos_incidence > T(0.0))) continue;
+      const T t = normal_distance_m / cos_incidence;
+      if (t > T(max_range_m)) continue;
+      sum += fan->weight[j] * ir_ray::signal(t, cos_incidence, exp(x[kKnee]), x[kFalloff],
+                                             x[kShape], x[kAngle], x[kKneeAngle]);
+    }
+    const T signal = exp(x[kGain]) * rho * sum;
+    const T r = x[kOffset] + signal;
+    const T sd = noise_floor + noise_fraction * (signal > T(0.0) ? signal : T(0.0));
+    const auto excess = [&](const T& m) {
+      const T z = m / sd;
+      return m * 0.5 * erfc(-z / std::sqrt(2.0)) + sd * exp(-0.5 * z * z) / std::sqrt(2.0 * M_PI);
+    };
+    return excess(r) - excess(r - T(double(kIrMaxReading)));
+  }
+  template <class T>
+  bool operator()(const T* x, T* r) const {
+    r[0] = (T(mean) - expected(x, T(1.0))) * inv_se;
+    return true;
+  }
+  template <class T>
+  bool operator()(const T* x, const T* rho, T* r) const {
+    r[0] = (T(mean) - expected(x, rho[0])) * inv_se;
     return true;
   }
 };
+
+// Residual of one cell's standard deviation about the noise model (floor, fraction): the
+// sample standard deviation of n normal readings has mean c4(n) sigma and standard error about
+// sigma / sqrt(2 (n - 1)); the scale uses the previous estimate of sigma (held fixed, so that
+// the fit cannot shrink its residuals by inflating sigma).
+struct CellNoiseResidual {
+  double signal;  // y - offset, clamped at 0
+  double sd;
+  double c4;
+  double inv_scale;
+
+  template <class T>
+  bool operator()(const T* q, T* r) const {
+    r[0] = (T(sd) - c4 * (q[0] + q[1] * signal)) * inv_scale;
+    return true;
+  }
+};
+
+// c4(n) = sqrt(2 / (n - 1)) Gamma(n / 2) / Gamma((n - 1) / 2).
+double c4(std::size_t n) {
+  const double m = double(n);
+  return std::sqrt(2.0 / (m - 1.0)) * std::exp(std::lgamma(m / 2.0) - std::lgamma((m - 1.0) / 2.0));
+}
 
 struct SensorCells {
   std::vector<const SweepCell*> cells;
   bool has_reference = false;
 };
 
-// A starting point from the data: offset from the dimmest cell, gain from the face-on cells on
-// the reference surface for the typical knee and exponent of a proximity sensor.
+// A starting point: offset from the dimmest cell; the shape of a typical proximity sensor
+// (a gradual knee of about 15 mm, d^-4 beyond it, Lambertian, knee shrinking as cos, a beam of
+// about 8 degrees); the gain that puts that shape through the face-on cells on the reference
+// surface.
 void initial_guess(const SensorCells& s, const std::string& reference, IrRayParameters& p) {
   double lowest = kIrMaxReading;
   for (const SweepCell* c : s.cells) lowest = std::min(lowest, c->mean());
   p = IrRayParameters{};
   p.offset_counts = lowest;
+  p.falloff_distance_m = 0.015;
+  p.falloff_exponent = 4.0;
+  p.falloff_shape = 0.5;
+  p.angle_exponent = 1.0;
+  p.angle_knee_exponent = 1.0;
+  p.beam_sd_rad = 0.14;
   std::vector<double> gains;
   for (const SweepCell* c : s.cells) {
     if (c->surface != reference || std::abs(c->angle_rad) > 1e-9 || c->clamped_count() > 0)
       continue;
-    const double shape = std::pow(1.0 + c->distance_m / p.falloff_distance_m, -p.falloff_exponent);
+    const double shape =
+        ir_ray::signal(c->distance_m, 1.0, p.falloff_distance_m, p.falloff_exponent,
+                       p.falloff_shape, p.angle_exponent, p.angle_knee_exponent);
     if (c->mean() - lowest > 20.0) gains.push_back((c->mean() - lowest) / shape);
   }
   if (!gains.empty()) {
     std::nth_element(gains.begin(), gains.begin() + long(gains.size() / 2), gains.end());
     p.gain_counts = gains[gains.size() / 2];
   }
-  p.beam_sd_rad = 0.15;
-  p.angle_exponent = 1.5;
 }
 
 void set_mean_bounds(ceres::Problem& problem, double* x) {
-  const double lo[kMeanParams] = {0.0, -1000.0, 1e-4, 0.0, 0.0, 1e-3, -0.5};
-  const double hi[kMeanParams] = {1e7, 4095.0, 1.0, 20.0, 20.0, 1.0, 0.5};
+  const double lo[kMeanParams] = {0.0, -1000.0, std::log(1e-4), 0.0, 0.1, 0.0, 0.0, 1e-3, -0.5};
+  const double hi[kMeanParams] = {std::log(1e7), 4095.0, 0.0, 20.0, 5.0, 10.0, 5.0, 1.0, 0.5};
   for (int k = 0; k < kMeanParams; ++k) {
     problem.SetParameterLowerBound(x, k, lo[k]);
     problem.SetParameterUpperBound(x, k, hi[k]);
@@ -110,8 +193,8 @@ ceres::Solver::Options solver_options(int max_iterations) {
   ceres::Solver::Options o;
   o.linear_solver_type = ceres::DENSE_QR;
   o.max_num_iterations = max_iterations;
-  o.function_tolerance = 1e-10;
-  o.parameter_tolerance = 1e-10;
+  o.function_tolerance = 1e-8;
+  o.parameter_tolerance = 1e-8;
   o.num_threads = 1;  // the same bits on every machine
   o.logging_type = ceres::SILENT;
   return o;
@@ -121,28 +204,48 @@ bool solved(const ceres::Solver::Summary& s) {
   return s.termination_type == ceres::CONVERGENCE || s.termination_type == ceres::NO_CONVERGENCE;
 }
 
-// Standard errors of the listed blocks (diagonal of their covariance), or false when the
-// covariance is rank deficient.
-bool block_standard_errors(ceres::Problem& problem, const std::vector<std::pair<double*, int>>& blocks,
-                           double scale, std::vector<std::vector<double>>& out) {
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = -1;  // pseudo-inverse: a poorly determined direction gets a large error
-  co.min_reciprocal_condition_number = 1e-14;
-  co.num_threads = 1;
-  ceres::Covariance cov(co);
-  std::vector<std::pair<const double*, const double*>> pairs;
-  for (const auto& b : blocks) pairs.emplace_back(b.first, b.first);
-  if (!cov.Compute(pairs, &problem)) return false;
-  out.clear();
-  for (const auto& b : blocks) {
-    std::vector<double> c(std::size_t(b.second * b.second));
-    cov.GetCovarianceBlock(b.first, b.first, c.data());
-    std::vector<double> sd(std::size_t(b.second));
-    for (int k = 0; k < b.second; ++k) sd[std::size_t(k)] = std::sqrt(std::max(0.0, c[std::size_t(k * b.second + k)]) * scale);
-    out.push_back(std::move(sd));
+// Standard errors of the listed blocks (the square roots of the diagonal of the covariance
+// (J^T J)^-1 at the optimum, times `scale`), in block order. The Jacobian's columns are
+// equilibrated first and the inverse is a pseudo-inverse, so that parameters of very different
+// magnitudes (counts and metres) do not make the small ones look undetermined, and a direction
+// the data does not determine gets a large error instead of a failure.
+std::vector<std::vector<double>> block_standard_errors(
+    ceres::Problem& problem, const std::vector<std::pair<double*, int>>& blocks, double scale) {
+  ceres::Problem::EvaluateOptions eo;
+  for (const auto& b : blocks) eo.parameter_blocks.push_back(b.first);
+  eo.num_threads = 1;
+  double cost = 0.0;
+  ceres::CRSMatrix jac;
+  problem.Evaluate(eo, &cost, nullptr, nullptr, &jac);
+  const int cols = jac.num_cols;
+  Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(cols, cols);
+  for (int row = 0; row < jac.num_rows; ++row) {
+    const int begin = jac.rows[std::size_t(row)], end = jac.rows[std::size_t(row) + 1];
+    for (int a = begin; a < end; ++a)
+      for (int b = begin; b < end; ++b)
+        jtj(jac.cols[std::size_t(a)], jac.cols[std::size_t(b)]) +=
+            jac.values[std::size_t(a)] * jac.values[std::size_t(b)];
   }
-  return true;
+  Eigen::VectorXd d(cols);
+  for (int k = 0; k < cols; ++k) d(k) = jtj(k, k) > 0.0 ? 1.0 / std::sqrt(jtj(k, k)) : 0.0;
+  const Eigen::MatrixXd scaled = d.asDiagonal() * jtj * d.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(scaled);
+  const double largest = eig.eigenvalues().maxCoeff();
+  Eigen::VectorXd inv = eig.eigenvalues();
+  for (int k = 0; k < cols; ++k) inv(k) = inv(k) > largest * 1e-13 ? 1.0 / inv(k) : 0.0;
+  const Eigen::MatrixXd cov =
+      d.asDiagonal() * (eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose()) *
+      d.asDiagonal();
+  std::vector<std::vector<double>> out;
+  int offset = 0;
+  for (const auto& b : blocks) {
+    std::vector<double> sd(std::size_t(b.second));
+    for (int k = 0; k < b.second; ++k)
+      sd[std::size_t(k)] = std::sqrt(std::max(0.0, cov(offset + k, offset + k)) * scale);
+    out.push_back(std::move(sd));
+    offset += b.second;
+  }
+  return out;
 }
 
 }  // namespace
@@ -163,7 +266,8 @@ IrRayFit fit_ray_model(const std::vector<SweepReading>& sweep, const IrRayFitOpt
     rho[c.surface] = 1.0;
   }
   if (rho.count(o.reference_surface) == 0)
-    throw InputError::in_file(origin, "no readings on the reference surface '" + o.reference_surface + "'");
+    throw InputError::in_file(origin,
+                              "no readings on the reference surface '" + o.reference_surface + "'");
   for (int i = 0; i < kIrSensorCount; ++i) {
     const std::size_t need = 2 * (kMeanParams + 2);
     if (by_sensor[i].cells.size() < need || !by_sensor[i].has_reference)
@@ -184,6 +288,7 @@ IrRayFit fit_ray_model(const std::vector<SweepReading>& sweep, const IrRayFitOpt
   }
   for (auto& kv : rho) kv.second = 1.0;
   fit.converged = true;
+  const FanShape fan = fan_shape(o.rays_per_sensor);
   const int passes = std::max(1, o.passes);
   std::vector<std::vector<double>> mean_se;
   std::vector<std::pair<double*, int>> mean_blocks;
@@ -194,7 +299,6 @@ IrRayFit fit_ray_model(const std::vector<SweepReading>& sweep, const IrRayFitOpt
     // 1. Mean parameters with the noise model fixed.
     ceres::Problem::Options po;
     ceres::Problem problem(po);
-    std::vector<CellMeanResidual> functors;
     std::vector<double*> rho_block;
     chi2 = 0.0;
     for (int i = 0; i < kIrSensorCount; ++i) {
@@ -204,17 +308,23 @@ IrRayFit fit_ray_model(const std::vector<SweepReading>& sweep, const IrRayFitOpt
       for (const SweepCell* c : by_sensor[i].cells) {
         const double y = c->mean();
         const double sigma = std::max(1.0, ray_reading_sd(base, y));
-        const CellMeanResidual f{c, base, o.rays_per_sensor, o.max_range_m, y,
+        const CellMeanResidual f{&fan,
+                                 c->distance_m,
+                                 c->angle_rad,
+                                 o.max_range_m,
+                                 q[i][0],
+                                 q[i][1],
+                                 y,
                                  std::sqrt(double(c->readings.size())) / sigma};
         auto* loss = new ceres::HuberLoss(o.robust_scale);
         if (c->surface == o.reference_surface) {
           problem.AddResidualBlock(
-              new ceres::NumericDiffCostFunction<CellMeanResidual, ceres::CENTRAL, 1, kMeanParams>(
+              new ceres::AutoDiffCostFunction<CellMeanResidual, 1, kMeanParams>(
                   new CellMeanResidual(f)),
               loss, x[i].data());
         } else {
           problem.AddResidualBlock(
-              new ceres::NumericDiffCostFunction<CellMeanResidual, ceres::CENTRAL, 1, kMeanParams, 1>(
+              new ceres::AutoDiffCostFunction<CellMeanResidual, 1, kMeanParams, 1>(
                   new CellMeanResidual(f)),
               loss, x[i].data(), &rho[c->surface]);
         }
@@ -241,7 +351,8 @@ IrRayFit fit_ray_model(const std::vector<SweepReading>& sweep, const IrRayFitOpt
       for (const SweepCell* c : by_sensor[i].cells) {
         const double y = c->mean();
         const double e = (y - mu_of(p, o.rays_per_sensor, rho[c->surface], o.max_range_m, *c)) *
-                         std::sqrt(double(c->readings.size())) / std::max(1.0, ray_reading_sd(p, y));
+                         std::sqrt(double(c->readings.size())) /
+                         std::max(1.0, ray_reading_sd(p, y));
         chi2 += e * e;
         ++dof;
       }
@@ -256,36 +367,42 @@ IrRayFit fit_ray_model(const std::vector<SweepReading>& sweep, const IrRayFitOpt
           surface_order.push_back(kv.first);
         }
       const double scale = std::max(1.0, dof > 0 ? chi2 / double(dof) : 1.0);
-      if (!block_standard_errors(problem, mean_blocks, scale, mean_se))
-        throw InputError::in_file(origin, "the ray model's parameters are not determined by this sweep");
+      mean_se = block_standard_errors(problem, mean_blocks, scale);
     }
 
-    // 2. Noise model of each sensor from the within-cell spread.
+    // 2. Noise model of each sensor from the within-cell spread; the residual scales follow
+    //    the estimate over a few rounds.
     for (int i = 0; i < kIrSensorCount; ++i) {
-      ceres::Problem noise;
-      int used = 0;
-      for (const SweepCell* c : by_sensor[i].cells) {
-        if (c->readings.size() < 3 || c->clamped_count() > 0) continue;
-        const CellNoiseResidual f{std::max(0.0, c->mean() - x[i][kOffset]), c->sd(),
-                                  double(c->readings.size() - 1)};
-        noise.AddResidualBlock(new ceres::AutoDiffCostFunction<CellNoiseResidual, 1, 2>(
-                                   new CellNoiseResidual(f)),
-                               new ceres::HuberLoss(o.robust_scale), q[i].data());
-        ++used;
-      }
-      if (used < 4)
-        throw InputError::in_file(origin, "too few unsaturated repeated readings to fit the noise of sensor " +
-                                              std::to_string(i));
-      noise.SetParameterLowerBound(q[i].data(), 0, 1e-3);
-      noise.SetParameterUpperBound(q[i].data(), 0, 1000.0);
-      noise.SetParameterLowerBound(q[i].data(), 1, 0.0);
-      noise.SetParameterUpperBound(q[i].data(), 1, 1.0);
-      ceres::Solver::Summary ns;
-      ceres::Solve(solver_options(o.max_iterations), &noise, &ns);
-      if (!solved(ns)) throw InputError::in_file(origin, "the noise model fit failed: " + ns.message);
-      if (pass == passes - 1) {
-        std::vector<std::vector<double>> se;
-        if (block_standard_errors(noise, {{q[i].data(), 2}}, 1.0, se)) {
+      for (int round = 0; round < 3; ++round) {
+        const std::array<double, 2> previous = q[i];
+        ceres::Problem noise;
+        int used = 0;
+        for (const SweepCell* c : by_sensor[i].cells) {
+          if (c->readings.size() < 3 || c->clamped_count() > 0) continue;
+          const double signal = std::max(0.0, c->mean() - x[i][kOffset]);
+          const double sigma = std::max(0.5, previous[0] + previous[1] * signal);
+          const double n = double(c->readings.size());
+          const CellNoiseResidual f{signal, c->sd(), c4(c->readings.size()),
+                                    std::sqrt(2.0 * (n - 1.0)) / sigma};
+          noise.AddResidualBlock(
+              new ceres::AutoDiffCostFunction<CellNoiseResidual, 1, 2>(new CellNoiseResidual(f)),
+              new ceres::HuberLoss(o.robust_scale), q[i].data());
+          ++used;
+        }
+        if (used < 4)
+          throw InputError::in_file(origin, "too few points to fit the noise of sensor " +
+                                                std::to_string(i) + ": " + std::to_string(used) +
+                                                " unsaturated cells of 3 or more readings");
+        noise.SetParameterLowerBound(q[i].data(), 0, 1e-3);
+        noise.SetParameterUpperBound(q[i].data(), 0, 1000.0);
+        noise.SetParameterLowerBound(q[i].data(), 1, 0.0);
+        noise.SetParameterUpperBound(q[i].data(), 1, 1.0);
+        ceres::Solver::Summary ns;
+        ceres::Solve(solver_options(o.max_iterations), &noise, &ns);
+        if (!solved(ns))
+          throw InputError::in_file(origin, "the noise model fit failed: " + ns.message);
+        if (pass == passes - 1 && round == 2) {
+          const auto se = block_standard_errors(noise, {{q[i].data(), 2}}, 1.0);
           fit.standard_error[i].noise_floor_counts = se[0][0];
           fit.standard_error[i].noise_fraction = se[0][1];
         }
@@ -299,15 +416,7 @@ IrRayFit fit_ray_model(const std::vector<SweepReading>& sweep, const IrRayFitOpt
   }
 
   for (int i = 0; i < kIrSensorCount; ++i) {
-    IrRayParameters& se = fit.standard_error[i];
-    const std::vector<double>& s = mean_se[std::size_t(i)];
-    se.gain_counts = s[kGain];
-    se.offset_counts = s[kOffset];
-    se.falloff_distance_m = s[kKnee];
-    se.falloff_exponent = s[kFalloff];
-    se.angle_exponent = s[kAngle];
-    se.beam_sd_rad = s[kBeam];
-    se.mounting_error_rad = s[kMounting];
+    set_standard_errors(fit.standard_error[i], fit.model.sensors[i], mean_se[std::size_t(i)]);
   }
   fit.model.reflectance = rho;
   fit.reflectance_standard_error[o.reference_surface] = 0.0;

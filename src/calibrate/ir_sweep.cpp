@@ -55,7 +55,9 @@ struct Moments {
   double n = 0, sum = 0, sum_sq = 0;
   void add(double x) { n += 1, sum += x, sum_sq += x * x; }
   double mean() const { return sum / n; }
-  double variance() const { return n > 1 ? std::max(0.0, (sum_sq - sum * sum / n) / (n - 1)) : 0.0; }
+  double variance() const {
+    return n > 1 ? std::max(0.0, (sum_sq - sum * sum / n) / (n - 1)) : 0.0;
+  }
 };
 
 // Distances in whole micrometres, so that equal sweep distances compare equal.
@@ -92,8 +94,9 @@ IrLookupModel fit_lookup_model(const std::vector<SweepReading>& sweep, const std
                                             " has face-on readings on '" + surface +
                                             "' at fewer than 2 distances");
     if (cells.size() != all.size())
-      throw InputError::in_file(origin, "sensor " + std::to_string(i) +
-                                            " was not measured at the same distances as the others");
+      throw InputError::in_file(
+          origin,
+          "sensor " + std::to_string(i) + " was not measured at the same distances as the others");
     model.sensors[i] = table_from(pooled ? all : cells, origin);
   }
   return model;

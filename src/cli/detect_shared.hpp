@@ -14,20 +14,20 @@ namespace foresight::cli {
 
 /// The detector's flags as typed on the command line.
 struct DetectorFlags {
-  std::string body;  ///< rigid body of a Motive export ("" for a pose CSV)
+  std::string body = "epuck";  ///< rigid body of a Motive export (ignored for a pose CSV)
   std::string up = "y";
-  double period_s = 10.0;
-  int samples = 100;
-  int smooth_windows = 3;
-  std::string score = "smoothed";
+  double period_s = DetectorSettings{}.period_s;
+  int samples = DetectorSettings{}.samples;
+  int smooth_windows = DetectorSettings{}.smooth_windows;
+  std::string score = to_string(DetectorSettings{}.score);
   std::optional<double> threshold;  ///< unset: default_threshold(score)
-  double max_gap_s = 0.2;
-  double position_noise_m = 1e-3;
+  double max_gap_s = DetectorSettings{}.max_gap_s;
+  double position_noise_m = DetectorSettings{}.position_noise_m;
 };
 
 /// Adds --body, --up, --max-gap, --position-noise and --samples to `cmd`.
 void add_tracking_flags(CLI::App& cmd, DetectorFlags& flags);
-/// Adds --period, --smooth, --score and --threshold to `cmd`.
+/// Adds --smooth, --score and --threshold to `cmd` (each verb adds its own --period).
 void add_window_flags(CLI::App& cmd, DetectorFlags& flags);
 
 /// The detector settings of `flags` with the seed and threads of the common options.
@@ -46,12 +46,18 @@ nlohmann::json pose_json(const Pose2& p);
 /// endpoints as `endpoints_m` [[x, y]...].
 nlohmann::json window_json(const DetectionWindow& w, bool endpoints);
 
+/// What every figure needs besides its data: the arena radius, and the thresholds of the
+/// decision circle (a distance, metres) and ellipse (a Mahalanobis distance).
+nlohmann::json figure_context(double arena_radius_m, double circle_threshold_m,
+                              double ellipse_threshold);
+
 /// Throws InputError unless figures can be drawn into `dir`: the directory exists and is
 /// writable, and python3 with matplotlib runs. Called before long work starts.
 void require_figures_possible(const std::string& dir);
 
 /// Draws the figures of `kind` (detect, repeats, roc) from `data` into `dir` as PNG and SVG,
-/// with the data itself saved as DIR/KIND_data.json (so `foresight figures` can redraw it).
+/// with the data itself saved as DIR/KIND_data.json, its `figure_kind` set to `kind` (so
+/// `foresight figures` can redraw it).
 /// Everything is drawn in a temporary directory first and moved into `dir` only when the
 /// script succeeded; throws InputError (nothing written) when it fails. Returns the files
 /// written.

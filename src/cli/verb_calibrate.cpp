@@ -2,67 +2,239 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <memory>
 
 #include "cli/verbs.hpp"
+#include "foresight/arena.hpp"
 #include "foresight/atomic_file.hpp"
 #include "foresight/calibration.hpp"
 #include "foresight/error.hpp"
+#include "foresight/fidelity.hpp"
+#include "foresight/ir_evaluation.hpp"
+#include "foresight/ir_ray_fit.hpp"
 #include "foresight/ir_sweep.hpp"
+#include "foresight/motion_fit.hpp"
+#include "foresight/onboard_log.hpp"
+#include "foresight/robot_model.hpp"
+#include "foresight/tracked_pose.hpp"
 
 namespace foresight::cli {
 namespace {
+
+/// The calibration whose other sections a fit keeps: the shipped one by default, a file, or
+/// `none` (the published motor facts and nothing fitted).
+Calibration base_calibration(const std::string& base) {
+  if (base == "none") return Calibration{};
+  return load_calibration(base.empty() ? shipped_path("calibration/epuck.yaml") : base);
+}
+
+/// The command lines that produced `c` once the current one has refitted some of it: the base's
+/// own chain, then this command (so a file states every step that regenerates it).
+std::string produced_by(const Calibration& base) {
+  return base.produced_by.empty() ? command_line() : base.produced_by + " && " + command_line();
+}
 
 struct CalibrateIrOptions {
   std::string sweep;
   std::string surface = "arena_wall";
   bool pooled = false;
-  std::string base;  ///< calibration whose other sections are kept (default: shipped)
+  std::string model = "both";  ///< lookup, ray or both
+  int rays = 0;                ///< 0: the raycast preset's
+  bool cross_validate = false;
+  std::string base;
   std::string out_yaml;
   bool json = false;
 };
 
-/// RMS (counts) of the face-on readings on `surface` about the lookup model's table.
-double lookup_residual_rms(const IrLookupModel& model, const std::vector<SweepReading>& sweep) {
-  double sum_sq = 0.0;
-  long n = 0;
-  for (const SweepReading& r : sweep) {
-    if (r.surface != model.surface || r.angle_rad != 0.0) continue;
-    const double e = r.reading - model.sensors[r.sensor].reading_at(r.distance_m);
-    sum_sq += e * e;
-    ++n;
+nlohmann::json ray_parameters_json(const IrRayParameters& p) {
+  return {{"gain_counts", p.gain_counts},
+          {"offset_counts", p.offset_counts},
+          {"falloff_distance_m", p.falloff_distance_m},
+          {"falloff_exponent", p.falloff_exponent},
+          {"falloff_shape", p.falloff_shape},
+          {"angle_exponent", p.angle_exponent},
+          {"angle_knee_exponent", p.angle_knee_exponent},
+          {"beam_sd_rad", p.beam_sd_rad},
+          {"mounting_error_rad", p.mounting_error_rad},
+          {"noise_floor_counts", p.noise_floor_counts},
+          {"noise_fraction", p.noise_fraction}};
+}
+
+/// Fit on one half, evaluate on the other, both ways round.
+nlohmann::json cross_validation_json(const std::vector<SweepReading>& sweep,
+                                     const IrRayFitOptions& fo, const std::string& origin) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& [name, split] :
+       {std::pair{"repeats", SweepSplit::repeats}, std::pair{"cells", SweepSplit::cells}}) {
+    nlohmann::json folds = nlohmann::json::array();
+    for (int half = 0; half < 2; ++half) {
+      const IrRayFit f = fit_ray_model(split_sweep(sweep, split, half), fo, origin);
+      const IrEvaluation ev =
+          evaluate_ray_model(f.model, fo.rays_per_sensor, split_sweep(sweep, split, 1 - half));
+      folds.push_back({{"fit_half", half},
+                       {"rms_counts", ev.rms_counts},
+                       {"noise_floor_counts", ev.noise_floor_counts},
+                       {"ratio_to_noise_floor", ev.rms_counts / ev.noise_floor_counts}});
+    }
+    out[name] = folds;
   }
-  return n > 0 ? std::sqrt(sum_sq / double(n)) : 0.0;
+  return out;
 }
 
 void run_ir(const CalibrateIrOptions& o) {
   require_writable(o.out_yaml);
+  if (o.model != "lookup" && o.model != "ray" && o.model != "both")
+    throw InputError("--model: expected lookup, ray or both, got '" + o.model + "'");
   const std::vector<SweepReading> sweep = read_sweep(o.sweep);
-  Calibration c;  // "none": start from the published motor facts and nothing fitted
-  if (o.base != "none")
-    c = load_calibration(o.base.empty() ? shipped_path("calibration/epuck.yaml") : o.base);
-  c.ir_lookup = fit_lookup_model(sweep, o.surface, o.pooled, o.sweep);
-  c.produced_by = command_line();
-  const double rms = lookup_residual_rms(c.ir_lookup, sweep);
-  write_file_atomically(o.out_yaml, format_calibration_yaml(c));
-  if (o.json) {
+  Calibration c = base_calibration(o.base);
+  nlohmann::json parameters = nlohmann::json::object();
+  nlohmann::json out;
+  double residual_rms = 0.0;
+  if (o.model != "ray") {
+    c.ir_lookup = fit_lookup_model(sweep, o.surface, o.pooled, o.sweep);
     nlohmann::json tables = nlohmann::json::array();
     for (const IrLookupTable& t : c.ir_lookup.sensors)
       tables.push_back({{"distance_m", t.distance_m()},
                         {"reading", t.reading()},
                         {"noise_amplitude", t.noise_amplitude()}});
-    print_json({{"model", "lookup"},
-                {"sweep", o.sweep},
-                {"surface", o.surface},
-                {"pooled", o.pooled},
-                {"parameters", {{"ir_lookup", tables}}},
-                {"residual_rms", rms},
-                {"out", o.out_yaml}});
+    parameters["ir_lookup"] = {{"surface", o.surface}, {"pooled", o.pooled}, {"sensors", tables}};
+    // The tables on the readings they were fitted to (face-on, their surface).
+    std::vector<SweepReading> face_on;
+    for (const SweepReading& r : sweep)
+      if (r.surface == o.surface && r.angle_rad == 0.0) face_on.push_back(r);
+    const IrEvaluation ev = evaluate_lookup_model(c.ir_lookup, face_on);
+    out["lookup_residual_rms_counts"] = ev.rms_counts;
+    residual_rms = ev.rms_counts;
+  }
+  std::string summary;
+  if (o.model != "lookup") {
+    IrRayFitOptions fo;
+    fo.rays_per_sensor = o.rays > 0 ? o.rays : fidelity_preset("raycast").rays_per_sensor;
+    if (c.has_ir_ray) fo.max_range_m = c.ir_ray.max_range_m;
+    const IrRayFit f = fit_ray_model(sweep, fo, o.sweep);
+    c.ir_ray = f.model;
+    c.has_ir_ray = true;
+    nlohmann::json sensors = nlohmann::json::array(), errors = nlohmann::json::array();
+    for (int i = 0; i < kIrSensorCount; ++i) {
+      sensors.push_back(ray_parameters_json(f.model.sensors[i]));
+      errors.push_back(ray_parameters_json(f.standard_error[i]));
+    }
+    parameters["ir_ray"] = {{"rays_per_sensor", fo.rays_per_sensor},
+                            {"max_range_m", f.model.max_range_m},
+                            {"reflectance", f.model.reflectance},
+                            {"reflectance_standard_error", f.reflectance_standard_error},
+                            {"sensors", sensors},
+                            {"standard_errors", errors}};
+    out["ray_residual_rms_counts"] = f.residual_rms_counts;
+    out["ray_per_sensor_rms_counts"] = f.per_sensor_rms_counts;
+    out["noise_floor_counts"] = f.noise_floor_counts;
+    out["reduced_chi2"] = f.reduced_chi2;
+    out["converged"] = f.converged;
+    residual_rms = f.residual_rms_counts;
+    if (o.cross_validate) out["cross_validation"] = cross_validation_json(sweep, fo, o.sweep);
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "ray model (%d rays): residual RMS %.2f counts, noise floor %.2f",
+                  fo.rays_per_sensor, f.residual_rms_counts, f.noise_floor_counts);
+    summary = line;
+  }
+  c.produced_by = produced_by(c);
+  write_file_atomically(o.out_yaml, format_calibration_yaml(c));
+  if (o.json) {
+    out["model"] = o.model;
+    out["sweep"] = o.sweep;
+    out["parameters"] = parameters;
+    out["residual_rms"] = residual_rms;
+    out["out"] = o.out_yaml;
+    print_json(out);
   } else {
-    std::printf("IR lookup tables (%s, %s) from %s: residual RMS %.2f counts; wrote %s\n",
-                o.surface.c_str(), o.pooled ? "pooled" : "per sensor", o.sweep.c_str(), rms,
-                o.out_yaml.c_str());
+    std::printf("IR calibration from %s: %s%s%s; wrote %s\n", o.sweep.c_str(),
+                o.model != "ray" ? "lookup tables fitted" : "", o.model == "both" ? "; " : "",
+                summary.c_str(), o.out_yaml.c_str());
   }
 }
+
+struct CalibrateMotionOptions {
+  std::vector<std::string> tracking;
+  std::vector<std::string> onboard;
+  std::string body = "epuck";
+  std::string up = "y";
+  std::string robot_urdf;
+  std::string arena_urdf;
+  std::string base;
+  std::string out_yaml;
+  bool json = false;
+};
+
+void run_motion(const CalibrateMotionOptions& o) {
+  require_writable(o.out_yaml);
+  if (o.tracking.size() != o.onboard.size())
+    throw InputError("--tracking and --onboard must name the same number of files (" +
+                     std::to_string(o.tracking.size()) + " and " +
+                     std::to_string(o.onboard.size()) + "), paired in order");
+  const UpAxis up = parse_up_axis(o.up);
+  std::vector<MotionRun> runs;
+  for (std::size_t i = 0; i < o.tracking.size(); ++i) {
+    MotionRun run{load_robot_track(o.tracking[i], o.body, up, TrackingCalibration{}),
+                  read_onboard_log(o.onboard[i])};
+    check_matching_logs(run.pivot_track, run.log);
+    runs.push_back(std::move(run));
+  }
+  const RobotModel robot =
+      load_robot(o.robot_urdf.empty() ? shipped_path("models/epuck/epuck.urdf") : o.robot_urdf);
+  const Arena arena =
+      load_arena(o.arena_urdf.empty() ? shipped_path("models/arena/arena.urdf") : o.arena_urdf);
+  Calibration c = base_calibration(o.base);
+  const std::string origin = o.tracking.front();
+  const MotionFit f = fit_motion(runs, robot, c.motor, arena.radius_m - robot.body_radius_m,
+                                 MotionFitOptions{}, origin);
+  c.wheels = f.wheels;
+  c.motor.lag_time_constant_s = f.lag_time_constant_s;
+  c.motor.wheel_speed_noise_steps_s = f.wheel_speed_noise_steps_s;
+  c.tracking = f.pivot;
+  c.produced_by = produced_by(c);
+  write_file_atomically(o.out_yaml, format_calibration_yaml(c));
+  if (o.json) {
+    nlohmann::json parameters{{"left_wheel_radius_m", f.wheels.left_wheel_radius_m},
+                              {"right_wheel_radius_m", f.wheels.right_wheel_radius_m},
+                              {"wheel_separation_m", f.wheels.wheel_separation_m},
+                              {"lag_time_constant_s", f.lag_time_constant_s},
+                              {"pivot_x_m", f.pivot.pivot_x_m},
+                              {"pivot_y_m", f.pivot.pivot_y_m},
+                              {"wheel_speed_noise_steps_s", f.wheel_speed_noise_steps_s}};
+    nlohmann::json errors{{"left_wheel_radius_m", f.wheels_se.left_wheel_radius_m},
+                          {"right_wheel_radius_m", f.wheels_se.right_wheel_radius_m},
+                          {"wheel_separation_m", f.wheels_se.wheel_separation_m},
+                          {"lag_time_constant_s", f.lag_time_constant_se_s},
+                          {"pivot_x_m", f.pivot_se.pivot_x_m},
+                          {"pivot_y_m", f.pivot_se.pivot_y_m},
+                          {"wheel_speed_noise_steps_s", f.wheel_speed_noise_se_steps_s}};
+    print_json({{"model", "motion"},
+                {"runs", o.tracking.size()},
+                {"parameters", parameters},
+                {"standard_errors", errors},
+                {"residual_rms", f.residual_rms_position_m},
+                {"residual_rms_position_m", f.residual_rms_position_m},
+                {"residual_rms_heading_rad", f.residual_rms_heading_rad},
+                {"tracking_heading_sd_rad", f.tracking_heading_sd_rad},
+                {"segments", f.segments},
+                {"noise_windows", f.noise_windows},
+                {"converged", f.converged},
+                {"out", o.out_yaml}});
+  } else {
+    std::printf(
+        "motion calibration from %zu runs (%d segments): wheel radii %.5f / %.5f m, "
+        "separation %.5f m, lag %.4f s, pivot (%.4f, %.4f) m, wheel noise %.1f steps/s; "
+        "residual RMS %.4f m, %.4f rad; wrote %s\n",
+        o.tracking.size(), f.segments, f.wheels.left_wheel_radius_m, f.wheels.right_wheel_radius_m,
+        f.wheels.wheel_separation_m, f.lag_time_constant_s, f.pivot.pivot_x_m, f.pivot.pivot_y_m,
+        f.wheel_speed_noise_steps_s, f.residual_rms_position_m, f.residual_rms_heading_rad,
+        o.out_yaml.c_str());
+  }
+}
+
+const char* const kBaseHelp =
+    "calibration whose other sections are kept (default: the shipped one; none: no other fits)";
 
 void add_calibrate_verb(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("calibrate", "fit sensor or motion models to recorded data");
@@ -70,16 +242,45 @@ void add_calibrate_verb(CLI::App& app) {
 
   auto ir = std::make_shared<CalibrateIrOptions>();
   CLI::App* ir_cmd = cmd->add_subcommand("ir", "IR sensor models from a sweep file");
-  ir_cmd->add_option("--sweep", ir->sweep, "sweep CSV (sensor,distance_mm,angle_deg,surface,reading)")
+  ir_cmd
+      ->add_option("--sweep", ir->sweep, "sweep CSV (sensor,distance_mm,angle_deg,surface,reading)")
       ->required();
   ir_cmd->add_option("--surface", ir->surface, "surface the lookup table is measured on")
       ->capture_default_str();
-  ir_cmd->add_flag("--pooled", ir->pooled, "one table for all sensors instead of one per sensor");
-  ir_cmd->add_option("--calibration", ir->base,
-                     "calibration whose other sections are kept (default: the shipped one; none: no other fits)");
+  ir_cmd->add_flag("--pooled", ir->pooled,
+                   "one lookup table for all sensors instead of one per sensor");
+  ir_cmd->add_option("--model", ir->model, "which model to fit: lookup, ray or both")
+      ->capture_default_str();
+  ir_cmd
+      ->add_option("--rays", ir->rays,
+                   "rays per sensor of the ray model (default: the raycast preset's)")
+      ->check(CLI::Range(1, 64));
+  ir_cmd->add_flag(
+      "--cross-validate", ir->cross_validate,
+      "also fit each half of the sweep (by repeats, by cells) and score it on the other");
+  ir_cmd->add_option("--calibration", ir->base, kBaseHelp);
   ir_cmd->add_option("--out", ir->out_yaml, "calibration YAML to write")->required();
   ir_cmd->add_flag("--json", ir->json, "print one JSON object on stdout");
   ir_cmd->callback([ir] { run_ir(*ir); });
+
+  auto mo = std::make_shared<CalibrateMotionOptions>();
+  CLI::App* mo_cmd = cmd->add_subcommand(
+      "motion", "wheel geometry, motor lag and noise, tracked pivot from tracked runs");
+  mo_cmd->add_option("--tracking", mo->tracking, "tracking exports (Motive CSV or pose CSV)")
+      ->required();
+  mo_cmd
+      ->add_option("--onboard", mo->onboard, "the robot's logs of the same runs, in the same order")
+      ->required();
+  mo_cmd->add_option("--body", mo->body, "rigid body of the robot in the exports")
+      ->capture_default_str();
+  mo_cmd->add_option("--up", mo->up, "Motive's up axis: y or z")->capture_default_str();
+  mo_cmd->add_option("--robot", mo->robot_urdf,
+                     "robot URDF (nominal geometry; default: the shipped e-puck)");
+  mo_cmd->add_option("--arena", mo->arena_urdf, "arena URDF (default: the shipped 800 mm arena)");
+  mo_cmd->add_option("--calibration", mo->base, kBaseHelp);
+  mo_cmd->add_option("--out", mo->out_yaml, "calibration YAML to write")->required();
+  mo_cmd->add_flag("--json", mo->json, "print one JSON object on stdout");
+  mo_cmd->callback([mo] { run_motion(*mo); });
 }
 
 const bool registered = register_verb(70, add_calibrate_verb);

@@ -97,9 +97,10 @@ void validate(const DetectorSettings& s) {
   if (!(s.period_s > 0.0 && s.period_s <= 3600.0))
     throw InputError("--period: must be in (0, 3600] s, got " + text(s.period_s));
   const double steps = s.period_s / kControlPeriodS;
-  if (std::llround(steps) < 1 || std::abs(steps - double(std::llround(steps))) > 1e-6)
+  if (std::llround(steps) < 1 || std::abs(steps - double(std::llround(steps))) > 1e-6) {
     throw InputError("--period: must be a whole number of 10 ms control steps, got " +
                      text(s.period_s) + " s");
+  }
   if (s.samples < 1 || s.samples > 1000000) throw InputError("--samples: must be in [1, 1000000]");
   if (s.smooth_windows < 1 || s.smooth_windows > 1000)
     throw InputError("--smooth: must be in [1, 1000] windows");
@@ -170,7 +171,8 @@ void rescore(DetectionRun& run, int smooth_windows, DetectionScore score, double
 DetectionRun detect(const Simulator& simulator, const RobotTrack& track,
                     const DetectorSettings& settings) {
   validate(settings);
-  if (track.size() < 2) throw InputError::in_file(track.source, "the run holds fewer than two frames");
+  if (track.size() < 2)
+    throw InputError::in_file(track.source, "the run holds fewer than two frames");
   const double start = settings.start_s ? *settings.start_s : track.t_s.front();
   const double end = track.t_s.back();
   if (start + settings.period_s > end + kEndTolerance_s) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "foresight/error.hpp"
+#include "track/file_checks.hpp"
 
 namespace foresight {
 namespace {
@@ -29,6 +30,15 @@ bool looks_like_pose_csv(const std::string& path) {
   char head[4] = {};
   in.read(head, sizeof head);
   return in.gcount() == 4 && std::string(head, 4) == "t_s,";
+}
+
+/// Number of lines of `path` (a last line without its line break counts).
+long line_count(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  long lines = 0;
+  char previous = '\n';
+  for (char c; in.get(c); previous = c) lines += c == '\n' ? 1 : 0;
+  return previous == '\n' ? lines : lines + 1;
 }
 
 std::string body_names(const MotiveTake& take) {
@@ -80,13 +90,16 @@ RobotTrack load_robot_track(const std::string& path, const std::string& body, Up
   std::string what;
   if (looks_like_pose_csv(path)) {
     track = robot_track(read_pose_csv(path), pivot, path);
+    // The pose CSV reader accepts a last row without its line break; a run cut short is not
+    // accepted here, as for Motive exports.
+    track::require_final_line_break(path, line_count(path));
     what = "the file";
   } else {
     const MotiveTake take = read_motive_csv(path);
     if (body.empty()) {
-      throw InputError::at_line(path, take.name_row_line,
-                                "--body NAME is needed to choose a rigid body (bodies: " +
-                                    body_names(take) + ")");
+      throw InputError::at_line(
+          path, take.name_row_line,
+          "--body NAME is needed to choose a rigid body (bodies: " + body_names(take) + ")");
     }
     track = robot_track(to_floor_track(find_body(take, body), up), pivot, path);
     what = "body '" + body + "'";

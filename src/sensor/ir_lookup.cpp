@@ -29,6 +29,15 @@ IrLookupTable::IrLookupTable(std::vector<double> distance_m, std::vector<double>
   for (std::size_t k = 0; k < distance_m_.size(); ++k)
     uniform = uniform && std::abs(distance_m_[k] - (distance_m_.front() + double(k) * step)) <= 1e-12;
   uniform_step_m_ = uniform ? step : 0.0;
+  inverse_step_per_m_ = uniform ? 1.0 / step : 0.0;
+}
+
+void IrLookupTable::sample_between(double d_m, double& reading, double& noise_amplitude) const {
+  const std::size_t k = static_cast<std::size_t>(
+      std::upper_bound(distance_m_.begin(), distance_m_.end(), d_m) - distance_m_.begin()) - 1;
+  const double f = (d_m - distance_m_[k]) / (distance_m_[k + 1] - distance_m_[k]);
+  reading = reading_[k] + f * (reading_[k + 1] - reading_[k]);
+  noise_amplitude = noise_[k] + f * (noise_[k + 1] - noise_[k]);
 }
 
 double IrLookupTable::interpolate(const std::vector<double>& values, double d_m) const {

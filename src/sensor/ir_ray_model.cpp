@@ -6,6 +6,7 @@
 #include "foresight/error.hpp"
 #include "foresight/ir_lookup.hpp"
 #include "foresight/rng.hpp"
+#include "sensor/ir_ray_equation.hpp"
 
 namespace foresight {
 
@@ -22,7 +23,10 @@ void IrRayModel::validate(const std::string& origin) const {
     require(p.falloff_distance_m > 0 && p.falloff_distance_m <= 1.0, i,
             "falloff_distance_m must be in (0, 1]");
     require(p.falloff_exponent >= 0 && p.falloff_exponent <= 20, i, "falloff_exponent must be in [0, 20]");
+    require(p.falloff_shape >= 0.05 && p.falloff_shape <= 10, i, "falloff_shape must be in [0.05, 10]");
     require(p.angle_exponent >= 0 && p.angle_exponent <= 20, i, "angle_exponent must be in [0, 20]");
+    require(p.angle_knee_exponent >= 0 && p.angle_knee_exponent <= 20, i,
+            "angle_knee_exponent must be in [0, 20]");
     require(p.beam_sd_rad >= 0 && p.beam_sd_rad <= 1.0, i, "beam_sd_rad must be in [0, 1]");
     require(std::abs(p.mounting_error_rad) <= 0.5, i, "mounting_error_rad must be within +-0.5");
     require(p.noise_floor_counts >= 0 && p.noise_floor_counts <= 1000, i,
@@ -63,9 +67,10 @@ double mean_ray_reading(const IrRayParameters& p, const RayFan& fan, const RayHi
   for (std::size_t j = 0; j < fan.weight.size(); ++j) {
     const RayHit& h = hits[j];
     if (!h.hit) continue;
-    const double angle = p.angle_exponent == 0.0 ? 1.0 : std::pow(std::max(0.0, h.cos_incidence), p.angle_exponent);
-    signal += fan.weight[j] * h.reflectance * angle *
-              std::pow(1.0 + h.distance_m / p.falloff_distance_m, -p.falloff_exponent);
+    signal += fan.weight[j] * h.reflectance *
+              ir_ray::signal(h.distance_m, h.cos_incidence, p.falloff_distance_m,
+                             p.falloff_exponent, p.falloff_shape, p.angle_exponent,
+                             p.angle_knee_exponent);
   }
   return p.offset_counts + p.gain_counts * signal;
 }

@@ -2,40 +2,207 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
-#include <cstdio>
+#include <cmath>
 
+#include "foresight/error.hpp"
 #include "foresight/fidelity.hpp"
 #include "foresight/ir_evaluation.hpp"
+#include "foresight/rng.hpp"
+#include "foresight/sweep_geometry.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {
 namespace {
 
-TEST(IrRayFit, Explore) {
+constexpr double kDeg = M_PI / 180.0;
+
+int preset_rays() { return fidelity_preset("raycast").rays_per_sensor; }
+
+// Where a ray from the origin at angle theta meets the line through (d, 0) with normal angle a,
+// by solving the 2x2 system origin + t u = (d, 0) + s v, v the sheet's direction.
+double ray_line_distance(double theta, double d, double a) {
+  const double ux = std::cos(theta), uy = std::sin(theta);
+  const double vx = -std::sin(a), vy = std::cos(a);
+  const double det = ux * (-vy) - uy * (-vx);
+  return (d * (-vy) - 0.0 * (-vx)) / det;
+}
+
+TEST(SweepGeometry, FlatSheetHitsAgreeWithALineIntersection) {
+  IrRayParameters p;
+  p.beam_sd_rad = 0.2;
+  p.mounting_error_rad = 0.05;
+  const RayFan fan = make_ray_fan(p, 7);
+  for (double a_deg : {-60.0, -15.0, 0.0, 30.0, 60.0}) {
+    const double a = a_deg * kDeg;
+    const std::vector<RayHit> hits = flat_sheet_hits(p, fan, 0.02, a, 0.4, 0.12);
+    ASSERT_EQ(hits.size(), fan.angle_rad.size());
+    for (std::size_t j = 0; j < hits.size(); ++j) {
+      const double t = ray_line_distance(fan.angle_rad[j], 0.02, a);
+      const bool expect_hit = std::cos(fan.angle_rad[j] - a) > 0.0 && t <= 0.12;
+      ASSERT_EQ(hits[j].hit, expect_hit) << a_deg << " " << j;
+      if (!expect_hit) continue;
+      EXPECT_NEAR(hits[j].distance_m, t, 1e-12);
+      EXPECT_NEAR(hits[j].cos_incidence, std::cos(fan.angle_rad[j] - a), 1e-12);
+      EXPECT_EQ(hits[j].reflectance, 0.4);
+    }
+  }
+  // A ray along the sheet's normal meets it at the perpendicular distance, face-on.
+  RayFan one{{30 * kDeg}, {1.0}};
+  auto h = flat_sheet_hits(one, 0.02, 30 * kDeg, 1.0, 0.12);
+  EXPECT_NEAR(h[0].distance_m, 0.02 * std::cos(30 * kDeg), 1e-12);
+  EXPECT_NEAR(h[0].cos_incidence, 1.0, 1e-12);
+  // Parallel to the sheet or pointing away: no hit; beyond the range: no hit.
+  one.angle_rad = {-60 * kDeg};
+  EXPECT_FALSE(flat_sheet_hits(one, 0.02, 30 * kDeg, 1.0, 0.12)[0].hit);
+  one.angle_rad = {0.0};
+  EXPECT_FALSE(flat_sheet_hits(one, 0.2, 0.0, 1.0, 0.12)[0].hit);
+  EXPECT_TRUE(flat_sheet_hits(one, 0.11, 0.0, 1.0, 0.12)[0].hit);
+}
+
+TEST(IrRayModel, ExpectedReadingIsTheMeanOfTheClampedNoisyReading) {
+  IrRayParameters p;
+  p.noise_floor_counts = 6.0;
+  p.noise_fraction = 0.03;
+  for (double mean : {60.0, 1500.0, 3950.0, 4095.0, 4300.0}) {
+    Rng rng(7, std::uint64_t(mean));
+    double sum = 0.0;
+    const int n = 40000;
+    for (int i = 0; i < n; ++i) sum += noisy_ray_reading(p, mean, true, rng);
+    const double se = ray_reading_sd(p, mean) / std::sqrt(double(n));
+    EXPECT_NEAR(sum / n, expected_ray_reading(p, mean), 4.0 * se + 0.05) << mean;
+  }
+  EXPECT_LT(expected_ray_reading(p, 4095.0), 4095.0 - 20.0);  // half the readings saturate
+  p.noise_floor_counts = p.noise_fraction = 0.0;
+  EXPECT_EQ(expected_ray_reading(p, 5000.0), 4095.0);
+}
+
+// A sweep of the recorded layout (40 distances, 9 angles, 2 surfaces, 10 readings) drawn from
+// the model itself with known parameters.
+std::vector<SweepReading> synthetic_sweep(const IrRayModel& truth, int rays, std::uint64_t seed) {
+  std::vector<SweepReading> sweep;
+  for (int i = 0; i < kIrSensorCount; ++i) {
+    const IrRayParameters& p = truth.sensors[i];
+    const RayFan fan = make_ray_fan(p, rays);
+    Rng rng(seed, std::uint64_t(i));
+    for (const auto& [surface, rho] : truth.reflectance)
+      for (int d_mm = 2; d_mm <= 80; d_mm += 2)
+        for (int a_deg = -60; a_deg <= 60; a_deg += 15) {
+          const double mean =
+              flat_sheet_mean_reading(p, fan, d_mm * 1e-3, a_deg * kDeg, rho, truth.max_range_m);
+          for (int k = 0; k < 10; ++k)
+            sweep.push_back(
+                {i, d_mm * 1e-3, a_deg * kDeg, surface, noisy_ray_reading(p, mean, true, rng)});
+        }
+  }
+  return sweep;
+}
+
+TEST(IrRayFit, RecoversTheParametersOfDataFromTheModelWithinTheirUncertainty) {
+  IrRayModel truth;
+  truth.reflectance = {{"arena_wall", 1.0}, {"grey_panel", 0.45}};
+  for (int i = 0; i < kIrSensorCount; ++i) {
+    IrRayParameters& p = truth.sensors[i];
+    p.gain_counts = 60000.0 + 8000.0 * i;
+    p.offset_counts = 50.0 + 2.0 * i;
+    p.falloff_distance_m = 0.012 + 0.0005 * i;
+    p.falloff_exponent = 3.6 + 0.05 * i;
+    p.falloff_shape = 0.5;
+    p.angle_exponent = 1.1;
+    p.angle_knee_exponent = 1.0 + 0.02 * i;
+    p.beam_sd_rad = 0.14;
+    p.mounting_error_rad = (i - 3.5) * 0.012;
+    p.noise_floor_counts = 6.0;
+    p.noise_fraction = 0.031;
+  }
+  IrRayFitOptions o;
+  o.rays_per_sensor = preset_rays();
+  const IrRayFit f = fit_ray_model(synthetic_sweep(truth, o.rays_per_sensor, 11), o, "synthetic");
+  EXPECT_TRUE(f.converged);
+  EXPECT_NEAR(f.reduced_chi2, 1.0, 0.15);
+  int within_2se = 0, total = 0;
+  const auto check = [&](double fitted, double true_value, double se, const std::string& what) {
+    EXPECT_GT(se, 0.0) << what;
+    EXPECT_LE(std::abs(fitted - true_value), 4.0 * se)
+        << what << ": " << fitted << " vs " << true_value << " +- " << se;
+    within_2se += std::abs(fitted - true_value) <= 2.0 * se;
+    ++total;
+  };
+  for (int i = 0; i < kIrSensorCount; ++i) {
+    const IrRayParameters& p = f.model.sensors[i];
+    const IrRayParameters& t = truth.sensors[i];
+    const IrRayParameters& s = f.standard_error[i];
+    const std::string n = "sensor " + std::to_string(i) + " ";
+    check(p.gain_counts, t.gain_counts, s.gain_counts, n + "gain");
+    check(p.offset_counts, t.offset_counts, s.offset_counts, n + "offset");
+    check(p.falloff_distance_m, t.falloff_distance_m, s.falloff_distance_m, n + "knee");
+    check(p.falloff_exponent, t.falloff_exponent, s.falloff_exponent, n + "exponent");
+    check(p.falloff_shape, t.falloff_shape, s.falloff_shape, n + "shape");
+    check(p.angle_exponent, t.angle_exponent, s.angle_exponent, n + "angle exponent");
+    check(p.angle_knee_exponent, t.angle_knee_exponent, s.angle_knee_exponent,
+          n + "knee angle exponent");
+    check(p.beam_sd_rad, t.beam_sd_rad, s.beam_sd_rad, n + "beam");
+    check(p.mounting_error_rad, t.mounting_error_rad, s.mounting_error_rad, n + "mounting");
+    check(p.noise_floor_counts, t.noise_floor_counts, s.noise_floor_counts, n + "noise floor");
+    check(p.noise_fraction, t.noise_fraction, s.noise_fraction, n + "noise fraction");
+  }
+  check(f.model.reflectance.at("grey_panel"), 0.45, f.reflectance_standard_error.at("grey_panel"),
+        "grey");
+  // Errors that are honest are not inflated either: most parameters lie within two of them.
+  EXPECT_GE(within_2se, int(0.85 * total)) << within_2se << " of " << total;
+}
+
+TEST(IrRayFit, CrossValidatesOnTheRecordedSweepNearItsNoiseFloor) {
   const auto sweep = read_sweep(test::repo_path("data/sample/ir_sweep.csv"));
   IrRayFitOptions o;
-  o.rays_per_sensor = fidelity_preset("raycast").rays_per_sensor;
-  const auto t0 = std::chrono::steady_clock::now();
-  const IrRayFit f = fit_ray_model(split_sweep(sweep, SweepSplit::repeats, 0), o, "sweep");
-  std::printf("time %.2f s converged %d chi2 %.3f rms %.2f floor %.2f\n",
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-              f.converged, f.reduced_chi2, f.residual_rms_counts, f.noise_floor_counts);
-  for (int i = 0; i < 8; ++i) {
-    const auto& p = f.model.sensors[i];
-    const auto& s = f.standard_error[i];
-    std::printf("s%d g %.0f(%.0f) off %.1f(%.1f) c %.4f(%.4f) p %.3f(%.3f) k %.3f(%.3f) s %.3f(%.3f) d %.3f(%.3f) nf %.2f(%.2f) fr %.4f(%.4f) rms %.1f\n",
-                i, p.gain_counts, s.gain_counts, p.offset_counts, s.offset_counts, p.falloff_distance_m, s.falloff_distance_m,
-                p.falloff_exponent, s.falloff_exponent, p.angle_exponent, s.angle_exponent, p.beam_sd_rad, s.beam_sd_rad,
-                p.mounting_error_rad, s.mounting_error_rad, p.noise_floor_counts, s.noise_floor_counts, p.noise_fraction, s.noise_fraction,
-                f.per_sensor_rms_counts[i]);
+  o.rays_per_sensor = preset_rays();
+  for (SweepSplit split : {SweepSplit::repeats, SweepSplit::cells}) {
+    const auto train = split_sweep(sweep, split, 0), test = split_sweep(sweep, split, 1);
+    ASSERT_EQ(train.size() + test.size(), sweep.size());
+    const IrRayFit f = fit_ray_model(train, o, "train");
+    const IrEvaluation ev = evaluate_ray_model(f.model, o.rays_per_sensor, test);
+    // The bar: within 1.25 times the RMS spread of repeated readings.
+    EXPECT_LE(ev.rms_counts, 1.25 * ev.noise_floor_counts)
+        << ev.rms_counts << " vs floor " << ev.noise_floor_counts;
+    for (int i = 0; i < kIrSensorCount; ++i)
+      EXPECT_LE(ev.per_sensor_rms_counts[i], 1.35 * ev.per_sensor_noise_floor_counts[i]) << i;
+    // The grey panel reflects less than the white wall; the sensors are mounted a little askew.
+    EXPECT_GT(f.model.reflectance.at("grey_panel"), 0.2);
+    EXPECT_LT(f.model.reflectance.at("grey_panel"), 0.8);
+    // The face-on lookup tables cannot follow the angle: the ray model is far better.
+    const IrEvaluation lookup =
+        evaluate_lookup_model(fit_lookup_model(train, "arena_wall", false, "train"), test);
+    EXPECT_GT(lookup.rms_counts, 3.0 * ev.rms_counts);
   }
-  for (auto& [k, v] : f.model.reflectance) std::printf("rho %s %.4f\n", k.c_str(), v);
-  const IrEvaluation ev = evaluate_ray_model(f.model, o.rays_per_sensor, split_sweep(sweep, SweepSplit::repeats, 1));
-  std::printf("CV repeats: rms %.2f floor %.2f ratio %.3f\n", ev.rms_counts, ev.noise_floor_counts, ev.rms_counts / ev.noise_floor_counts);
-  for (int i = 0; i < 8; ++i) std::printf("  s%d %.2f / %.2f\n", i, ev.per_sensor_rms_counts[i], ev.per_sensor_noise_floor_counts[i]);
-  for (auto& [a, v] : ev.per_angle_rms_counts) std::printf("  angle %ld %.2f\n", a, v);
-  for (auto& [a, v] : ev.per_surface_rms_counts) std::printf("  surf %s %.2f\n", a.c_str(), v);
+}
+
+TEST(IrRayFit, RefusesTooFewPoints) {
+  const auto sweep = read_sweep(test::repo_path("data/sample/ir_sweep.csv"));
+  std::vector<SweepReading> few;
+  for (const SweepReading& r : sweep)
+    if (r.sensor != 3 || (r.distance_m < 0.0065 && r.angle_rad == 0.0)) few.push_back(r);
+  try {
+    fit_ray_model(few, IrRayFitOptions{}, "few.csv");
+    FAIL() << "fitted sensor 3 from 3 cells";
+  } catch (const InputError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("few.csv: too few points to fit the ray model of sensor 3"),
+        std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(SweepSplit, HalvesArePartitions) {
+  const auto sweep = read_sweep(test::repo_path("data/sample/ir_sweep.csv"));
+  const auto cells = sweep_cells(sweep);
+  EXPECT_EQ(cells.size(), 5760u);
+  const auto half = sweep_cells(split_sweep(sweep, SweepSplit::repeats, 1));
+  EXPECT_EQ(half.size(), 5760u);
+  for (const auto& c : half) EXPECT_EQ(c.readings.size(), 5u);
+  const auto a = sweep_cells(split_sweep(sweep, SweepSplit::cells, 0));
+  const auto b = sweep_cells(split_sweep(sweep, SweepSplit::cells, 1));
+  EXPECT_EQ(a.size() + b.size(), 5760u);
+  EXPECT_EQ(a.size(), b.size());
+  EXPECT_NEAR(sweep_noise_floor(cells), 18.65, 0.5);
 }
 
 }  // namespace

@@ -1,0 +1,259 @@
+#include "cli/detect_shared.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+#include <vector>
+
+#include "foresight/atomic_file.hpp"
+#include "foresight/error.hpp"
+#include "foresight/scene.hpp"
+
+extern char** environ;
+
+namespace foresight::cli {
+namespace {
+
+constexpr const char* kPlotScript = "scripts/plot_figures.py";
+constexpr const char* kNeedMatplotlib =
+    "--figures: needs python3 with matplotlib (Debian package python3-matplotlib)";
+
+/// Runs `args` (args[0] looked up in PATH) with its stdout sent to our stderr (so that --json
+/// output stays clean), or to /dev/null when `quiet`. Returns the exit status, or -1 when the
+/// program could not be started.
+int run_program(const std::vector<std::string>& args, bool quiet) {
+  std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (quiet) {
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  } else {
+    posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
+  }
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) return -1;
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return -1;
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// The Python that draws: $FORESIGHT_PYTHON when set, else Debian's /usr/bin/python3 (where
+/// python3-matplotlib lives), else the first `python3` in PATH; the first of these that imports
+/// matplotlib. (A python3 earlier in PATH, e.g. from pyenv, may lack Debian's packages.) Throws
+/// InputError when none does.
+std::string plotting_python() {
+  static std::string chosen;
+  if (!chosen.empty()) return chosen;
+  std::vector<std::string> candidates;
+  if (const char* env = std::getenv("FORESIGHT_PYTHON"); env != nullptr && *env != '\0') {
+    candidates.push_back(env);
+  } else {
+    candidates = {"/usr/bin/python3", "python3"};
+  }
+  bool found = false;
+  for (const std::string& python : candidates) {
+    const int rc = run_program({python, "-c", "import matplotlib"}, true);
+    if (rc == 0) return chosen = python;
+    found = found || rc != -1;
+  }
+  throw InputError(std::string(kNeedMatplotlib) +
+                   (found ? ": matplotlib does not import" : ": python3 not found"));
+}
+
+std::string plot_script() {
+  std::string script = shipped_path(kPlotScript);
+  if (!std::filesystem::is_regular_file(script))
+    throw InputError::in_file(script, "--figures: the plotting script is missing");
+  return script;
+}
+
+std::string number_text(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+void add_tracking_flags(CLI::App& cmd, DetectorFlags& f) {
+  cmd.add_option("--body", f.body, "rigid body of a Motive export (ignored for a pose CSV)")
+      ->capture_default_str();
+  cmd.add_option("--up", f.up, "Motive's up axis: y (Motive default) or z")
+      ->check(CLI::IsMember({"y", "z"}))
+      ->capture_default_str();
+  cmd.add_option("--max-gap", f.max_gap_s, "longest tracking gap bridged by interpolation (s)")
+      ->capture_default_str();
+  cmd.add_option("--position-noise", f.position_noise_m,
+                 "tracking position noise sigma added to the predicted covariance of the "
+                 "Mahalanobis score (m)")
+      ->capture_default_str();
+  cmd.add_option("--samples", f.samples, "rollouts per prediction")->capture_default_str();
+}
+
+void add_window_flags(CLI::App& cmd, DetectorFlags& f) {
+  cmd.add_option("--smooth", f.smooth_windows, "windows in the moving average of the distance")
+      ->capture_default_str();
+  cmd.add_option("--score", f.score, "score the threshold applies to")
+      ->check(CLI::IsMember({"distance", "smoothed", "mahalanobis"}))
+      ->capture_default_str();
+  cmd.add_option("--threshold", f.threshold,
+                 "fault when the score is >= this (metres for distance and smoothed; default " +
+                     number_text(kDefaultDistanceThreshold_m) + " m for distance, " +
+                     number_text(kDefaultSmoothedThreshold_m) + " m for smoothed, " +
+                     number_text(kDefaultMahalanobisThreshold) + " for mahalanobis)");
+}
+
+DetectorSettings detector_settings(const DetectorFlags& f, std::uint64_t seed, int threads) {
+  DetectorSettings s;
+  s.period_s = f.period_s;
+  s.samples = f.samples;
+  s.smooth_windows = f.smooth_windows;
+  s.score = parse_detection_score(f.score, "--score");
+  s.threshold = f.threshold ? *f.threshold : default_threshold(s.score);
+  s.max_gap_s = f.max_gap_s;
+  s.position_noise_m = f.position_noise_m;
+  s.seed = seed;
+  s.threads = threads;
+  validate(s);
+  return s;
+}
+
+RobotTrack load_track(const std::string& path, const DetectorFlags& f,
+                      const TrackingCalibration& pivot) {
+  return load_robot_track(path, f.body, parse_up_axis(f.up), pivot);
+}
+
+nlohmann::json pose_json(const Pose2& p) { return {p.x_m, p.y_m, p.theta_rad}; }
+
+nlohmann::json window_json(const DetectionWindow& w, bool endpoints) {
+  nlohmann::json j{{"index", w.index},
+                   {"t0_s", w.t0_s},
+                   {"t1_s", w.t1_s},
+                   {"skipped", w.skipped},
+                   {"seed", w.seed},
+                   {"fault", w.fault},
+                   {"start", nullptr},
+                   {"predicted_mean_m", nullptr},
+                   {"predicted_cov_m2", nullptr},
+                   {"observed_m", nullptr},
+                   {"distance_m", nullptr},
+                   {"smoothed_m", nullptr},
+                   {"mahalanobis", nullptr},
+                   {"score", nullptr}};
+  if (w.skipped) {
+    j["skip_reason"] = w.skip_reason;
+    return j;
+  }
+  j["start"] = pose_json(w.start);
+  j["predicted_mean_m"] = w.predicted_mean_m;
+  j["predicted_cov_m2"] = w.predicted_cov_m2;
+  j["observed_m"] = {w.observed.x_m, w.observed.y_m};
+  j["observed_theta_rad"] = w.observed.theta_rad;
+  j["distance_m"] = w.distance_m;
+  j["smoothed_m"] = w.smoothed_m;
+  j["mahalanobis"] = w.mahalanobis;
+  j["score"] = w.score;
+  if (endpoints) {
+    nlohmann::json e = nlohmann::json::array();
+    for (const Pose2& p : w.endpoints) e.push_back({p.x_m, p.y_m});
+    j["endpoints_m"] = std::move(e);
+  }
+  return j;
+}
+
+nlohmann::json figure_context(double arena_radius_m, double circle_threshold_m,
+                              double ellipse_threshold) {
+  return {{"arena_radius_m", arena_radius_m},
+          {"circle_threshold_m", circle_threshold_m},
+          {"ellipse_threshold", ellipse_threshold}};
+}
+
+void require_figures_possible(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (dir.empty()) throw InputError("--figures: the directory name is empty");
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) throw InputError::in_file(dir, "--figures: not a directory");
+    if (::access(dir.c_str(), W_OK) != 0)
+      throw InputError::in_file(dir, "--figures: directory is not writable");
+  } else {
+    // Created when the figures are written, so that bad input leaves nothing behind.
+    fs::path parent = fs::path(dir).parent_path();
+    if (parent.empty()) parent = ".";
+    if (!fs::is_directory(parent, ec) || ::access(parent.c_str(), W_OK) != 0) {
+      throw InputError::in_file(dir, "--figures: cannot create the directory (its parent " +
+                                         parent.string() + " is not a writable directory)");
+    }
+  }
+  plot_script();
+  plotting_python();
+}
+
+std::vector<std::string> write_figures(const std::string& kind, const nlohmann::json& data,
+                                       const std::string& dir) {
+  namespace fs = std::filesystem;
+  require_figures_possible(dir);
+  std::error_code made;
+  const bool created = fs::create_directory(dir, made);
+  if (made)
+    throw InputError::in_file(dir, "--figures: cannot create the directory: " + made.message());
+  std::string tmp = (fs::path(dir) / ".figures.XXXXXX").string();
+  if (::mkdtemp(tmp.data()) == nullptr)
+    throw InputError::in_file(dir, std::string("--figures: cannot write: ") + std::strerror(errno));
+  const auto cleanup = [&tmp] {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+  };
+  const auto undo = [&] {
+    cleanup();
+    std::error_code ec;
+    if (created) fs::remove(dir, ec);  // only when still empty
+  };
+  const std::string data_file = (fs::path(tmp) / (kind + "_data.json")).string();
+  std::vector<std::string> written;
+  try {
+    nlohmann::json tagged = data;
+    tagged["figure_kind"] = kind;
+    write_file_atomically(data_file, tagged.dump() + "\n");
+    const int rc = run_program({plotting_python(), plot_script(), kind, data_file, tmp}, false);
+    if (rc != 0) {
+      throw InputError::in_file(plot_script(), "--figures: the plotting script failed (exit " +
+                                                   std::to_string(rc) + ", see above)");
+    }
+    std::vector<fs::path> files;
+    for (const fs::directory_entry& e : fs::directory_iterator(tmp)) files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    for (const fs::path& f : files) {
+      const fs::path target = fs::path(dir) / f.filename();
+      fs::rename(f, target);
+      written.push_back(target.string());
+    }
+  } catch (const fs::filesystem_error& e) {
+    undo();
+    throw InputError::in_file(dir, std::string("--figures: cannot write: ") + e.what());
+  } catch (...) {
+    undo();
+    throw;
+  }
+  cleanup();
+  return written;
+}
+
+}  // namespace foresight::cli

@@ -1,0 +1,246 @@
+// `foresight detect`: run-time fault detection over a tracked run (see foresight/detector.hpp).
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+
+#include "cli/detect_shared.hpp"
+#include "cli/verbs.hpp"
+#include "foresight/atomic_file.hpp"
+#include "foresight/detector.hpp"
+#include "foresight/error.hpp"
+#include "foresight/prediction_over_time.hpp"
+
+namespace foresight::cli {
+namespace {
+
+struct DetectOptions {
+  CommonOptions common;
+  DetectorFlags detector;
+  std::string tracking;
+  std::optional<double> start_s;
+  std::optional<double> onset_s;
+  std::string out_csv;
+  std::string figures_dir;
+};
+
+/// Sampling step of the trajectories drawn in the figures (s).
+constexpr double kFigureStep_s = 0.1;
+/// Predicted rollout paths drawn per window, besides the mean path.
+constexpr int kFigurePathsPerWindow = 5;
+
+std::string windows_csv(const DetectionRun& run) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "index,t0_s,t1_s,skipped,start_x_m,start_y_m,start_theta_rad,predicted_x_m,predicted_y_m,"
+       "cov_xx_m2,cov_xy_m2,cov_yy_m2,observed_x_m,observed_y_m,distance_m,smoothed_m,"
+       "mahalanobis,score,fault\n";
+  for (const DetectionWindow& w : run.windows) {
+    s << w.index << "," << w.t0_s << "," << w.t1_s << "," << (w.skipped ? 1 : 0);
+    if (w.skipped) {
+      s << ",,,,,,,,,,,,,,,\n";
+      continue;
+    }
+    s << "," << w.start.x_m << "," << w.start.y_m << "," << w.start.theta_rad << ","
+      << w.predicted_mean_m[0] << "," << w.predicted_mean_m[1] << "," << w.predicted_cov_m2[0][0]
+      << "," << w.predicted_cov_m2[0][1] << "," << w.predicted_cov_m2[1][1] << "," << w.observed.x_m
+      << "," << w.observed.y_m << "," << w.distance_m << "," << w.smoothed_m << "," << w.mahalanobis
+      << "," << w.score << "," << (w.fault ? 1 : 0) << "\n";
+  }
+  return s.str();
+}
+
+/// The first alarm at or after the onset (the window's end is when the alarm is raised).
+std::optional<double> first_alarm_after(const DetectionRun& run, double onset_s) {
+  for (const DetectionWindow& w : run.windows)
+    if (w.fault && w.t1_s > onset_s) return w.t1_s;
+  return std::nullopt;
+}
+
+nlohmann::json result_json(const DetectOptions& o, const Scene& scene, const DetectionRun& run,
+                           bool endpoints) {
+  const DetectorSettings& s = run.settings;
+  nlohmann::json j = settings_json(o.common, scene);
+  j["tracking"] = run.source;
+  j["body"] = o.detector.body;
+  j["pivot_m"] = {scene.calibration.tracking.pivot_x_m, scene.calibration.tracking.pivot_y_m};
+  j["fidelity"] = scene.fidelity.name;
+  j["period_s"] = s.period_s;
+  j["horizon_s"] = run.horizon_s;
+  j["samples"] = s.samples;
+  j["smooth_windows"] = s.smooth_windows;
+  j["score_name"] = to_string(s.score);
+  j["threshold"] = s.threshold;
+  j["threshold_unit"] = score_in_metres(s.score) ? "m" : "1";
+  j["max_gap_s"] = s.max_gap_s;
+  j["position_noise_m"] = s.position_noise_m;
+  j["windows"] = nlohmann::json::array();
+  int skipped = 0;
+  for (const DetectionWindow& w : run.windows) {
+    j["windows"].push_back(window_json(w, endpoints));
+    skipped += w.skipped ? 1 : 0;
+  }
+  j["windows_skipped"] = skipped;
+  j["first_alarm_s"] = run.first_alarm_s ? nlohmann::json(*run.first_alarm_s) : nullptr;
+  j["onset_s"] = o.onset_s ? nlohmann::json(*o.onset_s) : nullptr;
+  j["latency_s"] = nullptr;
+  j["false_alarms_before_onset"] = nullptr;
+  if (o.onset_s) {
+    const auto alarm = first_alarm_after(run, *o.onset_s);
+    if (alarm) j["latency_s"] = *alarm - *o.onset_s;
+    int early = 0;
+    for (const DetectionWindow& w : run.windows) early += (w.fault && w.t1_s <= *o.onset_s) ? 1 : 0;
+    j["false_alarms_before_onset"] = early;
+  }
+  return j;
+}
+
+/// The observed trajectory and, per scored window, the predicted mean path and a few rollout
+/// paths, sampled every kFigureStep_s: what the trajectory figure draws.
+void add_paths(nlohmann::json& data, const Simulator& simulator, const RobotTrack& track,
+               const DetectionRun& run) {
+  nlohmann::json observed = nlohmann::json::array();
+  double next_t = track.t_s.front();
+  for (std::size_t i = 0; i < track.size(); ++i) {
+    if (track.t_s[i] + 1e-9 < next_t) continue;
+    observed.push_back({track.t_s[i], track.pose[i].x_m, track.pose[i].y_m});
+    next_t = track.t_s[i] + kFigureStep_s;
+  }
+  data["observed_path"] = std::move(observed);
+  for (std::size_t k = 0; k < run.windows.size(); ++k) {
+    const DetectionWindow& w = run.windows[k];
+    if (w.skipped) continue;
+    PredictionRequest request;
+    request.start = w.start;
+    request.horizon_s = run.horizon_s;
+    request.samples = run.settings.samples;
+    request.seed = w.seed;
+    request.threads = run.settings.threads;
+    const PredictionOverTime p = predict_over_time(simulator, request, kFigureStep_s);
+    nlohmann::json mean = nlohmann::json::array(), paths = nlohmann::json::array();
+    const std::size_t shown = std::min<std::size_t>(kFigurePathsPerWindow, p.poses[0].size());
+    for (std::size_t i = 0; i < shown; ++i) paths.push_back(nlohmann::json::array());
+    for (std::size_t t = 0; t < p.times_s.size(); ++t) {
+      mean.push_back(p.mean_m[t]);
+      for (std::size_t i = 0; i < shown; ++i)
+        paths[i].push_back({p.poses[t][i].x_m, p.poses[t][i].y_m});
+    }
+    data["windows"][k]["predicted_path_m"] = std::move(mean);
+    data["windows"][k]["rollout_paths_m"] = std::move(paths);
+  }
+}
+
+std::string seconds(double t) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f s", t);
+  return b;
+}
+
+void print_text(const DetectionRun& run, const nlohmann::json& j, const Scene& scene,
+                double wall_s) {
+  const DetectorSettings& s = run.settings;
+  const bool metres = score_in_metres(s.score);
+  std::printf("%s: %zu windows of %.3g s, %d rollouts each (fidelity %s, seed %llu)\n",
+              run.source.c_str(), run.windows.size(), s.period_s, s.samples,
+              scene.fidelity.name.c_str(), static_cast<unsigned long long>(s.seed));
+  const std::string what =
+      s.score == DetectionScore::distance ? "the distance to the predicted mean"
+      : s.score == DetectionScore::smoothed
+          ? "the distance averaged over the last " + std::to_string(s.smooth_windows) + " windows"
+          : "the Mahalanobis distance";
+  std::printf("fault flag: %s >= %.4g%s\n", what.c_str(), s.threshold, metres ? " m" : "");
+  std::printf("%6s %8s %8s %11s %11s %11s  %s\n", "window", "t0_s", "t1_s", "distance_m",
+              "smoothed_m", "mahalanobis", "fault");
+  for (const DetectionWindow& w : run.windows) {
+    if (w.skipped) {
+      std::printf("%6d %8.2f %8.2f  skipped: %s\n", w.index, w.t0_s, w.t1_s, w.skip_reason.c_str());
+      continue;
+    }
+    std::printf("%6d %8.2f %8.2f %11.4f %11.4f %11.2f  %s\n", w.index, w.t0_s, w.t1_s, w.distance_m,
+                w.smoothed_m, w.mahalanobis, w.fault ? "FAULT" : "-");
+  }
+  if (run.first_alarm_s) {
+    std::printf("fault detected at t = %s", seconds(*run.first_alarm_s).c_str());
+    if (!j["onset_s"].is_null()) {
+      const double onset = j["onset_s"].get<double>();
+      if (!j["latency_s"].is_null()) {
+        std::printf(": %s after the fault onset at %s",
+                    seconds(j["latency_s"].get<double>()).c_str(), seconds(onset).c_str());
+      }
+      const int early = j["false_alarms_before_onset"].get<int>();
+      if (early > 0) std::printf(" (%d false alarm(s) before the onset)", early);
+    }
+    std::printf("\n");
+  } else {
+    std::printf("no fault detected\n");
+  }
+  std::printf("detection took %.2f s\n", wall_s);
+}
+
+void run_detect(const DetectOptions& o) {
+  if (!o.out_csv.empty()) require_writable(o.out_csv);
+  if (!o.figures_dir.empty()) require_figures_possible(o.figures_dir);
+  if (o.onset_s && !std::isfinite(*o.onset_s)) throw InputError("--onset: must be finite");
+  DetectorSettings settings = detector_settings(o.detector, o.common.seed, o.common.threads);
+  settings.start_s = o.start_s;
+  validate(settings);
+  const Scene scene = load_scene(o.common);
+  const auto simulator = make_simulator(scene);
+  const RobotTrack track = load_track(o.tracking, o.detector, scene.calibration.tracking);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const DetectionRun run = detect(*simulator, track, settings);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  nlohmann::json j = result_json(o, scene, run, false);
+  j["wall_time_s"] = wall_s;
+  std::vector<std::string> figures;
+  if (!o.figures_dir.empty()) {
+    nlohmann::json data = result_json(o, scene, run, true);
+    add_paths(data, *simulator, track, run);
+    // The circle and ellipse at the threshold applied, or at the default of the other kind.
+    const bool metres = score_in_metres(settings.score);
+    data["figure"] = figure_context(scene.arena.radius_m,
+                                    metres ? settings.threshold : kDefaultDistanceThreshold_m,
+                                    metres ? kDefaultMahalanobisThreshold : settings.threshold);
+    figures = write_figures("detect", data, o.figures_dir);
+    j["figures"] = figures;
+  }
+  if (!o.out_csv.empty()) write_file_atomically(o.out_csv, windows_csv(run));
+  if (o.common.json) {
+    print_json(j);
+    return;
+  }
+  print_text(run, j, scene, wall_s);
+  for (const std::string& f : figures) std::printf("wrote %s\n", f.c_str());
+}
+
+void add_detect_verb(CLI::App& app) {
+  auto o = std::make_shared<DetectOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "detect", "run-time fault detection over a tracked run: predict each period, compare");
+  add_common_options(*cmd, o->common);
+  cmd->add_option("--tracking", o->tracking, "Motive CSV export or pose CSV of the run")
+      ->required();
+  add_tracking_flags(*cmd, o->detector);
+  cmd->add_option("--period", o->detector.period_s,
+                  "re-initialisation period and prediction horizon (s)")
+      ->capture_default_str();
+  add_window_flags(*cmd, o->detector);
+  cmd->add_option("--start", o->start_s, "start of the first window (s; default: first frame)");
+  cmd->add_option("--onset", o->onset_s,
+                  "known fault onset (s): report the detection latency and mark it in figures");
+  cmd->add_option("--out", o->out_csv, "write the windows to FILE.csv");
+  cmd->add_option("--figures", o->figures_dir,
+                  "draw the trajectory and score figures (PNG and SVG) into this directory");
+  cmd->callback([o] { run_detect(*o); });
+}
+
+const bool registered = register_verb(40, add_detect_verb);
+
+}  // namespace
+
+}  // namespace foresight::cli

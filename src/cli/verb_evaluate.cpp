@@ -1,0 +1,198 @@
+// `foresight evaluate ir|motion`: how well a calibration explains recorded data it may not have
+// been fitted to.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+#include "cli/verbs.hpp"
+#include "foresight/calibration.hpp"
+#include "foresight/error.hpp"
+#include "foresight/fidelity.hpp"
+#include "foresight/ir_evaluation.hpp"
+#include "foresight/ir_sweep.hpp"
+#include "foresight/predictor.hpp"
+#include "foresight/tracked_pose.hpp"
+
+namespace foresight::cli {
+namespace {
+
+struct EvaluateIrOptions {
+  std::string sweep;
+  std::string calibration_yaml;
+  std::string model = "auto";  ///< auto (ray when the calibration has it), ray, lookup
+  int rays = 0;
+  bool json = false;
+};
+
+void run_ir(const EvaluateIrOptions& o) {
+  const Calibration c = load_calibration(
+      o.calibration_yaml.empty() ? shipped_path("calibration/epuck.yaml") : o.calibration_yaml);
+  if (o.model != "auto" && o.model != "ray" && o.model != "lookup")
+    throw InputError("--model: expected auto, ray or lookup, got '" + o.model + "'");
+  const bool ray = o.model == "ray" || (o.model == "auto" && c.has_ir_ray);
+  if (ray && !c.has_ir_ray)
+    throw InputError::in_file(c.source, "holds no ir_ray section to evaluate");
+  const std::vector<SweepReading> sweep = read_sweep(o.sweep);
+  const int rays = o.rays > 0 ? o.rays : fidelity_preset("raycast").rays_per_sensor;
+  const IrEvaluation ev =
+      ray ? evaluate_ray_model(c.ir_ray, rays, sweep) : evaluate_lookup_model(c.ir_lookup, sweep);
+  const double ratio = ev.noise_floor_counts > 0 ? ev.rms_counts / ev.noise_floor_counts : 0.0;
+  if (o.json) {
+    nlohmann::json per_angle = nlohmann::json::array();
+    for (const auto& [deg, rms] : ev.per_angle_rms_counts)
+      per_angle.push_back({{"angle_deg", deg}, {"rms_counts", rms}});
+    print_json({{"model", ev.model},
+                {"calibration", c.source},
+                {"sweep", o.sweep},
+                {"rays_per_sensor", ray ? rays : 1},
+                {"rms_counts", ev.rms_counts},
+                {"noise_floor_counts", ev.noise_floor_counts},
+                {"ratio_to_noise_floor", ratio},
+                {"per_sensor", ev.per_sensor_rms_counts},
+                {"per_sensor_noise_floor_counts", ev.per_sensor_noise_floor_counts},
+                {"per_angle", per_angle},
+                {"per_surface", ev.per_surface_rms_counts},
+                {"readings", ev.readings}});
+    return;
+  }
+  std::printf("%s model of %s on %s: RMS %.2f counts, noise floor %.2f (%.2fx)\n", ev.model.c_str(),
+              c.source.c_str(), o.sweep.c_str(), ev.rms_counts, ev.noise_floor_counts, ratio);
+  for (int i = 0; i < kIrSensorCount; ++i)
+    std::printf("  sensor %d: %.2f (floor %.2f)\n", i, ev.per_sensor_rms_counts[i],
+                ev.per_sensor_noise_floor_counts[i]);
+  for (const auto& [deg, rms] : ev.per_angle_rms_counts)
+    std::printf("  angle %+4ld deg: %.2f\n", deg, rms);
+}
+
+struct EvaluateMotionOptions {
+  CommonOptions common;
+  std::vector<std::string> tracking;
+  std::string body = "epuck";
+  std::string up = "y";
+  std::vector<double> horizons_s{15.0, 20.0};
+  int samples = 100;
+  double max_gap_s = 0.1;
+};
+
+/// Mean over rollouts of the pivot position the tracking system would see at each endpoint.
+std::array<double, 2> mean_pivot(const Prediction& p, const TrackingCalibration& pivot) {
+  std::array<double, 2> m{0.0, 0.0};
+  for (const Pose2& e : p.endpoints) {
+    const double c = std::cos(e.theta_rad), s = std::sin(e.theta_rad);
+    m[0] += e.x_m + c * pivot.pivot_x_m - s * pivot.pivot_y_m;
+    m[1] += e.y_m + s * pivot.pivot_x_m + c * pivot.pivot_y_m;
+  }
+  m[0] /= double(p.endpoints.size());
+  m[1] /= double(p.endpoints.size());
+  return m;
+}
+
+void run_motion(const EvaluateMotionOptions& o) {
+  const Scene scene = load_scene(o.common);
+  const auto simulator = make_simulator(scene);
+  const UpAxis up = parse_up_axis(o.up);
+  const TrackingCalibration& pivot = scene.calibration.tracking;
+  nlohmann::json horizons = nlohmann::json::array();
+  std::vector<std::vector<double>> errors(o.horizons_s.size());
+  nlohmann::json runs = nlohmann::json::array();
+  for (const std::string& file : o.tracking) {
+    const RobotTrack centre = load_robot_track(file, o.body, up, pivot);
+    const RobotTrack tracked = load_robot_track(file, o.body, up, TrackingCalibration{});
+    const PoseAtTime start = pose_at(centre, 0.0, o.max_gap_s);
+    if (!start.available)
+      throw InputError::in_file(file, "no tracked pose at t = 0 s: " + start.reason);
+    nlohmann::json run{{"tracking", file},
+                       {"start", {start.pose.x_m, start.pose.y_m, start.pose.theta_rad}}};
+    nlohmann::json per_h = nlohmann::json::array();
+    for (std::size_t h = 0; h < o.horizons_s.size(); ++h) {
+      const PoseAtTime seen = pose_at(tracked, o.horizons_s[h], o.max_gap_s);
+      if (!seen.available)
+        throw InputError::in_file(file, "no tracked pose at the horizon: " + seen.reason);
+      PredictionRequest request;
+      request.start = start.pose;
+      request.horizon_s = o.horizons_s[h];
+      request.samples = o.samples;
+      request.seed = o.common.seed;
+      request.threads = o.common.threads;
+      validate(request);
+      const Prediction p = predict(*simulator, request);
+      const std::array<double, 2> m = mean_pivot(p, pivot);
+      const double e = std::hypot(m[0] - seen.pose.x_m, m[1] - seen.pose.y_m);
+      errors[h].push_back(e);
+      per_h.push_back({{"horizon_s", o.horizons_s[h]},
+                       {"predicted_mean_m", m},
+                       {"observed_m", {seen.pose.x_m, seen.pose.y_m}},
+                       {"error_m", e}});
+    }
+    run["horizons"] = per_h;
+    runs.push_back(run);
+  }
+  for (std::size_t h = 0; h < o.horizons_s.size(); ++h) {
+    double sum = 0.0, sum_sq = 0.0;
+    for (double e : errors[h]) sum += e, sum_sq += e * e;
+    const double n = double(errors[h].size());
+    horizons.push_back({{"horizon_s", o.horizons_s[h]},
+                        {"endpoint_error_m", sum / n},
+                        {"endpoint_error_rms_m", std::sqrt(sum_sq / n)}});
+  }
+  if (o.common.json) {
+    nlohmann::json j = settings_json(o.common, scene);
+    j["fidelity"] = scene.fidelity.name;
+    j["samples"] = o.samples;
+    j["horizons"] = horizons;
+    j["runs"] = runs;
+    print_json(j);
+    return;
+  }
+  std::printf("fidelity %s, calibration %s, %zu runs, %d rollouts each:\n",
+              scene.fidelity.name.c_str(), scene.calibration.source.c_str(), o.tracking.size(),
+              o.samples);
+  for (const auto& h : horizons)
+    std::printf("  at %.1f s: mean endpoint error %.4f m (RMS %.4f m)\n",
+                h["horizon_s"].get<double>(), h["endpoint_error_m"].get<double>(),
+                h["endpoint_error_rms_m"].get<double>());
+}
+
+void add_evaluate_verb(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("evaluate", "how well a calibration explains recorded data");
+  cmd->require_subcommand(1);
+
+  auto ir = std::make_shared<EvaluateIrOptions>();
+  CLI::App* ir_cmd = cmd->add_subcommand(
+      "ir", "RMS of a sweep's readings about the IR model, per sensor and angle");
+  ir_cmd
+      ->add_option("--sweep", ir->sweep, "sweep CSV (sensor,distance_mm,angle_deg,surface,reading)")
+      ->required();
+  ir_cmd->add_option("--calibration", ir->calibration_yaml,
+                     "calibration YAML (default: the shipped one)");
+  ir_cmd->add_option("--model", ir->model, "auto (ray when the calibration has it), ray or lookup")
+      ->capture_default_str();
+  ir_cmd->add_option("--rays", ir->rays, "rays per sensor (default: the raycast preset's)")
+      ->check(CLI::Range(1, 64));
+  ir_cmd->add_flag("--json", ir->json, "print one JSON object on stdout");
+  ir_cmd->callback([ir] { run_ir(*ir); });
+
+  auto mo = std::make_shared<EvaluateMotionOptions>();
+  CLI::App* mo_cmd = cmd->add_subcommand("motion",
+                                         "endpoint error of the predicted mean on tracked runs, "
+                                         "each predicted from its tracked start");
+  add_common_options(*mo_cmd, mo->common);
+  mo_cmd
+      ->add_option("--tracking", mo->tracking,
+                   "tracked runs (Motive CSV or pose CSV), t = 0 the start")
+      ->required();
+  mo_cmd->add_option("--body", mo->body, "rigid body of the robot")->capture_default_str();
+  mo_cmd->add_option("--up", mo->up, "Motive's up axis: y or z")->capture_default_str();
+  mo_cmd->add_option("--horizons", mo->horizons_s, "horizons (s)")
+      ->delimiter(',')
+      ->capture_default_str();
+  mo_cmd->add_option("--samples", mo->samples, "rollouts per prediction")->capture_default_str();
+  mo_cmd->callback([mo] { run_motion(*mo); });
+}
+
+const bool registered = register_verb(80, add_evaluate_verb);
+
+}  // namespace
+
+}  // namespace foresight::cli

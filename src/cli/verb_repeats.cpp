@@ -1,0 +1,250 @@
+// `foresight repeats`: the repeated-runs analysis (the paper's Figs. 3-4): predicted against
+// observed distributions from one nominal start, and TPR/FPR over time for a threshold.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli/detect_shared.hpp"
+#include "cli/verbs.hpp"
+#include "foresight/atomic_file.hpp"
+#include "foresight/error.hpp"
+#include "foresight/repeats.hpp"
+#include "foresight/roc.hpp"
+
+namespace foresight::cli {
+namespace {
+
+struct RepeatsOptions {
+  CommonOptions common;
+  DetectorFlags detector;
+  std::vector<std::string> healthy;
+  std::vector<std::string> faulty;
+  std::string pose;
+  double horizon_s = 20.0;
+  double step_s = 0.5;
+  std::string score = "distance";
+  std::string out_csv;
+  std::string figures_dir;
+};
+
+/// Times drawn as endpoint panels in the figure: a quarter, half and all of the horizon.
+constexpr double kFigureFractions[] = {0.25, 0.5, 1.0};
+
+nlohmann::json optional_json(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json numbers_json(const std::vector<double>& v) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const double x : v) j.push_back(std::isnan(x) ? nlohmann::json(nullptr) : nlohmann::json(x));
+  return j;
+}
+
+nlohmann::json result_json(const RepeatsOptions& o, const Scene& scene, const RepeatsResult& r) {
+  const RepeatsSettings& s = r.settings;
+  nlohmann::json j = settings_json(o.common, scene);
+  j["fidelity"] = scene.fidelity.name;
+  j["nominal_start"] = pose_json(s.nominal_start);
+  j["horizon_s"] = s.horizon_s;
+  j["step_s"] = s.step_s;
+  j["samples"] = s.samples;
+  j["score_name"] = to_string(s.score);
+  j["threshold"] = s.threshold;
+  j["threshold_unit"] = score_in_metres(s.score) ? "m" : "1";
+  j["max_gap_s"] = s.max_gap_s;
+  j["position_noise_m"] = s.position_noise_m;
+  j["times_s"] = r.prediction.times_s;
+  j["tpr"] = nlohmann::json::array();
+  j["fpr"] = nlohmann::json::array();
+  for (std::size_t k = 0; k < r.tpr.size(); ++k) {
+    j["tpr"].push_back(optional_json(r.tpr[k]));
+    j["fpr"].push_back(optional_json(r.fpr[k]));
+  }
+  j["healthy_observed"] = r.healthy_observed;
+  j["faulty_observed"] = r.faulty_observed;
+  j["predicted_mean_m"] = r.prediction.mean_m;
+  j["predicted_cov_m2"] = r.prediction.cov_m2;
+  double max_distance = 0.0, max_mahalanobis = 0.0;
+  for (const RepeatsRun& run : r.runs) {
+    if (run.faulty) continue;
+    for (const double v : run.distance_m)
+      if (!std::isnan(v)) max_distance = std::max(max_distance, v);
+    for (const double v : run.mahalanobis)
+      if (!std::isnan(v)) max_mahalanobis = std::max(max_mahalanobis, v);
+  }
+  j["healthy_max"] = {{"distance_m", max_distance}, {"mahalanobis", max_mahalanobis}};
+  j["suggested_threshold"] = {{"distance_m", suggested_threshold(max_distance, true)},
+                              {"mahalanobis", suggested_threshold(max_mahalanobis, false)}};
+  j["runs"] = nlohmann::json::array();
+  for (const RepeatsRun& run : r.runs) {
+    j["runs"].push_back({{"tracking", run.source},
+                         {"faulty", run.faulty},
+                         {"start", run.start ? pose_json(*run.start) : nlohmann::json(nullptr)},
+                         {"distance_m", numbers_json(run.distance_m)},
+                         {"mahalanobis", numbers_json(run.mahalanobis)}});
+  }
+  return j;
+}
+
+/// What the figures draw besides the result: observed positions on the grid, the predicted
+/// positions at the panel times.
+nlohmann::json figure_data(nlohmann::json j, const RepeatsResult& r, double arena_radius_m) {
+  const std::size_t last = r.prediction.times_s.size() - 1;
+  nlohmann::json shown = nlohmann::json::array();
+  nlohmann::json positions = nlohmann::json::array();
+  for (std::size_t k = 0; k <= last; ++k) {
+    nlohmann::json at = nlohmann::json::array();
+    bool wanted = false;
+    for (const double f : kFigureFractions)
+      wanted = wanted || k == static_cast<std::size_t>(std::llround(f * double(last)));
+    if (wanted) {
+      shown.push_back(k);
+      for (const Pose2& p : r.prediction.poses[k]) at.push_back({p.x_m, p.y_m});
+    }
+    positions.push_back(std::move(at));
+  }
+  j["figure_times_index"] = std::move(shown);
+  j["predicted_positions_m"] = std::move(positions);
+  for (std::size_t i = 0; i < r.runs.size(); ++i) {
+    nlohmann::json observed = nlohmann::json::array();
+    for (const auto& p : r.runs[i].observed)
+      observed.push_back(p ? nlohmann::json{p->x_m, p->y_m} : nlohmann::json(nullptr));
+    j["runs"][i]["observed_m"] = std::move(observed);
+  }
+  const bool metres = score_in_metres(r.settings.score);
+  j["figure"] = figure_context(arena_radius_m,
+                               metres ? r.settings.threshold : kDefaultRepeatsDistanceThreshold_m,
+                               metres ? kDefaultRepeatsMahalanobisThreshold : r.settings.threshold);
+  return j;
+}
+
+std::string rates_csv(const RepeatsResult& r) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "t_s,tpr,fpr,healthy_observed,faulty_observed\n";
+  for (std::size_t k = 0; k < r.tpr.size(); ++k) {
+    s << r.prediction.times_s[k] << ",";
+    if (r.tpr[k]) s << *r.tpr[k];
+    s << ",";
+    if (r.fpr[k]) s << *r.fpr[k];
+    s << "," << r.healthy_observed[k] << "," << r.faulty_observed[k] << "\n";
+  }
+  return s.str();
+}
+
+std::string number_text(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+std::string rate_text(const std::optional<double>& v) {
+  if (!v) return "   -";
+  char b[16];
+  std::snprintf(b, sizeof b, "%4.2f", *v);
+  return b;
+}
+
+void print_text(const RepeatsResult& r, std::size_t healthy, std::size_t faulty) {
+  const RepeatsSettings& s = r.settings;
+  std::printf(
+      "%zu healthy and %zu faulty runs against %d rollouts from (%.3f m, %.3f m, %.1f deg)\n",
+      healthy, faulty, s.samples, s.nominal_start.x_m, s.nominal_start.y_m,
+      s.nominal_start.theta_rad * 180.0 / M_PI);
+  std::printf("a run is flagged when its %s is >= %.4g%s\n", to_string(s.score).c_str(),
+              s.threshold, score_in_metres(s.score) ? " m" : "");
+  std::printf("%7s %5s %5s %16s\n", "t_s", "TPR", "FPR", "mean distance_m");
+  for (std::size_t k = 0; k < r.tpr.size(); ++k) {
+    double sum = 0.0;
+    int n = 0;
+    for (const RepeatsRun& run : r.runs)
+      if (!std::isnan(run.distance_m[k])) sum += run.distance_m[k], ++n;
+    std::printf("%7.2f %5s %5s %16.4f\n", r.prediction.times_s[k], rate_text(r.tpr[k]).c_str(),
+                rate_text(r.fpr[k]).c_str(), n ? sum / n : 0.0);
+  }
+}
+
+std::vector<RobotTrack> load_tracks(const std::vector<std::string>& files, const DetectorFlags& f,
+                                    const TrackingCalibration& pivot) {
+  std::vector<RobotTrack> tracks;
+  tracks.reserve(files.size());
+  for (const std::string& file : files) tracks.push_back(load_track(file, f, pivot));
+  return tracks;
+}
+
+void run_repeats(const RepeatsOptions& o) {
+  if (!o.out_csv.empty()) require_writable(o.out_csv);
+  if (!o.figures_dir.empty()) require_figures_possible(o.figures_dir);
+  RepeatsSettings s;
+  s.nominal_start = parse_pose(o.pose, "--pose");
+  s.horizon_s = o.horizon_s;
+  s.step_s = o.step_s;
+  s.samples = o.detector.samples;
+  s.score = parse_detection_score(o.score, "--score");
+  s.threshold = o.detector.threshold ? *o.detector.threshold : default_repeats_threshold(s.score);
+  s.max_gap_s = o.detector.max_gap_s;
+  s.position_noise_m = o.detector.position_noise_m;
+  s.seed = o.common.seed;
+  s.threads = o.common.threads;
+  validate(s);
+  const Scene scene = load_scene(o.common);
+  const auto simulator = make_simulator(scene);
+  const auto healthy = load_tracks(o.healthy, o.detector, scene.calibration.tracking);
+  const auto faulty = load_tracks(o.faulty, o.detector, scene.calibration.tracking);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const RepeatsResult r = analyse_repeats(*simulator, healthy, faulty, s);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  nlohmann::json j = result_json(o, scene, r);
+  j["wall_time_s"] = wall_s;
+  std::vector<std::string> figures;
+  if (!o.figures_dir.empty()) {
+    figures = write_figures("repeats", figure_data(j, r, scene.arena.radius_m), o.figures_dir);
+    j["figures"] = figures;
+  }
+  if (!o.out_csv.empty()) write_file_atomically(o.out_csv, rates_csv(r));
+  if (o.common.json) {
+    print_json(j);
+    return;
+  }
+  print_text(r, healthy.size(), faulty.size());
+  for (const std::string& f : figures) std::printf("wrote %s\n", f.c_str());
+  std::printf("%.2f s\n", wall_s);
+}
+
+void add_repeats_verb(CLI::App& app) {
+  auto o = std::make_shared<RepeatsOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "repeats", "repeated runs from one pose: predicted against observed, TPR/FPR over time");
+  add_common_options(*cmd, o->common);
+  cmd->add_option("--healthy", o->healthy, "tracking files of the healthy runs")->required();
+  cmd->add_option("--faulty", o->faulty, "tracking files of the faulty runs")->required();
+  cmd->add_option("--pose", o->pose, "nominal start pose X,Y,DEG (m, m, deg)")->required();
+  cmd->add_option("--horizon", o->horizon_s, "time analysed from the start (s)")
+      ->capture_default_str();
+  cmd->add_option("--step", o->step_s, "time grid step (s)")->capture_default_str();
+  add_tracking_flags(*cmd, o->detector);
+  cmd->add_option("--score", o->score, "score the threshold applies to")
+      ->check(CLI::IsMember({"distance", "mahalanobis"}))
+      ->capture_default_str();
+  cmd->add_option("--threshold", o->detector.threshold,
+                  "flag a run when its score is >= this (metres for distance; default " +
+                      number_text(kDefaultRepeatsDistanceThreshold_m) + " m, " +
+                      number_text(kDefaultRepeatsMahalanobisThreshold) + " for mahalanobis)");
+  cmd->add_option("--out", o->out_csv, "write t_s,tpr,fpr per time to FILE.csv");
+  cmd->add_option("--figures", o->figures_dir,
+                  "draw the endpoint and rate figures (PNG and SVG) into this directory");
+  cmd->callback([o] { run_repeats(*o); });
+}
+
+const bool registered = register_verb(50, add_repeats_verb);
+
+}  // namespace
+
+}  // namespace foresight::cli

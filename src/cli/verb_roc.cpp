@@ -1,0 +1,269 @@
+// `foresight roc`: ROC curves, AUC, latency and false alarms of the detector over a manifest of
+// runs with known fault onsets, for one or more periods (see foresight/roc.hpp).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli/detect_shared.hpp"
+#include "cli/verbs.hpp"
+#include "foresight/atomic_file.hpp"
+#include "foresight/error.hpp"
+#include "foresight/roc.hpp"
+
+namespace foresight::cli {
+namespace {
+
+struct RocOptions {
+  CommonOptions common;
+  DetectorFlags detector;
+  std::string runs;
+  std::vector<double> periods_s{10.0};
+  std::string out_csv;
+  std::string figures_dir;
+};
+
+constexpr DetectionScore kScores[] = {DetectionScore::distance, DetectionScore::smoothed,
+                                      DetectionScore::mahalanobis};
+
+nlohmann::json optional_json(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+/// A threshold for JSON: +infinity (the first ROC point) as null, which JSON cannot hold.
+nlohmann::json threshold_json(double t) {
+  return std::isfinite(t) ? nlohmann::json(t) : nlohmann::json(nullptr);
+}
+
+nlohmann::json points_json(const RocCurve& c, const char* threshold_key) {
+  nlohmann::json points = nlohmann::json::array();
+  for (const RocPoint& p : c.points) {
+    points.push_back(
+        {{threshold_key, threshold_json(p.threshold)}, {"tpr", p.tpr}, {"fpr", p.fpr}});
+  }
+  return points;
+}
+
+nlohmann::json alarms_json(const AlarmSummary& a) {
+  nlohmann::json latencies = nlohmann::json::array();
+  for (const auto& l : a.latency_s) latencies.push_back(optional_json(l));
+  return {{"threshold", threshold_json(a.threshold)},
+          {"true_positives", a.true_positives},
+          {"positives", a.positives},
+          {"false_positives", a.false_positives},
+          {"negatives", a.negatives},
+          {"tpr", a.positives ? double(a.true_positives) / a.positives : 0.0},
+          {"fpr", a.negatives ? double(a.false_positives) / a.negatives : 0.0},
+          {"false_alarms_per_hour", a.false_alarms_per_hour},
+          {"healthy_hours", a.healthy_hours},
+          {"latency_s", latencies},
+          {"faulty_runs", a.faulty_runs},
+          {"detected_runs", a.detected_runs},
+          {"mean_latency_s", optional_json(a.mean_latency_s)},
+          {"max_latency_s", optional_json(a.max_latency_s)}};
+}
+
+/// Everything measured for one period: a curve per score, the operating threshold's alarms and
+/// the alarms at each score's zero-false-positive threshold.
+struct PeriodResult {
+  double period_s = 0.0;
+  RocCurve curves[3];
+  AlarmSummary operating;
+  AlarmSummary zero_fpr[3];
+  std::vector<LabelledRun> runs;
+};
+
+PeriodResult analyse_period(const Simulator& simulator, const std::vector<RobotTrack>& tracks,
+                            const std::vector<ManifestRun>& manifest,
+                            const std::string& manifest_path, DetectorSettings settings,
+                            double period_s) {
+  PeriodResult r;
+  r.period_s = period_s;
+  settings.period_s = period_s;
+  validate(settings);
+  for (std::size_t i = 0; i < tracks.size(); ++i)
+    r.runs.push_back({detect(simulator, tracks[i], settings), manifest[i].onset_s});
+  std::vector<double> scores;
+  std::vector<bool> faulty;
+  for (int k = 0; k < 3; ++k) {
+    labelled_scores(r.runs, kScores[k], scores, faulty);
+    try {
+      r.curves[k] = roc_curve(scores, faulty);
+    } catch (const InputError& e) {
+      std::ostringstream what;
+      what << e.what() << " at period " << period_s << " s";
+      throw InputError::in_file(manifest_path, what.str());
+    }
+    r.zero_fpr[k] = summarise_alarms(r.runs, settings.smooth_windows, kScores[k],
+                                     r.curves[k].zero_fpr_threshold);
+  }
+  r.operating =
+      summarise_alarms(r.runs, settings.smooth_windows, settings.score, settings.threshold);
+  return r;
+}
+
+nlohmann::json period_json(const PeriodResult& r, bool with_windows) {
+  const RocCurve& raw = r.curves[0];
+  nlohmann::json j{{"period_s", r.period_s},
+                   {"auc", raw.auc},
+                   {"points", points_json(raw, "threshold_m")},
+                   {"positives", raw.positives},
+                   {"negatives", raw.negatives},
+                   {"operating", alarms_json(r.operating)},
+                   {"scores", nlohmann::json::object()}};
+  for (int k = 0; k < 3; ++k) {
+    const RocCurve& c = r.curves[k];
+    j["scores"][to_string(kScores[k])] = {
+        {"auc", c.auc},
+        {"tpr_at_zero_fpr", c.tpr_at_zero_fpr},
+        {"zero_fpr_threshold", threshold_json(c.zero_fpr_threshold)},
+        {"healthy_max", c.healthy_max},
+        {"suggested_threshold", suggested_threshold(c.healthy_max, score_in_metres(kScores[k]))},
+        {"unit", score_in_metres(kScores[k]) ? "m" : "1"},
+        {"points", points_json(c, "threshold")},
+        {"at_zero_fpr", alarms_json(r.zero_fpr[k])}};
+  }
+  if (with_windows) {
+    j["runs"] = nlohmann::json::array();
+    for (const LabelledRun& lr : r.runs) {
+      nlohmann::json run{{"tracking", lr.run.source},
+                         {"onset_s", optional_json(lr.onset_s)},
+                         {"windows", nlohmann::json::array()}};
+      for (const DetectionWindow& w : lr.run.windows)
+        run["windows"].push_back(window_json(w, false));
+      j["runs"].push_back(std::move(run));
+    }
+  }
+  return j;
+}
+
+/// The curves as CSV with scikit-learn's column names (one row per threshold).
+std::string curves_csv(const std::vector<PeriodResult>& results) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "period_s,score,thresholds,fpr,tpr\n";
+  for (const PeriodResult& r : results) {
+    for (int k = 0; k < 3; ++k) {
+      for (const RocPoint& p : r.curves[k].points) {
+        s << r.period_s << "," << to_string(kScores[k]) << ",";
+        if (std::isfinite(p.threshold)) {
+          s << p.threshold;
+        } else {
+          s << "inf";
+        }
+        s << "," << p.fpr << "," << p.tpr << "\n";
+      }
+    }
+  }
+  return s.str();
+}
+
+std::string latency_text(const AlarmSummary& a) {
+  char b[96];
+  if (!a.mean_latency_s) return "never detected";
+  std::snprintf(b, sizeof b, "latency mean %.1f s, max %.1f s (%d/%d runs)", *a.mean_latency_s,
+                *a.max_latency_s, a.detected_runs, a.faulty_runs);
+  return b;
+}
+
+void print_text(const std::vector<PeriodResult>& results, const DetectorSettings& s) {
+  for (const PeriodResult& r : results) {
+    std::printf("period %.3g s: %d healthy and %d faulty windows\n", r.period_s,
+                r.curves[0].negatives, r.curves[0].positives);
+    std::printf("  %-12s %7s %10s %13s %12s  %s\n", "score", "AUC", "TPR@FPR=0", "zero-FPR thr.",
+                "healthy max", "at the zero-FPR threshold");
+    for (int k = 0; k < 3; ++k) {
+      const RocCurve& c = r.curves[k];
+      std::printf("  %-12s %7.4f %10.3f %13.4g %12.4g  %s, %.1f false alarms/h\n",
+                  to_string(kScores[k]).c_str(), c.auc, c.tpr_at_zero_fpr, c.zero_fpr_threshold,
+                  c.healthy_max, latency_text(r.zero_fpr[k]).c_str(),
+                  r.zero_fpr[k].false_alarms_per_hour);
+    }
+    const AlarmSummary& a = r.operating;
+    std::printf("  operating point %s >= %.4g: TPR %.3f, FPR %.3f, %.1f false alarms/h, %s\n",
+                to_string(s.score).c_str(), s.threshold,
+                a.positives ? double(a.true_positives) / a.positives : 0.0,
+                a.negatives ? double(a.false_positives) / a.negatives : 0.0,
+                a.false_alarms_per_hour, latency_text(a).c_str());
+  }
+}
+
+void run_roc(const RocOptions& o) {
+  if (!o.out_csv.empty()) require_writable(o.out_csv);
+  if (!o.figures_dir.empty()) require_figures_possible(o.figures_dir);
+  if (o.periods_s.empty()) throw InputError("--period: give at least one period");
+  DetectorSettings settings = detector_settings(o.detector, o.common.seed, o.common.threads);
+  for (const double p : o.periods_s) {
+    settings.period_s = p;
+    validate(settings);
+  }
+  const std::vector<ManifestRun> manifest = read_run_manifest(o.runs);
+  const Scene scene = load_scene(o.common);
+  const auto simulator = make_simulator(scene);
+  std::vector<RobotTrack> tracks;
+  tracks.reserve(manifest.size());
+  for (const ManifestRun& m : manifest)
+    tracks.push_back(load_track(m.file, o.detector, scene.calibration.tracking));
+
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<PeriodResult> results;
+  for (const double p : o.periods_s)
+    results.push_back(analyse_period(*simulator, tracks, manifest, o.runs, settings, p));
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  nlohmann::json j = settings_json(o.common, scene);
+  j["runs"] = o.runs;
+  j["fidelity"] = scene.fidelity.name;
+  j["samples"] = settings.samples;
+  j["smooth_windows"] = settings.smooth_windows;
+  j["score_name"] = to_string(settings.score);
+  j["threshold"] = settings.threshold;
+  j["max_gap_s"] = settings.max_gap_s;
+  j["position_noise_m"] = settings.position_noise_m;
+  j["curves"] = nlohmann::json::array();
+  for (const PeriodResult& r : results) j["curves"].push_back(period_json(r, false));
+  j["wall_time_s"] = wall_s;
+  std::vector<std::string> figures;
+  if (!o.figures_dir.empty()) {
+    nlohmann::json data = j;
+    data["curves"] = nlohmann::json::array();
+    for (const PeriodResult& r : results) data["curves"].push_back(period_json(r, true));
+    figures = write_figures("roc", data, o.figures_dir);
+    j["figures"] = figures;
+  }
+  if (!o.out_csv.empty()) write_file_atomically(o.out_csv, curves_csv(results));
+  if (o.common.json) {
+    print_json(j);
+    return;
+  }
+  print_text(results, settings);
+  for (const std::string& f : figures) std::printf("wrote %s\n", f.c_str());
+  std::printf("%.2f s\n", wall_s);
+}
+
+void add_roc_verb(CLI::App& app) {
+  auto o = std::make_shared<RocOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "roc", "ROC curves, AUC, latency and false alarms of the detector over labelled runs");
+  add_common_options(*cmd, o->common);
+  cmd->add_option("--runs", o->runs, "manifest CSV: file,fault_onset_s (empty for healthy runs)")
+      ->required();
+  add_tracking_flags(*cmd, o->detector);
+  add_window_flags(*cmd, o->detector);
+  cmd->add_option("--period", o->periods_s, "one or more periods (s)")->capture_default_str();
+  cmd->add_option("--out", o->out_csv,
+                  "write every curve to FILE.csv (period_s,score,thresholds,fpr,tpr)");
+  cmd->add_option("--figures", o->figures_dir,
+                  "draw the ROC curves (PNG and SVG) into this directory");
+  cmd->callback([o] { run_roc(*o); });
+}
+
+const bool registered = register_verb(60, add_roc_verb);
+
+}  // namespace
+
+}  // namespace foresight::cli

@@ -1,0 +1,96 @@
+// The repeated-runs analysis (see foresight/repeats.hpp).
+#include "foresight/repeats.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "foresight/error.hpp"
+
+namespace foresight {
+namespace {
+
+RepeatsRun observe(const RobotTrack& track, bool faulty, const PredictionOverTime& p,
+                   const RepeatsSettings& s) {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  RepeatsRun run;
+  run.source = track.source;
+  run.faulty = faulty;
+  const std::size_t n = p.times_s.size();
+  run.observed.resize(n);
+  run.distance_m.assign(n, nan);
+  run.mahalanobis.assign(n, nan);
+  for (std::size_t k = 0; k < n; ++k) {
+    const PoseAtTime at = pose_at(track, p.times_s[k], s.max_gap_s);
+    if (!at.available) continue;
+    run.observed[k] = at.pose;
+    const std::array<double, 2> o{at.pose.x_m, at.pose.y_m};
+    run.distance_m[k] = std::hypot(o[0] - p.mean_m[k][0], o[1] - p.mean_m[k][1]);
+    run.mahalanobis[k] = mahalanobis_distance(o, p.mean_m[k], p.cov_m2[k], s.position_noise_m);
+  }
+  run.start = run.observed.front();  // times_s[0] = 0
+  return run;
+}
+
+}  // namespace
+
+double default_repeats_threshold(DetectionScore score) {
+  return score == DetectionScore::mahalanobis ? kDefaultRepeatsMahalanobisThreshold
+                                              : kDefaultRepeatsDistanceThreshold_m;
+}
+
+void validate(const RepeatsSettings& s) {
+  if (!(s.horizon_s > 0.0 && s.horizon_s <= 3600.0))
+    throw InputError("--horizon: must be in (0, 3600] s");
+  if (s.samples < 1 || s.samples > 1000000) throw InputError("--samples: must be in [1, 1000000]");
+  if (s.score == DetectionScore::smoothed)
+    throw InputError("--score: the repeated-runs analysis scores distance or mahalanobis");
+  if (!std::isfinite(s.threshold) || s.threshold < 0.0)
+    throw InputError("--threshold: must be a finite number >= 0");
+  if (!std::isfinite(s.max_gap_s) || s.max_gap_s < 0.0)
+    throw InputError("--max-gap: must be a finite number of seconds >= 0");
+  if (!(s.position_noise_m > 0.0 && s.position_noise_m <= 1.0))
+    throw InputError("--position-noise: must be in (0, 1] m");
+  if (s.threads < 0 || s.threads > 1024)
+    throw InputError("--threads: must be in [0, 1024] (0: all cores)");
+}
+
+RepeatsResult analyse_repeats(const Simulator& simulator, const std::vector<RobotTrack>& healthy,
+                              const std::vector<RobotTrack>& faulty, const RepeatsSettings& s) {
+  validate(s);
+  if (healthy.empty()) throw InputError("--healthy: give at least one healthy run");
+  if (faulty.empty()) throw InputError("--faulty: give at least one faulty run");
+  RepeatsResult r;
+  r.settings = s;
+  PredictionRequest request;
+  request.start = s.nominal_start;
+  request.horizon_s = s.horizon_s;
+  request.samples = s.samples;
+  request.seed = s.seed;
+  request.threads = s.threads;
+  r.prediction = predict_over_time(simulator, request, s.step_s);
+  for (const RobotTrack& t : healthy) r.runs.push_back(observe(t, false, r.prediction, s));
+  for (const RobotTrack& t : faulty) r.runs.push_back(observe(t, true, r.prediction, s));
+
+  const std::size_t n = r.prediction.times_s.size();
+  r.tpr.resize(n);
+  r.fpr.resize(n);
+  r.healthy_observed.assign(n, 0);
+  r.faulty_observed.assign(n, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    int flagged[2] = {0, 0}, observed[2] = {0, 0};
+    for (const RepeatsRun& run : r.runs) {
+      const double score =
+          s.score == DetectionScore::mahalanobis ? run.mahalanobis[k] : run.distance_m[k];
+      if (std::isnan(score)) continue;
+      observed[run.faulty] += 1;
+      flagged[run.faulty] += score >= s.threshold ? 1 : 0;
+    }
+    r.healthy_observed[k] = observed[0];
+    r.faulty_observed[k] = observed[1];
+    if (observed[0] > 0) r.fpr[k] = double(flagged[0]) / observed[0];
+    if (observed[1] > 0) r.tpr[k] = double(flagged[1]) / observed[1];
+  }
+  return r;
+}
+
+}  // namespace foresight
