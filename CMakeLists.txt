@@ -58,7 +58,7 @@ target_compile_definitions(foresight PRIVATE BT_USE_DOUBLE_PRECISION)
 target_compile_options(foresight PRIVATE ${FORESIGHT_WARNINGS})
 target_link_libraries(foresight
   PUBLIC Threads::Threads
-  PRIVATE Eigen3::Eigen ${urdfdom_LIBRARIES} assimp::assimp yaml-cpp Ceres::ceres
+  PRIVATE Eigen3::Eigen ${urdfdom_LIBRARIES} assimp::assimp yaml-cpp Ceres::ceres nlohmann_json::nlohmann_json
           ${FORESIGHT_BULLET_LIBRARIES})
 target_compile_definitions(foresight PUBLIC
   FORESIGHT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

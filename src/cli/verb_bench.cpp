@@ -1,0 +1,260 @@
+// `foresight bench`: the speed-versus-accuracy suite (foresight/bench_suite.hpp) over every
+// fidelity level, against a recorded data directory; CSV, JSON, markdown and a Pareto figure.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "cli/verbs.hpp"
+#include "foresight/atomic_file.hpp"
+#include "foresight/bench_suite.hpp"
+#include "foresight/error.hpp"
+#include "foresight/simulator.hpp"
+
+extern char** environ;
+
+namespace foresight::cli {
+namespace {
+
+struct BenchOptions {
+  CommonOptions common;
+  std::string data_dir;
+  std::string out_dir;
+  std::string levels = "all";
+  std::string scaling = "minimal";
+  std::vector<std::string> peers;
+  std::string body = "epuck";
+  std::string up = "y";
+  std::vector<int> speed_threads{1, 2};
+  std::vector<double> times_s{5.0, 10.0, 15.0, 20.0};
+  std::vector<double> periods_s{5.0, 10.0, 15.0};
+  bool no_detection = false;
+  bool no_figure = false;
+  BenchSettings settings;
+};
+
+/// Runs `args` with its stdout and stderr sent to our stderr (to /dev/null when `quiet`); returns
+/// its exit status, or -1 when it could not be started.
+int run_program(const std::vector<std::string>& args, bool quiet = false) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (quiet) {
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  } else {
+    posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
+  }
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) return -1;
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// Draws the Pareto figure with scripts/plot_bench.py (python3-matplotlib); returns the PNG's
+/// path, or "" (with a message on stderr) when it could not be drawn.
+std::string draw_figure(const std::string& json_path, const std::string& out_dir) {
+  const std::string script = shipped_path("scripts/plot_bench.py");
+  const std::string png = (std::filesystem::path(out_dir) / "pareto.png").string();
+  // $FORESIGHT_PYTHON, else the first of python3 (PATH) and Debian's /usr/bin/python3 that
+  // imports matplotlib (a python3 earlier in PATH may lack Debian's packages).
+  std::vector<std::string> candidates{"python3", "/usr/bin/python3"};
+  if (const char* env = std::getenv("FORESIGHT_PYTHON"); env != nullptr && *env != '\0')
+    candidates = {env};
+  std::string python = candidates.front();
+  for (const std::string& c : candidates)
+    if (run_program({c, "-c", "import matplotlib"}, true) == 0) {
+      python = c;
+      break;
+    }
+  const int rc = run_program({python, script, "--json", json_path, "--out", png});
+  if (rc == 0) return png;
+  std::fprintf(stderr,
+               "foresight bench: the Pareto figure was not drawn (%s %s exited with %d; it needs "
+               "python3-matplotlib)\n",
+               python.c_str(), script.c_str(), rc);
+  return "";
+}
+
+void log_level(const LevelResult& r) {
+  if (!r.available) {
+    std::fprintf(stderr, "bench: %-36s not available: %s\n", r.name.c_str(),
+                 r.unavailable_reason.c_str());
+    return;
+  }
+  const SpeedResult* one = r.speed_on(1);
+  std::fprintf(stderr, "bench: %-36s %8.0f ns/robot-step  error %.1f mm  AUC %.3f  (%.1f s)\n",
+               r.name.c_str(), one ? one->ns_per_robot_step : 0.0, 1e3 * r.endpoint_error_m(),
+               r.auc(), r.measure_wall_s);
+}
+
+void run(BenchOptions& o) {
+  namespace fs = std::filesystem;
+  BenchSettings& st = o.settings;
+  st.speed_threads = o.speed_threads;
+  st.endpoint_times_s = o.times_s;
+  st.detection_periods_s = o.periods_s;
+  st.measure_detection = !o.no_detection;
+  st.seed = o.common.seed;
+  st.accuracy_threads = o.common.threads;
+  validate(st);
+  const std::vector<BenchLevel> levels = select_bench_levels(o.levels);
+  std::error_code ec;
+  if (fs::exists(o.out_dir, ec) && !fs::is_directory(o.out_dir, ec))
+    throw InputError::in_file(o.out_dir, "--out: not a directory");
+  const fs::path out(o.out_dir);
+  std::vector<LevelResult> peer_levels;
+  for (const std::string& p : o.peers)
+    for (LevelResult& l : read_bench_levels(p)) peer_levels.push_back(std::move(l));
+
+  CommonOptions base = o.common;
+  base.fidelity = "minimal";
+  const Scene base_scene = load_scene(base);
+  const BenchData data =
+      load_bench_data(o.data_dir, o.body, parse_up_axis(o.up), base_scene.calibration.tracking);
+  if (!fs::exists(out, ec)) fs::create_directories(out, ec);
+  require_writable((out / "bench.json").string());
+
+  const auto t0 = std::chrono::steady_clock::now();
+  BenchReport report;
+  report.data_directory = o.data_dir;
+  report.command_line = command_line();
+  report.settings = st;
+  report.speed_start = data.repeats.empty() ? Pose2{} : repeats_start(data, st.max_gap_s);
+  report.machine_before = machine_info();
+  for (const BenchLevel& level : levels) {
+    Scene scene = base_scene;
+    scene.fidelity = level.fidelity;
+    std::unique_ptr<Simulator> simulator;
+    try {
+      simulator = make_simulator(scene);
+    } catch (const InputError& e) {
+      report.levels.push_back(unavailable_level(level, e.what()));
+      log_level(report.levels.back());
+      continue;
+    }
+    report.levels.push_back(measure_level(level, *simulator, data, st));
+    log_level(report.levels.back());
+    if (level.name == o.scaling) {
+      report.scaling_level = level.name;
+      report.scaling = measure_scaling(*simulator, report.speed_start, st);
+    }
+  }
+  for (LevelResult& l : peer_levels) report.levels.push_back(std::move(l));
+  report.machine_after = machine_info();
+  report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  const std::string json_path = (out / "bench.json").string();
+  write_file_atomically((out / "bench.csv").string(), bench_csv(report));
+  write_file_atomically((out / "scaling.csv").string(), scaling_csv(report));
+  write_file_atomically((out / "bench.md").string(), bench_markdown(report));
+  write_file_atomically(json_path, bench_json(report));
+  const std::string figure = o.no_figure ? "" : draw_figure(json_path, o.out_dir);
+
+  if (o.common.json) {
+    nlohmann::json j = nlohmann::json::parse(bench_json(report));
+    j["settings"]["robot"] = base_scene.robot.source;
+    j["settings"]["arena"] = base_scene.arena.source;
+    j["settings"]["calibration"] = base_scene.calibration.source;
+    j["outputs"] = {{"csv", (out / "bench.csv").string()},
+                    {"scaling_csv", (out / "scaling.csv").string()},
+                    {"markdown", (out / "bench.md").string()},
+                    {"json", json_path},
+                    {"figure", figure.empty() ? nlohmann::json(nullptr) : nlohmann::json(figure)}};
+    print_json(j);
+  } else {
+    std::cout << bench_markdown(report);
+    std::cout << "\nwritten to " << o.out_dir << " in " << report.wall_time_s << " s\n";
+  }
+}
+
+void add_bench_verb(CLI::App& app) {
+  auto o = std::make_shared<BenchOptions>();
+  CLI::App* cmd =
+      app.add_subcommand("bench", "the speed-versus-accuracy suite over every fidelity level");
+  cmd->add_option("--data", o->data_dir,
+                  "data directory laid out like shared/data/recorded (repeats/, long/)")
+      ->required();
+  cmd->add_option("--out", o->out_dir,
+                  "directory for bench.csv, bench.json, bench.md, scaling.csv, pareto.png")
+      ->required();
+  cmd->add_option("--robot", o->common.robot_urdf, "robot URDF (default: the shipped e-puck)");
+  cmd->add_option("--arena", o->common.arena_urdf,
+                  "arena URDF (default: the shipped 800 mm arena)");
+  cmd->add_option("--calibration", o->common.calibration_yaml,
+                  "calibration YAML (default: the shipped one)");
+  cmd->add_option("--seed", o->common.seed, "random seed")->capture_default_str();
+  cmd->add_option("--threads", o->common.threads,
+                  "threads of the accuracy predictions (0: all cores)")
+      ->capture_default_str();
+  add_json_option(*cmd, o->common);
+  cmd->add_option("--levels", o->levels, "comma-separated level names, or all")
+      ->capture_default_str();
+  cmd->add_option("--scaling", o->scaling,
+                  "level whose cost against samples, horizon and threads is measured "
+                  "(none: skip)")
+      ->capture_default_str();
+  cmd->add_option("--peer", o->peers,
+                  "bench JSON of a peer's program (foresight_mujoco_peer) to include");
+  cmd->add_option("--body", o->body, "rigid body of the robot in Motive exports")
+      ->capture_default_str();
+  cmd->add_option("--up", o->up, "Motive's up axis: y or z")->capture_default_str();
+  cmd->add_option("--speed-samples", o->settings.speed_samples,
+                  "rollouts of each speed measurement")
+      ->capture_default_str();
+  cmd->add_option("--speed-horizon", o->settings.speed_horizon_s,
+                  "horizon of each speed measurement (s)")
+      ->capture_default_str();
+  cmd->add_option("--threads-list", o->speed_threads, "thread counts the speed is measured on")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--min-timing", o->settings.min_timing_s,
+                  "each speed measurement repeats for at least this (s)")
+      ->capture_default_str();
+  cmd->add_option("--samples", o->settings.accuracy_samples, "rollouts of the repeats' predictions")
+      ->capture_default_str();
+  cmd->add_option("--times", o->times_s, "times of the endpoint accuracy (s)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--detection-samples", o->settings.detection_samples,
+                  "rollouts per detector window")
+      ->capture_default_str();
+  cmd->add_option("--periods", o->periods_s, "detector periods (s)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--smooth", o->settings.smooth_windows, "detector moving-average windows")
+      ->capture_default_str();
+  cmd->add_option("--max-gap", o->settings.max_gap_s, "longest tracking gap bridged (s)")
+      ->capture_default_str();
+  cmd->add_option("--position-noise", o->settings.position_noise_m,
+                  "tracking position noise sigma (m)")
+      ->capture_default_str();
+  cmd->add_option(
+         "--level-budget", o->settings.level_budget_s,
+         "CPU seconds each level may spend; a slow level's samples are scaled down (0: no limit)")
+      ->capture_default_str();
+  cmd->add_option("--preset-budget", o->settings.preset_budget_s,
+                  "CPU seconds each preset (and peer) may spend (0: no limit)")
+      ->capture_default_str();
+  cmd->add_flag("--no-detection", o->no_detection, "skip the detection columns (the long runs)");
+  cmd->add_flag("--no-figure", o->no_figure, "do not draw pareto.png");
+  cmd->callback([o] { run(*o); });
+}
+
+const bool registered = register_verb(90, add_bench_verb);
+
+}  // namespace
+}  // namespace foresight::cli
