@@ -36,13 +36,15 @@ void run_prediction(benchmark::State& state, const Scene& scene, int threads) {
   for (auto _ : state) benchmark::DoNotOptimize(predict(*sim, request));
   // Shown with an SI prefix: "2u" is 2 microseconds per robot-step (one 10 ms control step of
   // one rollout).
-  state.counters["time_per_robot_step"] = benchmark::Counter(
-      100.0 * 1000.0 * double(state.iterations()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["time_per_robot_step"] =
+      benchmark::Counter(100.0 * 1000.0 * double(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 // Args: rays per sensor, threads.
 void BM_PredictRaycast(benchmark::State& state) {
-  static const Scene s1 = bench_scene("raycast", 1), s3 = bench_scene("raycast", 3), s7 = bench_scene("raycast", 7);
+  static const Scene s1 = bench_scene("raycast", 1), s3 = bench_scene("raycast", 3),
+                     s7 = bench_scene("raycast", 7);
   const int rays = static_cast<int>(state.range(0));
   run_prediction(state, rays == 1 ? s1 : rays == 3 ? s3 : s7, static_cast<int>(state.range(1)));
 }
@@ -61,7 +63,10 @@ BENCHMARK(BM_PredictDynamic)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Use
 // One refresh of all eight sensors, 7 rays each, 2 cm from the wall and facing it.
 void BM_RaycastSensorsNearWall(benchmark::State& state) {
   static const Scene scene = bench_scene("raycast", 7);
-  const IrSensors sensors(scene, std::make_shared<Scenery>(scene.arena, &scene.calibration.ir_ray, scene.calibration.source));
+  const IrSensors sensors(
+      scene,
+      std::make_shared<Scenery>(scene.arena, &scene.calibration.ir_ray, scene.calibration.source,
+                                ray_origins(scene.robot, Dynamics::kinematic)));
   Rng rng(1, 0);
   ProximityReadings out{};
   const RigidTransform X = RigidTransform::planar({0.345, 0.0, 0.2});

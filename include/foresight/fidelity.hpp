@@ -17,26 +17,33 @@ enum class SensorModel {
   ray,     ///< a cone of rays with incidence-angle and reflectance terms
 };
 
-/// Every axis of fidelity. Defaults are the `minimal` preset (the paper's model).
+/// Every axis of fidelity. Defaults are the `minimal` preset (the paper's model). Each axis can
+/// be set on its own; an axis a model has no use for is ignored by it (rays_per_sensor by the
+/// lookup model, which casts one ray on each sensor's axis; substeps by kinematic dynamics).
 struct Fidelity {
   std::string name = "minimal";  ///< preset name, or the file it was loaded from
   Dynamics dynamics = Dynamics::kinematic;
   SensorModel sensor = SensorModel::lookup;
-  int rays_per_sensor = 1;        ///< rays in each sensor's cone (ray model)
-  double dt_s = 0.01;             ///< simulation step; the 10 ms control period is a multiple
-  int substeps = 1;               ///< physics sub-steps per simulation step (rigid body)
-  double sensor_refresh_hz = 0.0; ///< 0: fresh readings every control step; else held between
-  bool reading_noise = true;      ///< uniform noise on IR readings
-  bool wheel_noise = true;        ///< uniform noise on wheel speeds
+  int rays_per_sensor = 1;         ///< rays in each sensor's cone (ray model), 1..64
+  double dt_s = 0.01;              ///< simulation step; the 10 ms control period is a multiple
+  int substeps = 1;                ///< physics sub-steps per simulation step (rigid body), 1..100
+  double sensor_refresh_hz = 0.0;  ///< 0: fresh readings every control step; else held between
+  bool reading_noise = true;       ///< noise on IR readings (the sensor model's own law)
+  bool wheel_noise = true;         ///< uniform noise on wheel speeds
 };
 
-/// The named presets: "minimal", "raycast", "dynamic" (see ../shared/design.md).
-/// Throws InputError for an unknown name.
+/// The named presets (see ../shared/design.md):
+/// - `minimal`: kinematic, lookup sensors, dt 10 ms, readings every control step;
+/// - `raycast`: kinematic, ray sensors with 7 rays, readings refreshed at 64 Hz;
+/// - `dynamic`: rigid-body, ray sensors with 7 rays at 64 Hz, dt 10 ms in 2 sub-steps of 5 ms.
+/// All with reading and wheel noise. Throws InputError for an unknown name.
 Fidelity fidelity_preset(const std::string& name);
 
-/// A preset name, or a YAML file of settings (`preset: NAME` first, then any axis to override).
+/// A preset name, or a YAML file of settings: optional `preset: NAME` (default minimal), then
+/// any of the keys dynamics (kinematic|rigid_body), sensor (lookup|ray), rays_per_sensor, dt_s,
+/// substeps, sensor_refresh_hz, reading_noise, wheel_noise to override it.
 /// Throws InputError naming the file and line for an unknown key, a wrong type or an
-/// out-of-range value.
+/// out-of-range value, and naming the file for settings that do not fit together (validate).
 Fidelity load_fidelity(const std::string& name_or_file);
 
 /// Throws InputError (prefixed with `origin`) unless every axis is in range and the 10 ms

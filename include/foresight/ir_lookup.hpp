@@ -33,6 +33,25 @@ class IrLookupTable {
   double reading_at(double d_m) const { return interpolate(reading_, d_m); }
   /// Half-width (counts) of the uniform noise at distance `d_m`.
   double noise_at(double d_m) const { return interpolate(noise_, d_m); }
+  /// Mean reading and noise half-width at `d_m` in one interpolation (the simulators' hot path).
+  void sample(double d_m, double& reading, double& noise_amplitude) const {
+    if (!(d_m > distance_m_.front())) {
+      reading = reading_.front();
+      noise_amplitude = noise_.front();
+    } else if (d_m >= distance_m_.back()) {
+      reading = reading_.back();
+      noise_amplitude = noise_.back();
+    } else if (uniform_step_m_ > 0.0) {
+      const double x = (d_m - distance_m_.front()) * inverse_step_per_m_;
+      std::size_t k = static_cast<std::size_t>(x);
+      if (k > distance_m_.size() - 2) k = distance_m_.size() - 2;
+      const double f = x - double(k);
+      reading = reading_[k] + f * (reading_[k + 1] - reading_[k]);
+      noise_amplitude = noise_[k] + f * (noise_[k + 1] - noise_[k]);
+    } else {
+      sample_between(d_m, reading, noise_amplitude);
+    }
+  }
   /// Distance beyond which the reading is constant (the last table entry).
   double max_distance_m() const { return distance_m_.back(); }
 
@@ -42,11 +61,13 @@ class IrLookupTable {
 
  private:
   double interpolate(const std::vector<double>& values, double d_m) const;
+  void sample_between(double d_m, double& reading, double& noise_amplitude) const;
 
   std::vector<double> distance_m_{0.0, 1.0};
   std::vector<double> reading_{0.0, 0.0};
   std::vector<double> noise_{0.0, 0.0};
   double uniform_step_m_ = 0.0;  ///< > 0 when the distances are evenly spaced (O(1) lookup)
+  double inverse_step_per_m_ = 0.0;  ///< 1 / uniform_step_m_
 };
 
 /// The minimal model's sensor calibration: one table per sensor (identical tables when pooled).

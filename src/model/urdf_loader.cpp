@@ -22,14 +22,16 @@ namespace {
 class CapturingHandler : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty()) first_error = text;
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty())
+      first_error = text;
   }
   std::string first_error;
 };
 
 urdf::ModelInterfaceSharedPtr parse_urdf_file(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError::in_file(path, "file not found");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw InputError::in_file(path, "file not found");
   std::ifstream in(path, std::ios::binary);
   std::ostringstream text;
   text << in.rdbuf();
@@ -71,8 +73,10 @@ std::string resolve_mesh_path(const std::string& urdf_path, const std::string& f
     // package://NAME/rest: NAME is taken to be a directory at or above the URDF's directory.
     const std::string rest = f.substr(package_scheme.size());
     const std::string package = rest.substr(0, rest.find('/'));
-    const std::string inside = rest.find('/') == std::string::npos ? "" : rest.substr(rest.find('/') + 1);
-    for (std::filesystem::path p = std::filesystem::absolute(dir); !p.empty(); p = p.parent_path()) {
+    const std::string inside =
+        rest.find('/') == std::string::npos ? "" : rest.substr(rest.find('/') + 1);
+    for (std::filesystem::path p = std::filesystem::absolute(dir); !p.empty();
+         p = p.parent_path()) {
       if (p.filename() == package) return (p / inside).string();
       if (p == p.parent_path()) break;
     }
@@ -114,8 +118,8 @@ bool has_mesh(const urdf::LinkConstSharedPtr& link) {
   return false;
 }
 
-void require_in_range(const std::string& path, const std::string& what, double value_m,
-                      double lo_m, double hi_m) {
+void require_in_range(const std::string& path, const std::string& what, double value_m, double lo_m,
+                      double hi_m) {
   if (!(value_m >= lo_m && value_m <= hi_m)) {
     std::ostringstream s;
     s << what << " " << value_m << " m is outside the plausible range [" << lo_m << ", " << hi_m
@@ -129,7 +133,7 @@ void require_in_range(const std::string& path, const std::string& what, double v
 std::pair<double, double> azimuth_span(std::vector<double> a) {
   std::sort(a.begin(), a.end());
   double gap = a.front() + 2.0 * M_PI - a.back();  // the gap that wraps past +-pi
-  std::size_t after = 0;                            // index of the azimuth that ends the gap
+  std::size_t after = 0;                           // index of the azimuth that ends the gap
   for (std::size_t k = 1; k < a.size(); ++k) {
     if (a[k] - a[k - 1] > gap) {
       gap = a[k] - a[k - 1];
@@ -140,10 +144,91 @@ std::pair<double, double> azimuth_span(std::vector<double> a) {
   return {from, from + 2.0 * M_PI - gap};
 }
 
+/// The surface material of a wall or obstacle link: the name of its visual material.
+std::string surface_of(const std::string& path, const urdf::LinkConstSharedPtr& link,
+                       const char* what) {
+  if (!link->visual || link->visual->material_name.empty())
+    throw InputError::in_file(
+        path, std::string(what) + " link '" + link->name + "' names no surface material");
+  return link->visual->material_name;
+}
+
+bool is_obstacle(const urdf::LinkConstSharedPtr& link) {
+  for (const auto& c : link->collision_array) {
+    if (!c || !c->geometry) continue;
+    if (c->geometry->type != urdf::Geometry::MESH) return true;
+    if (link->name.rfind("obstacle", 0) == 0) return true;
+  }
+  return false;
+}
+
+/// Collision element `k` of an obstacle link, with its frame and its surface in the arena frame.
+Obstacle read_obstacle(const std::string& path, const urdf::LinkConstSharedPtr& link,
+                       std::size_t k) {
+  const urdf::CollisionSharedPtr& c = link->collision_array[k];
+  Obstacle o;
+  o.name =
+      link->collision_array.size() == 1 ? link->name : link->name + "[" + std::to_string(k) + "]";
+  o.surface = surface_of(path, link, "obstacle");
+  if (!c || !c->geometry)
+    throw InputError::in_file(path, "obstacle '" + o.name + "' has no geometry");
+  const Eigen::Isometry3d t = pose_in_root(link) * to_eigen(c->origin);
+  const auto positive = [&](double v, const char* what) {
+    if (!(v > 0.0 && v <= 100.0)) {
+      std::ostringstream s;
+      s << "obstacle '" << o.name << "': " << what << " " << v << " m must be in (0, 100]";
+      throw InputError::in_file(path, s.str());
+    }
+  };
+  switch (c->geometry->type) {
+    case urdf::Geometry::BOX: {
+      const auto& box = static_cast<const urdf::Box&>(*c->geometry);
+      o.shape = ObstacleShape::box;
+      o.box_size_m = {box.dim.x, box.dim.y, box.dim.z};
+      for (double d : o.box_size_m) positive(d, "box size");
+      o.mesh = box_surface(o.box_size_m);
+      break;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& cylinder = static_cast<const urdf::Cylinder&>(*c->geometry);
+      o.shape = ObstacleShape::cylinder;
+      o.cylinder_radius_m = cylinder.radius;
+      o.cylinder_length_m = cylinder.length;
+      positive(o.cylinder_radius_m, "cylinder radius");
+      positive(o.cylinder_length_m, "cylinder length");
+      o.mesh = cylinder_surface(o.cylinder_radius_m, o.cylinder_length_m, 1e-5);
+      break;
+    }
+    case urdf::Geometry::MESH: {
+      const auto& mesh = static_cast<const urdf::Mesh&>(*c->geometry);
+      if (mesh.filename.empty())
+        throw InputError::in_file(path, "obstacle '" + o.name + "' names an empty mesh file");
+      o.shape = ObstacleShape::mesh;
+      o.mesh = load_mesh(resolve_mesh_path(path, mesh.filename),
+                         {mesh.scale.x, mesh.scale.y, mesh.scale.z});
+      break;
+    }
+    default:
+      throw InputError::in_file(
+          path, "obstacle '" + o.name + "': only box, cylinder and mesh obstacles are supported");
+  }
+  for (int r = 0; r < 3; ++r) {
+    o.position_m[r] = t.translation()[r];
+    for (int col = 0; col < 3; ++col) o.rotation[r][col] = t.linear()(r, col);
+  }
+  for (auto& v : o.mesh.vertices_m) {
+    const Eigen::Vector3d p = t * Eigen::Vector3d(v[0], v[1], v[2]);
+    v = {p.x(), p.y(), p.z()};
+  }
+  return o;
+}
+
 struct Wheel {
   double y_m = 0.0;
   double z_m = 0.0;
   double radius_m = 0.0;
+  double width_m = 0.0;
+  urdf::LinkConstSharedPtr link;
 };
 
 std::vector<Wheel> find_wheels(const std::string& path, const urdf::ModelInterface& model) {
@@ -155,14 +240,73 @@ std::vector<Wheel> find_wheels(const std::string& path, const urdf::ModelInterfa
         child->collision->geometry->type != urdf::Geometry::CYLINDER)
       throw InputError::in_file(path, "wheel joint '" + name + "' has no cylinder collision");
     const auto& cylinder = static_cast<const urdf::Cylinder&>(*child->collision->geometry);
-    const Eigen::Vector3d at = pose_in_root(child).translation();
-    wheels.push_back({at.y(), at.z(), cylinder.radius});
+    const Eigen::Isometry3d link_in_root = pose_in_root(child);
+    // A wheel turns about its joint axis, which must be its cylinder's axis and the robot's y.
+    const Eigen::Vector3d joint_axis =
+        (link_in_root.linear() * Eigen::Vector3d(joint->axis.x, joint->axis.y, joint->axis.z))
+            .normalized();
+    const Eigen::Vector3d cylinder_axis = link_in_root.linear() *
+                                          to_eigen(child->collision->origin).linear() *
+                                          Eigen::Vector3d::UnitZ();
+    if (std::abs(joint_axis.dot(cylinder_axis)) < 0.999 || std::abs(joint_axis.y()) < 0.999)
+      throw InputError::in_file(path, "wheel joint '" + name +
+                                          "': the joint axis must be the wheel cylinder's axis and "
+                                          "the robot's y axis");
+    const Eigen::Vector3d at = link_in_root.translation();
+    wheels.push_back({at.y(), at.z(), cylinder.radius, cylinder.length, child});
   }
   if (wheels.size() != 2)
-    throw InputError::in_file(path, "expected 2 wheels on continuous joints, found " +
-                                        std::to_string(wheels.size()));
-  std::sort(wheels.begin(), wheels.end(), [](const Wheel& a, const Wheel& b) { return a.y_m > b.y_m; });
+    throw InputError::in_file(
+        path, "expected 2 wheels on continuous joints, found " + std::to_string(wheels.size()));
+  std::sort(wheels.begin(), wheels.end(),
+            [](const Wheel& a, const Wheel& b) { return a.y_m > b.y_m; });
   return wheels;
+}
+
+/// The inertial of one link in the root frame (zero when it has none).
+RigidInertia link_inertia(const urdf::LinkConstSharedPtr& link) {
+  RigidInertia out;
+  if (!link->inertial) return out;
+  const urdf::Inertial& in = *link->inertial;
+  const Eigen::Isometry3d t = pose_in_root(link) * to_eigen(in.origin);
+  Eigen::Matrix3d local;
+  local << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  const Eigen::Matrix3d inertia = t.linear() * local * t.linear().transpose();
+  out.mass_kg = in.mass;
+  for (int r = 0; r < 3; ++r) {
+    out.com_m[r] = t.translation()[r];
+    for (int c = 0; c < 3; ++c) out.inertia_kg_m2[r][c] = inertia(r, c);
+  }
+  return out;
+}
+
+/// Both parts as one rigid body: masses add, the centre of mass is their weighted mean, and
+/// each tensor moves to it by the parallel-axis theorem.
+RigidInertia merge(const RigidInertia& a, const RigidInertia& b) {
+  const double m = a.mass_kg + b.mass_kg;
+  if (!(m > 0.0)) return a;
+  RigidInertia out;
+  out.mass_kg = m;
+  for (int r = 0; r < 3; ++r) out.com_m[r] = (a.mass_kg * a.com_m[r] + b.mass_kg * b.com_m[r]) / m;
+  for (const RigidInertia* part : {&a, &b}) {
+    const Eigen::Vector3d d(part->com_m[0] - out.com_m[0], part->com_m[1] - out.com_m[1],
+                            part->com_m[2] - out.com_m[2]);
+    const Eigen::Matrix3d shift =
+        part->mass_kg * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        out.inertia_kg_m2[r][c] += part->inertia_kg_m2[r][c] + shift(r, c);
+  }
+  return out;
+}
+
+/// The mass properties of `link` and every link fixed to it (through fixed joints), merged.
+RigidInertia rigid_group_inertia(const urdf::LinkConstSharedPtr& link) {
+  RigidInertia total = link_inertia(link);
+  for (const auto& child : link->child_links)
+    if (child->parent_joint && child->parent_joint->type == urdf::Joint::FIXED)
+      total = merge(total, rigid_group_inertia(child));
+  return total;
 }
 
 }  // namespace
@@ -188,6 +332,10 @@ RobotModel load_robot(const std::string& urdf_path) {
     throw InputError::in_file(urdf_path, "the two wheels have different radii");
   robot.wheel_radius_m = wheels[0].radius_m;
   robot.wheel_separation_m = wheels[0].y_m - wheels[1].y_m;
+  robot.wheel_width_m = std::min(wheels[0].width_m, wheels[1].width_m);
+  robot.wheel_axle_height_m = (wheels[0].z_m + wheels[1].z_m) / 2.0;
+  robot.body_inertia = rigid_group_inertia(root);
+  robot.wheel_inertia = {rigid_group_inertia(wheels[0].link), rigid_group_inertia(wheels[1].link)};
 
   for (int i = 0; i < kIrSensorCount; ++i) {
     const std::string name = "ir" + std::to_string(i);
@@ -215,11 +363,14 @@ Arena load_arena(const std::string& urdf_path) {
   arena.source = urdf_path;
   arena.radius_m = INFINITY;
   for (const auto& [name, link] : model->links_) {
+    if (is_obstacle(link)) {
+      for (std::size_t k = 0; k < link->collision_array.size(); ++k)
+        arena.obstacles.push_back(read_obstacle(urdf_path, link, k));
+      continue;
+    }
     if (!has_mesh(link)) continue;
-    if (!link->visual || link->visual->material_name.empty())
-      throw InputError::in_file(urdf_path, "wall link '" + name + "' names no surface material");
     WallPanel panel;
-    panel.surface = link->visual->material_name;
+    panel.surface = surface_of(urdf_path, link, "wall");
     panel.mesh = link_mesh(urdf_path, link);
     std::vector<double> azimuths;
     for (const auto& v : panel.mesh.vertices_m) {
@@ -232,7 +383,8 @@ Arena load_arena(const std::string& urdf_path) {
     panel.to_rad = hi;
     arena.panels.push_back(std::move(panel));
   }
-  if (arena.panels.empty()) throw InputError::in_file(urdf_path, "arena has no wall (no mesh link)");
+  if (arena.panels.empty())
+    throw InputError::in_file(urdf_path, "arena has no wall (no mesh link)");
   require_in_range(urdf_path, "arena inner radius", arena.radius_m, 0.05, 100.0);
   return arena;
 }

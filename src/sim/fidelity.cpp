@@ -25,7 +25,10 @@ Fidelity fidelity_preset(const std::string& name) {
     f.rays_per_sensor = 7;
     f.sensor_refresh_hz = 64.0;
     f.dt_s = 0.01;
-    f.substeps = 4;
+    // 5 ms physics steps: driving straight for 10 s they stay within 0.25 mm of the kinematic
+    // model (4 sub-steps: 0.04 mm; 1: 4 mm) and 5 s predictions within 0.3 mm of 4 sub-steps',
+    // at half their cost (see src/sim/bullet/rigid_body_simulator.hpp).
+    f.substeps = 2;
     return f;
   }
   throw InputError("unknown fidelity '" + name +
@@ -44,7 +47,8 @@ void validate(const Fidelity& f, const std::string& origin) {
     fail("dt_s must divide the 10 ms control period into a whole number of steps");
   if (f.substeps < 1 || f.substeps > 100) fail("substeps must be in [1, 100]");
   if (f.rays_per_sensor < 1 || f.rays_per_sensor > 64) fail("rays_per_sensor must be in [1, 64]");
-  if (!(f.sensor_refresh_hz == 0.0 || (f.sensor_refresh_hz >= 1.0 && f.sensor_refresh_hz <= 1000.0)))
+  if (!(f.sensor_refresh_hz == 0.0 ||
+        (f.sensor_refresh_hz >= 1.0 && f.sensor_refresh_hz <= 1000.0)))
     fail("sensor_refresh_hz must be 0 (every control step) or in [1, 1000]");
 }
 
@@ -58,9 +62,10 @@ Fidelity load_fidelity(const std::string& name_or_file) {
   io::YamlMap map(io::load_yaml_file(name_or_file), name_or_file, "fidelity settings");
   Fidelity f = fidelity_preset(map.choice("preset", {"minimal", "raycast", "dynamic"}, "minimal"));
   f.name = name_or_file;
-  f.dynamics = map.choice("dynamics", {"kinematic", "rigid_body"}, to_string(f.dynamics)) == "kinematic"
-                   ? Dynamics::kinematic
-                   : Dynamics::rigid_body;
+  f.dynamics =
+      map.choice("dynamics", {"kinematic", "rigid_body"}, to_string(f.dynamics)) == "kinematic"
+          ? Dynamics::kinematic
+          : Dynamics::rigid_body;
   f.sensor = map.choice("sensor", {"lookup", "ray"}, to_string(f.sensor)) == "lookup"
                  ? SensorModel::lookup
                  : SensorModel::ray;

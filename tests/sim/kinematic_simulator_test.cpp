@@ -20,10 +20,14 @@ class ConstantController final : public Controller {
   WheelCommand c_;
 };
 
+/// The shipped scene without noise, with the URDF's nominal wheels and no motor lag (the
+/// geometry these tests check against).
 Scene noiseless_scene() {
   Scene scene = load_scene(SceneFiles{});
   scene.fidelity.reading_noise = false;
   scene.fidelity.wheel_noise = false;
+  scene.calibration.wheels.present = false;
+  scene.calibration.motor.lag_time_constant_s = 0.0;
   return scene;
 }
 
@@ -99,7 +103,8 @@ TEST(KinematicSimulator, SensorsSeeTheWallFaceOnAtTheTableDistance) {
   EXPECT_EQ(p[7], static_cast<int>(std::lround(expected)));
   EXPECT_GT(p[7], 300);  // close enough to steer
   // IR3 looks backwards across the arena: it sees only ambient light.
-  EXPECT_EQ(p[3], static_cast<int>(std::lround(scene.calibration.ir_lookup.sensors[3].reading().back())));
+  EXPECT_EQ(p[3],
+            static_cast<int>(std::lround(scene.calibration.ir_lookup.sensors[3].reading().back())));
 }
 
 TEST(KinematicSimulator, RefusesAStartOutsideTheArena) {
@@ -121,6 +126,39 @@ TEST(KinematicSimulator, SensorRefreshHoldsReadingsBetweenRefreshes) {
   for (std::size_t k = 1; k < trace.size(); ++k) changes += trace[k].ir != trace[k - 1].ir;
   // 64 refreshes in the first second, the one at t = 0 included; noise makes every one differ.
   EXPECT_EQ(changes, 63);
+}
+
+TEST(KinematicSimulator, HonoursTheCalibratedWheels) {
+  Scene scene = noiseless_scene();
+  scene.calibration.wheels = {true, 0.0200, 0.0210, 0.0540};
+  scene.controller = std::make_shared<ConstantController>(WheelCommand{250, 250});
+  const KinematicSimulator sim(scene);
+  const Pose2 end = sim.rollout({0.0, 0.0, 0.0}, 150, 1, 0, nullptr);  // 1.5 s
+  const double omega = 250 * 2.0 * M_PI / scene.calibration.motor.steps_per_revolution;
+  const double v = (0.0200 + 0.0210) * omega / 2.0, w = (0.0210 - 0.0200) * omega / 0.0540;
+  const double t = 1.5;
+  EXPECT_NEAR(end.x_m, v / w * std::sin(w * t), 1e-12);
+  EXPECT_NEAR(end.y_m, v / w * (1.0 - std::cos(w * t)), 1e-12);
+  EXPECT_NEAR(end.theta_rad, w * t, 1e-12);
+}
+
+TEST(KinematicSimulator, LagsTheWheelsBehindTheirCommands) {
+  Scene scene = noiseless_scene();
+  const double tau = 0.05;
+  scene.calibration.motor.lag_time_constant_s = tau;
+  scene.controller = std::make_shared<ConstantController>(WheelCommand{300, 300});
+  const KinematicSimulator sim(scene);
+  std::vector<TraceRow> trace;
+  sim.rollout({0.0, 0.0, 0.0}, 100, 1, 0, &trace);
+  // Each 10 ms step the speed covers 1 - exp(-dt / tau) of its gap to the command, so after k
+  // steps the robot has gone v dt sum_{j=1..k} (1 - q^j), q = exp(-dt / tau).
+  const double v = 300 * 2.0 * M_PI / 1000.0 * scene.robot.wheel_radius_m, dt = 0.01,
+               q = std::exp(-dt / tau);
+  for (int k : {1, 5, 20, 100}) {
+    const double expected = v * dt * (k - q * (1.0 - std::pow(q, k)) / (1.0 - q));
+    EXPECT_NEAR(trace[k - 1].pose.x_m, expected, 1e-12) << k;
+  }
+  EXPECT_LT(trace[0].pose.x_m, 0.3 * v * dt);  // far behind the lag-free first step
 }
 
 }  // namespace

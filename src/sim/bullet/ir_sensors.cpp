@@ -1,0 +1,97 @@
+#include "sim/bullet/ir_sensors.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "foresight/rng.hpp"
+
+namespace foresight {
+
+RayOrigins ray_origins(const RobotModel& robot, Dynamics dynamics) {
+  RayOrigins o{INFINITY, -INFINITY};
+  if (dynamics == Dynamics::kinematic) {
+    for (const IrMount& m : robot.ir) {
+      o.z_min_m = std::min(o.z_min_m, m.z_m);
+      o.z_max_m = std::max(o.z_max_m, m.z_m);
+    }
+    return o;
+  }
+  double reach = 0.0;
+  for (const auto& v : robot.body_mesh.vertices_m)
+    reach = std::max(reach, std::hypot(v[0], v[1], v[2] - robot.wheel_axle_height_m));
+  for (const IrMount& m : robot.ir)
+    reach = std::max(reach, std::hypot(m.x_m, m.y_m, m.z_m - robot.wheel_axle_height_m));
+  return {0.0, robot.wheel_axle_height_m + reach};
+}
+
+IrSensors::IrSensors(const Scene& scene, std::shared_ptr<const Scenery> scenery, bool skip_empty)
+    : scenery_(std::move(scenery)),
+      lookup_(scene.fidelity.sensor == SensorModel::lookup),
+      noise_(scene.fidelity.reading_noise),
+      skip_empty_(skip_empty),
+      rays_(lookup_ ? 1 : std::clamp(scene.fidelity.rays_per_sensor, 1, kMaxRaysPerSensor)),
+      range_m_(0.0) {
+  for (int i = 0; i < kIrSensorCount; ++i) {
+    Sensor& s = sensors_[i];
+    const IrMount& m = scene.robot.ir[i];
+    s.position_m = {m.x_m, m.y_m, m.z_m};
+    if (lookup_) {
+      s.table = &scene.calibration.ir_lookup.sensors[i];
+      s.direction.push_back({std::cos(m.heading_rad), std::sin(m.heading_rad), 0.0});
+      range_m_ = std::max(range_m_, s.table->max_distance_m());
+      continue;
+    }
+    s.ray = scene.calibration.ir_ray.sensors[i];
+    s.fan = make_ray_fan(s.ray, rays_);
+    for (double a : s.fan.angle_rad)
+      s.direction.push_back({std::cos(m.heading_rad + a), std::sin(m.heading_rad + a), 0.0});
+    range_m_ = scene.calibration.ir_ray.max_range_m;
+  }
+}
+
+void IrSensors::cast_rays(const RigidTransform& X_WB, int i, RayHit* hits) const {
+  const Sensor& s = sensors_[i];
+  const double range = lookup_ ? s.table->max_distance_m() : range_m_;
+  const Vec3 from = X_WB.apply(s.position_m);
+  const int n = static_cast<int>(s.direction.size());
+  std::array<Vec3, kMaxRaysPerSensor> directions;
+  for (int j = 0; j < n; ++j) directions[j] = X_WB.rotate(s.direction[j]);
+  if (skip_empty_) {
+    scenery_->cast_fan(from, directions.data(), n, range, hits);
+  } else {
+    for (int j = 0; j < n; ++j) hits[j] = scenery_->cast(from, directions[j], range);
+  }
+}
+
+double IrSensors::mean_reading(const RigidTransform& X_WB, int i) const {
+  std::array<RayHit, kMaxRaysPerSensor> hits;
+  cast_rays(X_WB, i, hits.data());
+  const Sensor& s = sensors_[i];
+  if (lookup_)
+    return s.table->reading_at(hits[0].hit ? hits[0].distance_m : s.table->max_distance_m());
+  return mean_ray_reading(s.ray, s.fan, hits.data());
+}
+
+void IrSensors::mean_readings(const RigidTransform& X_WB,
+                              std::array<double, kIrSensorCount>& out) const {
+  for (int i = 0; i < kIrSensorCount; ++i) out[i] = mean_reading(X_WB, i);
+}
+
+void IrSensors::read(const RigidTransform& X_WB, Rng& rng, ProximityReadings& out) const {
+  std::array<RayHit, kMaxRaysPerSensor> hits;
+  for (int i = 0; i < kIrSensorCount; ++i) {
+    const Sensor& s = sensors_[i];
+    cast_rays(X_WB, i, hits.data());
+    if (lookup_) {
+      // As the minimal model: the table at the distance, uniform noise of the table's width.
+      const double d = hits[0].hit ? hits[0].distance_m : s.table->max_distance_m();
+      double r = s.table->reading_at(d);
+      if (noise_) r += rng.uniform_symmetric(s.table->noise_at(d));
+      out[i] = std::clamp(static_cast<int>(std::lround(r)), 0, kIrMaxReading);
+    } else {
+      out[i] = noisy_ray_reading(s.ray, mean_ray_reading(s.ray, s.fan, hits.data()), noise_, rng);
+    }
+  }
+}
+
+}  // namespace foresight

@@ -1,0 +1,76 @@
+#pragma once
+// The IR sensors of the Bullet-backed fidelities: each sensor casts its rays into the shared
+// scenery (scenery.hpp) and turns what they see into a reading.
+//
+// - sensor model `ray`: the cone of rays and the response of foresight/ir_ray_model.hpp (ray j
+//   of sensor i leaves the sensor's mounting point at angle phi_j + delta_i from its nominal
+//   heading, in the robot's horizontal plane, and is cast up to max_range_m);
+// - sensor model `lookup`: one ray along the nominal axis, cast up to the table's last
+//   distance d_n; the reading is the lookup table of foresight/ir_lookup.hpp at the hit
+//   distance (d_n when nothing is hit), so that obstacles and any wall shape are seen.
+// A sensor whose rays can reach nothing (Scenery::cast_fan) casts none of them: they would all
+// miss, so the reading is the same.
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "foresight/controller.hpp"
+#include "foresight/scene.hpp"
+#include "sim/bullet/scenery.hpp"
+#include "sim/rigid_transform.hpp"
+
+namespace foresight {
+
+class Rng;
+
+/// Largest number of rays per sensor (Fidelity::rays_per_sensor is validated against it).
+inline constexpr int kMaxRaysPerSensor = 64;
+
+/// Where a robot's sensors can be: at their mounting heights for planar (kinematic) motion; for
+/// rigid-body motion anywhere from the floor up to the axle height plus the farthest the body
+/// reaches from the axle (any tilt).
+RayOrigins ray_origins(const RobotModel& robot, Dynamics dynamics);
+
+class IrSensors {
+ public:
+  /// The sensors of `scene.robot` with the scene fidelity's sensor model and ray count, casting
+  /// into `scenery` (shared, read-only). `skip_empty` false casts every ray even where nothing
+  /// can be hit (only to test that skipping changes nothing).
+  IrSensors(const Scene& scene, std::shared_ptr<const Scenery> scenery, bool skip_empty = true);
+
+  /// Readings at body pose X_WB: noise drawn from `rng` as the model says (ray: one normal
+  /// number per sensor; lookup: one uniform number per sensor), when the fidelity has reading
+  /// noise. The hot path: no allocation, no exception.
+  void read(const RigidTransform& X_WB, Rng& rng, ProximityReadings& out) const;
+
+  /// Noise-free mean readings (counts, before rounding and clamping) at X_WB.
+  void mean_readings(const RigidTransform& X_WB, std::array<double, kIrSensorCount>& out) const;
+
+  /// What the rays of sensor `i` see at X_WB: fills `hits[0 .. rays(i) - 1]`.
+  void cast_rays(const RigidTransform& X_WB, int i, RayHit* hits) const;
+
+  /// Number of rays of each sensor.
+  int rays() const { return rays_; }
+  /// Rays are cast this far (metres).
+  double range_m() const { return range_m_; }
+
+ private:
+  struct Sensor {
+    Vec3 position_m{};                     // mounting point in B
+    std::vector<Vec3> direction;           // each ray's unit direction in B
+    IrRayParameters ray;                   // ray model parameters
+    RayFan fan;                            // ray model fan (angles, weights)
+    const IrLookupTable* table = nullptr;  // lookup model table
+  };
+  double mean_reading(const RigidTransform& X_WB, int i) const;
+
+  std::shared_ptr<const Scenery> scenery_;
+  bool lookup_;
+  bool noise_;
+  bool skip_empty_;
+  int rays_;
+  double range_m_;
+  std::array<Sensor, kIrSensorCount> sensors_;
+};
+
+}  // namespace foresight

@@ -1,0 +1,76 @@
+#pragma once
+// The arena's static geometry built once for Bullet and shared read-only by every rollout and
+// thread: the wall panels and obstacles as triangle meshes (btBvhTriangleMeshShape: Bullet's
+// exact ray-triangle test behind a quantized BVH), each with its surface's reflectance, plus the
+// collision shapes the rigid-body world needs (the floor plane, box and cylinder primitives for
+// primitive obstacles). The walls are cut by azimuth into small chunks (scenery_impl.hpp): the
+// rigid-body broadphase then pairs the robot only with the wall it is near, and a ray visits
+// only the chunks its azimuths cross. No Bullet type shows in this header.
+//
+// Thread safety, verified in Bullet 3.24's sources: btBvhTriangleMeshShape::performRaycast keeps
+// all its state on the stack (a local node callback; btQuantizedBvh::reportRayOverlappingNodex
+// and the stackless tree walks are const), and btTriangleRaycastCallback is ours, one per cast.
+// btCollisionWorld::rayTest is NOT used: it goes through btDbvtBroadphase::rayTest, whose
+// traversal stack is a member shared by all callers unless Bullet is built with BT_THREADSAFE,
+// which Debian's libbullet 3.24 is not (its btGetCurrentThreadIndex is a plain static, not
+// thread-local). So casts walk our objects ourselves, each behind a bounding-box test.
+#include <array>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "foresight/arena.hpp"
+#include "foresight/ir_ray_model.hpp"
+#include "sim/rigid_transform.hpp"
+
+namespace foresight {
+
+/// Where rays may start (the sensors' mounting points, wherever the robot can be): inside the
+/// walls, between these heights.
+struct RayOrigins {
+  double z_min_m = 0.0;
+  double z_max_m = INFINITY;
+  /// false: cast against every triangle (only to test that culling changes nothing)
+  bool cull = true;
+};
+
+class Scenery {
+ public:
+  /// Builds the walls and obstacles of `arena`. Each surface takes its reflectance from
+  /// `ray_model` (all 1 when it is null: the lookup model ignores surfaces); throws InputError
+  /// naming `calibration_source` for a surface without one. Rays are cast against the wall
+  /// triangles that can face a ray starting in `origins`: for a panel that is a closed solid
+  /// wound outwards, a ray from outside it meets it first on such a face, so the others (the
+  /// wall's back, and its top for sensors below it) are left out of the rays' search; a panel
+  /// that is not closed keeps all its triangles.
+  Scenery(const Arena& arena, const IrRayModel* ray_model, const std::string& calibration_source,
+          const RayOrigins& origins = {});
+  ~Scenery();
+  Scenery(const Scenery&) = delete;
+  Scenery& operator=(const Scenery&) = delete;
+
+  /// The nearest surface along the segment from `from_m` in unit direction `direction` up to
+  /// `length_m`: distance, cos of the incidence angle (from the hit triangle's normal) and the
+  /// surface's reflectance; hit = false when there is none. `walls_only` ignores obstacles.
+  /// Reads only: safe from any thread.
+  RayHit cast(const Vec3& from_m, const Vec3& direction, double length_m,
+              bool walls_only = false) const;
+
+  /// `count` casts from `from_m` along the unit `directions`, each up to `length_m`, into
+  /// `hits`: the same as `count` calls of cast(), but a fan whose rays all end inside the wall
+  /// clearance and whose origin is beyond every obstacle's reach is answered without casting
+  /// (none of its rays can hit anything). Reads only: safe from any thread.
+  void cast_fan(const Vec3& from_m, const Vec3* directions, int count, double length_m,
+                RayHit* hits) const;
+
+  /// The nearest any wall point comes to the arena's vertical axis (horizontally).
+  double wall_clearance_m() const;
+
+  struct Impl;
+  const Impl& impl() const { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace foresight

@@ -1,0 +1,57 @@
+#pragma once
+// Bullet types of the shared scenery (see scenery.hpp). Only src/sim/bullet/ includes this.
+#include <btBulletCollisionCommon.h>
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/bullet/scenery.hpp"
+
+namespace foresight {
+
+/// Collision margin of static primitives (boxes, cylinders). Bullet's default (4 cm) is larger
+/// than the e-puck's wheels; Bullet keeps a primitive's outer surface where it is and rounds
+/// its edges by the margin, so this is the radius of those rounded edges.
+inline constexpr double kPrimitiveMarginM = 0.0005;
+
+/// One wall panel or obstacle.
+struct SceneryObject {
+  std::string name;  ///< "wall 'arena_wall'" or "obstacle 'box1'", for messages
+  bool wall = false;
+  double reflectance = 1.0;
+  std::unique_ptr<btTriangleMesh> triangles;        ///< its surface in W (owns the data)
+  std::unique_ptr<btBvhTriangleMeshShape> surface;  ///< for rays; for contacts unless primitive
+  std::unique_ptr<btCollisionShape> primitive;      ///< a box or cylinder obstacle's own shape
+  btTransform primitive_pose;                       ///< X_W of the primitive's frame
+  btVector3 aabb_min, aabb_max;                     ///< of the surface, in W
+  double centre_x_m = 0.0, centre_y_m = 0.0, bound_radius_m = 0.0;  ///< horizontal bound
+
+  /// The shape and pose the rigid-body world collides with.
+  const btCollisionShape& contact_shape() const {
+    return primitive ? *primitive : static_cast<const btCollisionShape&>(*surface);
+  }
+  btTransform contact_pose() const {
+    return primitive ? primitive_pose : btTransform(btQuaternion(0, 0, 0, 1));
+  }
+};
+
+/// The wall panels are cut into chunks by azimuth (of each triangle's centroid about the arena
+/// axis; a trigonometry-free pseudo-azimuth), kWallBins to the turn: each chunk is a small object
+/// with a tight bounding box, so that the rigid-body world's broadphase pairs the robot only with
+/// the chunks it is near, and a ray only visits the chunks its azimuths cross.
+inline constexpr int kWallBins = 64;
+
+struct Scenery::Impl {
+  std::vector<SceneryObject> walls;      ///< the chunks of every panel: what bodies collide with
+  std::vector<SceneryObject> ray_walls;  ///< the chunks rays are cast against (see can_face)
+  std::array<std::vector<int>, kWallBins>
+      wall_bins;              ///< ray chunks (indices into ray_walls) by bin
+  double bin_overhang = 0.0;  ///< how far any chunk reaches beyond its bin, in pseudo-azimuth
+  std::vector<SceneryObject> obstacles;
+  double wall_clearance_m = 0.0;
+  btStaticPlaneShape floor{btVector3(0, 0, 1), 0};  ///< the floor, z = 0 of W
+};
+
+}  // namespace foresight
