@@ -60,9 +60,9 @@ void BM_PredictMinimal(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(predict(*sim, request));
   const double robot_steps = 100.0 * 1000.0;
   // Shown with an SI prefix: "40n" is 40 ns per robot-step.
-  state.counters["time_per_robot_step"] = benchmark::Counter(
-      robot_steps * double(state.iterations()),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["time_per_robot_step"] =
+      benchmark::Counter(robot_steps * double(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_PredictMinimal)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 

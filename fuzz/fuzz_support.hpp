@@ -18,8 +18,8 @@ namespace foresight::fuzz {
 /// A scratch directory of this process, created on first use.
 inline const std::string& scratch_dir() {
   static const std::string dir = [] {
-    const auto d = std::filesystem::temp_directory_path() /
-                   ("foresight-fuzz-" + std::to_string(::getpid()));
+    const auto d =
+        std::filesystem::temp_directory_path() / ("foresight-fuzz-" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     return d.string();
   }();
@@ -27,10 +27,11 @@ inline const std::string& scratch_dir() {
 }
 
 /// Writes the fuzzer's bytes to scratch_dir()/name and returns the path.
-inline std::string write_input(const std::string& name, const std::uint8_t* data, std::size_t size) {
+inline std::string write_input(const std::string& name, const std::uint8_t* data,
+                               std::size_t size) {
   const std::string path = scratch_dir() + "/" + name;
-  std::ofstream(path, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data),
-                                                                static_cast<std::streamsize>(size));
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return path;
 }
 

@@ -66,7 +66,7 @@ class IrLookupTable {
   std::vector<double> distance_m_{0.0, 1.0};
   std::vector<double> reading_{0.0, 0.0};
   std::vector<double> noise_{0.0, 0.0};
-  double uniform_step_m_ = 0.0;  ///< > 0 when the distances are evenly spaced (O(1) lookup)
+  double uniform_step_m_ = 0.0;      ///< > 0 when the distances are evenly spaced (O(1) lookup)
   double inverse_step_per_m_ = 0.0;  ///< 1 / uniform_step_m_
 };
 

@@ -37,17 +37,17 @@ class Rng;
 
 /// One sensor's parameters of the ray model.
 struct IrRayParameters {
-  double gain_counts = 4000.0;          ///< signal at zero distance, face-on, white wall
-  double offset_counts = 60.0;          ///< reading with nothing in range (ambient, bias)
-  double falloff_distance_m = 0.008;    ///< c: knee of the distance falloff
-  double falloff_exponent = 3.0;        ///< p
-  double falloff_shape = 1.0;           ///< n: sharpness of the knee (> 0)
-  double angle_exponent = 1.0;          ///< k: 1 is Lambertian; 0 ignores the incidence angle
-  double angle_knee_exponent = 0.0;     ///< m: how the knee shrinks with incidence; 0: it does not
-  double beam_sd_rad = 0.2;             ///< s: angular standard deviation of the beam
-  double mounting_error_rad = 0.0;      ///< delta: true axis minus nominal heading (CCW +)
-  double noise_floor_counts = 4.0;      ///< noise SD with no signal
-  double noise_fraction = 0.025;        ///< noise SD per count of signal
+  double gain_counts = 4000.0;        ///< signal at zero distance, face-on, white wall
+  double offset_counts = 60.0;        ///< reading with nothing in range (ambient, bias)
+  double falloff_distance_m = 0.008;  ///< c: knee of the distance falloff
+  double falloff_exponent = 3.0;      ///< p
+  double falloff_shape = 1.0;         ///< n: sharpness of the knee (> 0)
+  double angle_exponent = 1.0;        ///< k: 1 is Lambertian; 0 ignores the incidence angle
+  double angle_knee_exponent = 0.0;   ///< m: how the knee shrinks with incidence; 0: it does not
+  double beam_sd_rad = 0.2;           ///< s: angular standard deviation of the beam
+  double mounting_error_rad = 0.0;    ///< delta: true axis minus nominal heading (CCW +)
+  double noise_floor_counts = 4.0;    ///< noise SD with no signal
+  double noise_fraction = 0.025;      ///< noise SD per count of signal
 };
 
 /// What one ray saw.

@@ -22,10 +22,10 @@ struct PredictionRequest {
 struct Prediction {
   double horizon_s = 0.0;  ///< the horizon actually simulated (whole control steps)
   std::int64_t control_steps = 0;
-  std::vector<Pose2> endpoints;             ///< endpoint of rollout i at index i
-  std::array<double, 2> mean_m{};           ///< mean endpoint position (x, y)
+  std::vector<Pose2> endpoints;                   ///< endpoint of rollout i at index i
+  std::array<double, 2> mean_m{};                 ///< mean endpoint position (x, y)
   std::array<std::array<double, 2>, 2> cov_m2{};  ///< sample covariance (n - 1); 0 for one sample
-  double mean_theta_rad = 0.0;              ///< circular mean of the endpoint headings
+  double mean_theta_rad = 0.0;                    ///< circular mean of the endpoint headings
   int threads_used = 1;
 };
 

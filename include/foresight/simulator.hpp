@@ -12,10 +12,10 @@ namespace foresight {
 
 /// The state of a rollout after one control step: what it read, commanded and where it is.
 struct TraceRow {
-  std::int64_t step = 0;  ///< control step index k; time is k * 10 ms after the start
-  Pose2 pose;             ///< pose after the step
+  std::int64_t step = 0;   ///< control step index k; time is k * 10 ms after the start
+  Pose2 pose;              ///< pose after the step
   ProximityReadings ir{};  ///< readings the controller used at the step
-  WheelCommand command;   ///< commands it gave (after any fault)
+  WheelCommand command;    ///< commands it gave (after any fault)
 };
 
 /// Runs rollouts of one scene. Implementations hold only const data and are safe to call from

@@ -19,7 +19,8 @@ IrLookupModel read_ir_lookup(io::YamlMap map) {
                      std::to_string(kIrSensorCount) + " tables, found " +
                      std::to_string(sensors.size()));
   for (int i = 0; i < kIrSensorCount; ++i) {
-    io::YamlMap table(sensors[static_cast<std::size_t>(i)], map.file(), "ir_lookup.sensors[" + std::to_string(i) + "]");
+    io::YamlMap table(sensors[static_cast<std::size_t>(i)], map.file(),
+                      "ir_lookup.sensors[" + std::to_string(i) + "]");
     std::vector<double> reading = table.numbers("reading", 0.0, kIrMaxReading);
     std::vector<double> noise = table.numbers("noise_amplitude", 0.0, kIrMaxReading);
     table.finish();
@@ -30,16 +31,16 @@ IrLookupModel read_ir_lookup(io::YamlMap map) {
   return model;
 }
 
-const char* const kRayKeys[] = {"gain_counts",        "offset_counts",      "falloff_distance_m",
-                                "falloff_exponent",   "falloff_shape",      "angle_exponent",
-                                "angle_knee_exponent", "beam_sd_rad",       "mounting_error_rad",
-                                "noise_floor_counts", "noise_fraction"};
+const char* const kRayKeys[] = {"gain_counts",         "offset_counts", "falloff_distance_m",
+                                "falloff_exponent",    "falloff_shape", "angle_exponent",
+                                "angle_knee_exponent", "beam_sd_rad",   "mounting_error_rad",
+                                "noise_floor_counts",  "noise_fraction"};
 
 double* ray_field(IrRayParameters& p, int k) {
-  double* fields[] = {&p.gain_counts,        &p.offset_counts,      &p.falloff_distance_m,
-                      &p.falloff_exponent,   &p.falloff_shape,      &p.angle_exponent,
-                      &p.angle_knee_exponent, &p.beam_sd_rad,       &p.mounting_error_rad,
-                      &p.noise_floor_counts, &p.noise_fraction};
+  double* fields[] = {&p.gain_counts,         &p.offset_counts, &p.falloff_distance_m,
+                      &p.falloff_exponent,    &p.falloff_shape, &p.angle_exponent,
+                      &p.angle_knee_exponent, &p.beam_sd_rad,   &p.mounting_error_rad,
+                      &p.noise_floor_counts,  &p.noise_fraction};
   return fields[k];
 }
 constexpr int kRayFieldCount = 11;
@@ -59,7 +60,8 @@ IrRayModel read_ir_ray(io::YamlMap map) {
     throw InputError(map.where(sensors) + ": ir_ray.sensors must list 8 sensors, found " +
                      std::to_string(sensors.size()));
   for (int i = 0; i < kIrSensorCount; ++i) {
-    io::YamlMap s(sensors[static_cast<std::size_t>(i)], map.file(), "ir_ray.sensors[" + std::to_string(i) + "]");
+    io::YamlMap s(sensors[static_cast<std::size_t>(i)], map.file(),
+                  "ir_ray.sensors[" + std::to_string(i) + "]");
     for (int k = 0; k < kRayFieldCount; ++k) {
       double* field = ray_field(model.sensors[i], k);
       *field = ray_field_optional(k) ? s.number(kRayKeys[k], -1e7, 1e7, *field)
@@ -116,7 +118,8 @@ std::string format_calibration_yaml(const Calibration& c) {
   out << YAML::Key << "motor" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "steps_per_revolution" << YAML::Value << c.motor.steps_per_revolution;
   out << YAML::Key << "max_speed_steps_s" << YAML::Value << c.motor.max_speed_steps_s;
-  out << YAML::Key << "wheel_speed_noise_steps_s" << YAML::Value << c.motor.wheel_speed_noise_steps_s;
+  out << YAML::Key << "wheel_speed_noise_steps_s" << YAML::Value
+      << c.motor.wheel_speed_noise_steps_s;
   out << YAML::Key << "lag_time_constant_s" << YAML::Value << c.motor.lag_time_constant_s;
   out << YAML::EndMap;
   if (c.wheels.present) {
@@ -153,7 +156,8 @@ std::string format_calibration_yaml(const Calibration& c) {
     out << YAML::Key << "sensors" << YAML::Value << YAML::BeginSeq;
     for (IrRayParameters& p : ray.sensors) {
       out << YAML::Flow << YAML::BeginMap;
-      for (int k = 0; k < kRayFieldCount; ++k) out << YAML::Key << kRayKeys[k] << YAML::Value << *ray_field(p, k);
+      for (int k = 0; k < kRayFieldCount; ++k)
+        out << YAML::Key << kRayKeys[k] << YAML::Value << *ray_field(p, k);
       out << YAML::EndMap;
     }
     out << YAML::EndSeq << YAML::EndMap;

@@ -1,8 +1,8 @@
 #include <algorithm>
 #include <iostream>
+#include <sstream>
 #include <utility>
 #include <vector>
-#include <sstream>
 
 #include "cli/verbs.hpp"
 #include "foresight/error.hpp"
@@ -19,10 +19,12 @@ void add_common_options(CLI::App& cmd, CommonOptions& o) {
   cmd.add_option("--arena", o.arena_urdf, "arena URDF (default: the shipped 800 mm arena)");
   cmd.add_option("--fidelity", o.fidelity, "preset (minimal, raycast, dynamic) or FILE.yaml")
       ->capture_default_str();
-  cmd.add_option("--calibration", o.calibration_yaml, "calibration YAML (default: the shipped one)");
+  cmd.add_option("--calibration", o.calibration_yaml,
+                 "calibration YAML (default: the shipped one)");
   cmd.add_option("--seed", o.seed, "random seed; the same seed gives the same result")
       ->capture_default_str();
-  cmd.add_option("--threads", o.threads, "worker threads (0: all cores); results do not depend on it")
+  cmd.add_option("--threads", o.threads,
+                 "worker threads (0: all cores); results do not depend on it")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
   add_json_option(cmd, o);
@@ -39,26 +41,28 @@ Pose2 parse_pose(const std::string& text, const std::string& flag) {
 }
 
 Scene load_scene(const CommonOptions& o) {
-  return foresight::load_scene(SceneFiles{o.robot_urdf, o.arena_urdf, o.calibration_yaml, o.fidelity});
+  return foresight::load_scene(
+      SceneFiles{o.robot_urdf, o.arena_urdf, o.calibration_yaml, o.fidelity});
 }
 
 nlohmann::json settings_json(const CommonOptions& o, const Scene& scene) {
   const Fidelity& f = scene.fidelity;
-  return {{"robot", scene.robot.source},
-          {"arena", scene.arena.source},
-          {"calibration", scene.calibration.source},
-          {"fidelity_settings",
-           {{"name", f.name},
-            {"dynamics", to_string(f.dynamics)},
-            {"sensor", to_string(f.sensor)},
-            {"rays_per_sensor", f.rays_per_sensor},
-            {"dt_s", f.dt_s},
-            {"substeps", f.substeps},
-            {"sensor_refresh_hz", f.sensor_refresh_hz},
-            {"reading_noise", f.reading_noise},
-            {"wheel_noise", f.wheel_noise}}},
-          {"fault", {{"left_scale", scene.fault.left_scale}, {"right_scale", scene.fault.right_scale}}},
-          {"seed", o.seed}};
+  return {
+      {"robot", scene.robot.source},
+      {"arena", scene.arena.source},
+      {"calibration", scene.calibration.source},
+      {"fidelity_settings",
+       {{"name", f.name},
+        {"dynamics", to_string(f.dynamics)},
+        {"sensor", to_string(f.sensor)},
+        {"rays_per_sensor", f.rays_per_sensor},
+        {"dt_s", f.dt_s},
+        {"substeps", f.substeps},
+        {"sensor_refresh_hz", f.sensor_refresh_hz},
+        {"reading_noise", f.reading_noise},
+        {"wheel_noise", f.wheel_noise}}},
+      {"fault", {{"left_scale", scene.fault.left_scale}, {"right_scale", scene.fault.right_scale}}},
+      {"seed", o.seed}};
 }
 
 namespace {

@@ -1,8 +1,5 @@
 #include "cli/detect_shared.hpp"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,68 +11,15 @@
 #include <sstream>
 #include <vector>
 
+#include "cli/plotting.hpp"
 #include "foresight/atomic_file.hpp"
 #include "foresight/error.hpp"
 #include "foresight/scene.hpp"
-
-extern char** environ;
 
 namespace foresight::cli {
 namespace {
 
 constexpr const char* kPlotScript = "scripts/plot_figures.py";
-constexpr const char* kNeedMatplotlib =
-    "--figures: needs python3 with matplotlib (Debian package python3-matplotlib)";
-
-/// Runs `args` (args[0] looked up in PATH) with its stdout sent to our stderr (so that --json
-/// output stays clean), or to /dev/null when `quiet`. Returns the exit status, or -1 when the
-/// program could not be started.
-int run_program(const std::vector<std::string>& args, bool quiet) {
-  std::vector<char*> argv;
-  argv.reserve(args.size() + 1);
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  if (quiet) {
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
-  } else {
-    posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
-  }
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) return -1;
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return -1;
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-/// The Python that draws: $FORESIGHT_PYTHON when set, else Debian's /usr/bin/python3 (where
-/// python3-matplotlib lives), else the first `python3` in PATH; the first of these that imports
-/// matplotlib. (A python3 earlier in PATH, e.g. from pyenv, may lack Debian's packages.) Throws
-/// InputError when none does.
-std::string plotting_python() {
-  static std::string chosen;
-  if (!chosen.empty()) return chosen;
-  std::vector<std::string> candidates;
-  if (const char* env = std::getenv("FORESIGHT_PYTHON"); env != nullptr && *env != '\0') {
-    candidates.push_back(env);
-  } else {
-    candidates = {"/usr/bin/python3", "python3"};
-  }
-  bool found = false;
-  for (const std::string& python : candidates) {
-    const int rc = run_program({python, "-c", "import matplotlib"}, true);
-    if (rc == 0) return chosen = python;
-    found = found || rc != -1;
-  }
-  throw InputError(std::string(kNeedMatplotlib) +
-                   (found ? ": matplotlib does not import" : ": python3 not found"));
-}
 
 std::string plot_script() {
   std::string script = shipped_path(kPlotScript);
@@ -203,7 +147,11 @@ void require_figures_possible(const std::string& dir) {
     }
   }
   plot_script();
-  plotting_python();
+  try {
+    plotting_python();
+  } catch (const InputError& e) {
+    throw InputError(std::string("--figures: ") + e.what());
+  }
 }
 
 std::vector<std::string> write_figures(const std::string& kind, const nlohmann::json& data,

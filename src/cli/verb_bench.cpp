@@ -1,24 +1,17 @@
 // `foresight bench`: the speed-versus-accuracy suite (foresight/bench_suite.hpp) over every
 // fidelity level, against a recorded data directory; CSV, JSON, markdown and a Pareto figure.
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
 
+#include "cli/plotting.hpp"
 #include "cli/verbs.hpp"
 #include "foresight/atomic_file.hpp"
 #include "foresight/bench_suite.hpp"
 #include "foresight/error.hpp"
 #include "foresight/simulator.hpp"
-
-extern char** environ;
 
 namespace foresight::cli {
 namespace {
@@ -40,47 +33,19 @@ struct BenchOptions {
   BenchSettings settings;
 };
 
-/// Runs `args` with its stdout and stderr sent to our stderr (to /dev/null when `quiet`); returns
-/// its exit status, or -1 when it could not be started.
-int run_program(const std::vector<std::string>& args, bool quiet = false) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  if (quiet) {
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
-  } else {
-    posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
-  }
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) return -1;
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 /// Draws the Pareto figure with scripts/plot_bench.py (python3-matplotlib); returns the PNG's
 /// path, or "" (with a message on stderr) when it could not be drawn.
 std::string draw_figure(const std::string& json_path, const std::string& out_dir) {
   const std::string script = shipped_path("scripts/plot_bench.py");
   const std::string png = (std::filesystem::path(out_dir) / "pareto.png").string();
-  // $FORESIGHT_PYTHON, else the first of python3 (PATH) and Debian's /usr/bin/python3 that
-  // imports matplotlib (a python3 earlier in PATH may lack Debian's packages).
-  std::vector<std::string> candidates{"python3", "/usr/bin/python3"};
-  if (const char* env = std::getenv("FORESIGHT_PYTHON"); env != nullptr && *env != '\0')
-    candidates = {env};
-  std::string python = candidates.front();
-  for (const std::string& c : candidates)
-    if (run_program({c, "-c", "import matplotlib"}, true) == 0) {
-      python = c;
-      break;
-    }
-  const int rc = run_program({python, script, "--json", json_path, "--out", png});
+  std::string python;
+  try {
+    python = plotting_python();
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "foresight bench: the Pareto figure was not drawn: %s\n", e.what());
+    return "";
+  }
+  const int rc = run_program({python, script, "--json", json_path, "--out", png}, false);
   if (rc == 0) return png;
   std::fprintf(stderr,
                "foresight bench: the Pareto figure was not drawn (%s %s exited with %d; it needs "

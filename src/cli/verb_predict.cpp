@@ -44,7 +44,8 @@ void run(const PredictOptions& o) {
   const auto simulator = make_simulator(scene);
   const auto t0 = std::chrono::steady_clock::now();
   const Prediction p = predict(*simulator, request);
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!o.out_csv.empty()) write_file_atomically(o.out_csv, endpoints_csv(p));
 
   if (o.common.json) {
@@ -72,7 +73,8 @@ void run(const PredictOptions& o) {
 
 void add_predict_verb(CLI::App& app) {
   auto o = std::make_shared<PredictOptions>();
-  CLI::App* cmd = app.add_subcommand("predict", "N noisy rollouts from one pose: the predicted distribution");
+  CLI::App* cmd =
+      app.add_subcommand("predict", "N noisy rollouts from one pose: the predicted distribution");
   add_common_options(*cmd, o->common);
   cmd->add_option("--pose", o->pose, "start pose X,Y,DEG (m, m, deg)")->required();
   cmd->add_option("--horizon", o->horizon_s, "prediction horizon (s)")->capture_default_str();

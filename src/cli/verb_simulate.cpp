@@ -65,7 +65,8 @@ void run(const SimulateOptions& o) {
 
 void add_simulate_verb(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
-  CLI::App* cmd = app.add_subcommand("simulate", "one rollout of the controller in the simulated robot");
+  CLI::App* cmd =
+      app.add_subcommand("simulate", "one rollout of the controller in the simulated robot");
   add_common_options(*cmd, o->common);
   cmd->add_option("--pose", o->pose, "start pose X,Y,DEG (m, m, deg)")->required();
   cmd->add_option("--duration", o->duration_s, "simulated time (s)")->capture_default_str();

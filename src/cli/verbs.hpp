@@ -13,8 +13,8 @@ namespace foresight::cli {
 
 /// Flags every model-using verb shares (see ../shared/spec/cli.md).
 struct CommonOptions {
-  std::string robot_urdf;        ///< default: the shipped e-puck
-  std::string arena_urdf;        ///< default: the shipped 800 mm arena
+  std::string robot_urdf;  ///< default: the shipped e-puck
+  std::string arena_urdf;  ///< default: the shipped 800 mm arena
   std::string fidelity = "minimal";
   std::string calibration_yaml;  ///< default: the shipped calibration
   unsigned long long seed = 1;

@@ -35,9 +35,9 @@ void require_writable(const std::string& path) {
 
 void write_file_atomically(const std::string& path, const std::string& content) {
   require_writable(path);
-  std::string tmp = (directory_of(path) / ("." + std::filesystem::path(path).filename().string() +
-                                           ".tmp.XXXXXX"))
-                        .string();
+  std::string tmp =
+      (directory_of(path) / ("." + std::filesystem::path(path).filename().string() + ".tmp.XXXXXX"))
+          .string();
   const int fd = ::mkstemp(tmp.data());
   if (fd < 0) throw InputError::in_file(path, std::string("cannot write: ") + std::strerror(errno));
   bool ok = true;

@@ -12,7 +12,8 @@ namespace foresight::io {
 
 YAML::Node load_yaml_file(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError::in_file(path, "file not found");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw InputError::in_file(path, "file not found");
   try {
     return YAML::LoadFile(path);
   } catch (const YAML::Exception& e) {

@@ -11,18 +11,21 @@
 namespace foresight {
 
 void validate(const PredictionRequest& r) {
-  if (!std::isfinite(r.start.x_m) || !std::isfinite(r.start.y_m) || !std::isfinite(r.start.theta_rad))
+  if (!std::isfinite(r.start.x_m) || !std::isfinite(r.start.y_m) ||
+      !std::isfinite(r.start.theta_rad))
     throw InputError("--pose: start pose must be finite");
   if (!(r.horizon_s > 0.0 && r.horizon_s <= 3600.0))
     throw InputError("--horizon: must be in (0, 3600] s");
   if (std::llround(r.horizon_s / kControlPeriodS) < 1)
     throw InputError("--horizon: shorter than one 10 ms control step");
   if (r.samples < 1 || r.samples > 1000000) throw InputError("--samples: must be in [1, 1000000]");
-  if (r.threads < 0 || r.threads > 1024) throw InputError("--threads: must be in [0, 1024] (0: all cores)");
+  if (r.threads < 0 || r.threads > 1024)
+    throw InputError("--threads: must be in [0, 1024] (0: all cores)");
 }
 
 int resolve_threads(int threads, int samples) {
-  int n = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int n =
+      threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   return std::max(1, std::min(n, samples));
 }
 
@@ -70,8 +73,10 @@ Prediction predict(const Simulator& simulator, const PredictionRequest& request)
     std::vector<std::thread> workers;
     std::vector<std::exception_ptr> errors(out.threads_used);
     for (int t = 0; t < out.threads_used; ++t) {
-      const int begin = static_cast<int>(static_cast<long long>(request.samples) * t / out.threads_used);
-      const int end = static_cast<int>(static_cast<long long>(request.samples) * (t + 1) / out.threads_used);
+      const int begin =
+          static_cast<int>(static_cast<long long>(request.samples) * t / out.threads_used);
+      const int end =
+          static_cast<int>(static_cast<long long>(request.samples) * (t + 1) / out.threads_used);
       workers.emplace_back([&, t, begin, end] {
         try {
           run_range(begin, end);

@@ -22,9 +22,12 @@ void IrRayModel::validate(const std::string& origin) const {
             "offset_counts must be in [-4095, 4095]");
     require(p.falloff_distance_m > 0 && p.falloff_distance_m <= 1.0, i,
             "falloff_distance_m must be in (0, 1]");
-    require(p.falloff_exponent >= 0 && p.falloff_exponent <= 20, i, "falloff_exponent must be in [0, 20]");
-    require(p.falloff_shape >= 0.05 && p.falloff_shape <= 10, i, "falloff_shape must be in [0.05, 10]");
-    require(p.angle_exponent >= 0 && p.angle_exponent <= 20, i, "angle_exponent must be in [0, 20]");
+    require(p.falloff_exponent >= 0 && p.falloff_exponent <= 20, i,
+            "falloff_exponent must be in [0, 20]");
+    require(p.falloff_shape >= 0.05 && p.falloff_shape <= 10, i,
+            "falloff_shape must be in [0.05, 10]");
+    require(p.angle_exponent >= 0 && p.angle_exponent <= 20, i,
+            "angle_exponent must be in [0, 20]");
     require(p.angle_knee_exponent >= 0 && p.angle_knee_exponent <= 20, i,
             "angle_knee_exponent must be in [0, 20]");
     require(p.beam_sd_rad >= 0 && p.beam_sd_rad <= 1.0, i, "beam_sd_rad must be in [0, 1]");
@@ -53,7 +56,8 @@ RayFan make_ray_fan(const IrRayParameters& p, int rays) {
   double total = 0.0;
   for (int j = 0; j < n; ++j) {
     const double phi = n == 1 ? 0.0 : p.beam_sd_rad * (-2.0 + 4.0 * j / double(n - 1));
-    const double w = p.beam_sd_rad > 0.0 ? std::exp(-phi * phi / (2.0 * p.beam_sd_rad * p.beam_sd_rad)) : 1.0;
+    const double w =
+        p.beam_sd_rad > 0.0 ? std::exp(-phi * phi / (2.0 * p.beam_sd_rad * p.beam_sd_rad)) : 1.0;
     fan.angle_rad.push_back(phi + p.mounting_error_rad);
     fan.weight.push_back(w);
     total += w;
@@ -67,10 +71,10 @@ double mean_ray_reading(const IrRayParameters& p, const RayFan& fan, const RayHi
   for (std::size_t j = 0; j < fan.weight.size(); ++j) {
     const RayHit& h = hits[j];
     if (!h.hit) continue;
-    signal += fan.weight[j] * h.reflectance *
-              ir_ray::signal(h.distance_m, h.cos_incidence, p.falloff_distance_m,
-                             p.falloff_exponent, p.falloff_shape, p.angle_exponent,
-                             p.angle_knee_exponent);
+    signal +=
+        fan.weight[j] * h.reflectance *
+        ir_ray::signal(h.distance_m, h.cos_incidence, p.falloff_distance_m, p.falloff_exponent,
+                       p.falloff_shape, p.angle_exponent, p.angle_knee_exponent);
   }
   return p.offset_counts + p.gain_counts * signal;
 }
@@ -83,7 +87,8 @@ namespace {
 // E[max(X - c, 0)] for X ~ N(mu, sd): m Phi(m / sd) + sd phi(m / sd) with m = mu - c.
 double expected_excess(double m, double sd) {
   const double z = m / sd;
-  return m * 0.5 * std::erfc(-z / std::sqrt(2.0)) + sd * std::exp(-0.5 * z * z) / std::sqrt(2.0 * M_PI);
+  return m * 0.5 * std::erfc(-z / std::sqrt(2.0)) +
+         sd * std::exp(-0.5 * z * z) / std::sqrt(2.0 * M_PI);
 }
 }  // namespace
 

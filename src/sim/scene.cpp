@@ -17,7 +17,8 @@ Scene load_scene(const SceneFiles& files) {
   Scene scene;
   scene.robot = load_robot(or_shipped(files.robot_urdf, "models/epuck/epuck.urdf"));
   scene.arena = load_arena(or_shipped(files.arena_urdf, "models/arena/arena.urdf"));
-  scene.calibration = load_calibration(or_shipped(files.calibration_yaml, "calibration/epuck.yaml"));
+  scene.calibration =
+      load_calibration(or_shipped(files.calibration_yaml, "calibration/epuck.yaml"));
   scene.fidelity = load_fidelity(files.fidelity);
   return scene;
 }

@@ -59,10 +59,10 @@ void read_row(const io::CsvReader& in, const std::vector<std::string>& f,
   std::array<int, kIrSensorCount> ir{};
   for (std::size_t i = 0; i < ir.size(); ++i)
     ir[i] = bounded_integer(in, f[1 + i], names[1 + i], 0, kIrMaxReading);
-  const int left = bounded_integer(in, f[kFields - 2], names[kFields - 2],
-                                   -kMaxWheelCommandStepsS, kMaxWheelCommandStepsS);
-  const int right = bounded_integer(in, f[kFields - 1], names[kFields - 1],
-                                    -kMaxWheelCommandStepsS, kMaxWheelCommandStepsS);
+  const int left = bounded_integer(in, f[kFields - 2], names[kFields - 2], -kMaxWheelCommandStepsS,
+                                   kMaxWheelCommandStepsS);
+  const int right = bounded_integer(in, f[kFields - 1], names[kFields - 1], -kMaxWheelCommandStepsS,
+                                    kMaxWheelCommandStepsS);
   log.t_s.push_back(t_s);
   log.ir.push_back(ir);
   log.left_steps_s.push_back(left);

@@ -42,11 +42,17 @@ TEST(Calibration, RefusesUnknownKeysWrongTypesAndRangesWithTheLine) {
   const auto edited = [&](const std::string& from, const std::string& to) {
     return dir.write("c.yaml", std::regex_replace(text, std::regex(from), to));
   };
-  std::string m = error_of([&] { load_calibration(edited("  max_speed_steps_s:", "  max_sped_steps_s: 3\n  max_speed_steps_s:")); });
+  std::string m = error_of([&] {
+    load_calibration(edited("  max_speed_steps_s:", "  max_sped_steps_s: 3\n  max_speed_steps_s:"));
+  });
   EXPECT_NE(m.find("c.yaml:4: unknown key 'max_sped_steps_s'"), std::string::npos) << m;
-  m = error_of([&] { load_calibration(edited("steps_per_revolution: 1000", "steps_per_revolution: many")); });
-  EXPECT_NE(m.find("c.yaml:3: steps_per_revolution must be a finite number"), std::string::npos) << m;
-  m = error_of([&] { load_calibration(edited("steps_per_revolution: 1000", "steps_per_revolution: -5")); });
+  m = error_of([&] {
+    load_calibration(edited("steps_per_revolution: 1000", "steps_per_revolution: many"));
+  });
+  EXPECT_NE(m.find("c.yaml:3: steps_per_revolution must be a finite number"), std::string::npos)
+      << m;
+  m = error_of(
+      [&] { load_calibration(edited("steps_per_revolution: 1000", "steps_per_revolution: -5")); });
   EXPECT_NE(m.find("c.yaml:3: steps_per_revolution = -5 is outside"), std::string::npos) << m;
   m = error_of([&] { load_calibration(edited("reading: \\[4095", "reading: [9999")); });
   EXPECT_NE(m.find("c.yaml:"), std::string::npos) << m;
@@ -64,10 +70,12 @@ TEST(Fidelity, PresetsAndFiles) {
   EXPECT_EQ(fidelity_preset("dynamic").dynamics, Dynamics::rigid_body);
   EXPECT_THROW(fidelity_preset("maximal"), InputError);
   test::ScratchDir dir;
-  const Fidelity f = load_fidelity(dir.write("f.yaml", "preset: minimal\nsensor_refresh_hz: 64\ndt_s: 0.005\n"));
+  const Fidelity f =
+      load_fidelity(dir.write("f.yaml", "preset: minimal\nsensor_refresh_hz: 64\ndt_s: 0.005\n"));
   EXPECT_EQ(f.sensor_refresh_hz, 64.0);
   EXPECT_EQ(steps_per_control_period(f), 2);
-  std::string m = error_of([&] { load_fidelity(dir.write("g.yaml", "preset: minimal\nrays: 3\n")); });
+  std::string m =
+      error_of([&] { load_fidelity(dir.write("g.yaml", "preset: minimal\nrays: 3\n")); });
   EXPECT_NE(m.find("g.yaml:2: unknown key 'rays'"), std::string::npos) << m;
   m = error_of([&] { load_fidelity(dir.write("h.yaml", "dt_s: 0.003\n")); });
   EXPECT_NE(m.find("h.yaml: dt_s must divide"), std::string::npos) << m;

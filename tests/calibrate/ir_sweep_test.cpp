@@ -23,7 +23,8 @@ TEST(IrLookupTable, InterpolatesLinearlyAndHoldsItsEnds) {
   EXPECT_DOUBLE_EQ(t.noise_at(0.03), 3);
   // An evenly spaced table takes the O(1) path; it must agree with the search.
   const IrLookupTable u({0.0, 0.01, 0.02, 0.03}, {900, 600, 300, 0}, {0, 0, 0, 0}, "test");
-  for (double d = 0.0; d < 0.035; d += 0.0007) EXPECT_NEAR(u.reading_at(d), std::max(0.0, 900 - 30000 * d), 1e-9);
+  for (double d = 0.0; d < 0.035; d += 0.0007)
+    EXPECT_NEAR(u.reading_at(d), std::max(0.0, 900 - 30000 * d), 1e-9);
 }
 
 TEST(IrLookupTable, RefusesBadTables) {
@@ -41,7 +42,8 @@ TEST(IrSweep, FitsTheFaceOnTableFromTheRecordedSweep) {
   double sum = 0, sum_sq = 0;
   int n = 0;
   for (const auto& r : sweep)
-    if (r.sensor == 6 && std::lround(r.distance_m * 1e3) == 14 && r.angle_rad == 0 && r.surface == "arena_wall") {
+    if (r.sensor == 6 && std::lround(r.distance_m * 1e3) == 14 && r.angle_rad == 0 &&
+        r.surface == "arena_wall") {
       sum += r.reading, sum_sq += double(r.reading) * r.reading, ++n;
     }
   ASSERT_EQ(n, 10);
@@ -50,7 +52,8 @@ TEST(IrSweep, FitsTheFaceOnTableFromTheRecordedSweep) {
   EXPECT_NEAR(m.sensors[6].noise_at(0.014), std::sqrt(3.0) * sd, 1e-9);
   EXPECT_EQ(m.sensors[6].distance_m().size(), 40u);
   // The response falls with distance and the sensors differ from each other.
-  for (int i = 0; i < kIrSensorCount; ++i) EXPECT_GT(m.sensors[i].reading_at(0.01), 3 * m.sensors[i].reading_at(0.04));
+  for (int i = 0; i < kIrSensorCount; ++i)
+    EXPECT_GT(m.sensors[i].reading_at(0.01), 3 * m.sensors[i].reading_at(0.04));
   EXPECT_GT(std::abs(m.sensors[6].reading_at(0.02) - m.sensors[5].reading_at(0.02)), 100);
   // The grey panel reflects less than the white wall.
   const IrLookupModel grey = fit_lookup_model(sweep, "grey_panel", false, sample_sweep());
@@ -62,7 +65,8 @@ TEST(IrSweep, FitsTheFaceOnTableFromTheRecordedSweep) {
 
 void expect_bad_sweep(const std::string& body, const std::string& fragment) {
   test::ScratchDir dir;
-  const std::string path = dir.write("s.csv", "sensor,distance_mm,angle_deg,surface,reading\n" + body);
+  const std::string path =
+      dir.write("s.csv", "sensor,distance_mm,angle_deg,surface,reading\n" + body);
   try {
     read_sweep(path);
     FAIL() << "accepted: " << body;
@@ -72,7 +76,8 @@ void expect_bad_sweep(const std::string& body, const std::string& fragment) {
 }
 
 TEST(IrSweep, RefusesBadRows) {
-  expect_bad_sweep("0,10,0,arena_wall,500\n0,-4,0,arena_wall,500\n", "s.csv:3: distance_mm is negative");
+  expect_bad_sweep("0,10,0,arena_wall,500\n0,-4,0,arena_wall,500\n",
+                   "s.csv:3: distance_mm is negative");
   expect_bad_sweep("0,ten,0,arena_wall,500\n", "s.csv:2: distance_mm is not a finite number");
   expect_bad_sweep("0,nan,0,arena_wall,500\n", "s.csv:2: distance_mm is not a finite number");
   expect_bad_sweep("8,10,0,arena_wall,500\n", "s.csv:2: sensor index 8 is outside 0..7");

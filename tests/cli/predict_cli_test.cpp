@@ -1,9 +1,9 @@
 // The command line contract of `simulate` and `predict` (../shared/spec/cli.md) and its bad input.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "support/test_support.hpp"
 
@@ -27,8 +27,10 @@ TEST(PredictCli, PrintsTheContractFields) {
 }
 
 TEST(PredictCli, SameSeedSameResultWhateverTheThreads) {
-  const auto a = run_foresight("predict --pose 0.2,-0.2,45 --horizon 12 --samples 9 --threads 1 --seed 5 --json");
-  const auto b = run_foresight("predict --pose 0.2,-0.2,45 --horizon 12 --samples 9 --threads 2 --seed 5 --json");
+  const auto a = run_foresight(
+      "predict --pose 0.2,-0.2,45 --horizon 12 --samples 9 --threads 1 --seed 5 --json");
+  const auto b = run_foresight(
+      "predict --pose 0.2,-0.2,45 --horizon 12 --samples 9 --threads 2 --seed 5 --json");
   ASSERT_EQ(a.exit_code, 0) << a.err;
   ASSERT_EQ(b.exit_code, 0) << b.err;
   const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
@@ -38,15 +40,16 @@ TEST(PredictCli, SameSeedSameResultWhateverTheThreads) {
 
 TEST(SimulateCli, WritesTheTraceAndTheFinalPose) {
   test::ScratchDir dir;
-  const auto r = run_foresight("simulate --pose 0,0,0 --duration 1 --fault left=0.85 --json --out " + dir.file("t.csv"));
+  const auto r = run_foresight(
+      "simulate --pose 0,0,0 --duration 1 --fault left=0.85 --json --out " + dir.file("t.csv"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["final_pose"].size(), 3u);
-  EXPECT_GT(j["final_pose"][0].get<double>(), 0.02);      // it drove forwards
-  EXPECT_GT(j["final_pose"][2].get<double>(), 0.0);       // and turned left: slow left wheel
+  EXPECT_GT(j["final_pose"][0].get<double>(), 0.02);  // it drove forwards
+  EXPECT_GT(j["final_pose"][2].get<double>(), 0.0);   // and turned left: slow left wheel
   const std::string trace = test::read_file(dir.file("t.csv"));
   EXPECT_EQ(std::count(trace.begin(), trace.end(), '\n'), 1 + 1 + 100);  // header, start, 100 steps
-  EXPECT_NE(trace.find(",170,200\n"), std::string::npos);  // the faulty left command
+  EXPECT_NE(trace.find(",170,200\n"), std::string::npos);                // the faulty left command
 }
 
 struct BadCase {
@@ -61,7 +64,8 @@ TEST_P(BadInput, ExitsTwoWithOneLineAndNoOutputFile) {
   dir.write("broken.urdf", "<robot name='x'><link name='a'/>");
   dir.write("bad.yaml", "motor: {steps_per_revolution: 1000}\nextra: 1\n");
   std::string args = GetParam().args;
-  for (std::string::size_type p; (p = args.find("DIR")) != std::string::npos;) args.replace(p, 3, dir.path());
+  for (std::string::size_type p; (p = args.find("DIR")) != std::string::npos;)
+    args.replace(p, 3, dir.path());
   const auto r = run_foresight(args + " --out " + dir.file("out.csv"));
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find(GetParam().fragment), std::string::npos) << r.err;

@@ -114,7 +114,8 @@ TEST(ArenaUrdf, RefusesAWallWithoutASurface) {
     load_arena(dir.write("arena.urdf", text));
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("names no surface material"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("names no surface material"), std::string::npos)
+        << e.what();
   }
 }
 

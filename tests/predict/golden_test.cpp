@@ -24,7 +24,8 @@ std::string golden_path() { return test::repo_path("tests/golden/predict.txt"); 
 std::uint64_t hash_endpoints(const std::vector<Pose2>& endpoints) {
   std::uint64_t h = 1469598103934665603ULL;
   const auto* bytes = reinterpret_cast<const unsigned char*>(endpoints.data());
-  for (std::size_t i = 0; i < endpoints.size() * sizeof(Pose2); ++i) h = (h ^ bytes[i]) * 1099511628211ULL;
+  for (std::size_t i = 0; i < endpoints.size() * sizeof(Pose2); ++i)
+    h = (h ^ bytes[i]) * 1099511628211ULL;
   return h;
 }
 
@@ -64,7 +65,8 @@ TEST(Golden, PredictBitsArePinnedForEveryPresetAndIndependentOfThreads) {
     const Prediction one = run(preset, 1), two = run(preset, 2);
     ASSERT_EQ(one.endpoints.size(), two.endpoints.size());
     EXPECT_EQ(std::memcmp(one.endpoints.data(), two.endpoints.data(),
-                          one.endpoints.size() * sizeof(Pose2)), 0)
+                          one.endpoints.size() * sizeof(Pose2)),
+              0)
         << preset << ": 1 and 2 threads differ";
     const std::string h = hex(hash_endpoints(one.endpoints));
     fresh << preset << " " << h << "\n";
