@@ -3,6 +3,10 @@ include(GoogleTest)
 
 # Every tests/**/*_test.cpp is one GoogleTest program, named after the file.
 file(GLOB_RECURSE FORESIGHT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+if(FORESIGHT_SANITIZE)
+  # It counts allocations by replacing malloc and operator new, which the sanitizers own.
+  list(FILTER FORESIGHT_TEST_SOURCES EXCLUDE REGEX "/no_allocation_test\\.cpp$")
+endif()
 foreach(src ${FORESIGHT_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
