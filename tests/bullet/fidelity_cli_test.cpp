@@ -28,34 +28,9 @@ std::string ray_calibration(const test::ScratchDir& dir) {
   return dir.write("ray.yaml", format_calibration_yaml(c));
 }
 
-/// Mean tracked floor position at `t_s` over the sample's healthy repeats (nearest valid frame).
-std::array<double, 2> healthy_mean_at(double t_s, int& runs) {
-  std::array<double, 2> sum{0.0, 0.0};
-  runs = 0;
-  for (const auto& entry :
-       std::filesystem::directory_iterator(test::repo_path("data/sample/repeats"))) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind("healthy_0", 0) != 0 || name.find(".tracking.csv") == std::string::npos)
-      continue;
-    const MotiveTake take = read_motive_csv(entry.path().string());
-    const FloorTrack track = to_floor_track(find_body(take, "epuck"), UpAxis::Y);
-    std::size_t best = track.size();
-    for (std::size_t i = 0; i < track.size(); ++i)
-      if (track.valid[i] &&
-          (best == track.size() || std::abs(track.t_s[i] - t_s) < std::abs(track.t_s[best] - t_s)))
-        best = i;
-    EXPECT_LT(std::abs(track.t_s[best] - t_s), 0.05) << name;
-    sum[0] += track.pose[best].x_m;
-    sum[1] += track.pose[best].y_m;
-    ++runs;
-  }
-  if (runs > 0) sum = {sum[0] / runs, sum[1] / runs};
-  return sum;
-}
-
 TEST(DynamicCli, FiveSecondPredictionLandsWithin10mmOfTheRecordedHealthyRepeats) {
   int runs = 0;
-  const std::array<double, 2> observed = healthy_mean_at(5.0, runs);
+  const std::array<double, 2> observed = test::healthy_repeats_mean_at(5.0, runs);
   ASSERT_GE(runs, 3);
   test::ScratchDir dir;
   const auto r = run_foresight(

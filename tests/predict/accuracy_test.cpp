@@ -11,33 +11,9 @@
 namespace foresight {
 namespace {
 
-/// Mean tracked floor position of the e-puck at time `t_s` over the sample's healthy repeats.
-std::array<double, 2> mean_tracked_position(double t_s, int& runs) {
-  std::array<double, 2> sum{0.0, 0.0};
-  runs = 0;
-  for (const auto& entry :
-       std::filesystem::directory_iterator(test::repo_path("data/sample/repeats"))) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind("healthy_", 0) != 0 || name.find(".tracking.csv") == std::string::npos) continue;
-    const MotiveTake take = read_motive_csv(entry.path().string());
-    const FloorTrack track = to_floor_track(find_body(take, "epuck"), UpAxis::Y);
-    std::size_t best = track.size();
-    for (std::size_t i = 0; i < track.size(); ++i)
-      if (track.valid[i] &&
-          (best == track.size() || std::abs(track.t_s[i] - t_s) < std::abs(track.t_s[best] - t_s)))
-        best = i;
-    EXPECT_LT(std::abs(track.t_s[best] - t_s), 0.05) << name;
-    sum[0] += track.pose[best].x_m;
-    sum[1] += track.pose[best].y_m;
-    ++runs;
-  }
-  if (runs > 0) sum = {sum[0] / runs, sum[1] / runs};
-  return sum;
-}
-
 TEST(MinimalAccuracy, FiveSecondPredictionMatchesTheRecordedHealthyRepeats) {
   int runs = 0;
-  const std::array<double, 2> observed = mean_tracked_position(5.0, runs);
+  const std::array<double, 2> observed = test::healthy_repeats_mean_at(5.0, runs);
   ASSERT_GE(runs, 3);
   const Scene scene = load_scene(SceneFiles{});
   const auto sim = make_simulator(scene);

@@ -3,12 +3,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "foresight/tracking.hpp"
 
 namespace foresight::test {
 
@@ -19,6 +22,34 @@ std::string repo_path(const std::string& relative) {
 std::string shared_path(const std::string& relative) {
   const std::string p = std::string(FORESIGHT_SHARED_DIR) + "/" + relative;
   return std::filesystem::exists(p) ? p : std::string();
+}
+
+std::string recorded(const std::string& relative) {
+  const std::string sample = repo_path("data/sample/" + relative);
+  if (std::filesystem::exists(sample)) return sample;
+  return shared_path("data/recorded/" + relative);
+}
+
+std::array<double, 2> healthy_repeats_mean_at(double t_s, int& runs) {
+  std::array<double, 2> sum{0.0, 0.0};
+  runs = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(repo_path("data/sample/repeats"))) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("healthy_", 0) != 0 || name.find(".tracking.csv") == std::string::npos) continue;
+    const MotiveTake take = read_motive_csv(entry.path().string());
+    const FloorTrack track = to_floor_track(find_body(take, "epuck"), UpAxis::Y);
+    std::size_t best = track.size();
+    for (std::size_t i = 0; i < track.size(); ++i)
+      if (track.valid[i] &&
+          (best == track.size() || std::abs(track.t_s[i] - t_s) < std::abs(track.t_s[best] - t_s)))
+        best = i;
+    EXPECT_LT(std::abs(track.t_s[best] - t_s), 0.05) << name;
+    sum[0] += track.pose[best].x_m;
+    sum[1] += track.pose[best].y_m;
+    ++runs;
+  }
+  if (runs > 0) sum = {sum[0] / runs, sum[1] / runs};
+  return sum;
 }
 
 ScratchDir::ScratchDir() {

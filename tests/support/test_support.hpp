@@ -1,7 +1,12 @@
 #pragma once
 // Helpers shared by the tests: paths to the shipped sample data, a scratch directory, and a way
 // to run the built `foresight` command and capture what it printed.
+#include <gtest/gtest.h>
+
+#include <array>
 #include <string>
+
+#include "foresight/error.hpp"
 
 namespace foresight::test {
 
@@ -9,6 +14,29 @@ namespace foresight::test {
 std::string repo_path(const std::string& relative);
 /// Absolute path under ../shared, or "" when ../shared is absent (tests then GTEST_SKIP).
 std::string shared_path(const std::string& relative);
+
+/// A recorded file from data/sample, else from ../shared/data/recorded, else "".
+std::string recorded(const std::string& relative);
+
+/// Mean tracked floor position of the e-puck at `t_s` (nearest valid frame) over the sample's
+/// healthy repeats (data/sample/repeats/healthy_*.tracking.csv); `runs` counts them.
+std::array<double, 2> healthy_repeats_mean_at(double t_s, int& runs);
+
+/// Runs `read` and checks it throws InputError whose message is one line, starts with
+/// `file:line: ` and contains `what`.
+template <typename F>
+void expect_input_error(F read, const std::string& file, long line, const std::string& what) {
+  try {
+    read();
+    ADD_FAILURE() << "no InputError for " << file;
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    const std::string prefix = file + ":" + std::to_string(line) + ": ";
+    EXPECT_EQ(message.rfind(prefix, 0), 0u) << message;
+    EXPECT_NE(message.find(what), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  }
+}
 
 /// A fresh empty directory, removed when the object dies.
 class ScratchDir {

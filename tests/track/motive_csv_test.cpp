@@ -18,28 +18,8 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-/// A recorded file from data/sample, else from ../shared/data/recorded, else "".
-std::string recorded(const std::string& relative) {
-  const std::string sample = test::repo_path("data/sample/" + relative);
-  if (std::filesystem::exists(sample)) return sample;
-  return test::shared_path("data/recorded/" + relative);
-}
-
-/// Runs `read` and checks it throws InputError whose message starts with `file:line: ` and
-/// contains `what`.
-template <typename F>
-void expect_input_error(F read, const std::string& file, long line, const std::string& what) {
-  try {
-    read();
-    ADD_FAILURE() << "no InputError for " << file;
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    const std::string prefix = file + ":" + std::to_string(line) + ": ";
-    EXPECT_EQ(message.rfind(prefix, 0), 0u) << message;
-    EXPECT_NE(message.find(what), std::string::npos) << message;
-    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-  }
-}
+using test::expect_input_error;
+using test::recorded;
 
 // A small Motive export: rigid bodies `epuck` and `arena`, a rigid-body marker and a loose
 // marker. Lines: 1 settings, 2 blank, 3 Type, 4 Name, 5 ID, 6 groups, 7 Frame, 8.. data.

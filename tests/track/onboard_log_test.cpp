@@ -13,23 +13,8 @@
 namespace foresight {
 namespace {
 
-std::string recorded(const std::string& relative) {
-  const std::string sample = test::repo_path("data/sample/" + relative);
-  if (std::filesystem::exists(sample)) return sample;
-  return test::shared_path("data/recorded/" + relative);
-}
-
-template <typename F>
-void expect_input_error(F read, const std::string& file, long line, const std::string& what) {
-  try {
-    read();
-    ADD_FAILURE() << "no InputError for " << file;
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    EXPECT_EQ(message.rfind(file + ":" + std::to_string(line) + ": ", 0), 0u) << message;
-    EXPECT_NE(message.find(what), std::string::npos) << message;
-  }
-}
+using test::expect_input_error;
+using test::recorded;
 
 constexpr const char* kHead = "time_s,ir0,ir1,ir2,ir3,ir4,ir5,ir6,ir7,left_steps_s,right_steps_s\n";
 constexpr const char* kRow0 = "0.000,59,72,66,58,68,65,74,61,200,200\n";

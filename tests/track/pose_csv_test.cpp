@@ -15,23 +15,8 @@
 namespace foresight {
 namespace {
 
-std::string recorded(const std::string& relative) {
-  const std::string sample = test::repo_path("data/sample/" + relative);
-  if (std::filesystem::exists(sample)) return sample;
-  return test::shared_path("data/recorded/" + relative);
-}
-
-template <typename F>
-void expect_input_error(F read, const std::string& file, long line, const std::string& what) {
-  try {
-    read();
-    ADD_FAILURE() << "no InputError for " << file;
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    EXPECT_EQ(message.rfind(file + ":" + std::to_string(line) + ": ", 0), 0u) << message;
-    EXPECT_NE(message.find(what), std::string::npos) << message;
-  }
-}
+using test::expect_input_error;
+using test::recorded;
 
 TEST(PoseCsv, RoundTripIsExact) {
   const std::vector<TimedPose> poses{{0.0, {0.2030721, -0.2011563, 0.7539}},
