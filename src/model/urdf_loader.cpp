@@ -36,15 +36,26 @@ urdf::ModelInterfaceSharedPtr parse_urdf_file(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   if (!in && !in.eof()) throw InputError::in_file(path, "cannot read file");
+  // urdfdom passes some text from the file to console_bridge as a printf format string, so a
+  // '%' in an attribute would be interpreted (a "%n" crashes). It also logs an error and drops
+  // the element for some malformed elements (a visual with a bad origin) yet returns a model.
+  // So the file is first parsed with every '%' replaced, only to capture urdfdom's first error,
+  // and then, without an output handler (console_bridge then formats nothing), for the model.
+  std::string safe = text.str();
+  std::replace(safe.begin(), safe.end(), '%', '?');
   CapturingHandler handler;
   console_bridge::useOutputHandler(&handler);
-  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.str());
+  const bool parsed = urdf::parseURDF(safe) != nullptr;
   console_bridge::restorePreviousOutputHandler();
-  if (!model) {
+  if (!parsed || !handler.first_error.empty()) {
     std::string why = handler.first_error.empty() ? "not a valid URDF" : handler.first_error;
     std::replace(why.begin(), why.end(), '\n', ' ');
     throw InputError::in_file(path, "malformed URDF: " + why);
   }
+  console_bridge::noOutputHandler();
+  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.str());
+  console_bridge::restorePreviousOutputHandler();
+  if (!model) throw InputError::in_file(path, "malformed URDF: not a valid URDF");
   return model;
 }
 

@@ -82,6 +82,22 @@ TEST(RobotUrdf, RefusesMalformedXml) {
   expect_refused(dir.write("junk.urdf", "not xml at all"), "junk.urdf: malformed URDF");
 }
 
+TEST(RobotUrdf, PercentSignsInTheFileAreNeverFormatted) {
+  // urdfdom hands some attribute text to printf-style logging; "%n" there once crashed the loader.
+  const std::string evil = "%s%s%s%s%s%s%s%s%n%n";
+  const char* where[][2] = {{"xyz=\"0 0 0.025\"", "xyz=\"EVIL 0 0.025\""},
+                            {"rpy=\"0 0 0\"", "rpy=\"EVIL 0 0\""},
+                            {"radius=\"0.0205\"", "radius=\"EVIL\""},
+                            {"type=\"continuous\"", "type=\"EVIL\""}};
+  for (const auto& w : where) {
+    test::ScratchDir dir;
+    const std::string to = std::regex_replace(std::string(w[1]), std::regex("EVIL"), evil);
+    const std::string urdf = edited_urdf(dir, w[0], to);
+    ASSERT_NE(test::read_file(urdf).find(evil), std::string::npos) << w[0];
+    expect_refused(urdf, "robot.urdf: malformed URDF");
+  }
+}
+
 TEST(RobotUrdf, RefusesAMissingMesh) {
   test::ScratchDir dir;
   expect_refused(edited_urdf(dir, "x", "x", /*copy_mesh=*/false), "body.obj: mesh file not found");
