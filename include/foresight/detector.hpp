@@ -14,12 +14,14 @@
 /// The window raises the fault flag when the chosen score is >= the threshold.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "foresight/pose.hpp"
 #include "foresight/simulator.hpp"
+#include "foresight/track_stream.hpp"
 #include "foresight/tracked_pose.hpp"
 
 namespace foresight {
@@ -69,6 +71,9 @@ struct DetectorSettings {
   std::optional<double> start_s;
   std::uint64_t seed = 1;
   int threads = 0;  ///< 0: all cores; results do not depend on it
+  /// Keep each window's N predicted endpoints (DetectionWindow::endpoints); off, a long run's
+  /// result stays small whatever N.
+  bool keep_endpoints = true;
 };
 
 /// Throws InputError (naming the flag) unless period_s is in (0, 3600] and a whole number of at
@@ -117,10 +122,26 @@ double mahalanobis_distance(const std::array<double, 2>& observed_m,
                             const std::array<std::array<double, 2>, 2>& cov_m2,
                             double position_noise_m);
 
-/// Runs the detector over `track`: windows i = 0, 1, ... with t0 = start + i P while
-/// t1 <= the last tracked frame. A window is skipped (with the reason) when the pose at t0 or
-/// t1 is unavailable (pose_at with settings.max_gap_s) or when the simulator refuses the start.
-/// Throws InputError for bad settings or a run shorter than one period.
+/// What a caller may watch while the detector reads a run (both optional).
+struct DetectionObserver {
+  /// Every tracked frame, as it is read.
+  std::function<void(double t_s, const Pose2& pose)> on_frame;
+  /// Every window, once predicted and scored (before smoothing), with the fraction of the input
+  /// read so far.
+  std::function<void(const DetectionWindow& window, double fraction_read)> on_window;
+};
+
+/// Runs the detector over a run read frame by frame: windows i = 0, 1, ... with
+/// t0 = start + i P while t1 <= the last tracked frame. A window is skipped (with the reason)
+/// when the pose at t0 or t1 is unavailable (pose_at with settings.max_gap_s) or when the
+/// simulator refuses the start. Only the frames of the current window are held, so memory does
+/// not grow with the length of the run (beyond one small record per window, and the endpoints
+/// when settings.keep_endpoints). Throws InputError for bad settings, a run shorter than one
+/// period, or a bad frame anywhere in the stream.
+DetectionRun detect(const Simulator& simulator, TrackStream& stream,
+                    const DetectorSettings& settings, const DetectionObserver& observer = {});
+
+/// The same over a track in memory.
 DetectionRun detect(const Simulator& simulator, const RobotTrack& track,
                     const DetectorSettings& settings);
 

@@ -92,4 +92,8 @@ struct FloorTrack {
 /// undefined), is invalid in the result.
 FloorTrack to_floor_track(const TrackedBody& body, UpAxis up);
 
+/// The floor pose of one sample by the mapping of to_floor_track; false (and a zero pose) when
+/// the sample is invalid there.
+bool floor_pose(const TrackedSample& sample, UpAxis up, Pose2& pose);
+
 }  // namespace foresight

@@ -1,4 +1,6 @@
 // `foresight detect`: run-time fault detection over a tracked run (see foresight/detector.hpp).
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -12,6 +14,7 @@
 #include "foresight/detector.hpp"
 #include "foresight/error.hpp"
 #include "foresight/prediction_over_time.hpp"
+#include "foresight/track_stream.hpp"
 
 namespace foresight::cli {
 namespace {
@@ -97,18 +100,24 @@ nlohmann::json result_json(const DetectOptions& o, const Scene& scene, const Det
   return j;
 }
 
-/// The observed trajectory and, per scored window, the predicted mean path and a few rollout
-/// paths, sampled every kFigureStep_s: what the trajectory figure draws.
-void add_paths(nlohmann::json& data, const Simulator& simulator, const RobotTrack& track,
-               const DetectionRun& run) {
-  nlohmann::json observed = nlohmann::json::array();
-  double next_t = track.t_s.front();
-  for (std::size_t i = 0; i < track.size(); ++i) {
-    if (track.t_s[i] + 1e-9 < next_t) continue;
-    observed.push_back({track.t_s[i], track.pose[i].x_m, track.pose[i].y_m});
-    next_t = track.t_s[i] + kFigureStep_s;
+/// The observed trajectory, sampled every kFigureStep_s as the frames stream past.
+class ObservedPath {
+ public:
+  void add(double t_s, const Pose2& p) {
+    if (!path_.empty() && t_s + 1e-9 < next_t_s_) return;
+    path_.push_back({t_s, p.x_m, p.y_m});
+    next_t_s_ = t_s + kFigureStep_s;
   }
-  data["observed_path"] = std::move(observed);
+  nlohmann::json take() { return std::move(path_); }
+
+ private:
+  nlohmann::json path_ = nlohmann::json::array();
+  double next_t_s_ = 0.0;
+};
+
+/// Per scored window, the predicted mean path and a few rollout paths, sampled every
+/// kFigureStep_s: what the trajectory figure draws besides the observed path.
+void add_paths(nlohmann::json& data, const Simulator& simulator, const DetectionRun& run) {
   for (std::size_t k = 0; k < run.windows.size(); ++k) {
     const DetectionWindow& w = run.windows[k];
     if (w.skipped) continue;
@@ -179,6 +188,34 @@ void print_text(const DetectionRun& run, const nlohmann::json& j, const Scene& s
   std::printf("detection took %.2f s\n", wall_s);
 }
 
+/// Progress on stderr, when it is a terminal: windows done, run time reached, share of the file
+/// read; redrawn at most every 0.2 s on one line, which is cleared at the end.
+class Progress {
+ public:
+  Progress() : shown_(::isatty(STDERR_FILENO) == 1) {}
+  ~Progress() {
+    if (drawn_) std::fprintf(stderr, "\r%*s\r", 72, "");
+  }
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+
+  void update(const DetectionWindow& w, double fraction_read) {
+    if (!shown_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (drawn_ && now - last_ < std::chrono::milliseconds(200)) return;
+    last_ = now;
+    drawn_ = true;
+    std::fprintf(stderr, "\rdetect: window %d, t = %.1f s, %3.0f%% of the file read", w.index,
+                 w.t1_s, 100.0 * fraction_read);
+    std::fflush(stderr);
+  }
+
+ private:
+  bool shown_;
+  bool drawn_ = false;
+  std::chrono::steady_clock::time_point last_;
+};
+
 void run_detect(const DetectOptions& o) {
   if (!o.out_csv.empty()) require_writable(o.out_csv);
   if (!o.figures_dir.empty()) require_figures_possible(o.figures_dir);
@@ -188,10 +225,22 @@ void run_detect(const DetectOptions& o) {
   validate(settings);
   const Scene scene = load_scene(o.common);
   const auto simulator = make_simulator(scene);
-  const RobotTrack track = load_track(o.tracking, o.detector, scene.calibration.tracking);
-
+  const std::unique_ptr<TrackStream> track = open_track_stream(
+      o.tracking, o.detector.body, parse_up_axis(o.detector.up), scene.calibration.tracking);
+  // The run is read frame by frame; only what the outputs need is kept: the windows, and for
+  // the figures the sampled observed path and the predicted endpoints.
+  settings.keep_endpoints = !o.figures_dir.empty();
+  ObservedPath observed;
+  DetectionObserver observer;
+  if (!o.figures_dir.empty())
+    observer.on_frame = [&](double t, const Pose2& p) { observed.add(t, p); };
   const auto t0 = std::chrono::steady_clock::now();
-  const DetectionRun run = detect(*simulator, track, settings);
+  DetectionRun run;
+  {
+    Progress progress;
+    observer.on_window = [&](const DetectionWindow& w, double f) { progress.update(w, f); };
+    run = detect(*simulator, *track, settings, observer);
+  }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -200,7 +249,8 @@ void run_detect(const DetectOptions& o) {
   std::vector<std::string> figures;
   if (!o.figures_dir.empty()) {
     nlohmann::json data = result_json(o, scene, run, true);
-    add_paths(data, *simulator, track, run);
+    data["observed_path"] = observed.take();
+    add_paths(data, *simulator, run);
     // The circle and ellipse at the threshold applied, or at the default of the other kind.
     const bool metres = score_in_metres(settings.score);
     data["figure"] = figure_context(scene.arena.radius_m,

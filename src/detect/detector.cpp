@@ -1,7 +1,9 @@
 // The run-time fault detector (see foresight/detector.hpp).
 #include "foresight/detector.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -168,20 +170,54 @@ void rescore(DetectionRun& run, int smooth_windows, DetectionScore score, double
   }
 }
 
-DetectionRun detect(const Simulator& simulator, const RobotTrack& track,
-                    const DetectorSettings& settings) {
+namespace {
+
+/// Frames read between two prunings of the frames before the current window.
+constexpr std::size_t kPruneEvery = 4096;
+
+/// Removes the frames of `buffer` that no pose_at(buffer, t, ...) with t >= `from_s` needs: all
+/// but the last frame that lies before from_s (beyond the time tolerance).
+void drop_frames_before(RobotTrack& buffer, double from_s) {
+  const double before = from_s - 2.0 * kEndTolerance_s;
+  const auto first_needed =
+      std::lower_bound(buffer.t_s.begin(), buffer.t_s.end(), before);  // first frame >= before
+  const std::size_t keep_from =
+      first_needed == buffer.t_s.begin() ? 0 : std::size_t(first_needed - buffer.t_s.begin()) - 1;
+  if (keep_from == 0) return;
+  buffer.t_s.erase(buffer.t_s.begin(), buffer.t_s.begin() + std::ptrdiff_t(keep_from));
+  buffer.pose.erase(buffer.pose.begin(), buffer.pose.begin() + std::ptrdiff_t(keep_from));
+}
+
+}  // namespace
+
+DetectionRun detect(const Simulator& simulator, TrackStream& stream,
+                    const DetectorSettings& settings, const DetectionObserver& observer) {
   validate(settings);
-  if (track.size() < 2)
-    throw InputError::in_file(track.source, "the run holds fewer than two frames");
-  const double start = settings.start_s ? *settings.start_s : track.t_s.front();
-  const double end = track.t_s.back();
-  if (start + settings.period_s > end + kEndTolerance_s) {
-    throw InputError::in_file(track.source, "the run (tracked from " + text(start) + " to " +
-                                                text(end) + " s) is shorter than one " +
-                                                text(settings.period_s) + " s period");
-  }
+  // The frames from just before the current window's start to just after its end: pose_at on
+  // them gives what it gives on the whole run, since it looks only at the frames around t.
+  RobotTrack buffer;
+  buffer.source = stream.source();
+  bool ended = false;
+  std::size_t since_prune = 0;
+  const auto read_frame = [&] {
+    double t_s = 0.0;
+    Pose2 pose;
+    if (!stream.next(t_s, pose)) {
+      ended = true;
+      return;
+    }
+    buffer.t_s.push_back(t_s);
+    buffer.pose.push_back(pose);
+    ++since_prune;
+    if (observer.on_frame) observer.on_frame(t_s, pose);
+  };
+  while (!ended && buffer.size() < 2) read_frame();
+  if (buffer.size() < 2)
+    throw InputError::in_file(stream.source(), "the run holds fewer than two frames");
+
+  const double start = settings.start_s ? *settings.start_s : buffer.t_s.front();
   DetectionRun run;
-  run.source = track.source;
+  run.source = stream.source();
   run.settings = settings;
   run.horizon_s = double(std::llround(settings.period_s / kControlPeriodS)) * kControlPeriodS;
   for (int i = 0;; ++i) {
@@ -190,13 +226,36 @@ DetectionRun detect(const Simulator& simulator, const RobotTrack& track,
     // Times as start + i P (not by accumulation), so that window i is the same in every run.
     w.t0_s = start + double(i) * settings.period_s;
     w.t1_s = w.t0_s + settings.period_s;
-    if (w.t1_s > end + kEndTolerance_s) break;
+    // Read up to the first frame after t1, so that the frames around t1 are all there.
+    while (!ended && buffer.t_s.back() <= w.t1_s + kEndTolerance_s) {
+      read_frame();
+      if (since_prune >= kPruneEvery) {
+        drop_frames_before(buffer, w.t0_s);
+        since_prune = 0;
+      }
+    }
+    if (w.t1_s > buffer.t_s.back() + kEndTolerance_s) break;  // the run ends before t1
     w.seed = window_seed(settings.seed, i);
-    predict_window(simulator, track, settings, w);
+    predict_window(simulator, buffer, settings, w);
+    if (!settings.keep_endpoints) w.endpoints = std::vector<Pose2>();
     run.windows.push_back(std::move(w));
+    if (observer.on_window) observer.on_window(run.windows.back(), stream.fraction_read());
+    drop_frames_before(buffer, start + double(i + 1) * settings.period_s);
+  }
+  if (run.windows.empty()) {
+    // Every frame has been read (the loop stops only at the end of the run).
+    throw InputError::in_file(
+        stream.source(), "the run (tracked from " + text(start) + " to " + text(buffer.t_s.back()) +
+                             " s) is shorter than one " + text(settings.period_s) + " s period");
   }
   rescore(run, settings.smooth_windows, settings.score, settings.threshold);
   return run;
+}
+
+DetectionRun detect(const Simulator& simulator, const RobotTrack& track,
+                    const DetectorSettings& settings) {
+  const std::unique_ptr<TrackStream> stream = stream_of(track);
+  return detect(simulator, *stream, settings);
 }
 
 }  // namespace foresight

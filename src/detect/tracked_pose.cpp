@@ -3,12 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 #include <string>
 
 #include "foresight/error.hpp"
-#include "track/file_checks.hpp"
+#include "foresight/track_stream.hpp"
 
 namespace foresight {
 namespace {
@@ -21,30 +20,6 @@ std::string seconds(double t_s) {
   s.precision(6);
   s << t_s << " s";
   return s.str();
-}
-
-/// Whether the first line of `path` starts with `t_s,` (a pose CSV). A file that cannot be
-/// read is left to the readers, which name it.
-bool looks_like_pose_csv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  char head[4] = {};
-  in.read(head, sizeof head);
-  return in.gcount() == 4 && std::string(head, 4) == "t_s,";
-}
-
-/// Number of lines of `path` (a last line without its line break counts).
-long line_count(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  long lines = 0;
-  char previous = '\n';
-  for (char c; in.get(c); previous = c) lines += c == '\n' ? 1 : 0;
-  return previous == '\n' ? lines : lines + 1;
-}
-
-std::string body_names(const MotiveTake& take) {
-  std::string names;
-  for (const TrackedBody& b : take.bodies) names += (names.empty() ? "" : ", ") + b.name;
-  return names;
 }
 
 }  // namespace
@@ -86,27 +61,14 @@ RobotTrack robot_track(const std::vector<TimedPose>& poses, const TrackingCalibr
 
 RobotTrack load_robot_track(const std::string& path, const std::string& body, UpAxis up,
                             const TrackingCalibration& pivot) {
+  const std::unique_ptr<TrackStream> stream = open_track_stream(path, body, up, pivot);
   RobotTrack track;
-  std::string what;
-  if (looks_like_pose_csv(path)) {
-    track = robot_track(read_pose_csv(path), pivot, path);
-    // The pose CSV reader accepts a last row without its line break; a run cut short is not
-    // accepted here, as for Motive exports.
-    track::require_final_line_break(path, line_count(path));
-    what = "the file";
-  } else {
-    const MotiveTake take = read_motive_csv(path);
-    if (body.empty()) {
-      throw InputError::at_line(
-          path, take.name_row_line,
-          "--body NAME is needed to choose a rigid body (bodies: " + body_names(take) + ")");
-    }
-    track = robot_track(to_floor_track(find_body(take, body), up), pivot, path);
-    what = "body '" + body + "'";
-  }
-  if (track.size() < 2) {
-    throw InputError::in_file(path, what + " holds " + std::to_string(track.size()) +
-                                        " tracked frame(s); a run needs at least two");
+  track.source = path;
+  double t_s = 0.0;
+  Pose2 pose;
+  while (stream->next(t_s, pose)) {
+    track.t_s.push_back(t_s);
+    track.pose.push_back(pose);
   }
   return track;
 }

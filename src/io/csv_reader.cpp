@@ -1,7 +1,9 @@
 #include "io/csv_reader.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <utility>
 
 #include "foresight/error.hpp"
@@ -57,6 +59,16 @@ void split_csv_line(std::string_view line, std::vector<std::string>& fields) {
 
 CsvReader::CsvReader(std::string path) : path_(std::move(path)), in_(path_, std::ios::binary) {
   if (!in_) throw InputError::in_file(path_, "cannot open file");
+  std::error_code ec;
+  size_bytes_ = std::filesystem::file_size(path_, ec);
+  if (ec) size_bytes_ = 0;
+}
+
+double CsvReader::fraction_read() const {
+  if (size_bytes_ == 0) return 0.0;
+  const std::streamoff at = in_.tellg();
+  if (at < 0) return in_.eof() ? 1.0 : 0.0;
+  return std::min(1.0, double(at) / double(size_bytes_));
 }
 
 bool CsvReader::next(std::vector<std::string>& fields) {

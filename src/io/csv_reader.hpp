@@ -22,6 +22,8 @@ class CsvReader {
   /// 1-based number of the line last returned by next().
   long line() const { return line_; }
   const std::string& path() const { return path_; }
+  /// Fraction of the file's bytes read so far, in [0, 1] (for progress reports).
+  double fraction_read() const;
 
   /// Parses a finite number from `field`; throws InputError `path:line: <what> ...` otherwise.
   double number(const std::string& field, const std::string& what) const;
@@ -30,7 +32,8 @@ class CsvReader {
 
  private:
   std::string path_;
-  std::ifstream in_;
+  mutable std::ifstream in_;
+  std::uintmax_t size_bytes_ = 0;
   std::string buffer_;
   long line_ = 0;
 };

@@ -12,6 +12,7 @@
 #include "foresight/tracking.hpp"
 #include "io/csv_reader.hpp"
 #include "track/file_checks.hpp"
+#include "track/frame_readers.hpp"
 
 namespace foresight {
 namespace {
@@ -122,6 +123,9 @@ void require_quaternions(const std::map<std::string, std::string>& settings,
                                 "Rotation Type Quaternion");
 }
 
+}  // namespace
+
+namespace track {
 /// Where one rigid body's cells are in a data row.
 struct BodyColumns {
   std::string name;
@@ -131,6 +135,12 @@ struct BodyColumns {
   std::array<std::string, kPoseCells> label;  ///< for messages, e.g. "epuck Position X"
   std::vector<std::pair<std::size_t, std::string>> extra;  ///< other numeric cells, with labels
 };
+
+}  // namespace track
+
+namespace {
+
+using track::BodyColumns;
 
 constexpr std::size_t kMissing = static_cast<std::size_t>(-1);
 
@@ -309,44 +319,6 @@ void require_row_width(const io::CsvReader& in, const Row& row, std::size_t widt
   }
 }
 
-/// Reads the data rows into `take`'s bodies.
-void read_frames(io::CsvReader& in, const std::vector<BodyColumns>& columns, std::size_t width,
-                 double metres_per_unit, MotiveTake& take) {
-  Row row;
-  std::size_t frames = 0;
-  long previous_frame = 0;
-  double previous_t_s = 0.0;
-  while (in.next(row)) {
-    if (is_blank(row)) continue;
-    require_row_width(in, row, width);
-    const long frame = in.integer(row[0], "frame number");
-    const double t_s = in.number(row[1], "time");
-    if (frames > 0 && frame <= previous_frame) {
-      throw InputError::at_line(in.path(), in.line(),
-                                "frame number " + std::to_string(frame) +
-                                    " does not increase (previous " +
-                                    std::to_string(previous_frame) + ")");
-    }
-    if (frames > 0 && !(t_s > previous_t_s)) {
-      throw InputError::at_line(in.path(), in.line(),
-                                "time " + row[1] + " s does not increase (previous frame at " +
-                                    std::to_string(previous_t_s) + " s)");
-    }
-    for (std::size_t b = 0; b < columns.size(); ++b) {
-      TrackedSample s = read_sample(in, row, columns[b], metres_per_unit);
-      s.frame = frame;
-      s.t_s = t_s;
-      take.bodies[b].samples.push_back(s);
-    }
-    previous_frame = frame;
-    previous_t_s = t_s;
-    ++frames;
-  }
-  if (frames == 0)
-    throw InputError::at_line(in.path(), in.line(), "no data rows after the 'Frame' header row");
-  track::require_final_line_break(in.path(), in.line());
-}
-
 }  // namespace
 
 std::size_t TrackedBody::valid_count() const {
@@ -367,30 +339,78 @@ UpAxis parse_up_axis(const std::string& text) {
   throw InputError("up axis must be y or z, not '" + text + "'");
 }
 
-MotiveTake read_motive_csv(const std::string& path) {
-  track::require_non_empty_file(path);
-  io::CsvReader in(path);
-  const Header h = read_header(in);
+namespace track {
+
+MotiveFrameReader::MotiveFrameReader(const std::string& path)
+    : in_((require_non_empty_file(path), path)) {
+  const Header h = read_header(in_);
   require_header_rows(h, path);
   const std::map<std::string, std::string> settings = settings_of(h.settings);
-  const double scale = metres_per_unit(settings, path, h.settings.line);
+  metres_per_unit_ = metres_per_unit(settings, path, h.settings.line);
   require_quaternions(settings, path, h.settings.line);
 
-  std::size_t width = 2;
+  width_ = 2;
   for (const HeaderRow* r : {&h.type, &h.name, &h.group, &h.frame})
-    width = std::max(width, used_width(r->fields));
-  const std::vector<BodyColumns> columns = locate_bodies(h, width, path);
+    width_ = std::max(width_, used_width(r->fields));
+  columns_ = locate_bodies(h, width_, path);
 
-  MotiveTake take;
-  take.source_file = path;
-  take.name_row_line = h.name.line;
-  if (const auto it = settings.find("Take Name"); it != settings.end()) take.take_name = it->second;
+  take_.source_file = path;
+  take_.name_row_line = h.name.line;
+  if (const auto it = settings.find("Take Name"); it != settings.end())
+    take_.take_name = it->second;
   if (const auto it = settings.find("Export Frame Rate"); it != settings.end()) {
     double hz = 0.0;
-    if (io::parse_finite(it->second, hz) && hz > 0.0) take.export_frame_rate_hz = hz;
+    if (io::parse_finite(it->second, hz) && hz > 0.0) take_.export_frame_rate_hz = hz;
   }
-  for (const BodyColumns& c : columns) take.bodies.push_back(TrackedBody{c.name, c.id, {}});
-  read_frames(in, columns, width, scale, take);
+  for (const BodyColumns& c : columns_) take_.bodies.push_back(TrackedBody{c.name, c.id, {}});
+}
+
+MotiveFrameReader::~MotiveFrameReader() = default;
+
+bool MotiveFrameReader::next(std::vector<TrackedSample>& frame) {
+  while (in_.next(row_)) {
+    if (is_blank(row_)) continue;
+    require_row_width(in_, row_, width_);
+    const long number = in_.integer(row_[0], "frame number");
+    const double t_s = in_.number(row_[1], "time");
+    if (frames_ > 0 && number <= previous_frame_) {
+      throw InputError::at_line(in_.path(), in_.line(),
+                                "frame number " + std::to_string(number) +
+                                    " does not increase (previous " +
+                                    std::to_string(previous_frame_) + ")");
+    }
+    if (frames_ > 0 && !(t_s > previous_t_s_)) {
+      throw InputError::at_line(in_.path(), in_.line(),
+                                "time " + row_[1] + " s does not increase (previous frame at " +
+                                    std::to_string(previous_t_s_) + " s)");
+    }
+    frame.resize(columns_.size());
+    for (std::size_t b = 0; b < columns_.size(); ++b) {
+      frame[b] = read_sample(in_, row_, columns_[b], metres_per_unit_);
+      frame[b].frame = number;
+      frame[b].t_s = t_s;
+    }
+    previous_frame_ = number;
+    previous_t_s_ = t_s;
+    ++frames_;
+    return true;
+  }
+  if (frames_ == 0)
+    throw InputError::at_line(in_.path(), in_.line(), "no data rows after the 'Frame' header row");
+  require_final_line_break(in_.path(), in_.line());
+  return false;
+}
+
+double MotiveFrameReader::fraction_read() const { return in_.fraction_read(); }
+
+}  // namespace track
+
+MotiveTake read_motive_csv(const std::string& path) {
+  track::MotiveFrameReader reader(path);
+  MotiveTake take = reader.take();
+  std::vector<TrackedSample> frame;
+  while (reader.next(frame))
+    for (std::size_t b = 0; b < frame.size(); ++b) take.bodies[b].samples.push_back(frame[b]);
   return take;
 }
 
@@ -404,29 +424,36 @@ const TrackedBody& find_body(const MotiveTake& take, const std::string& name) {
                             "no rigid body named '" + name + "' (bodies: " + names + ")");
 }
 
-FloorTrack to_floor_track(const TrackedBody& body, UpAxis up) {
+bool floor_pose(const TrackedSample& s, UpAxis up, Pose2& pose) {
   // A forward axis whose floor projection is shorter than this is too close to vertical.
   constexpr double kMinFloorProjection = 0.1;
+  pose = Pose2{};
+  if (!s.valid) return false;
+  // The body's local +x axis rotated by the quaternion, in Motive's axes.
+  const double fx = 1.0 - 2.0 * (s.qy * s.qy + s.qz * s.qz);
+  const double fy = 2.0 * (s.qx * s.qy + s.qw * s.qz);
+  const double fz = 2.0 * (s.qx * s.qz - s.qw * s.qy);
+  const bool y_up = up == UpAxis::Y;
+  const double floor_fx = fx;
+  const double floor_fy = y_up ? -fz : fy;
+  if (std::hypot(floor_fx, floor_fy) < kMinFloorProjection) return false;
+  pose.x_m = s.x_m;
+  pose.y_m = y_up ? -s.z_m : s.y_m;
+  pose.theta_rad = wrap_angle(std::atan2(floor_fy, floor_fx));
+  return true;
+}
+
+FloorTrack to_floor_track(const TrackedBody& body, UpAxis up) {
   FloorTrack track;
   track.t_s.reserve(body.samples.size());
   track.pose.reserve(body.samples.size());
   track.valid.reserve(body.samples.size());
   for (const TrackedSample& s : body.samples) {
-    // The body's local +x axis rotated by the quaternion, in Motive's axes.
-    const double fx = 1.0 - 2.0 * (s.qy * s.qy + s.qz * s.qz);
-    const double fy = 2.0 * (s.qx * s.qy + s.qw * s.qz);
-    const double fz = 2.0 * (s.qx * s.qz - s.qw * s.qy);
-    const bool y_up = up == UpAxis::Y;
-    const double floor_fx = fx;
-    const double floor_fy = y_up ? -fz : fy;
     Pose2 p;
-    p.x_m = s.x_m;
-    p.y_m = y_up ? -s.z_m : s.y_m;
-    p.theta_rad = wrap_angle(std::atan2(floor_fy, floor_fx));
-    const bool heading_defined = std::hypot(floor_fx, floor_fy) >= kMinFloorProjection;
+    const bool valid = floor_pose(s, up, p);
     track.t_s.push_back(s.t_s);
-    track.pose.push_back(s.valid && heading_defined ? p : Pose2{});
-    track.valid.push_back(s.valid && heading_defined);
+    track.pose.push_back(p);
+    track.valid.push_back(valid);
   }
   return track;
 }

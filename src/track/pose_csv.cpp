@@ -10,6 +10,7 @@
 #include "foresight/error.hpp"
 #include "io/csv_reader.hpp"
 #include "track/file_checks.hpp"
+#include "track/frame_readers.hpp"
 
 namespace foresight {
 namespace {
@@ -65,26 +66,41 @@ TimedPose read_row(const io::CsvReader& in, const std::vector<std::string>& fiel
 
 }  // namespace
 
-std::vector<TimedPose> read_pose_csv(const std::string& path) {
-  track::require_non_empty_file(path);
-  io::CsvReader in(path);
-  std::vector<std::string> fields;
-  if (!in.next(fields)) throw InputError::in_file(path, "file is empty");
-  if (joined(fields) != kHeader) {
-    throw InputError::at_line(path, in.line(),
-                              "header is '" + joined(fields) + "', expected '" + kHeader + "'");
+namespace track {
+
+PoseCsvFrameReader::PoseCsvFrameReader(const std::string& path)
+    : in_((require_non_empty_file(path), path)) {
+  if (!in_.next(fields_)) throw InputError::in_file(path, "file is empty");
+  if (joined(fields_) != kHeader) {
+    throw InputError::at_line(path, in_.line(),
+                              "header is '" + joined(fields_) + "', expected '" + kHeader + "'");
   }
-  std::vector<TimedPose> poses;
-  while (in.next(fields)) {
-    if (is_blank(fields)) continue;
-    const TimedPose p = read_row(in, fields);
-    if (!poses.empty() && !(p.t_s > poses.back().t_s)) {
-      throw InputError::at_line(path, in.line(),
-                                "t_s " + fields[0] + " does not increase (previous row at " +
-                                    std::to_string(poses.back().t_s) + " s)");
+}
+
+bool PoseCsvFrameReader::next(TimedPose& pose) {
+  while (in_.next(fields_)) {
+    if (is_blank(fields_)) continue;
+    const TimedPose p = read_row(in_, fields_);
+    if (any_ && !(p.t_s > previous_t_s_)) {
+      throw InputError::at_line(in_.path(), in_.line(),
+                                "t_s " + fields_[0] + " does not increase (previous row at " +
+                                    std::to_string(previous_t_s_) + " s)");
     }
-    poses.push_back(p);
+    any_ = true;
+    previous_t_s_ = p.t_s;
+    pose = p;
+    return true;
   }
+  return false;
+}
+
+}  // namespace track
+
+std::vector<TimedPose> read_pose_csv(const std::string& path) {
+  track::PoseCsvFrameReader reader(path);
+  std::vector<TimedPose> poses;
+  TimedPose p;
+  while (reader.next(p)) poses.push_back(p);
   return poses;
 }
 

@@ -1,7 +1,11 @@
 // The detect, repeats, roc and figures verbs: their output on the shipped sample, determinism
 // across --threads, and bad input giving exit 2, one line naming the file (and line) and no
 // output files.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <pty.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -79,6 +83,35 @@ TEST(DetectVerb, PrintsWhenTheFaultWasDetected) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("fault detected at t = "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("after the fault onset at 60.0 s"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err, "") << "no progress lines when stderr is not a terminal";
+}
+
+TEST(DetectVerb, ReportsProgressWhenStderrIsATerminal) {
+  int master = -1, slave = -1;
+  ASSERT_EQ(::openpty(&master, &slave, nullptr, nullptr, nullptr), 0);
+  const std::string sample = test::repo_path(kSample);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::dup2(slave, STDERR_FILENO);
+    const int null_out = ::open("/dev/null", O_WRONLY);
+    ::dup2(null_out, STDOUT_FILENO);
+    ::close(master);
+    ::execl(FORESIGHT_CLI_PATH, FORESIGHT_CLI_PATH, "detect", "--tracking", sample.c_str(),
+            "--samples", "5", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(slave);
+  std::string terminal;
+  char buffer[4096];
+  for (ssize_t n; (n = ::read(master, buffer, sizeof buffer)) > 0;) terminal.append(buffer, n);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ::close(master);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << terminal;
+  EXPECT_NE(terminal.find("\rdetect: window 0, t = 10.0 s"), std::string::npos) << terminal;
+  EXPECT_NE(terminal.find("% of the file read"), std::string::npos) << terminal;
+  EXPECT_EQ(terminal.back(), '\r') << "the progress line is cleared at the end";
 }
 
 TEST(DetectVerb, GivesTheSameWindowsForAnyThreadCount) {
