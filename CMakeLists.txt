@@ -55,7 +55,8 @@ target_include_directories(foresight
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${urdfdom_INCLUDE_DIRS})
 target_include_directories(foresight SYSTEM PRIVATE ${FORESIGHT_BULLET_INCLUDE_DIR})
 target_compile_definitions(foresight PRIVATE BT_USE_DOUBLE_PRECISION)
-target_compile_options(foresight PRIVATE ${FORESIGHT_WARNINGS})
+# No errno from math functions: sqrt becomes one instruction on the hot paths (nothing reads errno).
+target_compile_options(foresight PRIVATE ${FORESIGHT_WARNINGS} -fno-math-errno -fno-trapping-math)
 target_link_libraries(foresight
   PUBLIC Threads::Threads
   PRIVATE Eigen3::Eigen ${urdfdom_LIBRARIES} assimp::assimp yaml-cpp Ceres::ceres nlohmann_json::nlohmann_json

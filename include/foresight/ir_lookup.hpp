@@ -35,19 +35,25 @@ class IrLookupTable {
   double noise_at(double d_m) const { return interpolate(noise_, d_m); }
   /// Mean reading and noise half-width at `d_m` in one interpolation (the simulators' hot path).
   void sample(double d_m, double& reading, double& noise_amplitude) const {
-    if (!(d_m > distance_m_.front())) {
+    if (uniform_step_m_ > 0.0) {
+      // Evenly spaced: the index from the distance, clamped to the table (a NaN to its start),
+      // without branches.
+      double x = (d_m - distance_m_.front()) * inverse_step_per_m_;
+      x = x > 0.0 ? x : 0.0;
+      x = x < last_index_ ? x : last_index_;
+      // int, not size_t: one conversion instruction each way.
+      int k = static_cast<int>(x);
+      k = k < last_segment_ ? k : last_segment_;
+      const double f = x - double(k);
+      const Segment& s = segments_[static_cast<std::size_t>(k)];
+      reading = s.reading + f * s.reading_slope;
+      noise_amplitude = s.noise + f * s.noise_slope;
+    } else if (!(d_m > distance_m_.front())) {
       reading = reading_.front();
       noise_amplitude = noise_.front();
     } else if (d_m >= distance_m_.back()) {
       reading = reading_.back();
       noise_amplitude = noise_.back();
-    } else if (uniform_step_m_ > 0.0) {
-      const double x = (d_m - distance_m_.front()) * inverse_step_per_m_;
-      std::size_t k = static_cast<std::size_t>(x);
-      if (k > distance_m_.size() - 2) k = distance_m_.size() - 2;
-      const double f = x - double(k);
-      reading = reading_[k] + f * (reading_[k + 1] - reading_[k]);
-      noise_amplitude = noise_[k] + f * (noise_[k + 1] - noise_[k]);
     } else {
       sample_between(d_m, reading, noise_amplitude);
     }
@@ -68,6 +74,13 @@ class IrLookupTable {
   std::vector<double> noise_{0.0, 0.0};
   double uniform_step_m_ = 0.0;      ///< > 0 when the distances are evenly spaced (O(1) lookup)
   double inverse_step_per_m_ = 0.0;  ///< 1 / uniform_step_m_
+  double last_index_ = 1.0;          ///< n - 1
+  int last_segment_ = 0;             ///< n - 2
+  /// Entry k and the increments to entry k + 1, for k < n - 1 (when evenly spaced).
+  struct Segment {
+    double reading, reading_slope, noise, noise_slope;
+  };
+  std::vector<Segment> segments_;
 };
 
 /// The minimal model's sensor calibration: one table per sensor (identical tables when pooled).

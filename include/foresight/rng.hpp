@@ -30,14 +30,18 @@ class Rng {
     return result;
   }
 
+  // The conversions go through int64 (the values fit): one instruction, unlike uint64's.
   /// Uniform in [0, 1), 53 random bits.
-  double uniform01() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-  /// Two independent uniforms in [0, 1) from one 64-bit draw, 32 random bits each: for noise
-  /// whose amplitude makes a resolution of 2^-32 of it irrelevant (sensor readings).
-  void uniform01_pair(double& a, double& b) {
+  double uniform01() {
+    return static_cast<double>(static_cast<std::int64_t>(next() >> 11)) * 0x1.0p-53;
+  }
+  /// Two independent uniforms in [-1, 1) from one 64-bit draw, 32 random bits each (exactly
+  /// 2 u - 1 for u = n 2^-32): for noise whose amplitude makes a resolution of 2^-31 of it
+  /// irrelevant (sensor readings).
+  void symmetric_pair(double& a, double& b) {
     const std::uint64_t x = next();
-    a = static_cast<double>(x & 0xFFFFFFFFULL) * 0x1.0p-32;
-    b = static_cast<double>(x >> 32) * 0x1.0p-32;
+    a = static_cast<double>(static_cast<std::int64_t>(x & 0xFFFFFFFFULL)) * 0x1.0p-31 - 1.0;
+    b = static_cast<double>(static_cast<std::int64_t>(x >> 32)) * 0x1.0p-31 - 1.0;
   }
   /// Standard normal, by the Marsaglia polar method (two uniforms per try, one value kept, so
   /// the stream depends only on the calls made).

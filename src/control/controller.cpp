@@ -8,28 +8,6 @@
 
 namespace foresight {
 
-int round_half_away_from_zero(double value) { return static_cast<int>(std::round(value)); }
-
-WheelCommand ObstacleAvoidanceController::step(const ProximityReadings& p) const {
-  double left = kBaseSteps;
-  double right = kBaseSteps;
-  for (int i = 0; i < kIrSensorCount; ++i) {
-    if (p[i] > kThreshold) {
-      left += kLeftWeights[i] * p[i];
-      right += kLeftWeights[kIrSensorCount - 1 - i] * p[i];
-    }
-  }
-  const double lim = kMaxWheelCommandStepsS;
-  return {round_half_away_from_zero(std::clamp(left, -lim, lim)),
-          round_half_away_from_zero(std::clamp(right, -lim, lim))};
-}
-
-WheelCommand apply_fault(const WheelCommand& command, const WheelFault& fault) {
-  if (fault.healthy()) return command;
-  return {round_half_away_from_zero(command.left_steps_s * fault.left_scale),
-          round_half_away_from_zero(command.right_steps_s * fault.right_scale)};
-}
-
 WheelFault parse_fault(const std::string& text) {
   WheelFault fault;
   if (text.empty() || text == "none") return fault;

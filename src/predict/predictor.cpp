@@ -63,9 +63,9 @@ Prediction predict(const Simulator& simulator, const PredictionRequest& request)
 
   // Rollout i always uses stream i and writes slot i, so the split does not change any bit.
   const auto run_range = [&](int begin, int end) {
-    for (int i = begin; i < end; ++i)
-      out.endpoints[i] = simulator.rollout(request.start, out.control_steps, request.seed,
-                                           static_cast<std::uint64_t>(i), nullptr);
+    simulator.rollouts(request.start, out.control_steps, request.seed,
+                       static_cast<std::uint64_t>(begin), end - begin,
+                       out.endpoints.data() + begin);
   };
   if (out.threads_used == 1) {
     run_range(0, request.samples);

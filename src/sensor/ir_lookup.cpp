@@ -35,6 +35,13 @@ IrLookupTable::IrLookupTable(std::vector<double> distance_m, std::vector<double>
         uniform && std::abs(distance_m_[k] - (distance_m_.front() + double(k) * step)) <= 1e-12;
   uniform_step_m_ = uniform ? step : 0.0;
   inverse_step_per_m_ = uniform ? 1.0 / step : 0.0;
+  last_index_ = double(distance_m_.size() - 1);
+  last_segment_ = static_cast<int>(distance_m_.size()) - 2;
+  segments_.clear();
+  for (std::size_t k = 0; uniform && k + 1 < distance_m_.size(); ++k) {
+    segments_.push_back(
+        {reading_[k], reading_[k + 1] - reading_[k], noise_[k], noise_[k + 1] - noise_[k]});
+  }
 }
 
 void IrLookupTable::sample_between(double d_m, double& reading, double& noise_amplitude) const {

@@ -21,7 +21,13 @@ void require_ray_calibration(const Scene& scene) {
                                   "--fidelity minimal)");
 }
 
-KinematicSimulator::KinematicSimulator(const Scene& scene) : scene_(scene) {
+KinematicSimulator::KinematicSimulator(const Scene& scene)
+    : scene_(scene),
+      wheels_(effective_wheels(scene.robot, scene.calibration)),
+      velocity_(wheels_),
+      braitenberg_(dynamic_cast<const ObstacleAvoidanceController*>(scene.controller.get())),
+      healthy_(scene.fault.healthy()),
+      every_step_(!(scene.fidelity.sensor_refresh_hz > 0.0)) {
   const Fidelity& f = scene.fidelity;
   if (f.dynamics != Dynamics::kinematic)
     throw InputError("fidelity " + f.name + " (" + to_string(f.dynamics) +
@@ -36,7 +42,6 @@ KinematicSimulator::KinematicSimulator(const Scene& scene) : scene_(scene) {
                                 "--fidelity raycast or dynamic");
   require_circular_wall(scene.arena, f.name);
   require_ray_calibration(scene);
-  wheels_ = effective_wheels(scene.robot, scene.calibration);
   free_radius_m_ = scene.arena.radius_m - scene.robot.body_radius_m;
   if (!(free_radius_m_ > 0.0))
     throw InputError::in_file(scene.arena.source, "the arena is smaller than the robot");
@@ -47,8 +52,22 @@ KinematicSimulator::KinematicSimulator(const Scene& scene) : scene_(scene) {
   }
   far_radius_m_ = scene.arena.radius_m - mount_radius - reach;
   for (int i = 0; i < kIrSensorCount; ++i) {
-    mount_cos_[i] = std::cos(scene.robot.ir[i].heading_rad);
-    mount_sin_[i] = std::sin(scene.robot.ir[i].heading_rad);
+    const IrMount& m = scene.robot.ir[i];
+    LookupSensor& l = lookup_[i];
+    l.cos_h = std::cos(m.heading_rad);
+    l.sin_h = std::sin(m.heading_rad);
+    l.x_m = m.x_m;
+    l.y_m = m.y_m;
+    l.m_dot_e_m = m.x_m * l.cos_h + m.y_m * l.sin_h;
+    l.m2_m2 = m.x_m * m.x_m + m.y_m * m.y_m;
+    l.table = &scene.calibration.ir_lookup.sensors[i];
+    const double reach_m = l.table->max_distance_m();
+    l.table->sample(reach_m, reach_.far_reading[i], reach_.far_noise[i]);
+    reach_.end_x_m[i] = m.x_m + reach_m * l.cos_h;
+    reach_.end_y_m[i] = m.y_m + reach_m * l.sin_h;
+    reach_.end2_minus_wall2_m2[i] = reach_.end_x_m[i] * reach_.end_x_m[i] +
+                                    reach_.end_y_m[i] * reach_.end_y_m[i] -
+                                    scene.arena.radius_m * scene.arena.radius_m;
   }
   steps_per_control_ = steps_per_control_period(f);
   if (f.sensor == SensorModel::ray) {
@@ -83,50 +102,64 @@ void KinematicSimulator::check_start(const Pose2& pose) const {
   }
 }
 
-void KinematicSimulator::read_lookup_sensors(const Pose2& pose, Rng& rng,
+void KinematicSimulator::read_lookup_sensors(const Pose2& pose, const HeadingCosSin& h, Rng& rng,
                                              ProximityReadings& out) const {
-  const IrLookupModel& lookup = scene_.calibration.ir_lookup;
-  const bool noise = scene_.fidelity.reading_noise;
-  const double radius = scene_.arena.radius_m;
+  constexpr int n = kIrSensorCount;
+  const double radius2 = scene_.arena.radius_m * scene_.arena.radius_m;
   const double rho2 = pose.x_m * pose.x_m + pose.y_m * pose.y_m;
   const bool far = far_radius_m_ > 0.0 && rho2 < far_radius_m_ * far_radius_m_;
-  const double c = std::cos(pose.theta_rad), s = std::sin(pose.theta_rad);
-  // One 64-bit draw gives the noise of two sensors (uniform in [-a, a), 32 bits each).
-  static_assert(kIrSensorCount % 2 == 0, "sensor noise is drawn in pairs");
-  std::array<double, kIrSensorCount> u;
-  for (int i = 0; i < kIrSensorCount; i += 2) rng.uniform01_pair(u[i], u[i + 1]);
-  for (int i = 0; i < kIrSensorCount; ++i) {
-    const IrLookupTable& table = lookup.sensors[i];
-    const double reach = table.max_distance_m();
-    double d = reach;
-    if (!far) {
-      const IrMount& m = scene_.robot.ir[i];
-      const double px = pose.x_m + c * m.x_m - s * m.y_m;
-      const double py = pose.y_m + s * m.x_m + c * m.y_m;
-      // The axis direction by angle addition with the mount's precomputed cos and sin.
-      const double ux = c * mount_cos_[i] - s * mount_sin_[i];
-      const double uy = s * mount_cos_[i] + c * mount_sin_[i];
-      // The wall is beyond the table's reach when the point `reach` along the axis is still
-      // inside the circle (which is convex); only then is the exact distance needed.
-      const double qx = px + reach * ux, qy = py + reach * uy;
-      if (qx * qx + qy * qy >= radius * radius) d = ray_circle_distance(px, py, ux, uy, radius);
+  // The robot's position in its own frame: (a, b) = R(-theta) (x, y).
+  const double a = h.c * pose.x_m + h.s * pose.y_m;
+  const double b = h.c * pose.y_m - h.s * pose.x_m;
+  // One 64-bit draw gives the noise of two sensors (U(-1, 1) with 32 bits each), drawn whether
+  // or not the noise is on, so that the streams do not depend on it.
+  static_assert(n % 2 == 0, "sensor noise is drawn in pairs");
+  std::array<double, n> noise;
+  for (int i = 0; i < n; i += 2) rng.symmetric_pair(noise[i], noise[i + 1]);
+  if (!scene_.fidelity.reading_noise) noise.fill(0.0);
+  std::array<double, n> reading = reach_.far_reading, amplitude = reach_.far_noise;
+  if (!far) {
+    // The wall is within reach only when the end of the reach, q = x + R w, lies on or outside
+    // the wall circle (which is convex): |q|^2 - R^2 = |x|^2 + 2 (a, b).w + |w|^2 - R^2 >= 0.
+    std::array<double, n> beyond;
+    for (int i = 0; i < n; ++i)
+      beyond[i] = rho2 + 2.0 * (a * reach_.end_x_m[i] + b * reach_.end_y_m[i]) +
+                  reach_.end2_minus_wall2_m2[i];
+    for (int i = 0; i < n; ++i) {
+      if (beyond[i] < 0.0) continue;
+      const LookupSensor& l = lookup_[i];
+      // The sensor at p = x + R m looking along u = R e, in arena coordinates:
+      //   p.u = (a, b).e + m.e,   |p|^2 = |x|^2 + 2 (a, b).m + |m|^2,
+      // and the ray meets the wall circle at t = -p.u + sqrt((p.u)^2 - (|p|^2 - R^2)).
+      const double pu = a * l.cos_h + b * l.sin_h + l.m_dot_e_m;
+      const double c = rho2 + 2.0 * (a * l.x_m + b * l.y_m) + l.m2_m2 - radius2;
+      // d = 0 when the sensor touches the wall (c >= 0). The cancellation in root - pu costs
+      // about 1e-16 |p.u| <= 1e-16 m, nothing beside the table's millimetres, and spares a
+      // division on this chain of dependent operations.
+      const double d = c < 0.0 ? std::sqrt(pu * pu - c) - pu : 0.0;
+      l.table->sample(d, reading[i], amplitude[i]);
     }
-    double r, a;
-    table.sample(d, r, a);
-    if (noise) r += a * (2.0 * u[i] - 1.0);
-    // Round half away from zero (r >= 0 here) and clamp to the ADC range.
-    out[i] = r <= 0.0 ? 0 : std::min(static_cast<int>(r + 0.5), kIrMaxReading);
+  }
+  for (int i = 0; i < n; ++i) {
+    // Clamped to the ADC range, then rounded half away from zero (it is >= 0).
+    const double r = std::clamp(reading[i] + amplitude[i] * noise[i], 0.0, double(kIrMaxReading));
+    out[i] = static_cast<int>(r + 0.5);
   }
 }
 
-void KinematicSimulator::read_sensors(const Pose2& pose, Rng& rng, ProximityReadings& out) const {
+void KinematicSimulator::read_sensors(const Pose2& pose, const HeadingCosSin& h, Rng& rng,
+                                      ProximityReadings& out) const {
   if (rays_)
     rays_->read(RigidTransform::planar(pose), rng, out);
   else
-    read_lookup_sensors(pose, rng, out);
+    read_lookup_sensors(pose, h, rng, out);
 }
 
-void KinematicSimulator::keep_inside(Pose2& pose) const {
+void KinematicSimulator::read_sensors(const Pose2& pose, Rng& rng, ProximityReadings& out) const {
+  read_sensors(pose, heading_cos_sin(pose.theta_rad), rng, out);
+}
+
+void KinematicSimulator::keep_inside_slow(Pose2& pose) const {
   const auto wall = [&] {
     const double rho2 = pose.x_m * pose.x_m + pose.y_m * pose.y_m;
     if (rho2 > free_radius_m_ * free_radius_m_) {
@@ -143,35 +176,84 @@ void KinematicSimulator::keep_inside(Pose2& pose) const {
     wall();
 }
 
+/// Everything one rollout changes as it runs.
+struct KinematicSimulator::RolloutState {
+  RolloutState(const KinematicSimulator& sim, const Pose2& start, std::uint64_t seed,
+               std::uint64_t stream)
+      : rng(seed, stream),
+        motor(sim.scene_.calibration.motor, sim.scene_.fidelity.wheel_noise,
+              sim.scene_.fidelity.dt_s),
+        pose(start),
+        heading(heading_cos_sin(start.theta_rad)) {}
+
+  Rng rng;
+  MotorResponse motor;
+  Pose2 pose;
+  HeadingCosSin heading;
+  ProximityReadings ir{};
+  std::int64_t last_refresh = -1;
+};
+
+inline void KinematicSimulator::sense(RolloutState& r, std::int64_t k) const {
+  const std::int64_t refresh =
+      every_step_ ? k : sensor_refresh_index(k, scene_.fidelity.sensor_refresh_hz);
+  if (refresh != r.last_refresh) {
+    read_sensors(r.pose, r.heading, r.rng, r.ir);
+    r.last_refresh = refresh;
+  }
+}
+
+inline WheelCommand KinematicSimulator::act(RolloutState& r) const {
+  // The paper's controller called directly (inlined), any other through its interface.
+  const WheelCommand law = braitenberg_ ? braitenberg_->ObstacleAvoidanceController::step(r.ir)
+                                        : scene_.controller->step(r.ir);
+  const WheelCommand cmd = healthy_ ? law : apply_fault(law, scene_.fault);
+  r.motor.set_command(cmd, r.rng);
+  const double dt = scene_.fidelity.dt_s;
+  for (int j = 0; j < steps_per_control_; ++j) {
+    r.motor.advance();
+    double v, w;
+    velocity_.apply(r.motor.left_rad_s(), r.motor.right_rad_s(), v, w);
+    advance_arc(r.pose, r.heading, v, w, dt);
+    keep_inside(r.pose);
+  }
+  return cmd;
+}
+
 Pose2 KinematicSimulator::rollout(const Pose2& start, std::int64_t control_steps,
                                   std::uint64_t seed, std::uint64_t stream,
                                   std::vector<TraceRow>* trace) const {
-  const Controller& controller = *scene_.controller;
-  const double dt = scene_.fidelity.dt_s;
-  const double refresh_hz = scene_.fidelity.sensor_refresh_hz;
-  Rng rng(seed, stream);
-  MotorResponse motor(scene_.calibration.motor, scene_.fidelity.wheel_noise, dt);
-  Pose2 pose = start;
-  ProximityReadings ir{};
-  std::int64_t last_refresh = -1;
+  RolloutState r(*this, start, seed, stream);
   for (std::int64_t k = 0; k < control_steps; ++k) {
-    const std::int64_t refresh = sensor_refresh_index(k, refresh_hz);
-    if (refresh != last_refresh) {
-      read_sensors(pose, rng, ir);
-      last_refresh = refresh;
-    }
-    const WheelCommand cmd = apply_fault(controller.step(ir), scene_.fault);
-    motor.set_command(cmd, rng);
-    for (int j = 0; j < steps_per_control_; ++j) {
-      motor.advance();
-      double v, w;
-      body_velocity(wheels_, motor.left_rad_s(), motor.right_rad_s(), v, w);
-      advance_arc(pose, v, w, dt);
-      keep_inside(pose);
-    }
-    if (trace != nullptr) trace->push_back({k + 1, pose, ir, cmd});
+    sense(r, k);
+    const WheelCommand cmd = act(r);
+    if (trace != nullptr) trace->push_back({k + 1, r.pose, r.ir, cmd});
   }
-  return pose;
+  return r.pose;
+}
+
+void KinematicSimulator::rollouts(const Pose2& start, std::int64_t control_steps,
+                                  std::uint64_t seed, std::uint64_t first_stream, int count,
+                                  Pose2* out) const {
+  // Rollouts in lockstep, two at a time, phase by phase: one rollout's step is a chain of
+  // dependent operations (pose, readings, command, wheel speeds, pose), so the processor
+  // overlaps the chains of two independent rollouts (measured: 60 -> 53 ns per robot-step; four
+  // or eight at a time gain nothing more). Each rollout does exactly what rollout() does.
+  int first = 0;
+  for (; first + 2 <= count; first += 2) {
+    RolloutState a(*this, start, seed, first_stream + std::uint64_t(first));
+    RolloutState b(*this, start, seed, first_stream + std::uint64_t(first + 1));
+    for (std::int64_t k = 0; k < control_steps; ++k) {
+      sense(a, k);
+      sense(b, k);
+      act(a);
+      act(b);
+    }
+    out[first] = a.pose;
+    out[first + 1] = b.pose;
+  }
+  if (first < count)
+    out[first] = rollout(start, control_steps, seed, first_stream + std::uint64_t(first), nullptr);
 }
 
 }  // namespace foresight

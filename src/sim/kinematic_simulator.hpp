@@ -18,6 +18,7 @@
 #include <memory>
 #include <vector>
 
+#include "foresight/ir_lookup.hpp"
 #include "foresight/simulator.hpp"
 #include "sim/arena_geometry.hpp"
 #include "sim/planar_motion.hpp"
@@ -36,21 +37,57 @@ class KinematicSimulator final : public Simulator {
 
   Pose2 rollout(const Pose2& start, std::int64_t control_steps, std::uint64_t seed,
                 std::uint64_t stream, std::vector<TraceRow>* trace) const override;
+  void rollouts(const Pose2& start, std::int64_t control_steps, std::uint64_t seed,
+                std::uint64_t first_stream, int count, Pose2* out) const override;
   void check_start(const Pose2& pose) const override;
 
   /// Noisy readings of all sensors at `pose` (draws 8 numbers from `rng` when noise is on).
   void read_sensors(const Pose2& pose, Rng& rng, ProximityReadings& out) const;
 
  private:
-  void read_lookup_sensors(const Pose2& pose, Rng& rng, ProximityReadings& out) const;
-  void keep_inside(Pose2& pose) const;
+  struct RolloutState;
+  /// Control step k of a rollout in two phases: the readings (when the sensors refresh at k),
+  /// then the command and the motion; act returns the command given.
+  void sense(RolloutState& rollout, std::int64_t k) const;
+  WheelCommand act(RolloutState& rollout) const;
+  /// The lookup model's readings at `pose`, whose heading has cosine and sine `h`.
+  void read_lookup_sensors(const Pose2& pose, const HeadingCosSin& h, Rng& rng,
+                           ProximityReadings& out) const;
+  void read_sensors(const Pose2& pose, const HeadingCosSin& h, Rng& rng,
+                    ProximityReadings& out) const;
+  /// Puts the body back inside the wall circle (and out of obstacles).
+  void keep_inside(Pose2& pose) const {
+    const double rho2 = pose.x_m * pose.x_m + pose.y_m * pose.y_m;
+    if (rho2 > free_radius_m_ * free_radius_m_ || !obstacles_.empty()) keep_inside_slow(pose);
+  }
+  void keep_inside_slow(Pose2& pose) const;
 
+  /// What the lookup model needs of one sensor: its mount m (robot frame), axis e = (cos, sin)
+  /// of its heading, m.e, |m|^2, and its table with its reach.
+  struct LookupSensor {
+    double cos_h = 1.0, sin_h = 0.0;
+    double x_m = 0.0, y_m = 0.0;
+    double m_dot_e_m = 0.0;
+    double m2_m2 = 0.0;
+    const IrLookupTable* table = nullptr;
+  };
+  /// Per sensor i, in arrays (so that the loops over the sensors vectorise): the end of its
+  /// reach w = m + reach e (robot frame), |w|^2 - R^2 (R: the wall), and the reading and noise
+  /// half-width beyond the reach (counts).
+  struct LookupReach {
+    std::array<double, kIrSensorCount> end_x_m{}, end_y_m{}, end2_minus_wall2_m2{};
+    std::array<double, kIrSensorCount> far_reading{}, far_noise{};
+  };
   const Scene& scene_;
   WheelGeometry wheels_;
+  BodyVelocityFactors velocity_;
+  const ObstacleAvoidanceController* braitenberg_;  // the scene's controller when it is that one
+  bool healthy_;                                    // the scene's fault is none
+  bool every_step_;       // the sensors refresh at every control step (no refresh rate)
   double free_radius_m_;  // the robot centre stays within this radius
   double far_radius_m_;   // beyond this no sensor ray can reach the table's last distance
-  std::array<double, kIrSensorCount> mount_cos_{};  // cos and sin of each sensor's heading
-  std::array<double, kIrSensorCount> mount_sin_{};
+  std::array<LookupSensor, kIrSensorCount> lookup_{};
+  LookupReach reach_;
   int steps_per_control_;
   std::vector<ObstacleFootprint> obstacles_;
   std::unique_ptr<const IrSensors> rays_;  // the ray model's sensors; null for the lookup model

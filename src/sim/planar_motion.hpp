@@ -4,8 +4,8 @@
 //
 // Wheel speed, per control step k, for a command c (steps/s) with noise half-width a:
 //   target = clamp(c + U(-a, a), -max_speed, max_speed) * 2 pi / steps_per_revolution  (rad/s)
-// (the left wheel's noise is drawn before the right's). First-order motor lag with time
-// constant tau, over each step of length h:
+// (both wheels' noise from one draw, the left wheel's from its low 32 bits). First-order motor lag
+// with time constant tau, over each step of length h:
 //   omega <- omega + (target - omega) (1 - exp(-h / tau)),    omega = target when tau = 0
 // (exact for a target held over the step). A rollout starts with the wheels at rest.
 //
@@ -44,12 +44,15 @@ class MotorResponse {
   /// is the length of the steps that advance() is called for.
   MotorResponse(const MotorCalibration& motor, bool noise, double step_s);
 
-  /// Draws this control step's targets (rad/s) for `command` from `rng`: two uniform numbers,
-  /// left then right, whether or not the noise is on (so that streams do not depend on it).
+  /// Draws this control step's targets (rad/s) for `command` from `rng`: one 64-bit draw for
+  /// both wheels' uniform noise (32 bits each: a resolution of 2^-31 of the amplitude), whether
+  /// or not the noise is on (so that streams do not depend on it).
   void set_command(const WheelCommand& command, Rng& rng) {
     const double lim = max_speed_steps_s_;
-    const double left = command.left_steps_s + rng.uniform_symmetric(noise_steps_s_);
-    const double right = command.right_steps_s + rng.uniform_symmetric(noise_steps_s_);
+    double u_left, u_right;
+    rng.symmetric_pair(u_left, u_right);
+    const double left = command.left_steps_s + noise_steps_s_ * u_left;
+    const double right = command.right_steps_s + noise_steps_s_ * u_right;
     target_left_ = std::clamp(left, -lim, lim) * rad_per_step_;
     target_right_ = std::clamp(right, -lim, lim) * rad_per_step_;
   }
@@ -85,6 +88,22 @@ inline double sinc(double x) {
   return std::sin(x) / x;
 }
 
+/// body_velocity (below) as four products, for the simulators' hot path:
+///   v = kv_l omega_L + kv_r omega_R,  w = kw_r omega_R - kw_l omega_L,
+/// kv = r / 2, kw = r / b (equal to it within rounding).
+struct BodyVelocityFactors {
+  explicit BodyVelocityFactors(const WheelGeometry& g)
+      : kv_l(g.left_radius_m / 2.0),
+        kv_r(g.right_radius_m / 2.0),
+        kw_l(g.left_radius_m / g.separation_m),
+        kw_r(g.right_radius_m / g.separation_m) {}
+  void apply(double left_rad_s, double right_rad_s, double& v, double& w) const {
+    v = kv_l * left_rad_s + kv_r * right_rad_s;
+    w = kw_r * right_rad_s - kw_l * left_rad_s;
+  }
+  double kv_l, kv_r, kw_l, kw_r;
+};
+
 /// Body velocities (m/s, rad/s) from wheel speeds (rad/s).
 inline void body_velocity(const WheelGeometry& g, double left_rad_s, double right_rad_s, double& v,
                           double& w) {
@@ -96,6 +115,53 @@ inline void body_velocity(const WheelGeometry& g, double left_rad_s, double righ
     v = (g.left_radius_m * left_rad_s + g.right_radius_m * right_rad_s) / 2.0;
     w = (g.right_radius_m * right_rad_s - g.left_radius_m * left_rad_s) / g.separation_m;
   }
+}
+
+/// A heading's cosine and sine, carried along with the pose through a rollout so that no step
+/// needs to evaluate them (the simulators' hot path).
+struct HeadingCosSin {
+  double c = 1.0;
+  double s = 0.0;
+};
+
+inline HeadingCosSin heading_cos_sin(double theta_rad) {
+  return {std::cos(theta_rad), std::sin(theta_rad)};
+}
+
+/// advance_arc (below) for a pose whose heading's cosine and sine `h` are carried along: the
+/// directions at mid-step and at the end come from `h` by angle addition with the half step
+/// angle, whose sine and cosine (and sinc) are series for the small angles of a 10 ms step
+/// (exact to double precision for |w dt / 2| < 0.025), and `h` is renormalised to first order
+/// each step, so it stays the heading's cosine and sine to within rounding.
+inline void advance_arc(Pose2& pose, HeadingCosSin& h, double v, double w, double dt_s) {
+  const double half = w * dt_s / 2.0;
+  const double x2 = half * half;
+  double sinc_half, ch;
+  if (x2 < 6.25e-4) {
+    // |half| < 0.025 (the e-puck's fastest turn, 4.9 rad/s, gives 0.0243 in 10 ms): the first
+    // omitted Taylor terms, x^8 / 9! of sinc and x^8 / 8! of cos, are below 4e-18. Horner in
+    // x^2 with the coefficients as constants: products only (a division is a long wait on this
+    // chain of dependent operations).
+    constexpr double s3 = -1.0 / 6.0, s5 = 1.0 / 120.0, s7 = -1.0 / 5040.0;
+    constexpr double c2 = -1.0 / 2.0, c4 = 1.0 / 24.0, c6 = -1.0 / 720.0;
+    sinc_half = 1.0 + x2 * (s3 + x2 * (s5 + x2 * s7));
+    ch = 1.0 + x2 * (c2 + x2 * (c4 + x2 * c6));
+  } else {
+    sinc_half = std::sin(half) / half;
+    ch = std::cos(half);
+  }
+  const double sh = half * sinc_half;
+  const double chord = v * dt_s * sinc_half;
+  const double mid_c = h.c * ch - h.s * sh, mid_s = h.s * ch + h.c * sh;
+  pose.x_m += chord * mid_c;
+  pose.y_m += chord * mid_s;
+  const double end_c = mid_c * ch - mid_s * sh, end_s = mid_s * ch + mid_c * sh;
+  const double k = 1.5 - 0.5 * (end_c * end_c + end_s * end_s);
+  h.c = end_c * k;
+  h.s = end_s * k;
+  pose.theta_rad += 2.0 * half;
+  if (pose.theta_rad > M_PI) pose.theta_rad -= 2.0 * M_PI;
+  if (pose.theta_rad <= -M_PI) pose.theta_rad += 2.0 * M_PI;
 }
 
 /// Advances `pose` along the exact arc of velocities (v, w) for `dt_s`; theta stays in (-pi, pi].

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <vector>
 
+#include "foresight/arena.hpp"
 #include "foresight/error.hpp"
 #include "foresight/rng.hpp"
 
@@ -159,6 +162,32 @@ TEST(KinematicSimulator, LagsTheWheelsBehindTheirCommands) {
     EXPECT_NEAR(trace[k - 1].pose.x_m, expected, 1e-12) << k;
   }
   EXPECT_LT(trace[0].pose.x_m, 0.3 * v * dt);  // far behind the lag-free first step
+}
+
+/// rollouts() runs rollouts side by side; each must have exactly the bits rollout() gives for its
+/// stream, for odd and even counts, in open space and at the wall, with a fault, a sensor refresh
+/// rate and obstacles (every path of a step).
+TEST(KinematicSimulator, RolloutsSideBySideHaveTheBitsOfSingleRollouts) {
+  std::vector<Scene> scenes(4, load_scene(SceneFiles{}));
+  scenes[1].fault.left_scale = 0.4;
+  scenes[2].fidelity.sensor_refresh_hz = 64.0;
+  scenes[3] = load_scene({"", "", "", "raycast"});  // ray-cast sensors, and obstacles but the prism
+  scenes[3].arena = load_arena(shipped_path("models/arena/arena_with_obstacles.urdf"));
+  scenes[3].arena.obstacles.erase(scenes[3].arena.obstacles.begin() + 1);
+  for (std::size_t s = 0; s < scenes.size(); ++s) {
+    const KinematicSimulator sim(scenes[s]);
+    for (int count : {1, 2, 5}) {
+      std::vector<Pose2> together(static_cast<std::size_t>(count));
+      const Pose2 start{0.2, -0.2, 0.8};
+      sim.rollouts(start, 1000, 7, 3, count, together.data());  // 10 s: it meets the wall
+      for (int i = 0; i < count; ++i) {
+        const Pose2 alone = sim.rollout(start, 1000, 7, 3 + std::uint64_t(i), nullptr);
+        EXPECT_EQ(std::memcmp(&alone, &together[std::size_t(i)], sizeof(Pose2)), 0)
+            << "scene " << s << ", count " << count << ", rollout " << i;
+      }
+      if (count > 1) EXPECT_NE(together[0].x_m, together[1].x_m);  // the streams differ
+    }
+  }
 }
 
 }  // namespace
