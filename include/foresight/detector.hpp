@@ -45,13 +45,13 @@ bool score_in_metres(DetectionScore score);
 /// long runs (../shared/data/recorded/long: healthy_a, healthy_b, and fault_at_60s_a/b before
 /// 60 s) with the minimal model and the calibration of calibration/epuck.yaml that has the
 /// fitted motion model (wheel noise 16.2 steps/s, lag, wheel geometry, pivot), P = 10 s, K = 3,
-/// N = 100, seed 1. Largest healthy scores measured: distance 57.8 mm, smoothed 30.5 mm,
-/// Mahalanobis 33.9. `foresight roc --runs MANIFEST --period 10` prints them again
+/// N = 100, seed 1. Largest healthy scores measured: distance 58.2 mm, smoothed 30.7 mm,
+/// Mahalanobis 30.8. `foresight roc --runs MANIFEST --period 10` prints them again
 /// (healthy_max, suggested_threshold) for another calibration, fidelity or period; the
 /// defaults belong to P = 10 s.
 inline constexpr double kDefaultDistanceThreshold_m = 0.070;
 inline constexpr double kDefaultSmoothedThreshold_m = 0.040;
-inline constexpr double kDefaultMahalanobisThreshold = 45.0;
+inline constexpr double kDefaultMahalanobisThreshold = 40.0;
 /// The default threshold for `score`.
 double default_threshold(DetectionScore score);
 
