@@ -55,7 +55,8 @@ target_include_directories(foresight
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${urdfdom_INCLUDE_DIRS})
 target_include_directories(foresight SYSTEM PRIVATE ${FORESIGHT_BULLET_INCLUDE_DIR})
 target_compile_definitions(foresight PRIVATE BT_USE_DOUBLE_PRECISION)
-# No errno from math functions: sqrt becomes one instruction on the hot paths (nothing reads errno).
+# No errno from math functions (nothing reads it) and no floating-point traps (none are enabled):
+# sqrt becomes one instruction on the hot paths. Neither option changes a result's bits.
 target_compile_options(foresight PRIVATE ${FORESIGHT_WARNINGS} -fno-math-errno -fno-trapping-math)
 target_link_libraries(foresight
   PUBLIC Threads::Threads
