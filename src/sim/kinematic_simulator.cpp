@@ -45,12 +45,6 @@ KinematicSimulator::KinematicSimulator(const Scene& scene)
   free_radius_m_ = scene.arena.radius_m - scene.robot.body_radius_m;
   if (!(free_radius_m_ > 0.0))
     throw InputError::in_file(scene.arena.source, "the arena is smaller than the robot");
-  double mount_radius = 0.0, reach = 0.0;
-  for (int i = 0; i < kIrSensorCount; ++i) {
-    mount_radius = std::max(mount_radius, std::hypot(scene.robot.ir[i].x_m, scene.robot.ir[i].y_m));
-    reach = std::max(reach, scene.calibration.ir_lookup.sensors[i].max_distance_m());
-  }
-  far_radius_m_ = scene.arena.radius_m - mount_radius - reach;
   for (int i = 0; i < kIrSensorCount; ++i) {
     const IrMount& m = scene.robot.ir[i];
     LookupSensor& l = lookup_[i];
@@ -102,61 +96,72 @@ void KinematicSimulator::check_start(const Pose2& pose) const {
   }
 }
 
-void KinematicSimulator::read_lookup_sensors(const Pose2& pose, const HeadingCosSin& h, Rng& rng,
-                                             ProximityReadings& out) const {
+template <int N>
+void KinematicSimulator::read_lookup_sensors(const SensorLane (&lanes)[N]) const {
   constexpr int n = kIrSensorCount;
   const double radius2 = scene_.arena.radius_m * scene_.arena.radius_m;
-  const double rho2 = pose.x_m * pose.x_m + pose.y_m * pose.y_m;
-  const bool far = far_radius_m_ > 0.0 && rho2 < far_radius_m_ * far_radius_m_;
-  // The robot's position in its own frame: (a, b) = R(-theta) (x, y).
-  const double a = h.c * pose.x_m + h.s * pose.y_m;
-  const double b = h.c * pose.y_m - h.s * pose.x_m;
+  // Each loop below runs over the lanes innermost, so that their operations interleave.
+  double rho2[N], a[N], b[N];
+  for (int r = 0; r < N; ++r) {
+    const Pose2& pose = lanes[r].pose;
+    const HeadingCosSin& h = lanes[r].heading;
+    rho2[r] = pose.x_m * pose.x_m + pose.y_m * pose.y_m;
+    // The robot's position in its own frame: (a, b) = R(-theta) (x, y).
+    a[r] = h.c * pose.x_m + h.s * pose.y_m;
+    b[r] = h.c * pose.y_m - h.s * pose.x_m;
+  }
   // One 64-bit draw gives the noise of two sensors (U(-1, 1) with 32 bits each), drawn whether
   // or not the noise is on, so that the streams do not depend on it.
   static_assert(n % 2 == 0, "sensor noise is drawn in pairs");
-  std::array<double, n> noise;
-  for (int i = 0; i < n; i += 2) rng.symmetric_pair(noise[i], noise[i + 1]);
-  if (!scene_.fidelity.reading_noise) noise.fill(0.0);
-  std::array<double, n> reading = reach_.far_reading, amplitude = reach_.far_noise;
-  if (!far) {
-    // The wall is within reach only when the end of the reach, q = x + R w, lies on or outside
-    // the wall circle (which is convex): |q|^2 - R^2 = |x|^2 + 2 (a, b).w + |w|^2 - R^2 >= 0.
-    std::array<double, n> beyond;
+  std::array<double, n> noise[N];
+  for (int i = 0; i < n; i += 2)
+    for (int r = 0; r < N; ++r) lanes[r].rng.symmetric_pair(noise[r][i], noise[r][i + 1]);
+  if (!scene_.fidelity.reading_noise)
+    for (int r = 0; r < N; ++r) noise[r].fill(0.0);
+  // The wall is within a sensor's reach only when the end of its reach, q = x + R w, lies on or
+  // outside the wall circle (which is convex): |q|^2 - R^2 = |x|^2 + 2 (a, b).w + |w|^2 - R^2
+  // >= 0. Beyond its reach a sensor reads the table's last entry.
+  std::array<double, n> beyond[N], reading[N], amplitude[N];
+  for (int r = 0; r < N; ++r) {
+    reading[r] = reach_.far_reading;
+    amplitude[r] = reach_.far_noise;
     for (int i = 0; i < n; ++i)
-      beyond[i] = rho2 + 2.0 * (a * reach_.end_x_m[i] + b * reach_.end_y_m[i]) +
-                  reach_.end2_minus_wall2_m2[i];
-    for (int i = 0; i < n; ++i) {
-      if (beyond[i] < 0.0) continue;
-      const LookupSensor& l = lookup_[i];
+      beyond[r][i] = rho2[r] + 2.0 * (a[r] * reach_.end_x_m[i] + b[r] * reach_.end_y_m[i]) +
+                     reach_.end2_minus_wall2_m2[i];
+  }
+  for (int i = 0; i < n; ++i) {
+    const LookupSensor& l = lookup_[i];
+    for (int r = 0; r < N; ++r) {
+      if (beyond[r][i] < 0.0) continue;
       // The sensor at p = x + R m looking along u = R e, in arena coordinates:
       //   p.u = (a, b).e + m.e,   |p|^2 = |x|^2 + 2 (a, b).m + |m|^2,
       // and the ray meets the wall circle at t = -p.u + sqrt((p.u)^2 - (|p|^2 - R^2)).
-      const double pu = a * l.cos_h + b * l.sin_h + l.m_dot_e_m;
-      const double c = rho2 + 2.0 * (a * l.x_m + b * l.y_m) + l.m2_m2 - radius2;
+      const double pu = a[r] * l.cos_h + b[r] * l.sin_h + l.m_dot_e_m;
+      const double c = rho2[r] + 2.0 * (a[r] * l.x_m + b[r] * l.y_m) + l.m2_m2 - radius2;
       // d = 0 when the sensor touches the wall (c >= 0). The cancellation in root - pu costs
       // about 1e-16 |p.u| <= 1e-16 m, nothing beside the table's millimetres, and spares a
       // division on this chain of dependent operations.
       const double d = c < 0.0 ? std::sqrt(pu * pu - c) - pu : 0.0;
-      l.table->sample(d, reading[i], amplitude[i]);
+      l.table->sample(d, reading[r][i], amplitude[r][i]);
     }
   }
-  for (int i = 0; i < n; ++i) {
-    // Clamped to the ADC range, then rounded half away from zero (it is >= 0).
-    const double r = std::clamp(reading[i] + amplitude[i] * noise[i], 0.0, double(kIrMaxReading));
-    out[i] = static_cast<int>(r + 0.5);
+  for (int r = 0; r < N; ++r) {
+    for (int i = 0; i < n; ++i) {
+      // Clamped to the ADC range, then rounded half away from zero (it is >= 0).
+      const double v =
+          std::clamp(reading[r][i] + amplitude[r][i] * noise[r][i], 0.0, double(kIrMaxReading));
+      lanes[r].out[i] = static_cast<int>(v + 0.5);
+    }
   }
-}
-
-void KinematicSimulator::read_sensors(const Pose2& pose, const HeadingCosSin& h, Rng& rng,
-                                      ProximityReadings& out) const {
-  if (rays_)
-    rays_->read(RigidTransform::planar(pose), rng, out);
-  else
-    read_lookup_sensors(pose, h, rng, out);
 }
 
 void KinematicSimulator::read_sensors(const Pose2& pose, Rng& rng, ProximityReadings& out) const {
-  read_sensors(pose, heading_cos_sin(pose.theta_rad), rng, out);
+  if (rays_) {
+    rays_->read(RigidTransform::planar(pose), rng, out);
+    return;
+  }
+  const HeadingCosSin h = heading_cos_sin(pose.theta_rad);
+  read_lookup_sensors<1>({SensorLane{pose, h, rng, out}});
 }
 
 void KinematicSimulator::keep_inside_slow(Pose2& pose) const {
@@ -194,60 +199,76 @@ struct KinematicSimulator::RolloutState {
   std::int64_t last_refresh = -1;
 };
 
-inline void KinematicSimulator::sense(RolloutState& r, std::int64_t k) const {
+template <int N>
+inline void KinematicSimulator::sense(RolloutState* const (&lanes)[N], std::int64_t k) const {
+  // Every lane is at step k and refreshed at the same steps before, so one test serves all.
   const std::int64_t refresh =
       every_step_ ? k : sensor_refresh_index(k, scene_.fidelity.sensor_refresh_hz);
-  if (refresh != r.last_refresh) {
-    read_sensors(r.pose, r.heading, r.rng, r.ir);
-    r.last_refresh = refresh;
+  if (refresh == lanes[0]->last_refresh) return;
+  if (rays_) {
+    for (RolloutState* r : lanes) rays_->read(RigidTransform::planar(r->pose), r->rng, r->ir);
+  } else if constexpr (N == 1) {
+    read_lookup_sensors<1>({{lanes[0]->pose, lanes[0]->heading, lanes[0]->rng, lanes[0]->ir}});
+  } else {
+    static_assert(N == 2, "lanes come one or two at a time");
+    read_lookup_sensors<2>({{lanes[0]->pose, lanes[0]->heading, lanes[0]->rng, lanes[0]->ir},
+                            {lanes[1]->pose, lanes[1]->heading, lanes[1]->rng, lanes[1]->ir}});
   }
+  for (RolloutState* r : lanes) r->last_refresh = refresh;
 }
 
-inline WheelCommand KinematicSimulator::act(RolloutState& r) const {
-  // The paper's controller called directly (inlined), any other through its interface.
-  const WheelCommand law = braitenberg_ ? braitenberg_->ObstacleAvoidanceController::step(r.ir)
-                                        : scene_.controller->step(r.ir);
-  const WheelCommand cmd = healthy_ ? law : apply_fault(law, scene_.fault);
-  r.motor.set_command(cmd, r.rng);
+template <int N>
+inline void KinematicSimulator::act(RolloutState* const (&lanes)[N],
+                                    WheelCommand (&commands)[N]) const {
+  for (int r = 0; r < N; ++r) {
+    // The paper's controller called directly (inlined), any other through its interface.
+    const WheelCommand law = braitenberg_
+                                 ? braitenberg_->ObstacleAvoidanceController::step(lanes[r]->ir)
+                                 : scene_.controller->step(lanes[r]->ir);
+    commands[r] = healthy_ ? law : apply_fault(law, scene_.fault);
+    lanes[r]->motor.set_command(commands[r], lanes[r]->rng);
+  }
   const double dt = scene_.fidelity.dt_s;
   for (int j = 0; j < steps_per_control_; ++j) {
-    r.motor.advance();
-    double v, w;
-    velocity_.apply(r.motor.left_rad_s(), r.motor.right_rad_s(), v, w);
-    advance_arc(r.pose, r.heading, v, w, dt);
-    keep_inside(r.pose);
+    for (RolloutState* r : lanes) {
+      r->motor.advance();
+      double v, w;
+      velocity_.apply(r->motor.left_rad_s(), r->motor.right_rad_s(), v, w);
+      advance_arc(r->pose, r->heading, v, w, dt);
+      keep_inside(r->pose);
+    }
   }
-  return cmd;
 }
 
 Pose2 KinematicSimulator::rollout(const Pose2& start, std::int64_t control_steps,
                                   std::uint64_t seed, std::uint64_t stream,
                                   std::vector<TraceRow>* trace) const {
-  RolloutState r(*this, start, seed, stream);
+  RolloutState state(*this, start, seed, stream);
+  RolloutState* const lane[1] = {&state};
+  WheelCommand command[1];
   for (std::int64_t k = 0; k < control_steps; ++k) {
-    sense(r, k);
-    const WheelCommand cmd = act(r);
-    if (trace != nullptr) trace->push_back({k + 1, r.pose, r.ir, cmd});
+    sense(lane, k);
+    act(lane, command);
+    if (trace != nullptr) trace->push_back({k + 1, state.pose, state.ir, command[0]});
   }
-  return r.pose;
+  return state.pose;
 }
 
 void KinematicSimulator::rollouts(const Pose2& start, std::int64_t control_steps,
                                   std::uint64_t seed, std::uint64_t first_stream, int count,
                                   Pose2* out) const {
-  // Rollouts in lockstep, two at a time, phase by phase: one rollout's step is a chain of
-  // dependent operations (pose, readings, command, wheel speeds, pose), so the processor
-  // overlaps the chains of two independent rollouts (measured: 60 -> 53 ns per robot-step; four
-  // or eight at a time gain nothing more). Each rollout does exactly what rollout() does.
+  // Two rollouts at a time as two lanes, an odd one alone. Running two side by side measured 53
+  // against 60 ns per robot-step one at a time, and interleaving them per operation rather than
+  // per phase (one rollout's readings, then the other's) 51 against 53.
   int first = 0;
   for (; first + 2 <= count; first += 2) {
     RolloutState a(*this, start, seed, first_stream + std::uint64_t(first));
     RolloutState b(*this, start, seed, first_stream + std::uint64_t(first + 1));
+    RolloutState* const lanes[2] = {&a, &b};
+    WheelCommand commands[2];
     for (std::int64_t k = 0; k < control_steps; ++k) {
-      sense(a, k);
-      sense(b, k);
-      act(a);
-      act(b);
+      sense(lanes, k);
+      act(lanes, commands);
     }
     out[first] = a.pose;
     out[first + 1] = b.pose;

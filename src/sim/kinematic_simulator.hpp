@@ -46,15 +46,24 @@ class KinematicSimulator final : public Simulator {
 
  private:
   struct RolloutState;
-  /// Control step k of a rollout in two phases: the readings (when the sensors refresh at k),
-  /// then the command and the motion; act returns the command given.
-  void sense(RolloutState& rollout, std::int64_t k) const;
-  WheelCommand act(RolloutState& rollout) const;
-  /// The lookup model's readings at `pose`, whose heading has cosine and sine `h`.
-  void read_lookup_sensors(const Pose2& pose, const HeadingCosSin& h, Rng& rng,
-                           ProximityReadings& out) const;
-  void read_sensors(const Pose2& pose, const HeadingCosSin& h, Rng& rng,
-                    ProximityReadings& out) const;
+  /// What one rollout's sensor reading takes and gives.
+  struct SensorLane {
+    const Pose2& pose;
+    const HeadingCosSin& heading;  // cosine and sine of pose.theta_rad
+    Rng& rng;
+    ProximityReadings& out;
+  };
+  /// Control step k of N rollouts side by side (the lanes), in two phases: the readings (when
+  /// the sensors refresh at k), then the commands and the motion, with commands[r] the command
+  /// lane r gave. Each lane does exactly what it would do alone; with N > 1 their operations
+  /// are interleaved so that the processor overlaps the lanes' chains of dependent operations.
+  template <int N>
+  void sense(RolloutState* const (&lanes)[N], std::int64_t k) const;
+  template <int N>
+  void act(RolloutState* const (&lanes)[N], WheelCommand (&commands)[N]) const;
+  /// The lookup model's readings of N lanes.
+  template <int N>
+  void read_lookup_sensors(const SensorLane (&lanes)[N]) const;
   /// Puts the body back inside the wall circle (and out of obstacles).
   void keep_inside(Pose2& pose) const {
     const double rho2 = pose.x_m * pose.x_m + pose.y_m * pose.y_m;
@@ -85,7 +94,6 @@ class KinematicSimulator final : public Simulator {
   bool healthy_;                                    // the scene's fault is none
   bool every_step_;       // the sensors refresh at every control step (no refresh rate)
   double free_radius_m_;  // the robot centre stays within this radius
-  double far_radius_m_;   // beyond this no sensor ray can reach the table's last distance
   std::array<LookupSensor, kIrSensorCount> lookup_{};
   LookupReach reach_;
   int steps_per_control_;
