@@ -53,8 +53,10 @@ void simulate(const Segment& seg, const double* x, const MotorCalibration& base,
   motor.lag_time_constant_s = std::max(0.0, x[kLag]);
   MotorResponse response(motor, false, kControlPeriodS);
   Rng rng(0, 0);  // the noise is off; set_command still draws
-  const WheelGeometry g{x[kLeftRadius], x[kRightRadius], x[kSeparation]};
+  const BodyVelocityFactors velocity(
+      WheelGeometry{x[kLeftRadius], x[kRightRadius], x[kSeparation]});
   Pose2 pose = centre_from_pivot(seg.start_pivot, x[kPivotX], x[kPivotY]);
+  HeadingCosSin heading = heading_cos_sin(pose.theta_rad);
   out.clear();
   std::size_t next = 0;
   for (std::size_t k = 0; k < seg.commands.size(); ++k) {
@@ -63,8 +65,8 @@ void simulate(const Segment& seg, const double* x, const MotorCalibration& base,
     const int after = int(k) + 1 - seg.warmup_steps;
     if (after <= 0) continue;
     double v, w;
-    body_velocity(g, response.left_rad_s(), response.right_rad_s(), v, w);
-    advance_arc(pose, v, w, kControlPeriodS);
+    velocity.apply(response.left_rad_s(), response.right_rad_s(), v, w);
+    advance_arc(pose, heading, v, w, kControlPeriodS);
     if (next < seg.checkpoint_step.size() && after == seg.checkpoint_step[next]) {
       out.push_back(pivot_from_centre(pose, x[kPivotX], x[kPivotY]));
       ++next;

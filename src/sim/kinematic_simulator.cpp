@@ -206,7 +206,7 @@ inline void KinematicSimulator::sense(RolloutState* const (&lanes)[N], std::int6
       every_step_ ? k : sensor_refresh_index(k, scene_.fidelity.sensor_refresh_hz);
   if (refresh == lanes[0]->last_refresh) return;
   if (rays_) {
-    for (RolloutState* r : lanes) rays_->read(RigidTransform::planar(r->pose), r->rng, r->ir);
+    for (RolloutState* r : lanes) read_sensors(r->pose, r->rng, r->ir);
   } else if constexpr (N == 1) {
     read_lookup_sensors<1>({{lanes[0]->pose, lanes[0]->heading, lanes[0]->rng, lanes[0]->ir}});
   } else {

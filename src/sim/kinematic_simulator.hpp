@@ -72,7 +72,7 @@ class KinematicSimulator final : public Simulator {
   void keep_inside_slow(Pose2& pose) const;
 
   /// What the lookup model needs of one sensor: its mount m (robot frame), axis e = (cos, sin)
-  /// of its heading, m.e, |m|^2, and its table with its reach.
+  /// of its heading, m.e, |m|^2, and its table.
   struct LookupSensor {
     double cos_h = 1.0, sin_h = 0.0;
     double x_m = 0.0, y_m = 0.0;

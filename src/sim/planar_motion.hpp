@@ -12,7 +12,6 @@
 // Planar kinematics with wheel radii r_L, r_R and separation b (the calibrated effective values
 // when the calibration has them, else the URDF's):
 //   v = (r_L omega_L + r_R omega_R) / 2,  w = (r_R omega_R - r_L omega_L) / b
-// (with r_L = r_R = r evaluated as r (omega_L + omega_R) / 2 and r (omega_R - omega_L) / b),
 // and over a step dt the exact arc
 //   x += v dt sinc(w dt / 2) cos(theta + w dt / 2),  y likewise with sin,  theta += w dt.
 #include <algorithm>
@@ -81,16 +80,8 @@ class MotorResponse {
   double left_ = 0.0, right_ = 0.0;
 };
 
-/// sin(x)/x, by its series for small angles (exact to double precision for |x| < 0.05).
-inline double sinc(double x) {
-  const double x2 = x * x;
-  if (x2 < 2.5e-3) return 1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0));
-  return std::sin(x) / x;
-}
-
-/// body_velocity (below) as four products, for the simulators' hot path:
-///   v = kv_l omega_L + kv_r omega_R,  w = kw_r omega_R - kw_l omega_L,
-/// kv = r / 2, kw = r / b (equal to it within rounding).
+/// Body velocities (m/s, rad/s) from wheel speeds (rad/s) as four products:
+///   v = kv_l omega_L + kv_r omega_R,  w = kw_r omega_R - kw_l omega_L,  kv = r / 2, kw = r / b.
 struct BodyVelocityFactors {
   explicit BodyVelocityFactors(const WheelGeometry& g)
       : kv_l(g.left_radius_m / 2.0),
@@ -104,19 +95,6 @@ struct BodyVelocityFactors {
   double kv_l, kv_r, kw_l, kw_r;
 };
 
-/// Body velocities (m/s, rad/s) from wheel speeds (rad/s).
-inline void body_velocity(const WheelGeometry& g, double left_rad_s, double right_rad_s, double& v,
-                          double& w) {
-  if (g.left_radius_m == g.right_radius_m) {
-    const double r = g.left_radius_m;
-    v = r * (left_rad_s + right_rad_s) / 2.0;
-    w = r * (right_rad_s - left_rad_s) / g.separation_m;
-  } else {
-    v = (g.left_radius_m * left_rad_s + g.right_radius_m * right_rad_s) / 2.0;
-    w = (g.right_radius_m * right_rad_s - g.left_radius_m * left_rad_s) / g.separation_m;
-  }
-}
-
 /// A heading's cosine and sine, carried along with the pose through a rollout so that no step
 /// needs to evaluate them (the simulators' hot path).
 struct HeadingCosSin {
@@ -128,11 +106,12 @@ inline HeadingCosSin heading_cos_sin(double theta_rad) {
   return {std::cos(theta_rad), std::sin(theta_rad)};
 }
 
-/// advance_arc (below) for a pose whose heading's cosine and sine `h` are carried along: the
-/// directions at mid-step and at the end come from `h` by angle addition with the half step
-/// angle, whose sine and cosine (and sinc) are series for the small angles of a 10 ms step
-/// (exact to double precision for |w dt / 2| < 0.025), and `h` is renormalised to first order
-/// each step, so it stays the heading's cosine and sine to within rounding.
+/// Advances `pose` along the exact arc of velocities (v, w) for `dt_s` (theta stays in
+/// (-pi, pi]); its heading's cosine and sine `h` are carried along with it: the directions at
+/// mid-step and at the end come from `h` by angle addition with the half step angle, whose sine and
+/// cosine (and sinc) are series for the small angles of a 10 ms step (exact to double precision for
+/// |w dt / 2| < 0.025), and `h` is renormalised to first order each step, so it stays the heading's
+/// cosine and sine to within rounding.
 inline void advance_arc(Pose2& pose, HeadingCosSin& h, double v, double w, double dt_s) {
   const double half = w * dt_s / 2.0;
   const double x2 = half * half;
@@ -159,17 +138,6 @@ inline void advance_arc(Pose2& pose, HeadingCosSin& h, double v, double w, doubl
   const double k = 1.5 - 0.5 * (end_c * end_c + end_s * end_s);
   h.c = end_c * k;
   h.s = end_s * k;
-  pose.theta_rad += 2.0 * half;
-  if (pose.theta_rad > M_PI) pose.theta_rad -= 2.0 * M_PI;
-  if (pose.theta_rad <= -M_PI) pose.theta_rad += 2.0 * M_PI;
-}
-
-/// Advances `pose` along the exact arc of velocities (v, w) for `dt_s`; theta stays in (-pi, pi].
-inline void advance_arc(Pose2& pose, double v, double w, double dt_s) {
-  const double half = w * dt_s / 2.0;
-  const double chord = v * dt_s * sinc(half);
-  pose.x_m += chord * std::cos(pose.theta_rad + half);
-  pose.y_m += chord * std::sin(pose.theta_rad + half);
   pose.theta_rad += 2.0 * half;
   if (pose.theta_rad > M_PI) pose.theta_rad -= 2.0 * M_PI;
   if (pose.theta_rad <= -M_PI) pose.theta_rad += 2.0 * M_PI;

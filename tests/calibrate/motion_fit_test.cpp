@@ -30,6 +30,8 @@ MotionRun synthetic_run(const Truth& truth, std::uint64_t seed, double duration_
   Rng rng(seed, 0), track_rng(seed, 1), plan(seed, 2);
   MotionRun run;
   Pose2 pose{0.0, 0.0, 0.3};
+  HeadingCosSin heading = heading_cos_sin(pose.theta_rad);
+  const BodyVelocityFactors velocity(truth.wheels);
   WheelCommand cmd{200, 200};
   int hold = 0;
   const auto steps = std::int64_t(std::lround(duration_s / kControlPeriodS));
@@ -56,8 +58,8 @@ MotionRun synthetic_run(const Truth& truth, std::uint64_t seed, double duration_
     response.set_command(cmd, rng);
     response.advance();
     double v, w;
-    body_velocity(truth.wheels, response.left_rad_s(), response.right_rad_s(), v, w);
-    advance_arc(pose, v, w, kControlPeriodS);
+    velocity.apply(response.left_rad_s(), response.right_rad_s(), v, w);
+    advance_arc(pose, heading, v, w, kControlPeriodS);
   }
   run.pivot_track.source = "synthetic";
   run.log.source_file = "synthetic";
