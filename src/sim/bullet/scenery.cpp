@@ -37,6 +37,26 @@ class NearestTriangleHit final : public btTriangleRaycastCallback {
   const SceneryObject* hit_object_ = nullptr;
 };
 
+/// Appends the triangles Bullet reports, in its order, as RayTriangles.
+class CollectRayTriangles final : public btTriangleCallback {
+ public:
+  explicit CollectRayTriangles(std::vector<RayTriangle>& out) : out_(out) {}
+  void processTriangle(btVector3* triangle, int, int) override {
+    RayTriangle t;
+    const btVector3 centroid = (triangle[0] + triangle[1] + triangle[2]) / 3;
+    for (int k = 0; k < 3; ++k) {
+      t.vertex[k] = triangle[k];
+      const btVector3 corner = centroid + (triangle[k] - centroid) * (1.0 + 3e-3);
+      t.footprint_x_m[k] = corner.x();
+      t.footprint_y_m[k] = corner.y();
+    }
+    out_.push_back(t);
+  }
+
+ private:
+  std::vector<RayTriangle>& out_;
+};
+
 /// A segment from `from` to `to` with its inverse direction, for box tests.
 struct Segment {
   Vec3 from, to, inverse;
@@ -212,9 +232,7 @@ Scenery::Scenery(const Arena& arena, const IrRayModel* ray_model,
   for (const WallPanel& p : arena.panels) {
     const double rho = reflectance(p.surface, "wall '" + p.surface + "'");
     const std::string name = "wall '" + p.surface + "'";
-    for (const TriangleMesh& chunk :
-         wall_chunks(p.mesh, [](const std::array<int, 3>&) { return true; }))
-      impl_->walls.push_back(make_object(name, true, chunk, rho));
+    impl_->walls.push_back(make_object(name, true, p.mesh, rho));
     // Rays: only the triangles a ray from where sensors can be may meet first.
     const bool closed = origins.cull && is_closed_outward(p.mesh);
     const auto seen = [&](const std::array<int, 3>& t) {
@@ -228,7 +246,15 @@ Scenery::Scenery(const Arena& arena, const IrRayModel* ray_model,
             std::max(impl_->bin_overhang,
                      std::abs(wrap_pseudo(pseudo_azimuth(v[0], v[1]) - centre)) - 2.0 / kWallBins);
       impl_->wall_bins[b].push_back(static_cast<int>(impl_->ray_walls.size()));
-      impl_->ray_walls.push_back(make_object(name, true, chunk, rho));
+      SceneryObject o = make_object(name, true, chunk, rho);
+      // Every triangle, in the order Bullet's BVH walks them (the order a ray test of the chunk
+      // tries them in).
+      o.first_triangle = static_cast<int>(impl_->ray_triangles.size());
+      CollectRayTriangles collect(impl_->ray_triangles);
+      const btVector3 pad(1.0, 1.0, 1.0);
+      o.surface->processAllTriangles(&collect, o.aabb_min - pad, o.aabb_max + pad);
+      o.triangle_count = static_cast<int>(impl_->ray_triangles.size()) - o.first_triangle;
+      impl_->ray_walls.push_back(std::move(o));
     }
   }
   for (const Obstacle& o : arena.obstacles) {
@@ -275,6 +301,27 @@ RayHit Scenery::cast(const Vec3& from_m, const Vec3& direction, double length_m,
     callback.set_current(&o);
     o.surface->performRaycast(&callback, from, to);
   };
+  // A wall chunk: its triangles in the order its BVH would visit them, each given to Bullet's
+  // ray-triangle test unless the ray's horizontal line misses the triangle's footprint (see
+  // RayTriangle); the same hits as performRaycast, without walking a tree for every ray.
+  const double ex = to_m[0] - from_m[0], ey = to_m[1] - from_m[1];
+  const auto try_wall = [&](const SceneryObject& o) {
+    if (!segment.meets(o.aabb_min, o.aabb_max, callback.m_hitFraction)) return;
+    callback.set_current(&o);
+    const RayTriangle* t = impl_->ray_triangles.data() + o.first_triangle;
+    for (int k = 0; k < o.triangle_count; ++k, ++t) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (int j = 0; j < 3; ++j) {
+        const double side =
+            (t->footprint_x_m[j] - from_m[0]) * ey - (t->footprint_y_m[j] - from_m[1]) * ex;
+        lo = std::min(lo, side);
+        hi = std::max(hi, side);
+      }
+      if (lo > 0.0 || hi < 0.0) continue;
+      // Bullet's test reads the triangle only.
+      callback.btTriangleRaycastCallback::processTriangle(const_cast<btVector3*>(t->vertex), 0, k);
+    }
+  };
   // The disc within the wall clearance is convex: a segment with both ends inside it misses
   // every wall.
   const double clearance = impl_->wall_clearance_m;
@@ -303,8 +350,7 @@ RayHit Scenery::cast(const Vec3& from_m, const Vec3& direction, double length_m,
       first = static_cast<int>(((lo_bin % kWallBins) + kWallBins) % kWallBins);
     }
     for (int k = 0; k < count; ++k)
-      for (int index : impl_->wall_bins[(first + k) % kWallBins])
-        try_object(impl_->ray_walls[index]);
+      for (int index : impl_->wall_bins[(first + k) % kWallBins]) try_wall(impl_->ray_walls[index]);
   }
   if (!walls_only)
     for (const SceneryObject& o : impl_->obstacles) try_object(o);

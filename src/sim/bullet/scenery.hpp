@@ -3,9 +3,12 @@
 // thread: the wall panels and obstacles as triangle meshes (btBvhTriangleMeshShape: Bullet's
 // exact ray-triangle test behind a quantized BVH), each with its surface's reflectance, plus the
 // collision shapes the rigid-body world needs (the floor plane, box and cylinder primitives for
-// primitive obstacles). The walls are cut by azimuth into small chunks (scenery_impl.hpp): the
-// rigid-body broadphase then pairs the robot only with the wall it is near, and a ray visits
-// only the chunks its azimuths cross. No Bullet type shows in this header.
+// primitive obstacles). Bodies collide with each wall panel whole (Bullet's BVH finds the
+// triangles near the robot; a world of many small static objects makes every step's solver and
+// island bookkeeping visit them all). For rays the walls are cut by azimuth into small chunks
+// (scenery_impl.hpp): a ray visits only the chunks its azimuths cross, and within a chunk gives
+// Bullet's ray-triangle test only the triangles its horizontal line can meet, in the order the
+// chunk's BVH would. No Bullet type shows in this header.
 //
 // Thread safety, verified in Bullet 3.24's sources: btBvhTriangleMeshShape::performRaycast keeps
 // all its state on the stack (a local node callback; btQuantizedBvh::reportRayOverlappingNodex

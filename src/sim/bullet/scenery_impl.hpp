@@ -27,6 +27,9 @@ struct SceneryObject {
   btTransform primitive_pose;                       ///< X_W of the primitive's frame
   btVector3 aabb_min, aabb_max;                     ///< of the surface, in W
   double centre_x_m = 0.0, centre_y_m = 0.0, bound_radius_m = 0.0;  ///< horizontal bound
+  /// A ray chunk's triangles: Scenery::Impl::ray_triangles[first_triangle ..
+  /// first_triangle + triangle_count), in the order Bullet's BVH of `surface` visits them.
+  int first_triangle = 0, triangle_count = 0;
 
   /// The shape and pose the rigid-body world collides with.
   const btCollisionShape& contact_shape() const {
@@ -37,15 +40,26 @@ struct SceneryObject {
   }
 };
 
-/// The wall panels are cut into chunks by azimuth (of each triangle's centroid about the arena
-/// axis; a trigonometry-free pseudo-azimuth), kWallBins to the turn: each chunk is a small object
-/// with a tight bounding box, so that the rigid-body world's broadphase pairs the robot only with
-/// the chunks it is near, and a ray only visits the chunks its azimuths cross.
+/// For rays, the wall panels are cut into chunks by azimuth (of each triangle's centroid about
+/// the arena axis; a trigonometry-free pseudo-azimuth), kWallBins to the turn: a ray only visits
+/// the chunks its azimuths cross.
 inline constexpr int kWallBins = 64;
 
+/// A wall triangle as Bullet's ray-triangle test (btTriangleRaycastCallback::processTriangle)
+/// takes it, with the horizontal footprint of the region where that test can report a hit.
+/// The test accepts a point of the triangle's plane whose barycentric coordinates are all at
+/// least -1e-4: the triangle scaled by 1 + 3e-4 about its centroid. The footprint is that of the
+/// triangle scaled by 1 + 3e-3 (ten times more, for rounding), so a ray whose horizontal line
+/// leaves all three footprint corners strictly on one side cannot be reported by the test.
+struct RayTriangle {
+  btVector3 vertex[3];
+  double footprint_x_m[3], footprint_y_m[3];
+};
+
 struct Scenery::Impl {
-  std::vector<SceneryObject> walls;      ///< the chunks of every panel: what bodies collide with
-  std::vector<SceneryObject> ray_walls;  ///< the chunks rays are cast against (see can_face)
+  std::vector<SceneryObject> walls;        ///< each panel whole: what bodies collide with
+  std::vector<SceneryObject> ray_walls;    ///< the chunks rays are cast against (see can_face)
+  std::vector<RayTriangle> ray_triangles;  ///< the ray chunks' triangles, chunk after chunk
   std::array<std::vector<int>, kWallBins>
       wall_bins;              ///< ray chunks (indices into ray_walls) by bin
   double bin_overhang = 0.0;  ///< how far any chunk reaches beyond its bin, in pseudo-azimuth
