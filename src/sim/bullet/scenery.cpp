@@ -43,12 +43,16 @@ class CollectRayTriangles final : public btTriangleCallback {
   explicit CollectRayTriangles(std::vector<RayTriangle>& out) : out_(out) {}
   void processTriangle(btVector3* triangle, int, int) override {
     RayTriangle t;
+    t.z_min_m = INFINITY;
+    t.z_max_m = -INFINITY;
     const btVector3 centroid = (triangle[0] + triangle[1] + triangle[2]) / 3;
     for (int k = 0; k < 3; ++k) {
       t.vertex[k] = triangle[k];
       const btVector3 corner = centroid + (triangle[k] - centroid) * (1.0 + 3e-3);
       t.footprint_x_m[k] = corner.x();
       t.footprint_y_m[k] = corner.y();
+      t.z_min_m = std::min(t.z_min_m, corner.z());
+      t.z_max_m = std::max(t.z_max_m, corner.z());
     }
     out_.push_back(t);
   }
@@ -305,11 +309,13 @@ RayHit Scenery::cast(const Vec3& from_m, const Vec3& direction, double length_m,
   // ray-triangle test unless the ray's horizontal line misses the triangle's footprint (see
   // RayTriangle); the same hits as performRaycast, without walking a tree for every ray.
   const double ex = to_m[0] - from_m[0], ey = to_m[1] - from_m[1];
+  const double z_lo = std::min(from_m[2], to_m[2]), z_hi = std::max(from_m[2], to_m[2]);
   const auto try_wall = [&](const SceneryObject& o) {
     if (!segment.meets(o.aabb_min, o.aabb_max, callback.m_hitFraction)) return;
     callback.set_current(&o);
     const RayTriangle* t = impl_->ray_triangles.data() + o.first_triangle;
     for (int k = 0; k < o.triangle_count; ++k, ++t) {
+      if (t->z_max_m < z_lo || t->z_min_m > z_hi) continue;
       double lo = INFINITY, hi = -INFINITY;
       for (int j = 0; j < 3; ++j) {
         const double side =

@@ -50,10 +50,12 @@ inline constexpr int kWallBins = 64;
 /// The test accepts a point of the triangle's plane whose barycentric coordinates are all at
 /// least -1e-4: the triangle scaled by 1 + 3e-4 about its centroid. The footprint is that of the
 /// triangle scaled by 1 + 3e-3 (ten times more, for rounding), so a ray whose horizontal line
-/// leaves all three footprint corners strictly on one side cannot be reported by the test.
+/// leaves all three footprint corners strictly on one side, or whose heights all lie below or
+/// all above the scaled triangle's, cannot be reported by the test.
 struct RayTriangle {
   btVector3 vertex[3];
   double footprint_x_m[3], footprint_y_m[3];
+  double z_min_m, z_max_m;
 };
 
 struct Scenery::Impl {
