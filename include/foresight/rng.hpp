@@ -4,6 +4,9 @@
 /// and compiler, unlike std:: distributions, so a seed fixes the result bit for bit.
 #include <cmath>
 #include <cstdint>
+#if defined(__SSE2__) && defined(__x86_64__)
+#include <emmintrin.h>
+#endif
 
 namespace foresight {
 
@@ -38,10 +41,19 @@ class Rng {
   /// Two independent uniforms in [-1, 1) from one 64-bit draw, 32 random bits each (exactly
   /// 2 u - 1 for u = n 2^-32): for noise whose amplitude makes a resolution of 2^-31 of it
   /// irrelevant (sensor readings).
+  /// With SSE2 both halves convert at once: flipping each half's top bit makes it the signed
+  /// 32-bit value n - 2^31, and (n - 2^31) 2^-31 is exactly 2 u - 1 (the same bits).
   void symmetric_pair(double& a, double& b) {
     const std::uint64_t x = next();
+#if defined(__SSE2__) && defined(__x86_64__)
+    const __m128i halves = _mm_cvtsi64_si128(static_cast<long long>(x ^ 0x8000000080000000ULL));
+    const __m128d u = _mm_mul_pd(_mm_cvtepi32_pd(halves), _mm_set1_pd(0x1.0p-31));
+    _mm_storel_pd(&a, u);
+    _mm_storeh_pd(&b, u);
+#else
     a = static_cast<double>(static_cast<std::int64_t>(x & 0xFFFFFFFFULL)) * 0x1.0p-31 - 1.0;
     b = static_cast<double>(static_cast<std::int64_t>(x >> 32)) * 0x1.0p-31 - 1.0;
+#endif
   }
   /// Standard normal, by the Marsaglia polar method (two uniforms per try, one value kept, so
   /// the stream depends only on the calls made).
