@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include "foresight/error.hpp"
 #include "foresight/geometry.hpp"
@@ -96,6 +97,14 @@ void KinematicSimulator::check_start(const Pose2& pose) const {
   }
 }
 
+namespace {
+/// Copies of the lanes' generators.
+template <class Lane, std::size_t N, std::size_t... R>
+std::array<Rng, N> lane_rngs(const Lane (&lanes)[N], std::index_sequence<R...>) {
+  return {lanes[R].rng...};
+}
+}  // namespace
+
 template <int N>
 void KinematicSimulator::read_lookup_sensors(const SensorLane (&lanes)[N]) const {
   constexpr int n = kIrSensorCount;
@@ -113,9 +122,13 @@ void KinematicSimulator::read_lookup_sensors(const SensorLane (&lanes)[N]) const
   // One 64-bit draw gives the noise of two sensors (U(-1, 1) with 32 bits each), drawn whether
   // or not the noise is on, so that the streams do not depend on it.
   static_assert(n % 2 == 0, "sensor noise is drawn in pairs");
+  // The generators are copied in and out so that their states stay in registers across the
+  // draws (through a reference they go to memory and back at every draw).
   std::array<double, n> noise[N];
+  std::array<Rng, N> rng = lane_rngs(lanes, std::make_index_sequence<N>());
   for (int i = 0; i < n; i += 2)
-    for (int r = 0; r < N; ++r) lanes[r].rng.symmetric_pair(noise[r][i], noise[r][i + 1]);
+    for (int r = 0; r < N; ++r) rng[r].symmetric_pair(noise[r][i], noise[r][i + 1]);
+  for (int r = 0; r < N; ++r) lanes[r].rng = rng[r];
   if (!scene_.fidelity.reading_noise)
     for (int r = 0; r < N; ++r) noise[r].fill(0.0);
   // The wall is within a sensor's reach only when the end of its reach, q = x + R w, lies on or
