@@ -25,9 +25,9 @@ Fidelity fidelity_preset(const std::string& name) {
     f.rays_per_sensor = 7;
     f.sensor_refresh_hz = 64.0;
     f.dt_s = 0.01;
-    // 5 ms physics steps: driving straight for 10 s they stay within 0.25 mm of the kinematic
-    // model (4 sub-steps: 0.04 mm; 1: 4 mm) and 5 s predictions within 0.3 mm of 4 sub-steps',
-    // at half their cost (see src/sim/bullet/rigid_body_simulator.hpp).
+    // 5 ms physics steps: driving straight for 10 s they stay within 0.3 mm of the kinematic
+    // model (4 sub-steps: 0.04 mm; 1: 1.2 mm) and 5 s predictions within 0.24 mm of 4
+    // sub-steps', at half their cost (see src/sim/bullet/rigid_body_simulator.hpp).
     f.substeps = 2;
     return f;
   }
