@@ -28,6 +28,29 @@ class CapturingHandler : public console_bridge::OutputHandler {
   std::string first_error;
 };
 
+/// Whether following parents from some link of `model` never reaches a root: its joints loop.
+/// urdfdom does not check (ros/urdfdom#154): a joint whose child is its own parent or an
+/// ancestor still gives a model when some other link is left without a parent.
+bool joints_loop(const urdf::ModelInterface& model) {
+  for (const auto& [name, link] : model.links_) {
+    urdf::LinkConstSharedPtr l = link;
+    for (std::size_t up = 0; l && up <= model.links_.size(); ++up) l = l->getParent();
+    if (l) return true;
+  }
+  return false;
+}
+
+/// Drops a model whose links may hold each other in a loop of shared pointers (children hold
+/// their children; a loop would never be freed).
+void release(urdf::ModelInterfaceSharedPtr& model) {
+  if (model)
+    for (auto& [name, link] : model->links_) {
+      link->child_links.clear();
+      link->child_joints.clear();
+    }
+  model.reset();
+}
+
 urdf::ModelInterfaceSharedPtr parse_urdf_file(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
@@ -45,8 +68,11 @@ urdf::ModelInterfaceSharedPtr parse_urdf_file(const std::string& path) {
   std::replace(safe.begin(), safe.end(), '%', '?');
   CapturingHandler handler;
   console_bridge::useOutputHandler(&handler);
-  const bool parsed = urdf::parseURDF(safe) != nullptr;
+  urdf::ModelInterfaceSharedPtr check = urdf::parseURDF(safe);
   console_bridge::restorePreviousOutputHandler();
+  const bool parsed = check != nullptr, loops = parsed && joints_loop(*check);
+  release(check);
+  if (loops) throw InputError::in_file(path, "malformed URDF: its joints form a loop");
   if (!parsed || !handler.first_error.empty()) {
     std::string why = handler.first_error.empty() ? "not a valid URDF" : handler.first_error;
     std::replace(why.begin(), why.end(), '\n', ' ');
@@ -56,6 +82,10 @@ urdf::ModelInterfaceSharedPtr parse_urdf_file(const std::string& path) {
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.str());
   console_bridge::restorePreviousOutputHandler();
   if (!model) throw InputError::in_file(path, "malformed URDF: not a valid URDF");
+  if (joints_loop(*model)) {  // names that differed only where '%' stood loop only now
+    release(model);
+    throw InputError::in_file(path, "malformed URDF: its joints form a loop");
+  }
   return model;
 }
 

@@ -82,6 +82,21 @@ TEST(RobotUrdf, RefusesMalformedXml) {
   expect_refused(dir.write("junk.urdf", "not xml at all"), "junk.urdf: malformed URDF");
 }
 
+TEST(RobotUrdf, RefusesJointsThatLoop) {
+  // A joint whose child is its own parent (the fuzzer's find). urdfdom gives a model rooted at
+  // the link left without a parent; the loader refuses it (and breaks the loop of its links).
+  test::ScratchDir dir;
+  expect_refused(edited_urdf(dir, "<child link=\"ir1\"/>", "<child link=\"base_link\"/>"),
+                 "robot.urdf: malformed URDF: its joints form a loop");
+  // Two links each the other's child: no root at all, urdfdom gives no model.
+  expect_refused(
+      edited_urdf(dir, "<parent link=\"base_link\"/>\n    <child link=\"ir1\"/>",
+                  "<parent link=\"ir1\"/>\n    <child link=\"base_link\"/>\n  </joint>\n"
+                  "  <joint name=\"back\" type=\"fixed\">\n    <parent link=\"base_link\"/>\n"
+                  "    <child link=\"ir1\"/>"),
+      "robot.urdf: malformed URDF");
+}
+
 TEST(RobotUrdf, PercentSignsInTheFileAreNeverFormatted) {
   // urdfdom hands some attribute text to printf-style logging; "%n" there once crashed the loader.
   const std::string evil = "%s%s%s%s%s%s%s%s%n%n";
