@@ -258,6 +258,9 @@ Scenery::Scenery(const Arena& arena, const IrRayModel* ray_model,
       const btVector3 pad(1.0, 1.0, 1.0);
       o.surface->processAllTriangles(&collect, o.aabb_min - pad, o.aabb_max + pad);
       o.triangle_count = static_cast<int>(impl_->ray_triangles.size()) - o.first_triangle;
+      // Rays read the collected triangles: the chunk's own BVH and mesh have served.
+      o.surface.reset();
+      o.triangles.reset();
       impl_->ray_walls.push_back(std::move(o));
     }
   }

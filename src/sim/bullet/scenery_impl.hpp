@@ -21,14 +21,16 @@ struct SceneryObject {
   std::string name;  ///< "wall 'arena_wall'" or "obstacle 'box1'", for messages
   bool wall = false;
   double reflectance = 1.0;
-  std::unique_ptr<btTriangleMesh> triangles;        ///< its surface in W (owns the data)
-  std::unique_ptr<btBvhTriangleMeshShape> surface;  ///< for rays; for contacts unless primitive
-  std::unique_ptr<btCollisionShape> primitive;      ///< a box or cylinder obstacle's own shape
-  btTransform primitive_pose;                       ///< X_W of the primitive's frame
-  btVector3 aabb_min, aabb_max;                     ///< of the surface, in W
+  /// Its surface in W (owns the data) and that surface's BVH: for contacts unless primitive,
+  /// for obstacles' rays; null in a ray chunk, whose triangles are in ray_triangles.
+  std::unique_ptr<btTriangleMesh> triangles;
+  std::unique_ptr<btBvhTriangleMeshShape> surface;
+  std::unique_ptr<btCollisionShape> primitive;  ///< a box or cylinder obstacle's own shape
+  btTransform primitive_pose;                   ///< X_W of the primitive's frame
+  btVector3 aabb_min, aabb_max;                 ///< of the surface, in W
   double centre_x_m = 0.0, centre_y_m = 0.0, bound_radius_m = 0.0;  ///< horizontal bound
   /// A ray chunk's triangles: Scenery::Impl::ray_triangles[first_triangle ..
-  /// first_triangle + triangle_count), in the order Bullet's BVH of `surface` visits them.
+  /// first_triangle + triangle_count), in the order the chunk's BVH visited them when built.
   int first_triangle = 0, triangle_count = 0;
 
   /// The shape and pose the rigid-body world collides with.
