@@ -5,6 +5,9 @@
 #include <cmath>
 #include <sstream>
 #include <utility>
+#if defined(__SSE2__) && defined(__x86_64__)
+#include <emmintrin.h>
+#endif
 
 #include "foresight/error.hpp"
 #include "foresight/geometry.hpp"
@@ -49,20 +52,21 @@ KinematicSimulator::KinematicSimulator(const Scene& scene)
   for (int i = 0; i < kIrSensorCount; ++i) {
     const IrMount& m = scene.robot.ir[i];
     LookupSensor& l = lookup_[i];
-    l.cos_h = std::cos(m.heading_rad);
-    l.sin_h = std::sin(m.heading_rad);
-    l.x_m = m.x_m;
-    l.y_m = m.y_m;
-    l.m_dot_e_m = m.x_m * l.cos_h + m.y_m * l.sin_h;
-    l.m2_m2 = m.x_m * m.x_m + m.y_m * m.y_m;
+    const double cos_h = std::cos(m.heading_rad), sin_h = std::sin(m.heading_rad);
+    l.cos_h = Splat(cos_h);
+    l.sin_h = Splat(sin_h);
+    l.x_m = Splat(m.x_m);
+    l.y_m = Splat(m.y_m);
+    l.m_dot_e_m = Splat(m.x_m * cos_h + m.y_m * sin_h);
+    l.m2_m2 = Splat(m.x_m * m.x_m + m.y_m * m.y_m);
     l.table = &scene.calibration.ir_lookup.sensors[i];
     const double reach_m = l.table->max_distance_m();
     l.table->sample(reach_m, reach_.far_reading[i], reach_.far_noise[i]);
-    reach_.end_x_m[i] = m.x_m + reach_m * l.cos_h;
-    reach_.end_y_m[i] = m.y_m + reach_m * l.sin_h;
-    reach_.end2_minus_wall2_m2[i] = reach_.end_x_m[i] * reach_.end_x_m[i] +
-                                    reach_.end_y_m[i] * reach_.end_y_m[i] -
-                                    scene.arena.radius_m * scene.arena.radius_m;
+    const double end_x_m = m.x_m + reach_m * cos_h, end_y_m = m.y_m + reach_m * sin_h;
+    l.end_x_m = Splat(end_x_m);
+    l.end_y_m = Splat(end_y_m);
+    l.end2_minus_wall2_m2 =
+        Splat(end_x_m * end_x_m + end_y_m * end_y_m - scene.arena.radius_m * scene.arena.radius_m);
   }
   steps_per_control_ = steps_per_control_period(f);
   if (f.sensor == SensorModel::ray) {
@@ -98,74 +102,84 @@ void KinematicSimulator::check_start(const Pose2& pose) const {
 }
 
 namespace {
-/// Copies of the lanes' generators.
-template <class Lane, std::size_t N, std::size_t... R>
-std::array<Rng, N> lane_rngs(const Lane (&lanes)[N], std::index_sequence<R...>) {
-  return {lanes[R].rng...};
+/// out = round(clamp(reading + amplitude noise, 0, 4095)), rounded half away from zero (the
+/// value is >= 0). With SSE2 two sensors at a time: maxpd and minpd are the clamp for any value
+/// that is not NaN (readings never are), and cvttpd2dq truncates as the cast does (the same
+/// bits).
+void round_readings(const std::array<double, kIrSensorCount>& reading,
+                    const std::array<double, kIrSensorCount>& amplitude,
+                    const std::array<double, kIrSensorCount>& noise, ProximityReadings& out) {
+#if defined(__SSE2__) && defined(__x86_64__)
+  static_assert(kIrSensorCount % 2 == 0, "readings are rounded in pairs");
+  const __m128d zero = _mm_setzero_pd(), top = _mm_set1_pd(double(kIrMaxReading)),
+                half = _mm_set1_pd(0.5);
+  for (int i = 0; i < kIrSensorCount; i += 2) {
+    const __m128d v = _mm_add_pd(_mm_loadu_pd(&reading[i]),
+                                 _mm_mul_pd(_mm_loadu_pd(&amplitude[i]), _mm_loadu_pd(&noise[i])));
+    const __m128d clamped = _mm_min_pd(_mm_max_pd(v, zero), top);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(&out[i]),
+                     _mm_cvttpd_epi32(_mm_add_pd(clamped, half)));
+  }
+#else
+  for (int i = 0; i < kIrSensorCount; ++i) {
+    const double v = std::clamp(reading[i] + amplitude[i] * noise[i], 0.0, double(kIrMaxReading));
+    out[i] = static_cast<int>(v + 0.5);
+  }
+#endif
 }
+
 }  // namespace
 
 template <int N>
-void KinematicSimulator::read_lookup_sensors(const SensorLane (&lanes)[N]) const {
+void KinematicSimulator::read_lookup_sensors(const PlanarLanes<N>& poses, std::array<Rng, N>& rngs,
+                                             std::array<ProximityReadings, N>& out) const {
   constexpr int n = kIrSensorCount;
-  const double radius2 = scene_.arena.radius_m * scene_.arena.radius_m;
-  // Each loop below runs over the lanes innermost, so that their operations interleave.
-  double rho2[N], a[N], b[N];
-  for (int r = 0; r < N; ++r) {
-    const Pose2& pose = lanes[r].pose;
-    const HeadingCosSin& h = lanes[r].heading;
-    rho2[r] = pose.x_m * pose.x_m + pose.y_m * pose.y_m;
-    // The robot's position in its own frame: (a, b) = R(-theta) (x, y).
-    a[r] = h.c * pose.x_m + h.s * pose.y_m;
-    b[r] = h.c * pose.y_m - h.s * pose.x_m;
-  }
+  using L = Lanes<N>;
+  const L &px = poses.x_m, &py = poses.y_m, &hc = poses.c, &hs = poses.s;
+  const L rho2 = px * px + py * py;
+  // The robot's position in its own frame: (a, b) = R(-theta) (x, y).
+  const L a = hc * px + hs * py;
+  const L b = hc * py - hs * px;
   // One 64-bit draw gives the noise of two sensors (U(-1, 1) with 32 bits each), drawn whether
   // or not the noise is on, so that the streams do not depend on it.
   static_assert(n % 2 == 0, "sensor noise is drawn in pairs");
   // The generators are copied in and out so that their states stay in registers across the
   // draws (through a reference they go to memory and back at every draw).
   std::array<double, n> noise[N];
-  std::array<Rng, N> rng = lane_rngs(lanes, std::make_index_sequence<N>());
+  std::array<Rng, N> rng = rngs;
   for (int i = 0; i < n; i += 2)
     for (int r = 0; r < N; ++r) rng[r].symmetric_pair(noise[r][i], noise[r][i + 1]);
-  for (int r = 0; r < N; ++r) lanes[r].rng = rng[r];
+  rngs = rng;
   if (!scene_.fidelity.reading_noise)
     for (int r = 0; r < N; ++r) noise[r].fill(0.0);
-  // The wall is within a sensor's reach only when the end of its reach, q = x + R w, lies on or
-  // outside the wall circle (which is convex): |q|^2 - R^2 = |x|^2 + 2 (a, b).w + |w|^2 - R^2
-  // >= 0. Beyond its reach a sensor reads the table's last entry.
-  std::array<double, n> beyond[N], reading[N], amplitude[N];
+  std::array<double, n> reading[N], amplitude[N];
   for (int r = 0; r < N; ++r) {
     reading[r] = reach_.far_reading;
     amplitude[r] = reach_.far_noise;
-    for (int i = 0; i < n; ++i)
-      beyond[r][i] = rho2[r] + 2.0 * (a[r] * reach_.end_x_m[i] + b[r] * reach_.end_y_m[i]) +
-                     reach_.end2_minus_wall2_m2[i];
   }
+  const L two(2.0), zero(0.0), radius2(scene_.arena.radius_m * scene_.arena.radius_m);
+#pragma GCC unroll 8
   for (int i = 0; i < n; ++i) {
+    // The wall is within a sensor's reach only when the end of its reach, q = x + R w, lies on
+    // or outside the wall circle (which is convex): |q|^2 - R^2 = |x|^2 + 2 (a, b).w + |w|^2 -
+    // R^2 >= 0. Beyond its reach a sensor reads the table's last entry.
     const LookupSensor& l = lookup_[i];
-    for (int r = 0; r < N; ++r) {
-      if (beyond[r][i] < 0.0) continue;
-      // The sensor at p = x + R m looking along u = R e, in arena coordinates:
-      //   p.u = (a, b).e + m.e,   |p|^2 = |x|^2 + 2 (a, b).m + |m|^2,
-      // and the ray meets the wall circle at t = -p.u + sqrt((p.u)^2 - (|p|^2 - R^2)).
-      const double pu = a[r] * l.cos_h + b[r] * l.sin_h + l.m_dot_e_m;
-      const double c = rho2[r] + 2.0 * (a[r] * l.x_m + b[r] * l.y_m) + l.m2_m2 - radius2;
-      // d = 0 when the sensor touches the wall (c >= 0). The cancellation in root - pu costs
-      // about 1e-16 |p.u| <= 1e-16 m, nothing beside the table's millimetres, and spares a
-      // division on this chain of dependent operations.
-      const double d = c < 0.0 ? std::sqrt(pu * pu - c) - pu : 0.0;
-      l.table->sample(d, reading[r][i], amplitude[r][i]);
-    }
+    const L beyond = rho2 + two * (a * L(l.end_x_m) + b * L(l.end_y_m)) + L(l.end2_minus_wall2_m2);
+    const int in_reach = bits(not_less(beyond, zero));
+    if (in_reach == 0) continue;
+    // The sensor at p = x + R m looking along u = R e, in arena coordinates:
+    //   p.u = (a, b).e + m.e,   |p|^2 = |x|^2 + 2 (a, b).m + |m|^2,
+    // and the ray meets the wall circle at t = -p.u + sqrt((p.u)^2 - (|p|^2 - R^2)).
+    const L pu = a * L(l.cos_h) + b * L(l.sin_h) + L(l.m_dot_e_m);
+    const L cw = rho2 + two * (a * L(l.x_m) + b * L(l.y_m)) + L(l.m2_m2) - radius2;
+    // d = 0 when the sensor touches the wall (c >= 0). The cancellation in root - pu costs
+    // about 1e-16 |p.u| <= 1e-16 m, nothing beside the table's millimetres, and spares a
+    // division on this chain of dependent operations.
+    const L d = root_minus_where_negative(cw, pu * pu - cw, pu);
+    for (int r = 0; r < N; ++r)
+      if (in_reach & (1 << r)) l.table->sample(d[r], reading[r][i], amplitude[r][i]);
   }
-  for (int r = 0; r < N; ++r) {
-    for (int i = 0; i < n; ++i) {
-      // Clamped to the ADC range, then rounded half away from zero (it is >= 0).
-      const double v =
-          std::clamp(reading[r][i] + amplitude[r][i] * noise[r][i], 0.0, double(kIrMaxReading));
-      lanes[r].out[i] = static_cast<int>(v + 0.5);
-    }
-  }
+  for (int r = 0; r < N; ++r) round_readings(reading[r], amplitude[r], noise[r], out[r]);
 }
 
 void KinematicSimulator::read_sensors(const Pose2& pose, Rng& rng, ProximityReadings& out) const {
@@ -173,8 +187,28 @@ void KinematicSimulator::read_sensors(const Pose2& pose, Rng& rng, ProximityRead
     rays_->read(RigidTransform::planar(pose), rng, out);
     return;
   }
-  const HeadingCosSin h = heading_cos_sin(pose.theta_rad);
-  read_lookup_sensors<1>({SensorLane{pose, h, rng, out}});
+  std::array<Rng, 1> lane_rng{rng};
+  std::array<ProximityReadings, 1> lane_out;
+  read_lookup_sensors<1>(PlanarLanes<1>(pose), lane_rng, lane_out);
+  rng = lane_rng[0];
+  out = lane_out[0];
+}
+
+template <int N>
+inline void KinematicSimulator::keep_inside(PlanarLanes<N>& poses) const {
+  using L = Lanes<N>;
+  const L rho2 = poses.x_m * poses.x_m + poses.y_m * poses.y_m;
+  const int outside = bits(rho2 > L(free_radius_m_ * free_radius_m_));
+  if (outside == 0 && obstacles_.empty()) return;
+  double x[N], y[N];
+  for (int r = 0; r < N; ++r) {
+    Pose2 pose = poses.pose(r);
+    if ((outside & (1 << r)) || !obstacles_.empty()) keep_inside_slow(pose);
+    x[r] = pose.x_m;
+    y[r] = pose.y_m;
+  }
+  poses.x_m = L::of(x);
+  poses.y_m = L::of(y);
 }
 
 void KinematicSimulator::keep_inside_slow(Pose2& pose) const {
@@ -194,97 +228,99 @@ void KinematicSimulator::keep_inside_slow(Pose2& pose) const {
     wall();
 }
 
-/// Everything one rollout changes as it runs.
-struct KinematicSimulator::RolloutState {
-  RolloutState(const KinematicSimulator& sim, const Pose2& start, std::uint64_t seed,
-               std::uint64_t stream)
-      : rng(seed, stream),
-        motor(sim.scene_.calibration.motor, sim.scene_.fidelity.wheel_noise,
-              sim.scene_.fidelity.dt_s),
-        pose(start),
-        heading(heading_cos_sin(start.theta_rad)) {}
+namespace {
+template <std::size_t... R>
+std::array<Rng, sizeof...(R)> lane_rngs(std::uint64_t seed, std::uint64_t first_stream,
+                                        std::index_sequence<R...>) {
+  return {Rng(seed, first_stream + R)...};
+}
+template <std::size_t... R>
+std::array<MotorResponse, sizeof...(R)> lane_motors(const MotorResponse& motor,
+                                                    std::index_sequence<R...>) {
+  return {(static_cast<void>(R), motor)...};
+}
+}  // namespace
 
-  Rng rng;
-  MotorResponse motor;
-  Pose2 pose;
-  HeadingCosSin heading;
-  ProximityReadings ir{};
-  std::int64_t last_refresh = -1;
+template <int N>
+struct KinematicSimulator::Rollouts {
+  /// Lane r is stream first_stream + r of `seed`, every lane starting at `start`.
+  Rollouts(const KinematicSimulator& sim, const Pose2& start, std::uint64_t seed,
+           std::uint64_t first_stream)
+      : rng(lane_rngs(seed, first_stream, std::make_index_sequence<N>())),
+        motor(lane_motors(MotorResponse(sim.scene_.calibration.motor,
+                                        sim.scene_.fidelity.wheel_noise, sim.scene_.fidelity.dt_s),
+                          std::make_index_sequence<N>())),
+        pose(start) {}
+
+  std::array<Rng, N> rng;
+  std::array<MotorResponse, N> motor;
+  PlanarLanes<N> pose;
+  std::array<ProximityReadings, N> ir{};
+  std::int64_t last_refresh = -1;  // every lane is refreshed at the same steps
 };
 
 template <int N>
-inline void KinematicSimulator::sense(RolloutState* const (&lanes)[N], std::int64_t k) const {
-  // Every lane is at step k and refreshed at the same steps before, so one test serves all.
+inline void KinematicSimulator::sense(Rollouts<N>& lanes, std::int64_t k) const {
   const std::int64_t refresh =
       every_step_ ? k : sensor_refresh_index(k, scene_.fidelity.sensor_refresh_hz);
-  if (refresh == lanes[0]->last_refresh) return;
+  if (refresh == lanes.last_refresh) return;
   if (rays_) {
-    for (RolloutState* r : lanes) read_sensors(r->pose, r->rng, r->ir);
-  } else if constexpr (N == 1) {
-    read_lookup_sensors<1>({{lanes[0]->pose, lanes[0]->heading, lanes[0]->rng, lanes[0]->ir}});
+    for (int r = 0; r < N; ++r) read_sensors(lanes.pose.pose(r), lanes.rng[r], lanes.ir[r]);
   } else {
-    static_assert(N == 2, "lanes come one or two at a time");
-    read_lookup_sensors<2>({{lanes[0]->pose, lanes[0]->heading, lanes[0]->rng, lanes[0]->ir},
-                            {lanes[1]->pose, lanes[1]->heading, lanes[1]->rng, lanes[1]->ir}});
+    read_lookup_sensors<N>(lanes.pose, lanes.rng, lanes.ir);
   }
-  for (RolloutState* r : lanes) r->last_refresh = refresh;
+  lanes.last_refresh = refresh;
 }
 
 template <int N>
-inline void KinematicSimulator::act(RolloutState* const (&lanes)[N],
-                                    WheelCommand (&commands)[N]) const {
+inline void KinematicSimulator::act(Rollouts<N>& lanes, WheelCommand (&commands)[N]) const {
   for (int r = 0; r < N; ++r) {
     // The paper's controller called directly (inlined), any other through its interface.
     const WheelCommand law = braitenberg_
-                                 ? braitenberg_->ObstacleAvoidanceController::step(lanes[r]->ir)
-                                 : scene_.controller->step(lanes[r]->ir);
+                                 ? braitenberg_->ObstacleAvoidanceController::step(lanes.ir[r])
+                                 : scene_.controller->step(lanes.ir[r]);
     commands[r] = healthy_ ? law : apply_fault(law, scene_.fault);
-    lanes[r]->motor.set_command(commands[r], lanes[r]->rng);
+    lanes.motor[r].set_command(commands[r], lanes.rng[r]);
   }
   const double dt = scene_.fidelity.dt_s;
   for (int j = 0; j < steps_per_control_; ++j) {
-    for (RolloutState* r : lanes) {
-      r->motor.advance();
-      double v, w;
-      velocity_.apply(r->motor.left_rad_s(), r->motor.right_rad_s(), v, w);
-      advance_arc(r->pose, r->heading, v, w, dt);
-      keep_inside(r->pose);
+    double v[N], w[N];
+    for (int r = 0; r < N; ++r) {
+      lanes.motor[r].advance();
+      velocity_.apply(lanes.motor[r].left_rad_s(), lanes.motor[r].right_rad_s(), v[r], w[r]);
     }
+    advance_arcs(lanes.pose, Lanes<N>::of(v), Lanes<N>::of(w), dt);
+    keep_inside(lanes.pose);
   }
 }
 
 Pose2 KinematicSimulator::rollout(const Pose2& start, std::int64_t control_steps,
                                   std::uint64_t seed, std::uint64_t stream,
                                   std::vector<TraceRow>* trace) const {
-  RolloutState state(*this, start, seed, stream);
-  RolloutState* const lane[1] = {&state};
+  Rollouts<1> lane(*this, start, seed, stream);
   WheelCommand command[1];
   for (std::int64_t k = 0; k < control_steps; ++k) {
     sense(lane, k);
     act(lane, command);
-    if (trace != nullptr) trace->push_back({k + 1, state.pose, state.ir, command[0]});
+    if (trace != nullptr) trace->push_back({k + 1, lane.pose.pose(0), lane.ir[0], command[0]});
   }
-  return state.pose;
+  return lane.pose.pose(0);
 }
 
 void KinematicSimulator::rollouts(const Pose2& start, std::int64_t control_steps,
                                   std::uint64_t seed, std::uint64_t first_stream, int count,
                                   Pose2* out) const {
-  // Two rollouts at a time as two lanes, an odd one alone. Running two side by side measured 53
-  // against 60 ns per robot-step one at a time, and interleaving them per operation rather than
-  // per phase (one rollout's readings, then the other's) 51 against 53.
+  // Two rollouts at a time as two lanes, an odd one alone.
   int first = 0;
   for (; first + 2 <= count; first += 2) {
-    RolloutState a(*this, start, seed, first_stream + std::uint64_t(first));
-    RolloutState b(*this, start, seed, first_stream + std::uint64_t(first + 1));
-    RolloutState* const lanes[2] = {&a, &b};
+    Rollouts<2> lanes(*this, start, seed, first_stream + std::uint64_t(first));
     WheelCommand commands[2];
     for (std::int64_t k = 0; k < control_steps; ++k) {
       sense(lanes, k);
       act(lanes, commands);
     }
-    out[first] = a.pose;
-    out[first + 1] = b.pose;
+    out[first] = lanes.pose.pose(0);
+    out[first + 1] = lanes.pose.pose(1);
   }
   if (first < count)
     out[first] = rollout(start, control_steps, seed, first_stream + std::uint64_t(first), nullptr);

@@ -1,5 +1,4 @@
 #pragma once
-#include <array>
 // The kinematic fidelities' simulator (dynamics = kinematic): planar differential-drive motion
 // (sim/planar_motion.hpp: motor noise, limit and lag, the exact arc) in a circular arena, with
 // either IR model:
@@ -15,17 +14,19 @@
 // cylinder obstacles are hard too: a body that would overlap one is pushed out of it the
 // shortest way; mesh or tilted obstacles, and a wall that is not a closed circle, are refused
 // (they need the rigid-body dynamics).
+#include <array>
 #include <memory>
 #include <vector>
 
 #include "foresight/ir_lookup.hpp"
+#include "foresight/rng.hpp"
 #include "foresight/simulator.hpp"
 #include "sim/arena_geometry.hpp"
+#include "sim/lanes.hpp"
 #include "sim/planar_motion.hpp"
 
 namespace foresight {
 
-class Rng;
 class IrSensors;
 
 class KinematicSimulator final : public Simulator {
@@ -45,46 +46,39 @@ class KinematicSimulator final : public Simulator {
   void read_sensors(const Pose2& pose, Rng& rng, ProximityReadings& out) const;
 
  private:
-  struct RolloutState;
-  /// What one rollout's sensor reading takes and gives.
-  struct SensorLane {
-    const Pose2& pose;
-    const HeadingCosSin& heading;  // cosine and sine of pose.theta_rad
-    Rng& rng;
-    ProximityReadings& out;
-  };
-  /// Control step k of N rollouts side by side (the lanes), in two phases: the readings (when
-  /// the sensors refresh at k), then the commands and the motion, with commands[r] the command
-  /// lane r gave. Each lane does exactly what it would do alone; with N > 1 their operations
-  /// are interleaved so that the processor overlaps the lanes' chains of dependent operations.
+  /// Everything N rollouts that run side by side (the lanes) change as they run.
   template <int N>
-  void sense(RolloutState* const (&lanes)[N], std::int64_t k) const;
+  struct Rollouts;
+  /// Control step k of N lanes, in two phases: the readings (when the sensors refresh at k),
+  /// then the commands and the motion, with commands[r] the command lane r gave. Each lane does
+  /// exactly what it would do alone; with N = 2 their arithmetic shares instructions
+  /// (sim/lanes.hpp) and their chains of dependent operations overlap.
   template <int N>
-  void act(RolloutState* const (&lanes)[N], WheelCommand (&commands)[N]) const;
-  /// The lookup model's readings of N lanes.
+  void sense(Rollouts<N>& lanes, std::int64_t k) const;
   template <int N>
-  void read_lookup_sensors(const SensorLane (&lanes)[N]) const;
-  /// Puts the body back inside the wall circle (and out of obstacles).
-  void keep_inside(Pose2& pose) const {
-    const double rho2 = pose.x_m * pose.x_m + pose.y_m * pose.y_m;
-    if (rho2 > free_radius_m_ * free_radius_m_ || !obstacles_.empty()) keep_inside_slow(pose);
-  }
+  void act(Rollouts<N>& lanes, WheelCommand (&commands)[N]) const;
+  /// The lookup model's readings `out` of N lanes at `poses`, drawing from `rng`.
+  template <int N>
+  void read_lookup_sensors(const PlanarLanes<N>& poses, std::array<Rng, N>& rng,
+                           std::array<ProximityReadings, N>& out) const;
+  /// Puts each body back inside the wall circle (and out of obstacles).
+  template <int N>
+  void keep_inside(PlanarLanes<N>& poses) const;
   void keep_inside_slow(Pose2& pose) const;
 
   /// What the lookup model needs of one sensor: its mount m (robot frame), axis e = (cos, sin)
-  /// of its heading, m.e, |m|^2, and its table.
+  /// of its heading, m.e, |m|^2, the end of its reach w = m + reach e and |w|^2 - R^2 (R: the
+  /// wall), each splat for the lanes; and its table.
   struct LookupSensor {
-    double cos_h = 1.0, sin_h = 0.0;
-    double x_m = 0.0, y_m = 0.0;
-    double m_dot_e_m = 0.0;
-    double m2_m2 = 0.0;
+    Splat cos_h{1.0}, sin_h{0.0};
+    Splat x_m, y_m;
+    Splat m_dot_e_m;
+    Splat m2_m2;
+    Splat end_x_m, end_y_m, end2_minus_wall2_m2;
     const IrLookupTable* table = nullptr;
   };
-  /// Per sensor i, in arrays (so that the loops over the sensors vectorise): the end of its
-  /// reach w = m + reach e (robot frame), |w|^2 - R^2 (R: the wall), and the reading and noise
-  /// half-width beyond the reach (counts).
+  /// The reading and noise half-width of each sensor beyond its reach (counts).
   struct LookupReach {
-    std::array<double, kIrSensorCount> end_x_m{}, end_y_m{}, end2_minus_wall2_m2{};
     std::array<double, kIrSensorCount> far_reading{}, far_noise{};
   };
   const Scene& scene_;

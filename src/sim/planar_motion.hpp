@@ -23,6 +23,7 @@
 #include "foresight/pose.hpp"
 #include "foresight/rng.hpp"
 #include "foresight/robot_model.hpp"
+#include "sim/lanes.hpp"
 
 namespace foresight {
 
@@ -106,41 +107,72 @@ inline HeadingCosSin heading_cos_sin(double theta_rad) {
   return {std::cos(theta_rad), std::sin(theta_rad)};
 }
 
-/// Advances `pose` along the exact arc of velocities (v, w) for `dt_s` (theta stays in
-/// (-pi, pi]); its heading's cosine and sine `h` are carried along with it: the directions at
-/// mid-step and at the end come from `h` by angle addition with the half step angle, whose sine and
-/// cosine (and sinc) are series for the small angles of a 10 ms step (exact to double precision for
-/// |w dt / 2| < 0.025), and `h` is renormalised to first order each step, so it stays the heading's
-/// cosine and sine to within rounding.
-inline void advance_arc(Pose2& pose, HeadingCosSin& h, double v, double w, double dt_s) {
-  const double half = w * dt_s / 2.0;
-  const double x2 = half * half;
-  double sinc_half, ch;
-  if (x2 < 6.25e-4) {
-    // |half| < 0.025 (the e-puck's fastest turn, 4.9 rad/s, gives 0.0243 in 10 ms): the first
-    // omitted Taylor terms, x^8 / 9! of sinc and x^8 / 8! of cos, are below 4e-18. Horner in
-    // x^2 with the coefficients as constants: products only (a division is a long wait on this
-    // chain of dependent operations).
-    constexpr double s3 = -1.0 / 6.0, s5 = 1.0 / 120.0, s7 = -1.0 / 5040.0;
-    constexpr double c2 = -1.0 / 2.0, c4 = 1.0 / 24.0, c6 = -1.0 / 720.0;
-    sinc_half = 1.0 + x2 * (s3 + x2 * (s5 + x2 * s7));
-    ch = 1.0 + x2 * (c2 + x2 * (c4 + x2 * c6));
-  } else {
-    sinc_half = std::sin(half) / half;
-    ch = std::cos(half);
+/// N planar poses side by side, each with its heading's cosine and sine.
+template <int N>
+struct PlanarLanes {
+  Lanes<N> x_m, y_m, theta_rad;
+  Lanes<N> c, s;  // cos and sin of theta_rad
+
+  /// Every lane at `pose`, whose heading's cosine and sine are `h`.
+  PlanarLanes(const Pose2& pose, const HeadingCosSin& h)
+      : x_m(pose.x_m), y_m(pose.y_m), theta_rad(pose.theta_rad), c(h.c), s(h.s) {}
+  /// Every lane at `pose`.
+  explicit PlanarLanes(const Pose2& pose) : PlanarLanes(pose, heading_cos_sin(pose.theta_rad)) {}
+  Pose2 pose(int r) const { return {x_m[r], y_m[r], theta_rad[r]}; }
+};
+
+/// Advances each lane's pose along the exact arc of its velocities (v, w) for `dt_s` (theta
+/// stays in (-pi, pi]), carrying its heading's cosine and sine along: the directions at
+/// mid-step and at the end come from them by angle addition with the half step angle, whose sine
+/// and cosine (and sinc) are series for the small angles of a 10 ms step (exact to double
+/// precision for |w dt / 2| < 0.025), and they are renormalised to first order each step, so they
+/// stay the heading's cosine and sine to within rounding.
+template <int N>
+inline void advance_arcs(PlanarLanes<N>& p, Lanes<N> v, Lanes<N> w, double dt_s) {
+  using L = Lanes<N>;
+  const L half = w * L(dt_s) * L(0.5);
+  const L x2 = half * half;
+  // |half| < 0.025 (the e-puck's fastest turn, 4.9 rad/s, gives 0.0243 in 10 ms): the first
+  // omitted Taylor terms, x^8 / 9! of sinc and x^8 / 8! of cos, are below 4e-18. Horner in x^2
+  // with the coefficients as constants: products only (a division is a long wait on this chain
+  // of dependent operations).
+  const L one(1.0);
+  const L s3(-1.0 / 6.0), s5(1.0 / 120.0), s7(-1.0 / 5040.0);
+  const L c2(-1.0 / 2.0), c4(1.0 / 24.0), c6(-1.0 / 720.0);
+  L sinc_half = one + x2 * (s3 + x2 * (s5 + x2 * s7));
+  L ch = one + x2 * (c2 + x2 * (c4 + x2 * c6));
+  if (const int large = bits(not_less(x2, L(6.25e-4))); large != 0) {
+    // A turn no e-puck makes in one step: the library's sine and cosine in those lanes.
+    double sinc[N], cosine[N];
+    for (int r = 0; r < N; ++r) {
+      const bool series = !(large & (1 << r));
+      sinc[r] = series ? sinc_half[r] : std::sin(half[r]) / half[r];
+      cosine[r] = series ? ch[r] : std::cos(half[r]);
+    }
+    sinc_half = L::of(sinc);
+    ch = L::of(cosine);
   }
-  const double sh = half * sinc_half;
-  const double chord = v * dt_s * sinc_half;
-  const double mid_c = h.c * ch - h.s * sh, mid_s = h.s * ch + h.c * sh;
-  pose.x_m += chord * mid_c;
-  pose.y_m += chord * mid_s;
-  const double end_c = mid_c * ch - mid_s * sh, end_s = mid_s * ch + mid_c * sh;
-  const double k = 1.5 - 0.5 * (end_c * end_c + end_s * end_s);
-  h.c = end_c * k;
-  h.s = end_s * k;
-  pose.theta_rad += 2.0 * half;
-  if (pose.theta_rad > M_PI) pose.theta_rad -= 2.0 * M_PI;
-  if (pose.theta_rad <= -M_PI) pose.theta_rad += 2.0 * M_PI;
+  const L sh = half * sinc_half;
+  const L chord = v * L(dt_s) * sinc_half;
+  const L mid_c = p.c * ch - p.s * sh, mid_s = p.s * ch + p.c * sh;
+  p.x_m = p.x_m + chord * mid_c;
+  p.y_m = p.y_m + chord * mid_s;
+  const L end_c = mid_c * ch - mid_s * sh, end_s = mid_s * ch + mid_c * sh;
+  const L k = L(1.5) - L(0.5) * (end_c * end_c + end_s * end_s);
+  p.c = end_c * k;
+  p.s = end_s * k;
+  p.theta_rad = p.theta_rad + L(2.0) * half;
+  const L pi(M_PI), two_pi(2.0 * M_PI);
+  p.theta_rad = select(p.theta_rad > pi, p.theta_rad - two_pi, p.theta_rad);
+  p.theta_rad = select(p.theta_rad <= L(-M_PI), p.theta_rad + two_pi, p.theta_rad);
+}
+
+/// advance_arcs for one pose `pose` and its heading's cosine and sine `h`.
+inline void advance_arc(Pose2& pose, HeadingCosSin& h, double v, double w, double dt_s) {
+  PlanarLanes<1> p(pose, h);
+  advance_arcs(p, Lanes<1>(v), Lanes<1>(w), dt_s);
+  pose = p.pose(0);
+  h = {p.c[0], p.s[0]};
 }
 
 /// The IR refresh at control step k: sensors refresh at instants j / refresh_hz and the
