@@ -68,6 +68,14 @@ KinematicSimulator::KinematicSimulator(const Scene& scene)
     l.end2_minus_wall2_m2 =
         Splat(end_x_m * end_x_m + end_y_m * end_y_m - scene.arena.radius_m * scene.arena.radius_m);
   }
+  // |x + R w| <= |x| + |w|: within R - max |w| of the centre, every end of reach is inside
+  // the wall. The micrometre margin keeps the rounding of the sensors' own test (about 1e-16 m^2)
+  // from ever disagreeing with this one.
+  double reach_radius_m = 0.0;
+  for (const LookupSensor& l : lookup_)
+    reach_radius_m = std::max(reach_radius_m, std::hypot(l.end_x_m.value(), l.end_y_m.value()));
+  const double inner_m = scene.arena.radius_m - reach_radius_m - 1e-6;
+  if (inner_m > 0.0) reach_.all_beyond_radius2_m2 = inner_m * inner_m;
   steps_per_control_ = steps_per_control_period(f);
   if (f.sensor == SensorModel::ray) {
     obstacles_ = obstacle_footprints(scene.arena, scene.robot.body_height_m, f.name);
@@ -158,8 +166,9 @@ void KinematicSimulator::read_lookup_sensors(const PlanarLanes<N>& poses, std::a
     amplitude[r] = reach_.far_noise;
   }
   const L two(2.0), zero(0.0), radius2(scene_.arena.radius_m * scene_.arena.radius_m);
+  const bool none_in_reach = bits(rho2 < L(reach_.all_beyond_radius2_m2)) == (1 << N) - 1;
 #pragma GCC unroll 8
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < n && !none_in_reach; ++i) {
     // The wall is within a sensor's reach only when the end of its reach, q = x + R w, lies on
     // or outside the wall circle (which is convex): |q|^2 - R^2 = |x|^2 + 2 (a, b).w + |w|^2 -
     // R^2 >= 0. Beyond its reach a sensor reads the table's last entry.

@@ -80,6 +80,9 @@ class KinematicSimulator final : public Simulator {
   /// The reading and noise half-width of each sensor beyond its reach (counts).
   struct LookupReach {
     std::array<double, kIrSensorCount> far_reading{}, far_noise{};
+    /// No sensor reaches the wall while the robot centre is within this radius of the arena
+    /// centre, squared (-1 when no radius is that small).
+    double all_beyond_radius2_m2 = -1.0;
   };
   const Scene& scene_;
   WheelGeometry wheels_;

@@ -110,6 +110,32 @@ TEST(KinematicSimulator, SensorsSeeTheWallFaceOnAtTheTableDistance) {
             static_cast<int>(std::lround(scene.calibration.ir_lookup.sensors[3].reading().back())));
 }
 
+/// Each sensor in turn looks radially at the wall from distances that cross the end of its
+/// reach, with the robot centre moving across the radius within which the simulator skips the
+/// sensors' wall test: every reading is the table's at the distance.
+TEST(KinematicSimulator, EverySensorReadsTheTableAcrossTheEdgeOfItsReach) {
+  const Scene scene = noiseless_scene();
+  const KinematicSimulator sim(scene);
+  for (int i = 0; i < kIrSensorCount; ++i) {
+    const IrMount& m = scene.robot.ir[i];
+    const IrLookupTable& table = scene.calibration.ir_lookup.sensors[i];
+    const double theta = 0.3 - m.heading_rad;  // the axis points along 0.3 rad in the world
+    for (int k = 0; k <= 400; ++k) {
+      const double d = (table.max_distance_m() + 0.02) * k / 400.0;
+      const double sensor_radius = scene.arena.radius_m - d;
+      const double sx = sensor_radius * std::cos(0.3), sy = sensor_radius * std::sin(0.3);
+      const Pose2 pose{sx - (std::cos(theta) * m.x_m - std::sin(theta) * m.y_m),
+                       sy - (std::sin(theta) * m.x_m + std::cos(theta) * m.y_m), theta};
+      if (std::hypot(pose.x_m, pose.y_m) > scene.arena.radius_m - scene.robot.body_radius_m)
+        continue;
+      Rng rng(1, 0);
+      ProximityReadings p{};
+      sim.read_sensors(pose, rng, p);
+      ASSERT_NEAR(p[i], table.reading_at(d), 0.5 + 1e-6) << "IR" << i << " at " << d << " m";
+    }
+  }
+}
+
 TEST(KinematicSimulator, RefusesAStartOutsideTheArena) {
   const Scene scene = noiseless_scene();
   const KinematicSimulator sim(scene);
