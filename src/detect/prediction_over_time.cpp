@@ -2,11 +2,10 @@
 #include "foresight/prediction_over_time.hpp"
 
 #include <cmath>
-#include <exception>
-#include <thread>
 
 #include "foresight/controller.hpp"
 #include "foresight/error.hpp"
+#include "predict/parallel_chunks.hpp"
 
 namespace foresight {
 namespace {
@@ -40,37 +39,19 @@ PredictionOverTime predict_over_time(const Simulator& simulator, const Predictio
   out.poses.assign(times, std::vector<Pose2>(samples));
   out.threads_used = resolve_threads(request.threads, request.samples);
 
-  // Rollout i always uses stream i and writes column i, so the split does not change any bit.
-  const auto run_range = [&](std::size_t begin, std::size_t end) {
-    std::vector<TraceRow> trace;
+  std::vector<std::vector<TraceRow>> traces(static_cast<std::size_t>(out.threads_used));
+  run_in_chunks(request.samples, 1, out.threads_used, [&](int worker, int begin, int end) {
+    std::vector<TraceRow>& trace = traces[static_cast<std::size_t>(worker)];
     trace.reserve(static_cast<std::size_t>(horizon_steps));
-    for (std::size_t i = begin; i < end; ++i) {
+    for (int i = begin; i < end; ++i) {
+      const std::size_t column = static_cast<std::size_t>(i);
       trace.clear();
-      simulator.rollout(request.start, horizon_steps, request.seed, i, &trace);
-      out.poses[0][i] = request.start;
+      simulator.rollout(request.start, horizon_steps, request.seed, std::uint64_t(i), &trace);
+      out.poses[0][column] = request.start;
       for (std::size_t k = 1; k < times; ++k)
-        out.poses[k][i] = trace[static_cast<std::size_t>(std::int64_t(k) * every) - 1].pose;
+        out.poses[k][column] = trace[static_cast<std::size_t>(std::int64_t(k) * every) - 1].pose;
     }
-  };
-  const std::size_t threads = static_cast<std::size_t>(out.threads_used);
-  if (threads == 1) {
-    run_range(0, samples);
-  } else {
-    std::vector<std::thread> workers;
-    std::vector<std::exception_ptr> errors(threads);
-    for (std::size_t t = 0; t < threads; ++t) {
-      workers.emplace_back([&, t] {
-        try {
-          run_range(samples * t / threads, samples * (t + 1) / threads);
-        } catch (...) {
-          errors[t] = std::current_exception();
-        }
-      });
-    }
-    for (auto& w : workers) w.join();
-    for (const auto& e : errors)
-      if (e) std::rethrow_exception(e);
-  }
+  });
   out.mean_m.resize(times);
   out.cov_m2.resize(times);
   for (std::size_t k = 0; k < times; ++k)

@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <thread>
 
 #include "foresight/controller.hpp"
 #include "foresight/error.hpp"
+#include "predict/parallel_chunks.hpp"
 
 namespace foresight {
 
@@ -61,34 +61,12 @@ Prediction predict(const Simulator& simulator, const PredictionRequest& request)
   out.endpoints.resize(static_cast<std::size_t>(request.samples));
   out.threads_used = resolve_threads(request.threads, request.samples);
 
-  // Rollout i always uses stream i and writes slot i, so the split does not change any bit.
-  const auto run_range = [&](int begin, int end) {
+  // Chunks of two: the kinematic simulator runs a pair side by side.
+  run_in_chunks(request.samples, 2, out.threads_used, [&](int, int begin, int end) {
     simulator.rollouts(request.start, out.control_steps, request.seed,
                        static_cast<std::uint64_t>(begin), end - begin,
                        out.endpoints.data() + begin);
-  };
-  if (out.threads_used == 1) {
-    run_range(0, request.samples);
-  } else {
-    std::vector<std::thread> workers;
-    std::vector<std::exception_ptr> errors(out.threads_used);
-    for (int t = 0; t < out.threads_used; ++t) {
-      const int begin =
-          static_cast<int>(static_cast<long long>(request.samples) * t / out.threads_used);
-      const int end =
-          static_cast<int>(static_cast<long long>(request.samples) * (t + 1) / out.threads_used);
-      workers.emplace_back([&, t, begin, end] {
-        try {
-          run_range(begin, end);
-        } catch (...) {
-          errors[t] = std::current_exception();
-        }
-      });
-    }
-    for (auto& w : workers) w.join();
-    for (const auto& e : errors)
-      if (e) std::rethrow_exception(e);
-  }
+  });
 
   position_statistics(out.endpoints, out.mean_m, out.cov_m2);
   double s = 0.0, c = 0.0;
