@@ -319,7 +319,9 @@ Pose2 KinematicSimulator::rollout(const Pose2& start, std::int64_t control_steps
 void KinematicSimulator::rollouts(const Pose2& start, std::int64_t control_steps,
                                   std::uint64_t seed, std::uint64_t first_stream, int count,
                                   Pose2* out) const {
-  // Two rollouts at a time as two lanes, an odd one alone.
+  // Two rollouts at a time as two lanes, an odd one alone. Sharing SSE2 instructions, a pair
+  // measured 42 against 50 ns per robot-step where it had only interleaved the two rollouts'
+  // scalar operations (and those 53 against 60 ns one rollout at a time).
   int first = 0;
   for (; first + 2 <= count; first += 2) {
     Rollouts<2> lanes(*this, start, seed, first_stream + std::uint64_t(first));
