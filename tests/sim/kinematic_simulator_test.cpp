@@ -89,16 +89,20 @@ TEST(KinematicSimulator, TheWallIsAHardBoundary) {
   EXPECT_NEAR(closest, limit, 1e-12);  // it did reach the wall
 }
 
+/// The robot pose that puts IR mount `m` at (sx, sy) with its axis along `axis_rad` (world).
+Pose2 pose_with_sensor_at(const IrMount& m, double sx, double sy, double axis_rad) {
+  const double theta = axis_rad - m.heading_rad;
+  return {sx - (std::cos(theta) * m.x_m - std::sin(theta) * m.y_m),
+          sy - (std::sin(theta) * m.x_m + std::cos(theta) * m.y_m), theta};
+}
+
 TEST(KinematicSimulator, SensorsSeeTheWallFaceOnAtTheTableDistance) {
   const Scene scene = noiseless_scene();
   const KinematicSimulator sim(scene);
   const IrMount& m = scene.robot.ir[7];  // front-left, heading 17.1 deg
   // Put the robot so that IR7's axis is radial and its sensor sits 15 mm from the wall.
-  const double sensor_radius = scene.arena.radius_m - 0.015;
-  const double heading = 0.0;  // the sensor's axis points along +x in the world
-  const double theta = heading - m.heading_rad;
-  const Pose2 pose{sensor_radius - (std::cos(theta) * m.x_m - std::sin(theta) * m.y_m),
-                   -(std::sin(theta) * m.x_m + std::cos(theta) * m.y_m), theta};
+  // The sensor's axis points along +x in the world.
+  const Pose2 pose = pose_with_sensor_at(m, scene.arena.radius_m - 0.015, 0.0, 0.0);
   Rng rng(1, 0);
   ProximityReadings p{};
   sim.read_sensors(pose, rng, p);
@@ -119,13 +123,12 @@ TEST(KinematicSimulator, EverySensorReadsTheTableAcrossTheEdgeOfItsReach) {
   for (int i = 0; i < kIrSensorCount; ++i) {
     const IrMount& m = scene.robot.ir[i];
     const IrLookupTable& table = scene.calibration.ir_lookup.sensors[i];
-    const double theta = 0.3 - m.heading_rad;  // the axis points along 0.3 rad in the world
     for (int k = 0; k <= 400; ++k) {
+      // The axis points along 0.3 rad in the world, radially.
       const double d = (table.max_distance_m() + 0.02) * k / 400.0;
       const double sensor_radius = scene.arena.radius_m - d;
-      const double sx = sensor_radius * std::cos(0.3), sy = sensor_radius * std::sin(0.3);
-      const Pose2 pose{sx - (std::cos(theta) * m.x_m - std::sin(theta) * m.y_m),
-                       sy - (std::sin(theta) * m.x_m + std::cos(theta) * m.y_m), theta};
+      const Pose2 pose =
+          pose_with_sensor_at(m, sensor_radius * std::cos(0.3), sensor_radius * std::sin(0.3), 0.3);
       if (std::hypot(pose.x_m, pose.y_m) > scene.arena.radius_m - scene.robot.body_radius_m)
         continue;
       Rng rng(1, 0);

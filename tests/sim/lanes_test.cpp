@@ -5,21 +5,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdint>
-#include <cstring>
 #include <limits>
 
 #include "foresight/rng.hpp"
 #include "sim/planar_motion.hpp"
+#include "support/test_support.hpp"
 
 namespace foresight {
 namespace {
 
-std::uint64_t bits_of(double v) {
-  std::uint64_t b;
-  std::memcpy(&b, &v, sizeof b);
-  return b;
-}
+using test::double_bits;
 
 TEST(Lanes, TwoLanesHaveTheBitsOfEachLaneAlone) {
   Rng rng(7, 0);
@@ -36,7 +31,8 @@ TEST(Lanes, TwoLanesHaveTheBitsOfEachLaneAlone) {
     for (int r = 0; r < 2; ++r) {
       const Lanes<1> p(x[r]), q(y[r]);
       const auto same = [&](Lanes<2> two, Lanes<1> one, const char* what) {
-        ASSERT_EQ(bits_of(two[r]), bits_of(one[0])) << what << ", draw " << k << ", lane " << r;
+        ASSERT_EQ(double_bits(two[r]), double_bits(one[0]))
+            << what << ", draw " << k << ", lane " << r;
       };
       same(a + b, p + q, "+");
       same(a - b, p - q, "-");
@@ -56,8 +52,8 @@ TEST(Lanes, NotLessHoldsForNaNAndTheRootOnlyWhereNegative) {
   const double c[2] = {nan, 1.0}, q[2] = {4.0, -1.0}, p[2] = {1.0, 1.0};
   EXPECT_EQ(bits(not_less(Lanes<2>::of(c), Lanes<2>(0.0))), 3);
   const Lanes<2> d = root_minus_where_negative(Lanes<2>::of(c), Lanes<2>::of(q), Lanes<2>::of(p));
-  EXPECT_EQ(bits_of(d[0]), bits_of(0.0));
-  EXPECT_EQ(bits_of(d[1]), bits_of(0.0));
+  EXPECT_EQ(double_bits(d[0]), double_bits(0.0));
+  EXPECT_EQ(double_bits(d[1]), double_bits(0.0));
   const double c2[2] = {-1.0, -3.0}, q2[2] = {4.0, 9.0};
   const Lanes<2> e = root_minus_where_negative(Lanes<2>::of(c2), Lanes<2>::of(q2), Lanes<2>::of(p));
   EXPECT_EQ(e[0], 1.0);
@@ -78,10 +74,11 @@ TEST(PlanarLanes, TwoArcsHaveTheBitsOfEachAloneAndFollowTheCircle) {
     for (int r = 0; r < 2; ++r) {
       advance_arc(alone[r], heading[r], v[r], w[r], dt);
       const Pose2 p = lanes.pose(r);
-      ASSERT_EQ(bits_of(p.x_m), bits_of(alone[r].x_m)) << "step " << k << ", lane " << r;
-      ASSERT_EQ(bits_of(p.y_m), bits_of(alone[r].y_m)) << "step " << k << ", lane " << r;
-      ASSERT_EQ(bits_of(p.theta_rad), bits_of(alone[r].theta_rad)) << "step " << k;
-      ASSERT_EQ(bits_of(lanes.c[r]), bits_of(heading[r].c)) << "step " << k << ", lane " << r;
+      ASSERT_EQ(double_bits(p.x_m), double_bits(alone[r].x_m)) << "step " << k << ", lane " << r;
+      ASSERT_EQ(double_bits(p.y_m), double_bits(alone[r].y_m)) << "step " << k << ", lane " << r;
+      ASSERT_EQ(double_bits(p.theta_rad), double_bits(alone[r].theta_rad)) << "step " << k;
+      ASSERT_EQ(double_bits(lanes.c[r]), double_bits(heading[r].c))
+          << "step " << k << ", lane " << r;
       ASSERT_GT(p.theta_rad, -M_PI);
       ASSERT_LE(p.theta_rad, M_PI);
     }

@@ -5,16 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
-#include <cstring>
+
+#include "support/test_support.hpp"
 
 namespace foresight {
 namespace {
 
-std::uint64_t bits(double v) {
-  std::uint64_t b;
-  std::memcpy(&b, &v, sizeof b);
-  return b;
-}
+using test::double_bits;
 
 TEST(Rng, SymmetricPairIsTwiceEachHalfsUniformLessOne) {
   Rng paired(3, 5), raw(3, 5);
@@ -25,8 +22,8 @@ TEST(Rng, SymmetricPairIsTwiceEachHalfsUniformLessOne) {
     const std::uint64_t x = raw.next();
     const double u_low = double(std::uint32_t(x)) / 4294967296.0;
     const double u_high = double(std::uint32_t(x >> 32)) / 4294967296.0;
-    ASSERT_EQ(bits(a), bits(2.0 * u_low - 1.0)) << "draw " << k;
-    ASSERT_EQ(bits(b), bits(2.0 * u_high - 1.0)) << "draw " << k;
+    ASSERT_EQ(double_bits(a), double_bits(2.0 * u_low - 1.0)) << "draw " << k;
+    ASSERT_EQ(double_bits(b), double_bits(2.0 * u_high - 1.0)) << "draw " << k;
     negative += (a < 0.0) + (b < 0.0);
   }
   EXPECT_NEAR(negative / 200000.0, 0.5, 0.01);

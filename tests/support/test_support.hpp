@@ -1,9 +1,11 @@
 #pragma once
-// Helpers shared by the tests: paths to the shipped sample data, a scratch directory, and a way
-// to run the built `foresight` command and capture what it printed.
+// Helpers shared by the tests: paths to the shipped sample data, a scratch directory, a way to
+// run the built `foresight` command and capture what it printed, and the bits of a double.
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cstdint>
+#include <cstring>
 #include <string>
 
 #include "foresight/error.hpp"
@@ -21,6 +23,13 @@ std::string recorded(const std::string& relative);
 /// Mean tracked floor position of the e-puck at `t_s` (nearest valid frame) over the sample's
 /// healthy repeats (data/sample/repeats/healthy_*.tracking.csv); `runs` counts them.
 std::array<double, 2> healthy_repeats_mean_at(double t_s, int& runs);
+
+/// The bits of `v`, for tests that compare doubles bit for bit.
+inline std::uint64_t double_bits(double v) {
+  std::uint64_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
 
 /// Runs `read` and checks it throws InputError whose message is one line, starts with
 /// `file:line: ` and contains `what`.
