@@ -60,10 +60,20 @@ target_compile_definitions(foresight PRIVATE BT_USE_DOUBLE_PRECISION)
 target_compile_options(foresight PRIVATE ${FORESIGHT_WARNINGS} -fno-math-errno -fno-trapping-math)
 target_link_libraries(foresight
   PUBLIC Threads::Threads
-  PRIVATE Eigen3::Eigen ${urdfdom_LIBRARIES} assimp::assimp yaml-cpp Ceres::ceres nlohmann_json::nlohmann_json
+  PRIVATE Eigen3::Eigen ${urdfdom_LIBRARIES} assimp::assimp yaml-cpp Ceres::ceres
           ${FORESIGHT_BULLET_LIBRARIES})
-target_compile_definitions(foresight PUBLIC
-  FORESIGHT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# Where the shipped models, calibration and scripts are (src/io/shipped_files.cpp).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/io/shipped_files.cpp PROPERTIES
+  COMPILE_DEFINITIONS FORESIGHT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+# The speed-versus-accuracy suite (bench/suite/): its own library, which the `bench` verb and
+# the tests link; it writes its JSON with nlohmann_json, which the library itself does not use.
+file(GLOB FORESIGHT_SUITE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/suite/*.cpp)
+add_library(foresight_bench_suite ${FORESIGHT_SUITE_SOURCES})
+target_include_directories(foresight_bench_suite PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bench)
+target_compile_options(foresight_bench_suite PRIVATE ${FORESIGHT_WARNINGS})
+target_link_libraries(foresight_bench_suite PUBLIC foresight::foresight
+  PRIVATE nlohmann_json::nlohmann_json)
 
 # The command.
 file(GLOB FORESIGHT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
@@ -71,7 +81,8 @@ add_executable(foresight_cli ${FORESIGHT_CLI_SOURCES})
 set_target_properties(foresight_cli PROPERTIES OUTPUT_NAME foresight)
 target_include_directories(foresight_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(foresight_cli PRIVATE ${FORESIGHT_WARNINGS})
-target_link_libraries(foresight_cli PRIVATE foresight::foresight CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(foresight_cli PRIVATE foresight::foresight foresight_bench_suite CLI11::CLI11
+  nlohmann_json::nlohmann_json)
 
 if(FORESIGHT_BUILD_TESTS)
   enable_testing()

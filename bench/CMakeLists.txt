@@ -1,5 +1,6 @@
-# Benchmarks. foresight_bench: the Google Benchmark micro-benchmarks (bench/*_bench.cpp).
-# The MuJoCo peer (bench/mujoco_peer.*) is a benchmark dependency only: neither the library nor
+# Benchmarks. foresight_bench: the Google Benchmark micro-benchmarks (bench/micro/*_bench.cpp).
+# The suite itself (bench/suite/) is built by the top-level CMakeLists.txt: the `bench` verb links it.
+# The MuJoCo peer (bench/peer/) is a benchmark dependency only: neither the library nor
 # the `foresight` command links MuJoCo. When Debian's libmujoco-dev is absent the peer is left
 # out with a message and everything else still builds.
 find_package(benchmark REQUIRED)
@@ -21,7 +22,7 @@ endif()
 
 set(FORESIGHT_BENCH_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
-file(GLOB FORESIGHT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+file(GLOB FORESIGHT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/micro/*_bench.cpp)
 list(FILTER FORESIGHT_BENCH_SOURCES EXCLUDE REGEX "/mujoco_[^/]*$")
 add_executable(foresight_bench ${FORESIGHT_BENCH_SOURCES})
 target_include_directories(foresight_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
@@ -30,17 +31,18 @@ target_link_libraries(foresight_bench PRIVATE foresight::foresight benchmark::be
 
 if(mujoco_FOUND)
   message(STATUS "MuJoCo found: building the MuJoCo peer benchmarks")
-  add_library(foresight_mujoco_peer_lib STATIC ${CMAKE_CURRENT_SOURCE_DIR}/mujoco_peer.cpp)
+  add_library(foresight_mujoco_peer_lib STATIC ${CMAKE_CURRENT_SOURCE_DIR}/peer/mujoco_peer.cpp)
   target_include_directories(foresight_mujoco_peer_lib PUBLIC ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(foresight_mujoco_peer_lib PRIVATE ${FORESIGHT_BENCH_WARNINGS})
   target_link_libraries(foresight_mujoco_peer_lib PUBLIC foresight::foresight foresight_mujoco)
-  target_sources(foresight_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/mujoco_bench.cpp)
+  target_sources(foresight_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/micro/mujoco_bench.cpp)
   target_link_libraries(foresight_bench PRIVATE foresight_mujoco_peer_lib)
   # The peer's row of the speed-versus-accuracy table: the peer and foresight's `dynamic` preset
   # at equal rays, timed in the same run (see bench/results/README.md).
-  add_executable(foresight_mujoco_peer ${CMAKE_CURRENT_SOURCE_DIR}/mujoco_peer_main.cpp)
+  add_executable(foresight_mujoco_peer ${CMAKE_CURRENT_SOURCE_DIR}/peer/mujoco_peer_main.cpp)
   target_compile_options(foresight_mujoco_peer PRIVATE ${FORESIGHT_BENCH_WARNINGS})
-  target_link_libraries(foresight_mujoco_peer PRIVATE foresight_mujoco_peer_lib nlohmann_json::nlohmann_json CLI11::CLI11)
+  target_link_libraries(foresight_mujoco_peer PRIVATE foresight_mujoco_peer_lib foresight_bench_suite
+    nlohmann_json::nlohmann_json CLI11::CLI11)
 else()
   message(STATUS "MuJoCo not found (Debian: libmujoco-dev) or FORESIGHT_MUJOCO_PEER off: the MuJoCo "
                  "peer benchmarks are skipped")

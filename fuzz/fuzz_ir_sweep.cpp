@@ -1,5 +1,5 @@
 // Fuzz target: the IR sweep reader and the lookup-table fit on whatever it accepted.
-#include "foresight/ir_sweep.hpp"
+#include "foresight/calibrate/ir_sweep.hpp"
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

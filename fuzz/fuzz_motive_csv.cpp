@@ -1,5 +1,5 @@
 // Fuzz target: the OptiTrack Motive CSV importer and the floor mapping.
-#include "foresight/tracking.hpp"
+#include "foresight/track/floor_track.hpp"
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,5 +1,5 @@
 // Fuzz target: the on-board log reader.
-#include "foresight/onboard_log.hpp"
+#include "foresight/track/onboard_log.hpp"
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,5 +1,5 @@
 // Fuzz target: the plain pose CSV reader, and writing back what it read.
-#include "foresight/pose_csv.hpp"
+#include "foresight/track/pose_csv.hpp"
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,5 +1,6 @@
 // Fuzz target: a tracked run as the detector reads it (pose CSV path, pivot offset, gaps).
-#include "foresight/tracked_pose.hpp"
+#include "foresight/track/floor_track.hpp"
+#include "foresight/track/tracked_pose.hpp"
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

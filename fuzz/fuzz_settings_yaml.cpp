@@ -1,6 +1,6 @@
 // Fuzz target: the YAML settings files (calibration and fidelity); the first byte picks which.
-#include "foresight/calibration.hpp"
-#include "foresight/fidelity.hpp"
+#include "foresight/model/calibration.hpp"
+#include "foresight/model/fidelity.hpp"
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

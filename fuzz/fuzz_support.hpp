@@ -11,7 +11,7 @@
 #include <fstream>
 #include <string>
 
-#include "foresight/error.hpp"
+#include "foresight/core/error.hpp"
 
 namespace foresight::fuzz {
 

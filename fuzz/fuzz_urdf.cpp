@@ -2,9 +2,10 @@
 // meshes are copied beside it so that well-formed inputs reach the geometry checks.
 #include <filesystem>
 
-#include "foresight/arena.hpp"
-#include "foresight/robot_model.hpp"
-#include "foresight/scene.hpp"
+#include "foresight/io/shipped_files.hpp"
+#include "foresight/model/arena.hpp"
+#include "foresight/model/robot_model.hpp"
+#include "foresight/model/scene.hpp"
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

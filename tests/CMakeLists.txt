@@ -11,8 +11,9 @@ foreach(src ${FORESIGHT_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(${name} PRIVATE foresight::foresight GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE foresight::foresight foresight_bench_suite GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
+    FORESIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FORESIGHT_CLI_PATH="$<TARGET_FILE:foresight_cli>"
     FORESIGHT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
   add_dependencies(${name} foresight_cli)

@@ -1,10 +1,10 @@
-#include "foresight/ir_evaluation.hpp"
+#include "foresight/calibrate/ir_evaluation.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
 
-#include "foresight/ir_ray_fit.hpp"
+#include "foresight/calibrate/ir_ray_fit.hpp"
 
 namespace foresight {
 namespace {

@@ -1,4 +1,4 @@
-#include "foresight/ir_ray_fit.hpp"
+#include "foresight/calibrate/ir_ray_fit.hpp"
 
 #include <ceres/ceres.h>
 
@@ -7,8 +7,8 @@
 #include <cmath>
 #include <memory>
 
-#include "foresight/error.hpp"
-#include "foresight/sweep_geometry.hpp"
+#include "foresight/calibrate/sweep_geometry.hpp"
+#include "foresight/core/error.hpp"
 #include "sensor/ir_ray_equation.hpp"
 
 namespace foresight {

@@ -1,4 +1,4 @@
-#include "foresight/ir_sweep.hpp"
+#include "foresight/calibrate/ir_sweep.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <set>
 #include <tuple>
 
-#include "foresight/error.hpp"
+#include "foresight/core/error.hpp"
 #include "io/csv_reader.hpp"
 
 namespace foresight {

@@ -1,4 +1,4 @@
-#include "foresight/motion_fit.hpp"
+#include "foresight/calibrate/motion_fit.hpp"
 
 #include <ceres/ceres.h>
 
@@ -7,8 +7,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "foresight/error.hpp"
-#include "sim/planar_motion.hpp"
+#include "foresight/core/error.hpp"
+#include "rollout/planar_motion.hpp"
 
 namespace foresight {
 namespace {

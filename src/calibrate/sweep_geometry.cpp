@@ -1,4 +1,4 @@
-#include "foresight/sweep_geometry.hpp"
+#include "foresight/calibrate/sweep_geometry.hpp"
 
 #include <cmath>
 

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "cli/verbs.hpp"
-#include "foresight/error.hpp"
+#include "foresight/core/error.hpp"
 #include "io/csv_reader.hpp"
 
 namespace foresight::cli {

@@ -12,9 +12,11 @@
 #include <vector>
 
 #include "cli/plotting.hpp"
-#include "foresight/atomic_file.hpp"
-#include "foresight/error.hpp"
-#include "foresight/scene.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/io/atomic_file.hpp"
+#include "foresight/io/shipped_files.hpp"
+#include "foresight/model/scene.hpp"
+#include "foresight/track/floor_track.hpp"
 
 namespace foresight::cli {
 namespace {

@@ -6,9 +6,9 @@
 #include <optional>
 #include <string>
 
-#include "foresight/detector.hpp"
-#include "foresight/tracked_pose.hpp"
-#include "foresight/tracking.hpp"
+#include "foresight/detect/detector.hpp"
+#include "foresight/track/motive_csv.hpp"
+#include "foresight/track/tracked_pose.hpp"
 
 namespace foresight::cli {
 

@@ -5,7 +5,7 @@
 #include <iostream>
 
 #include "cli/verbs.hpp"
-#include "foresight/error.hpp"
+#include "foresight/core/error.hpp"
 
 int main(int argc, char** argv) {
   foresight::cli::set_command_line(argc, argv);

@@ -8,7 +8,7 @@
 #include <cerrno>
 #include <cstdlib>
 
-#include "foresight/error.hpp"
+#include "foresight/core/error.hpp"
 
 extern char** environ;
 

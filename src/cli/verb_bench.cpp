@@ -8,10 +8,13 @@
 
 #include "cli/plotting.hpp"
 #include "cli/verbs.hpp"
-#include "foresight/atomic_file.hpp"
-#include "foresight/bench_suite.hpp"
-#include "foresight/error.hpp"
-#include "foresight/simulator.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/io/atomic_file.hpp"
+#include "foresight/io/shipped_files.hpp"
+#include "foresight/rollout/simulator.hpp"
+#include "foresight/sim/make_simulator.hpp"
+#include "foresight/track/floor_track.hpp"
+#include "suite/bench_report.hpp"
 
 namespace foresight::cli {
 namespace {

@@ -5,18 +5,20 @@
 #include <memory>
 
 #include "cli/verbs.hpp"
-#include "foresight/arena.hpp"
-#include "foresight/atomic_file.hpp"
-#include "foresight/calibration.hpp"
-#include "foresight/error.hpp"
-#include "foresight/fidelity.hpp"
-#include "foresight/ir_evaluation.hpp"
-#include "foresight/ir_ray_fit.hpp"
-#include "foresight/ir_sweep.hpp"
-#include "foresight/motion_fit.hpp"
-#include "foresight/onboard_log.hpp"
-#include "foresight/robot_model.hpp"
-#include "foresight/tracked_pose.hpp"
+#include "foresight/calibrate/ir_evaluation.hpp"
+#include "foresight/calibrate/ir_ray_fit.hpp"
+#include "foresight/calibrate/ir_sweep.hpp"
+#include "foresight/calibrate/motion_fit.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/io/atomic_file.hpp"
+#include "foresight/io/shipped_files.hpp"
+#include "foresight/model/arena.hpp"
+#include "foresight/model/calibration.hpp"
+#include "foresight/model/fidelity.hpp"
+#include "foresight/model/robot_model.hpp"
+#include "foresight/track/floor_track.hpp"
+#include "foresight/track/onboard_log.hpp"
+#include "foresight/track/tracked_pose.hpp"
 
 namespace foresight::cli {
 namespace {
@@ -25,7 +27,7 @@ namespace {
 /// `none` (the published motor facts and nothing fitted).
 Calibration base_calibration(const std::string& base) {
   if (base == "none") return Calibration{};
-  return load_calibration(base.empty() ? shipped_path("calibration/epuck.yaml") : base);
+  return load_calibration(or_shipped(base, default_calibration_yaml));
 }
 
 /// The command lines that produced `c` once the current one has refitted some of it: the base's
@@ -180,10 +182,8 @@ void run_motion(const CalibrateMotionOptions& o) {
     check_matching_logs(run.pivot_track, run.log);
     runs.push_back(std::move(run));
   }
-  const RobotModel robot =
-      load_robot(o.robot_urdf.empty() ? shipped_path("models/epuck/epuck.urdf") : o.robot_urdf);
-  const Arena arena =
-      load_arena(o.arena_urdf.empty() ? shipped_path("models/arena/arena.urdf") : o.arena_urdf);
+  const RobotModel robot = load_robot(or_shipped(o.robot_urdf, default_robot_urdf));
+  const Arena arena = load_arena(or_shipped(o.arena_urdf, default_arena_urdf));
   Calibration c = base_calibration(o.base);
   const std::string origin = o.tracking.front();
   const MotionFit f = fit_motion(runs, robot, c.motor, arena.radius_m - robot.body_radius_m,

@@ -10,11 +10,13 @@
 
 #include "cli/detect_shared.hpp"
 #include "cli/verbs.hpp"
-#include "foresight/atomic_file.hpp"
-#include "foresight/detector.hpp"
-#include "foresight/error.hpp"
-#include "foresight/prediction_over_time.hpp"
-#include "foresight/track_stream.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/detect/detector.hpp"
+#include "foresight/io/atomic_file.hpp"
+#include "foresight/predict/prediction_over_time.hpp"
+#include "foresight/sim/make_simulator.hpp"
+#include "foresight/track/floor_track.hpp"
+#include "foresight/track/track_stream.hpp"
 
 namespace foresight::cli {
 namespace {

@@ -6,13 +6,16 @@
 #include <sstream>
 
 #include "cli/verbs.hpp"
-#include "foresight/calibration.hpp"
-#include "foresight/error.hpp"
-#include "foresight/fidelity.hpp"
-#include "foresight/ir_evaluation.hpp"
-#include "foresight/ir_sweep.hpp"
-#include "foresight/predictor.hpp"
-#include "foresight/tracked_pose.hpp"
+#include "foresight/calibrate/ir_evaluation.hpp"
+#include "foresight/calibrate/ir_sweep.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/io/shipped_files.hpp"
+#include "foresight/model/calibration.hpp"
+#include "foresight/model/fidelity.hpp"
+#include "foresight/predict/predictor.hpp"
+#include "foresight/sim/make_simulator.hpp"
+#include "foresight/track/floor_track.hpp"
+#include "foresight/track/tracked_pose.hpp"
 
 namespace foresight::cli {
 namespace {
@@ -26,8 +29,7 @@ struct EvaluateIrOptions {
 };
 
 void run_ir(const EvaluateIrOptions& o) {
-  const Calibration c = load_calibration(
-      o.calibration_yaml.empty() ? shipped_path("calibration/epuck.yaml") : o.calibration_yaml);
+  const Calibration c = load_calibration(or_shipped(o.calibration_yaml, default_calibration_yaml));
   if (o.model != "auto" && o.model != "ray" && o.model != "lookup")
     throw InputError("--model: expected auto, ray or lookup, got '" + o.model + "'");
   const bool ray = o.model == "ray" || (o.model == "auto" && c.has_ir_ray);

@@ -8,7 +8,7 @@
 
 #include "cli/detect_shared.hpp"
 #include "cli/verbs.hpp"
-#include "foresight/error.hpp"
+#include "foresight/core/error.hpp"
 
 namespace foresight::cli {
 namespace {

@@ -5,8 +5,9 @@
 #include <sstream>
 
 #include "cli/verbs.hpp"
-#include "foresight/atomic_file.hpp"
-#include "foresight/predictor.hpp"
+#include "foresight/io/atomic_file.hpp"
+#include "foresight/predict/predictor.hpp"
+#include "foresight/sim/make_simulator.hpp"
 
 namespace foresight::cli {
 namespace {

@@ -10,10 +10,11 @@
 
 #include "cli/detect_shared.hpp"
 #include "cli/verbs.hpp"
-#include "foresight/atomic_file.hpp"
-#include "foresight/error.hpp"
-#include "foresight/repeats.hpp"
-#include "foresight/roc.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/detect/repeats.hpp"
+#include "foresight/detect/roc.hpp"
+#include "foresight/io/atomic_file.hpp"
+#include "foresight/sim/make_simulator.hpp"
 
 namespace foresight::cli {
 namespace {

@@ -10,9 +10,10 @@
 
 #include "cli/detect_shared.hpp"
 #include "cli/verbs.hpp"
-#include "foresight/atomic_file.hpp"
-#include "foresight/error.hpp"
-#include "foresight/roc.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/detect/roc.hpp"
+#include "foresight/io/atomic_file.hpp"
+#include "foresight/sim/make_simulator.hpp"
 
 namespace foresight::cli {
 namespace {

@@ -3,9 +3,10 @@
 #include <sstream>
 
 #include "cli/verbs.hpp"
-#include "foresight/atomic_file.hpp"
-#include "foresight/error.hpp"
-#include "foresight/predictor.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/io/atomic_file.hpp"
+#include "foresight/predict/predictor.hpp"
+#include "foresight/sim/make_simulator.hpp"
 
 namespace foresight::cli {
 namespace {

@@ -8,10 +8,10 @@
 #include <string>
 
 #include "cli/verbs.hpp"
-#include "foresight/atomic_file.hpp"
-#include "foresight/error.hpp"
-#include "foresight/pose_csv.hpp"
-#include "foresight/tracking.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/io/atomic_file.hpp"
+#include "foresight/track/floor_track.hpp"
+#include "foresight/track/pose_csv.hpp"
 
 namespace foresight::cli {
 namespace {

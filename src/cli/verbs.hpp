@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "foresight/pose.hpp"
-#include "foresight/scene.hpp"
+#include "foresight/core/pose.hpp"
+#include "foresight/model/scene.hpp"
 
 namespace foresight::cli {
 

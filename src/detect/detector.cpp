@@ -1,5 +1,5 @@
 // The run-time fault detector (see foresight/detector.hpp).
-#include "foresight/detector.hpp"
+#include "foresight/detect/detector.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,10 +7,10 @@
 #include <sstream>
 #include <string>
 
-#include "foresight/controller.hpp"
-#include "foresight/error.hpp"
-#include "foresight/predictor.hpp"
-#include "foresight/rng.hpp"
+#include "foresight/control/controller.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/core/rng.hpp"
+#include "foresight/predict/predictor.hpp"
 
 namespace foresight {
 namespace {

@@ -1,10 +1,10 @@
 // The repeated-runs analysis (see foresight/repeats.hpp).
-#include "foresight/repeats.hpp"
+#include "foresight/detect/repeats.hpp"
 
 #include <cmath>
 #include <limits>
 
-#include "foresight/error.hpp"
+#include "foresight/core/error.hpp"
 
 namespace foresight {
 namespace {

@@ -1,5 +1,5 @@
 // ROC analysis of the detector (see foresight/roc.hpp).
-#include "foresight/roc.hpp"
+#include "foresight/detect/roc.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,9 +7,9 @@
 #include <limits>
 #include <numeric>
 
-#include "foresight/error.hpp"
+#include "foresight/core/error.hpp"
 #include "io/csv_reader.hpp"
-#include "track/file_checks.hpp"
+#include "io/file_checks.hpp"
 
 namespace foresight {
 namespace {
@@ -52,7 +52,7 @@ ManifestRun manifest_row(const io::CsvReader& in, const std::vector<std::string>
 }  // namespace
 
 std::vector<ManifestRun> read_run_manifest(const std::string& path) {
-  track::require_non_empty_file(path);
+  io::require_non_empty_file(path);
   io::CsvReader in(path);
   std::vector<std::string> fields;
   if (!in.next(fields)) throw InputError::in_file(path, "file is empty");
@@ -68,7 +68,7 @@ std::vector<ManifestRun> read_run_manifest(const std::string& path) {
     if (is_blank(fields)) continue;
     runs.push_back(manifest_row(in, fields, dir));
   }
-  track::require_final_line_break(path, in.line());
+  io::require_final_line_break(path, in.line());
   if (runs.empty()) throw InputError::in_file(path, "the manifest lists no runs");
   return runs;
 }

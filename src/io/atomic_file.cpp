@@ -1,4 +1,4 @@
-#include "foresight/atomic_file.hpp"
+#include "foresight/io/atomic_file.hpp"
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "foresight/error.hpp"
+#include "foresight/core/error.hpp"
 
 namespace foresight {
 namespace {

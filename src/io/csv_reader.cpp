@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <utility>
 
-#include "foresight/error.hpp"
+#include "foresight/core/error.hpp"
 
 namespace foresight::io {
 namespace {

@@ -5,7 +5,7 @@
 #include <sstream>
 #include <utility>
 
-#include "foresight/error.hpp"
+#include "foresight/core/error.hpp"
 #include "io/csv_reader.hpp"
 
 namespace foresight::io {

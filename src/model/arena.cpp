@@ -1,9 +1,125 @@
-#include "foresight/arena.hpp"
+// The arena from its URDF, and its surfaces (see foresight/model/arena.hpp).
+#include "foresight/model/arena.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "foresight/core/error.hpp"
+#include "model/urdf_document.hpp"
 
 namespace foresight {
+namespace {
+
+using urdf_document::pose_in_root;
+using urdf_document::resolve_mesh_path;
+using urdf_document::to_eigen;
+
+bool has_mesh(const urdf::LinkConstSharedPtr& link) {
+  for (const auto& c : link->collision_array)
+    if (c && c->geometry && c->geometry->type == urdf::Geometry::MESH) return true;
+  return false;
+}
+
+/// The arc [from, to] (to > from, from in (-pi, pi]) that a set of azimuths covers: the
+/// complement of the largest gap between neighbouring azimuths around the circle.
+std::pair<double, double> azimuth_span(std::vector<double> a) {
+  std::sort(a.begin(), a.end());
+  double gap = a.front() + 2.0 * M_PI - a.back();  // the gap that wraps past +-pi
+  std::size_t after = 0;                           // index of the azimuth that ends the gap
+  for (std::size_t k = 1; k < a.size(); ++k) {
+    if (a[k] - a[k - 1] > gap) {
+      gap = a[k] - a[k - 1];
+      after = k;
+    }
+  }
+  const double from = a[after];
+  return {from, from + 2.0 * M_PI - gap};
+}
+
+/// The surface material of a wall or obstacle link: the name of its visual material.
+std::string surface_of(const std::string& path, const urdf::LinkConstSharedPtr& link,
+                       const char* what) {
+  if (!link->visual || link->visual->material_name.empty())
+    throw InputError::in_file(
+        path, std::string(what) + " link '" + link->name + "' names no surface material");
+  return link->visual->material_name;
+}
+
+bool is_obstacle(const urdf::LinkConstSharedPtr& link) {
+  for (const auto& c : link->collision_array) {
+    if (!c || !c->geometry) continue;
+    if (c->geometry->type != urdf::Geometry::MESH) return true;
+    if (link->name.rfind("obstacle", 0) == 0) return true;
+  }
+  return false;
+}
+
+/// Collision element `k` of an obstacle link, with its frame and its surface in the arena frame.
+Obstacle read_obstacle(const std::string& path, const urdf::LinkConstSharedPtr& link,
+                       std::size_t k) {
+  const urdf::CollisionSharedPtr& c = link->collision_array[k];
+  Obstacle o;
+  o.name =
+      link->collision_array.size() == 1 ? link->name : link->name + "[" + std::to_string(k) + "]";
+  o.surface = surface_of(path, link, "obstacle");
+  if (!c || !c->geometry)
+    throw InputError::in_file(path, "obstacle '" + o.name + "' has no geometry");
+  const Eigen::Isometry3d t = pose_in_root(link) * to_eigen(c->origin);
+  const auto positive = [&](double v, const char* what) {
+    if (!(v > 0.0 && v <= 100.0)) {
+      std::ostringstream s;
+      s << "obstacle '" << o.name << "': " << what << " " << v << " m must be in (0, 100]";
+      throw InputError::in_file(path, s.str());
+    }
+  };
+  switch (c->geometry->type) {
+    case urdf::Geometry::BOX: {
+      const auto& box = static_cast<const urdf::Box&>(*c->geometry);
+      o.shape = ObstacleShape::box;
+      o.box_size_m = {box.dim.x, box.dim.y, box.dim.z};
+      for (double d : o.box_size_m) positive(d, "box size");
+      o.mesh = box_surface(o.box_size_m);
+      break;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& cylinder = static_cast<const urdf::Cylinder&>(*c->geometry);
+      o.shape = ObstacleShape::cylinder;
+      o.cylinder_radius_m = cylinder.radius;
+      o.cylinder_length_m = cylinder.length;
+      positive(o.cylinder_radius_m, "cylinder radius");
+      positive(o.cylinder_length_m, "cylinder length");
+      o.mesh = cylinder_surface(o.cylinder_radius_m, o.cylinder_length_m, 1e-5);
+      break;
+    }
+    case urdf::Geometry::MESH: {
+      const auto& mesh = static_cast<const urdf::Mesh&>(*c->geometry);
+      if (mesh.filename.empty())
+        throw InputError::in_file(path, "obstacle '" + o.name + "' names an empty mesh file");
+      o.shape = ObstacleShape::mesh;
+      o.mesh = load_mesh(resolve_mesh_path(path, mesh.filename),
+                         {mesh.scale.x, mesh.scale.y, mesh.scale.z});
+      break;
+    }
+    default:
+      throw InputError::in_file(
+          path, "obstacle '" + o.name + "': only box, cylinder and mesh obstacles are supported");
+  }
+  for (int r = 0; r < 3; ++r) {
+    o.position_m[r] = t.translation()[r];
+    for (int col = 0; col < 3; ++col) o.rotation[r][col] = t.linear()(r, col);
+  }
+  for (auto& v : o.mesh.vertices_m) {
+    const Eigen::Vector3d p = t * Eigen::Vector3d(v[0], v[1], v[2]);
+    v = {p.x(), p.y(), p.z()};
+  }
+  return o;
+}
+
+}  // namespace
 
 const std::string& Arena::surface_at(double azimuth_rad) const {
   static const std::string none;
@@ -75,6 +191,38 @@ TriangleMesh cylinder_surface(double radius_m, double length_m, double tolerance
     m.triangles.push_back({1, t0, t1});
   }
   return m;
+}
+
+Arena load_arena(const std::string& urdf_path) {
+  const urdf::ModelInterfaceSharedPtr model = urdf_document::parse_urdf_file(urdf_path);
+  Arena arena;
+  arena.source = urdf_path;
+  arena.radius_m = INFINITY;
+  for (const auto& [name, link] : model->links_) {
+    if (is_obstacle(link)) {
+      for (std::size_t k = 0; k < link->collision_array.size(); ++k)
+        arena.obstacles.push_back(read_obstacle(urdf_path, link, k));
+      continue;
+    }
+    if (!has_mesh(link)) continue;
+    WallPanel panel;
+    panel.surface = surface_of(urdf_path, link, "wall");
+    panel.mesh = urdf_document::link_mesh(urdf_path, link);
+    std::vector<double> azimuths;
+    for (const auto& v : panel.mesh.vertices_m) {
+      arena.radius_m = std::min(arena.radius_m, std::hypot(v[0], v[1]));
+      arena.wall_height_m = std::max(arena.wall_height_m, v[2]);
+      azimuths.push_back(std::atan2(v[1], v[0]));
+    }
+    const auto [lo, hi] = azimuth_span(azimuths);
+    panel.from_rad = lo;
+    panel.to_rad = hi;
+    arena.panels.push_back(std::move(panel));
+  }
+  if (arena.panels.empty())
+    throw InputError::in_file(urdf_path, "arena has no wall (no mesh link)");
+  urdf_document::require_in_range(urdf_path, "arena inner radius", arena.radius_m, 0.05, 100.0);
+  return arena;
 }
 
 }  // namespace foresight

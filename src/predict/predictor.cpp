@@ -1,11 +1,11 @@
-#include "foresight/predictor.hpp"
+#include "foresight/predict/predictor.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <thread>
 
-#include "foresight/controller.hpp"
-#include "foresight/error.hpp"
+#include "foresight/control/controller.hpp"
+#include "foresight/core/error.hpp"
 #include "predict/parallel_chunks.hpp"
 
 namespace foresight {

@@ -1,10 +1,10 @@
-#include "foresight/ir_lookup.hpp"
+#include "foresight/sensor/ir_lookup.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <utility>
 
-#include "foresight/error.hpp"
+#include "foresight/core/error.hpp"
 
 namespace foresight {
 

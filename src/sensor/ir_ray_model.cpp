@@ -1,11 +1,11 @@
-#include "foresight/ir_ray_model.hpp"
+#include "foresight/sensor/ir_ray_model.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "foresight/error.hpp"
-#include "foresight/ir_lookup.hpp"
-#include "foresight/rng.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/core/rng.hpp"
+#include "foresight/sensor/ir_lookup.hpp"
 #include "sensor/ir_ray_equation.hpp"
 
 namespace foresight {

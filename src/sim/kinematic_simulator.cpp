@@ -9,21 +9,11 @@
 #include <emmintrin.h>
 #endif
 
-#include "foresight/error.hpp"
-#include "foresight/geometry.hpp"
-#include "foresight/rng.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/core/rng.hpp"
 #include "sim/bullet/ir_sensors.hpp"
 
 namespace foresight {
-
-void require_ray_calibration(const Scene& scene) {
-  if (scene.fidelity.sensor == SensorModel::ray && !scene.calibration.has_ir_ray)
-    throw InputError::in_file(scene.calibration.source,
-                              "fidelity " + scene.fidelity.name +
-                                  " uses the ray IR model, but this calibration has no ir_ray "
-                                  "section (fit one with `foresight calibrate ir`, or use "
-                                  "--fidelity minimal)");
-}
 
 KinematicSimulator::KinematicSimulator(const Scene& scene)
     : scene_(scene),

@@ -18,12 +18,12 @@
 #include <memory>
 #include <vector>
 
-#include "foresight/ir_lookup.hpp"
-#include "foresight/rng.hpp"
-#include "foresight/simulator.hpp"
-#include "sim/arena_geometry.hpp"
-#include "sim/lanes.hpp"
-#include "sim/planar_motion.hpp"
+#include "core/lanes.hpp"
+#include "foresight/core/rng.hpp"
+#include "foresight/rollout/simulator.hpp"
+#include "foresight/sensor/ir_lookup.hpp"
+#include "rollout/arena_geometry.hpp"
+#include "rollout/planar_motion.hpp"
 
 namespace foresight {
 
@@ -97,9 +97,5 @@ class KinematicSimulator final : public Simulator {
   std::vector<ObstacleFootprint> obstacles_;
   std::unique_ptr<const IrSensors> rays_;  // the ray model's sensors; null for the lookup model
 };
-
-/// Throws InputError unless a fidelity with the ray sensor model can use the scene's
-/// calibration: it must hold an `ir_ray` section (the defaults of IrRayModel are no robot's).
-void require_ray_calibration(const Scene& scene);
 
 }  // namespace foresight

@@ -1,5 +1,6 @@
-#include "foresight/error.hpp"
-#include "foresight/simulator.hpp"
+#include "foresight/sim/make_simulator.hpp"
+
+#include "foresight/core/error.hpp"
 #include "sim/bullet/rigid_body_simulator.hpp"
 #include "sim/kinematic_simulator.hpp"
 

@@ -1,12 +1,12 @@
 // The robot's on-board log (see foresight/onboard_log.hpp).
-#include "foresight/onboard_log.hpp"
+#include "foresight/track/onboard_log.hpp"
 
 #include <string>
 #include <vector>
 
-#include "foresight/error.hpp"
+#include "foresight/core/error.hpp"
 #include "io/csv_reader.hpp"
-#include "track/file_checks.hpp"
+#include "io/file_checks.hpp"
 
 namespace foresight {
 namespace {
@@ -72,7 +72,7 @@ void read_row(const io::CsvReader& in, const std::vector<std::string>& f,
 }  // namespace
 
 OnboardLog read_onboard_log(const std::string& path) {
-  track::require_non_empty_file(path);
+  io::require_non_empty_file(path);
   io::CsvReader in(path);
   const std::vector<std::string> names = expected_header();
   std::vector<std::string> fields;
@@ -86,7 +86,7 @@ OnboardLog read_onboard_log(const std::string& path) {
   while (in.next(fields))
     if (!is_blank(fields)) read_row(in, fields, names, log);
   if (log.size() == 0) throw InputError::at_line(path, in.line(), "no data rows after the header");
-  track::require_final_line_break(path, in.line());
+  io::require_final_line_break(path, in.line());
   return log;
 }
 

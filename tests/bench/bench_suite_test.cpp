@@ -1,5 +1,3 @@
-#include "foresight/bench_suite.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,9 +6,12 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "foresight/atomic_file.hpp"
-#include "foresight/error.hpp"
-#include "foresight/scene.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/io/atomic_file.hpp"
+#include "foresight/model/scene.hpp"
+#include "foresight/sim/make_simulator.hpp"
+#include "foresight/track/floor_track.hpp"
+#include "suite/bench_report.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {

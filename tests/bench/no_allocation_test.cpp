@@ -11,8 +11,9 @@
 #include <cstdlib>
 #include <new>
 
-#include "foresight/scene.hpp"
-#include "foresight/simulator.hpp"
+#include "foresight/model/scene.hpp"
+#include "foresight/rollout/simulator.hpp"
+#include "foresight/sim/make_simulator.hpp"
 
 // Counting replacements of the C allocator (glibc allows a program to replace malloc, free,
 // calloc, realloc and the aligned variants, and exports its own as __libc_*), so that allocations

@@ -1,14 +1,14 @@
-#include "foresight/ir_ray_fit.hpp"
+#include "foresight/calibrate/ir_ray_fit.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "foresight/error.hpp"
-#include "foresight/fidelity.hpp"
-#include "foresight/ir_evaluation.hpp"
-#include "foresight/rng.hpp"
-#include "foresight/sweep_geometry.hpp"
+#include "foresight/calibrate/ir_evaluation.hpp"
+#include "foresight/calibrate/sweep_geometry.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/core/rng.hpp"
+#include "foresight/model/fidelity.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {

@@ -1,11 +1,11 @@
-#include "foresight/ir_sweep.hpp"
+#include "foresight/calibrate/ir_sweep.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
 
-#include "foresight/error.hpp"
+#include "foresight/core/error.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {

@@ -1,12 +1,12 @@
-#include "foresight/motion_fit.hpp"
+#include "foresight/calibrate/motion_fit.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "foresight/error.hpp"
-#include "foresight/rng.hpp"
-#include "sim/planar_motion.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/core/rng.hpp"
+#include "rollout/planar_motion.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {

@@ -1,6 +1,6 @@
 // The detector: windows and their seeds, determinism for any thread count, the scores'
 // arithmetic, skipped windows, and detection of a fault in a run simulated by the model itself.
-#include "foresight/detector.hpp"
+#include "foresight/detect/detector.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +8,9 @@
 #include <cstring>
 #include <set>
 
-#include "foresight/error.hpp"
-#include "foresight/scene.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/model/scene.hpp"
+#include "foresight/sim/make_simulator.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {

@@ -1,13 +1,15 @@
 // The predicted distribution over time and the repeated-runs analysis, on runs simulated by the
 // model (healthy and faulty) and, when ../shared is present, on the recorded repeats.
-#include "foresight/repeats.hpp"
+#include "foresight/detect/repeats.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstring>
 
-#include "foresight/error.hpp"
-#include "foresight/scene.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/model/scene.hpp"
+#include "foresight/sim/make_simulator.hpp"
+#include "foresight/track/floor_track.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {

@@ -1,13 +1,13 @@
 // ROC analysis: curves as scikit-learn computes them, window labels, the run manifest, and
 // alarms: latency and false alarms per hour.
-#include "foresight/roc.hpp"
+#include "foresight/detect/roc.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
-#include "foresight/error.hpp"
+#include "foresight/core/error.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {

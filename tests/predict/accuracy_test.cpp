@@ -4,8 +4,9 @@
 #include <cmath>
 #include <filesystem>
 
-#include "foresight/predictor.hpp"
-#include "foresight/tracking.hpp"
+#include "foresight/predict/predictor.hpp"
+#include "foresight/sim/make_simulator.hpp"
+#include "foresight/track/motive_csv.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {

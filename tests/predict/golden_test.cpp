@@ -10,7 +10,8 @@
 #include <map>
 #include <sstream>
 
-#include "foresight/predictor.hpp"
+#include "foresight/predict/predictor.hpp"
+#include "foresight/sim/make_simulator.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {

@@ -1,10 +1,11 @@
-#include "foresight/predictor.hpp"
+#include "foresight/predict/predictor.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstring>
 
-#include "foresight/error.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/sim/make_simulator.hpp"
 
 namespace foresight {
 namespace {

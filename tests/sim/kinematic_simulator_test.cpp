@@ -6,9 +6,10 @@
 #include <cstring>
 #include <vector>
 
-#include "foresight/arena.hpp"
-#include "foresight/error.hpp"
-#include "foresight/rng.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/core/rng.hpp"
+#include "foresight/io/shipped_files.hpp"
+#include "foresight/model/arena.hpp"
 
 namespace foresight {
 namespace {

@@ -11,7 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "foresight/tracking.hpp"
+#include "foresight/track/floor_track.hpp"
 
 namespace foresight::test {
 

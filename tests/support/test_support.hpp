@@ -4,11 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <string>
 
-#include "foresight/error.hpp"
+#include "foresight/core/error.hpp"
 
 namespace foresight::test {
 
@@ -29,6 +30,17 @@ inline std::uint64_t double_bits(double v) {
   std::uint64_t b;
   std::memcpy(&b, &v, sizeof b);
   return b;
+}
+
+/// Distance along a ray from (px, py), direction (ux, uy) (unit length), to the circle of
+/// radius `radius` about the origin, for a start inside the circle (0 on or outside it):
+/// t = -b + sqrt(b^2 - c), b = p.u, c = |p|^2 - radius^2. The reference the simulators' wall
+/// distances are tested against.
+inline double ray_circle_distance(double px, double py, double ux, double uy, double radius) {
+  const double c = px * px + py * py - radius * radius;
+  if (c >= 0.0) return 0.0;
+  const double b = px * ux + py * uy;
+  return -b + std::sqrt(b * b - c);
 }
 
 /// Runs `read` and checks it throws InputError whose message is one line, starts with

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "foresight/error.hpp"
-#include "foresight/tracking.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/track/floor_track.hpp"
 #include "io/csv_reader.hpp"
 #include "support/test_support.hpp"
 

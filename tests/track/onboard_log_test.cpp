@@ -1,5 +1,5 @@
 // The robot's on-board log: recorded files read, broken files refused with `file:line: what`.
-#include "foresight/onboard_log.hpp"
+#include "foresight/track/onboard_log.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <string>
 
-#include "foresight/error.hpp"
+#include "foresight/core/error.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {

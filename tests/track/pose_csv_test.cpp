@@ -1,5 +1,5 @@
 // The plain pose CSV: exact round trip, untracked frames skipped, broken files refused.
-#include "foresight/pose_csv.hpp"
+#include "foresight/track/pose_csv.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "foresight/error.hpp"
-#include "foresight/tracking.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/track/floor_track.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {

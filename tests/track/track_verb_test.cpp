@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "foresight/pose_csv.hpp"
+#include "foresight/track/pose_csv.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {

@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "foresight/rng.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/core/rng.hpp"
 
 namespace foresight {
 
@@ -22,6 +23,15 @@ RayOrigins ray_origins(const RobotModel& robot, Dynamics dynamics) {
   for (const IrMount& m : robot.ir)
     reach = std::max(reach, std::hypot(m.x_m, m.y_m, m.z_m - robot.wheel_axle_height_m));
   return {0.0, robot.wheel_axle_height_m + reach};
+}
+
+void require_ray_calibration(const Scene& scene) {
+  if (scene.fidelity.sensor == SensorModel::ray && !scene.calibration.has_ir_ray)
+    throw InputError::in_file(scene.calibration.source,
+                              "fidelity " + scene.fidelity.name +
+                                  " uses the ray IR model, but this calibration has no ir_ray "
+                                  "section (fit one with `foresight calibrate ir`, or use "
+                                  "--fidelity minimal)");
 }
 
 IrSensors::IrSensors(const Scene& scene, std::shared_ptr<const Scenery> scenery, bool skip_empty)

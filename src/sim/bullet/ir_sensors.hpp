@@ -14,10 +14,10 @@
 #include <memory>
 #include <vector>
 
-#include "foresight/controller.hpp"
-#include "foresight/scene.hpp"
+#include "core/rigid_transform.hpp"
+#include "foresight/control/controller.hpp"
+#include "foresight/model/scene.hpp"
 #include "sim/bullet/scenery.hpp"
-#include "sim/rigid_transform.hpp"
 
 namespace foresight {
 
@@ -30,6 +30,10 @@ inline constexpr int kMaxRaysPerSensor = 64;
 /// rigid-body motion anywhere from the floor up to the axle height plus the farthest the body
 /// reaches from the axle (any tilt).
 RayOrigins ray_origins(const RobotModel& robot, Dynamics dynamics);
+
+/// Throws InputError unless a fidelity with the ray sensor model can use the scene's
+/// calibration: it must hold an `ir_ray` section (the defaults of IrRayModel are no robot's).
+void require_ray_calibration(const Scene& scene);
 
 class IrSensors {
  public:

@@ -9,13 +9,12 @@
 #include <mutex>
 #include <sstream>
 
-#include "foresight/error.hpp"
-#include "foresight/rng.hpp"
-#include "sim/arena_geometry.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/core/rng.hpp"
+#include "rollout/arena_geometry.hpp"
+#include "rollout/planar_motion.hpp"
 #include "sim/bullet/ir_sensors.hpp"
 #include "sim/bullet/scenery_impl.hpp"
-#include "sim/kinematic_simulator.hpp"
-#include "sim/planar_motion.hpp"
 
 namespace foresight {
 namespace {

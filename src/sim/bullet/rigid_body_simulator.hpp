@@ -42,7 +42,7 @@
 // bodies the double build's cost is small.
 #include <memory>
 
-#include "foresight/simulator.hpp"
+#include "foresight/rollout/simulator.hpp"
 
 namespace foresight {
 

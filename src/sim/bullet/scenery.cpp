@@ -8,8 +8,8 @@
 #include <utility>
 #include <vector>
 
-#include "foresight/error.hpp"
-#include "sim/arena_geometry.hpp"
+#include "foresight/core/error.hpp"
+#include "rollout/arena_geometry.hpp"
 #include "sim/bullet/scenery_impl.hpp"
 
 namespace foresight {

@@ -22,9 +22,9 @@
 #include <memory>
 #include <string>
 
-#include "foresight/arena.hpp"
-#include "foresight/ir_ray_model.hpp"
-#include "sim/rigid_transform.hpp"
+#include "core/rigid_transform.hpp"
+#include "foresight/model/arena.hpp"
+#include "foresight/sensor/ir_ray_model.hpp"
 
 namespace foresight {
 

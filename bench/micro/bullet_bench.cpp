@@ -1,0 +1,81 @@
+// Benchmarks of the Bullet-backed fidelities (not timed tests): `raycast` at 1, 3 and 7 rays per
+// sensor and `dynamic`, each 100 rollouts x 10 s from the recorded start pose, on 1 and 2
+// threads; and one ray-cast reading of all sensors near the wall. Targets (issue 3, this
+// 2-core machine): raycast at most 0.2 s, dynamic at most 1.5 s with 2 threads.
+// Run: build/bench/foresight_bench --benchmark_filter='Raycast|Dynamic'
+#include <benchmark/benchmark.h>
+
+#include "foresight/core/rng.hpp"
+#include "foresight/model/scene.hpp"
+#include "foresight/predict/predictor.hpp"
+#include "foresight/sim/make_simulator.hpp"
+#include "sim/bullet/ir_sensors.hpp"
+
+namespace {
+
+using namespace foresight;
+
+/// The shipped scene for `preset`; when the shipped calibration has no ray model yet, the ray
+/// model's defaults stand in (with a reflectance for the grey panel), as in the tests.
+Scene bench_scene(const char* preset, int rays) {
+  Scene scene = load_scene(SceneFiles{"", "", "", preset});
+  if (!scene.calibration.has_ir_ray) {
+    scene.calibration.has_ir_ray = true;
+    scene.calibration.ir_ray.reflectance["grey_panel"] = 0.5;
+  }
+  if (rays > 0) scene.fidelity.rays_per_sensor = rays;
+  return scene;
+}
+
+void run_prediction(benchmark::State& state, const Scene& scene, int threads) {
+  const auto sim = make_simulator(scene);
+  PredictionRequest request;
+  request.start = {0.2, -0.2, M_PI / 4};
+  request.horizon_s = 10.0;
+  request.samples = 100;
+  request.threads = threads;
+  for (auto _ : state) benchmark::DoNotOptimize(predict(*sim, request));
+  // Shown with an SI prefix: "2u" is 2 microseconds per robot-step (one 10 ms control step of
+  // one rollout).
+  state.counters["time_per_robot_step"] =
+      benchmark::Counter(100.0 * 1000.0 * double(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+// Args: rays per sensor, threads.
+void BM_PredictRaycast(benchmark::State& state) {
+  static const Scene s1 = bench_scene("raycast", 1), s3 = bench_scene("raycast", 3),
+                     s7 = bench_scene("raycast", 7);
+  const int rays = static_cast<int>(state.range(0));
+  run_prediction(state, rays == 1 ? s1 : rays == 3 ? s3 : s7, static_cast<int>(state.range(1)));
+}
+BENCHMARK(BM_PredictRaycast)
+    ->ArgsProduct({{1, 3, 7}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Arg: threads.
+void BM_PredictDynamic(benchmark::State& state) {
+  static const Scene scene = bench_scene("dynamic", 0);
+  run_prediction(state, scene, static_cast<int>(state.range(0)));
+}
+BENCHMARK(BM_PredictDynamic)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// One refresh of all eight sensors, 7 rays each, 2 cm from the wall and facing it.
+void BM_RaycastSensorsNearWall(benchmark::State& state) {
+  static const Scene scene = bench_scene("raycast", 7);
+  const IrSensors sensors(
+      scene,
+      std::make_shared<Scenery>(scene.arena, &scene.calibration.ir_ray, scene.calibration.source,
+                                ray_origins(scene.robot, Dynamics::kinematic)));
+  Rng rng(1, 0);
+  ProximityReadings out{};
+  const RigidTransform X = RigidTransform::planar({0.345, 0.0, 0.2});
+  for (auto _ : state) {
+    sensors.read(X, rng, out);
+    benchmark::DoNotOptimize(out);
+  }
+}
+BENCHMARK(BM_RaycastSensorsNearWall);
+
+}  // namespace

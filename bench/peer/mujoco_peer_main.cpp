@@ -1,0 +1,154 @@
+// foresight_mujoco_peer: the MuJoCo peer's rows of the speed-versus-accuracy table. Measures, in
+// one run and with the same settings, foresight's `dynamic` preset and the MuJoCo peer
+// (mujoco_peer.hpp) at equal rays per sensor, and writes them as a bench JSON file that
+// `foresight bench --peer FILE` includes in its table.
+//   foresight_mujoco_peer --data DIR --out peer.json [--rays 7] [--samples 100] ...
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "foresight/core/error.hpp"
+#include "foresight/io/atomic_file.hpp"
+#include "foresight/model/scene.hpp"
+#include "foresight/sim/make_simulator.hpp"
+#include "foresight/track/floor_track.hpp"
+#include "peer/mujoco_peer.hpp"
+#include "suite/bench_report.hpp"
+
+namespace {
+
+using namespace foresight;
+
+struct PeerOptions {
+  std::string data_dir;
+  std::string out_json;
+  std::string calibration_yaml;
+  std::string body = "epuck";
+  std::string up = "y";
+  int rays = 7;
+  int wall_segments = bench::MujocoPeerSettings{}.wall_segments;
+  bool no_detection = false;
+  std::vector<int> speed_threads{1, 2};
+  BenchSettings settings;
+};
+
+void log_level(const LevelResult& r) {
+  if (!r.available) {
+    std::fprintf(stderr, "peer: %-28s not available: %s\n", r.name.c_str(),
+                 r.unavailable_reason.c_str());
+    return;
+  }
+  const SpeedResult* one = r.speed_on(1);
+  std::fprintf(stderr, "peer: %-28s %8.0f ns/robot-step  error %.1f mm  AUC %.3f  (%.1f s)\n",
+               r.name.c_str(), one ? one->ns_per_robot_step : 0.0, 1e3 * r.endpoint_error_m(),
+               r.auc(), r.measure_wall_s);
+}
+
+void run(PeerOptions& o) {
+  BenchSettings& st = o.settings;
+  st.speed_threads = o.speed_threads;
+  st.measure_detection = !o.no_detection;
+  validate(st);
+  require_writable(o.out_json);
+  SceneFiles files;
+  files.calibration_yaml = o.calibration_yaml;
+  files.fidelity = "dynamic";
+  Scene scene = load_scene(files);
+  scene.fidelity.rays_per_sensor = o.rays;
+  const std::string suffix = " rays_per_sensor=" + std::to_string(o.rays);
+  scene.fidelity.name = "dynamic" + suffix;
+  const BenchData data =
+      load_bench_data(o.data_dir, o.body, parse_up_axis(o.up), scene.calibration.tracking);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  BenchReport report;
+  report.data_directory = o.data_dir;
+  report.command_line = "foresight_mujoco_peer";
+  report.settings = st;
+  report.speed_start = data.repeats.empty() ? Pose2{} : repeats_start(data, st.max_gap_s);
+  report.machine_before = machine_info();
+  const std::string source =
+      "foresight_mujoco_peer (MuJoCo " + bench::MujocoPeer::mujoco_version() + ")";
+
+  // Ours: the dynamic preset at the peer's rays, timed in this same run.
+  const BenchLevel ours{"dynamic" + suffix + " (peer run)", "peer", scene.fidelity};
+  try {
+    const auto simulator = make_simulator(scene);
+    report.levels.push_back(measure_level(ours, *simulator, data, st));
+  } catch (const InputError& e) {
+    report.levels.push_back(unavailable_level(ours, e.what()));
+  }
+  report.levels.back().source = source;
+  log_level(report.levels.back());
+
+  // The peer: the same scene in MuJoCo.
+  Fidelity peer_fidelity = scene.fidelity;
+  peer_fidelity.name = "mujoco_peer" + suffix;
+  const BenchLevel peer_level{peer_fidelity.name, "peer", peer_fidelity};
+  try {
+    bench::MujocoPeerSettings ps;
+    ps.rays_per_sensor = o.rays;
+    ps.wall_segments = o.wall_segments;
+    const bench::MujocoPeer peer(scene, ps);
+    report.levels.push_back(measure_level(peer_level, peer, data, st));
+  } catch (const InputError& e) {
+    report.levels.push_back(unavailable_level(peer_level, e.what()));
+  }
+  report.levels.back().source = source;
+  log_level(report.levels.back());
+
+  report.machine_after = machine_info();
+  report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write_file_atomically(o.out_json, bench_json(report));
+  std::cout << bench_markdown(report);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app(
+      "The MuJoCo peer's rows of the speed-versus-accuracy table (foresight bench --peer)");
+  PeerOptions o;
+  app.add_option("--data", o.data_dir, "data directory laid out like shared/data/recorded")
+      ->required();
+  app.add_option("--out", o.out_json, "bench JSON to write")->required();
+  app.add_option("--calibration", o.calibration_yaml, "calibration YAML with an ir_ray section");
+  app.add_option("--rays", o.rays, "rays per sensor of both")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  app.add_option("--wall-segments", o.wall_segments, "boxes of the peer's wall")
+      ->capture_default_str();
+  app.add_option("--body", o.body, "rigid body of the robot in Motive exports")
+      ->capture_default_str();
+  app.add_option("--up", o.up, "Motive's up axis: y or z")->capture_default_str();
+  app.add_option("--seed", o.settings.seed, "random seed")->capture_default_str();
+  app.add_option("--speed-samples", o.settings.speed_samples, "rollouts of each speed measurement")
+      ->capture_default_str();
+  app.add_option("--speed-horizon", o.settings.speed_horizon_s,
+                 "horizon of each speed measurement (s)")
+      ->capture_default_str();
+  app.add_option("--threads-list", o.speed_threads, "thread counts")
+      ->delimiter(',')
+      ->capture_default_str();
+  app.add_option("--min-timing", o.settings.min_timing_s,
+                 "each speed measurement repeats this long (s)")
+      ->capture_default_str();
+  app.add_option("--samples", o.settings.accuracy_samples, "rollouts of the repeats' predictions")
+      ->capture_default_str();
+  app.add_option("--detection-samples", o.settings.detection_samples,
+                 "rollouts per detector window")
+      ->capture_default_str();
+  app.add_option("--preset-budget", o.settings.preset_budget_s,
+                 "CPU seconds each of the two rows may spend (0: no limit)")
+      ->capture_default_str();
+  app.add_flag("--no-detection", o.no_detection, "skip the detection columns");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    run(o);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "foresight_mujoco_peer: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

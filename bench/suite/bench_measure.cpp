@@ -1,0 +1,393 @@
+#include "suite/bench_measure.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <numeric>
+#include <thread>
+
+#include "foresight/core/error.hpp"
+#include "foresight/detect/roc.hpp"
+#include "foresight/predict/prediction_over_time.hpp"
+#include "foresight/predict/predictor.hpp"
+
+namespace foresight {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::int64_t control_steps_of(double t_s) { return std::llround(t_s / kControlPeriodS); }
+
+double cpu_s(clockid_t clock) {
+  timespec ts{};
+  clock_gettime(clock, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+double process_cpu_s() { return cpu_s(CLOCK_PROCESS_CPUTIME_ID); }
+
+/// CPU seconds per control step of one rollout of `steps` steps from `start` (the faster of two).
+double pilot_cpu_s_per_step(const Simulator& simulator, const Pose2& start, std::uint64_t seed) {
+  constexpr std::int64_t steps = 100;
+  double best = INFINITY;
+  for (std::uint64_t stream = 0; stream < 2; ++stream) {
+    const double t0 = cpu_s(CLOCK_THREAD_CPUTIME_ID);
+    simulator.rollout(start, steps, seed, stream, nullptr);
+    best = std::min(best, cpu_s(CLOCK_THREAD_CPUTIME_ID) - t0);
+  }
+  return best / double(steps);
+}
+
+/// Control steps the detector simulates per rollout of a window over all long runs and periods.
+std::int64_t detection_steps(const BenchData& data, const BenchSettings& settings) {
+  std::int64_t steps = 0;
+  for (double period : settings.detection_periods_s)
+    for (const BenchRun& run : data.long_runs) {
+      if (run.track.size() < 2) continue;
+      const double span = run.track.t_s.back() - run.track.t_s.front();
+      steps += std::int64_t(std::floor(span / period + 1e-9)) * control_steps_of(period);
+    }
+  return steps;
+}
+
+/// Whether `t_s` is a positive whole number of control steps.
+bool whole_steps(double t_s) {
+  return t_s > 0.0 && std::abs(double(control_steps_of(t_s)) * kControlPeriodS - t_s) < 1e-9 &&
+         control_steps_of(t_s) >= 1;
+}
+
+/// log N(d; 0, C) for a 2D offset d and covariance C (positive definite).
+double gaussian_log_density(double dx, double dy, const std::array<std::array<double, 2>, 2>& c) {
+  const double det = c[0][0] * c[1][1] - c[0][1] * c[1][0];
+  const double q = (c[1][1] * dx * dx - (c[0][1] + c[1][0]) * dx * dy + c[0][0] * dy * dy) / det;
+  return -std::log(2.0 * M_PI) - 0.5 * std::log(det) - 0.5 * q;
+}
+
+double mean_of(const std::vector<double>& v) {
+  if (v.empty()) return kNaN;
+  return std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
+}
+
+}  // namespace
+
+void validate(const BenchSettings& s) {
+  const auto fail = [](const std::string& what) { throw InputError(what); };
+  if (s.speed_samples < 1 || s.speed_samples > 1000000)
+    fail("--speed-samples must be in [1, 1000000]");
+  if (!whole_steps(s.speed_horizon_s) || s.speed_horizon_s > 3600.0)
+    fail("--speed-horizon must be a whole number of 10 ms steps in (0, 3600] s");
+  if (s.speed_threads.empty()) fail("--threads-list must name at least one thread count");
+  for (int t : s.speed_threads)
+    if (t < 1 || t > 1024) fail("--threads-list: thread counts must be in [1, 1024]");
+  if (!(s.min_timing_s >= 0.0 && s.min_timing_s <= 600.0))
+    fail("--min-timing must be in [0, 600] s");
+  if (s.accuracy_samples < 1 || s.accuracy_samples > 1000000)
+    fail("--samples must be in [1, 1000000]");
+  if (s.detection_samples < 1 || s.detection_samples > 1000000)
+    fail("--detection-samples must be in [1, 1000000]");
+  for (double t : s.endpoint_times_s)
+    if (!whole_steps(t) || t > 3600.0)
+      fail("--times: each time must be a whole number of 10 ms steps in (0, 3600] s");
+  for (double p : s.detection_periods_s)
+    if (!whole_steps(p) || p > 3600.0)
+      fail("--periods: each period must be a whole number of 10 ms steps in (0, 3600] s");
+  if (s.smooth_windows < 1 || s.smooth_windows > 1000) fail("--smooth must be in [1, 1000]");
+  if (!(s.max_gap_s >= 0.0)) fail("--max-gap must be >= 0");
+  if (!(s.position_noise_m > 0.0 && s.position_noise_m <= 1.0))
+    fail("--position-noise must be in (0, 1] m");
+  if (!(s.level_budget_s >= 0.0)) fail("--level-budget must be >= 0 s");
+  if (!(s.preset_budget_s >= 0.0)) fail("--preset-budget must be >= 0 s");
+  if (s.accuracy_threads < 0 || s.accuracy_threads > 1024) fail("--threads must be in [0, 1024]");
+}
+
+SpeedResult measure_speed(const Simulator& simulator, const Pose2& start, int samples,
+                          double horizon_s, int threads, double min_timing_s, std::uint64_t seed) {
+  PredictionRequest request;
+  request.start = start;
+  request.horizon_s = horizon_s;
+  request.samples = samples;
+  request.seed = seed;
+  request.threads = threads;
+  SpeedResult r;
+  r.threads = resolve_threads(threads, samples);
+  r.samples = samples;
+  r.wall_s = INFINITY;
+  double total_s = 0.0;
+  std::int64_t steps = 0;
+  while (r.repeats < 2 || (total_s < min_timing_s && r.repeats < 100000)) {
+    const double cpu0 = process_cpu_s();
+    const auto t0 = std::chrono::steady_clock::now();
+    const Prediction p = predict(simulator, request);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double cpu = process_cpu_s() - cpu0;
+    if (wall < r.wall_s) {
+      r.wall_s = wall;
+      r.cpu_s = cpu;
+    }
+    r.horizon_s = p.horizon_s;
+    steps = p.control_steps;
+    total_s += wall;
+    ++r.repeats;
+  }
+  const double robot_steps = double(samples) * double(steps);
+  r.rollouts_per_s = double(samples) / r.wall_s;
+  r.realtime_factor = double(samples) * r.horizon_s / r.wall_s;
+  r.ns_per_robot_step = 1e9 * r.wall_s / robot_steps;
+  r.cpu_ns_per_robot_step = 1e9 * r.cpu_s / robot_steps;
+  return r;
+}
+
+Pose2 repeats_start(const BenchData& data, double max_gap_s) {
+  double x = 0.0, y = 0.0, c = 0.0, s = 0.0;
+  int n = 0;
+  for (const BenchRun& run : data.repeats) {
+    const PoseAtTime p = pose_at(run.track, 0.0, max_gap_s);
+    if (!p.available) continue;
+    x += p.pose.x_m;
+    y += p.pose.y_m;
+    c += std::cos(p.pose.theta_rad);
+    s += std::sin(p.pose.theta_rad);
+    ++n;
+  }
+  if (n == 0)
+    throw InputError::in_file(data.directory, "no repeat is tracked at t = 0 s: no start pose");
+  return {x / n, y / n, std::atan2(s, c)};
+}
+
+std::vector<EndpointAccuracy> measure_endpoints(const Simulator& simulator, const BenchData& data,
+                                                const BenchSettings& settings) {
+  std::vector<EndpointAccuracy> out;
+  if (data.repeats.empty() || settings.endpoint_times_s.empty()) return out;
+  std::int64_t step = 0, last = 0;
+  for (double t : settings.endpoint_times_s) {
+    step = std::gcd(step, control_steps_of(t));
+    last = std::max(last, control_steps_of(t));
+  }
+  PredictionRequest request;
+  request.start = repeats_start(data, settings.max_gap_s);
+  request.horizon_s = double(last) * kControlPeriodS;
+  request.samples = settings.accuracy_samples;
+  request.seed = settings.seed;
+  request.threads = settings.accuracy_threads;
+  const PredictionOverTime p =
+      predict_over_time(simulator, request, double(step) * kControlPeriodS);
+  const double var = settings.position_noise_m * settings.position_noise_m;
+  for (double t : settings.endpoint_times_s) {
+    EndpointAccuracy a;
+    a.time_s = t;
+    const std::size_t k = std::size_t(control_steps_of(t) / step);
+    a.predicted_mean_m = p.mean_m[k];
+    a.predicted_cov_m2 = p.cov_m2[k];
+    auto cov = a.predicted_cov_m2;
+    cov[0][0] += var;
+    cov[1][1] += var;
+    std::vector<double> log_densities;
+    for (const BenchRun& run : data.repeats) {
+      const PoseAtTime at0 = pose_at(run.track, 0.0, settings.max_gap_s);
+      const PoseAtTime at = pose_at(run.track, t, settings.max_gap_s);
+      if (!at0.available || !at.available) continue;
+      a.observed_mean_m[0] += at.pose.x_m;
+      a.observed_mean_m[1] += at.pose.y_m;
+      log_densities.push_back(gaussian_log_density(at.pose.x_m - a.predicted_mean_m[0],
+                                                   at.pose.y_m - a.predicted_mean_m[1], cov));
+      ++a.observed_runs;
+    }
+    if (a.observed_runs == 0) continue;
+    a.observed_mean_m[0] /= a.observed_runs;
+    a.observed_mean_m[1] /= a.observed_runs;
+    a.error_m = std::hypot(a.predicted_mean_m[0] - a.observed_mean_m[0],
+                           a.predicted_mean_m[1] - a.observed_mean_m[1]);
+    a.log_likelihood = mean_of(log_densities);
+    out.push_back(a);
+  }
+  return out;
+}
+
+std::vector<DetectionAccuracy> measure_detection(const Simulator& simulator, const BenchData& data,
+                                                 const BenchSettings& settings) {
+  std::vector<DetectionAccuracy> out;
+  for (double period : settings.detection_periods_s) {
+    DetectionAccuracy a;
+    a.period_s = period;
+    DetectorSettings ds;
+    ds.period_s = period;
+    ds.samples = settings.detection_samples;
+    ds.smooth_windows = settings.smooth_windows;
+    ds.score = settings.detection_score;
+    ds.threshold = default_threshold(settings.detection_score);
+    ds.max_gap_s = settings.max_gap_s;
+    ds.position_noise_m = settings.position_noise_m;
+    ds.seed = settings.seed;
+    ds.threads = settings.accuracy_threads;
+    std::vector<LabelledRun> runs;
+    for (const BenchRun& run : data.long_runs) {
+      // A run shorter than one period has no window: it says nothing about this period.
+      if (run.track.size() < 2 || run.track.t_s.back() - run.track.t_s.front() < period) continue;
+      runs.push_back({detect(simulator, run.track, ds), run.onset_s});
+    }
+    std::vector<double> scores;
+    std::vector<bool> faulty;
+    labelled_scores(runs, settings.detection_score, scores, faulty);
+    a.positives = int(std::count(faulty.begin(), faulty.end(), true));
+    a.negatives = int(faulty.size()) - a.positives;
+    if (a.positives == 0 || a.negatives == 0) {
+      a.reason = "no " + std::string(a.positives == 0 ? "faulty" : "healthy") +
+                 " window in the long runs for a " + std::to_string(period) + " s period";
+    } else {
+      const RocCurve roc = roc_curve(scores, faulty);
+      a.available = true;
+      a.auc = roc.auc;
+      a.tpr_at_zero_fpr = roc.tpr_at_zero_fpr;
+    }
+    out.push_back(a);
+  }
+  return out;
+}
+
+const SpeedResult* LevelResult::speed_on(int threads) const {
+  for (const SpeedResult& s : speed)
+    if (s.threads == threads) return &s;
+  return nullptr;
+}
+
+double LevelResult::endpoint_error_m() const {
+  std::vector<double> v;
+  for (const EndpointAccuracy& e : endpoints) v.push_back(e.error_m);
+  return mean_of(v);
+}
+
+double LevelResult::log_likelihood() const {
+  std::vector<double> v;
+  for (const EndpointAccuracy& e : endpoints) v.push_back(e.log_likelihood);
+  return mean_of(v);
+}
+
+double LevelResult::auc() const {
+  std::vector<double> v;
+  for (const DetectionAccuracy& d : detection)
+    if (d.available) v.push_back(d.auc);
+  return mean_of(v);
+}
+
+double LevelResult::speedup(int threads) const {
+  const SpeedResult* one = speed_on(1);
+  const SpeedResult* many = speed_on(threads);
+  if (one == nullptr || many == nullptr) return kNaN;
+  return one->wall_s / many->wall_s;
+}
+
+LevelResult unavailable_level(const BenchLevel& level, const std::string& reason) {
+  LevelResult r;
+  r.name = level.name;
+  r.axis = level.axis;
+  r.fidelity = level.fidelity;
+  r.available = false;
+  r.unavailable_reason = reason;
+  return r;
+}
+
+LevelWork plan_level_work(const BenchSettings& settings, double budget_s, double cpu_s_per_step,
+                          std::int64_t long_run_steps) {
+  LevelWork w;
+  w.pilot_cpu_ns_per_robot_step = 1e9 * cpu_s_per_step;
+  w.speed_samples = settings.speed_samples;
+  w.accuracy_samples = settings.accuracy_samples;
+  w.detection_samples =
+      settings.measure_detection && long_run_steps > 0 ? settings.detection_samples : 0;
+  const double budget = budget_s;
+  if (!(budget > 0.0) || !(cpu_s_per_step > 0.0)) return w;
+  int max_threads = 1;
+  for (int t : settings.speed_threads) max_threads = std::max(max_threads, t);
+  // Each speed measurement runs at least twice; a rollout costs steps * cpu_s_per_step.
+  const double speed_rollout_s = 2.0 * double(settings.speed_threads.size()) *
+                                 double(control_steps_of(settings.speed_horizon_s)) *
+                                 cpu_s_per_step;
+  const double fit_speed = std::floor(0.25 * budget / speed_rollout_s);
+  w.speed_samples = int(std::clamp(fit_speed, double(std::min(max_threads, settings.speed_samples)),
+                                   double(settings.speed_samples)));
+  double last_time = 0.0;
+  for (double t : settings.endpoint_times_s) last_time = std::max(last_time, t);
+  const double fit_accuracy =
+      std::floor(0.25 * budget / (double(control_steps_of(last_time)) * cpu_s_per_step));
+  w.accuracy_samples = int(std::clamp(fit_accuracy, double(std::min(10, settings.accuracy_samples)),
+                                      double(settings.accuracy_samples)));
+  if (w.detection_samples > 0) {
+    const double fit_detection =
+        std::floor(0.5 * budget / (double(long_run_steps) * cpu_s_per_step));
+    if (fit_detection < 2.0 && settings.detection_samples >= 2) {
+      char note[200];
+      std::snprintf(
+          note, sizeof note,
+          "skipped: 2 rollouts a window would take about %.0f s of CPU, over this level's "
+          "budget of %.0f s (raise --level-budget or --preset-budget; 0: no limit)",
+          2.0 * double(long_run_steps) * cpu_s_per_step, budget);
+      w.detection_samples = 0;
+      w.detection_note = note;
+    } else {
+      w.detection_samples =
+          int(std::min(double(settings.detection_samples), std::max(1.0, fit_detection)));
+    }
+  }
+  return w;
+}
+
+LevelResult measure_level(const BenchLevel& level, const Simulator& simulator,
+                          const BenchData& data, const BenchSettings& settings) {
+  const auto t0 = std::chrono::steady_clock::now();
+  LevelResult r;
+  r.name = level.name;
+  r.axis = level.axis;
+  r.fidelity = level.fidelity;
+  const Pose2 start =
+      data.repeats.empty() ? Pose2{0.0, 0.0, 0.0} : repeats_start(data, settings.max_gap_s);
+  simulator.check_start(start);
+  const bool headline = level.axis == "preset" || level.axis == "peer";
+  r.work = plan_level_work(settings, headline ? settings.preset_budget_s : settings.level_budget_s,
+                           pilot_cpu_s_per_step(simulator, start, settings.seed),
+                           detection_steps(data, settings));
+  BenchSettings planned = settings;
+  planned.accuracy_samples = r.work.accuracy_samples;
+  planned.detection_samples = std::max(1, r.work.detection_samples);
+  for (int threads : settings.speed_threads)
+    r.speed.push_back(measure_speed(simulator, start, r.work.speed_samples,
+                                    settings.speed_horizon_s, threads, settings.min_timing_s,
+                                    settings.seed));
+  r.endpoints = measure_endpoints(simulator, data, planned);
+  if (r.work.detection_samples > 0) {
+    r.detection = measure_detection(simulator, data, planned);
+  } else if (settings.measure_detection) {
+    for (double period : settings.detection_periods_s) {
+      DetectionAccuracy d;
+      d.period_s = period;
+      d.reason = data.long_runs.empty() ? "no long runs in the data" : r.work.detection_note;
+      r.detection.push_back(d);
+    }
+  }
+  r.measure_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+std::vector<ScalingPoint> measure_scaling(const Simulator& simulator, const Pose2& start,
+                                          const BenchSettings& settings) {
+  std::vector<ScalingPoint> points;
+  const auto add = [&](const char* parameter, double value, int samples, double horizon_s,
+                       int threads) {
+    points.push_back({parameter, value,
+                      measure_speed(simulator, start, samples, horizon_s, threads,
+                                    settings.min_timing_s, settings.seed)});
+  };
+  for (int samples : {1, 10, 100, 1000})
+    add("samples", samples, samples, settings.speed_horizon_s, 1);
+  for (double horizon : {1.0, 5.0, 10.0, 20.0})
+    add("horizon_s", horizon, settings.speed_samples, horizon, 1);
+  for (int threads : settings.speed_threads)
+    add("threads", threads, settings.speed_samples, settings.speed_horizon_s, threads);
+  return points;
+}
+
+}  // namespace foresight

@@ -1,0 +1,50 @@
+#pragma once
+/// \file A whole run of the speed-versus-accuracy suite and its tables: CSV, JSON and markdown.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "suite/bench_measure.hpp"
+
+namespace foresight {
+
+/// The machine a run was measured on.
+struct MachineInfo {
+  std::string cpu_model;  ///< /proc/cpuinfo `model name`; "" when unknown
+  int hardware_threads = 0;
+  std::array<double, 3> load_average{};  ///< /proc/loadavg (1, 5, 15 min); 0 when unknown
+};
+
+/// The machine this process runs on, as far as Linux tells.
+MachineInfo machine_info();
+
+/// A whole bench run.
+struct BenchReport {
+  std::string data_directory;
+  std::string command_line;
+  BenchSettings settings;
+  Pose2 speed_start;
+  MachineInfo machine_before;
+  MachineInfo machine_after;
+  std::vector<LevelResult> levels;
+  std::string scaling_level;  ///< the level the scaling was measured on ("" when not)
+  std::vector<ScalingPoint> scaling;
+  double wall_time_s = 0.0;
+};
+
+/// One row per level: name, axis, source, availability, the speed columns on 1 and 2 threads,
+/// endpoint error and log-likelihood at each time, AUC and TPR at zero FPR for each period.
+std::string bench_csv(const BenchReport& report);
+/// The scaling points as CSV.
+std::string scaling_csv(const BenchReport& report);
+/// The report as JSON (../shared/spec/cli.md: `levels` [{fidelity, rollouts_per_s,
+/// realtime_factor, endpoint_error_m, auc, ...}], and every measurement in full).
+std::string bench_json(const BenchReport& report);
+/// The tables of a report as markdown: the levels, then the scaling.
+std::string bench_markdown(const BenchReport& report);
+
+/// The levels of a JSON file written by bench_json (e.g. by the MuJoCo peer's program), for a
+/// report to include. Throws InputError naming the file for a missing or malformed one.
+std::vector<LevelResult> read_bench_levels(const std::string& json_path);
+
+}  // namespace foresight

@@ -1,0 +1,35 @@
+#pragma once
+/// \file The geometry of an IR sweep (see ir_sweep.hpp): a sensor facing a flat sheet.
+///
+/// In the sensor's frame (origin at the sensor, +x along its NOMINAL axis, CCW angles seen from
+/// above) the sheet passes through the point (d, 0) and its normal is turned by the sheet angle
+/// a from the axis: it is the set of points q with (q - (d, 0)) . (cos a, sin a) = 0. A ray that
+/// leaves the sensor at angle theta from the nominal axis (a RayFan angle, mounting error
+/// included) meets it after
+///     t(theta) = d cos(a) / cos(theta - a)
+/// with incidence angle alpha = theta - a, so cos(alpha) = cos(theta - a). The ray misses when
+/// cos(theta - a) <= 0 (parallel to the sheet or pointing away from it) or t > max_range.
+#include <vector>
+
+#include "foresight/sensor/ir_ray_model.hpp"
+
+namespace foresight {
+
+/// The hits of every ray of `fan` on a flat sheet at `distance_m` (>= 0, along the nominal axis)
+/// whose normal is turned `sheet_angle_rad` (|a| < pi/2) from the nominal axis, made of a
+/// material of `reflectance` (relative to the white arena wall); rays beyond `max_range_m` see
+/// nothing. One RayHit per fan ray, in fan order.
+std::vector<RayHit> flat_sheet_hits(const RayFan& fan, double distance_m, double sheet_angle_rad,
+                                    double reflectance, double max_range_m);
+
+/// The same for sensor parameters `p` whose fan is `fan` (as built by make_ray_fan(p, rays));
+/// only the fan's angles enter the geometry.
+std::vector<RayHit> flat_sheet_hits(const IrRayParameters& p, const RayFan& fan, double distance_m,
+                                    double sheet_angle_rad, double reflectance, double max_range_m);
+
+/// Mean reading R (counts, not clamped) of sensor parameters `p` with fan `fan` facing the sheet
+/// described above: mean_ray_reading over flat_sheet_hits.
+double flat_sheet_mean_reading(const IrRayParameters& p, const RayFan& fan, double distance_m,
+                               double sheet_angle_rad, double reflectance, double max_range_m);
+
+}  // namespace foresight

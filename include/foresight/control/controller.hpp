@@ -1,0 +1,55 @@
+#pragma once
+/// \file The robot's controller: eight proximity readings in, two wheel commands out.
+#include <algorithm>
+#include <array>
+
+#include "foresight/core/robot_io.hpp"
+
+namespace foresight {
+
+/// A controller maps one step's readings to that step's commands. Implementations are immutable
+/// and shared by all rollouts (step is const and thread-safe); the hot path: no allocation.
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  /// The commands for readings `p`.
+  virtual WheelCommand step(const ProximityReadings& p) const = 0;
+};
+
+/// Rounds half away from zero (2.5 -> 3, -2.5 -> -3), as the robot's firmware does; for
+/// |value| < 2^31 (wheel commands are within +-2000). Inline: it is on every control step.
+inline int round_half_away_from_zero(double value) {
+  // value - trunc(value) is exact, so the comparisons with 1/2 are too.
+  const long long whole = static_cast<long long>(value);
+  const double fraction = value - static_cast<double>(whole);
+  return static_cast<int>(whole) + (fraction >= 0.5 ? 1 : 0) - (fraction <= -0.5 ? 1 : 0);
+}
+
+/// The obstacle-avoidance Braitenberg controller of ../shared/spec/controller.md (normative):
+///   left  = base + sum_{i: p[i] > threshold} WL[i] p[i],  right likewise with WR[i] = WL[7-i],
+///   each clamped to [-1000, 1000] and rounded half away from zero;
+/// threshold 300 counts, base 200 steps/s, WL = [-2.2, -1.4, -0.3, 0, 0, 0.1, 0.7, 1.1].
+class ObstacleAvoidanceController final : public Controller {
+ public:
+  /// Inline, so that a simulator that knows the controller can call it without the interface.
+  WheelCommand step(const ProximityReadings& p) const override {
+    double left = kBaseSteps;
+    double right = kBaseSteps;
+    for (int i = 0; i < kIrSensorCount; ++i) {
+      if (p[i] > kThreshold) {
+        left += kLeftWeights[i] * p[i];
+        right += kLeftWeights[kIrSensorCount - 1 - i] * p[i];
+      }
+    }
+    const double lim = kMaxWheelCommandStepsS;
+    return {round_half_away_from_zero(std::clamp(left, -lim, lim)),
+            round_half_away_from_zero(std::clamp(right, -lim, lim))};
+  }
+
+  static constexpr int kThreshold = 300;
+  static constexpr double kBaseSteps = 200.0;
+  static constexpr std::array<double, kIrSensorCount> kLeftWeights{-2.2, -1.4, -0.3, 0.0,
+                                                                   0.0,  0.1,  0.7,  1.1};
+};
+
+}  // namespace foresight

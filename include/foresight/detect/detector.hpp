@@ -1,0 +1,156 @@
+#pragma once
+/// \file The run-time fault detector: every period P, re-initialise the model from the tracked
+/// pose at t0, predict N rollouts for P seconds, and compare the observed pose at t0 + P with
+/// the predicted distribution.
+///
+/// Scores of window i (observed position o, predicted mean mu, predicted covariance S):
+///   distance_m    d_i = |o - mu|                                  (the paper's classifier)
+///   smoothed_m    s_i = mean of d_j over the scored windows j in [i - K + 1, i]
+///                       (the paper's moving average over K windows; skipped windows are left
+///                       out of the average, so the first windows average fewer than K)
+///   mahalanobis   m_i = sqrt((o - mu)^T (S + sigma^2 I)^-1 (o - mu))
+///                       (the decision ellipse; sigma, the position noise of the tracking, keeps
+///                       the matrix invertible when the rollouts barely spread)
+/// The window raises the fault flag when the chosen score is >= the threshold.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "foresight/core/pose.hpp"
+#include "foresight/rollout/simulator.hpp"
+#include "foresight/track/track_stream.hpp"
+#include "foresight/track/tracked_pose.hpp"
+
+namespace foresight {
+
+/// The score a threshold applies to.
+enum class DetectionScore {
+  distance,     ///< d_i, metres
+  smoothed,     ///< s_i, metres
+  mahalanobis,  ///< m_i, dimensionless
+};
+
+/// "distance", "smoothed", "mahalanobis".
+std::string to_string(DetectionScore score);
+/// Parses the names of to_string; throws InputError naming `flag` otherwise.
+DetectionScore parse_detection_score(const std::string& text, const std::string& flag);
+/// Whether a score is a length in metres (distance, smoothed) rather than dimensionless.
+bool score_in_metres(DetectionScore score);
+
+/// The default thresholds, by the rule of suggested_threshold() (roc.hpp: 1.2 times the largest
+/// healthy score, rounded up to 5 mm or 5) applied to the 36 healthy windows of the recorded
+/// long runs (../shared/data/recorded/long: healthy_a, healthy_b, and fault_at_60s_a/b before
+/// 60 s) with the minimal model and the calibration of calibration/epuck.yaml that has the
+/// fitted motion model (wheel noise 16.2 steps/s, lag, wheel geometry, pivot), P = 10 s, K = 3,
+/// N = 100, seed 1. Largest healthy scores measured: distance 58.2 mm, smoothed 30.7 mm,
+/// Mahalanobis 30.8. `foresight roc --runs MANIFEST --period 10` prints them again
+/// (healthy_max, suggested_threshold) for another calibration, fidelity or period; the
+/// defaults belong to P = 10 s.
+inline constexpr double kDefaultDistanceThreshold_m = 0.070;
+inline constexpr double kDefaultSmoothedThreshold_m = 0.040;
+inline constexpr double kDefaultMahalanobisThreshold = 40.0;
+/// The default threshold for `score`.
+double default_threshold(DetectionScore score);
+
+/// Everything the detector is told. Plain values with defaults; validate() checks them.
+struct DetectorSettings {
+  double period_s = 10.0;  ///< P: window length and re-initialisation period
+  int samples = 100;       ///< N: rollouts per window
+  int smooth_windows = 3;  ///< K: windows in the moving average (1: no smoothing)
+  DetectionScore score = DetectionScore::smoothed;
+  double threshold = kDefaultSmoothedThreshold_m;  ///< on `score`, in its unit
+  double max_gap_s = 0.2;  ///< longest tracking gap bridged by interpolation
+  /// sigma of the Mahalanobis score, > 0: four times the tracking jitter measured on the recorded
+  /// runs (0.25 mm, from second differences of the tracked positions), for what the tracking
+  /// adds to the observed position beyond the predicted spread.
+  double position_noise_m = 1e-3;
+  /// Start of the first window; unset: the first tracked frame of the run.
+  std::optional<double> start_s;
+  std::uint64_t seed = 1;
+  int threads = 0;  ///< 0: all cores; results do not depend on it
+  /// Keep each window's N predicted endpoints (DetectionWindow::endpoints); off, a long run's
+  /// result stays small whatever N.
+  bool keep_endpoints = true;
+};
+
+/// Throws InputError (naming the flag) unless period_s is in (0, 3600] and a whole number of at
+/// least one 10 ms control step, samples in [1, 1000000], smooth_windows in [1, 1000], the
+/// threshold finite and >= 0, max_gap_s >= 0, position_noise_m in (0, 1], start_s finite, and
+/// threads in [0, 1024].
+void validate(const DetectorSettings& settings);
+
+/// One window [t0, t1 = t0 + P] of a run.
+struct DetectionWindow {
+  int index = 0;  ///< i: t0 = start + i P
+  double t0_s = 0.0;
+  double t1_s = 0.0;
+  bool skipped = false;     ///< no tracked pose at t0 or t1, or a start the model refuses
+  std::string skip_reason;  ///< when skipped: why
+  std::uint64_t seed = 0;   ///< the seed of this window's prediction (window_seed)
+  Pose2 start;              ///< tracked robot pose at t0 (the re-initialisation)
+  Pose2 observed;           ///< tracked robot pose at t1
+  std::array<double, 2> predicted_mean_m{};
+  std::array<std::array<double, 2>, 2> predicted_cov_m2{};
+  std::vector<Pose2> endpoints;  ///< the N predicted poses at t1
+  double distance_m = 0.0;
+  double smoothed_m = 0.0;
+  double mahalanobis = 0.0;
+  double score = 0.0;  ///< the chosen score
+  bool fault = false;  ///< score >= threshold
+};
+
+/// A detection run over one tracked run.
+struct DetectionRun {
+  std::string source;  ///< the tracking file
+  DetectorSettings settings;
+  double horizon_s = 0.0;                ///< the horizon actually predicted (whole control steps)
+  std::vector<DetectionWindow> windows;  ///< every window, skipped ones included, by index
+  /// t1 of the first window that raised the fault flag; unset when none did.
+  std::optional<double> first_alarm_s;
+};
+
+/// The seed of window `index`'s prediction: the first output of random stream `index` of
+/// `seed`, so every window has its own streams and no result depends on the thread count.
+std::uint64_t window_seed(std::uint64_t seed, int index);
+
+/// sqrt(d^T (cov + sigma^2 I)^-1 d) for the offset d = observed - mean (metres).
+double mahalanobis_distance(const std::array<double, 2>& observed_m,
+                            const std::array<double, 2>& mean_m,
+                            const std::array<std::array<double, 2>, 2>& cov_m2,
+                            double position_noise_m);
+
+/// What a caller may watch while the detector reads a run (both optional).
+struct DetectionObserver {
+  /// Every tracked frame, as it is read.
+  std::function<void(double t_s, const Pose2& pose)> on_frame;
+  /// Every window, once predicted and scored (before smoothing), with the fraction of the input
+  /// read so far.
+  std::function<void(const DetectionWindow& window, double fraction_read)> on_window;
+};
+
+/// Runs the detector over a run read frame by frame: windows i = 0, 1, ... with
+/// t0 = start + i P while t1 <= the last tracked frame. A window is skipped (with the reason)
+/// when the pose at t0 or t1 is unavailable (pose_at with settings.max_gap_s) or when the
+/// simulator refuses the start. Only the frames of the current window are held, so memory does
+/// not grow with the length of the run (beyond one small record per window, and the endpoints
+/// when settings.keep_endpoints). Throws InputError for bad settings, a run shorter than one
+/// period, or a bad frame anywhere in the stream.
+DetectionRun detect(const Simulator& simulator, TrackStream& stream,
+                    const DetectorSettings& settings, const DetectionObserver& observer = {});
+
+/// The same over a track in memory.
+DetectionRun detect(const Simulator& simulator, const RobotTrack& track,
+                    const DetectorSettings& settings);
+
+/// The value of `score` for a scored window.
+double window_score(const DetectionWindow& window, DetectionScore score);
+
+/// Recomputes the smoothed score of every window for `smooth_windows` windows, then the chosen
+/// score, the fault flags and the first alarm for (`score`, `threshold`); settings records them.
+/// Lets ROC analyses try many thresholds without predicting again.
+void rescore(DetectionRun& run, int smooth_windows, DetectionScore score, double threshold);
+
+}  // namespace foresight

@@ -1,0 +1,79 @@
+#pragma once
+/// \file The repeated-runs analysis (the paper's Figs. 3-4): the distribution predicted from one
+/// nominal start pose against the observed poses of repeated healthy and faulty runs from
+/// (about) that pose, and the rates at which a threshold flags them over time.
+///
+/// At each time t of the grid, run r is flagged when its score at t is >= the threshold:
+///   distance     |o_r(t) - mu(t)|                                     (metres)
+///   mahalanobis  sqrt((o_r - mu)^T (S(t) + sigma^2 I)^-1 (o_r - mu))  (dimensionless)
+/// with mu(t), S(t) the predicted mean and covariance at t. TPR(t) is the fraction of faulty
+/// runs flagged, FPR(t) the fraction of healthy runs flagged, among the runs tracked at t.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "foresight/detect/detector.hpp"
+#include "foresight/predict/prediction_over_time.hpp"
+#include "foresight/rollout/simulator.hpp"
+#include "foresight/track/tracked_pose.hpp"
+
+namespace foresight {
+
+/// The default thresholds of the repeated-runs analysis, by the rule of suggested_threshold()
+/// (roc.hpp) applied to the 15 recorded healthy repeats (../shared/data/recorded/repeats) over
+/// 0-20 s every 0.5 s, from (0.2 m, -0.2 m, 45 deg), minimal model, the calibration with the
+/// fitted motion model, N = 100, seed 1: largest healthy distance 15.5 mm, largest
+/// Mahalanobis 10.7. `foresight repeats` prints them again (healthy_max, suggested_threshold).
+inline constexpr double kDefaultRepeatsDistanceThreshold_m = 0.020;
+inline constexpr double kDefaultRepeatsMahalanobisThreshold = 15.0;
+/// The default threshold of the analysis for `score` (distance or mahalanobis).
+double default_repeats_threshold(DetectionScore score);
+
+/// What the analysis is told. Plain values with defaults; validate() checks them.
+struct RepeatsSettings {
+  Pose2 nominal_start;  ///< where every run was meant to start
+  double horizon_s = 20.0;
+  double step_s = 0.5;  ///< time grid; a whole number of 10 ms steps dividing the horizon
+  int samples = 100;
+  DetectionScore score = DetectionScore::distance;  ///< distance or mahalanobis
+  double threshold = kDefaultRepeatsDistanceThreshold_m;
+  double max_gap_s = DetectorSettings{}.max_gap_s;
+  double position_noise_m = DetectorSettings{}.position_noise_m;
+  std::uint64_t seed = 1;
+  int threads = 0;
+};
+
+/// Throws InputError (naming the flag) unless the horizon is in (0, 3600] s, samples in
+/// [1, 1000000], the score distance or mahalanobis, the threshold finite and >= 0, max_gap_s
+/// >= 0, position_noise_m in (0, 1] and threads in [0, 1024]. The step is checked by
+/// predict_over_time.
+void validate(const RepeatsSettings& settings);
+
+/// One observed run on the time grid.
+struct RepeatsRun {
+  std::string source;
+  bool faulty = false;
+  std::optional<Pose2> start;                  ///< tracked pose at t = 0, if any
+  std::vector<std::optional<Pose2>> observed;  ///< pose at times_s[k]; unset: not tracked then
+  std::vector<double> distance_m;              ///< |o - mu| at times_s[k]; NaN when unobserved
+  std::vector<double> mahalanobis;             ///< NaN when unobserved
+};
+
+/// The analysis.
+struct RepeatsResult {
+  RepeatsSettings settings;
+  PredictionOverTime prediction;  ///< from the nominal start, on the time grid
+  std::vector<RepeatsRun> runs;   ///< healthy runs first, then faulty, in the given order
+  /// Per time: rates among the runs observed then; unset when no run of that kind was.
+  std::vector<std::optional<double>> tpr, fpr;
+  std::vector<int> healthy_observed, faulty_observed;
+};
+
+/// Runs the analysis. Times are on each run's own clock (t = 0 its start). Throws InputError
+/// for bad settings, no healthy or no faulty run, or a nominal start the simulator refuses.
+RepeatsResult analyse_repeats(const Simulator& simulator, const std::vector<RobotTrack>& healthy,
+                              const std::vector<RobotTrack>& faulty,
+                              const RepeatsSettings& settings);
+
+}  // namespace foresight

@@ -1,0 +1,56 @@
+#pragma once
+/// \file Calibration: every number fitted to the real robot, as data (calibration/*.yaml).
+#include <string>
+
+#include "foresight/sensor/ir_lookup.hpp"
+#include "foresight/sensor/ir_ray_model.hpp"
+
+namespace foresight {
+
+/// The motors: stepper motors driven at a commanded number of steps per second.
+struct MotorCalibration {
+  double steps_per_revolution = 1000.0;  ///< motor steps per wheel turn
+  double max_speed_steps_s = 1000.0;     ///< commands are clamped to +-this
+  /// Half-width of the uniform noise added to each wheel's speed at each control step
+  /// (steps/s): the minimal model's motion noise.
+  double wheel_speed_noise_steps_s = 0.0;
+  /// First-order lag of each wheel's speed behind its command (s); 0: instantaneous.
+  double lag_time_constant_s = 0.0;
+};
+
+/// Effective wheel geometry fitted to tracked motion; when present it replaces the URDF's
+/// nominal radii and separation in every simulator.
+struct WheelGeometryCalibration {
+  bool present = false;
+  double left_wheel_radius_m = 0.0;
+  double right_wheel_radius_m = 0.0;
+  double wheel_separation_m = 0.0;
+};
+
+/// Where the motion-capture system's tracked pivot sits in the robot frame B (metres): the
+/// tracked position is X_WB * (pivot_x_m, pivot_y_m).
+struct TrackingCalibration {
+  double pivot_x_m = 0.0;
+  double pivot_y_m = 0.0;
+};
+
+/// Everything fitted. Loaded once into the immutable scene.
+struct Calibration {
+  std::string source;       ///< file it was loaded from
+  std::string produced_by;  ///< the command line that produced it
+  MotorCalibration motor;
+  WheelGeometryCalibration wheels;
+  TrackingCalibration tracking;
+  IrLookupModel ir_lookup;
+  bool has_ir_ray = false;  ///< whether the file holds an `ir_ray` section
+  IrRayModel ir_ray;        ///< the ray model (raycast, dynamic); defaults when !has_ir_ray
+};
+
+/// Reads a calibration YAML file. Throws InputError `file:line: what` for a missing file,
+/// malformed YAML, an unknown key, a wrong type or an out-of-range value.
+Calibration load_calibration(const std::string& path);
+
+/// The calibration as YAML text that load_calibration reads back to an equal value.
+std::string format_calibration_yaml(const Calibration& calibration);
+
+}  // namespace foresight

@@ -1,0 +1,49 @@
+#pragma once
+/// \file Prediction: N noisy rollouts from one pose over a horizon, and their distribution.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "foresight/core/pose.hpp"
+#include "foresight/rollout/simulator.hpp"
+
+namespace foresight {
+
+/// What to predict.
+struct PredictionRequest {
+  Pose2 start;
+  double horizon_s = 5.0;  ///< rounded to whole 10 ms control steps
+  int samples = 100;       ///< number of rollouts, 1..1000000
+  std::uint64_t seed = 1;
+  int threads = 0;  ///< 0: all hardware threads; results do not depend on it
+};
+
+/// The predicted distribution of the pose at start + horizon.
+struct Prediction {
+  double horizon_s = 0.0;  ///< the horizon actually simulated (whole control steps)
+  std::int64_t control_steps = 0;
+  std::vector<Pose2> endpoints;                   ///< endpoint of rollout i at index i
+  std::array<double, 2> mean_m{};                 ///< mean endpoint position (x, y)
+  std::array<std::array<double, 2>, 2> cov_m2{};  ///< sample covariance (n - 1); 0 for one sample
+  double mean_theta_rad = 0.0;                    ///< circular mean of the endpoint headings
+  int threads_used = 1;
+};
+
+/// Throws InputError unless the request is usable: finite start, horizon in (0, 3600] s,
+/// samples in [1, 1000000], threads in [0, 1024].
+void validate(const PredictionRequest& request);
+
+/// Runs request.samples rollouts of `simulator`; rollout i uses random stream i of the seed and
+/// the work is split over threads so that the result is bit-identical for any thread count.
+/// Throws InputError for a bad request or a start pose the simulator refuses.
+Prediction predict(const Simulator& simulator, const PredictionRequest& request);
+
+/// Mean and sample covariance of the positions of `poses` (n - 1 denominator), summed in index
+/// order; the covariance is zero for fewer than two poses.
+void position_statistics(const std::vector<Pose2>& poses, std::array<double, 2>& mean_m,
+                         std::array<std::array<double, 2>, 2>& cov_m2);
+
+/// The number of threads a request with `threads` (0: all cores) uses for `samples` rollouts.
+int resolve_threads(int threads, int samples);
+
+}  // namespace foresight

@@ -1,0 +1,45 @@
+#pragma once
+/// \file A simulator runs rollouts of a scene: the controller in the loop, from a start pose.
+#include <cstdint>
+#include <vector>
+
+#include "foresight/core/pose.hpp"
+#include "foresight/core/robot_io.hpp"
+#include "foresight/model/scene.hpp"
+
+namespace foresight {
+
+/// The state of a rollout after one control step: what it read, commanded and where it is.
+struct TraceRow {
+  std::int64_t step = 0;   ///< control step index k; time is k * 10 ms after the start
+  Pose2 pose;              ///< pose after the step
+  ProximityReadings ir{};  ///< readings the controller used at the step
+  WheelCommand command;    ///< commands it gave (after any fault)
+};
+
+/// Runs rollouts of one scene. Implementations hold only const data and are safe to call from
+/// many threads at once; each call owns its mutable state.
+class Simulator {
+ public:
+  virtual ~Simulator() = default;
+
+  /// Simulates `control_steps` control steps (10 ms each) from `start`, drawing its noise from
+  /// stream `stream` of `seed`, and returns the final pose. When `trace` is not null, appends
+  /// one row per control step. The same arguments give the same bits.
+  virtual Pose2 rollout(const Pose2& start, std::int64_t control_steps, std::uint64_t seed,
+                        std::uint64_t stream, std::vector<TraceRow>* trace) const = 0;
+
+  /// The endpoints of `count` rollouts from `start`, rollout i (0 <= i < count) with stream
+  /// first_stream + i, into out[i]: the bits of rollout(start, control_steps, seed, stream,
+  /// nullptr) each. Simulators may run several at once; this one runs them one by one.
+  virtual void rollouts(const Pose2& start, std::int64_t control_steps, std::uint64_t seed,
+                        std::uint64_t first_stream, int count, Pose2* out) const {
+    for (int i = 0; i < count; ++i)
+      out[i] = rollout(start, control_steps, seed, first_stream + std::uint64_t(i), nullptr);
+  }
+
+  /// Throws InputError unless a robot can start at `pose` (its body inside the arena).
+  virtual void check_start(const Pose2& pose) const = 0;
+};
+
+}  // namespace foresight

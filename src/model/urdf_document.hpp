@@ -1,0 +1,37 @@
+#pragma once
+// Reading URDF files through urdfdom, for the robot and the arena loaders: the only header that
+// shows urdfdom's types (and Eigen's), internal to src/model/.
+#include <urdf_model/model.h>
+#include <urdf_world/types.h>
+
+#include <Eigen/Geometry>
+#include <string>
+
+#include "foresight/model/mesh.hpp"
+
+namespace foresight::urdf_document {
+
+/// Parses a URDF file. Throws InputError `file: what` for a missing file, malformed XML or
+/// URDF (urdfdom's first error), and joints that form a loop.
+urdf::ModelInterfaceSharedPtr parse_urdf_file(const std::string& path);
+
+/// A urdfdom pose as an Eigen transform.
+Eigen::Isometry3d to_eigen(const urdf::Pose& p);
+
+/// Pose of `link` in the frame of the root link, composed along its chain of parent joints.
+Eigen::Isometry3d pose_in_root(const urdf::LinkConstSharedPtr& link);
+
+/// The file a URDF's mesh `filename` names: `file://` paths as they are, `package://NAME/...`
+/// from the directory NAME at or above the URDF's directory, relative paths from the URDF's
+/// directory. Throws InputError for a package it cannot find.
+std::string resolve_mesh_path(const std::string& urdf_path, const std::string& filename);
+
+/// The collision mesh of `link` (or its visual mesh when it has no collision), in the root
+/// frame. Throws InputError when the link has no mesh or the mesh cannot be read.
+TriangleMesh link_mesh(const std::string& urdf_path, const urdf::LinkConstSharedPtr& link);
+
+/// Throws InputError naming `path` unless lo_m <= value_m <= hi_m (`what` names the quantity).
+void require_in_range(const std::string& path, const std::string& what, double value_m, double lo_m,
+                      double hi_m);
+
+}  // namespace foresight::urdf_document

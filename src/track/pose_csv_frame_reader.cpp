@@ -1,0 +1,77 @@
+// Reading the plain pose CSV row by row (see foresight/track/pose_csv.hpp).
+#include "track/pose_csv_frame_reader.hpp"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "foresight/core/error.hpp"
+#include "io/csv_reader.hpp"
+#include "io/file_checks.hpp"
+
+namespace foresight {
+namespace {
+
+constexpr std::size_t kFields = 4;
+
+std::string joined(const std::vector<std::string>& fields) {
+  std::string s;
+  for (std::size_t i = 0; i < fields.size(); ++i) s += (i ? "," : "") + fields[i];
+  return s;
+}
+
+bool is_blank(const std::vector<std::string>& fields) {
+  return fields.size() == 1 && fields[0].find_first_not_of(" \t\r") == std::string::npos;
+}
+
+TimedPose read_row(const io::CsvReader& in, const std::vector<std::string>& fields) {
+  if (fields.size() != kFields) {
+    throw InputError::at_line(in.path(), in.line(),
+                              "row has " + std::to_string(fields.size()) + " fields, expected 4");
+  }
+  TimedPose p;
+  p.t_s = in.number(fields[0], "t_s");
+  p.pose.x_m = in.number(fields[1], "x_m");
+  p.pose.y_m = in.number(fields[2], "y_m");
+  p.pose.theta_rad = in.number(fields[3], "theta_rad");
+  if (std::abs(p.pose.x_m) > io::kMaxAbsCoordinate_m ||
+      std::abs(p.pose.y_m) > io::kMaxAbsCoordinate_m) {
+    throw InputError::at_line(in.path(), in.line(),
+                              "coordinate beyond 1000 m is not a plausible floor position");
+  }
+  return p;
+}
+
+}  // namespace
+
+namespace track {
+
+PoseCsvFrameReader::PoseCsvFrameReader(const std::string& path)
+    : in_((io::require_non_empty_file(path), path)) {
+  if (!in_.next(fields_)) throw InputError::in_file(path, "file is empty");
+  if (joined(fields_) != kPoseCsvHeader) {
+    throw InputError::at_line(
+        path, in_.line(), "header is '" + joined(fields_) + "', expected '" + kPoseCsvHeader + "'");
+  }
+}
+
+bool PoseCsvFrameReader::next(TimedPose& pose) {
+  while (in_.next(fields_)) {
+    if (is_blank(fields_)) continue;
+    const TimedPose p = read_row(in_, fields_);
+    if (any_ && !(p.t_s > previous_t_s_)) {
+      throw InputError::at_line(in_.path(), in_.line(),
+                                "t_s " + fields_[0] + " does not increase (previous row at " +
+                                    std::to_string(previous_t_s_) + " s)");
+    }
+    any_ = true;
+    previous_t_s_ = p.t_s;
+    pose = p;
+    return true;
+  }
+  return false;
+}
+
+}  // namespace track
+
+}  // namespace foresight

@@ -1,0 +1,30 @@
+#pragma once
+// Reading a pose CSV one row at a time, so that a long run need not be held in memory;
+// read_pose_csv is a loop over it. Internal to the library.
+#include <string>
+#include <vector>
+
+#include "foresight/track/pose_csv.hpp"
+#include "io/csv_reader.hpp"
+
+namespace foresight::track {
+
+/// Reads a pose CSV one row at a time, with every check that read_pose_csv (pose_csv.hpp)
+/// documents; the header is read and checked by the constructor.
+class PoseCsvFrameReader {
+ public:
+  explicit PoseCsvFrameReader(const std::string& path);
+  /// Reads the next pose; false at the end of the file.
+  bool next(TimedPose& pose);
+  /// 1-based number of the line last read.
+  long line() const { return in_.line(); }
+  double fraction_read() const { return in_.fraction_read(); }
+
+ private:
+  io::CsvReader in_;
+  std::vector<std::string> fields_;
+  bool any_ = false;
+  double previous_t_s_ = 0.0;
+};
+
+}  // namespace foresight::track

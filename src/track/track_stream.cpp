@@ -1,0 +1,142 @@
+// Tracked runs read frame by frame (see foresight/track_stream.hpp).
+#include "foresight/track/track_stream.hpp"
+
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "foresight/core/error.hpp"
+#include "foresight/track/floor_track.hpp"
+#include "io/file_checks.hpp"
+#include "track/motive_frame_reader.hpp"
+#include "track/pose_csv_frame_reader.hpp"
+
+namespace foresight {
+namespace {
+
+/// Whether the first line of `path` starts with `t_s,` (a pose CSV). A file that cannot be
+/// read is left to the readers, which name it.
+bool looks_like_pose_csv(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char head[4] = {};
+  in.read(head, sizeof head);
+  return in.gcount() == 4 && std::string(head, 4) == "t_s,";
+}
+
+std::string body_names(const MotiveTake& take) {
+  std::string names;
+  for (const TrackedBody& b : take.bodies) names += (names.empty() ? "" : ", ") + b.name;
+  return names;
+}
+
+class FileTrackStream final : public TrackStream {
+ public:
+  FileTrackStream(const std::string& path, const std::string& body, UpAxis up,
+                  const TrackingCalibration& pivot)
+      : path_(path), up_(up), pivot_(pivot) {
+    if (looks_like_pose_csv(path)) {
+      poses_ = std::make_unique<track::PoseCsvFrameReader>(path);
+      what_ = "the file";
+      return;
+    }
+    motive_ = std::make_unique<track::MotiveFrameReader>(path);
+    const MotiveTake& take = motive_->take();
+    if (body.empty()) {
+      throw InputError::at_line(
+          path, take.name_row_line,
+          "--body NAME is needed to choose a rigid body (bodies: " + body_names(take) + ")");
+    }
+    const TrackedBody& chosen = find_body(take, body);
+    body_index_ = static_cast<std::size_t>(&chosen - take.bodies.data());
+    what_ = "body '" + body + "'";
+  }
+
+  bool next(double& t_s, Pose2& pose) override {
+    if (ended_) return false;
+    Pose2 tracked;
+    if (poses_) {
+      TimedPose p;
+      if (!poses_->next(p)) return finish();
+      t_s = p.t_s;
+      tracked = p.pose;
+      tracked.theta_rad = wrap_angle(tracked.theta_rad);
+    } else {
+      for (;;) {
+        if (!motive_->next(frame_)) return finish();
+        if (floor_pose(frame_[body_index_], up_, tracked)) break;
+      }
+      t_s = frame_[body_index_].t_s;
+    }
+    pose = robot_pose_from_pivot(tracked, pivot_);
+    ++frames_;
+    return true;
+  }
+
+  double fraction_read() const override {
+    if (ended_) return 1.0;
+    return poses_ ? poses_->fraction_read() : motive_->fraction_read();
+  }
+
+  const std::string& source() const override { return path_; }
+
+ private:
+  /// The end-of-run checks; returns false (the end) when they pass.
+  bool finish() {
+    // The pose CSV reader accepts a last row without its line break; a run cut short is not
+    // accepted here, as for Motive exports (whose reader checks it).
+    if (poses_) io::require_final_line_break(path_, poses_->line());
+    if (frames_ < 2) {
+      throw InputError::in_file(path_, what_ + " holds " + std::to_string(frames_) +
+                                           " tracked frame(s); a run needs at least two");
+    }
+    ended_ = true;
+    return false;
+  }
+
+  std::string path_;
+  UpAxis up_;
+  TrackingCalibration pivot_;
+  std::unique_ptr<track::PoseCsvFrameReader> poses_;
+  std::unique_ptr<track::MotiveFrameReader> motive_;
+  std::size_t body_index_ = 0;
+  std::vector<TrackedSample> frame_;
+  std::string what_;
+  std::size_t frames_ = 0;
+  bool ended_ = false;
+};
+
+class MemoryTrackStream final : public TrackStream {
+ public:
+  explicit MemoryTrackStream(const RobotTrack& track) : track_(track) {}
+
+  bool next(double& t_s, Pose2& pose) override {
+    if (next_ >= track_.size()) return false;
+    t_s = track_.t_s[next_];
+    pose = track_.pose[next_];
+    ++next_;
+    return true;
+  }
+
+  double fraction_read() const override {
+    return track_.size() == 0 ? 1.0 : double(next_) / double(track_.size());
+  }
+
+  const std::string& source() const override { return track_.source; }
+
+ private:
+  const RobotTrack& track_;
+  std::size_t next_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<TrackStream> open_track_stream(const std::string& path, const std::string& body,
+                                               UpAxis up, const TrackingCalibration& pivot) {
+  return std::make_unique<FileTrackStream>(path, body, up, pivot);
+}
+
+std::unique_ptr<TrackStream> stream_of(const RobotTrack& track) {
+  return std::make_unique<MemoryTrackStream>(track);
+}
+
+}  // namespace foresight

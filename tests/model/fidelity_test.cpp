@@ -1,0 +1,105 @@
+// Fidelity as a value: presets, every axis settable alone from YAML, validation.
+#include "foresight/model/fidelity.hpp"
+
+#include <gtest/gtest.h>
+
+#include <functional>
+
+#include "foresight/core/error.hpp"
+#include "support/test_support.hpp"
+
+namespace foresight {
+namespace {
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(FidelityPresets, BundleTheAxes) {
+  const Fidelity m = fidelity_preset("minimal"), r = fidelity_preset("raycast"),
+                 d = fidelity_preset("dynamic");
+  EXPECT_EQ(m.dynamics, Dynamics::kinematic);
+  EXPECT_EQ(m.sensor, SensorModel::lookup);
+  EXPECT_EQ(m.sensor_refresh_hz, 0.0);
+  EXPECT_EQ(r.dynamics, Dynamics::kinematic);
+  EXPECT_EQ(r.sensor, SensorModel::ray);
+  EXPECT_EQ(r.rays_per_sensor, 7);
+  EXPECT_EQ(r.sensor_refresh_hz, 64.0);
+  EXPECT_EQ(d.dynamics, Dynamics::rigid_body);
+  EXPECT_EQ(d.sensor, SensorModel::ray);
+  EXPECT_EQ(d.substeps, 2);
+  EXPECT_EQ(steps_per_control_period(d), 1);
+  for (const Fidelity& f : {m, r, d}) {
+    EXPECT_NO_THROW(validate(f, f.name));
+    EXPECT_TRUE(f.reading_noise && f.wheel_noise) << f.name;
+  }
+  EXPECT_NE(error_of([] { fidelity_preset("maximal"); }).find("unknown fidelity 'maximal'"),
+            std::string::npos);
+}
+
+TEST(FidelityFiles, SetEveryAxisAlone) {
+  test::ScratchDir dir;
+  struct Case {
+    const char* line;
+    std::function<bool(const Fidelity&)> holds;
+  };
+  const Case cases[] = {
+      {"dynamics: rigid_body",
+       [](const Fidelity& f) { return f.dynamics == Dynamics::rigid_body; }},
+      {"sensor: ray", [](const Fidelity& f) { return f.sensor == SensorModel::ray; }},
+      {"rays_per_sensor: 13", [](const Fidelity& f) { return f.rays_per_sensor == 13; }},
+      {"dt_s: 0.0025",
+       [](const Fidelity& f) { return f.dt_s == 0.0025 && steps_per_control_period(f) == 4; }},
+      {"substeps: 8", [](const Fidelity& f) { return f.substeps == 8; }},
+      {"sensor_refresh_hz: 50", [](const Fidelity& f) { return f.sensor_refresh_hz == 50.0; }},
+      {"reading_noise: false", [](const Fidelity& f) { return !f.reading_noise; }},
+      {"wheel_noise: false", [](const Fidelity& f) { return !f.wheel_noise; }},
+  };
+  const Fidelity base = fidelity_preset("minimal");
+  for (const Case& c : cases) {
+    const std::string path = dir.write("f.yaml", std::string(c.line) + "\n");
+    const Fidelity f = load_fidelity(path);
+    EXPECT_TRUE(c.holds(f)) << c.line;
+    EXPECT_EQ(f.name, path);
+    // Everything else stays the preset's.
+    int same = (f.dynamics == base.dynamics) + (f.sensor == base.sensor) +
+               (f.rays_per_sensor == base.rays_per_sensor) + (f.dt_s == base.dt_s) +
+               (f.substeps == base.substeps) + (f.sensor_refresh_hz == base.sensor_refresh_hz) +
+               (f.reading_noise == base.reading_noise) + (f.wheel_noise == base.wheel_noise);
+    EXPECT_EQ(same, 7) << c.line;
+  }
+  const Fidelity f = load_fidelity(dir.write("g.yaml", "preset: dynamic\nsensor: lookup\n"));
+  EXPECT_EQ(f.dynamics, Dynamics::rigid_body);
+  EXPECT_EQ(f.sensor, SensorModel::lookup);
+  EXPECT_EQ(f.substeps, 2);
+}
+
+TEST(FidelityFiles, NameTheFileAndLineOfABadSetting) {
+  test::ScratchDir dir;
+  const auto check = [&](const std::string& text, const std::string& fragment) {
+    const std::string m = error_of([&] { load_fidelity(dir.write("bad.yaml", text)); });
+    EXPECT_NE(m.find(fragment), std::string::npos) << text << " -> " << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  };
+  check("preset: raycast\nray_count: 3\n", "bad.yaml:2: unknown key 'ray_count'");
+  check("substeps: two\n", "bad.yaml:1: substeps must be");
+  check("rays_per_sensor: 2.5\n", "bad.yaml:1: rays_per_sensor must be an integer");
+  check("rays_per_sensor: 65\n", "bad.yaml:1: rays_per_sensor = 65 is outside");
+  check("dt_s: 0.02\n", "bad.yaml:1: dt_s = 0.02 is outside");
+  check("dt_s: 0.003\n", "bad.yaml: dt_s must divide the 10 ms control period");
+  check("sensor_refresh_hz: 0.5\n", "bad.yaml: sensor_refresh_hz must be 0");
+  check("sensor: sonar\n", "bad.yaml:1: sensor must be one of");
+  check("preset: fancy\n", "bad.yaml:1: preset must be one of");
+  check("reading_noise: sometimes\n", "bad.yaml:1: reading_noise must be true or false");
+  check("- a list\n", "bad.yaml:1: fidelity settings must be a mapping");
+  EXPECT_NE(error_of([&] { load_fidelity(dir.file("absent.yaml")); }).find("absent.yaml"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace foresight
