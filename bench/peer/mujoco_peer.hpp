@@ -65,7 +65,7 @@ struct MujocoPeerSettings {
 /// all rollouts and threads); each rollout makes its own mjData.
 class MujocoPeer final : public Simulator {
  public:
-  /// Builds the model for `scene` (the scene must outlive the peer). The scene's fidelity gives
+  /// Builds the model for `scene` (the peer keeps a copy). The scene's fidelity gives
   /// the physics step (dt / substeps) and sensor refresh. Throws InputError when the calibration
   /// lacks an `ir_ray` section or a wall surface has no reflectance, when the arena is not the
   /// closed circle of a kinematic model, or when MuJoCo refuses the generated model.
@@ -87,7 +87,7 @@ class MujocoPeer final : public Simulator {
   const Scene& scene() const { return scene_; }
 
  private:
-  const Scene& scene_;
+  const Scene scene_;
   std::string mjcf_;
   std::unique_ptr<Model> model_;
 };

@@ -70,10 +70,10 @@ std::vector<BenchLevel> select_bench_levels(const std::string& names) {
     if (!found) {
       std::string known;
       for (const BenchLevel& level : all) known += (known.empty() ? "" : ", ") + level.name;
-      throw InputError("--levels: unknown level '" + name + "' (known: all, " + known + ")");
+      throw FieldError("levels", "unknown level '" + name + "' (known: all, " + known + ")");
     }
   }
-  if (chosen.empty()) throw InputError("--levels: no level named");
+  if (chosen.empty()) throw FieldError("levels", "names no level");
   return chosen;
 }
 

@@ -11,6 +11,7 @@
 #include <numeric>
 #include <thread>
 
+#include "foresight/core/checks.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/detect/roc.hpp"
 #include "foresight/predict/prediction_over_time.hpp"
@@ -54,12 +55,6 @@ std::int64_t detection_steps(const BenchData& data, const BenchSettings& setting
   return steps;
 }
 
-/// Whether `t_s` is a positive whole number of control steps.
-bool whole_steps(double t_s) {
-  return t_s > 0.0 && std::abs(double(control_steps_of(t_s)) * kControlPeriodS - t_s) < 1e-9 &&
-         control_steps_of(t_s) >= 1;
-}
-
 /// log N(d; 0, C) for a 2D offset d and covariance C (positive definite).
 double gaussian_log_density(double dx, double dy, const std::array<std::array<double, 2>, 2>& c) {
   const double det = c[0][0] * c[1][1] - c[0][1] * c[1][0];
@@ -75,33 +70,22 @@ double mean_of(const std::vector<double>& v) {
 }  // namespace
 
 void validate(const BenchSettings& s) {
-  const auto fail = [](const std::string& what) { throw InputError(what); };
-  if (s.speed_samples < 1 || s.speed_samples > 1000000)
-    fail("--speed-samples must be in [1, 1000000]");
-  if (!whole_steps(s.speed_horizon_s) || s.speed_horizon_s > 3600.0)
-    fail("--speed-horizon must be a whole number of 10 ms steps in (0, 3600] s");
-  if (s.speed_threads.empty()) fail("--threads-list must name at least one thread count");
-  for (int t : s.speed_threads)
-    if (t < 1 || t > 1024) fail("--threads-list: thread counts must be in [1, 1024]");
+  require_count("speed_samples", s.speed_samples, 1, 1000000);
+  require_whole_steps("speed_horizon_s", s.speed_horizon_s, 3600.0);
+  if (s.speed_threads.empty()) throw FieldError("speed_threads", "must name at least one thread count");
+  for (int t : s.speed_threads) require_count("speed_threads", t, 1, 1024);
   if (!(s.min_timing_s >= 0.0 && s.min_timing_s <= 600.0))
-    fail("--min-timing must be in [0, 600] s");
-  if (s.accuracy_samples < 1 || s.accuracy_samples > 1000000)
-    fail("--samples must be in [1, 1000000]");
-  if (s.detection_samples < 1 || s.detection_samples > 1000000)
-    fail("--detection-samples must be in [1, 1000000]");
-  for (double t : s.endpoint_times_s)
-    if (!whole_steps(t) || t > 3600.0)
-      fail("--times: each time must be a whole number of 10 ms steps in (0, 3600] s");
-  for (double p : s.detection_periods_s)
-    if (!whole_steps(p) || p > 3600.0)
-      fail("--periods: each period must be a whole number of 10 ms steps in (0, 3600] s");
-  if (s.smooth_windows < 1 || s.smooth_windows > 1000) fail("--smooth must be in [1, 1000]");
-  if (!(s.max_gap_s >= 0.0)) fail("--max-gap must be >= 0");
-  if (!(s.position_noise_m > 0.0 && s.position_noise_m <= 1.0))
-    fail("--position-noise must be in (0, 1] m");
-  if (!(s.level_budget_s >= 0.0)) fail("--level-budget must be >= 0 s");
-  if (!(s.preset_budget_s >= 0.0)) fail("--preset-budget must be >= 0 s");
-  if (s.accuracy_threads < 0 || s.accuracy_threads > 1024) fail("--threads must be in [0, 1024]");
+    throw FieldError("min_timing_s", "must be in [0, 600] s");
+  require_count("accuracy_samples", s.accuracy_samples, 1, 1000000);
+  require_count("detection_samples", s.detection_samples, 1, 1000000);
+  for (double t : s.endpoint_times_s) require_whole_steps("endpoint_times_s", t, 3600.0);
+  for (double p : s.detection_periods_s) require_whole_steps("detection_periods_s", p, 3600.0);
+  require_count("smooth_windows", s.smooth_windows, 1, 1000);
+  require_non_negative("max_gap_s", s.max_gap_s, " of seconds");
+  require_in_open_closed("position_noise_m", s.position_noise_m, 0.0, 1.0, "m");
+  require_non_negative("level_budget_s", s.level_budget_s, " of seconds");
+  require_non_negative("preset_budget_s", s.preset_budget_s, " of seconds");
+  require_threads("accuracy_threads", s.accuracy_threads);
 }
 
 SpeedResult measure_speed(const Simulator& simulator, const Pose2& start, int samples,

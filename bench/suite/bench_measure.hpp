@@ -62,7 +62,7 @@ struct BenchSettings {
   double preset_budget_s = 60.0;
 };
 
-/// Throws InputError (naming the flag) unless every count is >= 1, every time and period is a
+/// Throws FieldError (naming the field) unless every count is >= 1, every time and period is a
 /// positive whole number of 10 ms control steps, and the thread counts are in [1, 1024].
 void validate(const BenchSettings& settings);
 

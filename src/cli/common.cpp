@@ -99,6 +99,22 @@ void add_registered_verbs(CLI::App& app) {
   for (const auto& v : verbs) v.second(app);
 }
 
+const FlagNames kDetectorFlagNames = {
+    {"period_s", "--period"},   {"samples", "--samples"},   {"smooth_windows", "--smooth"},
+    {"score", "--score"},       {"threshold", "--threshold"}, {"max_gap_s", "--max-gap"},
+    {"position_noise_m", "--position-noise"}, {"start_s", "--start"}, {"threads", "--threads"},
+    {"body", "--body"}};
+
+void with_flag_names(const FlagNames& names, const std::function<void()>& body) {
+  try {
+    body();
+  } catch (const FieldError& e) {
+    for (const FlagName& n : names)
+      if (e.field() == n.field) throw InputError(std::string(n.flag) + ": " + e.problem());
+    throw;
+  }
+}
+
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << "\n"; }
 
 }  // namespace foresight::cli

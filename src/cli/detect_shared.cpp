@@ -71,7 +71,7 @@ DetectorSettings detector_settings(const DetectorFlags& f, std::uint64_t seed, i
   s.period_s = f.period_s;
   s.samples = f.samples;
   s.smooth_windows = f.smooth_windows;
-  s.score = parse_detection_score(f.score, "--score");
+  s.score = parse_detection_score(f.score);
   s.threshold = f.threshold ? *f.threshold : default_threshold(s.score);
   s.max_gap_s = f.max_gap_s;
   s.position_noise_m = f.position_noise_m;

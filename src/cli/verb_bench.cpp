@@ -219,7 +219,24 @@ void add_bench_verb(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--no-detection", o->no_detection, "skip the detection columns (the long runs)");
   cmd->add_flag("--no-figure", o->no_figure, "do not draw pareto.png");
-  cmd->callback([o] { run(*o); });
+  cmd->callback([o] {
+    with_flag_names({{"speed_samples", "--speed-samples"},
+                     {"speed_horizon_s", "--speed-horizon"},
+                     {"speed_threads", "--threads-list"},
+                     {"min_timing_s", "--min-timing"},
+                     {"accuracy_samples", "--samples"},
+                     {"detection_samples", "--detection-samples"},
+                     {"endpoint_times_s", "--times"},
+                     {"detection_periods_s", "--periods"},
+                     {"smooth_windows", "--smooth"},
+                     {"max_gap_s", "--max-gap"},
+                     {"position_noise_m", "--position-noise"},
+                     {"level_budget_s", "--level-budget"},
+                     {"preset_budget_s", "--preset-budget"},
+                     {"accuracy_threads", "--threads"},
+                     {"levels", "--levels"}},
+                    [&] { run(*o); });
+  });
 }
 
 const bool registered = register_verb(90, add_bench_verb);

@@ -288,7 +288,7 @@ void add_detect_verb(CLI::App& app) {
   cmd->add_option("--out", o->out_csv, "write the windows to FILE.csv");
   cmd->add_option("--figures", o->figures_dir,
                   "draw the trajectory and score figures (PNG and SVG) into this directory");
-  cmd->callback([o] { run_detect(*o); });
+  cmd->callback([o] { with_flag_names(kDetectorFlagNames, [&] { run_detect(*o); }); });
 }
 
 const bool registered = register_verb(40, add_detect_verb);

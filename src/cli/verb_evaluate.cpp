@@ -190,7 +190,11 @@ void add_evaluate_verb(CLI::App& app) {
       ->delimiter(',')
       ->capture_default_str();
   mo_cmd->add_option("--samples", mo->samples, "rollouts per prediction")->capture_default_str();
-  mo_cmd->callback([mo] { run_motion(*mo); });
+  mo_cmd->callback([mo] {
+    with_flag_names({{"horizon_s", "--horizons"}, {"samples", "--samples"}, {"threads", "--threads"},
+                     {"body", "--body"}},
+                    [&] { run_motion(*mo); });
+  });
 }
 
 const bool registered = register_verb(80, add_evaluate_verb);

@@ -82,7 +82,14 @@ void add_predict_verb(CLI::App& app) {
   cmd->add_option("--samples", o->samples, "number of rollouts")->capture_default_str();
   cmd->add_option("--fault", o->fault, "simulate a faulty robot, e.g. left=0.85");
   cmd->add_option("--out", o->out_csv, "write every rollout's endpoint to FILE.csv");
-  cmd->callback([o] { run(*o); });
+  cmd->callback([o] {
+    with_flag_names({{"start", "--pose"},
+                     {"horizon_s", "--horizon"},
+                     {"samples", "--samples"},
+                     {"threads", "--threads"},
+                     {"fault", "--fault"}},
+                    [&] { run(*o); });
+  });
 }
 
 const bool registered = register_verb(20, add_predict_verb);

@@ -185,7 +185,7 @@ void run_repeats(const RepeatsOptions& o) {
   s.horizon_s = o.horizon_s;
   s.step_s = o.step_s;
   s.samples = o.detector.samples;
-  s.score = parse_detection_score(o.score, "--score");
+  s.score = parse_detection_score(o.score);
   s.threshold = o.detector.threshold ? *o.detector.threshold : default_repeats_threshold(s.score);
   s.max_gap_s = o.detector.max_gap_s;
   s.position_noise_m = o.detector.position_noise_m;
@@ -241,7 +241,21 @@ void add_repeats_verb(CLI::App& app) {
   cmd->add_option("--out", o->out_csv, "write t_s,tpr,fpr per time to FILE.csv");
   cmd->add_option("--figures", o->figures_dir,
                   "draw the endpoint and rate figures (PNG and SVG) into this directory");
-  cmd->callback([o] { run_repeats(*o); });
+  cmd->callback([o] {
+    with_flag_names({{"start", "--pose"},
+                     {"horizon_s", "--horizon"},
+                     {"step_s", "--step"},
+                     {"samples", "--samples"},
+                     {"score", "--score"},
+                     {"threshold", "--threshold"},
+                     {"max_gap_s", "--max-gap"},
+                     {"position_noise_m", "--position-noise"},
+                     {"threads", "--threads"},
+                     {"healthy", "--healthy"},
+                     {"faulty", "--faulty"},
+                     {"body", "--body"}},
+                    [&] { run_repeats(*o); });
+  });
 }
 
 const bool registered = register_verb(50, add_repeats_verb);

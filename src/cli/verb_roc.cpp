@@ -260,7 +260,7 @@ void add_roc_verb(CLI::App& app) {
                   "write every curve to FILE.csv (period_s,score,thresholds,fpr,tpr)");
   cmd->add_option("--figures", o->figures_dir,
                   "draw the ROC curves (PNG and SVG) into this directory");
-  cmd->callback([o] { run_roc(*o); });
+  cmd->callback([o] { with_flag_names(kDetectorFlagNames, [&] { run_roc(*o); }); });
 }
 
 const bool registered = register_verb(60, add_roc_verb);

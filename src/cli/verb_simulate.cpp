@@ -39,8 +39,6 @@ void run(const SimulateOptions& o) {
   request.start = parse_pose(o.pose, "--pose");
   request.horizon_s = o.duration_s;
   request.samples = 1;
-  if (!(o.duration_s > 0.0 && o.duration_s <= 3600.0))
-    throw InputError("--duration: must be in (0, 3600] s");
   validate(request);
   Scene scene = load_scene(o.common);
   scene.fault = parse_fault(o.fault);
@@ -73,7 +71,10 @@ void add_simulate_verb(CLI::App& app) {
   cmd->add_option("--duration", o->duration_s, "simulated time (s)")->capture_default_str();
   cmd->add_option("--fault", o->fault, "a faulty robot, e.g. left=0.85");
   cmd->add_option("--out", o->out_csv, "write the trace (pose, readings, commands) to FILE.csv");
-  cmd->callback([o] { run(*o); });
+  cmd->callback([o] {
+    with_flag_names({{"start", "--pose"}, {"horizon_s", "--duration"}, {"fault", "--fault"}},
+                    [&] { run(*o); });
+  });
 }
 
 const bool registered = register_verb(10, add_simulate_verb);

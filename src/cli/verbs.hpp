@@ -4,7 +4,9 @@
 // throws foresight::InputError for bad input (main turns that into one line and exit 2).
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "foresight/core/pose.hpp"
 #include "foresight/model/scene.hpp"
@@ -41,6 +43,21 @@ nlohmann::json settings_json(const CommonOptions& options, const Scene& scene);
 /// were produced.
 void set_command_line(int argc, char** argv);
 const std::string& command_line();
+
+/// Which flag sets which field of the library's settings, so that a FieldError about the field
+/// names the flag the user typed.
+struct FlagName {
+  const char* field;
+  const char* flag;
+};
+using FlagNames = std::vector<FlagName>;
+
+/// The fields the detector's flags set (detect, roc): period_s, samples, smooth_windows, score,
+/// threshold, max_gap_s, position_noise_m, start_s, threads, body.
+extern const FlagNames kDetectorFlagNames;
+
+/// Runs `body`; a FieldError about a field of `names` becomes InputError `FLAG: problem`.
+void with_flag_names(const FlagNames& names, const std::function<void()>& body);
 
 /// Prints `j` on stdout (with --json: one object, nothing else).
 void print_json(const nlohmann::json& j);

@@ -17,7 +17,7 @@ WheelFault parse_fault(const std::string& text) {
     const auto eq = item.find('=');
     const std::string wheel = item.substr(0, eq);
     if (eq == std::string::npos || (wheel != "left" && wheel != "right"))
-      throw InputError("--fault: expected left=SCALE and/or right=SCALE, got '" + item + "'");
+      throw FieldError("fault", "expected left=SCALE and/or right=SCALE, got '" + item + "'");
     std::size_t used = 0;
     double scale = NAN;
     try {
@@ -26,7 +26,7 @@ WheelFault parse_fault(const std::string& text) {
       used = 0;
     }
     if (used == 0 || used != item.size() - eq - 1 || !(scale >= 0.0 && scale <= 2.0))
-      throw InputError("--fault: scale must be a number in [0, 2], got '" + item + "'");
+      throw FieldError("fault", "scale must be a number in [0, 2], got '" + item + "'");
     (wheel == "left" ? fault.left_scale : fault.right_scale) = scale;
   }
   return fault;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "foresight/control/controller.hpp"
+#include "foresight/core/checks.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/core/rng.hpp"
 #include "foresight/predict/predictor.hpp"
@@ -74,11 +75,11 @@ std::string to_string(DetectionScore score) {
   return "distance";
 }
 
-DetectionScore parse_detection_score(const std::string& t, const std::string& flag) {
+DetectionScore parse_detection_score(const std::string& t) {
   for (DetectionScore s :
        {DetectionScore::distance, DetectionScore::smoothed, DetectionScore::mahalanobis})
     if (t == to_string(s)) return s;
-  throw InputError(flag + ": expected distance, smoothed or mahalanobis, got '" + t + "'");
+  throw FieldError("score", "must be distance, smoothed or mahalanobis, got '" + t + "'");
 }
 
 bool score_in_metres(DetectionScore score) { return score != DetectionScore::mahalanobis; }
@@ -95,26 +96,21 @@ double default_threshold(DetectionScore score) {
   return kDefaultDistanceThreshold_m;
 }
 
+void require_common_scoring(double threshold, double max_gap_s, double position_noise_m,
+                            int threads) {
+  require_non_negative("threshold", threshold, "");
+  require_non_negative("max_gap_s", max_gap_s, " of seconds");
+  require_in_open_closed("position_noise_m", position_noise_m, 0.0, 1.0, "m");
+  require_threads("threads", threads);
+}
+
 void validate(const DetectorSettings& s) {
-  if (!(s.period_s > 0.0 && s.period_s <= 3600.0))
-    throw InputError("--period: must be in (0, 3600] s, got " + text(s.period_s));
-  const double steps = s.period_s / kControlPeriodS;
-  if (std::llround(steps) < 1 || std::abs(steps - double(std::llround(steps))) > 1e-6) {
-    throw InputError("--period: must be a whole number of 10 ms control steps, got " +
-                     text(s.period_s) + " s");
-  }
-  if (s.samples < 1 || s.samples > 1000000) throw InputError("--samples: must be in [1, 1000000]");
+  require_whole_steps("period_s", s.period_s, 3600.0);
+  require_count("samples", s.samples, 1, 1000000);
   if (s.smooth_windows < 1 || s.smooth_windows > 1000)
-    throw InputError("--smooth: must be in [1, 1000] windows");
-  if (!std::isfinite(s.threshold) || s.threshold < 0.0)
-    throw InputError("--threshold: must be a finite number >= 0");
-  if (!std::isfinite(s.max_gap_s) || s.max_gap_s < 0.0)
-    throw InputError("--max-gap: must be a finite number of seconds >= 0");
-  if (!(s.position_noise_m > 0.0 && s.position_noise_m <= 1.0))
-    throw InputError("--position-noise: must be in (0, 1] m");
-  if (s.start_s && !std::isfinite(*s.start_s)) throw InputError("--start: must be finite");
-  if (s.threads < 0 || s.threads > 1024)
-    throw InputError("--threads: must be in [0, 1024] (0: all cores)");
+    throw FieldError("smooth_windows", "must be in [1, 1000] windows");
+  if (s.start_s) require_finite("start_s", *s.start_s);
+  require_common_scoring(s.threshold, s.max_gap_s, s.position_noise_m, s.threads);
 }
 
 std::uint64_t window_seed(std::uint64_t seed, int index) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "foresight/core/checks.hpp"
 #include "foresight/core/error.hpp"
 
 namespace foresight {
@@ -39,26 +40,18 @@ double default_repeats_threshold(DetectionScore score) {
 }
 
 void validate(const RepeatsSettings& s) {
-  if (!(s.horizon_s > 0.0 && s.horizon_s <= 3600.0))
-    throw InputError("--horizon: must be in (0, 3600] s");
-  if (s.samples < 1 || s.samples > 1000000) throw InputError("--samples: must be in [1, 1000000]");
+  require_in_open_closed("horizon_s", s.horizon_s, 0.0, 3600.0, "s");
+  require_count("samples", s.samples, 1, 1000000);
   if (s.score == DetectionScore::smoothed)
-    throw InputError("--score: the repeated-runs analysis scores distance or mahalanobis");
-  if (!std::isfinite(s.threshold) || s.threshold < 0.0)
-    throw InputError("--threshold: must be a finite number >= 0");
-  if (!std::isfinite(s.max_gap_s) || s.max_gap_s < 0.0)
-    throw InputError("--max-gap: must be a finite number of seconds >= 0");
-  if (!(s.position_noise_m > 0.0 && s.position_noise_m <= 1.0))
-    throw InputError("--position-noise: must be in (0, 1] m");
-  if (s.threads < 0 || s.threads > 1024)
-    throw InputError("--threads: must be in [0, 1024] (0: all cores)");
+    throw FieldError("score", "must be distance or mahalanobis (the repeated-runs analysis)");
+  require_common_scoring(s.threshold, s.max_gap_s, s.position_noise_m, s.threads);
 }
 
 RepeatsResult analyse_repeats(const Simulator& simulator, const std::vector<RobotTrack>& healthy,
                               const std::vector<RobotTrack>& faulty, const RepeatsSettings& s) {
   validate(s);
-  if (healthy.empty()) throw InputError("--healthy: give at least one healthy run");
-  if (faulty.empty()) throw InputError("--faulty: give at least one faulty run");
+  if (healthy.empty()) throw FieldError("healthy", "must hold at least one run");
+  if (faulty.empty()) throw FieldError("faulty", "must hold at least one run");
   RepeatsResult r;
   r.settings = s;
   PredictionRequest request;

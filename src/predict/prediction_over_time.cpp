@@ -16,8 +16,8 @@ std::int64_t steps_per_sample(double step_s, std::int64_t horizon_steps) {
   const double steps = step_s / kControlPeriodS;
   const std::int64_t n = std::llround(steps);
   if (!std::isfinite(step_s) || n < 1 || std::abs(steps - double(n)) > 1e-6)
-    throw InputError("--step: must be a whole number of 10 ms control steps");
-  if (horizon_steps % n != 0) throw InputError("--step: must divide the horizon into whole steps");
+    throw FieldError("step_s", "must be a whole number of 10 ms control steps");
+  if (horizon_steps % n != 0) throw FieldError("step_s", "must divide the horizon into whole steps");
   return n;
 }
 

@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "foresight/control/controller.hpp"
+#include "foresight/core/checks.hpp"
 #include "foresight/core/error.hpp"
 #include "predict/parallel_chunks.hpp"
 
@@ -13,14 +14,12 @@ namespace foresight {
 void validate(const PredictionRequest& r) {
   if (!std::isfinite(r.start.x_m) || !std::isfinite(r.start.y_m) ||
       !std::isfinite(r.start.theta_rad))
-    throw InputError("--pose: start pose must be finite");
-  if (!(r.horizon_s > 0.0 && r.horizon_s <= 3600.0))
-    throw InputError("--horizon: must be in (0, 3600] s");
+    throw FieldError("start", "must be a finite pose");
+  require_in_open_closed("horizon_s", r.horizon_s, 0.0, 3600.0, "s");
   if (std::llround(r.horizon_s / kControlPeriodS) < 1)
-    throw InputError("--horizon: shorter than one 10 ms control step");
-  if (r.samples < 1 || r.samples > 1000000) throw InputError("--samples: must be in [1, 1000000]");
-  if (r.threads < 0 || r.threads > 1024)
-    throw InputError("--threads: must be in [0, 1024] (0: all cores)");
+    throw FieldError("horizon_s", "must be at least one 10 ms control step");
+  require_count("samples", r.samples, 1, 1000000);
+  require_threads("threads", r.threads);
 }
 
 int resolve_threads(int threads, int samples) {

@@ -16,12 +16,16 @@
 namespace foresight {
 
 KinematicSimulator::KinematicSimulator(const Scene& scene)
-    : scene_(scene),
-      wheels_(effective_wheels(scene.robot, scene.calibration)),
+    : KinematicSimulator(std::make_shared<const Scene>(scene)) {}
+
+KinematicSimulator::KinematicSimulator(std::shared_ptr<const Scene> shared_scene)
+    : scene_(std::move(shared_scene)),
+      wheels_(effective_wheels(scene_->robot, scene_->calibration)),
       velocity_(wheels_),
-      braitenberg_(dynamic_cast<const ObstacleAvoidanceController*>(scene.controller.get())),
-      healthy_(scene.fault.healthy()),
-      every_step_(!(scene.fidelity.sensor_refresh_hz > 0.0)) {
+      braitenberg_(dynamic_cast<const ObstacleAvoidanceController*>(scene_->controller.get())),
+      healthy_(scene_->fault.healthy()),
+      every_step_(!(scene_->fidelity.sensor_refresh_hz > 0.0)) {
+  const Scene& scene = *scene_;
   const Fidelity& f = scene.fidelity;
   if (f.dynamics != Dynamics::kinematic)
     throw InputError("fidelity " + f.name + " (" + to_string(f.dynamics) +
@@ -33,7 +37,7 @@ KinematicSimulator::KinematicSimulator(const Scene& scene)
                                 std::to_string(scene.arena.obstacles.size()) + ", the first '" +
                                 scene.arena.obstacles.front().name +
                                 "'): its lookup sensors see only the wall circle; use "
-                                "--fidelity raycast or dynamic");
+                                "the raycast or dynamic fidelity");
   require_circular_wall(scene.arena, f.name);
   require_ray_calibration(scene);
   free_radius_m_ = scene.arena.radius_m - scene.robot.body_radius_m;
@@ -90,7 +94,7 @@ void KinematicSimulator::check_start(const Pose2& pose) const {
   }
   for (const ObstacleFootprint& o : obstacles_) {
     double nx, ny;
-    if (o.distance(pose.x_m, pose.y_m, nx, ny) < scene_.robot.body_radius_m - 1e-9) {
+    if (o.distance(pose.x_m, pose.y_m, nx, ny) < scene_->robot.body_radius_m - 1e-9) {
       std::ostringstream s;
       s << "start pose (" << pose.x_m << ", " << pose.y_m << ") m overlaps obstacle '" << o.name
         << "'";
@@ -148,14 +152,14 @@ void KinematicSimulator::read_lookup_sensors(const PlanarLanes<N>& poses, std::a
   for (int i = 0; i < n; i += 2)
     for (int r = 0; r < N; ++r) rng[r].symmetric_pair(noise[r][i], noise[r][i + 1]);
   rngs = rng;
-  if (!scene_.fidelity.reading_noise)
+  if (!scene_->fidelity.reading_noise)
     for (int r = 0; r < N; ++r) noise[r].fill(0.0);
   std::array<double, n> reading[N], amplitude[N];
   for (int r = 0; r < N; ++r) {
     reading[r] = reach_.far_reading;
     amplitude[r] = reach_.far_noise;
   }
-  const L two(2.0), zero(0.0), radius2(scene_.arena.radius_m * scene_.arena.radius_m);
+  const L two(2.0), zero(0.0), radius2(scene_->arena.radius_m * scene_->arena.radius_m);
   const bool none_in_reach = bits(rho2 < L(reach_.all_beyond_radius2_m2)) == (1 << N) - 1;
 #pragma GCC unroll 8
   for (int i = 0; i < n && !none_in_reach; ++i) {
@@ -223,7 +227,7 @@ void KinematicSimulator::keep_inside_slow(Pose2& pose) const {
   if (obstacles_.empty()) return;
   // An obstacle near the wall can push the body back out of the circle: alternate a few times.
   for (int pass = 0;
-       pass < 3 && push_out_of_obstacles(obstacles_, scene_.robot.body_radius_m, pose); ++pass)
+       pass < 3 && push_out_of_obstacles(obstacles_, scene_->robot.body_radius_m, pose); ++pass)
     wall();
 }
 
@@ -246,8 +250,8 @@ struct KinematicSimulator::Rollouts {
   Rollouts(const KinematicSimulator& sim, const Pose2& start, std::uint64_t seed,
            std::uint64_t first_stream)
       : rng(lane_rngs(seed, first_stream, std::make_index_sequence<N>())),
-        motor(lane_motors(MotorResponse(sim.scene_.calibration.motor,
-                                        sim.scene_.fidelity.wheel_noise, sim.scene_.fidelity.dt_s),
+        motor(lane_motors(MotorResponse(sim.scene_->calibration.motor,
+                                        sim.scene_->fidelity.wheel_noise, sim.scene_->fidelity.dt_s),
                           std::make_index_sequence<N>())),
         pose(start) {}
 
@@ -261,7 +265,7 @@ struct KinematicSimulator::Rollouts {
 template <int N>
 inline void KinematicSimulator::sense(Rollouts<N>& lanes, std::int64_t k) const {
   const std::int64_t refresh =
-      every_step_ ? k : sensor_refresh_index(k, scene_.fidelity.sensor_refresh_hz);
+      every_step_ ? k : sensor_refresh_index(k, scene_->fidelity.sensor_refresh_hz);
   if (refresh == lanes.last_refresh) return;
   if (rays_) {
     for (int r = 0; r < N; ++r) read_sensors(lanes.pose.pose(r), lanes.rng[r], lanes.ir[r]);
@@ -277,11 +281,11 @@ inline void KinematicSimulator::act(Rollouts<N>& lanes, WheelCommand (&commands)
     // The paper's controller called directly (inlined), any other through its interface.
     const WheelCommand law = braitenberg_
                                  ? braitenberg_->ObstacleAvoidanceController::step(lanes.ir[r])
-                                 : scene_.controller->step(lanes.ir[r]);
-    commands[r] = healthy_ ? law : apply_fault(law, scene_.fault);
+                                 : scene_->controller->step(lanes.ir[r]);
+    commands[r] = healthy_ ? law : apply_fault(law, scene_->fault);
     lanes.motor[r].set_command(commands[r], lanes.rng[r]);
   }
-  const double dt = scene_.fidelity.dt_s;
+  const double dt = scene_->fidelity.dt_s;
   for (int j = 0; j < steps_per_control_; ++j) {
     double v[N], w[N];
     for (int r = 0; r < N; ++r) {

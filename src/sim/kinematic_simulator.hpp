@@ -33,6 +33,8 @@ class KinematicSimulator final : public Simulator {
  public:
   /// Throws InputError unless the scene's fidelity has kinematic dynamics and the arena is one
   /// it can represent (see above); the ray model also needs a calibration with `ir_ray`.
+  explicit KinematicSimulator(std::shared_ptr<const Scene> scene);
+  /// The same for a copy of `scene`.
   explicit KinematicSimulator(const Scene& scene);
   ~KinematicSimulator() override;
 
@@ -84,7 +86,7 @@ class KinematicSimulator final : public Simulator {
     /// centre, squared (-1 when no radius is that small).
     double all_beyond_radius2_m2 = -1.0;
   };
-  const Scene& scene_;
+  std::shared_ptr<const Scene> scene_;  // everything the rollouts read; they own it together
   WheelGeometry wheels_;
   BodyVelocityFactors velocity_;
   const ObstacleAvoidanceController* braitenberg_;  // the scene's controller when it is that one

@@ -44,7 +44,7 @@ class FileTrackStream final : public TrackStream {
     if (body.empty()) {
       throw InputError::at_line(
           path, take.name_row_line,
-          "--body NAME is needed to choose a rigid body (bodies: " + body_names(take) + ")");
+          "no rigid body named: choose one of the bodies " + body_names(take));
     }
     const TrackedBody& chosen = find_body(take, body);
     body_index_ = static_cast<std::size_t>(&chosen - take.bodies.data());

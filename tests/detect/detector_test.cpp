@@ -224,8 +224,8 @@ TEST(Detector, RefusesBadSettingsAndShortRuns) {
 TEST(Detector, ScoreNamesRoundTrip) {
   for (DetectionScore s :
        {DetectionScore::distance, DetectionScore::smoothed, DetectionScore::mahalanobis})
-    EXPECT_EQ(parse_detection_score(to_string(s), "--score"), s);
-  EXPECT_THROW(parse_detection_score("mean", "--score"), InputError);
+    EXPECT_EQ(parse_detection_score(to_string(s)), s);
+  EXPECT_THROW(parse_detection_score("mean"), InputError);
   EXPECT_TRUE(score_in_metres(DetectionScore::smoothed));
   EXPECT_FALSE(score_in_metres(DetectionScore::mahalanobis));
 }

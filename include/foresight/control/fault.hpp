@@ -24,7 +24,7 @@ inline WheelCommand apply_fault(const WheelCommand& command, const WheelFault& f
 }
 
 /// Parses a fault description such as "left=0.85", "right=0.9" or "left=0.85,right=0.95";
-/// "none" or "" is healthy. Scales must lie in [0, 2]. Throws InputError otherwise.
+/// "none" or "" is healthy. Scales must lie in [0, 2]. Throws FieldError (fault) otherwise.
 WheelFault parse_fault(const std::string& text);
 
 }  // namespace foresight

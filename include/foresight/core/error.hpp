@@ -1,13 +1,14 @@
 #pragma once
-/// \file Errors that the command reports as bad input (exit status 2).
+/// \file Errors that say what in the input is bad: a file, a line, or a named field.
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace foresight {
 
-/// Bad input: a file, a setting or a command-line value that cannot be used. The message is one
-/// line, `file:line: what is wrong` (or `file: ...` when there is no line, or just the problem
-/// for a command-line value). Loading and validation throw it; the hot path never does.
+/// Bad input: a file, a setting or a value that cannot be used. The message is one line,
+/// `file:line: what is wrong` (or `file: ...` when there is no line). Loading and validation
+/// throw it; the hot path never does.
 class InputError : public std::runtime_error {
  public:
   explicit InputError(const std::string& message) : std::runtime_error(message) {}
@@ -20,6 +21,24 @@ class InputError : public std::runtime_error {
   static InputError at_line(const std::string& file, long line, const std::string& what) {
     return InputError(file + ":" + std::to_string(line) + ": " + what);
   }
+};
+
+/// A bad value of a named field of a settings value (the field's name carries its unit):
+/// `horizon_s must be in (0, 3600] s`. A front end that sets the field from something the user
+/// typed (a command-line flag, a Python argument) can name that instead, with problem().
+class FieldError : public InputError {
+ public:
+  FieldError(std::string field, std::string problem)
+      : InputError(field + " " + problem), field_(std::move(field)), problem_(std::move(problem)) {}
+
+  /// The field, e.g. "horizon_s".
+  const std::string& field() const { return field_; }
+  /// What is wrong with it, e.g. "must be in (0, 3600] s".
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string field_;
+  std::string problem_;
 };
 
 }  // namespace foresight

@@ -35,8 +35,8 @@ enum class DetectionScore {
 
 /// "distance", "smoothed", "mahalanobis".
 std::string to_string(DetectionScore score);
-/// Parses the names of to_string; throws InputError naming `flag` otherwise.
-DetectionScore parse_detection_score(const std::string& text, const std::string& flag);
+/// Parses the names of to_string; throws FieldError (score) otherwise.
+DetectionScore parse_detection_score(const std::string& text);
 /// Whether a score is a length in metres (distance, smoothed) rather than dimensionless.
 bool score_in_metres(DetectionScore score);
 
@@ -76,7 +76,13 @@ struct DetectorSettings {
   bool keep_endpoints = true;
 };
 
-/// Throws InputError (naming the flag) unless period_s is in (0, 3600] and a whole number of at
+/// Throws FieldError unless threshold is finite and >= 0, max_gap_s finite and >= 0,
+/// position_noise_m in (0, 1] and threads in [0, 1024]: the checks the detector's and the
+/// repeated-runs analysis' settings share.
+void require_common_scoring(double threshold, double max_gap_s, double position_noise_m,
+                            int threads);
+
+/// Throws FieldError (naming the field) unless period_s is in (0, 3600] and a whole number of at
 /// least one 10 ms control step, samples in [1, 1000000], smooth_windows in [1, 1000], the
 /// threshold finite and >= 0, max_gap_s >= 0, position_noise_m in (0, 1], start_s finite, and
 /// threads in [0, 1024].

@@ -44,7 +44,7 @@ struct RepeatsSettings {
   int threads = 0;
 };
 
-/// Throws InputError (naming the flag) unless the horizon is in (0, 3600] s, samples in
+/// Throws FieldError (naming the field) unless the horizon is in (0, 3600] s, samples in
 /// [1, 1000000], the score distance or mahalanobis, the threshold finite and >= 0, max_gap_s
 /// >= 0, position_noise_m in (0, 1] and threads in [0, 1024]. The step is checked by
 /// predict_over_time.

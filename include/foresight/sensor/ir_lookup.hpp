@@ -14,8 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "foresight/control/controller.hpp"
-#include "foresight/model/robot_model.hpp"
+#include "foresight/core/robot_io.hpp"
 
 namespace foresight {
 

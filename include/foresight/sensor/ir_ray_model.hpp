@@ -29,7 +29,7 @@
 #include <string>
 #include <vector>
 
-#include "foresight/model/robot_model.hpp"
+#include "foresight/core/robot_io.hpp"
 
 namespace foresight {
 

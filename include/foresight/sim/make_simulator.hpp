@@ -8,8 +8,11 @@
 
 namespace foresight {
 
-/// The simulator for the scene's fidelity. The scene must outlive it. Throws InputError when the
-/// fidelity asks for something this build cannot simulate.
+/// The simulator for the scene's fidelity; it keeps the scene alive as long as it needs it.
+/// Throws InputError when the fidelity asks for something this build cannot simulate.
+std::unique_ptr<Simulator> make_simulator(std::shared_ptr<const Scene> scene);
+
+/// The same for a copy of `scene` (the caller's scene may then go).
 std::unique_ptr<Simulator> make_simulator(const Scene& scene);
 
 }  // namespace foresight

@@ -31,7 +31,7 @@ void require_ray_calibration(const Scene& scene) {
                               "fidelity " + scene.fidelity.name +
                                   " uses the ray IR model, but this calibration has no ir_ray "
                                   "section (fit one with `foresight calibrate ir`, or use "
-                                  "--fidelity minimal)");
+                                  "the minimal fidelity)");
 }
 
 IrSensors::IrSensors(const Scene& scene, std::shared_ptr<const Scenery> scenery, bool skip_empty)
@@ -46,9 +46,9 @@ IrSensors::IrSensors(const Scene& scene, std::shared_ptr<const Scenery> scenery,
     const IrMount& m = scene.robot.ir[i];
     s.position_m = {m.x_m, m.y_m, m.z_m};
     if (lookup_) {
-      s.table = &scene.calibration.ir_lookup.sensors[i];
+      s.table = scene.calibration.ir_lookup.sensors[i];
       s.direction.push_back({std::cos(m.heading_rad), std::sin(m.heading_rad), 0.0});
-      range_m_ = std::max(range_m_, s.table->max_distance_m());
+      range_m_ = std::max(range_m_, s.table.max_distance_m());
       continue;
     }
     s.ray = scene.calibration.ir_ray.sensors[i];
@@ -61,7 +61,7 @@ IrSensors::IrSensors(const Scene& scene, std::shared_ptr<const Scenery> scenery,
 
 void IrSensors::cast_rays(const RigidTransform& X_WB, int i, RayHit* hits) const {
   const Sensor& s = sensors_[i];
-  const double range = lookup_ ? s.table->max_distance_m() : range_m_;
+  const double range = lookup_ ? s.table.max_distance_m() : range_m_;
   const Vec3 from = X_WB.apply(s.position_m);
   const int n = static_cast<int>(s.direction.size());
   std::array<Vec3, kMaxRaysPerSensor> directions;
@@ -78,7 +78,7 @@ double IrSensors::mean_reading(const RigidTransform& X_WB, int i) const {
   cast_rays(X_WB, i, hits.data());
   const Sensor& s = sensors_[i];
   if (lookup_)
-    return s.table->reading_at(hits[0].hit ? hits[0].distance_m : s.table->max_distance_m());
+    return s.table.reading_at(hits[0].hit ? hits[0].distance_m : s.table.max_distance_m());
   return mean_ray_reading(s.ray, s.fan, hits.data());
 }
 
@@ -94,9 +94,9 @@ void IrSensors::read(const RigidTransform& X_WB, Rng& rng, ProximityReadings& ou
     cast_rays(X_WB, i, hits.data());
     if (lookup_) {
       // As the minimal model: the table at the distance, uniform noise of the table's width.
-      const double d = hits[0].hit ? hits[0].distance_m : s.table->max_distance_m();
-      double r = s.table->reading_at(d);
-      if (noise_) r += rng.uniform_symmetric(s.table->noise_at(d));
+      const double d = hits[0].hit ? hits[0].distance_m : s.table.max_distance_m();
+      double r = s.table.reading_at(d);
+      if (noise_) r += rng.uniform_symmetric(s.table.noise_at(d));
       out[i] = std::clamp(static_cast<int>(std::lround(r)), 0, kIrMaxReading);
     } else {
       out[i] = noisy_ray_reading(s.ray, mean_ray_reading(s.ray, s.fan, hits.data()), noise_, rng);

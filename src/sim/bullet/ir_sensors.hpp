@@ -64,7 +64,7 @@ class IrSensors {
     std::vector<Vec3> direction;           // each ray's unit direction in B
     IrRayParameters ray;                   // ray model parameters
     RayFan fan;                            // ray model fan (angles, weights)
-    const IrLookupTable* table = nullptr;  // lookup model table
+    IrLookupTable table;                   // lookup model table
   };
   double mean_reading(const RigidTransform& X_WB, int i) const;
 

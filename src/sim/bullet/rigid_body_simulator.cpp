@@ -381,7 +381,12 @@ Pose2 planar_pose(const btTransform& X_WB, double axle_height_m) {
 
 }  // namespace
 
-RigidBodySimulator::RigidBodySimulator(const Scene& scene) : scene_(scene) {
+RigidBodySimulator::RigidBodySimulator(const Scene& scene)
+    : RigidBodySimulator(std::make_shared<const Scene>(scene)) {}
+
+RigidBodySimulator::RigidBodySimulator(std::shared_ptr<const Scene> shared_scene)
+    : scene_(std::move(shared_scene)) {
+  const Scene& scene = *scene_;
   const Fidelity& f = scene.fidelity;
   if (f.dynamics != Dynamics::rigid_body)
     throw InputError("fidelity " + f.name + " (" + to_string(f.dynamics) +
@@ -437,13 +442,13 @@ double RigidBodySimulator::rest_pitch_rad() const { return model_->rest_pitch_ra
 void RigidBodySimulator::check_start(const Pose2& pose) const {
   if (!std::isfinite(pose.x_m) || !std::isfinite(pose.y_m) || !std::isfinite(pose.theta_rad))
     throw InputError("start pose is not finite");
-  const Arena& arena = scene_.arena;
+  const Arena& arena = scene_->arena;
   const auto refuse = [&](const std::string& why) {
     std::ostringstream s;
     s << "start pose (" << pose.x_m << ", " << pose.y_m << ") m is outside the arena: " << why;
     throw InputError(s.str());
   };
-  const double r = scene_.robot.body_radius_m, h = scene_.robot.body_height_m;
+  const double r = scene_->robot.body_radius_m, h = scene_->robot.body_height_m;
   for (const WallPanel& p : arena.panels)
     if (horizontal_distance_m(p.mesh, pose.x_m, pose.y_m, 0.0, h) < r)
       refuse("the robot's body would overlap the wall '" + p.surface + "'");
@@ -465,10 +470,10 @@ Pose2 RigidBodySimulator::rollout(const Pose2& start, std::int64_t control_steps
                                   std::uint64_t seed, std::uint64_t stream,
                                   std::vector<TraceRow>* trace) const {
   const Model& m = *model_;
-  const Controller& controller = *scene_.controller;
-  const double refresh_hz = scene_.fidelity.sensor_refresh_hz;
+  const Controller& controller = *scene_->controller;
+  const double refresh_hz = scene_->fidelity.sensor_refresh_hz;
   Rng rng(seed, stream);
-  MotorResponse motor(scene_.calibration.motor, scene_.fidelity.wheel_noise, m.physics_step_s);
+  MotorResponse motor(scene_->calibration.motor, scene_->fidelity.wheel_noise, m.physics_step_s);
   RolloutWorld world(m, scenery_->impl(),
                      body_pose(start, m.lift_m, m.rest_pitch_rad, m.axle_height_m));
   const int physics_steps = m.steps_per_control * m.substeps;
@@ -481,7 +486,7 @@ Pose2 RigidBodySimulator::rollout(const Pose2& start, std::int64_t control_steps
       sensors_->read(to_rigid(world.body_pose()), rng, ir);
       last_refresh = refresh;
     }
-    const WheelCommand cmd = apply_fault(controller.step(ir), scene_.fault);
+    const WheelCommand cmd = apply_fault(controller.step(ir), scene_->fault);
     motor.set_command(cmd, rng);
     for (int j = 0; j < physics_steps; ++j) {
       motor.advance();

@@ -68,6 +68,8 @@ class RigidBodySimulator final : public Simulator {
   /// Builds the immutable model. Throws InputError when the fidelity is not rigid_body, when the
   /// robot lacks the masses a rigid-body model needs, or (ray model) when the calibration has
   /// no ir_ray section or a surface has no reflectance.
+  explicit RigidBodySimulator(std::shared_ptr<const Scene> scene);
+  /// The same for a copy of `scene`.
   explicit RigidBodySimulator(const Scene& scene);
   ~RigidBodySimulator() override;
 
@@ -83,7 +85,7 @@ class RigidBodySimulator final : public Simulator {
   struct Model;
 
  private:
-  const Scene& scene_;
+  std::shared_ptr<const Scene> scene_;  // everything the rollouts read; they own it together
   std::shared_ptr<const Scenery> scenery_;
   std::unique_ptr<const IrSensors> sensors_;
   std::unique_ptr<const Model> model_;
