@@ -39,8 +39,7 @@ std::vector<BenchRun> load_runs(const std::vector<fs::path>& files, const std::s
   std::vector<BenchRun> runs;
   for (const fs::path& f : files) {
     BenchRun run;
-    run.file = f.string();
-    run.track = load_robot_track(run.file, body, up, pivot);
+    run.track = load_robot_track(f.string(), body, up, pivot);
     run.onset_s = fault_onset_from_name(f.filename().string());
     runs.push_back(std::move(run));
   }

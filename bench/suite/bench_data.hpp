@@ -5,18 +5,16 @@
 #include <string>
 #include <vector>
 
+#include "foresight/detect/roc.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/track/floor_track.hpp"
 #include "foresight/track/tracked_pose.hpp"
 
 namespace foresight {
 
-/// One recorded run of a bench data directory.
-struct BenchRun {
-  std::string file;
-  RobotTrack track;
-  std::optional<double> onset_s;  ///< fault onset; unset: healthy
-};
+/// One recorded run of a bench data directory (its track's source is the file), with its fault
+/// onset (unset: healthy).
+using BenchRun = LabelledTrack;
 
 /// The recorded data the accuracy columns are measured against.
 struct BenchData {

@@ -72,7 +72,8 @@ double mean_of(const std::vector<double>& v) {
 void validate(const BenchSettings& s) {
   require_count("speed_samples", s.speed_samples, 1, 1000000);
   require_whole_steps("speed_horizon_s", s.speed_horizon_s, 3600.0);
-  if (s.speed_threads.empty()) throw FieldError("speed_threads", "must name at least one thread count");
+  if (s.speed_threads.empty())
+    throw FieldError("speed_threads", "must name at least one thread count");
   for (int t : s.speed_threads) require_count("speed_threads", t, 1, 1024);
   if (!(s.min_timing_s >= 0.0 && s.min_timing_s <= 600.0))
     throw FieldError("min_timing_s", "must be in [0, 600] s");
@@ -194,40 +195,32 @@ std::vector<EndpointAccuracy> measure_endpoints(const Simulator& simulator, cons
 
 std::vector<DetectionAccuracy> measure_detection(const Simulator& simulator, const BenchData& data,
                                                  const BenchSettings& settings) {
+  DetectorSettings ds;
+  ds.samples = settings.detection_samples;
+  ds.smooth_windows = settings.smooth_windows;
+  ds.score = settings.detection_score;
+  ds.threshold = default_threshold(settings.detection_score);
+  ds.max_gap_s = settings.max_gap_s;
+  ds.position_noise_m = settings.position_noise_m;
+  ds.seed = settings.seed;
+  ds.threads = settings.accuracy_threads;
   std::vector<DetectionAccuracy> out;
   for (double period : settings.detection_periods_s) {
+    // A run shorter than one period has no window: it says nothing about this period.
+    std::vector<LabelledTrack> runs;
+    for (const BenchRun& run : data.long_runs)
+      if (run.track.size() >= 2 && run.track.t_s.back() - run.track.t_s.front() >= period)
+        runs.push_back(run);
+    const PeriodRoc roc = roc_for_period(simulator, runs, ds, period);
     DetectionAccuracy a;
     a.period_s = period;
-    DetectorSettings ds;
-    ds.period_s = period;
-    ds.samples = settings.detection_samples;
-    ds.smooth_windows = settings.smooth_windows;
-    ds.score = settings.detection_score;
-    ds.threshold = default_threshold(settings.detection_score);
-    ds.max_gap_s = settings.max_gap_s;
-    ds.position_noise_m = settings.position_noise_m;
-    ds.seed = settings.seed;
-    ds.threads = settings.accuracy_threads;
-    std::vector<LabelledRun> runs;
-    for (const BenchRun& run : data.long_runs) {
-      // A run shorter than one period has no window: it says nothing about this period.
-      if (run.track.size() < 2 || run.track.t_s.back() - run.track.t_s.front() < period) continue;
-      runs.push_back({detect(simulator, run.track, ds), run.onset_s});
-    }
-    std::vector<double> scores;
-    std::vector<bool> faulty;
-    labelled_scores(runs, settings.detection_score, scores, faulty);
-    a.positives = int(std::count(faulty.begin(), faulty.end(), true));
-    a.negatives = int(faulty.size()) - a.positives;
-    if (a.positives == 0 || a.negatives == 0) {
-      a.reason = "no " + std::string(a.positives == 0 ? "faulty" : "healthy") +
-                 " window in the long runs for a " + std::to_string(period) + " s period";
-    } else {
-      const RocCurve roc = roc_curve(scores, faulty);
-      a.available = true;
-      a.auc = roc.auc;
-      a.tpr_at_zero_fpr = roc.tpr_at_zero_fpr;
-    }
+    const RocCurve& curve = roc.curves[static_cast<int>(settings.detection_score)];
+    a.positives = curve.positives;
+    a.negatives = curve.negatives;
+    a.available = roc.available;
+    a.reason = roc.reason;
+    a.auc = curve.auc;
+    a.tpr_at_zero_fpr = curve.tpr_at_zero_fpr;
     out.push_back(a);
   }
   return out;

@@ -35,16 +35,6 @@ struct Segment {
   std::vector<Pose2> checkpoint_pivot;
 };
 
-Pose2 centre_from_pivot(const Pose2& pivot, double px, double py) {
-  const double c = std::cos(pivot.theta_rad), s = std::sin(pivot.theta_rad);
-  return {pivot.x_m - (c * px - s * py), pivot.y_m - (s * px + c * py), pivot.theta_rad};
-}
-
-Pose2 pivot_from_centre(const Pose2& centre, double px, double py) {
-  const double c = std::cos(centre.theta_rad), s = std::sin(centre.theta_rad);
-  return {centre.x_m + c * px - s * py, centre.y_m + s * px + c * py, centre.theta_rad};
-}
-
 // The segment simulated with parameters x: the predicted pivot at each checkpoint.
 void simulate(const Segment& seg, const double* x, const MotorCalibration& base,
               std::vector<Pose2>& out) {
@@ -55,7 +45,7 @@ void simulate(const Segment& seg, const double* x, const MotorCalibration& base,
   Rng rng(0, 0);  // the noise is off; set_command still draws
   const BodyVelocityFactors velocity(
       WheelGeometry{x[kLeftRadius], x[kRightRadius], x[kSeparation]});
-  Pose2 pose = centre_from_pivot(seg.start_pivot, x[kPivotX], x[kPivotY]);
+  Pose2 pose = robot_pose_from_pivot(seg.start_pivot, {x[kPivotX], x[kPivotY]});
   HeadingCosSin heading = heading_cos_sin(pose.theta_rad);
   out.clear();
   std::size_t next = 0;
@@ -68,7 +58,7 @@ void simulate(const Segment& seg, const double* x, const MotorCalibration& base,
     velocity.apply(response.left_rad_s(), response.right_rad_s(), v, w);
     advance_arc(pose, heading, v, w, kControlPeriodS);
     if (next < seg.checkpoint_step.size() && after == seg.checkpoint_step[next]) {
-      out.push_back(pivot_from_centre(pose, x[kPivotX], x[kPivotY]));
+      out.push_back(pivot_pose_from_robot(pose, {x[kPivotX], x[kPivotY]}));
       ++next;
     }
   }

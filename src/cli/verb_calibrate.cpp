@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "cli/verbs.hpp"
+#include "foresight/calibrate/ir_cross_validation.hpp"
 #include "foresight/calibrate/ir_evaluation.hpp"
 #include "foresight/calibrate/ir_ray_fit.hpp"
 #include "foresight/calibrate/ir_sweep.hpp"
@@ -62,24 +63,14 @@ nlohmann::json ray_parameters_json(const IrRayParameters& p) {
           {"noise_fraction", p.noise_fraction}};
 }
 
-/// Fit on one half, evaluate on the other, both ways round.
-nlohmann::json cross_validation_json(const std::vector<SweepReading>& sweep,
-                                     const IrRayFitOptions& fo, const std::string& origin) {
+/// Fit on one half, evaluate on the other, both ways round: {"repeats": [...], "cells": [...]}.
+nlohmann::json cross_validation_json(const std::vector<IrFold>& folds) {
   nlohmann::json out = nlohmann::json::object();
-  for (const auto& [name, split] :
-       {std::pair{"repeats", SweepSplit::repeats}, std::pair{"cells", SweepSplit::cells}}) {
-    nlohmann::json folds = nlohmann::json::array();
-    for (int half = 0; half < 2; ++half) {
-      const IrRayFit f = fit_ray_model(split_sweep(sweep, split, half), fo, origin);
-      const IrEvaluation ev =
-          evaluate_ray_model(f.model, fo.rays_per_sensor, split_sweep(sweep, split, 1 - half));
-      folds.push_back({{"fit_half", half},
-                       {"rms_counts", ev.rms_counts},
-                       {"noise_floor_counts", ev.noise_floor_counts},
-                       {"ratio_to_noise_floor", ev.rms_counts / ev.noise_floor_counts}});
-    }
-    out[name] = folds;
-  }
+  for (const IrFold& f : folds)
+    out[to_string(f.split)].push_back({{"fit_half", f.fit_half},
+                                       {"rms_counts", f.rms_counts},
+                                       {"noise_floor_counts", f.noise_floor_counts},
+                                       {"ratio_to_noise_floor", f.ratio_to_noise_floor()}});
   return out;
 }
 
@@ -133,7 +124,8 @@ void run_ir(const CalibrateIrOptions& o) {
     out["reduced_chi2"] = f.reduced_chi2;
     out["converged"] = f.converged;
     residual_rms = f.residual_rms_counts;
-    if (o.cross_validate) out["cross_validation"] = cross_validation_json(sweep, fo, o.sweep);
+    if (o.cross_validate)
+      out["cross_validation"] = cross_validation_json(cross_validate_ray_model(sweep, fo, o.sweep));
     char line[200];
     std::snprintf(line, sizeof line,
                   "ray model (%d rays): residual RMS %.2f counts, noise floor %.2f",

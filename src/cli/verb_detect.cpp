@@ -11,6 +11,7 @@
 #include "cli/detect_shared.hpp"
 #include "cli/verbs.hpp"
 #include "foresight/core/error.hpp"
+#include "foresight/detect/alarms.hpp"
 #include "foresight/detect/detector.hpp"
 #include "foresight/io/atomic_file.hpp"
 #include "foresight/predict/prediction_over_time.hpp"
@@ -57,13 +58,6 @@ std::string windows_csv(const DetectionRun& run) {
   return s.str();
 }
 
-/// The first alarm at or after the onset (the window's end is when the alarm is raised).
-std::optional<double> first_alarm_after(const DetectionRun& run, double onset_s) {
-  for (const DetectionWindow& w : run.windows)
-    if (w.fault && w.t1_s > onset_s) return w.t1_s;
-  return std::nullopt;
-}
-
 nlohmann::json result_json(const DetectOptions& o, const Scene& scene, const DetectionRun& run,
                            bool endpoints) {
   const DetectorSettings& s = run.settings;
@@ -93,11 +87,9 @@ nlohmann::json result_json(const DetectOptions& o, const Scene& scene, const Det
   j["latency_s"] = nullptr;
   j["false_alarms_before_onset"] = nullptr;
   if (o.onset_s) {
-    const auto alarm = first_alarm_after(run, *o.onset_s);
-    if (alarm) j["latency_s"] = *alarm - *o.onset_s;
-    int early = 0;
-    for (const DetectionWindow& w : run.windows) early += (w.fault && w.t1_s <= *o.onset_s) ? 1 : 0;
-    j["false_alarms_before_onset"] = early;
+    const RunAlarms alarms = run_alarms(run, o.onset_s);
+    if (alarms.latency_s) j["latency_s"] = *alarms.latency_s;
+    j["false_alarms_before_onset"] = alarms.false_alarm_windows;
   }
   return j;
 }

@@ -8,6 +8,7 @@
 #include "cli/verbs.hpp"
 #include "foresight/calibrate/ir_evaluation.hpp"
 #include "foresight/calibrate/ir_sweep.hpp"
+#include "foresight/calibrate/motion_evaluation.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/io/shipped_files.hpp"
 #include "foresight/model/calibration.hpp"
@@ -77,68 +78,39 @@ struct EvaluateMotionOptions {
   double max_gap_s = 0.1;
 };
 
-/// Mean over rollouts of the pivot position the tracking system would see at each endpoint.
-std::array<double, 2> mean_pivot(const Prediction& p, const TrackingCalibration& pivot) {
-  std::array<double, 2> m{0.0, 0.0};
-  for (const Pose2& e : p.endpoints) {
-    const double c = std::cos(e.theta_rad), s = std::sin(e.theta_rad);
-    m[0] += e.x_m + c * pivot.pivot_x_m - s * pivot.pivot_y_m;
-    m[1] += e.y_m + s * pivot.pivot_x_m + c * pivot.pivot_y_m;
-  }
-  m[0] /= double(p.endpoints.size());
-  m[1] /= double(p.endpoints.size());
-  return m;
-}
-
 void run_motion(const EvaluateMotionOptions& o) {
   const Scene scene = load_scene(o.common);
   const auto simulator = make_simulator(scene);
   const UpAxis up = parse_up_axis(o.up);
-  const TrackingCalibration& pivot = scene.calibration.tracking;
+  std::vector<RobotTrack> tracks;
+  for (const std::string& file : o.tracking)
+    tracks.push_back(load_robot_track(file, o.body, up, TrackingCalibration{}));
+  MotionEvaluationSettings settings;
+  settings.horizons_s = o.horizons_s;
+  settings.samples = o.samples;
+  settings.max_gap_s = o.max_gap_s;
+  settings.seed = o.common.seed;
+  settings.threads = o.common.threads;
+  const MotionEvaluation ev =
+      evaluate_motion(*simulator, tracks, scene.calibration.tracking, settings);
   nlohmann::json horizons = nlohmann::json::array();
-  std::vector<std::vector<double>> errors(o.horizons_s.size());
-  nlohmann::json runs = nlohmann::json::array();
-  for (const std::string& file : o.tracking) {
-    const RobotTrack centre = load_robot_track(file, o.body, up, pivot);
-    const RobotTrack tracked = load_robot_track(file, o.body, up, TrackingCalibration{});
-    const PoseAtTime start = pose_at(centre, 0.0, o.max_gap_s);
-    if (!start.available)
-      throw InputError::in_file(file, "no tracked pose at t = 0 s: " + start.reason);
-    nlohmann::json run{{"tracking", file},
-                       {"start", {start.pose.x_m, start.pose.y_m, start.pose.theta_rad}}};
-    nlohmann::json per_h = nlohmann::json::array();
-    for (std::size_t h = 0; h < o.horizons_s.size(); ++h) {
-      const PoseAtTime seen = pose_at(tracked, o.horizons_s[h], o.max_gap_s);
-      if (!seen.available)
-        throw InputError::in_file(file, "no tracked pose at the horizon: " + seen.reason);
-      PredictionRequest request;
-      request.start = start.pose;
-      request.horizon_s = o.horizons_s[h];
-      request.samples = o.samples;
-      request.seed = o.common.seed;
-      request.threads = o.common.threads;
-      validate(request);
-      const Prediction p = predict(*simulator, request);
-      const std::array<double, 2> m = mean_pivot(p, pivot);
-      const double e = std::hypot(m[0] - seen.pose.x_m, m[1] - seen.pose.y_m);
-      errors[h].push_back(e);
-      per_h.push_back({{"horizon_s", o.horizons_s[h]},
-                       {"predicted_mean_m", m},
-                       {"observed_m", {seen.pose.x_m, seen.pose.y_m}},
-                       {"error_m", e}});
-    }
-    run["horizons"] = per_h;
-    runs.push_back(run);
-  }
-  for (std::size_t h = 0; h < o.horizons_s.size(); ++h) {
-    double sum = 0.0, sum_sq = 0.0;
-    for (double e : errors[h]) sum += e, sum_sq += e * e;
-    const double n = double(errors[h].size());
-    horizons.push_back({{"horizon_s", o.horizons_s[h]},
-                        {"endpoint_error_m", sum / n},
-                        {"endpoint_error_rms_m", std::sqrt(sum_sq / n)}});
-  }
+  for (const MotionHorizonSummary& h : ev.horizons)
+    horizons.push_back({{"horizon_s", h.horizon_s},
+                        {"endpoint_error_m", h.endpoint_error_m},
+                        {"endpoint_error_rms_m", h.endpoint_error_rms_m}});
   if (o.common.json) {
+    nlohmann::json runs = nlohmann::json::array();
+    for (const MotionRunEvaluation& r : ev.runs) {
+      nlohmann::json per_h = nlohmann::json::array();
+      for (const MotionEndpoint& e : r.horizons)
+        per_h.push_back({{"horizon_s", e.horizon_s},
+                         {"predicted_mean_m", e.predicted_mean_m},
+                         {"observed_m", e.observed_m},
+                         {"error_m", e.error_m}});
+      runs.push_back({{"tracking", r.tracking},
+                      {"start", {r.start.x_m, r.start.y_m, r.start.theta_rad}},
+                      {"horizons", per_h}});
+    }
     nlohmann::json j = settings_json(o.common, scene);
     j["fidelity"] = scene.fidelity.name;
     j["samples"] = o.samples;
@@ -150,10 +122,9 @@ void run_motion(const EvaluateMotionOptions& o) {
   std::printf("fidelity %s, calibration %s, %zu runs, %d rollouts each:\n",
               scene.fidelity.name.c_str(), scene.calibration.source.c_str(), o.tracking.size(),
               o.samples);
-  for (const auto& h : horizons)
-    std::printf("  at %.1f s: mean endpoint error %.4f m (RMS %.4f m)\n",
-                h["horizon_s"].get<double>(), h["endpoint_error_m"].get<double>(),
-                h["endpoint_error_rms_m"].get<double>());
+  for (const MotionHorizonSummary& h : ev.horizons)
+    std::printf("  at %.1f s: mean endpoint error %.4f m (RMS %.4f m)\n", h.horizon_s,
+                h.endpoint_error_m, h.endpoint_error_rms_m);
 }
 
 void add_evaluate_verb(CLI::App& app) {
@@ -191,7 +162,9 @@ void add_evaluate_verb(CLI::App& app) {
       ->capture_default_str();
   mo_cmd->add_option("--samples", mo->samples, "rollouts per prediction")->capture_default_str();
   mo_cmd->callback([mo] {
-    with_flag_names({{"horizon_s", "--horizons"}, {"samples", "--samples"}, {"threads", "--threads"},
+    with_flag_names({{"horizon_s", "--horizons"},
+                     {"samples", "--samples"},
+                     {"threads", "--threads"},
                      {"body", "--body"}},
                     [&] { run_motion(*mo); });
   });

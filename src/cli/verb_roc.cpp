@@ -27,9 +27,6 @@ struct RocOptions {
   std::string figures_dir;
 };
 
-constexpr DetectionScore kScores[] = {DetectionScore::distance, DetectionScore::smoothed,
-                                      DetectionScore::mahalanobis};
-
 nlohmann::json optional_json(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
@@ -67,46 +64,7 @@ nlohmann::json alarms_json(const AlarmSummary& a) {
           {"max_latency_s", optional_json(a.max_latency_s)}};
 }
 
-/// Everything measured for one period: a curve per score, the operating threshold's alarms and
-/// the alarms at each score's zero-false-positive threshold.
-struct PeriodResult {
-  double period_s = 0.0;
-  RocCurve curves[3];
-  AlarmSummary operating;
-  AlarmSummary zero_fpr[3];
-  std::vector<LabelledRun> runs;
-};
-
-PeriodResult analyse_period(const Simulator& simulator, const std::vector<RobotTrack>& tracks,
-                            const std::vector<ManifestRun>& manifest,
-                            const std::string& manifest_path, DetectorSettings settings,
-                            double period_s) {
-  PeriodResult r;
-  r.period_s = period_s;
-  settings.period_s = period_s;
-  validate(settings);
-  for (std::size_t i = 0; i < tracks.size(); ++i)
-    r.runs.push_back({detect(simulator, tracks[i], settings), manifest[i].onset_s});
-  std::vector<double> scores;
-  std::vector<bool> faulty;
-  for (int k = 0; k < 3; ++k) {
-    labelled_scores(r.runs, kScores[k], scores, faulty);
-    try {
-      r.curves[k] = roc_curve(scores, faulty);
-    } catch (const InputError& e) {
-      std::ostringstream what;
-      what << e.what() << " at period " << period_s << " s";
-      throw InputError::in_file(manifest_path, what.str());
-    }
-    r.zero_fpr[k] = summarise_alarms(r.runs, settings.smooth_windows, kScores[k],
-                                     r.curves[k].zero_fpr_threshold);
-  }
-  r.operating =
-      summarise_alarms(r.runs, settings.smooth_windows, settings.score, settings.threshold);
-  return r;
-}
-
-nlohmann::json period_json(const PeriodResult& r, bool with_windows) {
+nlohmann::json period_json(const PeriodRoc& r, bool with_windows) {
   const RocCurve& raw = r.curves[0];
   nlohmann::json j{{"period_s", r.period_s},
                    {"auc", raw.auc},
@@ -115,17 +73,18 @@ nlohmann::json period_json(const PeriodResult& r, bool with_windows) {
                    {"negatives", raw.negatives},
                    {"operating", alarms_json(r.operating)},
                    {"scores", nlohmann::json::object()}};
-  for (int k = 0; k < 3; ++k) {
+  for (const DetectionScore score : kDetectionScores) {
+    const int k = static_cast<int>(score);
     const RocCurve& c = r.curves[k];
-    j["scores"][to_string(kScores[k])] = {
+    j["scores"][to_string(score)] = {
         {"auc", c.auc},
         {"tpr_at_zero_fpr", c.tpr_at_zero_fpr},
         {"zero_fpr_threshold", threshold_json(c.zero_fpr_threshold)},
         {"healthy_max", c.healthy_max},
-        {"suggested_threshold", suggested_threshold(c.healthy_max, score_in_metres(kScores[k]))},
-        {"unit", score_in_metres(kScores[k]) ? "m" : "1"},
+        {"suggested_threshold", suggested_threshold(c.healthy_max, score_in_metres(score))},
+        {"unit", score_in_metres(score) ? "m" : "1"},
         {"points", points_json(c, "threshold")},
-        {"at_zero_fpr", alarms_json(r.zero_fpr[k])}};
+        {"at_zero_fpr", alarms_json(r.at_zero_fpr[k])}};
   }
   if (with_windows) {
     j["runs"] = nlohmann::json::array();
@@ -142,14 +101,14 @@ nlohmann::json period_json(const PeriodResult& r, bool with_windows) {
 }
 
 /// The curves as CSV with scikit-learn's column names (one row per threshold).
-std::string curves_csv(const std::vector<PeriodResult>& results) {
+std::string curves_csv(const std::vector<PeriodRoc>& results) {
   std::ostringstream s;
   s.precision(17);
   s << "period_s,score,thresholds,fpr,tpr\n";
-  for (const PeriodResult& r : results) {
-    for (int k = 0; k < 3; ++k) {
-      for (const RocPoint& p : r.curves[k].points) {
-        s << r.period_s << "," << to_string(kScores[k]) << ",";
+  for (const PeriodRoc& r : results) {
+    for (const DetectionScore score : kDetectionScores) {
+      for (const RocPoint& p : r.curves[static_cast<int>(score)].points) {
+        s << r.period_s << "," << to_string(score) << ",";
         if (std::isfinite(p.threshold)) {
           s << p.threshold;
         } else {
@@ -170,18 +129,19 @@ std::string latency_text(const AlarmSummary& a) {
   return b;
 }
 
-void print_text(const std::vector<PeriodResult>& results, const DetectorSettings& s) {
-  for (const PeriodResult& r : results) {
+void print_text(const std::vector<PeriodRoc>& results, const DetectorSettings& s) {
+  for (const PeriodRoc& r : results) {
     std::printf("period %.3g s: %d healthy and %d faulty windows\n", r.period_s,
                 r.curves[0].negatives, r.curves[0].positives);
     std::printf("  %-12s %7s %10s %13s %12s  %s\n", "score", "AUC", "TPR@FPR=0", "zero-FPR thr.",
                 "healthy max", "at the zero-FPR threshold");
-    for (int k = 0; k < 3; ++k) {
+    for (const DetectionScore score : kDetectionScores) {
+      const int k = static_cast<int>(score);
       const RocCurve& c = r.curves[k];
       std::printf("  %-12s %7.4f %10.3f %13.4g %12.4g  %s, %.1f false alarms/h\n",
-                  to_string(kScores[k]).c_str(), c.auc, c.tpr_at_zero_fpr, c.zero_fpr_threshold,
-                  c.healthy_max, latency_text(r.zero_fpr[k]).c_str(),
-                  r.zero_fpr[k].false_alarms_per_hour);
+                  to_string(score).c_str(), c.auc, c.tpr_at_zero_fpr, c.zero_fpr_threshold,
+                  c.healthy_max, latency_text(r.at_zero_fpr[k]).c_str(),
+                  r.at_zero_fpr[k].false_alarms_per_hour);
     }
     const AlarmSummary& a = r.operating;
     std::printf("  operating point %s >= %.4g: TPR %.3f, FPR %.3f, %.1f false alarms/h, %s\n",
@@ -204,15 +164,17 @@ void run_roc(const RocOptions& o) {
   const std::vector<ManifestRun> manifest = read_run_manifest(o.runs);
   const Scene scene = load_scene(o.common);
   const auto simulator = make_simulator(scene);
-  std::vector<RobotTrack> tracks;
+  std::vector<LabelledTrack> tracks;
   tracks.reserve(manifest.size());
   for (const ManifestRun& m : manifest)
-    tracks.push_back(load_track(m.file, o.detector, scene.calibration.tracking));
+    tracks.push_back({load_track(m.file, o.detector, scene.calibration.tracking), m.onset_s});
 
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<PeriodResult> results;
-  for (const double p : o.periods_s)
-    results.push_back(analyse_period(*simulator, tracks, manifest, o.runs, settings, p));
+  std::vector<PeriodRoc> results;
+  for (const double p : o.periods_s) {
+    results.push_back(roc_for_period(*simulator, tracks, settings, p));
+    if (!results.back().available) throw InputError::in_file(o.runs, results.back().reason);
+  }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -226,13 +188,13 @@ void run_roc(const RocOptions& o) {
   j["max_gap_s"] = settings.max_gap_s;
   j["position_noise_m"] = settings.position_noise_m;
   j["curves"] = nlohmann::json::array();
-  for (const PeriodResult& r : results) j["curves"].push_back(period_json(r, false));
+  for (const PeriodRoc& r : results) j["curves"].push_back(period_json(r, false));
   j["wall_time_s"] = wall_s;
   std::vector<std::string> figures;
   if (!o.figures_dir.empty()) {
     nlohmann::json data = j;
     data["curves"] = nlohmann::json::array();
-    for (const PeriodResult& r : results) data["curves"].push_back(period_json(r, true));
+    for (const PeriodRoc& r : results) data["curves"].push_back(period_json(r, true));
     figures = write_figures("roc", data, o.figures_dir);
     j["figures"] = figures;
   }

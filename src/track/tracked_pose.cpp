@@ -31,6 +31,12 @@ Pose2 robot_pose_from_pivot(const Pose2& tracked, const TrackingCalibration& piv
           tracked.y_m - (s * pivot.pivot_x_m + c * pivot.pivot_y_m), tracked.theta_rad};
 }
 
+Pose2 pivot_pose_from_robot(const Pose2& robot, const TrackingCalibration& pivot) {
+  const double c = std::cos(robot.theta_rad), s = std::sin(robot.theta_rad);
+  return {robot.x_m + c * pivot.pivot_x_m - s * pivot.pivot_y_m,
+          robot.y_m + s * pivot.pivot_x_m + c * pivot.pivot_y_m, robot.theta_rad};
+}
+
 RobotTrack robot_track(const FloorTrack& floor, const TrackingCalibration& pivot,
                        const std::string& source) {
   RobotTrack track;

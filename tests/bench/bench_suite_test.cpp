@@ -39,7 +39,7 @@ class StraightLine final : public Simulator {
 /// A repeat observed at t = 0 at (0, y0) and at t = 5 s at (x5, y0).
 BenchRun observed_run(double y0, double x5) {
   BenchRun run;
-  run.file = "synthetic";
+  run.track.source = "synthetic";
   run.track.t_s = {0.0, 5.0};
   run.track.pose = {{0.0, y0, 0.0}, {x5, y0, 0.0}};
   return run;

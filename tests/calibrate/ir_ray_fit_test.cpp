@@ -151,30 +151,6 @@ TEST(IrRayFit, RecoversTheParametersOfDataFromTheModelWithinTheirUncertainty) {
   EXPECT_GE(within_2se, int(0.85 * total)) << within_2se << " of " << total;
 }
 
-TEST(IrRayFit, CrossValidatesOnTheRecordedSweepNearItsNoiseFloor) {
-  const auto sweep = read_sweep(test::repo_path("data/sample/ir_sweep.csv"));
-  IrRayFitOptions o;
-  o.rays_per_sensor = preset_rays();
-  for (SweepSplit split : {SweepSplit::repeats, SweepSplit::cells}) {
-    const auto train = split_sweep(sweep, split, 0), test = split_sweep(sweep, split, 1);
-    ASSERT_EQ(train.size() + test.size(), sweep.size());
-    const IrRayFit f = fit_ray_model(train, o, "train");
-    const IrEvaluation ev = evaluate_ray_model(f.model, o.rays_per_sensor, test);
-    // The bar: within 1.25 times the RMS spread of repeated readings.
-    EXPECT_LE(ev.rms_counts, 1.25 * ev.noise_floor_counts)
-        << ev.rms_counts << " vs floor " << ev.noise_floor_counts;
-    for (int i = 0; i < kIrSensorCount; ++i)
-      EXPECT_LE(ev.per_sensor_rms_counts[i], 1.35 * ev.per_sensor_noise_floor_counts[i]) << i;
-    // The grey panel reflects less than the white wall; the sensors are mounted a little askew.
-    EXPECT_GT(f.model.reflectance.at("grey_panel"), 0.2);
-    EXPECT_LT(f.model.reflectance.at("grey_panel"), 0.8);
-    // The face-on lookup tables cannot follow the angle: the ray model is far better.
-    const IrEvaluation lookup =
-        evaluate_lookup_model(fit_lookup_model(train, "arena_wall", false, "train"), test);
-    EXPECT_GT(lookup.rms_counts, 3.0 * ev.rms_counts);
-  }
-}
-
 TEST(IrRayFit, RefusesTooFewPoints) {
   const auto sweep = read_sweep(test::repo_path("data/sample/ir_sweep.csv"));
   std::vector<SweepReading> few;

@@ -16,36 +16,6 @@
 namespace foresight {
 namespace {
 
-/// Appends `seconds` of one simulated rollout of `scene` from the track's last pose (or
-/// `start` for an empty track), one frame per 10 ms step.
-void simulate_into(RobotTrack& track, const Scene& scene, const Pose2& start, double seconds,
-                   std::uint64_t stream) {
-  const auto sim = make_simulator(scene);
-  const Pose2 from = track.size() ? track.pose.back() : start;
-  const double t0 = track.size() ? track.t_s.back() : 0.0;
-  if (track.size() == 0) {
-    track.t_s.push_back(0.0);
-    track.pose.push_back(start);
-  }
-  std::vector<TraceRow> trace;
-  sim->rollout(from, std::llround(seconds / kControlPeriodS), 1234, stream, &trace);
-  for (const TraceRow& row : trace) {
-    track.t_s.push_back(t0 + double(row.step) * kControlPeriodS);
-    track.pose.push_back(row.pose);
-  }
-}
-
-/// 40 s of a healthy robot, then 40 s with its left wheel at 0.85: what the model says.
-RobotTrack simulated_fault_at_40s(const Scene& healthy) {
-  Scene faulty = healthy;
-  faulty.fault.left_scale = 0.85;
-  RobotTrack track;
-  track.source = "simulated";
-  simulate_into(track, healthy, {0.0, 0.0, M_PI / 6}, 40.0, 900);
-  simulate_into(track, faulty, {}, 40.0, 901);
-  return track;
-}
-
 DetectorSettings small_settings(int threads) {
   DetectorSettings s;
   s.period_s = 5.0;
@@ -58,7 +28,7 @@ DetectorSettings small_settings(int threads) {
 TEST(Detector, FindsAFaultInARunOfTheModelItself) {
   const Scene scene = load_scene(SceneFiles{});
   const auto sim = make_simulator(scene);
-  const RobotTrack track = simulated_fault_at_40s(scene);
+  const RobotTrack track = test::simulated_track(scene, 40.0, 40.0, 900);
   DetectorSettings s = small_settings(2);
   s.score = DetectionScore::distance;
   s.threshold = 0.01;
@@ -81,7 +51,7 @@ TEST(Detector, FindsAFaultInARunOfTheModelItself) {
 TEST(Detector, WindowsFollowThePeriodAndHaveTheirOwnSeeds) {
   const Scene scene = load_scene(SceneFiles{});
   const auto sim = make_simulator(scene);
-  const RobotTrack track = simulated_fault_at_40s(scene);
+  const RobotTrack track = test::simulated_track(scene, 40.0, 40.0, 900);
   DetectorSettings s = small_settings(1);
   s.period_s = 7.5;
   s.start_s = 1.0;
@@ -101,7 +71,7 @@ TEST(Detector, WindowsFollowThePeriodAndHaveTheirOwnSeeds) {
 TEST(Detector, IsBitIdenticalForAnyThreadCount) {
   const Scene scene = load_scene(SceneFiles{});
   const auto sim = make_simulator(scene);
-  const RobotTrack track = simulated_fault_at_40s(scene);
+  const RobotTrack track = test::simulated_track(scene, 40.0, 40.0, 900);
   const DetectionRun one = detect(*sim, track, small_settings(1));
   const DetectionRun three = detect(*sim, track, small_settings(3));
   ASSERT_EQ(one.windows.size(), three.windows.size());
@@ -116,7 +86,7 @@ TEST(Detector, IsBitIdenticalForAnyThreadCount) {
 TEST(Detector, SkipsWindowsWithoutTrackingAndSaysWhy) {
   const Scene scene = load_scene(SceneFiles{});
   const auto sim = make_simulator(scene);
-  RobotTrack track = simulated_fault_at_40s(scene);
+  RobotTrack track = test::simulated_track(scene, 40.0, 40.0, 900);
   // Drop 12.0 .. 13.0 s (a 1.01 s gap around the end of window 1, t1 = 10 s is kept).
   RobotTrack gappy;
   gappy.source = "gappy";

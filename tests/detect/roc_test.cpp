@@ -1,5 +1,4 @@
-// ROC analysis: curves as scikit-learn computes them, window labels, the run manifest, and
-// alarms: latency and false alarms per hour.
+// ROC analysis: curves as scikit-learn computes them, and the detector's ROC at one period.
 #include "foresight/detect/roc.hpp"
 
 #include <gtest/gtest.h>
@@ -8,6 +7,7 @@
 #include <string>
 
 #include "foresight/core/error.hpp"
+#include "foresight/sim/make_simulator.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {
@@ -50,13 +50,6 @@ TEST(Roc, PerfectAndInvertedScores) {
   EXPECT_THROW(roc_curve({1, 2}, {false, false}), InputError);
 }
 
-TEST(Roc, LabelsWindowsAroundTheOnset) {
-  EXPECT_EQ(label_window(50, 60, 60.0), WindowLabel::healthy);
-  EXPECT_EQ(label_window(60, 70, 60.0), WindowLabel::faulty);
-  EXPECT_EQ(label_window(55, 65, 60.0), WindowLabel::excluded);
-  EXPECT_EQ(label_window(100, 110, std::nullopt), WindowLabel::healthy);
-}
-
 TEST(Roc, SuggestsThresholdsByTheDocumentedRule) {
   EXPECT_NEAR(suggested_threshold(0.0340, true), 0.045, 1e-12);  // 40.8 mm -> 45 mm
   EXPECT_NEAR(suggested_threshold(0.0636, true), 0.080, 1e-12);  // 76.3 mm -> 80 mm
@@ -64,82 +57,34 @@ TEST(Roc, SuggestsThresholdsByTheDocumentedRule) {
   EXPECT_NEAR(suggested_threshold(50.7, false), 65.0, 1e-12);
 }
 
-DetectionWindow window(double t0, double t1, double d) {
-  DetectionWindow w;
-  w.t0_s = t0;
-  w.t1_s = t1;
-  w.distance_m = d;
-  w.mahalanobis = d * 1000.0;
-  return w;
-}
-
-TEST(Roc, CountsLatencyAndFalseAlarms) {
-  std::vector<LabelledRun> runs(2);
-  // A run with a fault at 25 s: one false alarm at 10-20 s, the straddling 20-30 s window
-  // alarms (latency 5 s), and so does 30-40 s.
-  runs[0].onset_s = 25.0;
-  runs[0].run.windows = {window(0, 10, 0.01), window(10, 20, 0.05), window(20, 30, 0.06),
-                         window(30, 40, 0.07)};
-  // A healthy run of 3 windows without alarm.
-  runs[1].run.windows = {window(0, 10, 0.01), window(10, 20, 0.02), window(20, 30, 0.01)};
-  const AlarmSummary a = summarise_alarms(runs, 1, DetectionScore::distance, 0.04);
-  EXPECT_EQ(a.negatives, 5);  // 2 healthy windows of the faulty run, 3 of the healthy one
-  EXPECT_EQ(a.false_positives, 1);
-  EXPECT_EQ(a.positives, 1);  // 30-40 s; 20-30 s straddles the onset
-  EXPECT_EQ(a.true_positives, 1);
-  EXPECT_NEAR(a.healthy_hours, 50.0 / 3600.0, 1e-15);
-  EXPECT_NEAR(a.false_alarms_per_hour, 72.0, 1e-9);
-  ASSERT_EQ(a.latency_s.size(), 1u);
-  ASSERT_TRUE(a.latency_s[0].has_value());
-  EXPECT_DOUBLE_EQ(*a.latency_s[0], 5.0);
-  EXPECT_EQ(a.detected_runs, 1);
-  EXPECT_DOUBLE_EQ(*a.mean_latency_s, 5.0);
-
-  const AlarmSummary high = summarise_alarms(runs, 1, DetectionScore::distance, 0.1);
-  EXPECT_EQ(high.detected_runs, 0);
-  EXPECT_FALSE(high.latency_s[0].has_value());
-  EXPECT_FALSE(high.mean_latency_s.has_value());
-
-  std::vector<double> scores;
-  std::vector<bool> faulty;
-  labelled_scores(runs, DetectionScore::distance, scores, faulty);
-  EXPECT_EQ(scores.size(), 6u);
-  EXPECT_EQ(std::count(faulty.begin(), faulty.end(), true), 1);
-}
-
-TEST(Roc, ReadsAManifest) {
-  test::ScratchDir dir;
-  const std::string m = dir.write("runs.csv", "file,fault_onset_s\nlong/a.csv,60\n\n/abs/b.csv,\n");
-  const std::vector<ManifestRun> runs = read_run_manifest(m);
-  ASSERT_EQ(runs.size(), 2u);
-  EXPECT_EQ(runs[0].file, dir.path() + "/long/a.csv");
-  ASSERT_TRUE(runs[0].onset_s.has_value());
-  EXPECT_DOUBLE_EQ(*runs[0].onset_s, 60.0);
-  EXPECT_EQ(runs[1].file, "/abs/b.csv");
-  EXPECT_FALSE(runs[1].onset_s.has_value());
-  EXPECT_EQ(runs[1].line, 4);
-}
-
-TEST(Roc, RefusesBadManifests) {
-  test::ScratchDir dir;
-  const auto refused = [&](const std::string& name, const std::string& text,
-                           const std::string& where) {
-    const std::string path = dir.write(name, text);
-    try {
-      read_run_manifest(path);
-      ADD_FAILURE() << name << " was accepted";
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(path + where), std::string::npos) << e.what();
-    }
-  };
-  refused("empty.csv", "", ": ");
-  refused("header.csv", "path,onset\na.csv,1\n", ":1:");
-  refused("short.csv", "file,fault_onset_s\na.csv\n", ":2:");
-  refused("nan.csv", "file,fault_onset_s\na.csv,nan\n", ":2:");
-  refused("negative.csv", "file,fault_onset_s\na.csv,-1\n", ":2:");
-  refused("none.csv", "file,fault_onset_s\n", ": ");
-  refused("cut.csv", "file,fault_onset_s\na.csv,6", ":2:");
-  refused("binary.csv", std::string("file,fault_onset_s\n\0\1\2,3\n", 25), ":2:");
+TEST(Roc, ForOnePeriodSeparatesAFaultTheModelItselfMade) {
+  const Scene scene = load_scene(SceneFiles{});
+  const auto sim = make_simulator(scene);
+  std::vector<LabelledTrack> tracks;
+  tracks.push_back({test::simulated_track(scene, 40.0, 40.0, 700), 40.0});
+  tracks.push_back({test::simulated_track(scene, 60.0, 0.0, 800), std::nullopt});
+  DetectorSettings s;
+  s.samples = 8;
+  s.seed = 5;
+  s.score = DetectionScore::distance;
+  s.threshold = 0.02;
+  const PeriodRoc r = roc_for_period(*sim, tracks, s, 10.0);
+  ASSERT_TRUE(r.available) << r.reason;
+  EXPECT_EQ(r.period_s, 10.0);
+  ASSERT_EQ(r.runs.size(), 2u);
+  EXPECT_EQ(r.runs[0].run.windows.size(), 8u);
+  EXPECT_EQ(r.runs[0].run.settings.period_s, 10.0);
+  const RocCurve& d = r.curves[static_cast<int>(DetectionScore::distance)];
+  EXPECT_EQ(d.positives, 4);  // 40-50 ... 70-80 s of the faulty run
+  EXPECT_EQ(d.negatives, 4 + 6);
+  EXPECT_GT(d.auc, 0.9);
+  // The operating point is the settings' score and threshold, and it finds the fault.
+  EXPECT_EQ(r.operating.threshold, 0.02);
+  EXPECT_EQ(r.operating.faulty_runs, 1);
+  // Without a faulty window there is no curve, and the reason says so.
+  const PeriodRoc healthy = roc_for_period(*sim, {tracks[1]}, s, 10.0);
+  EXPECT_FALSE(healthy.available);
+  EXPECT_NE(healthy.reason.find("no faulty window"), std::string::npos) << healthy.reason;
 }
 
 }  // namespace

@@ -82,6 +82,31 @@ TEST(Predictor, RefusesBadRequests) {
   EXPECT_THROW(predict(*sim, r), InputError);
 }
 
+TEST(Predictor, ErrorsNameTheFieldNotAFlag) {
+  // The library speaks in fields and units; the command maps them to its flags.
+  const auto field_of = [](const PredictionRequest& r) {
+    try {
+      validate(r);
+    } catch (const FieldError& e) {
+      EXPECT_EQ(std::string(e.what()), e.field() + " " + e.problem());
+      EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << e.what();
+      return e.field();
+    }
+    return std::string("(accepted)");
+  };
+  PredictionRequest r = recorded_start(1, 1);
+  r.horizon_s = 0.0;
+  EXPECT_EQ(field_of(r), "horizon_s");
+  r = recorded_start(1, 1);
+  r.samples = 0;
+  EXPECT_EQ(field_of(r), "samples");
+  r = recorded_start(2000, 1);
+  EXPECT_EQ(field_of(r), "threads");
+  r = recorded_start(1, 1);
+  r.start.x_m = INFINITY;
+  EXPECT_EQ(field_of(r), "start");
+}
+
 TEST(Predictor, HorizonIsWholeControlSteps) {
   const Scene scene = load_scene(SceneFiles{});
   const auto sim = make_simulator(scene);

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "foresight/sim/make_simulator.hpp"
 #include "foresight/track/floor_track.hpp"
 
 namespace foresight::test {
@@ -28,6 +29,42 @@ std::string recorded(const std::string& relative) {
   const std::string sample = repo_path("data/sample/" + relative);
   if (std::filesystem::exists(sample)) return sample;
   return shared_path("data/recorded/" + relative);
+}
+
+namespace {
+
+/// Appends `seconds` of one rollout of `scene` from the track's last pose (or `start` for an
+/// empty track), one frame per 10 ms step.
+void simulate_into(RobotTrack& track, const Scene& scene, const Pose2& start, double seconds,
+                   std::uint64_t stream) {
+  const auto sim = make_simulator(scene);
+  const Pose2 from = track.size() ? track.pose.back() : start;
+  const double t0 = track.size() ? track.t_s.back() : 0.0;
+  if (track.size() == 0) {
+    track.t_s.push_back(0.0);
+    track.pose.push_back(start);
+  }
+  std::vector<TraceRow> trace;
+  sim->rollout(from, std::llround(seconds / kControlPeriodS), 1234, stream, &trace);
+  for (const TraceRow& row : trace) {
+    track.t_s.push_back(t0 + double(row.step) * kControlPeriodS);
+    track.pose.push_back(row.pose);
+  }
+}
+
+}  // namespace
+
+RobotTrack simulated_track(const Scene& scene, double healthy_s, double faulty_s,
+                           std::uint64_t stream) {
+  RobotTrack track;
+  track.source = "simulated";
+  simulate_into(track, scene, {0.0, 0.0, M_PI / 6}, healthy_s, stream);
+  if (faulty_s > 0.0) {
+    Scene faulty = scene;
+    faulty.fault.left_scale = 0.85;
+    simulate_into(track, faulty, {}, faulty_s, stream + 1);
+  }
+  return track;
 }
 
 std::array<double, 2> healthy_repeats_mean_at(double t_s, int& runs) {

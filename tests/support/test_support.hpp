@@ -10,6 +10,8 @@
 #include <string>
 
 #include "foresight/core/error.hpp"
+#include "foresight/model/scene.hpp"
+#include "foresight/track/tracked_pose.hpp"
 
 namespace foresight::test {
 
@@ -24,6 +26,12 @@ std::string recorded(const std::string& relative);
 /// Mean tracked floor position of the e-puck at `t_s` (nearest valid frame) over the sample's
 /// healthy repeats (data/sample/repeats/healthy_*.tracking.csv); `runs` counts them.
 std::array<double, 2> healthy_repeats_mean_at(double t_s, int& runs);
+
+/// A run the model itself makes: one rollout of `scene` from (0, 0, 30 deg) for `healthy_s`
+/// seconds, then one with the left wheel at 0.85 for `faulty_s` from where it ended (streams
+/// `stream` and `stream` + 1 of seed 1234), one frame per 10 ms step; source "simulated".
+RobotTrack simulated_track(const Scene& scene, double healthy_s, double faulty_s,
+                           std::uint64_t stream);
 
 /// The bits of `v`, for tests that compare doubles bit for bit.
 inline std::uint64_t double_bits(double v) {

@@ -33,6 +33,11 @@ enum class DetectionScore {
   mahalanobis,  ///< m_i, dimensionless
 };
 
+/// Every score, in the order of the enum.
+inline constexpr int kDetectionScoreCount = 3;
+inline constexpr DetectionScore kDetectionScores[kDetectionScoreCount] = {
+    DetectionScore::distance, DetectionScore::smoothed, DetectionScore::mahalanobis};
+
 /// "distance", "smoothed", "mahalanobis".
 std::string to_string(DetectionScore score);
 /// Parses the names of to_string; throws FieldError (score) otherwise.

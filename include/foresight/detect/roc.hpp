@@ -14,28 +14,13 @@
 #include <string>
 #include <vector>
 
+#include "foresight/detect/alarms.hpp"
 #include "foresight/detect/detector.hpp"
+#include "foresight/detect/run_manifest.hpp"
+#include "foresight/rollout/simulator.hpp"
+#include "foresight/track/tracked_pose.hpp"
 
 namespace foresight {
-
-/// One run of a manifest.
-struct ManifestRun {
-  std::string file;               ///< the tracking file (relative paths resolved)
-  std::optional<double> onset_s;  ///< fault onset on the run clock; unset: a healthy run
-  long line = 0;                  ///< line of the manifest that names it
-};
-
-/// Reads a manifest CSV: header `file,fault_onset_s`, then one run a line, the onset empty for
-/// a healthy run. Relative file paths are taken from the manifest's directory. Blank lines are
-/// skipped. Throws InputError `file:line: what` for an empty or binary file, a wrong header, a
-/// row without two fields, a bad onset (NaN text, negative), or no runs.
-std::vector<ManifestRun> read_run_manifest(const std::string& path);
-
-/// How a window is labelled for the ROC.
-enum class WindowLabel { healthy, faulty, excluded };
-
-/// The label of window [t0_s, t1_s] of a run with fault onset `onset_s` (see the file comment).
-WindowLabel label_window(double t0_s, double t1_s, const std::optional<double>& onset_s);
 
 /// One operating point of a ROC curve.
 struct RocPoint {
@@ -65,36 +50,33 @@ double suggested_threshold(double healthy_max, bool metres);
 /// InputError unless there is at least one faulty and one healthy window (no curve otherwise).
 RocCurve roc_curve(const std::vector<double>& scores, const std::vector<bool>& faulty);
 
-/// A detection run with the onset of its fault.
-struct LabelledRun {
-  DetectionRun run;
-  std::optional<double> onset_s;
-};
-
-/// How a threshold performs on a set of labelled runs.
-struct AlarmSummary {
-  double threshold = 0.0;
-  int true_positives = 0, positives = 0;   ///< over faulty-labelled windows
-  int false_positives = 0, negatives = 0;  ///< over healthy-labelled windows
-  /// Alarms in healthy-labelled windows per hour of healthy-labelled windows.
-  double false_alarms_per_hour = 0.0;
-  double healthy_hours = 0.0;
-  /// Per run with an onset, in manifest order: t1 of the first alarm with t1 > onset, minus the
-  /// onset; unset when the fault was never detected.
-  std::vector<std::optional<double>> latency_s;
-  int faulty_runs = 0, detected_runs = 0;
-  std::optional<double> mean_latency_s;  ///< over the detected runs
-  std::optional<double> max_latency_s;
-};
-
-/// Scores every run's windows with (score, threshold), `smooth_windows` for the moving average,
-/// and counts alarms, false alarms and latencies. The runs are rescored in place.
-AlarmSummary summarise_alarms(std::vector<LabelledRun>& runs, int smooth_windows,
-                              DetectionScore score, double threshold);
-
 /// The scores and labels of every labelled, scored window of `runs` for `score` (runs must be
 /// rescored for the smoothing wanted first).
 void labelled_scores(const std::vector<LabelledRun>& runs, DetectionScore score,
                      std::vector<double>& scores, std::vector<bool>& faulty);
+
+/// A tracked run with the onset of its fault (unset: a healthy run).
+struct LabelledTrack {
+  RobotTrack track;
+  std::optional<double> onset_s;
+};
+
+/// The detector over labelled runs at one period, and what the ROC makes of its windows.
+struct PeriodRoc {
+  double period_s = 0.0;
+  std::vector<LabelledRun> runs;  ///< one per track, in order, rescored for `operating`
+  /// false: no healthy or no faulty window, so no curve (`reason` says which is missing).
+  bool available = false;
+  std::string reason;
+  RocCurve curves[kDetectionScoreCount];           ///< per DetectionScore, when available
+  AlarmSummary at_zero_fpr[kDetectionScoreCount];  ///< each score at its zero-FPR threshold
+  AlarmSummary operating;                          ///< the settings' score and threshold
+};
+
+/// Runs the detector (`settings` with period `period_s`) over every track and builds the ROC
+/// of each score. Throws InputError for bad settings and what detect() refuses (a run shorter
+/// than one period among them).
+PeriodRoc roc_for_period(const Simulator& simulator, const std::vector<LabelledTrack>& tracks,
+                         DetectorSettings settings, double period_s);
 
 }  // namespace foresight

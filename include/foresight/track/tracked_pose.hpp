@@ -31,6 +31,10 @@ struct RobotTrack {
 /// The robot centre for a tracked pivot pose (the equation in the file comment).
 Pose2 robot_pose_from_pivot(const Pose2& tracked_pivot, const TrackingCalibration& pivot);
 
+/// The pose the tracking system sees (its pivot's position, the robot's heading) for a robot
+/// centre pose: the inverse of robot_pose_from_pivot.
+Pose2 pivot_pose_from_robot(const Pose2& robot, const TrackingCalibration& pivot);
+
 /// The robot track of the valid frames of `floor`, each moved from the pivot to the centre.
 RobotTrack robot_track(const FloorTrack& floor, const TrackingCalibration& pivot,
                        const std::string& source);

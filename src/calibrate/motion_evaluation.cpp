@@ -1,0 +1,76 @@
+// Evaluating the motion model on tracked runs (see foresight/calibrate/motion_evaluation.hpp).
+#include "foresight/calibrate/motion_evaluation.hpp"
+
+#include <cmath>
+
+#include "foresight/core/checks.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/predict/predictor.hpp"
+
+namespace foresight {
+namespace {
+
+/// Mean over rollouts of the point the tracking system would see at each endpoint.
+std::array<double, 2> mean_tracked_point(const Prediction& p, const TrackingCalibration& pivot) {
+  std::array<double, 2> m{0.0, 0.0};
+  for (const Pose2& e : p.endpoints) {
+    const Pose2 seen = pivot_pose_from_robot(e, pivot);
+    m[0] += seen.x_m;
+    m[1] += seen.y_m;
+  }
+  m[0] /= double(p.endpoints.size());
+  m[1] /= double(p.endpoints.size());
+  return m;
+}
+
+}  // namespace
+
+MotionEvaluation evaluate_motion(const Simulator& simulator,
+                                 const std::vector<RobotTrack>& pivot_tracks,
+                                 const TrackingCalibration& pivot,
+                                 const MotionEvaluationSettings& settings) {
+  if (settings.horizons_s.empty()) throw FieldError("horizons_s", "must name at least one horizon");
+  require_non_negative("max_gap_s", settings.max_gap_s, " of seconds");
+  MotionEvaluation out;
+  std::vector<std::vector<double>> errors(settings.horizons_s.size());
+  for (const RobotTrack& tracked : pivot_tracks) {
+    RobotTrack centre = tracked;  // each frame moved to the robot centre, as loading would
+    for (Pose2& pose : centre.pose) pose = robot_pose_from_pivot(pose, pivot);
+    const PoseAtTime start = pose_at(centre, 0.0, settings.max_gap_s);
+    if (!start.available)
+      throw InputError::in_file(tracked.source, "no tracked pose at t = 0 s: " + start.reason);
+    MotionRunEvaluation run;
+    run.tracking = tracked.source;
+    run.start = start.pose;
+    for (std::size_t h = 0; h < settings.horizons_s.size(); ++h) {
+      const PoseAtTime seen = pose_at(tracked, settings.horizons_s[h], settings.max_gap_s);
+      if (!seen.available)
+        throw InputError::in_file(tracked.source, "no tracked pose at the horizon: " + seen.reason);
+      PredictionRequest request;
+      request.start = run.start;
+      request.horizon_s = settings.horizons_s[h];
+      request.samples = settings.samples;
+      request.seed = settings.seed;
+      request.threads = settings.threads;
+      const Prediction p = predict(simulator, request);
+      MotionEndpoint e;
+      e.horizon_s = settings.horizons_s[h];
+      e.predicted_mean_m = mean_tracked_point(p, pivot);
+      e.observed_m = {seen.pose.x_m, seen.pose.y_m};
+      e.error_m = std::hypot(e.predicted_mean_m[0] - e.observed_m[0],
+                             e.predicted_mean_m[1] - e.observed_m[1]);
+      errors[h].push_back(e.error_m);
+      run.horizons.push_back(e);
+    }
+    out.runs.push_back(std::move(run));
+  }
+  for (std::size_t h = 0; h < settings.horizons_s.size(); ++h) {
+    double sum = 0.0, sum_sq = 0.0;
+    for (const double e : errors[h]) sum += e, sum_sq += e * e;
+    const double n = double(errors[h].size());
+    out.horizons.push_back({settings.horizons_s[h], sum / n, std::sqrt(sum_sq / n)});
+  }
+  return out;
+}
+
+}  // namespace foresight
