@@ -75,12 +75,19 @@ IrLookupTable table_from(const std::map<long, Moments>& cells, const std::string
 
 }  // namespace
 
+std::vector<SweepReading> face_on_readings(const std::vector<SweepReading>& sweep,
+                                           const std::string& surface) {
+  std::vector<SweepReading> out;
+  for (const SweepReading& r : sweep)
+    if (r.surface == surface && r.angle_rad == 0.0) out.push_back(r);
+  return out;
+}
+
 IrLookupModel fit_lookup_model(const std::vector<SweepReading>& sweep, const std::string& surface,
                                bool pooled, const std::string& origin) {
   std::array<std::map<long, Moments>, kIrSensorCount> per_sensor;
   std::map<long, Moments> all;
-  for (const SweepReading& r : sweep) {
-    if (r.surface != surface || r.angle_rad != 0.0) continue;
+  for (const SweepReading& r : face_on_readings(sweep, surface)) {
     per_sensor[r.sensor][distance_key(r.distance_m)].add(r.reading);
     all[distance_key(r.distance_m)].add(r.reading);
   }

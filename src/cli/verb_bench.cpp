@@ -14,7 +14,7 @@
 #include "foresight/rollout/simulator.hpp"
 #include "foresight/sim/make_simulator.hpp"
 #include "foresight/track/floor_track.hpp"
-#include "suite/bench_report.hpp"
+#include "suite/bench_suite.hpp"
 
 namespace foresight::cli {
 namespace {
@@ -96,34 +96,11 @@ void run(BenchOptions& o) {
   if (!fs::exists(out, ec)) fs::create_directories(out, ec);
   require_writable((out / "bench.json").string());
 
-  const auto t0 = std::chrono::steady_clock::now();
-  BenchReport report;
+  BenchReport report = run_bench_suite(base_scene, levels, data, st, o.scaling,
+                                       [](const LevelResult& r) { log_level(r); });
   report.data_directory = o.data_dir;
   report.command_line = command_line();
-  report.settings = st;
-  report.speed_start = data.repeats.empty() ? Pose2{} : repeats_start(data, st.max_gap_s);
-  report.machine_before = machine_info();
-  for (const BenchLevel& level : levels) {
-    Scene scene = base_scene;
-    scene.fidelity = level.fidelity;
-    std::unique_ptr<Simulator> simulator;
-    try {
-      simulator = make_simulator(scene);
-    } catch (const InputError& e) {
-      report.levels.push_back(unavailable_level(level, e.what()));
-      log_level(report.levels.back());
-      continue;
-    }
-    report.levels.push_back(measure_level(level, *simulator, data, st));
-    log_level(report.levels.back());
-    if (level.name == o.scaling) {
-      report.scaling_level = level.name;
-      report.scaling = measure_scaling(*simulator, report.speed_start, st);
-    }
-  }
   for (LevelResult& l : peer_levels) report.levels.push_back(std::move(l));
-  report.machine_after = machine_info();
-  report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const std::string json_path = (out / "bench.json").string();
   write_file_atomically((out / "bench.csv").string(), bench_csv(report));

@@ -91,11 +91,8 @@ void run_ir(const CalibrateIrOptions& o) {
                         {"reading", t.reading()},
                         {"noise_amplitude", t.noise_amplitude()}});
     parameters["ir_lookup"] = {{"surface", o.surface}, {"pooled", o.pooled}, {"sensors", tables}};
-    // The tables on the readings they were fitted to (face-on, their surface).
-    std::vector<SweepReading> face_on;
-    for (const SweepReading& r : sweep)
-      if (r.surface == o.surface && r.angle_rad == 0.0) face_on.push_back(r);
-    const IrEvaluation ev = evaluate_lookup_model(c.ir_lookup, face_on);
+    // The tables on the readings they were fitted to.
+    const IrEvaluation ev = evaluate_lookup_model(c.ir_lookup, face_on_readings(sweep, o.surface));
     out["lookup_residual_rms_counts"] = ev.rms_counts;
     residual_rms = ev.rms_counts;
   }

@@ -69,17 +69,11 @@ nlohmann::json result_json(const RepeatsOptions& o, const Scene& scene, const Re
   j["faulty_observed"] = r.faulty_observed;
   j["predicted_mean_m"] = r.prediction.mean_m;
   j["predicted_cov_m2"] = r.prediction.cov_m2;
-  double max_distance = 0.0, max_mahalanobis = 0.0;
-  for (const RepeatsRun& run : r.runs) {
-    if (run.faulty) continue;
-    for (const double v : run.distance_m)
-      if (!std::isnan(v)) max_distance = std::max(max_distance, v);
-    for (const double v : run.mahalanobis)
-      if (!std::isnan(v)) max_mahalanobis = std::max(max_mahalanobis, v);
-  }
-  j["healthy_max"] = {{"distance_m", max_distance}, {"mahalanobis", max_mahalanobis}};
-  j["suggested_threshold"] = {{"distance_m", suggested_threshold(max_distance, true)},
-                              {"mahalanobis", suggested_threshold(max_mahalanobis, false)}};
+  j["healthy_max"] = {{"distance_m", r.healthy_max_distance_m},
+                      {"mahalanobis", r.healthy_max_mahalanobis}};
+  j["suggested_threshold"] = {
+      {"distance_m", suggested_threshold(r.healthy_max_distance_m, true)},
+      {"mahalanobis", suggested_threshold(r.healthy_max_mahalanobis, false)}};
   j["runs"] = nlohmann::json::array();
   for (const RepeatsRun& run : r.runs) {
     j["runs"].push_back({{"tracking", run.source},

@@ -1,6 +1,7 @@
 // The repeated-runs analysis (see foresight/repeats.hpp).
 #include "foresight/detect/repeats.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -82,6 +83,13 @@ RepeatsResult analyse_repeats(const Simulator& simulator, const std::vector<Robo
     r.faulty_observed[k] = observed[1];
     if (observed[0] > 0) r.fpr[k] = double(flagged[0]) / observed[0];
     if (observed[1] > 0) r.tpr[k] = double(flagged[1]) / observed[1];
+  }
+  for (const RepeatsRun& run : r.runs) {
+    if (run.faulty) continue;
+    for (const double v : run.distance_m)
+      if (!std::isnan(v)) r.healthy_max_distance_m = std::max(r.healthy_max_distance_m, v);
+    for (const double v : run.mahalanobis)
+      if (!std::isnan(v)) r.healthy_max_mahalanobis = std::max(r.healthy_max_mahalanobis, v);
   }
   return r;
 }

@@ -1,3 +1,5 @@
+#include "suite/bench_suite.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,7 +13,6 @@
 #include "foresight/model/scene.hpp"
 #include "foresight/sim/make_simulator.hpp"
 #include "foresight/track/floor_track.hpp"
-#include "suite/bench_report.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {
@@ -43,6 +44,36 @@ BenchRun observed_run(double y0, double x5) {
   run.track.t_s = {0.0, 5.0};
   run.track.pose = {{0.0, y0, 0.0}, {x5, y0, 0.0}};
   return run;
+}
+
+TEST(BenchSuite, MeasuresEveryLevelAndSaysWhyOneIsUnavailable) {
+  Scene base = load_scene(SceneFiles{});
+  base.calibration.has_ir_ray = false;  // the ray levels cannot be built from this calibration
+  BenchData data;
+  data.directory = "synthetic";
+  data.repeats = {observed_run(-0.002, 0.103), observed_run(0.002, 0.105)};
+  BenchSettings s;
+  s.speed_samples = 2;
+  s.speed_horizon_s = 0.1;
+  s.speed_threads = {1};
+  s.min_timing_s = 0.0;
+  s.accuracy_samples = 4;
+  s.endpoint_times_s = {5.0};
+  s.measure_detection = false;
+  std::vector<std::string> seen;
+  const BenchReport r =
+      run_bench_suite(base, select_bench_levels("minimal,raycast"), data, s, "none",
+                      [&](const LevelResult& l) { seen.push_back(l.name); });
+  EXPECT_EQ(seen, (std::vector<std::string>{"minimal", "raycast"}));
+  ASSERT_EQ(r.levels.size(), 2u);
+  EXPECT_TRUE(r.levels[0].available);
+  ASSERT_EQ(r.levels[0].endpoints.size(), 1u);
+  EXPECT_FALSE(r.levels[1].available);
+  EXPECT_NE(r.levels[1].unavailable_reason.find("ir_ray"), std::string::npos)
+      << r.levels[1].unavailable_reason;
+  EXPECT_TRUE(r.scaling.empty());
+  EXPECT_EQ(r.data_directory, "synthetic");
+  EXPECT_GT(r.machine_before.hardware_threads, 0);
 }
 
 TEST(BenchSuite, FaultOnsetComesFromTheFileName) {

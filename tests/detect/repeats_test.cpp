@@ -86,6 +86,14 @@ TEST(Repeats, FlagsSimulatedFaultyRunsAndNotHealthyOnes) {
   EXPECT_EQ(r.healthy_observed.back(), 2);
   // The last time is 10 s: a run tracked to 10 s is observed there.
   EXPECT_TRUE(r.runs[0].observed.back().has_value());
+  // The largest healthy scores are the largest over the healthy runs' grids.
+  double max_distance = 0.0;
+  for (const std::size_t i : {0u, 1u})
+    for (const double d : r.runs[i].distance_m) max_distance = std::max(max_distance, d);
+  EXPECT_GT(max_distance, 0.0);
+  EXPECT_EQ(r.healthy_max_distance_m, max_distance);
+  EXPECT_LT(r.healthy_max_distance_m, s.threshold);  // no false positive, as above
+  EXPECT_GT(r.healthy_max_mahalanobis, 0.0);
 
   s.score = DetectionScore::smoothed;
   EXPECT_THROW(analyse_repeats(*sim, healthy, faulty, s), InputError);

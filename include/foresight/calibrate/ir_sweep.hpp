@@ -32,6 +32,10 @@ std::vector<SweepReading> read_sweep(const std::string& path);
 IrLookupModel fit_lookup_model(const std::vector<SweepReading>& sweep, const std::string& surface,
                                bool pooled, const std::string& origin);
 
+/// The face-on readings (angle 0) of `sweep` on `surface`: those fit_lookup_model fits.
+std::vector<SweepReading> face_on_readings(const std::vector<SweepReading>& sweep,
+                                           const std::string& surface);
+
 /// One cell of a sweep: every repeated reading of one sensor at one distance, angle and surface.
 struct SweepCell {
   int sensor = 0;

@@ -68,6 +68,10 @@ struct RepeatsResult {
   /// Per time: rates among the runs observed then; unset when no run of that kind was.
   std::vector<std::optional<double>> tpr, fpr;
   std::vector<int> healthy_observed, faulty_observed;
+  /// The largest score of any healthy run at any time (0 when none was observed): what the
+  /// rule of suggested_threshold() (roc.hpp) chooses a threshold from.
+  double healthy_max_distance_m = 0.0;
+  double healthy_max_mahalanobis = 0.0;
 };
 
 /// Runs the analysis. Times are on each run's own clock (t = 0 its start). Throws InputError

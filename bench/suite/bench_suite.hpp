@@ -1,0 +1,23 @@
+#pragma once
+/// \file The whole speed-versus-accuracy suite: every level measured against one data directory,
+/// the cost of one level against samples, horizon and threads, and the machine it ran on.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "foresight/model/scene.hpp"
+#include "suite/bench_report.hpp"
+
+namespace foresight {
+
+/// Measures every level of `levels`: each with `base` (robot, arena, calibration) and the
+/// level's fidelity; a level whose simulator cannot be built is reported unavailable with why.
+/// The scaling is measured on the level named `scaling_level` ("" or an unknown name: none).
+/// `on_level` (optional) sees each level's result as soon as it is measured. The report's
+/// command line is left for the caller to fill in. Throws FieldError for bad settings.
+BenchReport run_bench_suite(const Scene& base, const std::vector<BenchLevel>& levels,
+                            const BenchData& data, const BenchSettings& settings,
+                            const std::string& scaling_level,
+                            const std::function<void(const LevelResult&)>& on_level = {});
+
+}  // namespace foresight
