@@ -6,8 +6,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   return foresight::fuzz::run_parser("take.csv", data, size, [](const std::string& path) {
     const foresight::MotiveTake take = foresight::read_motive_csv(path);
     for (const auto& body : take.bodies) {
-      (void)foresight::to_floor_track(body, foresight::UpAxis::Y);
-      (void)foresight::to_floor_track(body, foresight::UpAxis::Z);
+      (void)foresight::to_floor_track(body, foresight::UpAxis::y);
+      (void)foresight::to_floor_track(body, foresight::UpAxis::z);
     }
   });
 }

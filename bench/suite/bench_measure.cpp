@@ -33,14 +33,14 @@ double process_cpu_s() { return cpu_s(CLOCK_PROCESS_CPUTIME_ID); }
 
 /// CPU seconds per control step of one rollout of `steps` steps from `start` (the faster of two).
 double pilot_cpu_s_per_step(const Simulator& simulator, const Pose2& start, std::uint64_t seed) {
-  constexpr std::int64_t steps = 100;
+  constexpr std::int64_t kSteps = 100;
   double best = INFINITY;
   for (std::uint64_t stream = 0; stream < 2; ++stream) {
     const double t0 = cpu_s(CLOCK_THREAD_CPUTIME_ID);
-    simulator.rollout(start, steps, seed, stream, nullptr);
+    simulator.rollout(start, kSteps, seed, stream, nullptr);
     best = std::min(best, cpu_s(CLOCK_THREAD_CPUTIME_ID) - t0);
   }
-  return best / double(steps);
+  return best / double(kSteps);
 }
 
 /// Control steps the detector simulates per rollout of a window over all long runs and periods.

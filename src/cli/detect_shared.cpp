@@ -61,8 +61,8 @@ void add_window_flags(CLI::App& cmd, DetectorFlags& f) {
       ->capture_default_str();
   cmd.add_option("--threshold", f.threshold,
                  "fault when the score is >= this (metres for distance and smoothed; default " +
-                     number_text(kDefaultDistanceThreshold_m) + " m for distance, " +
-                     number_text(kDefaultSmoothedThreshold_m) + " m for smoothed, " +
+                     number_text(kDefaultDistanceThresholdM) + " m for distance, " +
+                     number_text(kDefaultSmoothedThresholdM) + " m for smoothed, " +
                      number_text(kDefaultMahalanobisThreshold) + " for mahalanobis)");
 }
 

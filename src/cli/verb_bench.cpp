@@ -216,7 +216,7 @@ void add_bench_verb(CLI::App& app) {
   });
 }
 
-const bool registered = register_verb(90, add_bench_verb);
+const bool kRegistered = register_verb(90, add_bench_verb);
 
 }  // namespace
 }  // namespace foresight::cli

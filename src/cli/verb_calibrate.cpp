@@ -272,7 +272,7 @@ void add_calibrate_verb(CLI::App& app) {
   mo_cmd->callback([mo] { run_motion(*mo); });
 }
 
-const bool registered = register_verb(70, add_calibrate_verb);
+const bool kRegistered = register_verb(70, add_calibrate_verb);
 
 }  // namespace
 

@@ -33,7 +33,7 @@ struct DetectOptions {
 };
 
 /// Sampling step of the trajectories drawn in the figures (s).
-constexpr double kFigureStep_s = 0.1;
+constexpr double kFigureStepS = 0.1;
 /// Predicted rollout paths drawn per window, besides the mean path.
 constexpr int kFigurePathsPerWindow = 5;
 
@@ -94,13 +94,13 @@ nlohmann::json result_json(const DetectOptions& o, const Scene& scene, const Det
   return j;
 }
 
-/// The observed trajectory, sampled every kFigureStep_s as the frames stream past.
+/// The observed trajectory, sampled every kFigureStepS as the frames stream past.
 class ObservedPath {
  public:
   void add(double t_s, const Pose2& p) {
     if (!path_.empty() && t_s + 1e-9 < next_t_s_) return;
     path_.push_back({t_s, p.x_m, p.y_m});
-    next_t_s_ = t_s + kFigureStep_s;
+    next_t_s_ = t_s + kFigureStepS;
   }
   nlohmann::json take() { return std::move(path_); }
 
@@ -110,7 +110,7 @@ class ObservedPath {
 };
 
 /// Per scored window, the predicted mean path and a few rollout paths, sampled every
-/// kFigureStep_s: what the trajectory figure draws besides the observed path.
+/// kFigureStepS: what the trajectory figure draws besides the observed path.
 void add_paths(nlohmann::json& data, const Simulator& simulator, const DetectionRun& run) {
   for (std::size_t k = 0; k < run.windows.size(); ++k) {
     const DetectionWindow& w = run.windows[k];
@@ -121,7 +121,7 @@ void add_paths(nlohmann::json& data, const Simulator& simulator, const Detection
     request.samples = run.settings.samples;
     request.seed = w.seed;
     request.threads = run.settings.threads;
-    const PredictionOverTime p = predict_over_time(simulator, request, kFigureStep_s);
+    const PredictionOverTime p = predict_over_time(simulator, request, kFigureStepS);
     nlohmann::json mean = nlohmann::json::array(), paths = nlohmann::json::array();
     const std::size_t shown = std::min<std::size_t>(kFigurePathsPerWindow, p.poses[0].size());
     for (std::size_t i = 0; i < shown; ++i) paths.push_back(nlohmann::json::array());
@@ -248,7 +248,7 @@ void run_detect(const DetectOptions& o) {
     // The circle and ellipse at the threshold applied, or at the default of the other kind.
     const bool metres = score_in_metres(settings.score);
     data["figure"] = figure_context(scene.arena.radius_m,
-                                    metres ? settings.threshold : kDefaultDistanceThreshold_m,
+                                    metres ? settings.threshold : kDefaultDistanceThresholdM,
                                     metres ? kDefaultMahalanobisThreshold : settings.threshold);
     figures = write_figures("detect", data, o.figures_dir);
     j["figures"] = figures;
@@ -283,7 +283,7 @@ void add_detect_verb(CLI::App& app) {
   cmd->callback([o] { with_flag_names(kDetectorFlagNames, [&] { run_detect(*o); }); });
 }
 
-const bool registered = register_verb(40, add_detect_verb);
+const bool kRegistered = register_verb(40, add_detect_verb);
 
 }  // namespace
 

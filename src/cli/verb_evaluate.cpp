@@ -170,7 +170,7 @@ void add_evaluate_verb(CLI::App& app) {
   });
 }
 
-const bool registered = register_verb(80, add_evaluate_verb);
+const bool kRegistered = register_verb(80, add_evaluate_verb);
 
 }  // namespace
 

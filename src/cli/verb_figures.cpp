@@ -60,7 +60,7 @@ void add_figures_verb(CLI::App& app) {
   cmd->callback([o] { run_figures(*o); });
 }
 
-const bool registered = register_verb(65, add_figures_verb);
+const bool kRegistered = register_verb(65, add_figures_verb);
 
 }  // namespace
 

@@ -92,7 +92,7 @@ void add_predict_verb(CLI::App& app) {
   });
 }
 
-const bool registered = register_verb(20, add_predict_verb);
+const bool kRegistered = register_verb(20, add_predict_verb);
 
 }  // namespace
 

@@ -112,7 +112,7 @@ nlohmann::json figure_data(nlohmann::json j, const RepeatsResult& r, double aren
   }
   const bool metres = score_in_metres(r.settings.score);
   j["figure"] = figure_context(arena_radius_m,
-                               metres ? r.settings.threshold : kDefaultRepeatsDistanceThreshold_m,
+                               metres ? r.settings.threshold : kDefaultRepeatsDistanceThresholdM,
                                metres ? kDefaultRepeatsMahalanobisThreshold : r.settings.threshold);
   return j;
 }
@@ -230,7 +230,7 @@ void add_repeats_verb(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--threshold", o->detector.threshold,
                   "flag a run when its score is >= this (metres for distance; default " +
-                      number_text(kDefaultRepeatsDistanceThreshold_m) + " m, " +
+                      number_text(kDefaultRepeatsDistanceThresholdM) + " m, " +
                       number_text(kDefaultRepeatsMahalanobisThreshold) + " for mahalanobis)");
   cmd->add_option("--out", o->out_csv, "write t_s,tpr,fpr per time to FILE.csv");
   cmd->add_option("--figures", o->figures_dir,
@@ -252,7 +252,7 @@ void add_repeats_verb(CLI::App& app) {
   });
 }
 
-const bool registered = register_verb(50, add_repeats_verb);
+const bool kRegistered = register_verb(50, add_repeats_verb);
 
 }  // namespace
 

@@ -225,7 +225,7 @@ void add_roc_verb(CLI::App& app) {
   cmd->callback([o] { with_flag_names(kDetectorFlagNames, [&] { run_roc(*o); }); });
 }
 
-const bool registered = register_verb(60, add_roc_verb);
+const bool kRegistered = register_verb(60, add_roc_verb);
 
 }  // namespace
 

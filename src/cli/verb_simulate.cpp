@@ -77,7 +77,7 @@ void add_simulate_verb(CLI::App& app) {
   });
 }
 
-const bool registered = register_verb(10, add_simulate_verb);
+const bool kRegistered = register_verb(10, add_simulate_verb);
 
 }  // namespace
 

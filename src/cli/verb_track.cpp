@@ -113,7 +113,7 @@ void add_track_verb(CLI::App& app) {
   cmd->callback([options] { run_track(*options); });
 }
 
-const bool registered = register_verb(30, add_track_verb);
+const bool kRegistered = register_verb(30, add_track_verb);
 
 }  // namespace
 

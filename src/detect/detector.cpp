@@ -18,7 +18,7 @@ namespace {
 
 /// Slack on the last window's end, so that a run of exactly k periods has k windows although
 /// its times are rounded to the microsecond.
-constexpr double kEndTolerance_s = 1e-6;
+constexpr double kEndToleranceS = 1e-6;
 
 std::string text(double v) {
   std::ostringstream s;
@@ -87,13 +87,13 @@ bool score_in_metres(DetectionScore score) { return score != DetectionScore::mah
 double default_threshold(DetectionScore score) {
   switch (score) {
     case DetectionScore::distance:
-      return kDefaultDistanceThreshold_m;
+      return kDefaultDistanceThresholdM;
     case DetectionScore::smoothed:
-      return kDefaultSmoothedThreshold_m;
+      return kDefaultSmoothedThresholdM;
     case DetectionScore::mahalanobis:
       return kDefaultMahalanobisThreshold;
   }
-  return kDefaultDistanceThreshold_m;
+  return kDefaultDistanceThresholdM;
 }
 
 void require_common_scoring(double threshold, double max_gap_s, double position_noise_m,
@@ -174,7 +174,7 @@ constexpr std::size_t kPruneEvery = 4096;
 /// Removes the frames of `buffer` that no pose_at(buffer, t, ...) with t >= `from_s` needs: all
 /// but the last frame that lies before from_s (beyond the time tolerance).
 void drop_frames_before(RobotTrack& buffer, double from_s) {
-  const double before = from_s - 2.0 * kEndTolerance_s;
+  const double before = from_s - 2.0 * kEndToleranceS;
   const auto first_needed =
       std::lower_bound(buffer.t_s.begin(), buffer.t_s.end(), before);  // first frame >= before
   const std::size_t keep_from =
@@ -223,14 +223,14 @@ DetectionRun detect(const Simulator& simulator, TrackStream& stream,
     w.t0_s = start + double(i) * settings.period_s;
     w.t1_s = w.t0_s + settings.period_s;
     // Read up to the first frame after t1, so that the frames around t1 are all there.
-    while (!ended && buffer.t_s.back() <= w.t1_s + kEndTolerance_s) {
+    while (!ended && buffer.t_s.back() <= w.t1_s + kEndToleranceS) {
       read_frame();
       if (since_prune >= kPruneEvery) {
         drop_frames_before(buffer, w.t0_s);
         since_prune = 0;
       }
     }
-    if (w.t1_s > buffer.t_s.back() + kEndTolerance_s) break;  // the run ends before t1
+    if (w.t1_s > buffer.t_s.back() + kEndToleranceS) break;  // the run ends before t1
     w.seed = window_seed(settings.seed, i);
     predict_window(simulator, buffer, settings, w);
     if (!settings.keep_endpoints) w.endpoints = std::vector<Pose2>();

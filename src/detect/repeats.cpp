@@ -13,14 +13,14 @@ namespace {
 
 RepeatsRun observe(const RobotTrack& track, bool faulty, const PredictionOverTime& p,
                    const RepeatsSettings& s) {
-  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   RepeatsRun run;
   run.source = track.source;
   run.faulty = faulty;
   const std::size_t n = p.times_s.size();
   run.observed.resize(n);
-  run.distance_m.assign(n, nan);
-  run.mahalanobis.assign(n, nan);
+  run.distance_m.assign(n, kNaN);
+  run.mahalanobis.assign(n, kNaN);
   for (std::size_t k = 0; k < n; ++k) {
     const PoseAtTime at = pose_at(track, p.times_s[k], s.max_gap_s);
     if (!at.available) continue;
@@ -37,7 +37,7 @@ RepeatsRun observe(const RobotTrack& track, bool faulty, const PredictionOverTim
 
 double default_repeats_threshold(DetectionScore score) {
   return score == DetectionScore::mahalanobis ? kDefaultRepeatsMahalanobisThreshold
-                                              : kDefaultRepeatsDistanceThreshold_m;
+                                              : kDefaultRepeatsDistanceThresholdM;
 }
 
 void validate(const RepeatsSettings& s) {

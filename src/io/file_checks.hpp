@@ -6,7 +6,7 @@ namespace foresight::io {
 
 /// Largest |coordinate| accepted from a file, in metres: anything beyond is a unit or export
 /// error, not an arena.
-inline constexpr double kMaxAbsCoordinate_m = 1e3;
+inline constexpr double kMaxAbsCoordinateM = 1e3;
 
 /// Throws InputError `file: what` when `path` is a directory or holds no bytes. A file that
 /// cannot be opened is left to the reader (which names it).

@@ -135,7 +135,7 @@ void round_readings(const std::array<double, kIrSensorCount>& reading,
 template <int N>
 void KinematicSimulator::read_lookup_sensors(const PlanarLanes<N>& poses, std::array<Rng, N>& rngs,
                                              std::array<ProximityReadings, N>& out) const {
-  constexpr int n = kIrSensorCount;
+  constexpr int kSensors = kIrSensorCount;
   using L = Lanes<N>;
   const L &px = poses.x_m, &py = poses.y_m, &hc = poses.c, &hs = poses.s;
   const L rho2 = px * px + py * py;
@@ -144,17 +144,17 @@ void KinematicSimulator::read_lookup_sensors(const PlanarLanes<N>& poses, std::a
   const L b = hc * py - hs * px;
   // One 64-bit draw gives the noise of two sensors (U(-1, 1) with 32 bits each), drawn whether
   // or not the noise is on, so that the streams do not depend on it.
-  static_assert(n % 2 == 0, "sensor noise is drawn in pairs");
+  static_assert(kSensors % 2 == 0, "sensor noise is drawn in pairs");
   // The generators are copied in and out so that their states stay in registers across the
   // draws (through a reference they go to memory and back at every draw).
-  std::array<double, n> noise[N];
+  std::array<double, kSensors> noise[N];
   std::array<Rng, N> rng = rngs;
-  for (int i = 0; i < n; i += 2)
+  for (int i = 0; i < kSensors; i += 2)
     for (int r = 0; r < N; ++r) rng[r].symmetric_pair(noise[r][i], noise[r][i + 1]);
   rngs = rng;
   if (!scene_->fidelity.reading_noise)
     for (int r = 0; r < N; ++r) noise[r].fill(0.0);
-  std::array<double, n> reading[N], amplitude[N];
+  std::array<double, kSensors> reading[N], amplitude[N];
   for (int r = 0; r < N; ++r) {
     reading[r] = reach_.far_reading;
     amplitude[r] = reach_.far_noise;
@@ -162,7 +162,7 @@ void KinematicSimulator::read_lookup_sensors(const PlanarLanes<N>& poses, std::a
   const L two(2.0), zero(0.0), radius2(scene_->arena.radius_m * scene_->arena.radius_m);
   const bool none_in_reach = bits(rho2 < L(reach_.all_beyond_radius2_m2)) == (1 << N) - 1;
 #pragma GCC unroll 8
-  for (int i = 0; i < n && !none_in_reach; ++i) {
+  for (int i = 0; i < kSensors && !none_in_reach; ++i) {
     // The wall is within a sensor's reach only when the end of its reach, q = x + R w, lies on
     // or outside the wall circle (which is convex): |q|^2 - R^2 = |x|^2 + 2 (a, b).w + |w|^2 -
     // R^2 >= 0. Beyond its reach a sensor reads the table's last entry.
@@ -250,9 +250,10 @@ struct KinematicSimulator::Rollouts {
   Rollouts(const KinematicSimulator& sim, const Pose2& start, std::uint64_t seed,
            std::uint64_t first_stream)
       : rng(lane_rngs(seed, first_stream, std::make_index_sequence<N>())),
-        motor(lane_motors(MotorResponse(sim.scene_->calibration.motor,
-                                        sim.scene_->fidelity.wheel_noise, sim.scene_->fidelity.dt_s),
-                          std::make_index_sequence<N>())),
+        motor(
+            lane_motors(MotorResponse(sim.scene_->calibration.motor,
+                                      sim.scene_->fidelity.wheel_noise, sim.scene_->fidelity.dt_s),
+                        std::make_index_sequence<N>())),
         pose(start) {}
 
   std::array<Rng, N> rng;

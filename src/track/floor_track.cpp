@@ -15,8 +15,8 @@ std::size_t FloorTrack::valid_count() const {
 }
 
 UpAxis parse_up_axis(const std::string& text) {
-  if (text == "y" || text == "Y") return UpAxis::Y;
-  if (text == "z" || text == "Z") return UpAxis::Z;
+  if (text == "y" || text == "Y") return UpAxis::y;
+  if (text == "z" || text == "Z") return UpAxis::z;
   throw InputError("up axis must be y or z, not '" + text + "'");
 }
 
@@ -29,7 +29,7 @@ bool floor_pose(const TrackedSample& s, UpAxis up, Pose2& pose) {
   const double fx = 1.0 - 2.0 * (s.qy * s.qy + s.qz * s.qz);
   const double fy = 2.0 * (s.qx * s.qy + s.qw * s.qz);
   const double fz = 2.0 * (s.qx * s.qz - s.qw * s.qy);
-  const bool y_up = up == UpAxis::Y;
+  const bool y_up = up == UpAxis::y;
   const double floor_fx = fx;
   const double floor_fy = y_up ? -fz : fy;
   if (std::hypot(floor_fx, floor_fy) < kMinFloorProjection) return false;

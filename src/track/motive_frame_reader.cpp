@@ -281,7 +281,7 @@ TrackedSample read_sample(const io::CsvReader& in, const Row& row, const BodyCol
     if (!trimmed(row[c]).empty()) in.number(row[c], label);
   for (std::size_t k = 4; k < kPoseCells; ++k) {
     v[k] *= metres_per_unit;
-    if (std::abs(v[k]) > io::kMaxAbsCoordinate_m) {
+    if (std::abs(v[k]) > io::kMaxAbsCoordinateM) {
       throw InputError::at_line(in.path(), in.line(),
                                 body.label[k] + " = " + std::to_string(v[k]) +
                                     " m is not a plausible coordinate (beyond 1000 m)");

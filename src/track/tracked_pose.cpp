@@ -14,7 +14,7 @@ namespace foresight {
 namespace {
 
 /// Frames closer than this to a requested time count as that time (exports round to 1 us).
-constexpr double kTimeTolerance_s = 1e-6;
+constexpr double kTimeToleranceS = 1e-6;
 
 std::string seconds(double t_s) {
   std::ostringstream s;
@@ -87,18 +87,18 @@ PoseAtTime pose_at(const RobotTrack& track, double t_s, double max_gap_s) {
     return out;
   }
   const std::vector<double>& t = track.t_s;
-  if (t_s < t.front() - kTimeTolerance_s) {
+  if (t_s < t.front() - kTimeToleranceS) {
     out.reason = "before the first tracked frame (" + seconds(t.front()) + ")";
     return out;
   }
-  if (t_s > t.back() + kTimeTolerance_s) {
+  if (t_s > t.back() + kTimeToleranceS) {
     out.reason = "after the last tracked frame (" + seconds(t.back()) + ")";
     return out;
   }
   // b: the first frame at or after t_s (within the tolerance); a: the one before it.
-  const auto it = std::lower_bound(t.begin(), t.end(), t_s - kTimeTolerance_s);
+  const auto it = std::lower_bound(t.begin(), t.end(), t_s - kTimeToleranceS);
   const std::size_t b = static_cast<std::size_t>(it - t.begin());
-  if (b < t.size() && std::abs(t[b] - t_s) <= kTimeTolerance_s) {
+  if (b < t.size() && std::abs(t[b] - t_s) <= kTimeToleranceS) {
     out.available = true;
     out.pose = track.pose[b];
     return out;

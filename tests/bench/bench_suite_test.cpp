@@ -152,7 +152,7 @@ TEST(BenchSuite, SlowLevelsAreScaledToTheBudget) {
 
 TEST(BenchSuite, MeasuresTheSampleDataAndReadsItsJsonBack) {
   const Scene scene = load_scene(SceneFiles{});
-  const BenchData data = load_bench_data(test::repo_path("data/sample"), "epuck", UpAxis::Y,
+  const BenchData data = load_bench_data(test::repo_path("data/sample"), "epuck", UpAxis::y,
                                          scene.calibration.tracking);
   EXPECT_EQ(data.repeats.size(), 5u);
   ASSERT_EQ(data.long_runs.size(), 1u);

@@ -109,8 +109,8 @@ TEST(Repeats, SeparatesTheRecordedRepeatsAtTenSeconds) {
   std::vector<RobotTrack> healthy, faulty;
   for (int i = 0; i < 5; ++i) {
     const std::string n = "_0" + std::to_string(i) + ".tracking.csv";
-    healthy.push_back(load_robot_track(dir + "/healthy" + n, "epuck", UpAxis::Y, {}));
-    faulty.push_back(load_robot_track(dir + "/faulty" + n, "epuck", UpAxis::Y, {}));
+    healthy.push_back(load_robot_track(dir + "/healthy" + n, "epuck", UpAxis::y, {}));
+    faulty.push_back(load_robot_track(dir + "/faulty" + n, "epuck", UpAxis::y, {}));
   }
   RepeatsSettings s;
   s.nominal_start = {0.2, -0.2, M_PI / 4};

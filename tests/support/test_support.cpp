@@ -74,7 +74,7 @@ std::array<double, 2> healthy_repeats_mean_at(double t_s, int& runs) {
     const std::string name = entry.path().filename().string();
     if (name.rfind("healthy_", 0) != 0 || name.find(".tracking.csv") == std::string::npos) continue;
     const MotiveTake take = read_motive_csv(entry.path().string());
-    const FloorTrack track = to_floor_track(find_body(take, "epuck"), UpAxis::Y);
+    const FloorTrack track = to_floor_track(find_body(take, "epuck"), UpAxis::y);
     std::size_t best = track.size();
     for (std::size_t i = 0; i < track.size(); ++i)
       if (track.valid[i] &&

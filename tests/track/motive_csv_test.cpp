@@ -120,7 +120,7 @@ TEST(MotiveCsv, ThirdPartyUntrackedFrameIsInvalid) {
   for (std::size_t i = 0; i < body.samples.size(); ++i)
     if (!body.samples[i].valid) untracked.push_back(i);
   ASSERT_EQ(untracked.size(), 1u);
-  const FloorTrack track = to_floor_track(body, UpAxis::Y);
+  const FloorTrack track = to_floor_track(body, UpAxis::y);
   EXPECT_EQ(track.size(), 934u);
   EXPECT_EQ(track.valid_count(), 933u);
   EXPECT_FALSE(track.valid[untracked[0]]);
@@ -140,7 +140,7 @@ TEST(MotiveCsv, RecordedHealthyRunStartsAtTheDocumentedPose) {
   EXPECT_EQ(find_body(take, "arena").valid_count(), 2401u);
   EXPECT_DOUBLE_EQ(epuck.samples.front().t_s, 0.0);
   EXPECT_DOUBLE_EQ(epuck.samples.back().t_s, 20.0);
-  const FloorTrack track = to_floor_track(epuck, UpAxis::Y);
+  const FloorTrack track = to_floor_track(epuck, UpAxis::y);
   ASSERT_TRUE(track.valid[0]);
   EXPECT_NEAR(track.pose[0].x_m, 0.203, 0.002);
   EXPECT_NEAR(track.pose[0].y_m, -0.201, 0.002);
@@ -157,7 +157,7 @@ TEST(MotiveCsv, RecordedLongRun) {
   ASSERT_EQ(epuck.samples.size(), 14401u);
   EXPECT_EQ(epuck.valid_count(), 14351u);
   EXPECT_DOUBLE_EQ(epuck.samples.back().t_s, 120.0);
-  const FloorTrack track = to_floor_track(epuck, UpAxis::Y);
+  const FloorTrack track = to_floor_track(epuck, UpAxis::y);
   ASSERT_TRUE(track.valid[0]);
   EXPECT_NEAR(track.pose[0].x_m, 0.0, 0.02);  // README: start about (0, 0) mm, 30 deg
   EXPECT_NEAR(track.pose[0].y_m, 0.0, 0.02);
@@ -178,7 +178,7 @@ TEST(MotiveCsv, SyntheticTakeSkipsMarkersAndStartsMidway) {
   EXPECT_DOUBLE_EQ(epuck.samples[0].x_m, 0.1);
   EXPECT_DOUBLE_EQ(epuck.samples[0].y_m, 0.02);
   EXPECT_DOUBLE_EQ(epuck.samples[0].z_m, -0.2);
-  const FloorTrack track = to_floor_track(epuck, UpAxis::Y);
+  const FloorTrack track = to_floor_track(epuck, UpAxis::y);
   EXPECT_DOUBLE_EQ(track.pose[0].x_m, 0.1);
   EXPECT_DOUBLE_EQ(track.pose[0].y_m, 0.2);
   EXPECT_NEAR(track.pose[0].theta_rad, 30 * kDeg, 1e-9);
@@ -245,8 +245,8 @@ TEST(MotiveCsv, RecordedFileInMillimetresGivesTheSameTrack) {
   test::ScratchDir dir;
   const MotiveTake metres = read_motive_csv(path);
   const MotiveTake millimetres = read_motive_csv(dir.write("mm.csv", converted));
-  const FloorTrack m = to_floor_track(find_body(metres, "epuck"), UpAxis::Y);
-  const FloorTrack mm = to_floor_track(find_body(millimetres, "epuck"), UpAxis::Y);
+  const FloorTrack m = to_floor_track(find_body(metres, "epuck"), UpAxis::y);
+  const FloorTrack mm = to_floor_track(find_body(millimetres, "epuck"), UpAxis::y);
   ASSERT_EQ(m.size(), mm.size());
   EXPECT_EQ(m.valid_count(), mm.valid_count());
   for (std::size_t i = 0; i < m.size(); ++i) {
@@ -268,7 +268,7 @@ TEST(FloorTrack, YawAboutTheUpAxisIsTheHeading) {
     s.qy = std::sin(a * kDeg / 2);
     s.qw = std::cos(a * kDeg / 2);
     y_up.samples.push_back(s);
-    const FloorTrack ty = to_floor_track(y_up, UpAxis::Y);
+    const FloorTrack ty = to_floor_track(y_up, UpAxis::y);
     ASSERT_TRUE(ty.valid[0]);
     EXPECT_NEAR(std::remainder(ty.pose[0].theta_rad - a * kDeg, 2 * M_PI), 0.0, 1e-12) << a;
     EXPECT_DOUBLE_EQ(ty.pose[0].x_m, 0.3);
@@ -277,7 +277,7 @@ TEST(FloorTrack, YawAboutTheUpAxisIsTheHeading) {
     TrackedBody z_up = y_up;
     z_up.samples[0].qy = 0.0;
     z_up.samples[0].qz = std::sin(a * kDeg / 2);
-    const FloorTrack tz = to_floor_track(z_up, UpAxis::Z);
+    const FloorTrack tz = to_floor_track(z_up, UpAxis::z);
     ASSERT_TRUE(tz.valid[0]);
     EXPECT_NEAR(std::remainder(tz.pose[0].theta_rad - a * kDeg, 2 * M_PI), 0.0, 1e-12) << a;
     EXPECT_DOUBLE_EQ(tz.pose[0].x_m, 0.3);
@@ -296,7 +296,7 @@ TEST(FloorTrack, TiltDoesNotChangeTheHeading) {
   s.qx = std::cos(ay) * std::sin(ar);
   s.qy = std::sin(ay) * std::cos(ar);
   s.qz = -std::sin(ay) * std::sin(ar);
-  const FloorTrack t = to_floor_track(TrackedBody{"b", "", {s}}, UpAxis::Y);
+  const FloorTrack t = to_floor_track(TrackedBody{"b", "", {s}}, UpAxis::y);
   ASSERT_TRUE(t.valid[0]);
   EXPECT_NEAR(t.pose[0].theta_rad, yaw, 1e-12);
 }
@@ -307,7 +307,7 @@ TEST(FloorTrack, UntrackedAndVerticalFramesAreInvalid) {
   vertical.valid = true;
   vertical.qz = std::sin(M_PI / 4);
   vertical.qw = std::cos(M_PI / 4);
-  const FloorTrack t = to_floor_track(TrackedBody{"b", "", {untracked, vertical}}, UpAxis::Y);
+  const FloorTrack t = to_floor_track(TrackedBody{"b", "", {untracked, vertical}}, UpAxis::y);
   ASSERT_EQ(t.size(), 2u);
   EXPECT_FALSE(t.valid[0]);
   EXPECT_FALSE(t.valid[1]);
@@ -315,8 +315,8 @@ TEST(FloorTrack, UntrackedAndVerticalFramesAreInvalid) {
 }
 
 TEST(UpAxis, ParsesYAndZ) {
-  EXPECT_EQ(parse_up_axis("y"), UpAxis::Y);
-  EXPECT_EQ(parse_up_axis("Z"), UpAxis::Z);
+  EXPECT_EQ(parse_up_axis("y"), UpAxis::y);
+  EXPECT_EQ(parse_up_axis("Z"), UpAxis::z);
   EXPECT_THROW(parse_up_axis("x"), InputError);
 }
 

@@ -59,7 +59,7 @@ TEST(PoseCsv, RecordedTrackRoundTrips) {
   const std::string path = recorded("repeats/healthy_00.tracking.csv");
   if (path.empty()) GTEST_SKIP() << "no recorded sample";
   const MotiveTake take = read_motive_csv(path);
-  const FloorTrack track = to_floor_track(find_body(take, "epuck"), UpAxis::Y);
+  const FloorTrack track = to_floor_track(find_body(take, "epuck"), UpAxis::y);
   test::ScratchDir dir;
   const std::vector<TimedPose> poses = read_pose_csv(dir.write("e.csv", format_pose_csv(track)));
   ASSERT_EQ(poses.size(), 2394u);  // the 2401 frames less 7 untracked

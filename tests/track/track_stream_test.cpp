@@ -21,17 +21,17 @@
 namespace foresight {
 namespace {
 
-constexpr double kFrameRate_hz = 120.0;
+constexpr double kFrameRateHz = 120.0;
 
 /// A robot tracked at 120 Hz on a slow circle of 0.2 m radius about the arena centre, for
 /// `duration_s`: generated frame by frame, never held. Records how far it was read.
 class CircleStream final : public TrackStream {
  public:
-  explicit CircleStream(double duration_s) : frames_(std::llround(duration_s * kFrameRate_hz)) {}
+  explicit CircleStream(double duration_s) : frames_(std::llround(duration_s * kFrameRateHz)) {}
 
   bool next(double& t_s, Pose2& pose) override {
     if (next_ > frames_) return false;
-    t_s = double(next_) / kFrameRate_hz;
+    t_s = double(next_) / kFrameRateHz;
     const double a = 0.05 * t_s;  // rad
     pose = {0.2 * std::cos(a), 0.2 * std::sin(a), wrap_angle(a + M_PI / 2)};
     last_t_s_ = t_s;
@@ -117,7 +117,7 @@ TEST(Streaming, ReadsNoFurtherThanTheFrameAfterEachWindow) {
   int seen = 0;
   observer.on_window = [&](const DetectionWindow& w, double fraction) {
     ++seen;
-    EXPECT_LE(stream.last_t_s(), w.t1_s + 1.0 / kFrameRate_hz + 1e-9) << w.index;
+    EXPECT_LE(stream.last_t_s(), w.t1_s + 1.0 / kFrameRateHz + 1e-9) << w.index;
     if (w.t1_s < 60.0 - 1e-9) EXPECT_GT(stream.last_t_s(), w.t1_s) << w.index;
     EXPECT_NEAR(fraction, w.t1_s / 60.0, 0.01) << w.index;
   };
@@ -135,8 +135,8 @@ TEST(Streaming, GivesTheSameWindowsAsTheWholeRunInMemory) {
   s.samples = 10;
   s.threads = 2;
   const DetectionRun whole =
-      detect(*sim, load_robot_track(file, "epuck", UpAxis::Y, scene.calibration.tracking), s);
-  const auto stream = open_track_stream(file, "epuck", UpAxis::Y, scene.calibration.tracking);
+      detect(*sim, load_robot_track(file, "epuck", UpAxis::y, scene.calibration.tracking), s);
+  const auto stream = open_track_stream(file, "epuck", UpAxis::y, scene.calibration.tracking);
   const DetectionRun streamed = detect(*sim, *stream, s);
   ASSERT_EQ(streamed.windows.size(), whole.windows.size());
   ASSERT_EQ(whole.windows.size(), 24u);
@@ -162,7 +162,7 @@ TEST(Streaming, ABadFrameLateInTheFileIsRefusedWithItsLine) {
   for (int i = 0; i <= 3000; ++i) out << i * 0.01 << ",0.1,0.0,0.0\n";
   out << "30.01,0.1,nan,0.0\n";
   out.close();
-  const auto stream = open_track_stream(dir.file("run.csv"), "", UpAxis::Y, {});
+  const auto stream = open_track_stream(dir.file("run.csv"), "", UpAxis::y, {});
   test::expect_input_error([&] { detect(*sim, *stream, light_settings()); }, dir.file("run.csv"),
                            3003, "y_m is not a finite number");
 }

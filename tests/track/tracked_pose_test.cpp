@@ -91,7 +91,7 @@ TEST(TrackedPose, ReportsWhyAPoseIsMissing) {
 
 TEST(TrackedPose, ReadsTheSampleMotiveExportAndItsPoseCsv) {
   const std::string motive = test::repo_path("data/sample/long/fault_at_60s_a.tracking.csv");
-  const RobotTrack r = load_robot_track(motive, "epuck", UpAxis::Y, TrackingCalibration{});
+  const RobotTrack r = load_robot_track(motive, "epuck", UpAxis::y, TrackingCalibration{});
   EXPECT_EQ(r.size(), 14351u);  // 14401 frames, 50 of them dropped
   EXPECT_DOUBLE_EQ(r.t_s.front(), 0.0);
   EXPECT_DOUBLE_EQ(r.t_s.back(), 120.0);
@@ -103,7 +103,7 @@ TEST(TrackedPose, ReadsTheSampleMotiveExportAndItsPoseCsv) {
   test::ScratchDir dir;
   const std::string csv =
       dir.write("run.csv", "t_s,x_m,y_m,theta_rad\n0,0.1,0.2,3\n0.5,0.2,0.2,7\n");
-  const RobotTrack p = load_robot_track(csv, "ignored", UpAxis::Y, TrackingCalibration{});
+  const RobotTrack p = load_robot_track(csv, "ignored", UpAxis::y, TrackingCalibration{});
   ASSERT_EQ(p.size(), 2u);
   EXPECT_NEAR(p.pose[1].theta_rad, 7 - 2 * M_PI, 1e-12);  // headings wrapped
 }
@@ -111,22 +111,22 @@ TEST(TrackedPose, ReadsTheSampleMotiveExportAndItsPoseCsv) {
 TEST(TrackedPose, RefusesBadRuns) {
   const std::string motive = test::repo_path("data/sample/long/fault_at_60s_a.tracking.csv");
   try {
-    load_robot_track(motive, "robot", UpAxis::Y, TrackingCalibration{});
+    load_robot_track(motive, "robot", UpAxis::y, TrackingCalibration{});
     FAIL() << "a body that is not in the file was accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("arena, epuck"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(load_robot_track(motive, "", UpAxis::Y, TrackingCalibration{}), InputError);
+  EXPECT_THROW(load_robot_track(motive, "", UpAxis::y, TrackingCalibration{}), InputError);
   test::ScratchDir dir;
   const std::string cut = dir.write("cut.csv", "t_s,x_m,y_m,theta_rad\n0,0,0,0\n0.1,0.1,0");
   try {
-    load_robot_track(cut, "", UpAxis::Y, TrackingCalibration{});
+    load_robot_track(cut, "", UpAxis::y, TrackingCalibration{});
     FAIL() << "a truncated pose CSV was accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(cut + ":3:"), std::string::npos) << e.what();
   }
   const std::string one = dir.write("one.csv", "t_s,x_m,y_m,theta_rad\n0,0,0,0\n");
-  EXPECT_THROW(load_robot_track(one, "", UpAxis::Y, TrackingCalibration{}), InputError);
+  EXPECT_THROW(load_robot_track(one, "", UpAxis::y, TrackingCalibration{}), InputError);
 }
 
 }  // namespace

@@ -54,8 +54,8 @@ bool score_in_metres(DetectionScore score);
 /// Mahalanobis 30.8. `foresight roc --runs MANIFEST --period 10` prints them again
 /// (healthy_max, suggested_threshold) for another calibration, fidelity or period; the
 /// defaults belong to P = 10 s.
-inline constexpr double kDefaultDistanceThreshold_m = 0.070;
-inline constexpr double kDefaultSmoothedThreshold_m = 0.040;
+inline constexpr double kDefaultDistanceThresholdM = 0.070;
+inline constexpr double kDefaultSmoothedThresholdM = 0.040;
 inline constexpr double kDefaultMahalanobisThreshold = 40.0;
 /// The default threshold for `score`.
 double default_threshold(DetectionScore score);
@@ -66,8 +66,8 @@ struct DetectorSettings {
   int samples = 100;       ///< N: rollouts per window
   int smooth_windows = 3;  ///< K: windows in the moving average (1: no smoothing)
   DetectionScore score = DetectionScore::smoothed;
-  double threshold = kDefaultSmoothedThreshold_m;  ///< on `score`, in its unit
-  double max_gap_s = 0.2;  ///< longest tracking gap bridged by interpolation
+  double threshold = kDefaultSmoothedThresholdM;  ///< on `score`, in its unit
+  double max_gap_s = 0.2;                         ///< longest tracking gap bridged by interpolation
   /// sigma of the Mahalanobis score, > 0: four times the tracking jitter measured on the recorded
   /// runs (0.25 mm, from second differences of the tracked positions), for what the tracking
   /// adds to the observed position beyond the predicted spread.

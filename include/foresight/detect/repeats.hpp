@@ -25,7 +25,7 @@ namespace foresight {
 /// 0-20 s every 0.5 s, from (0.2 m, -0.2 m, 45 deg), minimal model, the calibration with the
 /// fitted motion model, N = 100, seed 1: largest healthy distance 15.5 mm, largest
 /// Mahalanobis 10.7. `foresight repeats` prints them again (healthy_max, suggested_threshold).
-inline constexpr double kDefaultRepeatsDistanceThreshold_m = 0.020;
+inline constexpr double kDefaultRepeatsDistanceThresholdM = 0.020;
 inline constexpr double kDefaultRepeatsMahalanobisThreshold = 15.0;
 /// The default threshold of the analysis for `score` (distance or mahalanobis).
 double default_repeats_threshold(DetectionScore score);
@@ -37,7 +37,7 @@ struct RepeatsSettings {
   double step_s = 0.5;  ///< time grid; a whole number of 10 ms steps dividing the horizon
   int samples = 100;
   DetectionScore score = DetectionScore::distance;  ///< distance or mahalanobis
-  double threshold = kDefaultRepeatsDistanceThreshold_m;
+  double threshold = kDefaultRepeatsDistanceThresholdM;
   double max_gap_s = DetectorSettings{}.max_gap_s;
   double position_noise_m = DetectorSettings{}.position_noise_m;
   std::uint64_t seed = 1;

@@ -12,8 +12,8 @@ namespace foresight {
 
 /// Which Motive axis points up, away from the floor.
 enum class UpAxis {
-  Y,  ///< Motive's default: floor x = X, floor y = -Z, yaw about +Y
-  Z,  ///< floor x = X, floor y = Y, yaw about +Z
+  y,  ///< Motive's default: floor x = X, floor y = -Z, yaw about +Y
+  z,  ///< floor x = X, floor y = Y, yaw about +Z
 };
 
 /// Parses `y` or `z` (either case); throws InputError otherwise.
