@@ -5,11 +5,9 @@
 // Run: build/bench/foresight_bench --benchmark_filter='Raycast|Dynamic'
 #include <benchmark/benchmark.h>
 
-#include "foresight/core/rng.hpp"
 #include "foresight/model/scene.hpp"
 #include "foresight/predict/predictor.hpp"
 #include "foresight/sim/make_simulator.hpp"
-#include "sim/bullet/ir_sensors.hpp"
 
 namespace {
 
@@ -61,21 +59,5 @@ void BM_PredictDynamic(benchmark::State& state) {
 }
 BENCHMARK(BM_PredictDynamic)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// One refresh of all eight sensors, 7 rays each, 2 cm from the wall and facing it.
-void BM_RaycastSensorsNearWall(benchmark::State& state) {
-  static const Scene scene = bench_scene("raycast", 7);
-  const IrSensors sensors(
-      scene,
-      std::make_shared<Scenery>(scene.arena, &scene.calibration.ir_ray, scene.calibration.source,
-                                ray_origins(scene.robot, Dynamics::kinematic)));
-  Rng rng(1, 0);
-  ProximityReadings out{};
-  const RigidTransform X = RigidTransform::planar({0.345, 0.0, 0.2});
-  for (auto _ : state) {
-    sensors.read(X, rng, out);
-    benchmark::DoNotOptimize(out);
-  }
-}
-BENCHMARK(BM_RaycastSensorsNearWall);
 
 }  // namespace

@@ -28,18 +28,6 @@ void BM_ControllerStep(benchmark::State& state) {
 }
 BENCHMARK(BM_ControllerStep);
 
-void BM_LookupSensorsNearWall(benchmark::State& state) {
-  const KinematicSimulator sim(minimal_scene());
-  Rng rng(1, 0);
-  ProximityReadings out{};
-  const Pose2 pose{0.34, 0.0, 0.2};
-  for (auto _ : state) {
-    sim.read_sensors(pose, rng, out);
-    benchmark::DoNotOptimize(out);
-  }
-}
-BENCHMARK(BM_LookupSensorsNearWall);
-
 // The target: 100 rollouts x 10 s on one core, at most 5 ms (50 ns per robot-step).
 void BM_PredictMinimal(benchmark::State& state) {
   const auto sim = make_simulator(minimal_scene());

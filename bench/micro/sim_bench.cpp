@@ -58,13 +58,16 @@ void BM_SensorReadingMinimal(benchmark::State& state) {
 }
 BENCHMARK(BM_SensorReadingMinimal);
 
-// The ray model's eight sensors, `rays` Bullet rays each, near the wall.
+// The ray model's eight sensors, `rays` Bullet rays each, near the wall, with the scenery the
+// kinematic ray-cast simulator builds (rays only where a planar robot's sensors can be).
 void BM_SensorReadingRayModel(benchmark::State& state) {
   const Scene* base = scene_or_skip(state, "raycast");
   if (base == nullptr) return;
   const Scene& scene = bench::bench_scene("raycast", static_cast<int>(state.range(0)));
-  const IrSensors sensors(scene, std::make_shared<Scenery>(scene.arena, &scene.calibration.ir_ray,
-                                                           scene.calibration.source));
+  const IrSensors sensors(
+      scene, std::make_shared<Scenery>(scene.arena, &scene.calibration.ir_ray,
+                                       scene.calibration.source,
+                                       ray_origins(scene.robot, Dynamics::kinematic)));
   Rng rng(1, 0);
   ProximityReadings out{};
   const RigidTransform X_WB = RigidTransform::planar({0.33, 0.0, 0.2});

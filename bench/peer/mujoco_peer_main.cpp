@@ -33,18 +33,6 @@ struct PeerOptions {
   BenchSettings settings;
 };
 
-void log_level(const LevelResult& r) {
-  if (!r.available) {
-    std::fprintf(stderr, "peer: %-28s not available: %s\n", r.name.c_str(),
-                 r.unavailable_reason.c_str());
-    return;
-  }
-  const SpeedResult* one = r.speed_on(1);
-  std::fprintf(stderr, "peer: %-28s %8.0f ns/robot-step  error %.1f mm  AUC %.3f  (%.1f s)\n",
-               r.name.c_str(), one ? one->ns_per_robot_step : 0.0, 1e3 * r.endpoint_error_m(),
-               r.auc(), r.measure_wall_s);
-}
-
 void run(PeerOptions& o) {
   BenchSettings& st = o.settings;
   st.speed_threads = o.speed_threads;
@@ -80,7 +68,7 @@ void run(PeerOptions& o) {
     report.levels.push_back(unavailable_level(ours, e.what()));
   }
   report.levels.back().source = source;
-  log_level(report.levels.back());
+  std::fprintf(stderr, "peer: %s\n", level_summary(report.levels.back()).c_str());
 
   // The peer: the same scene in MuJoCo.
   Fidelity peer_fidelity = scene.fidelity;
@@ -96,7 +84,7 @@ void run(PeerOptions& o) {
     report.levels.push_back(unavailable_level(peer_level, e.what()));
   }
   report.levels.back().source = source;
-  log_level(report.levels.back());
+  std::fprintf(stderr, "peer: %s\n", level_summary(report.levels.back()).c_str());
 
   report.machine_after = machine_info();
   report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

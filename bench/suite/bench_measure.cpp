@@ -91,12 +91,7 @@ void validate(const BenchSettings& s) {
 
 SpeedResult measure_speed(const Simulator& simulator, const Pose2& start, int samples,
                           double horizon_s, int threads, double min_timing_s, std::uint64_t seed) {
-  PredictionRequest request;
-  request.start = start;
-  request.horizon_s = horizon_s;
-  request.samples = samples;
-  request.seed = seed;
-  request.threads = threads;
+  const PredictionRequest request{start, horizon_s, samples, seed, threads};
   SpeedResult r;
   r.threads = resolve_threads(threads, samples);
   r.samples = samples;
@@ -153,12 +148,9 @@ std::vector<EndpointAccuracy> measure_endpoints(const Simulator& simulator, cons
     step = std::gcd(step, control_steps_of(t));
     last = std::max(last, control_steps_of(t));
   }
-  PredictionRequest request;
-  request.start = repeats_start(data, settings.max_gap_s);
-  request.horizon_s = double(last) * kControlPeriodS;
-  request.samples = settings.accuracy_samples;
-  request.seed = settings.seed;
-  request.threads = settings.accuracy_threads;
+  const PredictionRequest request{repeats_start(data, settings.max_gap_s),
+                                  double(last) * kControlPeriodS, settings.accuracy_samples,
+                                  settings.seed, settings.accuracy_threads};
   const PredictionOverTime p =
       predict_over_time(simulator, request, double(step) * kControlPeriodS);
   const double var = settings.position_noise_m * settings.position_noise_m;

@@ -21,15 +21,9 @@ json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 double number_of(const json& j) { return j.is_number() ? j.get<double>() : kNaN; }
 
 json fidelity_json(const Fidelity& f) {
-  return {{"name", f.name},
-          {"dynamics", to_string(f.dynamics)},
-          {"sensor", to_string(f.sensor)},
-          {"rays_per_sensor", f.rays_per_sensor},
-          {"dt_s", f.dt_s},
-          {"substeps", f.substeps},
-          {"sensor_refresh_hz", f.sensor_refresh_hz},
-          {"reading_noise", f.reading_noise},
-          {"wheel_noise", f.wheel_noise}};
+  json j = json::object();
+  visit_axes(f, [&j](const char* key, const auto& value) { j[key] = value; });
+  return j;
 }
 
 Fidelity fidelity_from(const json& j) {
@@ -229,6 +223,20 @@ bool pareto_optimal(const LevelResult& r, const std::vector<LevelResult>& all) {
 }
 
 }  // namespace
+
+std::string level_summary(const LevelResult& r) {
+  char line[256];
+  if (!r.available) {
+    std::snprintf(line, sizeof line, "%-36s not available: %s", r.name.c_str(),
+                  r.unavailable_reason.c_str());
+    return line;
+  }
+  const SpeedResult* one = r.speed_on(1);
+  std::snprintf(line, sizeof line, "%-36s %8.0f ns/robot-step  error %.1f mm  AUC %.3f  (%.1f s)",
+                r.name.c_str(), one ? one->ns_per_robot_step : 0.0, 1e3 * r.endpoint_error_m(),
+                r.auc(), r.measure_wall_s);
+  return line;
+}
 
 std::string bench_csv(const BenchReport& report) {
   const BenchSettings& st = report.settings;

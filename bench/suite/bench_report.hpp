@@ -32,6 +32,10 @@ struct BenchReport {
   double wall_time_s = 0.0;
 };
 
+/// One line about a measured level, for progress logs: its name, ns per robot-step on one
+/// thread, mean endpoint error, AUC and how long it took (or why it is not available).
+std::string level_summary(const LevelResult& level);
+
 /// One row per level: name, axis, source, availability, the speed columns on 1 and 2 threads,
 /// endpoint error and log-likelihood at each time, AUC and TPR at zero FPR for each period.
 std::string bench_csv(const BenchReport& report);

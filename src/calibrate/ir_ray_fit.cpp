@@ -14,43 +14,38 @@
 namespace foresight {
 namespace {
 
-// The mean parameters of one sensor, in the order of their Ceres block. The gain and the knee
+// The mean parameters of one sensor, in the order of their Ceres block (the first nine of
+// kIrRayFields). The gain and the knee
 // are solved for as logarithms: the falloff makes gain, knee and exponent trade against each
 // other along a curved valley that is nearly straight in these coordinates.
 constexpr int kMeanParams = 9;
 enum MeanParam { kGain, kOffset, kKnee, kFalloff, kShape, kAngle, kKneeAngle, kBeam, kMounting };
 
+/// Whether mean parameter k is solved for as its logarithm.
+bool logarithmic(int k) { return k == kGain || k == kKnee; }
+
 IrRayParameters with_mean(IrRayParameters p, const double* x) {
-  p.gain_counts = std::exp(x[kGain]);
-  p.offset_counts = x[kOffset];
-  p.falloff_distance_m = std::exp(x[kKnee]);
-  p.falloff_exponent = x[kFalloff];
-  p.falloff_shape = x[kShape];
-  p.angle_exponent = x[kAngle];
-  p.angle_knee_exponent = x[kKneeAngle];
-  p.beam_sd_rad = x[kBeam];
-  p.mounting_error_rad = x[kMounting];
+  for (int k = 0; k < kMeanParams; ++k)
+    p.*kIrRayFields[k].member = logarithmic(k) ? std::exp(x[k]) : x[k];
   return p;
 }
 
 std::array<double, kMeanParams> mean_of(const IrRayParameters& p) {
-  return {std::log(p.gain_counts), p.offset_counts, std::log(p.falloff_distance_m),
-          p.falloff_exponent,      p.falloff_shape, p.angle_exponent,
-          p.angle_knee_exponent,   p.beam_sd_rad,   p.mounting_error_rad};
+  std::array<double, kMeanParams> x{};
+  for (int k = 0; k < kMeanParams; ++k) {
+    const double v = p.*kIrRayFields[k].member;
+    x[k] = logarithmic(k) ? std::log(v) : v;
+  }
+  return x;
 }
 
 // Standard errors of the parameters `p` from those of the block `s` (first order for the logs).
 void set_standard_errors(IrRayParameters& se, const IrRayParameters& p,
                          const std::vector<double>& s) {
-  se.gain_counts = p.gain_counts * s[kGain];
-  se.offset_counts = s[kOffset];
-  se.falloff_distance_m = p.falloff_distance_m * s[kKnee];
-  se.falloff_exponent = s[kFalloff];
-  se.falloff_shape = s[kShape];
-  se.angle_exponent = s[kAngle];
-  se.angle_knee_exponent = s[kKneeAngle];
-  se.beam_sd_rad = s[kBeam];
-  se.mounting_error_rad = s[kMounting];
+  for (int k = 0; k < kMeanParams; ++k) {
+    double IrRayParameters::*const member = kIrRayFields[k].member;
+    se.*member = logarithmic(k) ? p.*member * s[k] : s[k];
+  }
 }
 
 double mu_of(const IrRayParameters& p, int rays, double rho, double max_range_m,

@@ -46,12 +46,8 @@ MotionEvaluation evaluate_motion(const Simulator& simulator,
       const PoseAtTime seen = pose_at(tracked, settings.horizons_s[h], settings.max_gap_s);
       if (!seen.available)
         throw InputError::in_file(tracked.source, "no tracked pose at the horizon: " + seen.reason);
-      PredictionRequest request;
-      request.start = run.start;
-      request.horizon_s = settings.horizons_s[h];
-      request.samples = settings.samples;
-      request.seed = settings.seed;
-      request.threads = settings.threads;
+      const PredictionRequest request{run.start, settings.horizons_s[h], settings.samples,
+                                      settings.seed, settings.threads};
       const Prediction p = predict(simulator, request);
       MotionEndpoint e;
       e.horizon_s = settings.horizons_s[h];

@@ -30,6 +30,20 @@ void add_common_options(CLI::App& cmd, CommonOptions& o) {
   add_json_option(cmd, o);
 }
 
+void add_start_flags(CLI::App& cmd, std::string& pose, const std::string& pose_help,
+                     std::string& fault, const std::string& fault_help) {
+  cmd.add_option("--pose", pose, pose_help + " X,Y,DEG (m, m, deg)")->required();
+  cmd.add_option("--fault", fault, fault_help);
+}
+
+void add_output_flags(CLI::App& cmd, std::string& out, const std::string& out_help,
+                      std::string* figures, const std::string& figures_help) {
+  cmd.add_option("--out", out, out_help);
+  if (figures != nullptr)
+    cmd.add_option("--figures", *figures,
+                   "draw " + figures_help + " (PNG and SVG) into this directory");
+}
+
 Pose2 parse_pose(const std::string& text, const std::string& flag) {
   std::vector<std::string> parts;
   io::split_csv_line(text, parts);
@@ -46,21 +60,14 @@ Scene load_scene(const CommonOptions& o) {
 }
 
 nlohmann::json settings_json(const CommonOptions& o, const Scene& scene) {
-  const Fidelity& f = scene.fidelity;
+  nlohmann::json fidelity = nlohmann::json::object();
+  visit_axes(scene.fidelity,
+             [&fidelity](const char* key, const auto& value) { fidelity[key] = value; });
   return {
       {"robot", scene.robot.source},
       {"arena", scene.arena.source},
       {"calibration", scene.calibration.source},
-      {"fidelity_settings",
-       {{"name", f.name},
-        {"dynamics", to_string(f.dynamics)},
-        {"sensor", to_string(f.sensor)},
-        {"rays_per_sensor", f.rays_per_sensor},
-        {"dt_s", f.dt_s},
-        {"substeps", f.substeps},
-        {"sensor_refresh_hz", f.sensor_refresh_hz},
-        {"reading_noise", f.reading_noise},
-        {"wheel_noise", f.wheel_noise}}},
+      {"fidelity_settings", fidelity},
       {"fault", {{"left_scale", scene.fault.left_scale}, {"right_scale", scene.fault.right_scale}}},
       {"seed", o.seed}};
 }
@@ -99,20 +106,65 @@ void add_registered_verbs(CLI::App& app) {
   for (const auto& v : verbs) v.second(app);
 }
 
-const FlagNames kDetectorFlagNames = {
-    {"period_s", "--period"},   {"samples", "--samples"},   {"smooth_windows", "--smooth"},
-    {"score", "--score"},       {"threshold", "--threshold"}, {"max_gap_s", "--max-gap"},
-    {"position_noise_m", "--position-noise"}, {"start_s", "--start"}, {"threads", "--threads"},
-    {"body", "--body"}};
+namespace {
 
-void with_flag_names(const FlagNames& names, const std::function<void()>& body) {
-  try {
-    body();
-  } catch (const FieldError& e) {
-    for (const FlagName& n : names)
-      if (e.field() == n.field) throw InputError(std::string(n.flag) + ": " + e.problem());
-    throw;
-  }
+struct FlagName {
+  const char* field;
+  const char* flag;
+};
+
+/// The library's fields and the flags that set them, in every verb that has them.
+const FlagName kFlagNames[] = {
+    {"start", "--pose"},
+    {"horizon_s", "--horizon"},
+    {"samples", "--samples"},
+    {"threads", "--threads"},
+    {"fault", "--fault"},
+    {"step_s", "--step"},
+    {"period_s", "--period"},
+    {"smooth_windows", "--smooth"},
+    {"score", "--score"},
+    {"threshold", "--threshold"},
+    {"max_gap_s", "--max-gap"},
+    {"position_noise_m", "--position-noise"},
+    {"start_s", "--start"},
+    {"body", "--body"},
+    {"healthy", "--healthy"},
+    {"faulty", "--faulty"},
+    {"horizons_s", "--horizons"},
+    {"speed_samples", "--speed-samples"},
+    {"speed_horizon_s", "--speed-horizon"},
+    {"speed_threads", "--threads-list"},
+    {"min_timing_s", "--min-timing"},
+    {"accuracy_samples", "--samples"},
+    {"detection_samples", "--detection-samples"},
+    {"endpoint_times_s", "--times"},
+    {"detection_periods_s", "--periods"},
+    {"level_budget_s", "--level-budget"},
+    {"preset_budget_s", "--preset-budget"},
+    {"accuracy_threads", "--threads"},
+    {"levels", "--levels"},
+};
+
+/// Where a verb's flag for a field is not the one above.
+struct VerbFlagName {
+  const char* verb;
+  FlagName name;
+};
+const VerbFlagName kVerbFlagNames[] = {
+    {"simulate", {"horizon_s", "--duration"}},
+    {"evaluate motion", {"horizon_s", "--horizons"}},
+};
+
+}  // namespace
+
+std::string flag_message(const FieldError& error, const std::string& verb) {
+  for (const VerbFlagName& v : kVerbFlagNames)
+    if (verb == v.verb && error.field() == v.name.field)
+      return std::string(v.name.flag) + ": " + error.problem();
+  for (const FlagName& n : kFlagNames)
+    if (error.field() == n.field) return std::string(n.flag) + ": " + error.problem();
+  return error.what();
 }
 
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << "\n"; }

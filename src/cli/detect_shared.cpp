@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cli/plotting.hpp"
+#include "cli/verbs.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/io/atomic_file.hpp"
 #include "foresight/io/shipped_files.hpp"
@@ -84,6 +85,38 @@ DetectorSettings detector_settings(const DetectorFlags& f, std::uint64_t seed, i
 RobotTrack load_track(const std::string& path, const DetectorFlags& f,
                       const TrackingCalibration& pivot) {
   return load_robot_track(path, f.body, parse_up_axis(f.up), pivot);
+}
+
+void add_scoring_json(nlohmann::json& j, DetectionScore score, double threshold, double max_gap_s,
+                      double position_noise_m) {
+  j["score_name"] = to_string(score);
+  j["threshold"] = threshold;
+  j["threshold_unit"] = score_in_metres(score) ? "m" : "1";
+  j["max_gap_s"] = max_gap_s;
+  j["position_noise_m"] = position_noise_m;
+}
+
+std::vector<std::string> write_outputs(const std::string& kind, const std::string& figures_dir,
+                                       const std::function<nlohmann::json()>& figure_data,
+                                       const std::string& out_csv,
+                                       const std::function<std::string()>& csv, nlohmann::json& j) {
+  std::vector<std::string> figures;
+  if (!figures_dir.empty()) {
+    figures = write_figures(kind, figure_data(), figures_dir);
+    j["figures"] = figures;
+  }
+  if (!out_csv.empty()) write_file_atomically(out_csv, csv());
+  return figures;
+}
+
+void print_outcome(bool json, const nlohmann::json& j, const std::function<void()>& print_text,
+                   const std::vector<std::string>& written) {
+  if (json) {
+    print_json(j);
+    return;
+  }
+  print_text();
+  for (const std::string& f : written) std::printf("wrote %s\n", f.c_str());
 }
 
 nlohmann::json pose_json(const Pose2& p) { return {p.x_m, p.y_m, p.theta_rad}; }

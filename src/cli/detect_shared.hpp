@@ -2,6 +2,7 @@
 // What the fault-detection verbs (detect, repeats, roc, figures) share: their detector flags,
 // the JSON of a detection window, and drawing figures with scripts/plot_figures.py.
 #include <CLI/CLI.hpp>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -37,6 +38,23 @@ DetectorSettings detector_settings(const DetectorFlags& flags, std::uint64_t see
 /// Reads one tracked run with the flags' body and up axis (see load_robot_track).
 RobotTrack load_track(const std::string& path, const DetectorFlags& flags,
                       const TrackingCalibration& pivot);
+
+/// Sets the keys every detection result records about its score: score_name, threshold,
+/// threshold_unit ("m" or "1"), max_gap_s and position_noise_m.
+void add_scoring_json(nlohmann::json& j, DetectionScore score, double threshold, double max_gap_s,
+                      double position_noise_m);
+
+/// Writes what a detection verb was asked to write: with `figures_dir`, the figures of `kind`
+/// drawn from `figure_data()` (their paths recorded in `j` under "figures"); with `out_csv`,
+/// `csv()`. Returns the figures written.
+std::vector<std::string> write_outputs(const std::string& kind, const std::string& figures_dir,
+                                       const std::function<nlohmann::json()>& figure_data,
+                                       const std::string& out_csv,
+                                       const std::function<std::string()>& csv, nlohmann::json& j);
+
+/// With --json, prints `j` alone; else runs `print_text` and names the `written` files.
+void print_outcome(bool json, const nlohmann::json& j, const std::function<void()>& print_text,
+                   const std::vector<std::string>& written);
 
 /// [x, y, theta] of a pose.
 nlohmann::json pose_json(const Pose2& p);

@@ -24,6 +24,14 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     std::cerr << "foresight: " << e.what() << "\n";
     return 2;
+  } catch (const foresight::FieldError& e) {
+    std::string verb;
+    for (const CLI::App* cmd = &app; !cmd->get_subcommands().empty();) {
+      cmd = cmd->get_subcommands().front();
+      verb += (verb.empty() ? "" : " ") + cmd->get_name();
+    }
+    std::cerr << "foresight: " << foresight::cli::flag_message(e, verb) << "\n";
+    return 2;
   } catch (const foresight::InputError& e) {
     std::cerr << "foresight: " << e.what() << "\n";
     return 2;

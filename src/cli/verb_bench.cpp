@@ -57,18 +57,6 @@ std::string draw_figure(const std::string& json_path, const std::string& out_dir
   return "";
 }
 
-void log_level(const LevelResult& r) {
-  if (!r.available) {
-    std::fprintf(stderr, "bench: %-36s not available: %s\n", r.name.c_str(),
-                 r.unavailable_reason.c_str());
-    return;
-  }
-  const SpeedResult* one = r.speed_on(1);
-  std::fprintf(stderr, "bench: %-36s %8.0f ns/robot-step  error %.1f mm  AUC %.3f  (%.1f s)\n",
-               r.name.c_str(), one ? one->ns_per_robot_step : 0.0, 1e3 * r.endpoint_error_m(),
-               r.auc(), r.measure_wall_s);
-}
-
 void run(BenchOptions& o) {
   namespace fs = std::filesystem;
   BenchSettings& st = o.settings;
@@ -96,8 +84,9 @@ void run(BenchOptions& o) {
   if (!fs::exists(out, ec)) fs::create_directories(out, ec);
   require_writable((out / "bench.json").string());
 
-  BenchReport report = run_bench_suite(base_scene, levels, data, st, o.scaling,
-                                       [](const LevelResult& r) { log_level(r); });
+  BenchReport report = run_bench_suite(
+      base_scene, levels, data, st, o.scaling,
+      [](const LevelResult& r) { std::fprintf(stderr, "bench: %s\n", level_summary(r).c_str()); });
   report.data_directory = o.data_dir;
   report.command_line = command_line();
   for (LevelResult& l : peer_levels) report.levels.push_back(std::move(l));
@@ -127,9 +116,8 @@ void run(BenchOptions& o) {
 }
 
 void add_bench_verb(CLI::App& app) {
-  auto o = std::make_shared<BenchOptions>();
-  CLI::App* cmd =
-      app.add_subcommand("bench", "the speed-versus-accuracy suite over every fidelity level");
+  auto [cmd, o] = add_verb<BenchOptions>(
+      app, "bench", "the speed-versus-accuracy suite over every fidelity level", run);
   cmd->add_option("--data", o->data_dir,
                   "data directory laid out like shared/data/recorded (repeats/, long/)")
       ->required();
@@ -163,23 +151,18 @@ void add_bench_verb(CLI::App& app) {
   cmd->add_option("--speed-horizon", o->settings.speed_horizon_s,
                   "horizon of each speed measurement (s)")
       ->capture_default_str();
-  cmd->add_option("--threads-list", o->speed_threads, "thread counts the speed is measured on")
-      ->delimiter(',')
-      ->capture_default_str();
+  add_list_option(*cmd, "--threads-list", o->speed_threads,
+                  "thread counts the speed is measured on");
   cmd->add_option("--min-timing", o->settings.min_timing_s,
                   "each speed measurement repeats for at least this (s)")
       ->capture_default_str();
   cmd->add_option("--samples", o->settings.accuracy_samples, "rollouts of the repeats' predictions")
       ->capture_default_str();
-  cmd->add_option("--times", o->times_s, "times of the endpoint accuracy (s)")
-      ->delimiter(',')
-      ->capture_default_str();
+  add_list_option(*cmd, "--times", o->times_s, "times of the endpoint accuracy (s)");
   cmd->add_option("--detection-samples", o->settings.detection_samples,
                   "rollouts per detector window")
       ->capture_default_str();
-  cmd->add_option("--periods", o->periods_s, "detector periods (s)")
-      ->delimiter(',')
-      ->capture_default_str();
+  add_list_option(*cmd, "--periods", o->periods_s, "detector periods (s)");
   cmd->add_option("--smooth", o->settings.smooth_windows, "detector moving-average windows")
       ->capture_default_str();
   cmd->add_option("--max-gap", o->settings.max_gap_s, "longest tracking gap bridged (s)")
@@ -196,24 +179,6 @@ void add_bench_verb(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--no-detection", o->no_detection, "skip the detection columns (the long runs)");
   cmd->add_flag("--no-figure", o->no_figure, "do not draw pareto.png");
-  cmd->callback([o] {
-    with_flag_names({{"speed_samples", "--speed-samples"},
-                     {"speed_horizon_s", "--speed-horizon"},
-                     {"speed_threads", "--threads-list"},
-                     {"min_timing_s", "--min-timing"},
-                     {"accuracy_samples", "--samples"},
-                     {"detection_samples", "--detection-samples"},
-                     {"endpoint_times_s", "--times"},
-                     {"detection_periods_s", "--periods"},
-                     {"smooth_windows", "--smooth"},
-                     {"max_gap_s", "--max-gap"},
-                     {"position_noise_m", "--position-noise"},
-                     {"level_budget_s", "--level-budget"},
-                     {"preset_budget_s", "--preset-budget"},
-                     {"accuracy_threads", "--threads"},
-                     {"levels", "--levels"}},
-                    [&] { run(*o); });
-  });
 }
 
 const bool kRegistered = register_verb(90, add_bench_verb);

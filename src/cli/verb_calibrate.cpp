@@ -50,17 +50,9 @@ struct CalibrateIrOptions {
 };
 
 nlohmann::json ray_parameters_json(const IrRayParameters& p) {
-  return {{"gain_counts", p.gain_counts},
-          {"offset_counts", p.offset_counts},
-          {"falloff_distance_m", p.falloff_distance_m},
-          {"falloff_exponent", p.falloff_exponent},
-          {"falloff_shape", p.falloff_shape},
-          {"angle_exponent", p.angle_exponent},
-          {"angle_knee_exponent", p.angle_knee_exponent},
-          {"beam_sd_rad", p.beam_sd_rad},
-          {"mounting_error_rad", p.mounting_error_rad},
-          {"noise_floor_counts", p.noise_floor_counts},
-          {"noise_fraction", p.noise_fraction}};
+  nlohmann::json j = nlohmann::json::object();
+  for (const IrRayField& f : kIrRayFields) j[f.key] = p.*f.member;
+  return j;
 }
 
 /// Fit on one half, evaluate on the other, both ways round: {"repeats": [...], "cells": [...]}.
@@ -184,20 +176,21 @@ void run_motion(const CalibrateMotionOptions& o) {
   c.produced_by = produced_by(c);
   write_file_atomically(o.out_yaml, format_calibration_yaml(c));
   if (o.json) {
-    nlohmann::json parameters{{"left_wheel_radius_m", f.wheels.left_wheel_radius_m},
-                              {"right_wheel_radius_m", f.wheels.right_wheel_radius_m},
-                              {"wheel_separation_m", f.wheels.wheel_separation_m},
-                              {"lag_time_constant_s", f.lag_time_constant_s},
-                              {"pivot_x_m", f.pivot.pivot_x_m},
-                              {"pivot_y_m", f.pivot.pivot_y_m},
-                              {"wheel_speed_noise_steps_s", f.wheel_speed_noise_steps_s}};
-    nlohmann::json errors{{"left_wheel_radius_m", f.wheels_se.left_wheel_radius_m},
-                          {"right_wheel_radius_m", f.wheels_se.right_wheel_radius_m},
-                          {"wheel_separation_m", f.wheels_se.wheel_separation_m},
-                          {"lag_time_constant_s", f.lag_time_constant_se_s},
-                          {"pivot_x_m", f.pivot_se.pivot_x_m},
-                          {"pivot_y_m", f.pivot_se.pivot_y_m},
-                          {"wheel_speed_noise_steps_s", f.wheel_speed_noise_se_steps_s}};
+    // The fitted values and their standard errors, under the same keys.
+    const auto motion_json = [](const WheelGeometryCalibration& wheels, double lag_s,
+                                const TrackingCalibration& pivot, double noise_steps_s) {
+      return nlohmann::json{{"left_wheel_radius_m", wheels.left_wheel_radius_m},
+                            {"right_wheel_radius_m", wheels.right_wheel_radius_m},
+                            {"wheel_separation_m", wheels.wheel_separation_m},
+                            {"lag_time_constant_s", lag_s},
+                            {"pivot_x_m", pivot.pivot_x_m},
+                            {"pivot_y_m", pivot.pivot_y_m},
+                            {"wheel_speed_noise_steps_s", noise_steps_s}};
+    };
+    const nlohmann::json parameters =
+        motion_json(f.wheels, f.lag_time_constant_s, f.pivot, f.wheel_speed_noise_steps_s);
+    const nlohmann::json errors = motion_json(f.wheels_se, f.lag_time_constant_se_s, f.pivot_se,
+                                              f.wheel_speed_noise_se_steps_s);
     print_json({{"model", "motion"},
                 {"runs", o.tracking.size()},
                 {"parameters", parameters},
@@ -229,8 +222,8 @@ void add_calibrate_verb(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("calibrate", "fit sensor or motion models to recorded data");
   cmd->require_subcommand(1);
 
-  auto ir = std::make_shared<CalibrateIrOptions>();
-  CLI::App* ir_cmd = cmd->add_subcommand("ir", "IR sensor models from a sweep file");
+  auto [ir_cmd, ir] =
+      add_verb<CalibrateIrOptions>(*cmd, "ir", "IR sensor models from a sweep file", run_ir);
   ir_cmd
       ->add_option("--sweep", ir->sweep, "sweep CSV (sensor,distance_mm,angle_deg,surface,reading)")
       ->required();
@@ -250,11 +243,10 @@ void add_calibrate_verb(CLI::App& app) {
   ir_cmd->add_option("--calibration", ir->base, kBaseHelp);
   ir_cmd->add_option("--out", ir->out_yaml, "calibration YAML to write")->required();
   ir_cmd->add_flag("--json", ir->json, "print one JSON object on stdout");
-  ir_cmd->callback([ir] { run_ir(*ir); });
 
-  auto mo = std::make_shared<CalibrateMotionOptions>();
-  CLI::App* mo_cmd = cmd->add_subcommand(
-      "motion", "wheel geometry, motor lag and noise, tracked pivot from tracked runs");
+  auto [mo_cmd, mo] = add_verb<CalibrateMotionOptions>(
+      *cmd, "motion", "wheel geometry, motor lag and noise, tracked pivot from tracked runs",
+      run_motion);
   mo_cmd->add_option("--tracking", mo->tracking, "tracking exports (Motive CSV or pose CSV)")
       ->required();
   mo_cmd
@@ -269,7 +261,6 @@ void add_calibrate_verb(CLI::App& app) {
   mo_cmd->add_option("--calibration", mo->base, kBaseHelp);
   mo_cmd->add_option("--out", mo->out_yaml, "calibration YAML to write")->required();
   mo_cmd->add_flag("--json", mo->json, "print one JSON object on stdout");
-  mo_cmd->callback([mo] { run_motion(*mo); });
 }
 
 const bool kRegistered = register_verb(70, add_calibrate_verb);

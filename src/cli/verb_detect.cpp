@@ -70,11 +70,7 @@ nlohmann::json result_json(const DetectOptions& o, const Scene& scene, const Det
   j["horizon_s"] = run.horizon_s;
   j["samples"] = s.samples;
   j["smooth_windows"] = s.smooth_windows;
-  j["score_name"] = to_string(s.score);
-  j["threshold"] = s.threshold;
-  j["threshold_unit"] = score_in_metres(s.score) ? "m" : "1";
-  j["max_gap_s"] = s.max_gap_s;
-  j["position_noise_m"] = s.position_noise_m;
+  add_scoring_json(j, s.score, s.threshold, s.max_gap_s, s.position_noise_m);
   j["windows"] = nlohmann::json::array();
   int skipped = 0;
   for (const DetectionWindow& w : run.windows) {
@@ -115,12 +111,8 @@ void add_paths(nlohmann::json& data, const Simulator& simulator, const Detection
   for (std::size_t k = 0; k < run.windows.size(); ++k) {
     const DetectionWindow& w = run.windows[k];
     if (w.skipped) continue;
-    PredictionRequest request;
-    request.start = w.start;
-    request.horizon_s = run.horizon_s;
-    request.samples = run.settings.samples;
-    request.seed = w.seed;
-    request.threads = run.settings.threads;
+    const PredictionRequest request{w.start, run.horizon_s, run.settings.samples, w.seed,
+                                    run.settings.threads};
     const PredictionOverTime p = predict_over_time(simulator, request, kFigureStepS);
     nlohmann::json mean = nlohmann::json::array(), paths = nlohmann::json::array();
     const std::size_t shown = std::min<std::size_t>(kFigurePathsPerWindow, p.poses[0].size());
@@ -240,8 +232,7 @@ void run_detect(const DetectOptions& o) {
 
   nlohmann::json j = result_json(o, scene, run, false);
   j["wall_time_s"] = wall_s;
-  std::vector<std::string> figures;
-  if (!o.figures_dir.empty()) {
+  const auto figure_data = [&] {
     nlohmann::json data = result_json(o, scene, run, true);
     data["observed_path"] = observed.take();
     add_paths(data, *simulator, run);
@@ -250,23 +241,18 @@ void run_detect(const DetectOptions& o) {
     data["figure"] = figure_context(scene.arena.radius_m,
                                     metres ? settings.threshold : kDefaultDistanceThresholdM,
                                     metres ? kDefaultMahalanobisThreshold : settings.threshold);
-    figures = write_figures("detect", data, o.figures_dir);
-    j["figures"] = figures;
-  }
-  if (!o.out_csv.empty()) write_file_atomically(o.out_csv, windows_csv(run));
-  if (o.common.json) {
-    print_json(j);
-    return;
-  }
-  print_text(run, j, scene, wall_s);
-  for (const std::string& f : figures) std::printf("wrote %s\n", f.c_str());
+    return data;
+  };
+  const std::vector<std::string> figures = write_outputs(
+      "detect", o.figures_dir, figure_data, o.out_csv, [&] { return windows_csv(run); }, j);
+  print_outcome(
+      o.common.json, j, [&] { print_text(run, j, scene, wall_s); }, figures);
 }
 
 void add_detect_verb(CLI::App& app) {
-  auto o = std::make_shared<DetectOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "detect", "run-time fault detection over a tracked run: predict each period, compare");
-  add_common_options(*cmd, o->common);
+  auto [cmd, o] = add_model_verb<DetectOptions>(
+      app, "detect", "run-time fault detection over a tracked run: predict each period, compare",
+      run_detect);
   cmd->add_option("--tracking", o->tracking, "Motive CSV export or pose CSV of the run")
       ->required();
   add_tracking_flags(*cmd, o->detector);
@@ -277,10 +263,8 @@ void add_detect_verb(CLI::App& app) {
   cmd->add_option("--start", o->start_s, "start of the first window (s; default: first frame)");
   cmd->add_option("--onset", o->onset_s,
                   "known fault onset (s): report the detection latency and mark it in figures");
-  cmd->add_option("--out", o->out_csv, "write the windows to FILE.csv");
-  cmd->add_option("--figures", o->figures_dir,
-                  "draw the trajectory and score figures (PNG and SVG) into this directory");
-  cmd->callback([o] { with_flag_names(kDetectorFlagNames, [&] { run_detect(*o); }); });
+  add_output_flags(*cmd, o->out_csv, "write the windows to FILE.csv", &o->figures_dir,
+                   "the trajectory and score figures");
 }
 
 const bool kRegistered = register_verb(40, add_detect_verb);

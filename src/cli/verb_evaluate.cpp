@@ -131,9 +131,8 @@ void add_evaluate_verb(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("evaluate", "how well a calibration explains recorded data");
   cmd->require_subcommand(1);
 
-  auto ir = std::make_shared<EvaluateIrOptions>();
-  CLI::App* ir_cmd = cmd->add_subcommand(
-      "ir", "RMS of a sweep's readings about the IR model, per sensor and angle");
+  auto [ir_cmd, ir] = add_verb<EvaluateIrOptions>(
+      *cmd, "ir", "RMS of a sweep's readings about the IR model, per sensor and angle", run_ir);
   ir_cmd
       ->add_option("--sweep", ir->sweep, "sweep CSV (sensor,distance_mm,angle_deg,surface,reading)")
       ->required();
@@ -144,30 +143,20 @@ void add_evaluate_verb(CLI::App& app) {
   ir_cmd->add_option("--rays", ir->rays, "rays per sensor (default: the raycast preset's)")
       ->check(CLI::Range(1, 64));
   ir_cmd->add_flag("--json", ir->json, "print one JSON object on stdout");
-  ir_cmd->callback([ir] { run_ir(*ir); });
 
-  auto mo = std::make_shared<EvaluateMotionOptions>();
-  CLI::App* mo_cmd = cmd->add_subcommand("motion",
-                                         "endpoint error of the predicted mean on tracked runs, "
-                                         "each predicted from its tracked start");
-  add_common_options(*mo_cmd, mo->common);
+  auto [mo_cmd, mo] =
+      add_model_verb<EvaluateMotionOptions>(*cmd, "motion",
+                                            "endpoint error of the predicted mean on tracked runs, "
+                                            "each predicted from its tracked start",
+                                            run_motion);
   mo_cmd
       ->add_option("--tracking", mo->tracking,
                    "tracked runs (Motive CSV or pose CSV), t = 0 the start")
       ->required();
   mo_cmd->add_option("--body", mo->body, "rigid body of the robot")->capture_default_str();
   mo_cmd->add_option("--up", mo->up, "Motive's up axis: y or z")->capture_default_str();
-  mo_cmd->add_option("--horizons", mo->horizons_s, "horizons (s)")
-      ->delimiter(',')
-      ->capture_default_str();
+  add_list_option(*mo_cmd, "--horizons", mo->horizons_s, "horizons (s)");
   mo_cmd->add_option("--samples", mo->samples, "rollouts per prediction")->capture_default_str();
-  mo_cmd->callback([mo] {
-    with_flag_names({{"horizon_s", "--horizons"},
-                     {"samples", "--samples"},
-                     {"threads", "--threads"},
-                     {"body", "--body"}},
-                    [&] { run_motion(*mo); });
-  });
 }
 
 const bool kRegistered = register_verb(80, add_evaluate_verb);

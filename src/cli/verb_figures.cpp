@@ -50,14 +50,13 @@ void run_figures(const FiguresOptions& o) {
 }
 
 void add_figures_verb(CLI::App& app) {
-  auto o = std::make_shared<FiguresOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "figures",
-      "redraw the figures of detect, repeats or roc from the data their --figures saved");
+  auto [cmd, o] = add_verb<FiguresOptions>(
+      app, "figures",
+      "redraw the figures of detect, repeats or roc from the data their --figures saved",
+      run_figures);
   cmd->add_option("--data", o->data, "a KIND_data.json written by --figures")->required();
   cmd->add_option("--out", o->out_dir, "directory for the PNG and SVG files")->required();
   add_json_option(*cmd, o->common);
-  cmd->callback([o] { run_figures(*o); });
 }
 
 const bool kRegistered = register_verb(65, add_figures_verb);

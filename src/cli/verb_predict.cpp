@@ -33,12 +33,8 @@ std::string endpoints_csv(const Prediction& p) {
 
 void run(const PredictOptions& o) {
   if (!o.out_csv.empty()) require_writable(o.out_csv);
-  PredictionRequest request;
-  request.start = parse_pose(o.pose, "--pose");
-  request.horizon_s = o.horizon_s;
-  request.samples = o.samples;
-  request.seed = o.common.seed;
-  request.threads = o.common.threads;
+  const PredictionRequest request{parse_pose(o.pose, "--pose"), o.horizon_s, o.samples,
+                                  o.common.seed, o.common.threads};
   validate(request);
   Scene scene = load_scene(o.common);
   scene.fault = parse_fault(o.fault);
@@ -73,23 +69,12 @@ void run(const PredictOptions& o) {
 }
 
 void add_predict_verb(CLI::App& app) {
-  auto o = std::make_shared<PredictOptions>();
-  CLI::App* cmd =
-      app.add_subcommand("predict", "N noisy rollouts from one pose: the predicted distribution");
-  add_common_options(*cmd, o->common);
-  cmd->add_option("--pose", o->pose, "start pose X,Y,DEG (m, m, deg)")->required();
+  auto [cmd, o] = add_model_verb<PredictOptions>(
+      app, "predict", "N noisy rollouts from one pose: the predicted distribution", run);
+  add_start_flags(*cmd, o->pose, "start pose", o->fault, "simulate a faulty robot, e.g. left=0.85");
   cmd->add_option("--horizon", o->horizon_s, "prediction horizon (s)")->capture_default_str();
   cmd->add_option("--samples", o->samples, "number of rollouts")->capture_default_str();
-  cmd->add_option("--fault", o->fault, "simulate a faulty robot, e.g. left=0.85");
-  cmd->add_option("--out", o->out_csv, "write every rollout's endpoint to FILE.csv");
-  cmd->callback([o] {
-    with_flag_names({{"start", "--pose"},
-                     {"horizon_s", "--horizon"},
-                     {"samples", "--samples"},
-                     {"threads", "--threads"},
-                     {"fault", "--fault"}},
-                    [&] { run(*o); });
-  });
+  add_output_flags(*cmd, o->out_csv, "write every rollout's endpoint to FILE.csv");
 }
 
 const bool kRegistered = register_verb(20, add_predict_verb);

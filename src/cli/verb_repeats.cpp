@@ -53,11 +53,7 @@ nlohmann::json result_json(const RepeatsOptions& o, const Scene& scene, const Re
   j["horizon_s"] = s.horizon_s;
   j["step_s"] = s.step_s;
   j["samples"] = s.samples;
-  j["score_name"] = to_string(s.score);
-  j["threshold"] = s.threshold;
-  j["threshold_unit"] = score_in_metres(s.score) ? "m" : "1";
-  j["max_gap_s"] = s.max_gap_s;
-  j["position_noise_m"] = s.position_noise_m;
+  add_scoring_json(j, s.score, s.threshold, s.max_gap_s, s.position_noise_m);
   j["times_s"] = r.prediction.times_s;
   j["tpr"] = nlohmann::json::array();
   j["fpr"] = nlohmann::json::array();
@@ -198,26 +194,18 @@ void run_repeats(const RepeatsOptions& o) {
 
   nlohmann::json j = result_json(o, scene, r);
   j["wall_time_s"] = wall_s;
-  std::vector<std::string> figures;
-  if (!o.figures_dir.empty()) {
-    figures = write_figures("repeats", figure_data(j, r, scene.arena.radius_m), o.figures_dir);
-    j["figures"] = figures;
-  }
-  if (!o.out_csv.empty()) write_file_atomically(o.out_csv, rates_csv(r));
-  if (o.common.json) {
-    print_json(j);
-    return;
-  }
-  print_text(r, healthy.size(), faulty.size());
-  for (const std::string& f : figures) std::printf("wrote %s\n", f.c_str());
-  std::printf("%.2f s\n", wall_s);
+  const std::vector<std::string> figures = write_outputs(
+      "repeats", o.figures_dir, [&] { return figure_data(j, r, scene.arena.radius_m); }, o.out_csv,
+      [&] { return rates_csv(r); }, j);
+  print_outcome(
+      o.common.json, j, [&] { print_text(r, healthy.size(), faulty.size()); }, figures);
+  if (!o.common.json) std::printf("%.2f s\n", wall_s);
 }
 
 void add_repeats_verb(CLI::App& app) {
-  auto o = std::make_shared<RepeatsOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "repeats", "repeated runs from one pose: predicted against observed, TPR/FPR over time");
-  add_common_options(*cmd, o->common);
+  auto [cmd, o] = add_model_verb<RepeatsOptions>(
+      app, "repeats", "repeated runs from one pose: predicted against observed, TPR/FPR over time",
+      run_repeats);
   cmd->add_option("--healthy", o->healthy, "tracking files of the healthy runs")->required();
   cmd->add_option("--faulty", o->faulty, "tracking files of the faulty runs")->required();
   cmd->add_option("--pose", o->pose, "nominal start pose X,Y,DEG (m, m, deg)")->required();
@@ -232,24 +220,8 @@ void add_repeats_verb(CLI::App& app) {
                   "flag a run when its score is >= this (metres for distance; default " +
                       number_text(kDefaultRepeatsDistanceThresholdM) + " m, " +
                       number_text(kDefaultRepeatsMahalanobisThreshold) + " for mahalanobis)");
-  cmd->add_option("--out", o->out_csv, "write t_s,tpr,fpr per time to FILE.csv");
-  cmd->add_option("--figures", o->figures_dir,
-                  "draw the endpoint and rate figures (PNG and SVG) into this directory");
-  cmd->callback([o] {
-    with_flag_names({{"start", "--pose"},
-                     {"horizon_s", "--horizon"},
-                     {"step_s", "--step"},
-                     {"samples", "--samples"},
-                     {"score", "--score"},
-                     {"threshold", "--threshold"},
-                     {"max_gap_s", "--max-gap"},
-                     {"position_noise_m", "--position-noise"},
-                     {"threads", "--threads"},
-                     {"healthy", "--healthy"},
-                     {"faulty", "--faulty"},
-                     {"body", "--body"}},
-                    [&] { run_repeats(*o); });
-  });
+  add_output_flags(*cmd, o->out_csv, "write t_s,tpr,fpr per time to FILE.csv", &o->figures_dir,
+                   "the endpoint and rate figures");
 }
 
 const bool kRegistered = register_verb(50, add_repeats_verb);

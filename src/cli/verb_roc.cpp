@@ -183,46 +183,37 @@ void run_roc(const RocOptions& o) {
   j["fidelity"] = scene.fidelity.name;
   j["samples"] = settings.samples;
   j["smooth_windows"] = settings.smooth_windows;
-  j["score_name"] = to_string(settings.score);
-  j["threshold"] = settings.threshold;
-  j["max_gap_s"] = settings.max_gap_s;
-  j["position_noise_m"] = settings.position_noise_m;
+  add_scoring_json(j, settings.score, settings.threshold, settings.max_gap_s,
+                   settings.position_noise_m);
   j["curves"] = nlohmann::json::array();
   for (const PeriodRoc& r : results) j["curves"].push_back(period_json(r, false));
   j["wall_time_s"] = wall_s;
-  std::vector<std::string> figures;
-  if (!o.figures_dir.empty()) {
-    nlohmann::json data = j;
-    data["curves"] = nlohmann::json::array();
-    for (const PeriodRoc& r : results) data["curves"].push_back(period_json(r, true));
-    figures = write_figures("roc", data, o.figures_dir);
-    j["figures"] = figures;
-  }
-  if (!o.out_csv.empty()) write_file_atomically(o.out_csv, curves_csv(results));
-  if (o.common.json) {
-    print_json(j);
-    return;
-  }
-  print_text(results, settings);
-  for (const std::string& f : figures) std::printf("wrote %s\n", f.c_str());
-  std::printf("%.2f s\n", wall_s);
+  const std::vector<std::string> figures = write_outputs(
+      "roc", o.figures_dir,
+      [&] {
+        nlohmann::json data = j;
+        data["curves"] = nlohmann::json::array();
+        for (const PeriodRoc& r : results) data["curves"].push_back(period_json(r, true));
+        return data;
+      },
+      o.out_csv, [&] { return curves_csv(results); }, j);
+  print_outcome(
+      o.common.json, j, [&] { print_text(results, settings); }, figures);
+  if (!o.common.json) std::printf("%.2f s\n", wall_s);
 }
 
 void add_roc_verb(CLI::App& app) {
-  auto o = std::make_shared<RocOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "roc", "ROC curves, AUC, latency and false alarms of the detector over labelled runs");
-  add_common_options(*cmd, o->common);
+  auto [cmd, o] = add_model_verb<RocOptions>(
+      app, "roc", "ROC curves, AUC, latency and false alarms of the detector over labelled runs",
+      run_roc);
   cmd->add_option("--runs", o->runs, "manifest CSV: file,fault_onset_s (empty for healthy runs)")
       ->required();
   add_tracking_flags(*cmd, o->detector);
   add_window_flags(*cmd, o->detector);
   cmd->add_option("--period", o->periods_s, "one or more periods (s)")->capture_default_str();
-  cmd->add_option("--out", o->out_csv,
-                  "write every curve to FILE.csv (period_s,score,thresholds,fpr,tpr)");
-  cmd->add_option("--figures", o->figures_dir,
-                  "draw the ROC curves (PNG and SVG) into this directory");
-  cmd->callback([o] { with_flag_names(kDetectorFlagNames, [&] { run_roc(*o); }); });
+  add_output_flags(*cmd, o->out_csv,
+                   "write every curve to FILE.csv (period_s,score,thresholds,fpr,tpr)",
+                   &o->figures_dir, "the ROC curves");
 }
 
 const bool kRegistered = register_verb(60, add_roc_verb);

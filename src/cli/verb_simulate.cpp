@@ -63,18 +63,11 @@ void run(const SimulateOptions& o) {
 }
 
 void add_simulate_verb(CLI::App& app) {
-  auto o = std::make_shared<SimulateOptions>();
-  CLI::App* cmd =
-      app.add_subcommand("simulate", "one rollout of the controller in the simulated robot");
-  add_common_options(*cmd, o->common);
-  cmd->add_option("--pose", o->pose, "start pose X,Y,DEG (m, m, deg)")->required();
+  auto [cmd, o] = add_model_verb<SimulateOptions>(
+      app, "simulate", "one rollout of the controller in the simulated robot", run);
+  add_start_flags(*cmd, o->pose, "start pose", o->fault, "a faulty robot, e.g. left=0.85");
   cmd->add_option("--duration", o->duration_s, "simulated time (s)")->capture_default_str();
-  cmd->add_option("--fault", o->fault, "a faulty robot, e.g. left=0.85");
-  cmd->add_option("--out", o->out_csv, "write the trace (pose, readings, commands) to FILE.csv");
-  cmd->callback([o] {
-    with_flag_names({{"start", "--pose"}, {"horizon_s", "--duration"}, {"fault", "--fault"}},
-                    [&] { run(*o); });
-  });
+  add_output_flags(*cmd, o->out_csv, "write the trace (pose, readings, commands) to FILE.csv");
 }
 
 const bool kRegistered = register_verb(10, add_simulate_verb);

@@ -99,9 +99,9 @@ void run_track(const TrackOptions& o) {
 }
 
 void add_track_verb(CLI::App& app) {
-  auto options = std::make_shared<TrackOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "track", "Read a tracking export, list its rigid bodies, convert one to a pose CSV");
+  auto [cmd, options] = add_verb<TrackOptions>(
+      app, "track", "Read a tracking export, list its rigid bodies, convert one to a pose CSV",
+      run_track);
   cmd->add_option("--tracking", options->tracking, "OptiTrack Motive CSV export")->required();
   cmd->add_option("--body", options->body, "Rigid body to convert (by its Name)");
   cmd->add_option("--up", options->up, "Motive's up axis: y (Motive default) or z")
@@ -110,7 +110,6 @@ void add_track_verb(CLI::App& app) {
   cmd->add_option("--out", options->out,
                   "Write the body's floor poses here as t_s,x_m,y_m,theta_rad (needs --body)");
   add_json_option(*cmd, options->common);
-  cmd->callback([options] { run_track(*options); });
 }
 
 const bool kRegistered = register_verb(30, add_track_verb);

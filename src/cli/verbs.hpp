@@ -3,11 +3,12 @@
 // subcommand to the app; its callback does the work, prints JSON on stdout with --json, and
 // throws foresight::InputError for bad input (main turns that into one line and exit 2).
 #include <CLI/CLI.hpp>
+#include <memory>
 #include <nlohmann/json.hpp>
-#include <functional>
 #include <string>
 #include <vector>
 
+#include "foresight/core/error.hpp"
 #include "foresight/core/pose.hpp"
 #include "foresight/model/scene.hpp"
 
@@ -29,6 +30,22 @@ void add_common_options(CLI::App& cmd, CommonOptions& options);
 /// Adds only --json (for verbs that do not build a model, such as `track`).
 void add_json_option(CLI::App& cmd, CommonOptions& options);
 
+/// Adds the required --pose X,Y,DEG (`pose_help` says which pose) and --fault (`fault_help`).
+void add_start_flags(CLI::App& cmd, std::string& pose, const std::string& pose_help,
+                     std::string& fault, const std::string& fault_help);
+
+/// Adds --out FILE (`out_help` says what it writes) and, with `figures`, --figures DIR
+/// (`figures_help` says what is drawn).
+void add_output_flags(CLI::App& cmd, std::string& out, const std::string& out_help,
+                      std::string* figures = nullptr, const std::string& figures_help = "");
+
+/// Adds a comma-separated list option NAME whose default is shown in --help.
+template <class T>
+CLI::Option* add_list_option(CLI::App& cmd, const std::string& name, std::vector<T>& values,
+                             const std::string& help) {
+  return cmd.add_option(name, values, help)->delimiter(',')->capture_default_str();
+}
+
 /// Parses a command-line pose `X,Y,DEG` (metres, metres, degrees) into SI units.
 /// Throws InputError naming `flag` when it is not three finite numbers.
 Pose2 parse_pose(const std::string& text, const std::string& flag);
@@ -44,23 +61,42 @@ nlohmann::json settings_json(const CommonOptions& options, const Scene& scene);
 void set_command_line(int argc, char** argv);
 const std::string& command_line();
 
-/// Which flag sets which field of the library's settings, so that a FieldError about the field
-/// names the flag the user typed.
-struct FlagName {
-  const char* field;
-  const char* flag;
-};
-using FlagNames = std::vector<FlagName>;
-
-/// The fields the detector's flags set (detect, roc): period_s, samples, smooth_windows, score,
-/// threshold, max_gap_s, position_noise_m, start_s, threads, body.
-extern const FlagNames kDetectorFlagNames;
-
-/// Runs `body`; a FieldError about a field of `names` becomes InputError `FLAG: problem`.
-void with_flag_names(const FlagNames& names, const std::function<void()>& body);
+/// The message for a FieldError raised while running `verb` (its subcommand path, e.g.
+/// "evaluate motion"): `FLAG: problem` with the flag that sets the field in that verb
+/// (simulate's horizon_s is --duration; most fields have one flag in every verb), or the
+/// library's own message when no flag sets it.
+std::string flag_message(const FieldError& error, const std::string& verb);
 
 /// Prints `j` on stdout (with --json: one object, nothing else).
 void print_json(const nlohmann::json& j);
+
+/// A verb's subcommand and the options its flags fill in.
+template <class Options>
+struct Verb {
+  CLI::App* cmd;
+  Options* options;  ///< owned by the subcommand's callback
+};
+
+/// Adds subcommand `name` (`help` says what it does) to `parent`, with fresh Options that its
+/// callback hands to `run` once the flags are parsed.
+template <class Options, class Run>
+Verb<Options> add_verb(CLI::App& parent, const std::string& name, const std::string& help,
+                       Run run) {
+  auto options = std::make_shared<Options>();
+  CLI::App* cmd = parent.add_subcommand(name, help);
+  cmd->callback([options, run] { run(*options); });
+  return {cmd, options.get()};
+}
+
+/// add_verb for a verb that builds a model: with the common flags (add_common_options) filling
+/// in `Options::common`.
+template <class Options, class Run>
+Verb<Options> add_model_verb(CLI::App& parent, const std::string& name, const std::string& help,
+                             Run run) {
+  const Verb<Options> verb = add_verb<Options>(parent, name, help, run);
+  add_common_options(*verb.cmd, verb.options->common);
+  return verb;
+}
 
 /// Adds one verb's subcommand to the app.
 using AddVerb = void (*)(CLI::App& app);

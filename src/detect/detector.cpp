@@ -46,12 +46,8 @@ void predict_window(const Simulator& simulator, const RobotTrack& track,
     w.skip_reason = std::string("the model refuses the start pose: ") + e.what();
     return;
   }
-  PredictionRequest request;
-  request.start = w.start;
-  request.horizon_s = settings.period_s;
-  request.samples = settings.samples;
-  request.seed = w.seed;
-  request.threads = settings.threads;
+  const PredictionRequest request{w.start, settings.period_s, settings.samples, w.seed,
+                                  settings.threads};
   Prediction p = predict(simulator, request);
   w.predicted_mean_m = p.mean_m;
   w.predicted_cov_m2 = p.cov_m2;

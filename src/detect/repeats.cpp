@@ -55,12 +55,7 @@ RepeatsResult analyse_repeats(const Simulator& simulator, const std::vector<Robo
   if (faulty.empty()) throw FieldError("faulty", "must hold at least one run");
   RepeatsResult r;
   r.settings = s;
-  PredictionRequest request;
-  request.start = s.nominal_start;
-  request.horizon_s = s.horizon_s;
-  request.samples = s.samples;
-  request.seed = s.seed;
-  request.threads = s.threads;
+  const PredictionRequest request{s.nominal_start, s.horizon_s, s.samples, s.seed, s.threads};
   r.prediction = predict_over_time(simulator, request, s.step_s);
   for (const RobotTrack& t : healthy) r.runs.push_back(observe(t, false, r.prediction, s));
   for (const RobotTrack& t : faulty) r.runs.push_back(observe(t, true, r.prediction, s));

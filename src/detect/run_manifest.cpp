@@ -14,16 +14,6 @@ namespace {
 
 constexpr const char* kManifestHeader = "file,fault_onset_s";
 
-std::string trimmed(const std::string& s) {
-  const std::size_t begin = s.find_first_not_of(" \t\r");
-  if (begin == std::string::npos) return "";
-  return s.substr(begin, s.find_last_not_of(" \t\r") - begin + 1);
-}
-
-bool is_blank(const std::vector<std::string>& fields) {
-  return fields.size() == 1 && trimmed(fields[0]).empty();
-}
-
 ManifestRun manifest_row(const io::CsvReader& in, const std::vector<std::string>& fields,
                          const std::filesystem::path& dir) {
   if (fields.size() != 2) {
@@ -33,11 +23,11 @@ ManifestRun manifest_row(const io::CsvReader& in, const std::vector<std::string>
   }
   ManifestRun run;
   run.line = in.line();
-  const std::string file = trimmed(fields[0]);
+  const std::string file = io::trimmed(fields[0]);
   if (file.empty()) throw InputError::at_line(in.path(), in.line(), "file name is empty");
   const std::filesystem::path p(file);
   run.file = p.is_absolute() ? file : (dir / p).lexically_normal().string();
-  const std::string onset = trimmed(fields[1]);
+  const std::string onset = io::trimmed(fields[1]);
   if (!onset.empty()) {
     const double t = in.number(onset, "fault_onset_s");
     if (t < 0.0) throw InputError::at_line(in.path(), in.line(), "fault_onset_s is negative");
@@ -54,7 +44,7 @@ std::vector<ManifestRun> read_run_manifest(const std::string& path) {
   std::vector<std::string> fields;
   if (!in.next(fields)) throw InputError::in_file(path, "file is empty");
   std::string header;
-  for (std::size_t i = 0; i < fields.size(); ++i) header += (i ? "," : "") + trimmed(fields[i]);
+  for (std::size_t i = 0; i < fields.size(); ++i) header += (i ? "," : "") + io::trimmed(fields[i]);
   if (header != kManifestHeader) {
     throw InputError::at_line(path, in.line(),
                               "header is '" + header + "', expected '" + kManifestHeader + "'");
@@ -62,7 +52,7 @@ std::vector<ManifestRun> read_run_manifest(const std::string& path) {
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   std::vector<ManifestRun> runs;
   while (in.next(fields)) {
-    if (is_blank(fields)) continue;
+    if (io::is_blank_line(fields)) continue;
     runs.push_back(manifest_row(in, fields, dir));
   }
   io::require_final_line_break(path, in.line());

@@ -20,6 +20,22 @@ std::string_view trim(std::string_view s) {
 
 }  // namespace
 
+std::string trimmed(std::string_view text) {
+  const std::size_t begin = text.find_first_not_of(" \t\r");
+  if (begin == std::string_view::npos) return "";
+  return std::string(text.substr(begin, text.find_last_not_of(" \t\r") - begin + 1));
+}
+
+bool is_blank_line(const std::vector<std::string>& fields) {
+  return fields.size() == 1 && trimmed(fields[0]).empty();
+}
+
+std::string joined(const std::vector<std::string>& fields) {
+  std::string s;
+  for (std::size_t i = 0; i < fields.size(); ++i) s += (i ? "," : "") + fields[i];
+  return s;
+}
+
 bool parse_finite(std::string_view text, double& value) {
   text = trim(text);
   if (text.empty()) return false;

@@ -41,6 +41,15 @@ class CsvReader {
 /// Splits one CSV line into fields, removing surrounding quotes and undoubling "" inside them.
 void split_csv_line(std::string_view line, std::vector<std::string>& fields);
 
+/// `text` without leading and trailing blanks (spaces, tabs, carriage returns).
+std::string trimmed(std::string_view text);
+
+/// Whether `fields` (as CsvReader::next gives them) is a blank line: one field, all blanks.
+bool is_blank_line(const std::vector<std::string>& fields);
+
+/// The fields joined by commas (a header line as it reads, for messages).
+std::string joined(const std::vector<std::string>& fields);
+
 /// Parses a finite double; false when `text` is empty, not a number, NaN/inf or has trailing
 /// characters (surrounding spaces are allowed).
 bool parse_finite(std::string_view text, double& value);

@@ -31,21 +31,11 @@ IrLookupModel read_ir_lookup(io::YamlMap map) {
   return model;
 }
 
-const char* const kRayKeys[] = {"gain_counts",         "offset_counts", "falloff_distance_m",
-                                "falloff_exponent",    "falloff_shape", "angle_exponent",
-                                "angle_knee_exponent", "beam_sd_rad",   "mounting_error_rad",
-                                "noise_floor_counts",  "noise_fraction"};
-
-double* ray_field(IrRayParameters& p, int k) {
-  double* fields[] = {&p.gain_counts,         &p.offset_counts, &p.falloff_distance_m,
-                      &p.falloff_exponent,    &p.falloff_shape, &p.angle_exponent,
-                      &p.angle_knee_exponent, &p.beam_sd_rad,   &p.mounting_error_rad,
-                      &p.noise_floor_counts,  &p.noise_fraction};
-  return fields[k];
-}
-constexpr int kRayFieldCount = 11;
 // Keys added after the first files were written: optional, their defaults give the old model.
-bool ray_field_optional(int k) { return k == 4 || k == 6; }
+bool ray_field_optional(const IrRayField& f) {
+  return f.member == &IrRayParameters::falloff_shape ||
+         f.member == &IrRayParameters::angle_knee_exponent;
+}
 
 IrRayModel read_ir_ray(io::YamlMap map) {
   IrRayModel model;
@@ -62,10 +52,10 @@ IrRayModel read_ir_ray(io::YamlMap map) {
   for (int i = 0; i < kIrSensorCount; ++i) {
     io::YamlMap s(sensors[static_cast<std::size_t>(i)], map.file(),
                   "ir_ray.sensors[" + std::to_string(i) + "]");
-    for (int k = 0; k < kRayFieldCount; ++k) {
-      double* field = ray_field(model.sensors[i], k);
-      *field = ray_field_optional(k) ? s.number(kRayKeys[k], -1e7, 1e7, *field)
-                                     : s.number(kRayKeys[k], -1e7, 1e7);
+    for (const IrRayField& f : kIrRayFields) {
+      double& field = model.sensors[i].*f.member;
+      field =
+          ray_field_optional(f) ? s.number(f.key, -1e7, 1e7, field) : s.number(f.key, -1e7, 1e7);
     }
     s.finish();
   }
@@ -156,8 +146,8 @@ std::string format_calibration_yaml(const Calibration& c) {
     out << YAML::Key << "sensors" << YAML::Value << YAML::BeginSeq;
     for (IrRayParameters& p : ray.sensors) {
       out << YAML::Flow << YAML::BeginMap;
-      for (int k = 0; k < kRayFieldCount; ++k)
-        out << YAML::Key << kRayKeys[k] << YAML::Value << *ray_field(p, k);
+      for (const IrRayField& f : kIrRayFields)
+        out << YAML::Key << f.key << YAML::Value << p.*f.member;
       out << YAML::EndMap;
     }
     out << YAML::EndSeq << YAML::EndMap;

@@ -52,6 +52,13 @@ void validate(const Fidelity& f, const std::string& origin) {
     fail("sensor_refresh_hz must be 0 (every control step) or in [1, 1000]");
 }
 
+void require_dynamics(const Fidelity& f, Dynamics dynamics) {
+  if (f.dynamics != dynamics)
+    throw InputError("fidelity " + f.name + " has " + to_string(f.dynamics) +
+                     " dynamics: not a model of the " + to_string(dynamics) + " simulator");
+  validate(f, "fidelity " + f.name);
+}
+
 Fidelity load_fidelity(const std::string& name_or_file) {
   const std::filesystem::path p(name_or_file);
   if (p.extension() != ".yaml" && p.extension() != ".yml") {

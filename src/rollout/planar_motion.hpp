@@ -70,7 +70,6 @@ class MotorResponse {
 
   double left_rad_s() const { return left_; }
   double right_rad_s() const { return right_; }
-  double rad_per_step() const { return rad_per_step_; }
 
  private:
   double rad_per_step_;

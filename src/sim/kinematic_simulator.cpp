@@ -27,10 +27,7 @@ KinematicSimulator::KinematicSimulator(std::shared_ptr<const Scene> shared_scene
       every_step_(!(scene_->fidelity.sensor_refresh_hz > 0.0)) {
   const Scene& scene = *scene_;
   const Fidelity& f = scene.fidelity;
-  if (f.dynamics != Dynamics::kinematic)
-    throw InputError("fidelity " + f.name + " (" + to_string(f.dynamics) +
-                     " dynamics) is not a kinematic model");
-  validate(f, "fidelity " + f.name);
+  require_dynamics(f, Dynamics::kinematic);
   if (f.sensor == SensorModel::lookup && !scene.arena.obstacles.empty())
     throw InputError::in_file(
         scene.arena.source, "fidelity " + f.name + " cannot represent obstacles (this arena has " +

@@ -25,26 +25,21 @@ constexpr double kQuaternionLengthTolerance = 1e-2;
 /// Pose cells of a rigid body per frame: rotation X, Y, Z, W then position X, Y, Z.
 constexpr std::size_t kPoseCells = 7;
 
-std::string trimmed(const std::string& s) {
-  const std::size_t begin = s.find_first_not_of(" \t\r");
-  if (begin == std::string::npos) return "";
-  const std::size_t end = s.find_last_not_of(" \t\r");
-  return s.substr(begin, end - begin + 1);
-}
-
 /// Field `c` of `row` without surrounding blanks, "" beyond its end.
-std::string cell(const Row& row, std::size_t c) { return c < row.size() ? trimmed(row[c]) : ""; }
+std::string cell(const Row& row, std::size_t c) {
+  return c < row.size() ? io::trimmed(row[c]) : "";
+}
 
 bool is_blank(const Row& row) {
   for (const std::string& f : row)
-    if (!trimmed(f).empty()) return false;
+    if (!io::trimmed(f).empty()) return false;
   return true;
 }
 
 /// Number of fields up to the last non-empty one.
 std::size_t used_width(const Row& row) {
   std::size_t n = row.size();
-  while (n > 0 && trimmed(row[n - 1]).empty()) --n;
+  while (n > 0 && io::trimmed(row[n - 1]).empty()) --n;
   return n;
 }
 
@@ -99,7 +94,7 @@ Header read_header(io::CsvReader& in) {
 std::map<std::string, std::string> settings_of(const HeaderRow& row) {
   std::map<std::string, std::string> settings;
   for (std::size_t i = 0; i + 1 < row.fields.size(); i += 2)
-    settings[trimmed(row.fields[i])] = cell(row.fields, i + 1);
+    settings[io::trimmed(row.fields[i])] = cell(row.fields, i + 1);
   return settings;
 }
 
@@ -264,11 +259,11 @@ TrackedSample read_sample(const io::CsvReader& in, const Row& row, const BodyCol
                           double metres_per_unit) {
   TrackedSample s;
   std::size_t empty = 0;
-  for (const std::size_t c : body.pose) empty += trimmed(row[c]).empty() ? 1 : 0;
+  for (const std::size_t c : body.pose) empty += io::trimmed(row[c]).empty() ? 1 : 0;
   if (empty == kPoseCells) return s;
   if (empty > 0) {
     for (std::size_t k = 0; k < kPoseCells; ++k) {
-      if (trimmed(row[body.pose[k]]).empty()) {
+      if (io::trimmed(row[body.pose[k]]).empty()) {
         throw InputError::at_line(in.path(), in.line(),
                                   "rigid body '" + body.name + "' is only partly tracked: its " +
                                       body.label[k] + " cell is empty");
@@ -278,7 +273,7 @@ TrackedSample read_sample(const io::CsvReader& in, const Row& row, const BodyCol
   std::array<double, kPoseCells> v{};
   for (std::size_t k = 0; k < kPoseCells; ++k) v[k] = in.number(row[body.pose[k]], body.label[k]);
   for (const auto& [c, label] : body.extra)
-    if (!trimmed(row[c]).empty()) in.number(row[c], label);
+    if (!io::trimmed(row[c]).empty()) in.number(row[c], label);
   for (std::size_t k = 4; k < kPoseCells; ++k) {
     v[k] *= metres_per_unit;
     if (std::abs(v[k]) > io::kMaxAbsCoordinateM) {
@@ -312,7 +307,7 @@ void require_row_width(const io::CsvReader& in, const Row& row, std::size_t widt
                                   std::to_string(width) + " (row cut short?)");
   }
   for (std::size_t c = width; c < row.size(); ++c) {
-    if (!trimmed(row[c]).empty()) {
+    if (!io::trimmed(row[c]).empty()) {
       throw InputError::at_line(in.path(), in.line(),
                                 "field " + std::to_string(c + 1) + " lies beyond the header's " +
                                     std::to_string(width) + " columns");

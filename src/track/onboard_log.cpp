@@ -21,16 +21,6 @@ std::vector<std::string> expected_header() {
   return names;
 }
 
-std::string joined(const std::vector<std::string>& fields) {
-  std::string s;
-  for (std::size_t i = 0; i < fields.size(); ++i) s += (i ? "," : "") + fields[i];
-  return s;
-}
-
-bool is_blank(const std::vector<std::string>& fields) {
-  return fields.size() == 1 && fields[0].find_first_not_of(" \t\r") == std::string::npos;
-}
-
 /// Parses an integer field and checks it lies in [lo, hi].
 int bounded_integer(const io::CsvReader& in, const std::string& field, const std::string& what,
                     long lo, long hi) {
@@ -79,12 +69,13 @@ OnboardLog read_onboard_log(const std::string& path) {
   if (!in.next(fields)) throw InputError::in_file(path, "file is empty");
   if (fields != names) {
     throw InputError::at_line(
-        path, in.line(), "header is '" + joined(fields) + "', expected '" + joined(names) + "'");
+        path, in.line(),
+        "header is '" + io::joined(fields) + "', expected '" + io::joined(names) + "'");
   }
   OnboardLog log;
   log.source_file = path;
   while (in.next(fields))
-    if (!is_blank(fields)) read_row(in, fields, names, log);
+    if (!io::is_blank_line(fields)) read_row(in, fields, names, log);
   if (log.size() == 0) throw InputError::at_line(path, in.line(), "no data rows after the header");
   io::require_final_line_break(path, in.line());
   return log;

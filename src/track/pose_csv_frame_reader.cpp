@@ -14,16 +14,6 @@ namespace {
 
 constexpr std::size_t kFields = 4;
 
-std::string joined(const std::vector<std::string>& fields) {
-  std::string s;
-  for (std::size_t i = 0; i < fields.size(); ++i) s += (i ? "," : "") + fields[i];
-  return s;
-}
-
-bool is_blank(const std::vector<std::string>& fields) {
-  return fields.size() == 1 && fields[0].find_first_not_of(" \t\r") == std::string::npos;
-}
-
 TimedPose read_row(const io::CsvReader& in, const std::vector<std::string>& fields) {
   if (fields.size() != kFields) {
     throw InputError::at_line(in.path(), in.line(),
@@ -49,15 +39,16 @@ namespace track {
 PoseCsvFrameReader::PoseCsvFrameReader(const std::string& path)
     : in_((io::require_non_empty_file(path), path)) {
   if (!in_.next(fields_)) throw InputError::in_file(path, "file is empty");
-  if (joined(fields_) != kPoseCsvHeader) {
+  if (io::joined(fields_) != kPoseCsvHeader) {
     throw InputError::at_line(
-        path, in_.line(), "header is '" + joined(fields_) + "', expected '" + kPoseCsvHeader + "'");
+        path, in_.line(),
+        "header is '" + io::joined(fields_) + "', expected '" + kPoseCsvHeader + "'");
   }
 }
 
 bool PoseCsvFrameReader::next(TimedPose& pose) {
   while (in_.next(fields_)) {
-    if (is_blank(fields_)) continue;
+    if (io::is_blank_line(fields_)) continue;
     const TimedPose p = read_row(in_, fields_);
     if (any_ && !(p.t_s > previous_t_s_)) {
       throw InputError::at_line(in_.path(), in_.line(),

@@ -2,7 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "support/test_support.hpp"
@@ -10,6 +9,7 @@
 namespace foresight {
 namespace {
 
+using test::BadCase;
 using test::run_foresight;
 
 TEST(PredictCli, PrintsTheContractFields) {
@@ -52,26 +52,13 @@ TEST(SimulateCli, WritesTheTraceAndTheFinalPose) {
   EXPECT_NE(trace.find(",170,200\n"), std::string::npos);                // the faulty left command
 }
 
-struct BadCase {
-  const char* args;
-  const char* fragment;
-};
-
 class BadInput : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(BadInput, ExitsTwoWithOneLineAndNoOutputFile) {
   test::ScratchDir dir;
   dir.write("broken.urdf", "<robot name='x'><link name='a'/>");
   dir.write("bad.yaml", "motor: {steps_per_revolution: 1000}\nextra: 1\n");
-  std::string args = GetParam().args;
-  for (std::string::size_type p; (p = args.find("DIR")) != std::string::npos;)
-    args.replace(p, 3, dir.path());
-  const auto r = run_foresight(args + " --out " + dir.file("out.csv"));
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find(GetParam().fragment), std::string::npos) << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_FALSE(std::filesystem::exists(dir.file("out.csv")));
-  EXPECT_TRUE(r.out.empty()) << r.out;
+  test::expect_bad_input_refused(dir, GetParam().args, GetParam().fragment);
 }
 
 INSTANTIATE_TEST_SUITE_P(

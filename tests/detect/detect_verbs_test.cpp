@@ -19,9 +19,10 @@
 namespace foresight {
 namespace {
 
-const std::string kSample = "data/sample/long/fault_at_60s_a.tracking.csv";
+using test::expect_refused;
+using test::quoted;
 
-std::string quoted(const std::string& s) { return "'" + s + "'"; }
+const std::string kSample = "data/sample/long/fault_at_60s_a.tracking.csv";
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
@@ -45,15 +46,6 @@ std::string join(const std::vector<std::string>& lines) {
   std::string text;
   for (const std::string& l : lines) text += l + "\n";
   return text;
-}
-
-/// Checks a refused run: exit 2, nothing on stdout, one line on stderr containing `names`.
-void expect_refused(const test::CommandResult& r, const std::string& names) {
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_TRUE(r.out.empty()) << r.out;
-  ASSERT_FALSE(r.err.empty());
-  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
-  EXPECT_NE(r.err.find(names), std::string::npos) << r.err;
 }
 
 TEST(DetectVerb, DetectsTheFaultOfTheShippedSample) {

@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <functional>
 #include <regex>
 
 #include "foresight/core/error.hpp"
@@ -16,14 +15,7 @@ namespace {
 
 std::string shipped() { return shipped_path("calibration/epuck.yaml"); }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_of;
 
 TEST(Calibration, RoundTripsThroughYaml) {
   const Calibration a = load_calibration(shipped());

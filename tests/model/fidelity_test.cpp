@@ -5,20 +5,12 @@
 
 #include <functional>
 
-#include "foresight/core/error.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {
 namespace {
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_of;
 
 TEST(FidelityPresets, BundleTheAxes) {
   const Fidelity m = fidelity_preset("minimal"), r = fidelity_preset("raycast"),

@@ -6,10 +6,8 @@
 
 #include <cmath>
 #include <filesystem>
-#include <functional>
 #include <regex>
 
-#include "foresight/core/error.hpp"
 #include "foresight/io/shipped_files.hpp"
 #include "foresight/model/arena.hpp"
 #include "foresight/model/scene.hpp"
@@ -19,14 +17,7 @@
 namespace foresight {
 namespace {
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_of;
 
 const Obstacle& named(const Arena& a, const std::string& name) {
   for (const Obstacle& o : a.obstacles)
@@ -185,21 +176,11 @@ TEST(ArenaObstacles, KinematicFidelitiesSayWhatTheyCannotRepresent) {
   EXPECT_NE(m.find("leaves a gap"), std::string::npos) << m;
 }
 
-/// A constant-command controller.
-class Constant final : public Controller {
- public:
-  explicit Constant(WheelCommand c) : c_(c) {}
-  WheelCommand step(const ProximityReadings&) const override { return c_; }
-
- private:
-  WheelCommand c_;
-};
-
 TEST(ArenaObstacles, RaycastKeepsTheBodyOutOfUprightBoxesAndCylinders) {
   Scene scene = kinematic_scene("raycast");
   scene.arena = load_arena(shipped_path("models/arena/arena_with_obstacles.urdf"));
   scene.arena.obstacles.erase(scene.arena.obstacles.begin() + 1);  // the prism
-  scene.controller = std::make_shared<Constant>(WheelCommand{400, 400});
+  scene.controller = std::make_shared<test::ConstantController>(WheelCommand{400, 400});
   const KinematicSimulator sim(scene);
   const double r = scene.robot.body_radius_m;
   const std::vector<ObstacleFootprint> footprints =

@@ -10,19 +10,12 @@
 #include "foresight/core/rng.hpp"
 #include "foresight/io/shipped_files.hpp"
 #include "foresight/model/arena.hpp"
+#include "support/test_support.hpp"
 
 namespace foresight {
 namespace {
 
-/// A controller that ignores its readings.
-class ConstantController final : public Controller {
- public:
-  explicit ConstantController(WheelCommand c) : c_(c) {}
-  WheelCommand step(const ProximityReadings&) const override { return c_; }
-
- private:
-  WheelCommand c_;
-};
+using test::ConstantController;
 
 /// The shipped scene without noise, with the URDF's nominal wheels and no motor lag (the
 /// geometry these tests check against).
@@ -61,6 +54,14 @@ TEST(KinematicSimulator, SpinsInPlace) {
   EXPECT_NEAR(end.theta_rad, w, 1e-12);
 }
 
+/// Checks that `end` is, to 1e-12, the pose after `t_s` on the exact arc of speed `v` (m/s) and
+/// turn rate `w` (rad/s) from the origin facing +x: the closed form constant commands must give.
+void expect_on_arc(const Pose2& end, double v, double w, double t_s) {
+  EXPECT_NEAR(end.x_m, v / w * std::sin(w * t_s), 1e-12);
+  EXPECT_NEAR(end.y_m, v / w * (1.0 - std::cos(w * t_s)), 1e-12);
+  EXPECT_NEAR(end.theta_rad, w * t_s, 1e-12);
+}
+
 TEST(KinematicSimulator, FollowsTheExactArc) {
   Scene scene = noiseless_scene();
   scene.controller = std::make_shared<ConstantController>(WheelCommand{100, 300});
@@ -69,10 +70,7 @@ TEST(KinematicSimulator, FollowsTheExactArc) {
   const double v = (metres_per_second(scene, 100) + metres_per_second(scene, 300)) / 2.0;
   const double w = (metres_per_second(scene, 300) - metres_per_second(scene, 100)) /
                    scene.robot.wheel_separation_m;
-  const double t = 1.5;
-  EXPECT_NEAR(end.x_m, v / w * std::sin(w * t), 1e-12);
-  EXPECT_NEAR(end.y_m, v / w * (1.0 - std::cos(w * t)), 1e-12);
-  EXPECT_NEAR(end.theta_rad, w * t, 1e-12);
+  expect_on_arc(end, v, w, 1.5);
 }
 
 TEST(KinematicSimulator, TheWallIsAHardBoundary) {
@@ -169,10 +167,7 @@ TEST(KinematicSimulator, HonoursTheCalibratedWheels) {
   const Pose2 end = sim.rollout({0.0, 0.0, 0.0}, 150, 1, 0, nullptr);  // 1.5 s
   const double omega = 250 * 2.0 * M_PI / scene.calibration.motor.steps_per_revolution;
   const double v = (0.0200 + 0.0210) * omega / 2.0, w = (0.0210 - 0.0200) * omega / 0.0540;
-  const double t = 1.5;
-  EXPECT_NEAR(end.x_m, v / w * std::sin(w * t), 1e-12);
-  EXPECT_NEAR(end.y_m, v / w * (1.0 - std::cos(w * t)), 1e-12);
-  EXPECT_NEAR(end.theta_rad, w * t, 1e-12);
+  expect_on_arc(end, v, w, 1.5);
 }
 
 TEST(KinematicSimulator, LagsTheWheelsBehindTheirCommands) {

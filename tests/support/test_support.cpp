@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -106,6 +107,15 @@ std::string ScratchDir::write(const std::string& name, const std::string& conten
   return p;
 }
 
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream s;
@@ -124,6 +134,26 @@ CommandResult run_foresight(const std::string& args) {
   r.out = read_file(out);
   r.err = read_file(err);
   return r;
+}
+
+void expect_refused(const CommandResult& r, const std::string& names) {
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+  EXPECT_NE(r.err.find(names), std::string::npos) << r.err;
+}
+
+void expect_bad_input_refused(const ScratchDir& dir, std::string args,
+                              const std::string& fragment) {
+  for (std::string::size_type p; (p = args.find("DIR")) != std::string::npos;)
+    args.replace(p, 3, dir.path());
+  const CommandResult r = run_foresight(args + " --out " + dir.file("out.csv"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("out.csv")));
+  EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
 }  // namespace foresight::test

@@ -1,14 +1,17 @@
 #pragma once
 // Helpers shared by the tests: paths to the shipped sample data, a scratch directory, a way to
-// run the built `foresight` command and capture what it printed, and the bits of a double.
+// run the built `foresight` command and capture what it printed, the checks of a refusal, and
+// the bits of a double.
 #include <gtest/gtest.h>
 
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <string>
 
+#include "foresight/control/controller.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/model/scene.hpp"
 #include "foresight/track/tracked_pose.hpp"
@@ -67,6 +70,32 @@ void expect_input_error(F read, const std::string& file, long line, const std::s
   }
 }
 
+/// Runs `read` and checks it throws InputError whose message is exactly `message` (for the
+/// messages that name a file but no line, such as "<file>: file is empty").
+template <typename F>
+void expect_input_error_message(F read, const std::string& message) {
+  try {
+    read();
+    ADD_FAILURE() << "no InputError, expected: " << message;
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), message);
+  }
+}
+
+/// The message of the InputError `f` throws, or "" when it throws none (a test then fails on
+/// the fragment it looks for in the message).
+std::string error_of(const std::function<void()>& f);
+
+/// A controller that ignores its readings and always commands `c`.
+class ConstantController final : public Controller {
+ public:
+  explicit ConstantController(WheelCommand c) : c_(c) {}
+  WheelCommand step(const ProximityReadings&) const override { return c_; }
+
+ private:
+  WheelCommand c_;
+};
+
 /// A fresh empty directory, removed when the object dies.
 class ScratchDir {
  public:
@@ -90,6 +119,25 @@ struct CommandResult {
 };
 /// Runs the built foresight command with `args` (a shell-quoted argument string).
 CommandResult run_foresight(const std::string& args);
+
+/// `s` in single quotes, for a path in run_foresight's argument string.
+inline std::string quoted(const std::string& s) { return "'" + s + "'"; }
+
+/// Checks a refused run: exit 2, nothing on stdout, one line on stderr (ending in its line
+/// break) containing `names`.
+void expect_refused(const CommandResult& r, const std::string& names);
+
+/// A command line that must be refused, and a fragment of the one-line reason (the parameter
+/// of the CLI tests' bad-input suites).
+struct BadCase {
+  const char* args;
+  const char* fragment;
+};
+
+/// Runs `args`, each "DIR" in it replaced by dir.path(), with `--out DIR/out.csv`, and checks
+/// cli.md's contract for bad input: exit 2, one line on stderr containing `fragment`, nothing
+/// on stdout and no output file.
+void expect_bad_input_refused(const ScratchDir& dir, std::string args, const std::string& fragment);
 
 /// Reads a whole file into a string ("" if it cannot be read).
 std::string read_file(const std::string& path);

@@ -331,12 +331,7 @@ class BrokenMotive : public ::testing::Test {
 
 TEST_F(BrokenMotive, EmptyFile) {
   const std::string p = write("");
-  try {
-    read_motive_csv(p);
-    ADD_FAILURE();
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), p + ": file is empty");
-  }
+  test::expect_input_error_message([&] { read_motive_csv(p); }, p + ": file is empty");
 }
 
 TEST_F(BrokenMotive, MissingFile) {
@@ -345,12 +340,8 @@ TEST_F(BrokenMotive, MissingFile) {
 }
 
 TEST_F(BrokenMotive, Directory) {
-  try {
-    read_motive_csv(dir.path());
-    ADD_FAILURE();
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), dir.path() + ": is a directory, not a file");
-  }
+  test::expect_input_error_message([&] { read_motive_csv(dir.path()); },
+                                   dir.path() + ": is a directory, not a file");
 }
 
 TEST_F(BrokenMotive, BinaryFile) {

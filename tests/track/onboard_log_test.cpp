@@ -70,12 +70,7 @@ class BrokenOnboardLog : public ::testing::Test {
 
 TEST_F(BrokenOnboardLog, Empty) {
   const std::string p = write("");
-  try {
-    read_onboard_log(p);
-    ADD_FAILURE();
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), p + ": file is empty");
-  }
+  test::expect_input_error_message([&] { read_onboard_log(p); }, p + ": file is empty");
 }
 
 TEST_F(BrokenOnboardLog, Binary) {

@@ -82,12 +82,7 @@ class BrokenPoseCsv : public ::testing::Test {
 
 TEST_F(BrokenPoseCsv, Empty) {
   const std::string p = write("");
-  try {
-    read_pose_csv(p);
-    ADD_FAILURE();
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), p + ": file is empty");
-  }
+  test::expect_input_error_message([&] { read_pose_csv(p); }, p + ": file is empty");
 }
 
 TEST_F(BrokenPoseCsv, Binary) {

@@ -14,22 +14,9 @@
 namespace foresight {
 namespace {
 
-std::string recorded(const std::string& relative) {
-  const std::string sample = test::repo_path("data/sample/" + relative);
-  if (std::filesystem::exists(sample)) return sample;
-  return test::shared_path("data/recorded/" + relative);
-}
-
-std::string quoted(const std::string& s) { return "'" + s + "'"; }
-
-/// Checks a failed run: exit 2, one line on stderr naming `names`, nothing on stdout.
-void expect_refused(const test::CommandResult& r, const std::string& names) {
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_TRUE(r.out.empty()) << r.out;
-  ASSERT_FALSE(r.err.empty());
-  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
-  EXPECT_NE(r.err.find(names), std::string::npos) << r.err;
-}
+using test::expect_refused;
+using test::quoted;
+using test::recorded;
 
 TEST(TrackVerb, ListsTheThirdPartyBodiesAsJson) {
   const std::string path = test::shared_path("data/thirdparty/motive_pathviewr_example.csv");

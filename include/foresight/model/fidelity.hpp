@@ -50,11 +50,34 @@ Fidelity load_fidelity(const std::string& name_or_file);
 /// control period is a whole number of steps.
 void validate(const Fidelity& fidelity, const std::string& origin);
 
+/// validate(), and throws InputError unless the fidelity's dynamics is `dynamics` (what the
+/// simulator checking it simulates).
+void require_dynamics(const Fidelity& fidelity, Dynamics dynamics);
+
 /// Simulation steps per 10 ms control period.
 int steps_per_control_period(const Fidelity& fidelity);
+
+/// Calls visit(key, value) for the name and every axis of `f`, in the order and with the keys of
+/// a fidelity file (dynamics and sensor as their names), so that every writer of a fidelity
+/// (JSON, YAML, tables) lists the same fields.
+template <class Visit>
+void visit_axes(const Fidelity& f, Visit&& visit);
 
 /// "kinematic"/"rigid_body" and "lookup"/"ray".
 std::string to_string(Dynamics d);
 std::string to_string(SensorModel s);
+
+template <class Visit>
+void visit_axes(const Fidelity& f, Visit&& visit) {
+  visit("name", f.name);
+  visit("dynamics", to_string(f.dynamics));
+  visit("sensor", to_string(f.sensor));
+  visit("rays_per_sensor", f.rays_per_sensor);
+  visit("dt_s", f.dt_s);
+  visit("substeps", f.substeps);
+  visit("sensor_refresh_hz", f.sensor_refresh_hz);
+  visit("reading_noise", f.reading_noise);
+  visit("wheel_noise", f.wheel_noise);
+}
 
 }  // namespace foresight

@@ -50,6 +50,28 @@ struct IrRayParameters {
   double noise_fraction = 0.025;      ///< noise SD per count of signal
 };
 
+/// One parameter of IrRayParameters and its key in calibration files.
+struct IrRayField {
+  const char* key;
+  double IrRayParameters::*member;
+};
+
+/// Every parameter, in the order of the calibration file (and of the fit's mean parameters,
+/// which are the first nine).
+inline constexpr IrRayField kIrRayFields[] = {
+    {"gain_counts", &IrRayParameters::gain_counts},
+    {"offset_counts", &IrRayParameters::offset_counts},
+    {"falloff_distance_m", &IrRayParameters::falloff_distance_m},
+    {"falloff_exponent", &IrRayParameters::falloff_exponent},
+    {"falloff_shape", &IrRayParameters::falloff_shape},
+    {"angle_exponent", &IrRayParameters::angle_exponent},
+    {"angle_knee_exponent", &IrRayParameters::angle_knee_exponent},
+    {"beam_sd_rad", &IrRayParameters::beam_sd_rad},
+    {"mounting_error_rad", &IrRayParameters::mounting_error_rad},
+    {"noise_floor_counts", &IrRayParameters::noise_floor_counts},
+    {"noise_fraction", &IrRayParameters::noise_fraction},
+};
+
 /// What one ray saw.
 struct RayHit {
   bool hit = false;            ///< false: nothing within range

@@ -388,10 +388,7 @@ RigidBodySimulator::RigidBodySimulator(std::shared_ptr<const Scene> shared_scene
     : scene_(std::move(shared_scene)) {
   const Scene& scene = *scene_;
   const Fidelity& f = scene.fidelity;
-  if (f.dynamics != Dynamics::rigid_body)
-    throw InputError("fidelity " + f.name + " (" + to_string(f.dynamics) +
-                     " dynamics) is not the rigid-body model");
-  validate(f, "fidelity " + f.name);
+  require_dynamics(f, Dynamics::rigid_body);
   require_ray_calibration(scene);
   const RobotModel& robot = scene.robot;
   require_mass(robot.source, "body", robot.body_inertia);

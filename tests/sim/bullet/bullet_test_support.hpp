@@ -4,7 +4,6 @@
 // grey panel): a stand-in, good for testing the machinery, not a calibrated robot.
 #include <string>
 
-#include "foresight/control/controller.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/model/scene.hpp"
 
@@ -26,16 +25,6 @@ inline Scene scene_with_ray_model(const std::string& fidelity, const std::string
   }
   return s;
 }
-
-/// A controller that ignores its readings.
-class ConstantController final : public Controller {
- public:
-  explicit ConstantController(WheelCommand c) : c_(c) {}
-  WheelCommand step(const ProximityReadings&) const override { return c_; }
-
- private:
-  WheelCommand c_;
-};
 
 }  // namespace foresight::test
 

@@ -3,7 +3,6 @@
 // files.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -17,6 +16,7 @@
 namespace foresight {
 namespace {
 
+using test::BadCase;
 using test::run_foresight;
 
 /// A calibration with a ray model: the shipped one when it has its `ir_ray` section, else the
@@ -93,11 +93,6 @@ std::string obstacle_link(const std::string& name, const std::string& geometry,
          "_joint' type='fixed'><parent link='floor'/><child link='" + name + "'/></joint>";
 }
 
-struct BadCase {
-  const char* args;
-  const char* fragment;
-};
-
 class BadBulletInput : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(BadBulletInput, ExitsTwoWithOneLineNamingTheFileAndNoOutput) {
@@ -137,15 +132,9 @@ TEST_P(BadBulletInput, ExitsTwoWithOneLineNamingTheFileAndNoOutput) {
   std::filesystem::create_directories(dir.file("robot/meshes"));
   dir.write("robot/empty.urdf", robot);
   dir.write("robot/meshes/body.obj", "# no faces\nv 0 0 0\n");
-  std::string args = GetParam().args;
-  for (std::string::size_type p; (p = args.find("DIR")) != std::string::npos;)
-    args.replace(p, 3, dir.path());
-  const auto r = run_foresight(args + " --json --out " + dir.file("out.csv"));
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find(GetParam().fragment), std::string::npos) << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_FALSE(std::filesystem::exists(dir.file("out.csv")));
-  EXPECT_TRUE(r.out.empty()) << r.out;
+  // --json too: a refusal prints no JSON either.
+  test::expect_bad_input_refused(dir, std::string(GetParam().args) + " --json",
+                                 GetParam().fragment);
 }
 
 INSTANTIATE_TEST_SUITE_P(

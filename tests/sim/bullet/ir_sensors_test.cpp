@@ -6,7 +6,6 @@
 
 #include <cmath>
 
-#include "foresight/core/error.hpp"
 #include "foresight/core/rng.hpp"
 #include "foresight/sim/make_simulator.hpp"
 #include "sim/bullet/bullet_test_support.hpp"
@@ -15,6 +14,8 @@
 
 namespace foresight {
 namespace {
+
+using test::error_of;
 
 constexpr int kSensor = 7;  // IR7: front left, heading 17.1 degrees
 
@@ -265,15 +266,6 @@ TEST(IrRaySensors, RaycastRefreshesAt64HzAndHoldsBetween) {
   int changes = 0;
   for (std::size_t k = 1; k < trace.size(); ++k) changes += trace[k].ir != trace[k - 1].ir;
   EXPECT_EQ(changes, 63);
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(IrRaySensors, ASurfaceWithoutReflectanceIsRefused) {

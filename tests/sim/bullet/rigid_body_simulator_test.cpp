@@ -13,9 +13,12 @@
 #include "rollout/arena_geometry.hpp"
 #include "sim/bullet/bullet_test_support.hpp"
 #include "sim/kinematic_simulator.hpp"
+#include "support/test_support.hpp"
 
 namespace foresight {
 namespace {
+
+using test::error_of;
 
 /// The dynamic and the raycast scene, both noise-free, driven by a constant command.
 struct Pair {
@@ -215,15 +218,6 @@ TEST(RigidBody, OneAndTwoThreadsGiveTheSameBits) {
     // The noise is real: the rollouts differ from one another.
     EXPECT_NE(one.endpoints[0].x_m, one.endpoints[1].x_m) << preset;
   }
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(RigidBody, RefusesStartsInsideTheWallAnObstacleOrOutsideTheArena) {
