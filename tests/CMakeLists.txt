@@ -19,3 +19,12 @@ foreach(src ${FORESIGHT_TEST_SOURCES})
   add_dependencies(${name} foresight_cli)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# The layering: folders are layers and includes point only down (scripts/check-layers), and the
+# check fails on each kind of violation planted into a copy of the tree.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Layering.IncludesPointDown
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-layers
+                 --root ${PROJECT_SOURCE_DIR})
+add_test(NAME Layering.CheckFailsOnPlantedViolations
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers_test.py)

@@ -1,4 +1,4 @@
-// `foresight bench`: the speed-versus-accuracy suite (foresight/bench_suite.hpp) over every
+// `foresight bench`: the speed-versus-accuracy suite (bench/suite/bench_measure.hpp) over every
 // fidelity level, against a recorded data directory; CSV, JSON, markdown and a Pareto figure.
 #include <chrono>
 #include <cstdio>

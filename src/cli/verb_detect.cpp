@@ -1,4 +1,4 @@
-// `foresight detect`: run-time fault detection over a tracked run (see foresight/detector.hpp).
+// `foresight detect`: run-time fault detection over a tracked run (see foresight/detect/detector.hpp).
 #include <unistd.h>
 
 #include <chrono>

@@ -1,5 +1,5 @@
 // `foresight roc`: ROC curves, AUC, latency and false alarms of the detector over a manifest of
-// runs with known fault onsets, for one or more periods (see foresight/roc.hpp).
+// runs with known fault onsets, for one or more periods (see foresight/detect/roc.hpp).
 #include <chrono>
 #include <cmath>
 #include <cstdio>

@@ -1,4 +1,4 @@
-// The run-time fault detector (see foresight/detector.hpp).
+// The run-time fault detector (see foresight/detect/detector.hpp).
 #include "foresight/detect/detector.hpp"
 
 #include <algorithm>

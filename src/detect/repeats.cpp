@@ -1,4 +1,4 @@
-// The repeated-runs analysis (see foresight/repeats.hpp).
+// The repeated-runs analysis (see foresight/detect/repeats.hpp).
 #include "foresight/detect/repeats.hpp"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// ROC analysis of the detector (see foresight/roc.hpp).
+// ROC analysis of the detector (see foresight/detect/roc.hpp).
 #include "foresight/detect/roc.hpp"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Predicted distributions over a horizon (see foresight/prediction_over_time.hpp).
+// Predicted distributions over a horizon (see foresight/predict/prediction_over_time.hpp).
 #include "foresight/predict/prediction_over_time.hpp"
 
 #include <cmath>

@@ -1,5 +1,5 @@
 #pragma once
-// The per-ray signal of the ray IR model (the equation in foresight/ir_ray_model.hpp), written
+// The per-ray signal of the ray IR model (the equation in foresight/sensor/ir_ray_model.hpp), written
 // once as a template so that the simulators (double) and the calibration's automatic
 // differentiation (ceres::Jet) evaluate exactly the same expression. Internal to the library.
 #include <cmath>

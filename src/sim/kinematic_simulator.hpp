@@ -1,13 +1,13 @@
 #pragma once
 // The kinematic fidelities' simulator (dynamics = kinematic): planar differential-drive motion
-// (sim/planar_motion.hpp: motor noise, limit and lag, the exact arc) in a circular arena, with
+// (rollout/planar_motion.hpp: motor noise, limit and lag, the exact arc) in a circular arena, with
 // either IR model:
 // - sensor = lookup (preset `minimal`, the paper's model): one ray per sensor against the wall
-//   circle of radius R, read through the distance-only lookup table (foresight/ir_lookup.hpp);
+//   circle of radius R, read through the distance-only lookup table (foresight/sensor/ir_lookup.hpp);
 //   it cannot see obstacles, so it refuses an arena that has any;
 // - sensor = ray (preset `raycast`): cones of rays cast with Bullet against the wall's and the
 //   obstacles' triangles (sim/bullet/ir_sensors.hpp), the angle- and reflectance-aware response
-//   of foresight/ir_ray_model.hpp.
+//   of foresight/sensor/ir_ray_model.hpp.
 // Each wheel's speed is its command plus U(-a, a) steps/s, drawn once per 10 ms control step,
 // clamped to the motor limit and lagged. The wall is a hard boundary: a body that would cross
 // the circle of radius R - body_radius is put back on it, radially (it slides). Upright box and

@@ -1,4 +1,4 @@
-// The robot's on-board log (see foresight/onboard_log.hpp).
+// The robot's on-board log (see foresight/track/onboard_log.hpp).
 #include "foresight/track/onboard_log.hpp"
 
 #include <string>

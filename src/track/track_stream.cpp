@@ -1,4 +1,4 @@
-// Tracked runs read frame by frame (see foresight/track_stream.hpp).
+// Tracked runs read frame by frame (see foresight/track/track_stream.hpp).
 #include "foresight/track/track_stream.hpp"
 
 #include <fstream>

@@ -1,4 +1,4 @@
-// Tracked pose to robot pose (see foresight/tracked_pose.hpp).
+// Tracked pose to robot pose (see foresight/track/tracked_pose.hpp).
 #include "foresight/track/tracked_pose.hpp"
 
 #include <algorithm>

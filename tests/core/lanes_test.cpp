@@ -1,4 +1,4 @@
-// Rollout lanes (sim/lanes.hpp) and the two-lane arc (sim/planar_motion.hpp): a lane's bits must
+// Rollout lanes (sim/lanes.hpp) and the two-lane arc (rollout/planar_motion.hpp): a lane's bits must
 // not depend on whether it runs alone or beside another, whichever instructions compute them.
 #include "core/lanes.hpp"
 

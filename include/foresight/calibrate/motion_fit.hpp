@@ -4,7 +4,7 @@
 ///
 /// Input: the logged wheel commands (onboard_log.hpp) drive the model; the tracked pivot poses
 /// (tracked_pose.hpp, read with a zero pivot) are what it must reproduce. The model is the one
-/// every simulator uses (src/sim/planar_motion.hpp): per 10 ms control step the wheel speed
+/// every simulator uses (src/rollout/planar_motion.hpp): per 10 ms control step the wheel speed
 /// follows its command c (steps/s) with first-order lag tau,
 ///     omega <- omega + (c 2 pi / N - omega) (1 - exp(-dt / tau)),
 /// the body moves with v = (r_L omega_L + r_R omega_R) / 2, w = (r_R omega_R - r_L omega_L) / b

@@ -2,10 +2,11 @@
 /// \file Alarms of the detector over runs with known fault onsets: when a fault is first flagged
 /// (the latency after its onset), and the false alarms before it.
 ///
-/// A window raises its alarm at its end t1. A run's latency is t1 of its first flagged window
-/// with t1 > onset, minus the onset. A false alarm is a flagged window labelled healthy (roc.hpp:
-/// t1 <= onset, or any window of a healthy run); consecutive flagged healthy windows are one
-/// false-alarm episode.
+/// Labels: in a run with a fault onset T, a window [t0, t1] is healthy when t1 <= T, faulty when
+/// t0 >= T, and left out when it straddles T; every window of a healthy run (no onset) is
+/// healthy. A window raises its alarm at its end t1. A run's latency is t1 of its first flagged
+/// window with t1 > onset, minus the onset. A false alarm is a flagged window labelled healthy;
+/// consecutive flagged healthy windows (skipped windows between them aside) are one episode.
 #include <optional>
 #include <string>
 #include <vector>

@@ -2,11 +2,11 @@
 // The IR sensors of the Bullet-backed fidelities: each sensor casts its rays into the shared
 // scenery (scenery.hpp) and turns what they see into a reading.
 //
-// - sensor model `ray`: the cone of rays and the response of foresight/ir_ray_model.hpp (ray j
+// - sensor model `ray`: the cone of rays and the response of foresight/sensor/ir_ray_model.hpp (ray j
 //   of sensor i leaves the sensor's mounting point at angle phi_j + delta_i from its nominal
 //   heading, in the robot's horizontal plane, and is cast up to max_range_m);
 // - sensor model `lookup`: one ray along the nominal axis, cast up to the table's last
-//   distance d_n; the reading is the lookup table of foresight/ir_lookup.hpp at the hit
+//   distance d_n; the reading is the lookup table of foresight/sensor/ir_lookup.hpp at the hit
 //   distance (d_n when nothing is hit), so that obstacles and any wall shape are seen.
 // A sensor whose rays can reach nothing (Scenery::cast_fan) casts none of them: they would all
 // miss, so the reading is the same.

@@ -15,7 +15,7 @@
 // Coulomb friction mu = mu_a mu_b (Bullet's product rule; the constants below); a tyre's
 // friction acts along its rolling direction and its axle.
 //
-// Motors: steppers. The motor model (sim/planar_motion.hpp: command, noise, limit, first-order
+// Motors: steppers. The motor model (rollout/planar_motion.hpp: command, noise, limit, first-order
 // lag) gives each wheel's speed omega relative to the chassis at every physics step; the wheel's
 // angle follows its integral (the step count): the hinge's velocity motor is driven at
 //     omega + g (theta_ref - theta) / h,   g = kStepperGain,

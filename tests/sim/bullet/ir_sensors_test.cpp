@@ -19,7 +19,7 @@ using test::error_of;
 
 constexpr int kSensor = 7;  // IR7: front left, heading 17.1 degrees
 
-/// The plain ray response of foresight/ir_ray_model.hpp (falloff shape n = 1 and no knee
+/// The plain ray response of foresight/sensor/ir_ray_model.hpp (falloff shape n = 1 and no knee
 /// shrinking, IrRayParameters' defaults), written out here independently of the library.
 double plain_signal(const IrRayParameters& p, double d, double cos_incidence, double rho) {
   return rho * std::pow(cos_incidence, p.angle_exponent) *
