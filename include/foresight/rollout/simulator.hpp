@@ -33,10 +33,7 @@ class Simulator {
   /// first_stream + i, into out[i]: the bits of rollout(start, control_steps, seed, stream,
   /// nullptr) each. Simulators may run several at once; this one runs them one by one.
   virtual void rollouts(const Pose2& start, std::int64_t control_steps, std::uint64_t seed,
-                        std::uint64_t first_stream, int count, Pose2* out) const {
-    for (int i = 0; i < count; ++i)
-      out[i] = rollout(start, control_steps, seed, first_stream + std::uint64_t(i), nullptr);
-  }
+                        std::uint64_t first_stream, int count, Pose2* out) const;
 
   /// Throws InputError unless a robot can start at `pose` (its body inside the arena).
   virtual void check_start(const Pose2& pose) const = 0;
