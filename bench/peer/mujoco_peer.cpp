@@ -11,6 +11,7 @@
 
 #include "foresight/core/error.hpp"
 #include "foresight/core/rng.hpp"
+#include "foresight/rollout/rollout_draw.hpp"
 #include "foresight/sensor/ir_ray_model.hpp"
 #include "rollout/arena_geometry.hpp"
 #include "rollout/planar_motion.hpp"
@@ -303,8 +304,10 @@ void MujocoPeerWorld::physics_step(double left_rad_s, double right_rad_s) {
 
 Pose2 MujocoPeerWorld::pose() const { return chassis_pose(d_->qpos + peer_.model().qpos_adr); }
 
-Pose2 MujocoPeer::rollout(const Pose2& start, std::int64_t control_steps, std::uint64_t seed,
+Pose2 MujocoPeer::rollout(const StartPose& from, std::int64_t control_steps, std::uint64_t seed,
                           std::uint64_t stream, std::vector<TraceRow>* trace) const {
+  // The peer draws its start as foresight's simulators do; it has no process noise of its own.
+  const Pose2 start = draw_rollout(from, ProcessNoise{}, seed, stream).start;
   const Model& md = *model_;
   MujocoPeerWorld world(*this, start);
   const Controller& controller = *scene_.controller;

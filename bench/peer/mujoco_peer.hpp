@@ -72,7 +72,7 @@ class MujocoPeer final : public Simulator {
   MujocoPeer(const Scene& scene, const MujocoPeerSettings& settings);
   ~MujocoPeer() override;
 
-  Pose2 rollout(const Pose2& start, std::int64_t control_steps, std::uint64_t seed,
+  Pose2 rollout(const StartPose& start, std::int64_t control_steps, std::uint64_t seed,
                 std::uint64_t stream, std::vector<TraceRow>* trace) const override;
   /// Throws InputError unless the pose is finite and the body lies inside the wall circle.
   void check_start(const Pose2& pose) const override;

@@ -29,6 +29,7 @@ json fidelity_json(const Fidelity& f) {
 Fidelity fidelity_from(const json& j) {
   Fidelity f;
   f.name = j.at("name").get<std::string>();
+  f.preset = j.value("preset", f.name);
   f.dynamics = j.at("dynamics").get<std::string>() == "rigid_body" ? Dynamics::rigid_body
                                                                    : Dynamics::kinematic;
   f.sensor = j.at("sensor").get<std::string>() == "ray" ? SensorModel::ray : SensorModel::lookup;

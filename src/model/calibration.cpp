@@ -64,7 +64,48 @@ IrRayModel read_ir_ray(io::YamlMap map) {
   return model;
 }
 
+SpreadCalibration read_spread(io::YamlMap map) {
+  SpreadCalibration s;
+  s.present = true;
+  s.tracking_position_sd_m = map.number("tracking_position_sd_m", 0.0, 0.1);
+  s.tracking_heading_sd_rad = map.number("tracking_heading_sd_rad", 0.0, 1.0);
+  s.placed_start_position_sd_m = map.number("placed_start_position_sd_m", 0.0, 0.5);
+  s.placed_start_heading_sd_rad = map.number("placed_start_heading_sd_rad", 0.0, 3.2);
+  io::YamlMap fidelities = map.map("fidelities");
+  for (const std::string& preset : map.keys_of("fidelities")) {
+    io::YamlMap f = fidelities.map(preset);
+    ProcessNoise& noise = s.process[preset];
+    noise.wheel_gain_sd = f.number("wheel_gain_sd", 0.0, 1.0);
+    noise.ir_gain_sd = f.number("ir_gain_sd", 0.0, 1.0);
+    f.finish();
+  }
+  fidelities.finish();
+  map.finish();
+  return s;
+}
+
+void write_spread(YAML::Emitter& out, const SpreadCalibration& s) {
+  out << YAML::Key << "spread" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "tracking_position_sd_m" << YAML::Value << s.tracking_position_sd_m;
+  out << YAML::Key << "tracking_heading_sd_rad" << YAML::Value << s.tracking_heading_sd_rad;
+  out << YAML::Key << "placed_start_position_sd_m" << YAML::Value << s.placed_start_position_sd_m;
+  out << YAML::Key << "placed_start_heading_sd_rad" << YAML::Value << s.placed_start_heading_sd_rad;
+  out << YAML::Key << "fidelities" << YAML::Value << YAML::BeginMap;
+  for (const auto& [preset, noise] : s.process) {
+    out << YAML::Key << preset << YAML::Value << YAML::Flow << YAML::BeginMap;
+    out << YAML::Key << "wheel_gain_sd" << YAML::Value << noise.wheel_gain_sd;
+    out << YAML::Key << "ir_gain_sd" << YAML::Value << noise.ir_gain_sd;
+    out << YAML::EndMap;
+  }
+  out << YAML::EndMap << YAML::EndMap;
+}
+
 }  // namespace
+
+ProcessNoise SpreadCalibration::process_for(const std::string& preset) const {
+  const auto it = process.find(preset);
+  return it == process.end() ? ProcessNoise{} : it->second;
+}
 
 Calibration load_calibration(const std::string& path) {
   io::YamlMap root(io::load_yaml_file(path), path, "calibration");
@@ -96,6 +137,7 @@ Calibration load_calibration(const std::string& path) {
     c.ir_ray = read_ir_ray(root.map("ir_ray"));
     c.has_ir_ray = true;
   }
+  if (root.has("spread")) c.spread = read_spread(root.map("spread"));
   root.finish();
   return c;
 }
@@ -152,6 +194,7 @@ std::string format_calibration_yaml(const Calibration& c) {
     }
     out << YAML::EndSeq << YAML::EndMap;
   }
+  if (c.spread.present) write_spread(out, c.spread);
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }

@@ -12,6 +12,7 @@ namespace foresight {
 Fidelity fidelity_preset(const std::string& name) {
   Fidelity f;  // the defaults are `minimal`
   f.name = name;
+  f.preset = name;
   if (name == "minimal") return f;
   if (name == "raycast") {
     f.sensor = SensorModel::ray;

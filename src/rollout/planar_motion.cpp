@@ -11,6 +11,8 @@ WheelGeometry effective_wheels(const RobotModel& robot, const Calibration& calib
 
 MotorResponse::MotorResponse(const MotorCalibration& motor, bool noise, double step_s)
     : rad_per_step_(2.0 * M_PI / motor.steps_per_revolution),
+      rad_per_step_left_(rad_per_step_),
+      rad_per_step_right_(rad_per_step_),
       max_speed_steps_s_(motor.max_speed_steps_s),
       noise_steps_s_(noise ? motor.wheel_speed_noise_steps_s : 0.0),
       lag_factor_(motor.lag_time_constant_s > 0.0 ? -std::expm1(-step_s / motor.lag_time_constant_s)

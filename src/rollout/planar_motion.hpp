@@ -53,8 +53,14 @@ class MotorResponse {
     rng.symmetric_pair(u_left, u_right);
     const double left = command.left_steps_s + noise_steps_s_ * u_left;
     const double right = command.right_steps_s + noise_steps_s_ * u_right;
-    target_left_ = std::clamp(left, -lim, lim) * rad_per_step_;
-    target_right_ = std::clamp(right, -lim, lim) * rad_per_step_;
+    target_left_ = std::clamp(left, -lim, lim) * rad_per_step_left_;
+    target_right_ = std::clamp(right, -lim, lim) * rad_per_step_right_;
+  }
+
+  /// Scales each wheel's speed by its gain (1: as commanded), e.g. a rollout's drawn gains.
+  void set_gains(double left_gain, double right_gain) {
+    rad_per_step_left_ = rad_per_step_ * left_gain;
+    rad_per_step_right_ = rad_per_step_ * right_gain;
   }
 
   /// Moves the wheel speeds one step towards the targets (at once when there is no lag).
@@ -73,6 +79,7 @@ class MotorResponse {
 
  private:
   double rad_per_step_;
+  double rad_per_step_left_, rad_per_step_right_;  // with the wheels' gains
   double max_speed_steps_s_;
   double noise_steps_s_;
   double lag_factor_;  // 1 - exp(-h / tau); 1 without lag
@@ -117,6 +124,16 @@ struct PlanarLanes {
       : x_m(pose.x_m), y_m(pose.y_m), theta_rad(pose.theta_rad), c(h.c), s(h.s) {}
   /// Every lane at `pose`.
   explicit PlanarLanes(const Pose2& pose) : PlanarLanes(pose, heading_cos_sin(pose.theta_rad)) {}
+  /// Lane r at poses[r].
+  explicit PlanarLanes(const Pose2 (&poses)[N]) {
+    double x[N], y[N], t[N], cs[N], sn[N];
+    for (int r = 0; r < N; ++r) {
+      const HeadingCosSin h = heading_cos_sin(poses[r].theta_rad);
+      x[r] = poses[r].x_m, y[r] = poses[r].y_m, t[r] = poses[r].theta_rad, cs[r] = h.c, sn[r] = h.s;
+    }
+    x_m = Lanes<N>::of(x), y_m = Lanes<N>::of(y), theta_rad = Lanes<N>::of(t);
+    c = Lanes<N>::of(cs), s = Lanes<N>::of(sn);
+  }
   Pose2 pose(int r) const { return {x_m[r], y_m[r], theta_rad[r]}; }
 };
 

@@ -11,6 +11,7 @@
 
 #include "foresight/core/error.hpp"
 #include "foresight/core/rng.hpp"
+#include "foresight/rollout/rollout_draw.hpp"
 #include "sim/bullet/ir_sensors.hpp"
 
 namespace foresight {
@@ -24,7 +25,9 @@ KinematicSimulator::KinematicSimulator(std::shared_ptr<const Scene> shared_scene
       velocity_(wheels_),
       braitenberg_(dynamic_cast<const ObstacleAvoidanceController*>(scene_->controller.get())),
       healthy_(scene_->fault.healthy()),
-      every_step_(!(scene_->fidelity.sensor_refresh_hz > 0.0)) {
+      every_step_(!(scene_->fidelity.sensor_refresh_hz > 0.0)),
+      noise_(scene_->calibration.spread.process_for(scene_->fidelity.preset)),
+      ir_gains_(noise_.ir_gain_sd > 0.0) {
   const Scene& scene = *scene_;
   const Fidelity& f = scene.fidelity;
   require_dynamics(f, Dynamics::kinematic);
@@ -131,7 +134,8 @@ void round_readings(const std::array<double, kIrSensorCount>& reading,
 
 template <int N>
 void KinematicSimulator::read_lookup_sensors(const PlanarLanes<N>& poses, std::array<Rng, N>& rngs,
-                                             std::array<ProximityReadings, N>& out) const {
+                                             std::array<ProximityReadings, N>& out,
+                                             const std::array<RolloutDraw, N>* draws) const {
   constexpr int kSensors = kIrSensorCount;
   using L = Lanes<N>;
   const L &px = poses.x_m, &py = poses.y_m, &hc = poses.c, &hs = poses.s;
@@ -179,6 +183,11 @@ void KinematicSimulator::read_lookup_sensors(const PlanarLanes<N>& poses, std::a
     for (int r = 0; r < N; ++r)
       if (in_reach & (1 << r)) l.table->sample(d[r], reading[r][i], amplitude[r][i]);
   }
+  if (draws != nullptr && ir_gains_)
+    for (int r = 0; r < N; ++r)
+      for (int i = 0; i < kSensors; ++i)
+        reading[r][i] = reach_.far_reading[i] +
+                        (*draws)[r].ir_gain[i] * (reading[r][i] - reach_.far_reading[i]);
   for (int r = 0; r < N; ++r) round_readings(reading[r], amplitude[r], noise[r], out[r]);
 }
 
@@ -189,7 +198,7 @@ void KinematicSimulator::read_sensors(const Pose2& pose, Rng& rng, ProximityRead
   }
   std::array<Rng, 1> lane_rng{rng};
   std::array<ProximityReadings, 1> lane_out;
-  read_lookup_sensors<1>(PlanarLanes<1>(pose), lane_rng, lane_out);
+  read_lookup_sensors<1>(PlanarLanes<1>(pose), lane_rng, lane_out, nullptr);
   rng = lane_rng[0];
   out = lane_out[0];
 }
@@ -239,22 +248,42 @@ std::array<MotorResponse, sizeof...(R)> lane_motors(const MotorResponse& motor,
                                                     std::index_sequence<R...>) {
   return {(static_cast<void>(R), motor)...};
 }
+
+template <int N>
+std::array<RolloutDraw, N> lane_draws(const StartPose& start, const ProcessNoise& noise,
+                                      std::uint64_t seed, std::uint64_t first_stream) {
+  std::array<RolloutDraw, N> d;
+  for (int r = 0; r < N; ++r) d[r] = draw_rollout(start, noise, seed, first_stream + r);
+  return d;
+}
+template <int N>
+PlanarLanes<N> lane_starts(const std::array<RolloutDraw, N>& draws) {
+  Pose2 starts[N];
+  for (int r = 0; r < N; ++r) starts[r] = draws[r].start;
+  return PlanarLanes<N>(starts);
+}
 }  // namespace
 
 template <int N>
 struct KinematicSimulator::Rollouts {
-  /// Lane r is stream first_stream + r of `seed`, every lane starting at `start`.
-  Rollouts(const KinematicSimulator& sim, const Pose2& start, std::uint64_t seed,
+  /// Lane r is stream first_stream + r of `seed`, starting where it draws from `start`.
+  Rollouts(const KinematicSimulator& sim, const StartPose& start, std::uint64_t seed,
            std::uint64_t first_stream)
       : rng(lane_rngs(seed, first_stream, std::make_index_sequence<N>())),
         motor(
             lane_motors(MotorResponse(sim.scene_->calibration.motor,
                                       sim.scene_->fidelity.wheel_noise, sim.scene_->fidelity.dt_s),
                         std::make_index_sequence<N>())),
-        pose(start) {}
+        draw(lane_draws<N>(start, sim.noise_, seed, first_stream)),
+        pose(lane_starts<N>(draw)) {
+    for (int r = 0; r < N; ++r) motor[r].set_gains(draw[r].left_gain, draw[r].right_gain);
+    // A start drawn near the wall may lie a little beyond the free circle.
+    if (start.position_sd_m > 0.0) sim.keep_inside(pose);
+  }
 
   std::array<Rng, N> rng;
   std::array<MotorResponse, N> motor;
+  std::array<RolloutDraw, N> draw;
   PlanarLanes<N> pose;
   std::array<ProximityReadings, N> ir{};
   std::int64_t last_refresh = -1;  // every lane is refreshed at the same steps
@@ -266,9 +295,11 @@ inline void KinematicSimulator::sense(Rollouts<N>& lanes, std::int64_t k) const 
       every_step_ ? k : sensor_refresh_index(k, scene_->fidelity.sensor_refresh_hz);
   if (refresh == lanes.last_refresh) return;
   if (rays_) {
-    for (int r = 0; r < N; ++r) read_sensors(lanes.pose.pose(r), lanes.rng[r], lanes.ir[r]);
+    for (int r = 0; r < N; ++r)
+      rays_->read(RigidTransform::planar(lanes.pose.pose(r)), lanes.rng[r], lanes.ir[r],
+                  ir_gains_ ? &lanes.draw[r].ir_gain : nullptr);
   } else {
-    read_lookup_sensors<N>(lanes.pose, lanes.rng, lanes.ir);
+    read_lookup_sensors<N>(lanes.pose, lanes.rng, lanes.ir, &lanes.draw);
   }
   lanes.last_refresh = refresh;
 }
@@ -295,7 +326,7 @@ inline void KinematicSimulator::act(Rollouts<N>& lanes, WheelCommand (&commands)
   }
 }
 
-Pose2 KinematicSimulator::rollout(const Pose2& start, std::int64_t control_steps,
+Pose2 KinematicSimulator::rollout(const StartPose& start, std::int64_t control_steps,
                                   std::uint64_t seed, std::uint64_t stream,
                                   std::vector<TraceRow>* trace) const {
   Rollouts<1> lane(*this, start, seed, stream);
@@ -308,7 +339,7 @@ Pose2 KinematicSimulator::rollout(const Pose2& start, std::int64_t control_steps
   return lane.pose.pose(0);
 }
 
-void KinematicSimulator::rollouts(const Pose2& start, std::int64_t control_steps,
+void KinematicSimulator::rollouts(const StartPose& start, std::int64_t control_steps,
                                   std::uint64_t seed, std::uint64_t first_stream, int count,
                                   Pose2* out) const {
   // Two rollouts at a time as two lanes, an odd one alone. Sharing SSE2 instructions, a pair

@@ -3,8 +3,8 @@
 // (rollout/planar_motion.hpp: motor noise, limit and lag, the exact arc) in a circular arena, with
 // either IR model:
 // - sensor = lookup (preset `minimal`, the paper's model): one ray per sensor against the wall
-//   circle of radius R, read through the distance-only lookup table (foresight/sensor/ir_lookup.hpp);
-//   it cannot see obstacles, so it refuses an arena that has any;
+//   circle of radius R, read through the distance-only lookup table
+//   (foresight/sensor/ir_lookup.hpp); it cannot see obstacles, so it refuses an arena that has any;
 // - sensor = ray (preset `raycast`): cones of rays cast with Bullet against the wall's and the
 //   obstacles' triangles (sim/bullet/ir_sensors.hpp), the angle- and reflectance-aware response
 //   of foresight/sensor/ir_ray_model.hpp.
@@ -20,6 +20,7 @@
 
 #include "core/lanes.hpp"
 #include "foresight/core/rng.hpp"
+#include "foresight/rollout/rollout_draw.hpp"
 #include "foresight/rollout/simulator.hpp"
 #include "foresight/sensor/ir_lookup.hpp"
 #include "rollout/arena_geometry.hpp"
@@ -38,9 +39,9 @@ class KinematicSimulator final : public Simulator {
   explicit KinematicSimulator(const Scene& scene);
   ~KinematicSimulator() override;
 
-  Pose2 rollout(const Pose2& start, std::int64_t control_steps, std::uint64_t seed,
+  Pose2 rollout(const StartPose& start, std::int64_t control_steps, std::uint64_t seed,
                 std::uint64_t stream, std::vector<TraceRow>* trace) const override;
-  void rollouts(const Pose2& start, std::int64_t control_steps, std::uint64_t seed,
+  void rollouts(const StartPose& start, std::int64_t control_steps, std::uint64_t seed,
                 std::uint64_t first_stream, int count, Pose2* out) const override;
   void check_start(const Pose2& pose) const override;
 
@@ -60,9 +61,11 @@ class KinematicSimulator final : public Simulator {
   template <int N>
   void act(Rollouts<N>& lanes, WheelCommand (&commands)[N]) const;
   /// The lookup model's readings `out` of N lanes at `poses`, drawing from `rng`.
+  /// With `draws`, each lane's readings carry its drawn sensor gains.
   template <int N>
   void read_lookup_sensors(const PlanarLanes<N>& poses, std::array<Rng, N>& rng,
-                           std::array<ProximityReadings, N>& out) const;
+                           std::array<ProximityReadings, N>& out,
+                           const std::array<RolloutDraw, N>* draws) const;
   /// Puts each body back inside the wall circle (and out of obstacles).
   template <int N>
   void keep_inside(PlanarLanes<N>& poses) const;
@@ -92,6 +95,8 @@ class KinematicSimulator final : public Simulator {
   const ObstacleAvoidanceController* braitenberg_;  // the scene's controller when it is that one
   bool healthy_;                                    // the scene's fault is none
   bool every_step_;       // the sensors refresh at every control step (no refresh rate)
+  ProcessNoise noise_;    // what each rollout draws once (rollout_draw.hpp)
+  bool ir_gains_;         // the rollouts draw sensor gains
   double free_radius_m_;  // the robot centre stays within this radius
   std::array<LookupSensor, kIrSensorCount> lookup_{};
   LookupReach reach_;

@@ -22,8 +22,9 @@ namespace {
 class StraightLine final : public Simulator {
  public:
   explicit StraightLine(double speed_m_s) : speed_(speed_m_s) {}
-  Pose2 rollout(const Pose2& start, std::int64_t steps, std::uint64_t, std::uint64_t,
+  Pose2 rollout(const StartPose& from, std::int64_t steps, std::uint64_t, std::uint64_t,
                 std::vector<TraceRow>* trace) const override {
+    const Pose2& start = from.pose;
     Pose2 p = start;
     for (std::int64_t k = 0; k < steps; ++k) {
       p.x_m = start.x_m + speed_ * double(k + 1) * kControlPeriodS;

@@ -1,5 +1,6 @@
 #pragma once
 /// \file Calibration: every number fitted to the real robot, as data (calibration/*.yaml).
+#include <map>
 #include <string>
 
 #include "foresight/sensor/ir_lookup.hpp"
@@ -34,6 +35,34 @@ struct TrackingCalibration {
   double pivot_y_m = 0.0;
 };
 
+/// What a fidelity leaves out of the robot, drawn once per rollout so that the rollouts spread
+/// as runs of the real robot do (calibrate spread fits it per fidelity):
+///   each wheel's speed is multiplied by 1 + g_w,   g_w ~ N(0, wheel_gain_sd^2);
+///   each IR sensor's reflected part is multiplied by 1 + e_i,   e_i ~ N(0, ir_gain_sd^2),
+///   i.e. reading = far + (1 + e_i) (reading - far), far the reading with nothing in range.
+/// Both are independent across wheels, sensors and rollouts.
+struct ProcessNoise {
+  double wheel_gain_sd = 0.0;
+  double ir_gain_sd = 0.0;
+};
+
+/// How far predictions spread, and how uncertain what they start from is.
+struct SpreadCalibration {
+  bool present = false;  ///< whether the file holds a `spread` section
+  /// The tracking's own noise: white jitter of each tracked position coordinate and heading.
+  double tracking_position_sd_m = 0.0;
+  double tracking_heading_sd_rad = 0.0;
+  /// How far a hand-placed start is from its nominal pose (e.g. the repeats' start), per
+  /// position coordinate and in heading.
+  double placed_start_position_sd_m = 0.0;
+  double placed_start_heading_sd_rad = 0.0;
+  /// Per fidelity preset (minimal, raycast, dynamic): its process noise.
+  std::map<std::string, ProcessNoise> process;
+
+  /// The process noise of `preset`; zero when the calibration has none for it.
+  ProcessNoise process_for(const std::string& preset) const;
+};
+
 /// Everything fitted. Loaded once into the immutable scene.
 struct Calibration {
   std::string source;       ///< file it was loaded from
@@ -44,6 +73,7 @@ struct Calibration {
   IrLookupModel ir_lookup;
   bool has_ir_ray = false;  ///< whether the file holds an `ir_ray` section
   IrRayModel ir_ray;        ///< the ray model (raycast, dynamic); defaults when !has_ir_ray
+  SpreadCalibration spread;
 };
 
 /// Reads a calibration YAML file. Throws InputError `file:line: what` for a missing file,

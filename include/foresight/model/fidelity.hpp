@@ -21,7 +21,8 @@ enum class SensorModel {
 /// be set on its own; an axis a model has no use for is ignored by it (rays_per_sensor by the
 /// lookup model, which casts one ray on each sensor's axis; substeps by kinematic dynamics).
 struct Fidelity {
-  std::string name = "minimal";  ///< preset name, or the file it was loaded from
+  std::string name = "minimal";    ///< preset name, or the file it was loaded from
+  std::string preset = "minimal";  ///< the preset it is, or that its file starts from
   Dynamics dynamics = Dynamics::kinematic;
   SensorModel sensor = SensorModel::lookup;
   int rays_per_sensor = 1;         ///< rays in each sensor's cone (ray model), 1..64
@@ -70,6 +71,7 @@ std::string to_string(SensorModel s);
 template <class Visit>
 void visit_axes(const Fidelity& f, Visit&& visit) {
   visit("name", f.name);
+  visit("preset", f.preset);
   visit("dynamics", to_string(f.dynamics));
   visit("sensor", to_string(f.sensor));
   visit("rays_per_sensor", f.rays_per_sensor);

@@ -17,6 +17,19 @@ struct TraceRow {
   WheelCommand command;    ///< commands it gave (after any fault)
 };
 
+/// Where rollouts start: a pose, and how uncertain it is. Each rollout draws its own start from
+/// N(pose, diag(position_sd^2, position_sd^2, heading_sd^2)) (rollout_draw.hpp); with both
+/// uncertainties 0 every rollout starts at the pose itself.
+struct StartPose {
+  StartPose(const Pose2& p) : pose(p) {}  // NOLINT(google-explicit-constructor): a sure start
+  StartPose(double x_m, double y_m, double theta_rad) : pose{x_m, y_m, theta_rad} {}
+  StartPose(const Pose2& p, double position_sd, double heading_sd)
+      : pose(p), position_sd_m(position_sd), heading_sd_rad(heading_sd) {}
+  Pose2 pose;
+  double position_sd_m = 0.0;
+  double heading_sd_rad = 0.0;
+};
+
 /// Runs rollouts of one scene. Implementations hold only const data and are safe to call from
 /// many threads at once; each call owns its mutable state.
 class Simulator {
@@ -26,13 +39,13 @@ class Simulator {
   /// Simulates `control_steps` control steps (10 ms each) from `start`, drawing its noise from
   /// stream `stream` of `seed`, and returns the final pose. When `trace` is not null, appends
   /// one row per control step. The same arguments give the same bits.
-  virtual Pose2 rollout(const Pose2& start, std::int64_t control_steps, std::uint64_t seed,
+  virtual Pose2 rollout(const StartPose& start, std::int64_t control_steps, std::uint64_t seed,
                         std::uint64_t stream, std::vector<TraceRow>* trace) const = 0;
 
   /// The endpoints of `count` rollouts from `start`, rollout i (0 <= i < count) with stream
   /// first_stream + i, into out[i]: the bits of rollout(start, control_steps, seed, stream,
   /// nullptr) each. Simulators may run several at once; this one runs them one by one.
-  virtual void rollouts(const Pose2& start, std::int64_t control_steps, std::uint64_t seed,
+  virtual void rollouts(const StartPose& start, std::int64_t control_steps, std::uint64_t seed,
                         std::uint64_t first_stream, int count, Pose2* out) const;
 
   /// Throws InputError unless a robot can start at `pose` (its body inside the arena).

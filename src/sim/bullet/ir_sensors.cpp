@@ -87,19 +87,27 @@ void IrSensors::mean_readings(const RigidTransform& X_WB,
   for (int i = 0; i < kIrSensorCount; ++i) out[i] = mean_reading(X_WB, i);
 }
 
-void IrSensors::read(const RigidTransform& X_WB, Rng& rng, ProximityReadings& out) const {
+void IrSensors::read(const RigidTransform& X_WB, Rng& rng, ProximityReadings& out,
+                     const std::array<double, kIrSensorCount>* gains) const {
   std::array<RayHit, kMaxRaysPerSensor> hits;
+  // The reflected part of a reading, above what the sensor reads with nothing in range, scaled
+  // by the sensor's gain (rollout_draw.hpp).
+  const auto scaled = [gains](int i, double mean, double far) {
+    return gains == nullptr ? mean : far + (*gains)[i] * (mean - far);
+  };
   for (int i = 0; i < kIrSensorCount; ++i) {
     const Sensor& s = sensors_[i];
     cast_rays(X_WB, i, hits.data());
     if (lookup_) {
       // As the minimal model: the table at the distance, uniform noise of the table's width.
       const double d = hits[0].hit ? hits[0].distance_m : s.table.max_distance_m();
-      double r = s.table.reading_at(d);
+      double r = scaled(i, s.table.reading_at(d), s.table.reading_at(s.table.max_distance_m()));
       if (noise_) r += rng.uniform_symmetric(s.table.noise_at(d));
       out[i] = std::clamp(static_cast<int>(std::lround(r)), 0, kIrMaxReading);
     } else {
-      out[i] = noisy_ray_reading(s.ray, mean_ray_reading(s.ray, s.fan, hits.data()), noise_, rng);
+      const double mean =
+          scaled(i, mean_ray_reading(s.ray, s.fan, hits.data()), s.ray.offset_counts);
+      out[i] = noisy_ray_reading(s.ray, mean, noise_, rng);
     }
   }
 }

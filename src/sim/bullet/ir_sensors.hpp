@@ -2,7 +2,8 @@
 // The IR sensors of the Bullet-backed fidelities: each sensor casts its rays into the shared
 // scenery (scenery.hpp) and turns what they see into a reading.
 //
-// - sensor model `ray`: the cone of rays and the response of foresight/sensor/ir_ray_model.hpp (ray j
+// - sensor model `ray`: the cone of rays and the response of foresight/sensor/ir_ray_model.hpp (ray
+// j
 //   of sensor i leaves the sensor's mounting point at angle phi_j + delta_i from its nominal
 //   heading, in the robot's horizontal plane, and is cast up to max_range_m);
 // - sensor model `lookup`: one ray along the nominal axis, cast up to the table's last
@@ -44,8 +45,11 @@ class IrSensors {
 
   /// Readings at body pose X_WB: noise drawn from `rng` as the model says (ray: one normal
   /// number per sensor; lookup: one uniform number per sensor), when the fidelity has reading
-  /// noise. The hot path: no allocation, no exception.
-  void read(const RigidTransform& X_WB, Rng& rng, ProximityReadings& out) const;
+  /// noise. With `gains` (a rollout's drawn sensor gains, rollout_draw.hpp), each reading's
+  /// reflected part (above its nothing-in-range value) is scaled by the sensor's gain. The hot
+  /// path: no allocation, no exception.
+  void read(const RigidTransform& X_WB, Rng& rng, ProximityReadings& out,
+            const std::array<double, kIrSensorCount>* gains = nullptr) const;
 
   /// Noise-free mean readings (counts, before rounding and clamping) at X_WB.
   void mean_readings(const RigidTransform& X_WB, std::array<double, kIrSensorCount>& out) const;
@@ -60,11 +64,11 @@ class IrSensors {
 
  private:
   struct Sensor {
-    Vec3 position_m{};                     // mounting point in B
-    std::vector<Vec3> direction;           // each ray's unit direction in B
-    IrRayParameters ray;                   // ray model parameters
-    RayFan fan;                            // ray model fan (angles, weights)
-    IrLookupTable table;                   // lookup model table
+    Vec3 position_m{};            // mounting point in B
+    std::vector<Vec3> direction;  // each ray's unit direction in B
+    IrRayParameters ray;          // ray model parameters
+    RayFan fan;                   // ray model fan (angles, weights)
+    IrLookupTable table;          // lookup model table
   };
   double mean_reading(const RigidTransform& X_WB, int i) const;
 

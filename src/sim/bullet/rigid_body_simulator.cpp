@@ -11,6 +11,7 @@
 
 #include "foresight/core/error.hpp"
 #include "foresight/core/rng.hpp"
+#include "foresight/rollout/rollout_draw.hpp"
 #include "rollout/arena_geometry.hpp"
 #include "rollout/planar_motion.hpp"
 #include "sim/bullet/ir_sensors.hpp"
@@ -385,7 +386,8 @@ RigidBodySimulator::RigidBodySimulator(const Scene& scene)
     : RigidBodySimulator(std::make_shared<const Scene>(scene)) {}
 
 RigidBodySimulator::RigidBodySimulator(std::shared_ptr<const Scene> shared_scene)
-    : scene_(std::move(shared_scene)) {
+    : scene_(std::move(shared_scene)),
+      noise_(scene_->calibration.spread.process_for(scene_->fidelity.preset)) {
   const Scene& scene = *scene_;
   const Fidelity& f = scene.fidelity;
   require_dynamics(f, Dynamics::rigid_body);
@@ -463,14 +465,19 @@ void RigidBodySimulator::check_start(const Pose2& pose) const {
   }
 }
 
-Pose2 RigidBodySimulator::rollout(const Pose2& start, std::int64_t control_steps,
+Pose2 RigidBodySimulator::rollout(const StartPose& from, std::int64_t control_steps,
                                   std::uint64_t seed, std::uint64_t stream,
                                   std::vector<TraceRow>* trace) const {
   const Model& m = *model_;
   const Controller& controller = *scene_->controller;
   const double refresh_hz = scene_->fidelity.sensor_refresh_hz;
+  const RolloutDraw draw = draw_rollout(from, noise_, seed, stream);
+  const Pose2& start = draw.start;
+  const std::array<double, kIrSensorCount>* ir_gains =
+      noise_.ir_gain_sd > 0.0 ? &draw.ir_gain : nullptr;
   Rng rng(seed, stream);
   MotorResponse motor(scene_->calibration.motor, scene_->fidelity.wheel_noise, m.physics_step_s);
+  motor.set_gains(draw.left_gain, draw.right_gain);
   RolloutWorld world(m, scenery_->impl(),
                      body_pose(start, m.lift_m, m.rest_pitch_rad, m.axle_height_m));
   const int physics_steps = m.steps_per_control * m.substeps;
@@ -480,7 +487,7 @@ Pose2 RigidBodySimulator::rollout(const Pose2& start, std::int64_t control_steps
   for (std::int64_t k = 0; k < control_steps; ++k) {
     const std::int64_t refresh = sensor_refresh_index(k, refresh_hz);
     if (refresh != last_refresh) {
-      sensors_->read(to_rigid(world.body_pose()), rng, ir);
+      sensors_->read(to_rigid(world.body_pose()), rng, ir, ir_gains);
       last_refresh = refresh;
     }
     const WheelCommand cmd = apply_fault(controller.step(ir), scene_->fault);

@@ -73,7 +73,7 @@ class RigidBodySimulator final : public Simulator {
   explicit RigidBodySimulator(const Scene& scene);
   ~RigidBodySimulator() override;
 
-  Pose2 rollout(const Pose2& start, std::int64_t control_steps, std::uint64_t seed,
+  Pose2 rollout(const StartPose& start, std::int64_t control_steps, std::uint64_t seed,
                 std::uint64_t stream, std::vector<TraceRow>* trace) const override;
   /// Throws InputError unless the pose is finite, the body there touches no wall or obstacle,
   /// and walls enclose it (a horizontal ray in each of 16 directions meets a wall).
@@ -85,7 +85,9 @@ class RigidBodySimulator final : public Simulator {
   struct Model;
 
  private:
-  std::shared_ptr<const Scene> scene_;  // everything the rollouts read; they own it together
+  std::shared_ptr<const Scene> scene_;
+  ProcessNoise noise_;  // what each rollout draws once (rollout_draw.hpp)  // everything the
+                        // rollouts read; they own it together
   std::shared_ptr<const Scenery> scenery_;
   std::unique_ptr<const IrSensors> sensors_;
   std::unique_ptr<const Model> model_;

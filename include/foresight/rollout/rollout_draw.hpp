@@ -1,0 +1,34 @@
+#pragma once
+/// \file What a rollout draws once, before its first step: its start (StartPose), its wheels'
+/// gains and its IR sensors' gains (the fidelity's ProcessNoise). Drawn from a side stream of
+/// the rollout (stream s + 2^63 of the seed), so the noise the rollout draws step by step (its
+/// stream s) is the same whatever is drawn here, and a rollout with no start uncertainty and
+/// no process noise has exactly the bits it has without them.
+#include <array>
+#include <cstdint>
+
+#include "foresight/core/pose.hpp"
+#include "foresight/core/robot_io.hpp"
+#include "foresight/model/calibration.hpp"
+#include "foresight/rollout/simulator.hpp"
+
+namespace foresight {
+
+/// One rollout's draws.
+struct RolloutDraw {
+  Pose2 start;              ///< x + sd n_x, y + sd n_y, theta + heading_sd n_theta (wrapped)
+  double left_gain = 1.0;   ///< 1 + g_left
+  double right_gain = 1.0;  ///< 1 + g_right
+  std::array<double, kIrSensorCount> ir_gain{1, 1, 1, 1, 1, 1, 1, 1};  ///< 1 + e_i
+};
+
+/// The draws of rollout `stream` of `seed`: 13 standard normals of its side stream, in the
+/// order x, y, theta, left, right, IR0..IR7, whichever of them are used. A gain is not allowed
+/// below 0.05 (a wheel or sensor that the noise would reverse).
+RolloutDraw draw_rollout(const StartPose& start, const ProcessNoise& noise, std::uint64_t seed,
+                         std::uint64_t stream);
+
+/// The side stream of rollout `stream`.
+inline constexpr std::uint64_t kSideStreamOffset = std::uint64_t(1) << 63;
+
+}  // namespace foresight
