@@ -8,7 +8,10 @@ Reads the run's bench.json and draws, for every measured level, its CPU time per
 
     python3 scripts/plot_bench.py --json OUT/bench.json --out OUT/pareto.png
 
-Needs Debian's python3-matplotlib. Writes the PNG and an SVG beside it.
+Needs Debian's python3-matplotlib. Writes the PNG and an SVG beside it, and beside them
+reliability.png/.svg: for the presets and peers, the nominal coverage of the predicted 50/90/99 %
+regions against the share of the repeats inside them (mean over the endpoint times), which lies
+on the diagonal when a level's predicted spread is the robot's.
 """
 import argparse
 import json
@@ -35,6 +38,37 @@ def points(report):
             out.append((level["fidelity"], ns, 1e3 * err, level.get("auc"), level.get("pareto", False),
                         level.get("source", "foresight")))
     return out
+
+
+def reliability(report, out_png):
+    fig, ax = plt.subplots(figsize=(6, 5.6))
+    nominal = [0.5, 0.9, 0.99]
+    drawn = 0
+    for level in report["levels"]:
+        name = level["fidelity"]
+        peer = level.get("source", "foresight") != "foresight"
+        observed = [level.get(f"coverage_{round(100 * a)}") for a in nominal]
+        if not level.get("available") or not all(finite(o) for o in observed):
+            continue
+        if " " in name and not peer:
+            continue  # the axis sweeps' levels: the presets and peers say it
+        ax.plot(nominal, observed, "s--" if peer else "o-", label=name)
+        drawn += 1
+    ax.plot([0, 1], [0, 1], "k:", lw=1, label="calibrated")
+    ax.set_xlim(0.4, 1.0)
+    ax.set_ylim(0.0, 1.0)
+    ax.set_xlabel("nominal coverage of the predicted region")
+    ax.set_ylabel("share of the repeats inside it (mean over times)")
+    ax.set_title("foresight bench: reliability of the predicted spread", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8, loc="upper left")
+    fig.tight_layout()
+    if drawn:
+        tmp = out_png + ".tmp.png"
+        fig.savefig(tmp, dpi=120)
+        fig.savefig(os.path.splitext(out_png)[0] + ".svg")
+        os.replace(tmp, out_png)
+    plt.close(fig)
 
 
 def main(argv):
@@ -92,6 +126,8 @@ def main(argv):
     fig.savefig(tmp, dpi=120)
     fig.savefig(os.path.splitext(args.out)[0] + ".svg")
     os.replace(tmp, args.out)
+    plt.close(fig)
+    reliability(report, os.path.join(os.path.dirname(args.out) or ".", "reliability.png"))
     return 0
 
 

@@ -195,19 +195,26 @@ def detect_scores(d, out_dir):
     score = d["score_name"]
     circle = d["figure"]["circle_threshold_m"]
     ax1.axhline(circle * 1000, color="k", ls="--", lw=1,
-                label=f"threshold {circle * 1000:.1f} mm" + (f" (applied to {score})" if score != "mahalanobis" else ""))
+                label=f"threshold {circle * 1000:.1f} mm" + (f" (applied to {score})" if score in ("distance", "smoothed") else " (not applied)"))
     mark_onset_and_alarm(ax1, d)
     ax1.set_ylabel("distance to predicted mean (mm)")
     ax1.legend(fontsize=8, loc="upper left")
     ax1.set_title(f"{os.path.basename(d['tracking'])}: classifier output per window "
                   f"(period {d['period_s']:g} s; score '{score}' raises the flag)")
-    ax2.semilogy(t, [max(w["mahalanobis"], 1e-3) for w in ws], "^-", color="tab:purple",
-                 label="Mahalanobis distance")
-    ell = d["figure"]["ellipse_threshold"]
-    ax2.axhline(ell, color="k", ls="--", lw=1,
-                label=f"threshold {ell:g}" + (" (applied)" if score == "mahalanobis" else ""))
+    if score == "surprise":
+        ax2.plot(t, [w["surprise"] for w in ws], "^-", color="tab:purple",
+                 label="surprise -log10 p (p: predicted chance of an endpoint this far out)")
+        ax2.axhline(d["threshold"], color="k", ls="--", lw=1,
+                    label=f"threshold {d['threshold']:.2f} (p <= {10 ** -d['threshold']:.2g}; applied)")
+        ax2.set_ylabel("surprise (decades)")
+    else:
+        ax2.semilogy(t, [max(w["mahalanobis"], 1e-3) for w in ws], "^-", color="tab:purple",
+                     label="Mahalanobis distance")
+        ell = d["figure"]["ellipse_threshold"]
+        ax2.axhline(ell, color="k", ls="--", lw=1,
+                    label=f"threshold {ell:g}" + (" (applied)" if score == "mahalanobis" else ""))
+        ax2.set_ylabel("Mahalanobis distance (1)")
     mark_onset_and_alarm(ax2, d)
-    ax2.set_ylabel("Mahalanobis distance (1)")
     ax2.set_xlabel("window end t1 (s)")
     ax2.legend(fontsize=8, loc="upper left")
     for ax in (ax1, ax2):
@@ -216,7 +223,78 @@ def detect_scores(d, out_dir):
     save(fig, out_dir, "detect_scores")
 
 
+def reliability(p_healthy, p_faulty, title, out_dir, name):
+    """Nominal against observed coverage of the predicted regions, and the p-value histogram.
+
+    The central region of nominal probability a covers an observation when its p-value is at
+    least 1 - a, so a calibrated prediction puts a share a of healthy observations in it (the
+    diagonal) and gives healthy p-values a flat histogram."""
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10.5, 4.6))
+    nominal = [i / 100 for i in range(101)]
+    n = len(p_healthy)
+    if n:
+        observed = [sum(1 for p in p_healthy if p >= 1 - a) / n for a in nominal]
+        ax1.plot(nominal, observed, "-", color=HEALTHY, lw=2, label=f"healthy ({n})")
+        for a in (0.5, 0.9, 0.99):
+            o = sum(1 for p in p_healthy if p >= 1 - a) / n
+            ax1.plot([a], [o], "o", color=HEALTHY)
+            ax1.annotate(f"{a:.0%}: {o:.2f}", (a, o), textcoords="offset points", xytext=(-60, 6),
+                         fontsize=8)
+        # The band a binomial count of n healthy observations falls in 90 % of the time.
+        lo = [max(0.0, a - 1.645 * math.sqrt(a * (1 - a) / n)) for a in nominal]
+        hi = [min(1.0, a + 1.645 * math.sqrt(a * (1 - a) / n)) for a in nominal]
+        ax1.fill_between(nominal, lo, hi, color="0.85", label="90 % band of a calibrated prediction")
+    if p_faulty:
+        m = len(p_faulty)
+        ax1.plot(nominal, [sum(1 for p in p_faulty if p >= 1 - a) / m for a in nominal], "--",
+                 color=FAULTY, lw=1.5, label=f"faulty ({m})")
+    ax1.plot([0, 1], [0, 1], "k:", lw=1, label="calibrated")
+    ax1.set_xlabel("nominal coverage of the predicted region")
+    ax1.set_ylabel("observed share inside it")
+    ax1.set_xlim(0, 1)
+    ax1.set_ylim(0, 1)
+    ax1.set_aspect("equal")
+    ax1.grid(True, alpha=0.3)
+    ax1.legend(fontsize=8, loc="upper left")
+    bins = [i / 10 for i in range(11)]
+    if n:
+        ax2.hist(p_healthy, bins=bins, color=HEALTHY, alpha=0.7, density=True, label="healthy")
+    if p_faulty:
+        ax2.hist(p_faulty, bins=bins, color=FAULTY, alpha=0.5, density=True, label="faulty")
+    ax2.axhline(1.0, color="k", ls=":", lw=1, label="uniform (calibrated)")
+    ax2.set_xlabel("p-value")
+    ax2.set_ylabel("density")
+    ax2.set_xlim(0, 1)
+    ax2.grid(True, alpha=0.3)
+    ax2.legend(fontsize=8)
+    fig.suptitle(title)
+    fig.tight_layout()
+    save(fig, out_dir, name)
+
+
+def detect_reliability(d, out_dir):
+    ws = [w for w in d["windows"] if not w["skipped"]]
+    onset = d.get("onset_s")
+    healthy = [w["p_value"] for w in ws if onset is None or w["t1_s"] <= onset]
+    faulty = [w["p_value"] for w in ws if onset is not None and w["t1_s"] > onset]
+    reliability(healthy, faulty,
+                f"{os.path.basename(d['tracking'])}: reliability of fidelity {d['fidelity']} "
+                f"at a {d['period_s']:g} s period", out_dir, "detect_reliability")
+
+
 # ---------------------------------------------------------------------------- repeats
+def repeats_reliability(d, out_dir):
+    """Pooled over every time after the start (t > 0)."""
+    healthy, faulty = [], []
+    for run in d["runs"]:
+        for t, p in zip(d["times_s"], run["p_value"]):
+            if t > 0 and p is not None:
+                (faulty if run["faulty"] else healthy).append(p)
+    reliability(healthy, faulty,
+                f"repeated runs: reliability of fidelity {d['fidelity']} over 0-{d['horizon_s']:g} s "
+                "(every time pooled)", out_dir, "repeats_reliability")
+
+
 def repeats_endpoints(d, out_dir):
     fig_ctx = d["figure"]
     times = d["times_s"]
@@ -374,8 +452,8 @@ def roc_scores(d, out_dir):
 
 
 FIGURES = {
-    "detect": [detect_trajectory, detect_windows, detect_scores],
-    "repeats": [repeats_endpoints, repeats_rates],
+    "detect": [detect_trajectory, detect_windows, detect_scores, detect_reliability],
+    "repeats": [repeats_endpoints, repeats_rates, repeats_reliability],
     "roc": [roc_curves, roc_scores],
 }
 

@@ -296,6 +296,28 @@ void MujocoPeerWorld::read_sensors(Rng& rng, ProximityReadings& out) const {
   read_rangefinders(peer_.model(), peer_.scene(), d_, rng, out);
 }
 
+void MujocoPeerWorld::set_motion(double left_rad_s, double right_rad_s) {
+  const MujocoPeer::Model& md = peer_.model();
+  const WheelGeometry& g = md.geometry.wheels;
+  const double left = g.left_radius_m * left_rad_s, right = g.right_radius_m * right_rad_s;
+  const double v = 0.5 * (left + right), w = (right - left) / g.separation_m;
+  const double theta = pose().theta_rad;
+  mjtNum* root = d_->qvel + md.m->jnt_dofadr[mj_name2id(md.m, mjOBJ_JOINT, "root")];
+  root[0] = v * std::cos(theta);
+  root[1] = v * std::sin(theta);
+  root[2] = 0.0;
+  // A free joint's angular velocity is in the body's frame: the world's (0, 0, w) rotated back.
+  const mjtNum world_omega[3] = {0.0, 0.0, w};
+  mjtNum inverse[4];
+  mju_negQuat(inverse, d_->qpos + md.qpos_adr + 3);
+  mju_rotVecQuat(root + 3, world_omega, inverse);
+  const char* joints[2] = {"left_wheel", "right_wheel"};
+  const double spin[2] = {left_rad_s, right_rad_s};
+  for (int k = 0; k < 2; ++k)
+    d_->qvel[md.m->jnt_dofadr[mj_name2id(md.m, mjOBJ_JOINT, joints[k])]] = spin[k];
+  mj_forward(md.m, d_);
+}
+
 void MujocoPeerWorld::physics_step(double left_rad_s, double right_rad_s) {
   d_->ctrl[0] = left_rad_s;
   d_->ctrl[1] = right_rad_s;
@@ -324,6 +346,10 @@ Pose2 MujocoPeer::rollout(const StartPose& from, std::int64_t control_steps, std
     }
     const WheelCommand cmd = apply_fault(controller.step(ir), scene_.fault);
     motor.set_command(cmd, rng);
+    if (k == 0 && from.moving) {
+      motor.settle();
+      world.set_motion(motor.left_rad_s(), motor.right_rad_s());
+    }
     for (int s = 0; s < md.steps_per_control; ++s) {
       motor.advance();
       world.physics_step(motor.left_rad_s(), motor.right_rad_s());

@@ -104,6 +104,9 @@ class MujocoPeerWorld {
 
   /// Noisy readings of the eight sensors from the rangefinders at the current site frames.
   void read_sensors(foresight::Rng& rng, ProximityReadings& out) const;
+  /// Sets the robot rolling with its wheels at (left, right) rad/s: the chassis at the body
+  /// velocity they give, the wheels spinning so; kinematics recomputed.
+  void set_motion(double left_rad_s, double right_rad_s);
   /// One MuJoCo step (mj_step) with the wheel servos' targets (rad/s, left, right).
   void physics_step(double left_rad_s, double right_rad_s);
   /// The axle midpoint's floor position and the heading of the chassis' x axis.

@@ -13,7 +13,9 @@
 
 #include "foresight/core/checks.hpp"
 #include "foresight/core/error.hpp"
+#include "foresight/core/rng.hpp"
 #include "foresight/detect/roc.hpp"
+#include "foresight/predict/forecast_score.hpp"
 #include "foresight/predict/prediction_over_time.hpp"
 #include "foresight/predict/predictor.hpp"
 
@@ -55,13 +57,6 @@ std::int64_t detection_steps(const BenchData& data, const BenchSettings& setting
   return steps;
 }
 
-/// log N(d; 0, C) for a 2D offset d and covariance C (positive definite).
-double gaussian_log_density(double dx, double dy, const std::array<std::array<double, 2>, 2>& c) {
-  const double det = c[0][0] * c[1][1] - c[0][1] * c[1][0];
-  const double q = (c[1][1] * dx * dx - (c[0][1] + c[1][0]) * dx * dy + c[0][0] * dy * dy) / det;
-  return -std::log(2.0 * M_PI) - 0.5 * std::log(det) - 0.5 * q;
-}
-
 double mean_of(const std::vector<double>& v) {
   if (v.empty()) return kNaN;
   return std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
@@ -77,13 +72,17 @@ void validate(const BenchSettings& s) {
   for (int t : s.speed_threads) require_count("speed_threads", t, 1, 1024);
   if (!(s.min_timing_s >= 0.0 && s.min_timing_s <= 600.0))
     throw FieldError("min_timing_s", "must be in [0, 600] s");
-  require_count("accuracy_samples", s.accuracy_samples, 1, 1000000);
-  require_count("detection_samples", s.detection_samples, 1, 1000000);
+  require_count("accuracy_samples", s.accuracy_samples, 3, 1000000);
+  require_count("detection_samples", s.detection_samples, 3, 1000000);
   for (double t : s.endpoint_times_s) require_whole_steps("endpoint_times_s", t, 3600.0);
   for (double p : s.detection_periods_s) require_whole_steps("detection_periods_s", p, 3600.0);
   require_count("smooth_windows", s.smooth_windows, 1, 1000);
   require_non_negative("max_gap_s", s.max_gap_s, " of seconds");
   require_in_open_closed("position_noise_m", s.position_noise_m, 0.0, 1.0, "m");
+  require_non_negative("start_position_sd_m", s.start_position_sd_m, " of metres");
+  require_non_negative("start_heading_sd_rad", s.start_heading_sd_rad, " of radians");
+  require_non_negative("placed_position_sd_m", s.placed_position_sd_m, " of metres");
+  require_non_negative("placed_heading_sd_rad", s.placed_heading_sd_rad, " of radians");
   require_non_negative("level_budget_s", s.level_budget_s, " of seconds");
   require_non_negative("preset_budget_s", s.preset_budget_s, " of seconds");
   require_threads("accuracy_threads", s.accuracy_threads);
@@ -148,30 +147,30 @@ std::vector<EndpointAccuracy> measure_endpoints(const Simulator& simulator, cons
     step = std::gcd(step, control_steps_of(t));
     last = std::max(last, control_steps_of(t));
   }
-  const PredictionRequest request{repeats_start(data, settings.max_gap_s),
-                                  double(last) * kControlPeriodS, settings.accuracy_samples,
-                                  settings.seed, settings.accuracy_threads};
+  PredictionRequest request{repeats_start(data, settings.max_gap_s), double(last) * kControlPeriodS,
+                            settings.accuracy_samples, settings.seed, settings.accuracy_threads};
+  request.start_position_sd_m = settings.placed_position_sd_m;
+  request.start_heading_sd_rad = settings.placed_heading_sd_rad;
+  request.start_moving = true;  // as the repeats verb: the runs drive from their first frame
   const PredictionOverTime p =
       predict_over_time(simulator, request, double(step) * kControlPeriodS);
-  const double var = settings.position_noise_m * settings.position_noise_m;
   for (double t : settings.endpoint_times_s) {
     EndpointAccuracy a;
     a.time_s = t;
     const std::size_t k = std::size_t(control_steps_of(t) / step);
     a.predicted_mean_m = p.mean_m[k];
     a.predicted_cov_m2 = p.cov_m2[k];
-    auto cov = a.predicted_cov_m2;
-    cov[0][0] += var;
-    cov[1][1] += var;
-    std::vector<double> log_densities;
-    for (const BenchRun& run : data.repeats) {
-      const PoseAtTime at0 = pose_at(run.track, 0.0, settings.max_gap_s);
-      const PoseAtTime at = pose_at(run.track, t, settings.max_gap_s);
+    std::vector<ForecastScore> scores;
+    for (std::size_t r = 0; r < data.repeats.size(); ++r) {
+      const RobotTrack& track = data.repeats[r].track;
+      const PoseAtTime at0 = pose_at(track, 0.0, settings.max_gap_s);
+      const PoseAtTime at = pose_at(track, t, settings.max_gap_s);
       if (!at0.available || !at.available) continue;
       a.observed_mean_m[0] += at.pose.x_m;
       a.observed_mean_m[1] += at.pose.y_m;
-      log_densities.push_back(gaussian_log_density(at.pose.x_m - a.predicted_mean_m[0],
-                                                   at.pose.y_m - a.predicted_mean_m[1], cov));
+      scores.push_back(score_forecast(p.poses[k], {at.pose.x_m, at.pose.y_m},
+                                      settings.position_noise_m,
+                                      Rng(settings.seed, r * p.times_s.size() + k).next()));
       ++a.observed_runs;
     }
     if (a.observed_runs == 0) continue;
@@ -179,7 +178,10 @@ std::vector<EndpointAccuracy> measure_endpoints(const Simulator& simulator, cons
     a.observed_mean_m[1] /= a.observed_runs;
     a.error_m = std::hypot(a.predicted_mean_m[0] - a.observed_mean_m[0],
                            a.predicted_mean_m[1] - a.observed_mean_m[1]);
-    a.log_likelihood = mean_of(log_densities);
+    const ForecastSummary f = summarise_forecasts(scores);
+    a.log_likelihood = f.mean_log_score;
+    a.coverage = f.coverage;
+    a.energy_score_m = f.mean_energy_score_m;
     out.push_back(a);
   }
   return out;
@@ -191,7 +193,8 @@ std::vector<DetectionAccuracy> measure_detection(const Simulator& simulator, con
   ds.samples = settings.detection_samples;
   ds.smooth_windows = settings.smooth_windows;
   ds.score = settings.detection_score;
-  ds.threshold = default_threshold(settings.detection_score);
+  ds.start_position_sd_m = settings.start_position_sd_m;
+  ds.start_heading_sd_rad = settings.start_heading_sd_rad;
   ds.max_gap_s = settings.max_gap_s;
   ds.position_noise_m = settings.position_noise_m;
   ds.seed = settings.seed;
@@ -203,6 +206,7 @@ std::vector<DetectionAccuracy> measure_detection(const Simulator& simulator, con
     for (const BenchRun& run : data.long_runs)
       if (run.track.size() >= 2 && run.track.t_s.back() - run.track.t_s.front() >= period)
         runs.push_back(run);
+    ds.threshold = default_threshold(settings.detection_score, period);
     const PeriodRoc roc = roc_for_period(simulator, runs, ds, period);
     DetectionAccuracy a;
     a.period_s = period;
@@ -233,6 +237,18 @@ double LevelResult::endpoint_error_m() const {
 double LevelResult::log_likelihood() const {
   std::vector<double> v;
   for (const EndpointAccuracy& e : endpoints) v.push_back(e.log_likelihood);
+  return mean_of(v);
+}
+
+double LevelResult::coverage(int level) const {
+  std::vector<double> v;
+  for (const EndpointAccuracy& e : endpoints) v.push_back(e.coverage.at(std::size_t(level)));
+  return mean_of(v);
+}
+
+double LevelResult::energy_score_m() const {
+  std::vector<double> v;
+  for (const EndpointAccuracy& e : endpoints) v.push_back(e.energy_score_m);
   return mean_of(v);
 }
 
@@ -288,18 +304,18 @@ LevelWork plan_level_work(const BenchSettings& settings, double budget_s, double
   if (w.detection_samples > 0) {
     const double fit_detection =
         std::floor(0.5 * budget / (double(long_run_steps) * cpu_s_per_step));
-    if (fit_detection < 2.0 && settings.detection_samples >= 2) {
+    if (fit_detection < 3.0) {
       char note[200];
-      std::snprintf(
-          note, sizeof note,
-          "skipped: 2 rollouts a window would take about %.0f s of CPU, over this level's "
-          "budget of %.0f s (raise --level-budget or --preset-budget; 0: no limit)",
-          2.0 * double(long_run_steps) * cpu_s_per_step, budget);
+      std::snprintf(note, sizeof note,
+                    "skipped: 3 rollouts a window (the fewest that give a spread) would take about "
+                    "%.0f s of CPU, over this level's "
+                    "budget of %.0f s (raise --level-budget or --preset-budget; 0: no limit)",
+                    3.0 * double(long_run_steps) * cpu_s_per_step, budget);
       w.detection_samples = 0;
       w.detection_note = note;
     } else {
       w.detection_samples =
-          int(std::min(double(settings.detection_samples), std::max(1.0, fit_detection)));
+          int(std::min(double(settings.detection_samples), std::max(3.0, fit_detection)));
     }
   }
   return w;

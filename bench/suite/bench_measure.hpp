@@ -18,7 +18,10 @@
 ///   of the observed positions at T. Log-likelihood at T: the mean over runs r of
 ///       log N(o_rT; mu_T, S_T + sigma^2 I)
 ///   (S_T the predicted sample covariance, sigma the tracking's position noise, which keeps it
-///   invertible when rollouts barely spread).
+///   invertible when rollouts barely spread). The rollouts start from the mean start with the
+///   spread of a hand-placed start (the calibration's), and the coverage of the 50/90/99 %
+///   predicted regions (the runs' shares with p-value >= 0.5, 0.1, 0.01) and the mean energy
+///   score at T say whether the predicted spread is the runs' (forecast_score.hpp).
 /// - long/*.tracking.csv: a file whose name holds `fault_at_<N>s` has its fault onset at N
 ///   seconds; every other file is a healthy run. The detector (detector.hpp) runs over each for
 ///   each period P (5, 10, 15 s); the ROC of its windows (roc.hpp labels) gives AUC and the
@@ -49,8 +52,15 @@ struct BenchSettings {
   int detection_samples = 20;  ///< rollouts per detector window
   int smooth_windows = 3;
   DetectionScore detection_score = DetectionScore::smoothed;
-  double max_gap_s = 0.2;          ///< tracking gaps bridged by interpolation
-  double position_noise_m = 1e-3;  ///< sigma of the log-likelihood and of the Mahalanobis score
+  double max_gap_s = 0.2;  ///< tracking gaps bridged by interpolation
+  /// The tracking's noise (the calibration's spread section): sigma of every predicted
+  /// observation, and the uncertainty of a tracked start.
+  double position_noise_m = 0.25e-3;
+  double start_position_sd_m = 0.25e-3;
+  double start_heading_sd_rad = 2.6e-3;
+  /// The spread of the repeats' hand-placed start about their mean start.
+  double placed_position_sd_m = 0.0;
+  double placed_heading_sd_rad = 0.0;
   std::uint64_t seed = 1;
   int accuracy_threads = 0;  ///< threads of the accuracy predictions (0: all cores)
   bool measure_detection = true;
@@ -92,8 +102,10 @@ struct EndpointAccuracy {
   std::array<double, 2> observed_mean_m{};
   std::array<double, 2> predicted_mean_m{};
   std::array<std::array<double, 2>, 2> predicted_cov_m2{};
-  double error_m = 0.0;         ///< |predicted mean - observed mean|
-  double log_likelihood = 0.0;  ///< mean over runs, nats (see the file comment)
+  double error_m = 0.0;              ///< |predicted mean - observed mean|
+  double log_likelihood = 0.0;       ///< mean over runs, nats (see the file comment)
+  std::array<double, 3> coverage{};  ///< shares of runs in the 50/90/99 % predicted regions
+  double energy_score_m = 0.0;       ///< mean over runs
 };
 
 /// The mean start of the repeats (tracked pose at t = 0 of each run that has one: mean
@@ -159,6 +171,10 @@ struct LevelResult {
   double endpoint_error_m() const;
   /// Mean log-likelihood over the times measured (NaN when none).
   double log_likelihood() const;
+  /// Mean coverage of the 50/90/99 % region (`level` 0, 1, 2) over the times (NaN when none).
+  double coverage(int level) const;
+  /// Mean energy score over the times measured (NaN when none).
+  double energy_score_m() const;
   /// Mean AUC over the periods with a ROC (NaN when none).
   double auc() const;
   /// wall(1 thread) / wall(`threads` threads) (NaN when either is missing).

@@ -86,6 +86,10 @@ json level_json(const LevelResult& r) {
             {"parallel_efficiency_2_threads", number(r.speedup(2) / 2.0)},
             {"endpoint_error_m", number(r.endpoint_error_m())},
             {"log_likelihood", number(r.log_likelihood())},
+            {"coverage_50", number(r.coverage(0))},
+            {"coverage_90", number(r.coverage(1))},
+            {"coverage_99", number(r.coverage(2))},
+            {"energy_score_m", number(r.energy_score_m())},
             {"auc", number(r.auc())},
             {"measure_wall_s", r.measure_wall_s},
             {"work",
@@ -105,7 +109,11 @@ json level_json(const LevelResult& r) {
                               {"predicted_mean_m", e.predicted_mean_m},
                               {"predicted_cov_m2", e.predicted_cov_m2},
                               {"error_m", e.error_m},
-                              {"log_likelihood", number(e.log_likelihood)}});
+                              {"log_likelihood", number(e.log_likelihood)},
+                              {"coverage_50", number(e.coverage[0])},
+                              {"coverage_90", number(e.coverage[1])},
+                              {"coverage_99", number(e.coverage[2])},
+                              {"energy_score_m", number(e.energy_score_m)}});
   j["detection"] = json::array();
   for (const DetectionAccuracy& d : r.detection) {
     json dj = {{"period_s", d.period_s},
@@ -145,6 +153,11 @@ LevelResult level_from(const json& j) {
     a.predicted_cov_m2 = e.at("predicted_cov_m2").get<std::array<std::array<double, 2>, 2>>();
     a.error_m = e.at("error_m").get<double>();
     a.log_likelihood = number_of(e.at("log_likelihood"));
+    // Reports written before the spread was measured lack these.
+    a.coverage = {number_of(e.value("coverage_50", json())),
+                  number_of(e.value("coverage_90", json())),
+                  number_of(e.value("coverage_99", json()))};
+    a.energy_score_m = number_of(e.value("energy_score_m", json()));
     r.endpoints.push_back(a);
   }
   for (const json& d : j.at("detection")) {
@@ -249,9 +262,10 @@ std::string bench_csv(const BenchReport& report) {
       << "t,cpu_ns_per_robot_step_" << t << "t";
   for (int t : st.speed_threads)
     if (t != 1) s << ",speedup_" << t << "t";
-  s << ",endpoint_error_m,log_likelihood";
+  s << ",endpoint_error_m,log_likelihood,coverage_50,coverage_90,coverage_99,energy_score_m";
   for (double t : st.endpoint_times_s)
-    s << ",endpoint_error_" << fmt(t, 6) << "s_m,log_likelihood_" << fmt(t, 6) << "s";
+    s << ",endpoint_error_" << fmt(t, 6) << "s_m,log_likelihood_" << fmt(t, 6) << "s,coverage_90_"
+      << fmt(t, 6) << "s,energy_score_" << fmt(t, 6) << "s_m";
   s << ",auc";
   for (double p : st.detection_periods_s)
     s << ",auc_" << fmt(p, 6) << "s,tpr_at_zero_fpr_" << fmt(p, 6) << "s";
@@ -271,9 +285,12 @@ std::string bench_csv(const BenchReport& report) {
     for (int t : st.speed_threads)
       if (t != 1) s << "," << fmt(r.speedup(t), 4);
     s << "," << fmt(r.endpoint_error_m(), 6) << "," << fmt(r.log_likelihood(), 6);
+    for (int level = 0; level < 3; ++level) s << "," << fmt(r.coverage(level), 6);
+    s << "," << fmt(r.energy_score_m(), 6);
     for (double t : st.endpoint_times_s) {
       const EndpointAccuracy* e = endpoint_at(r, t);
-      s << "," << fmt(e ? e->error_m : kNaN, 6) << "," << fmt(e ? e->log_likelihood : kNaN, 6);
+      s << "," << fmt(e ? e->error_m : kNaN, 6) << "," << fmt(e ? e->log_likelihood : kNaN, 6)
+        << "," << fmt(e ? e->coverage[1] : kNaN, 6) << "," << fmt(e ? e->energy_score_m : kNaN, 6);
     }
     s << "," << fmt(r.auc(), 6);
     for (double p : st.detection_periods_s) {
@@ -350,12 +367,14 @@ std::string bench_markdown(const BenchReport& report) {
        "thread) | "
        "real-time factor | speedup on 2 threads (cores it got) | endpoint error (mm)";
   for (double t : st.endpoint_times_s) s << " " << fmt(t, 4) << " s";
-  s << " | log-likelihood (mean) | AUC";
+  s << " | log-likelihood (mean) | 90 % region holds";
+  for (double t : st.endpoint_times_s) s << " " << fmt(t, 4) << " s";
+  s << " | energy score (mm, mean) | AUC";
   for (double p : st.detection_periods_s) s << " " << fmt(p, 4) << " s";
   s << " | TPR at 0 FPR";
   for (double p : st.detection_periods_s) s << " " << fmt(p, 4) << " s";
   s << " | samples (speed / accuracy / detection) | Pareto |\n"
-       "|---|---|---:|---:|---:|---:|---:|---|---:|---|---|---|:-:|\n";
+       "|---|---|---:|---:|---:|---:|---:|---|---:|---|---:|---|---|---|:-:|\n";
   std::ostringstream missing;
   for (const LevelResult& r : report.levels) {
     if (!r.available) {
@@ -374,6 +393,11 @@ std::string bench_markdown(const BenchReport& report) {
       s << (i ? " / " : " ") << fixed(e ? 1e3 * e->error_m : kNaN, 1);
     }
     s << " | " << fixed(r.log_likelihood(), 2) << " |";
+    for (std::size_t i = 0; i < st.endpoint_times_s.size(); ++i) {
+      const EndpointAccuracy* e = endpoint_at(r, st.endpoint_times_s[i]);
+      s << (i ? " / " : " ") << fixed(e ? e->coverage[1] : kNaN, 2);
+    }
+    s << " | " << fixed(1e3 * r.energy_score_m(), 2) << " |";
     for (std::size_t i = 0; i < st.detection_periods_s.size(); ++i) {
       const DetectionAccuracy* d = detection_at(r, st.detection_periods_s[i]);
       s << (i ? " / " : " ") << fixed(d && d->available ? d->auc : kNaN, 3);

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cstdio>
 #include <iostream>
 #include <sstream>
 #include <utility>
@@ -6,6 +7,8 @@
 
 #include "cli/verbs.hpp"
 #include "foresight/core/error.hpp"
+#include "foresight/detect/run_manifest.hpp"
+#include "foresight/track/tracked_pose.hpp"
 #include "io/csv_reader.hpp"
 
 namespace foresight::cli {
@@ -54,9 +57,95 @@ Pose2 parse_pose(const std::string& text, const std::string& flag) {
   return {v[0], v[1], wrap_angle(v[2] * M_PI / 180.0)};
 }
 
+StartSigma start_sigma(const std::string& text, const Calibration& calibration) {
+  if (text.empty())
+    return {calibration.spread.placed_start_position_sd_m,
+            calibration.spread.placed_start_heading_sd_rad};
+  std::vector<std::string> parts;
+  io::split_csv_line(text, parts);
+  double v[2];
+  if (parts.size() != 2 || !io::parse_finite(parts[0], v[0]) || !io::parse_finite(parts[1], v[1]) ||
+      !(v[0] >= 0.0 && v[0] <= 0.1) || !(v[1] >= 0.0 && v[1] <= 180.0))
+    throw InputError(
+        "--start-sigma: expected X_M,HEADING_DEG, two numbers >= 0 (at most 0.1 m "
+        "and 180 deg), got '" +
+        text + "'");
+  return {v[0], v[1] * M_PI / 180.0};
+}
+
+void add_start_sigma_flag(CLI::App& cmd, std::string& text) {
+  cmd.add_option("--start-sigma", text,
+                 "uncertainty of the start X_M,HEADING_DEG: each rollout draws its own start "
+                 "(default: the calibration's spread of a hand-placed start)");
+}
+
 Scene load_scene(const CommonOptions& o) {
   return foresight::load_scene(
       SceneFiles{o.robot_urdf, o.arena_urdf, o.calibration_yaml, o.fidelity});
+}
+
+std::vector<std::string>& deferred_warnings() {
+  static std::vector<std::string> warnings;
+  return warnings;
+}
+
+void defer_warning(const std::string& message) { deferred_warnings().push_back(message); }
+
+void print_deferred_warnings() {
+  std::cout.flush();  // after what the verb printed
+  std::fflush(stdout);
+  for (const std::string& w : deferred_warnings())
+    std::fprintf(stderr, "foresight: warning: %s\n", w.c_str());
+}
+
+void warn_without_process_noise(const Scene& scene) {
+  const std::string& preset = scene.fidelity.preset;
+  if (scene.calibration.spread.process.count(preset) != 0) return;
+  defer_warning(scene.calibration.source + " holds no process noise for the " + preset +
+                " preset: the predicted spread is that of the wheel and reading noise alone, "
+                "narrower than the recorded robot's (fit one with `foresight calibrate spread "
+                "--fidelity " +
+                preset + "`)");
+}
+
+void add_spread_data_flags(CLI::App& cmd, SpreadDataOptions& o, const std::string& what) {
+  cmd.add_option("--runs", o.runs,
+                 "manifest CSV of runs (file,fault_onset_s): their healthy windows are " + what);
+  cmd.add_option("--repeats", o.repeats,
+                 "healthy runs from one hand-placed start: their windows are " + what + " too");
+  add_list_option(cmd, "--periods", o.periods_s, "window lengths (s)");
+  cmd.add_option("--samples", o.samples, "rollouts per window")->capture_default_str();
+  cmd.add_option("--body", o.body, "rigid body of the robot in Motive exports")
+      ->capture_default_str();
+  cmd.add_option("--up", o.up, "Motive's up axis: y or z")->capture_default_str();
+  cmd.add_option("--max-gap", o.max_gap_s, "longest tracking gap bridged (s)")
+      ->capture_default_str();
+}
+
+std::vector<LabelledTrack> load_spread_runs(const SpreadDataOptions& o,
+                                            const TrackingCalibration& pivot) {
+  if (o.runs.empty() && o.repeats.empty())
+    throw InputError("--runs or --repeats: give the recorded runs");
+  const UpAxis up = parse_up_axis(o.up);
+  std::vector<LabelledTrack> runs;
+  if (!o.runs.empty())
+    for (const ManifestRun& m : read_run_manifest(o.runs))
+      runs.push_back({load_robot_track(m.file, o.body, up, pivot), m.onset_s});
+  for (const std::string& file : o.repeats)
+    runs.push_back({load_robot_track(file, o.body, up, pivot), std::nullopt});
+  return runs;
+}
+
+nlohmann::json forecast_summary_json(const ForecastSummary& s) {
+  return {{"windows", s.count},
+          {"coverage_50", s.coverage[0]},
+          {"coverage_90", s.coverage[1]},
+          {"coverage_99", s.coverage[2]},
+          {"mean_log_score", s.mean_log_score},
+          {"mean_energy_score_m", s.mean_energy_score_m},
+          {"mean_error_m", s.mean_error_m},
+          {"median_mahalanobis", s.median_mahalanobis},
+          {"max_mahalanobis", s.max_mahalanobis}};
 }
 
 nlohmann::json settings_json(const CommonOptions& o, const Scene& scene) {
@@ -127,6 +216,9 @@ const FlagName kFlagNames[] = {
     {"threshold", "--threshold"},
     {"max_gap_s", "--max-gap"},
     {"position_noise_m", "--position-noise"},
+    {"false_alarm_rate_per_h", "--false-alarm-rate"},
+    {"start_position_sd_m", "--start-sigma"},
+    {"start_heading_sd_rad", "--start-sigma"},
     {"start_s", "--start"},
     {"body", "--body"},
     {"healthy", "--healthy"},

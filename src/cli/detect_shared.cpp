@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -13,6 +14,7 @@
 
 #include "cli/plotting.hpp"
 #include "cli/verbs.hpp"
+#include "foresight/core/checks.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/io/atomic_file.hpp"
 #include "foresight/io/shipped_files.hpp"
@@ -48,9 +50,8 @@ void add_tracking_flags(CLI::App& cmd, DetectorFlags& f) {
   cmd.add_option("--max-gap", f.max_gap_s, "longest tracking gap bridged by interpolation (s)")
       ->capture_default_str();
   cmd.add_option("--position-noise", f.position_noise_m,
-                 "tracking position noise sigma added to the predicted covariance of the "
-                 "Mahalanobis score (m)")
-      ->capture_default_str();
+                 "the tracking's position noise sigma, added to every predicted observation "
+                 "(m; default: the calibration's)");
   cmd.add_option("--samples", f.samples, "rollouts per prediction")->capture_default_str();
 }
 
@@ -58,28 +59,62 @@ void add_window_flags(CLI::App& cmd, DetectorFlags& f) {
   cmd.add_option("--smooth", f.smooth_windows, "windows in the moving average of the distance")
       ->capture_default_str();
   cmd.add_option("--score", f.score, "score the threshold applies to")
-      ->check(CLI::IsMember({"distance", "smoothed", "mahalanobis"}))
+      ->check(CLI::IsMember({"distance", "smoothed", "mahalanobis", "surprise"}))
       ->capture_default_str();
   cmd.add_option("--threshold", f.threshold,
-                 "fault when the score is >= this (metres for distance and smoothed; default " +
+                 "fault when the score is >= this (metres for distance and smoothed; decades of "
+                 "-log10 p for surprise, whose default comes from --false-alarm-rate; default " +
                      number_text(kDefaultDistanceThresholdM) + " m for distance, " +
                      number_text(kDefaultSmoothedThresholdM) + " m for smoothed, " +
                      number_text(kDefaultMahalanobisThreshold) + " for mahalanobis)");
+  cmd.add_option("--false-alarm-rate", f.false_alarm_rate_per_h,
+                 "false alarms per hour of healthy run that the surprise threshold allows "
+                 "(default " +
+                     number_text(kDefaultFalseAlarmRatePerH) + ")");
 }
 
-DetectorSettings detector_settings(const DetectorFlags& f, std::uint64_t seed, int threads) {
+DetectorSettings detector_settings(const DetectorFlags& f, std::uint64_t seed, int threads,
+                                   const Calibration& calibration) {
   DetectorSettings s;
   s.period_s = f.period_s;
   s.samples = f.samples;
   s.smooth_windows = f.smooth_windows;
   s.score = parse_detection_score(f.score);
-  s.threshold = f.threshold ? *f.threshold : default_threshold(s.score);
+  require_whole_steps("period_s", s.period_s, 3600.0);
+  if (f.false_alarm_rate_per_h && s.score != DetectionScore::surprise)
+    throw InputError("--false-alarm-rate: sets the threshold of --score surprise, not of " +
+                     to_string(s.score));
+  if (f.false_alarm_rate_per_h && f.threshold)
+    throw InputError("--false-alarm-rate: give it or --threshold, not both");
+  s.threshold = f.threshold ? *f.threshold
+                : f.false_alarm_rate_per_h
+                    ? surprise_threshold(*f.false_alarm_rate_per_h, s.period_s)
+                    : default_threshold(s.score, s.period_s);
   s.max_gap_s = f.max_gap_s;
-  s.position_noise_m = f.position_noise_m;
+  const SpreadCalibration& spread = calibration.spread;
+  if (spread.present && spread.tracking_position_sd_m > 0.0) {
+    s.position_noise_m = spread.tracking_position_sd_m;
+    s.start_position_sd_m = spread.tracking_position_sd_m;
+    s.start_heading_sd_rad = spread.tracking_heading_sd_rad;
+  }
+  if (f.position_noise_m) s.position_noise_m = *f.position_noise_m;
   s.seed = seed;
   s.threads = threads;
   validate(s);
   return s;
+}
+
+void warn_about_threshold(const DetectorFlags& f, const DetectorSettings& s,
+                          const Fidelity& fidelity) {
+  if (f.threshold || !fixed_threshold(s.score)) return;
+  if (fidelity.preset == "minimal" && std::abs(s.period_s - 10.0) < 1e-9) return;
+  char message[400];
+  std::snprintf(message, sizeof message,
+                "the default %s threshold %g was measured for the minimal fidelity at a 10 s "
+                "period, not for %s at %g s; --score surprise sets its threshold from a "
+                "false-alarm rate for any fidelity and period",
+                to_string(s.score).c_str(), s.threshold, fidelity.name.c_str(), s.period_s);
+  defer_warning(message);
 }
 
 RobotTrack load_track(const std::string& path, const DetectorFlags& f,
@@ -135,6 +170,10 @@ nlohmann::json window_json(const DetectionWindow& w, bool endpoints) {
                    {"distance_m", nullptr},
                    {"smoothed_m", nullptr},
                    {"mahalanobis", nullptr},
+                   {"p_value", nullptr},
+                   {"surprise", nullptr},
+                   {"log_score", nullptr},
+                   {"energy_score_m", nullptr},
                    {"score", nullptr}};
   if (w.skipped) {
     j["skip_reason"] = w.skip_reason;
@@ -148,6 +187,10 @@ nlohmann::json window_json(const DetectionWindow& w, bool endpoints) {
   j["distance_m"] = w.distance_m;
   j["smoothed_m"] = w.smoothed_m;
   j["mahalanobis"] = w.mahalanobis;
+  j["p_value"] = w.p_value;
+  j["surprise"] = w.surprise;
+  j["log_score"] = w.log_score;
+  j["energy_score_m"] = w.energy_score_m;
   j["score"] = w.score;
   if (endpoints) {
     nlohmann::json e = nlohmann::json::array();

@@ -21,19 +21,28 @@ struct DetectorFlags {
   int samples = DetectorSettings{}.samples;
   int smooth_windows = DetectorSettings{}.smooth_windows;
   std::string score = to_string(DetectorSettings{}.score);
-  std::optional<double> threshold;  ///< unset: default_threshold(score)
+  std::optional<double> threshold;               ///< unset: default_threshold(score) or the rate's
+  std::optional<double> false_alarm_rate_per_h;  ///< unset: kDefaultFalseAlarmRatePerH
   double max_gap_s = DetectorSettings{}.max_gap_s;
-  double position_noise_m = DetectorSettings{}.position_noise_m;
+  std::optional<double> position_noise_m;  ///< unset: the calibration's tracking noise
 };
 
 /// Adds --body, --up, --max-gap, --position-noise and --samples to `cmd`.
 void add_tracking_flags(CLI::App& cmd, DetectorFlags& flags);
-/// Adds --smooth, --score and --threshold to `cmd` (each verb adds its own --period).
+/// Adds --smooth, --score, --threshold and --false-alarm-rate to `cmd` (each verb adds its own
+/// --period).
 void add_window_flags(CLI::App& cmd, DetectorFlags& flags);
 
-/// The detector settings of `flags` with the seed and threads of the common options.
-/// Throws InputError for a bad value.
-DetectorSettings detector_settings(const DetectorFlags& flags, std::uint64_t seed, int threads);
+/// The detector settings of `flags` with the seed and threads of the common options, and the
+/// tracking's noise from `calibration` (its spread section) unless a flag says otherwise.
+/// Throws InputError for a bad value, or a false-alarm rate with a fixed-threshold score.
+DetectorSettings detector_settings(const DetectorFlags& flags, std::uint64_t seed, int threads,
+                                   const Calibration& calibration);
+
+/// Warns on stderr when a fixed default threshold (distance, smoothed, mahalanobis) is applied
+/// outside what it was measured for (the minimal fidelity at a 10 s period).
+void warn_about_threshold(const DetectorFlags& flags, const DetectorSettings& settings,
+                          const Fidelity& fidelity);
 
 /// Reads one tracked run with the flags' body and up axis (see load_robot_track).
 RobotTrack load_track(const std::string& path, const DetectorFlags& flags,

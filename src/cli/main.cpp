@@ -42,5 +42,6 @@ int main(int argc, char** argv) {
     std::cerr << "foresight: internal error: " << e.what() << "\n";
     return 1;
   }
+  foresight::cli::print_deferred_warnings();
   return 0;
 }

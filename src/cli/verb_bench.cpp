@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "cli/plotting.hpp"
@@ -33,6 +34,7 @@ struct BenchOptions {
   std::vector<double> periods_s{5.0, 10.0, 15.0};
   bool no_detection = false;
   bool no_figure = false;
+  std::optional<double> position_noise_m;
   BenchSettings settings;
 };
 
@@ -79,6 +81,17 @@ void run(BenchOptions& o) {
   CommonOptions base = o.common;
   base.fidelity = "minimal";
   const Scene base_scene = load_scene(base);
+  // The tracking's noise and a placed start's spread: the calibration's, unless given.
+  const SpreadCalibration& spread = base_scene.calibration.spread;
+  if (spread.present && spread.tracking_position_sd_m > 0.0) {
+    st.position_noise_m = spread.tracking_position_sd_m;
+    st.start_position_sd_m = spread.tracking_position_sd_m;
+    st.start_heading_sd_rad = spread.tracking_heading_sd_rad;
+    st.placed_position_sd_m = spread.placed_start_position_sd_m;
+    st.placed_heading_sd_rad = spread.placed_start_heading_sd_rad;
+  }
+  if (o.position_noise_m) st.position_noise_m = *o.position_noise_m;
+  validate(st);
   const BenchData data =
       load_bench_data(o.data_dir, o.body, parse_up_axis(o.up), base_scene.calibration.tracking);
   if (!fs::exists(out, ec)) fs::create_directories(out, ec);
@@ -97,6 +110,8 @@ void run(BenchOptions& o) {
   write_file_atomically((out / "bench.md").string(), bench_markdown(report));
   write_file_atomically(json_path, bench_json(report));
   const std::string figure = o.no_figure ? "" : draw_figure(json_path, o.out_dir);
+  const std::string reliability = (out / "reliability.png").string();
+  const bool reliability_drawn = !figure.empty() && fs::exists(reliability, ec);
 
   if (o.common.json) {
     nlohmann::json j = nlohmann::json::parse(bench_json(report));
@@ -107,7 +122,9 @@ void run(BenchOptions& o) {
                     {"scaling_csv", (out / "scaling.csv").string()},
                     {"markdown", (out / "bench.md").string()},
                     {"json", json_path},
-                    {"figure", figure.empty() ? nlohmann::json(nullptr) : nlohmann::json(figure)}};
+                    {"figure", figure.empty() ? nlohmann::json(nullptr) : nlohmann::json(figure)},
+                    {"reliability_figure",
+                     reliability_drawn ? nlohmann::json(reliability) : nlohmann::json(nullptr)}};
     print_json(j);
   } else {
     std::cout << bench_markdown(report);
@@ -167,9 +184,8 @@ void add_bench_verb(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--max-gap", o->settings.max_gap_s, "longest tracking gap bridged (s)")
       ->capture_default_str();
-  cmd->add_option("--position-noise", o->settings.position_noise_m,
-                  "tracking position noise sigma (m)")
-      ->capture_default_str();
+  cmd->add_option("--position-noise", o->position_noise_m,
+                  "tracking position noise sigma (m; default: the calibration's)");
   cmd->add_option(
          "--level-budget", o->settings.level_budget_s,
          "CPU seconds each level may spend; a slow level's samples are scaled down (0: no limit)")

@@ -10,7 +10,9 @@
 #include "foresight/calibrate/ir_ray_fit.hpp"
 #include "foresight/calibrate/ir_sweep.hpp"
 #include "foresight/calibrate/motion_fit.hpp"
+#include "foresight/calibrate/spread_fit.hpp"
 #include "foresight/core/error.hpp"
+#include "foresight/detect/run_manifest.hpp"
 #include "foresight/io/atomic_file.hpp"
 #include "foresight/io/shipped_files.hpp"
 #include "foresight/model/arena.hpp"
@@ -20,6 +22,7 @@
 #include "foresight/track/floor_track.hpp"
 #include "foresight/track/onboard_log.hpp"
 #include "foresight/track/tracked_pose.hpp"
+#include "foresight/track/tracking_noise.hpp"
 
 namespace foresight::cli {
 namespace {
@@ -215,6 +218,100 @@ void run_motion(const CalibrateMotionOptions& o) {
   }
 }
 
+struct CalibrateSpreadOptions {
+  CommonOptions common;
+  SpreadDataOptions data;
+  double gain_time_s = 0.0;
+  int tail_dof = 2;
+  std::string out_yaml;
+};
+
+void run_spread(const CalibrateSpreadOptions& o) {
+  require_writable(o.out_yaml);
+  Scene scene = load_scene(o.common);
+  const std::vector<LabelledTrack> runs = load_spread_runs(o.data, scene.calibration.tracking);
+  // The repeats' starts (after the manifest's runs) give the placed start's spread.
+  std::vector<Pose2> starts;
+  for (std::size_t i = runs.size() - o.data.repeats.size(); i < runs.size(); ++i) {
+    const PoseAtTime at0 = pose_at(runs[i].track, 0.0, o.data.max_gap_s);
+    if (at0.available) starts.push_back(at0.pose);
+  }
+  // The tracking's noise, pooled over every run.
+  double position_sum = 0.0, heading_sum = 0.0;
+  long count = 0;
+  for (const LabelledTrack& r : runs) {
+    const TrackingNoise n = estimate_tracking_noise(r.track);
+    position_sum += double(n.second_differences) * n.position_sd_m * n.position_sd_m;
+    heading_sum += double(n.second_differences) * n.heading_sd_rad * n.heading_sd_rad;
+    count += n.second_differences;
+  }
+  if (count == 0) throw InputError("--runs: no run holds three equally spaced frames");
+  SpreadCalibration& spread = scene.calibration.spread;
+  spread.present = true;
+  spread.tracking_position_sd_m = std::sqrt(position_sum / double(count));
+  spread.tracking_heading_sd_rad = std::sqrt(heading_sum / double(count));
+  if (starts.size() >= 3) {
+    const auto placed = placed_start_spread(starts, spread.tracking_position_sd_m,
+                                            spread.tracking_heading_sd_rad, o.data.repeats.front());
+    spread.placed_start_position_sd_m = placed[0];
+    spread.placed_start_heading_sd_rad = placed[1];
+  }
+  SpreadSettings settings;
+  settings.samples = o.data.samples;
+  settings.seed = o.common.seed;
+  settings.threads = o.common.threads;
+  settings.start_position_sd_m = spread.tracking_position_sd_m;
+  settings.start_heading_sd_rad = spread.tracking_heading_sd_rad;
+  settings.observation_sd_m = spread.tracking_position_sd_m;
+  settings.wheel_gain_time_s = o.gain_time_s;
+  settings.tail_dof = o.tail_dof;
+  const std::vector<SpreadWindow> windows =
+      healthy_windows(runs, o.data.periods_s, o.data.max_gap_s);
+  const SpreadFit fit = fit_spread(scene, windows, settings,
+                                   o.data.runs.empty() ? o.data.repeats.front() : o.data.runs);
+  spread.process[scene.fidelity.preset] = fit.best.noise;
+  Calibration& c = scene.calibration;
+  c.produced_by = produced_by(c);
+  const SpreadEvaluation none = evaluate_spread(scene, ProcessNoise{}, windows, settings);
+  write_file_atomically(o.out_yaml, format_calibration_yaml(c));
+  if (o.common.json) {
+    nlohmann::json trials = nlohmann::json::array();
+    for (const SpreadEvaluation& e : fit.tried)
+      trials.push_back({{"wheel_gain_sd", e.noise.wheel_gain_sd},
+                        {"ir_gain_sd", e.noise.ir_gain_sd},
+                        {"mean_log_score", e.mean_log_score},
+                        {"mean_energy_score_m", e.summary.mean_energy_score_m},
+                        {"coverage_50", e.summary.coverage[0]},
+                        {"coverage_90", e.summary.coverage[1]}});
+    print_json({{"model", "spread"},
+                {"fidelity", scene.fidelity.name},
+                {"preset", scene.fidelity.preset},
+                {"parameters",
+                 {{"tracking_position_sd_m", spread.tracking_position_sd_m},
+                  {"tracking_heading_sd_rad", spread.tracking_heading_sd_rad},
+                  {"placed_start_position_sd_m", spread.placed_start_position_sd_m},
+                  {"placed_start_heading_sd_rad", spread.placed_start_heading_sd_rad},
+                  {"wheel_gain_sd", fit.best.noise.wheel_gain_sd},
+                  {"ir_gain_sd", fit.best.noise.ir_gain_sd}}},
+                {"fitted", forecast_summary_json(fit.best.summary)},
+                {"without_process_noise", forecast_summary_json(none.summary)},
+                {"residual_rms", fit.best.summary.mean_error_m},
+                {"trials", trials},
+                {"out", o.out_yaml}});
+    return;
+  }
+  std::printf(
+      "spread of fidelity %s from %d windows: tracking noise %.3f mm, %.2f mrad; placed start "
+      "%.2f mm, %.1f mrad; wheel gain sd %.4f, IR gain sd %.3f; coverage of the 50/90/99%% "
+      "regions %.2f/%.2f/%.2f (without process noise %.2f/%.2f/%.2f); wrote %s\n",
+      scene.fidelity.name.c_str(), fit.best.summary.count, 1e3 * spread.tracking_position_sd_m,
+      1e3 * spread.tracking_heading_sd_rad, 1e3 * spread.placed_start_position_sd_m,
+      1e3 * spread.placed_start_heading_sd_rad, fit.best.noise.wheel_gain_sd,
+      fit.best.noise.ir_gain_sd, fit.best.summary.coverage[0], fit.best.summary.coverage[1],
+      fit.best.summary.coverage[2], none.summary.coverage[0], none.summary.coverage[1],
+      none.summary.coverage[2], o.out_yaml.c_str());
+}
+
 const char* const kBaseHelp =
     "calibration whose other sections are kept (default: the shipped one; none: no other fits)";
 
@@ -261,6 +358,24 @@ void add_calibrate_verb(CLI::App& app) {
   mo_cmd->add_option("--calibration", mo->base, kBaseHelp);
   mo_cmd->add_option("--out", mo->out_yaml, "calibration YAML to write")->required();
   mo_cmd->add_flag("--json", mo->json, "print one JSON object on stdout");
+
+  auto [sp_cmd, sp] = add_model_verb<CalibrateSpreadOptions>(
+      *cmd, "spread",
+      "the fidelity's process noise, the tracking's noise and a placed start's spread, from "
+      "recorded runs",
+      run_spread);
+  add_spread_data_flags(*sp_cmd, sp->data, "fitted");
+  sp_cmd
+      ->add_option("--gain-time", sp->gain_time_s,
+                   "correlation time of the wheel gains' drift (s; 0: constant per rollout)")
+      ->capture_default_str();
+  sp_cmd
+      ->add_option("--tail-dof", sp->tail_dof,
+                   "degrees of freedom of the gains' Student t (0: normal; 2 gave the held-out "
+                   "coverage, see calibration/README.md)")
+      ->check(CLI::Range(0, 30))
+      ->capture_default_str();
+  sp_cmd->add_option("--out", sp->out_yaml, "calibration YAML to write")->required();
 }
 
 const bool kRegistered = register_verb(70, add_calibrate_verb);

@@ -1,7 +1,9 @@
-// `foresight detect`: run-time fault detection over a tracked run (see foresight/detect/detector.hpp).
+// `foresight detect`: run-time fault detection over a tracked run (see
+// foresight/detect/detector.hpp).
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -42,17 +44,18 @@ std::string windows_csv(const DetectionRun& run) {
   s.precision(17);
   s << "index,t0_s,t1_s,skipped,start_x_m,start_y_m,start_theta_rad,predicted_x_m,predicted_y_m,"
        "cov_xx_m2,cov_xy_m2,cov_yy_m2,observed_x_m,observed_y_m,distance_m,smoothed_m,"
-       "mahalanobis,score,fault\n";
+       "mahalanobis,p_value,surprise,log_score,energy_score_m,score,fault\n";
   for (const DetectionWindow& w : run.windows) {
     s << w.index << "," << w.t0_s << "," << w.t1_s << "," << (w.skipped ? 1 : 0);
     if (w.skipped) {
-      s << ",,,,,,,,,,,,,,,\n";
+      s << ",,,,,,,,,,,,,,,,,,,\n";
       continue;
     }
     s << "," << w.start.x_m << "," << w.start.y_m << "," << w.start.theta_rad << ","
       << w.predicted_mean_m[0] << "," << w.predicted_mean_m[1] << "," << w.predicted_cov_m2[0][0]
       << "," << w.predicted_cov_m2[0][1] << "," << w.predicted_cov_m2[1][1] << "," << w.observed.x_m
       << "," << w.observed.y_m << "," << w.distance_m << "," << w.smoothed_m << "," << w.mahalanobis
+      << "," << w.p_value << "," << w.surprise << "," << w.log_score << "," << w.energy_score_m
       << "," << w.score << "," << (w.fault ? 1 : 0) << "\n";
   }
   return s.str();
@@ -144,17 +147,20 @@ void print_text(const DetectionRun& run, const nlohmann::json& j, const Scene& s
       s.score == DetectionScore::distance ? "the distance to the predicted mean"
       : s.score == DetectionScore::smoothed
           ? "the distance averaged over the last " + std::to_string(s.smooth_windows) + " windows"
-          : "the Mahalanobis distance";
-  std::printf("fault flag: %s >= %.4g%s\n", what.c_str(), s.threshold, metres ? " m" : "");
-  std::printf("%6s %8s %8s %11s %11s %11s  %s\n", "window", "t0_s", "t1_s", "distance_m",
-              "smoothed_m", "mahalanobis", "fault");
+      : s.score == DetectionScore::mahalanobis ? "the Mahalanobis distance"
+                                               : "the surprise -log10(p-value)";
+  std::printf("fault flag: %s >= %.4g%s", what.c_str(), s.threshold, metres ? " m" : "");
+  if (s.score == DetectionScore::surprise)
+    std::printf(" (p-value <= %.3g)", std::pow(10.0, -s.threshold));
+  std::printf("\n%6s %8s %8s %11s %11s %11s %9s  %s\n", "window", "t0_s", "t1_s", "distance_m",
+              "smoothed_m", "mahalanobis", "p_value", "fault");
   for (const DetectionWindow& w : run.windows) {
     if (w.skipped) {
       std::printf("%6d %8.2f %8.2f  skipped: %s\n", w.index, w.t0_s, w.t1_s, w.skip_reason.c_str());
       continue;
     }
-    std::printf("%6d %8.2f %8.2f %11.4f %11.4f %11.2f  %s\n", w.index, w.t0_s, w.t1_s, w.distance_m,
-                w.smoothed_m, w.mahalanobis, w.fault ? "FAULT" : "-");
+    std::printf("%6d %8.2f %8.2f %11.4f %11.4f %11.2f %9.2g  %s\n", w.index, w.t0_s, w.t1_s,
+                w.distance_m, w.smoothed_m, w.mahalanobis, w.p_value, w.fault ? "FAULT" : "-");
   }
   if (run.first_alarm_s) {
     std::printf("fault detected at t = %s", seconds(*run.first_alarm_s).c_str());
@@ -206,10 +212,13 @@ void run_detect(const DetectOptions& o) {
   if (!o.out_csv.empty()) require_writable(o.out_csv);
   if (!o.figures_dir.empty()) require_figures_possible(o.figures_dir);
   if (o.onset_s && !std::isfinite(*o.onset_s)) throw InputError("--onset: must be finite");
-  DetectorSettings settings = detector_settings(o.detector, o.common.seed, o.common.threads);
+  const Scene scene = load_scene(o.common);
+  warn_without_process_noise(scene);
+  DetectorSettings settings =
+      detector_settings(o.detector, o.common.seed, o.common.threads, scene.calibration);
   settings.start_s = o.start_s;
   validate(settings);
-  const Scene scene = load_scene(o.common);
+  warn_about_threshold(o.detector, settings, scene.fidelity);
   const auto simulator = make_simulator(scene);
   const std::unique_ptr<TrackStream> track = open_track_stream(
       o.tracking, o.detector.body, parse_up_axis(o.detector.up), scene.calibration.tracking);

@@ -9,7 +9,9 @@
 #include "foresight/calibrate/ir_evaluation.hpp"
 #include "foresight/calibrate/ir_sweep.hpp"
 #include "foresight/calibrate/motion_evaluation.hpp"
+#include "foresight/calibrate/spread_fit.hpp"
 #include "foresight/core/error.hpp"
+#include "foresight/detect/run_manifest.hpp"
 #include "foresight/io/shipped_files.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/model/fidelity.hpp"
@@ -80,6 +82,7 @@ struct EvaluateMotionOptions {
 
 void run_motion(const EvaluateMotionOptions& o) {
   const Scene scene = load_scene(o.common);
+  warn_without_process_noise(scene);
   const auto simulator = make_simulator(scene);
   const UpAxis up = parse_up_axis(o.up);
   std::vector<RobotTrack> tracks;
@@ -91,13 +94,22 @@ void run_motion(const EvaluateMotionOptions& o) {
   settings.max_gap_s = o.max_gap_s;
   settings.seed = o.common.seed;
   settings.threads = o.common.threads;
+  const SpreadCalibration& spread = scene.calibration.spread;
+  if (spread.present && spread.tracking_position_sd_m > 0.0) {
+    settings.start_position_sd_m = spread.tracking_position_sd_m;
+    settings.start_heading_sd_rad = spread.tracking_heading_sd_rad;
+    settings.observation_sd_m = spread.tracking_position_sd_m;
+  }
   const MotionEvaluation ev =
       evaluate_motion(*simulator, tracks, scene.calibration.tracking, settings);
   nlohmann::json horizons = nlohmann::json::array();
-  for (const MotionHorizonSummary& h : ev.horizons)
-    horizons.push_back({{"horizon_s", h.horizon_s},
-                        {"endpoint_error_m", h.endpoint_error_m},
-                        {"endpoint_error_rms_m", h.endpoint_error_rms_m}});
+  for (const MotionHorizonSummary& h : ev.horizons) {
+    nlohmann::json one = forecast_summary_json(h.forecast);
+    one["horizon_s"] = h.horizon_s;
+    one["endpoint_error_m"] = h.endpoint_error_m;
+    one["endpoint_error_rms_m"] = h.endpoint_error_rms_m;
+    horizons.push_back(one);
+  }
   if (o.common.json) {
     nlohmann::json runs = nlohmann::json::array();
     for (const MotionRunEvaluation& r : ev.runs) {
@@ -106,7 +118,11 @@ void run_motion(const EvaluateMotionOptions& o) {
         per_h.push_back({{"horizon_s", e.horizon_s},
                          {"predicted_mean_m", e.predicted_mean_m},
                          {"observed_m", e.observed_m},
-                         {"error_m", e.error_m}});
+                         {"error_m", e.error_m},
+                         {"mahalanobis", e.score.mahalanobis},
+                         {"p_value", e.score.p_value},
+                         {"log_score", e.score.log_score},
+                         {"energy_score_m", e.score.energy_score_m}});
       runs.push_back({{"tracking", r.tracking},
                       {"start", {r.start.x_m, r.start.y_m, r.start.theta_rad}},
                       {"horizons", per_h}});
@@ -123,8 +139,63 @@ void run_motion(const EvaluateMotionOptions& o) {
               scene.fidelity.name.c_str(), scene.calibration.source.c_str(), o.tracking.size(),
               o.samples);
   for (const MotionHorizonSummary& h : ev.horizons)
-    std::printf("  at %.1f s: mean endpoint error %.4f m (RMS %.4f m)\n", h.horizon_s,
-                h.endpoint_error_m, h.endpoint_error_rms_m);
+    std::printf(
+        "  at %.1f s: mean endpoint error %.4f m (RMS %.4f m); 50/90/99 %% regions hold "
+        "%.2f/%.2f/%.2f, mean log score %.2f, energy score %.4f m\n",
+        h.horizon_s, h.endpoint_error_m, h.endpoint_error_rms_m, h.forecast.coverage[0],
+        h.forecast.coverage[1], h.forecast.coverage[2], h.forecast.mean_log_score,
+        h.forecast.mean_energy_score_m);
+}
+
+struct EvaluateSpreadOptions {
+  CommonOptions common;
+  SpreadDataOptions data;
+};
+
+/// The spread of the calibration's fidelity on the healthy windows of recorded runs, per period.
+void run_spread(const EvaluateSpreadOptions& o) {
+  const Scene scene = load_scene(o.common);
+  const std::vector<LabelledTrack> runs = load_spread_runs(o.data, scene.calibration.tracking);
+  const SpreadCalibration& spread = scene.calibration.spread;
+  if (!spread.present)
+    throw InputError::in_file(scene.calibration.source, "holds no spread section to evaluate");
+  SpreadSettings settings;
+  settings.samples = o.data.samples;
+  settings.seed = o.common.seed;
+  settings.threads = o.common.threads;
+  settings.start_position_sd_m = spread.tracking_position_sd_m;
+  settings.start_heading_sd_rad = spread.tracking_heading_sd_rad;
+  settings.observation_sd_m = spread.tracking_position_sd_m;
+  const ProcessNoise noise = spread.process_for(scene.fidelity.preset);
+  nlohmann::json periods = nlohmann::json::array();
+  for (const double period : o.data.periods_s) {
+    const std::vector<SpreadWindow> windows = healthy_windows(runs, {period}, o.data.max_gap_s);
+    const SpreadEvaluation e = evaluate_spread(scene, noise, windows, settings);
+    nlohmann::json p_values = nlohmann::json::array();
+    for (const ForecastScore& f : e.scores) p_values.push_back(f.p_value);
+    nlohmann::json one = forecast_summary_json(e.summary);
+    one["period_s"] = period;
+    one["p_values"] = p_values;
+    periods.push_back(one);
+  }
+  if (o.common.json) {
+    nlohmann::json j = settings_json(o.common, scene);
+    j["fidelity"] = scene.fidelity.name;
+    j["process_noise"] = {{"wheel_gain_sd", noise.wheel_gain_sd}, {"ir_gain_sd", noise.ir_gain_sd}};
+    j["periods"] = periods;
+    print_json(j);
+    return;
+  }
+  std::printf("spread of fidelity %s (calibration %s) on the healthy windows:\n",
+              scene.fidelity.name.c_str(), scene.calibration.source.c_str());
+  for (const auto& p : periods)
+    std::printf(
+        "  %4.1f s: %3d windows, coverage of the 50/90/99%% regions %.2f/%.2f/%.2f, "
+        "Mahalanobis median %.2f max %.2f, log score %.2f, energy score %.2f mm\n",
+        p["period_s"].get<double>(), p["windows"].get<int>(), p["coverage_50"].get<double>(),
+        p["coverage_90"].get<double>(), p["coverage_99"].get<double>(),
+        p["median_mahalanobis"].get<double>(), p["max_mahalanobis"].get<double>(),
+        p["mean_log_score"].get<double>(), 1e3 * p["mean_energy_score_m"].get<double>());
 }
 
 void add_evaluate_verb(CLI::App& app) {
@@ -143,6 +214,12 @@ void add_evaluate_verb(CLI::App& app) {
   ir_cmd->add_option("--rays", ir->rays, "rays per sensor (default: the raycast preset's)")
       ->check(CLI::Range(1, 64));
   ir_cmd->add_flag("--json", ir->json, "print one JSON object on stdout");
+
+  auto [sp_cmd, sp] = add_model_verb<EvaluateSpreadOptions>(
+      *cmd, "spread",
+      "coverage, p-values and scores of the calibration's spread on recorded runs' healthy windows",
+      run_spread);
+  add_spread_data_flags(*sp_cmd, sp->data, "scored");
 
   auto [mo_cmd, mo] =
       add_model_verb<EvaluateMotionOptions>(*cmd, "motion",

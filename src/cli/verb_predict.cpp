@@ -18,6 +18,7 @@ struct PredictOptions {
   double horizon_s = 5.0;
   int samples = 100;
   std::string fault;
+  std::string start_sigma;
   std::string out_csv;
 };
 
@@ -33,11 +34,15 @@ std::string endpoints_csv(const Prediction& p) {
 
 void run(const PredictOptions& o) {
   if (!o.out_csv.empty()) require_writable(o.out_csv);
-  const PredictionRequest request{parse_pose(o.pose, "--pose"), o.horizon_s, o.samples,
-                                  o.common.seed, o.common.threads};
+  PredictionRequest request{parse_pose(o.pose, "--pose"), o.horizon_s, o.samples, o.common.seed,
+                            o.common.threads};
   validate(request);
   Scene scene = load_scene(o.common);
+  warn_without_process_noise(scene);
   scene.fault = parse_fault(o.fault);
+  const StartSigma sigma = start_sigma(o.start_sigma, scene.calibration);
+  request.start_position_sd_m = sigma.position_sd_m;
+  request.start_heading_sd_rad = sigma.heading_sd_rad;
   const auto simulator = make_simulator(scene);
   const auto t0 = std::chrono::steady_clock::now();
   const Prediction p = predict(*simulator, request);
@@ -52,6 +57,7 @@ void run(const PredictOptions& o) {
     j["cov_m2"] = p.cov_m2;
     j["mean_theta_rad"] = p.mean_theta_rad;
     j["samples"] = request.samples;
+    j["start_sigma"] = {request.start_position_sd_m, request.start_heading_sd_rad};
     j["horizon_s"] = p.horizon_s;
     j["fidelity"] = scene.fidelity.name;
     j["threads"] = p.threads_used;
@@ -74,6 +80,7 @@ void add_predict_verb(CLI::App& app) {
   add_start_flags(*cmd, o->pose, "start pose", o->fault, "simulate a faulty robot, e.g. left=0.85");
   cmd->add_option("--horizon", o->horizon_s, "prediction horizon (s)")->capture_default_str();
   cmd->add_option("--samples", o->samples, "number of rollouts")->capture_default_str();
+  add_start_sigma_flag(*cmd, o->start_sigma);
   add_output_flags(*cmd, o->out_csv, "write every rollout's endpoint to FILE.csv");
 }
 

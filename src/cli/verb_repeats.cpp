@@ -28,6 +28,7 @@ struct RepeatsOptions {
   double horizon_s = 20.0;
   double step_s = 0.5;
   std::string score = "distance";
+  std::string start_sigma;
   std::string out_csv;
   std::string figures_dir;
 };
@@ -53,8 +54,13 @@ nlohmann::json result_json(const RepeatsOptions& o, const Scene& scene, const Re
   j["horizon_s"] = s.horizon_s;
   j["step_s"] = s.step_s;
   j["samples"] = s.samples;
+  j["start_sigma"] = {{"position_m", s.start_position_sd_m},
+                      {"heading_rad", s.start_heading_sd_rad}};
   add_scoring_json(j, s.score, s.threshold, s.max_gap_s, s.position_noise_m);
   j["times_s"] = r.prediction.times_s;
+  j["healthy_spread"] = nlohmann::json::array();
+  for (const ForecastSummary& f : r.healthy_spread)
+    j["healthy_spread"].push_back(forecast_summary_json(f));
   j["tpr"] = nlohmann::json::array();
   j["fpr"] = nlohmann::json::array();
   for (std::size_t k = 0; k < r.tpr.size(); ++k) {
@@ -76,7 +82,9 @@ nlohmann::json result_json(const RepeatsOptions& o, const Scene& scene, const Re
                          {"faulty", run.faulty},
                          {"start", run.start ? pose_json(*run.start) : nlohmann::json(nullptr)},
                          {"distance_m", numbers_json(run.distance_m)},
-                         {"mahalanobis", numbers_json(run.mahalanobis)}});
+                         {"mahalanobis", numbers_json(run.mahalanobis)},
+                         {"p_value", numbers_json(run.p_value)},
+                         {"surprise", numbers_json(run.surprise)}});
   }
   return j;
 }
@@ -106,10 +114,12 @@ nlohmann::json figure_data(nlohmann::json j, const RepeatsResult& r, double aren
       observed.push_back(p ? nlohmann::json{p->x_m, p->y_m} : nlohmann::json(nullptr));
     j["runs"][i]["observed_m"] = std::move(observed);
   }
-  const bool metres = score_in_metres(r.settings.score);
-  j["figure"] = figure_context(arena_radius_m,
-                               metres ? r.settings.threshold : kDefaultRepeatsDistanceThresholdM,
-                               metres ? kDefaultRepeatsMahalanobisThreshold : r.settings.threshold);
+  const DetectionScore score = r.settings.score;
+  j["figure"] = figure_context(
+      arena_radius_m,
+      score == DetectionScore::distance ? r.settings.threshold : kDefaultRepeatsDistanceThresholdM,
+      score == DetectionScore::mahalanobis ? r.settings.threshold
+                                           : kDefaultRepeatsMahalanobisThreshold);
   return j;
 }
 
@@ -148,14 +158,17 @@ void print_text(const RepeatsResult& r, std::size_t healthy, std::size_t faulty)
       s.nominal_start.theta_rad * 180.0 / M_PI);
   std::printf("a run is flagged when its %s is >= %.4g%s\n", to_string(s.score).c_str(),
               s.threshold, score_in_metres(s.score) ? " m" : "");
-  std::printf("%7s %5s %5s %16s\n", "t_s", "TPR", "FPR", "mean distance_m");
+  std::printf("%7s %5s %5s %16s %24s\n", "t_s", "TPR", "FPR", "mean distance_m",
+              "healthy in 50/90/99 %");
   for (std::size_t k = 0; k < r.tpr.size(); ++k) {
     double sum = 0.0;
     int n = 0;
     for (const RepeatsRun& run : r.runs)
       if (!std::isnan(run.distance_m[k])) sum += run.distance_m[k], ++n;
-    std::printf("%7.2f %5s %5s %16.4f\n", r.prediction.times_s[k], rate_text(r.tpr[k]).c_str(),
-                rate_text(r.fpr[k]).c_str(), n ? sum / n : 0.0);
+    const ForecastSummary& f = r.healthy_spread[k];
+    std::printf("%7.2f %5s %5s %16.4f %14.2f/%.2f/%.2f\n", r.prediction.times_s[k],
+                rate_text(r.tpr[k]).c_str(), rate_text(r.fpr[k]).c_str(), n ? sum / n : 0.0,
+                f.coverage[0], f.coverage[1], f.coverage[2]);
   }
 }
 
@@ -178,11 +191,17 @@ void run_repeats(const RepeatsOptions& o) {
   s.score = parse_detection_score(o.score);
   s.threshold = o.detector.threshold ? *o.detector.threshold : default_repeats_threshold(s.score);
   s.max_gap_s = o.detector.max_gap_s;
-  s.position_noise_m = o.detector.position_noise_m;
   s.seed = o.common.seed;
   s.threads = o.common.threads;
-  validate(s);
   const Scene scene = load_scene(o.common);
+  warn_without_process_noise(scene);
+  if (scene.calibration.spread.present && scene.calibration.spread.tracking_position_sd_m > 0.0)
+    s.position_noise_m = scene.calibration.spread.tracking_position_sd_m;
+  if (o.detector.position_noise_m) s.position_noise_m = *o.detector.position_noise_m;
+  const StartSigma sigma = start_sigma(o.start_sigma, scene.calibration);
+  s.start_position_sd_m = sigma.position_sd_m;
+  s.start_heading_sd_rad = sigma.heading_sd_rad;
+  validate(s);
   const auto simulator = make_simulator(scene);
   const auto healthy = load_tracks(o.healthy, o.detector, scene.calibration.tracking);
   const auto faulty = load_tracks(o.faulty, o.detector, scene.calibration.tracking);
@@ -212,14 +231,17 @@ void add_repeats_verb(CLI::App& app) {
   cmd->add_option("--horizon", o->horizon_s, "time analysed from the start (s)")
       ->capture_default_str();
   cmd->add_option("--step", o->step_s, "time grid step (s)")->capture_default_str();
+  add_start_sigma_flag(*cmd, o->start_sigma);
   add_tracking_flags(*cmd, o->detector);
   cmd->add_option("--score", o->score, "score the threshold applies to")
-      ->check(CLI::IsMember({"distance", "mahalanobis"}))
+      ->check(CLI::IsMember({"distance", "mahalanobis", "surprise"}))
       ->capture_default_str();
   cmd->add_option("--threshold", o->detector.threshold,
                   "flag a run when its score is >= this (metres for distance; default " +
                       number_text(kDefaultRepeatsDistanceThresholdM) + " m, " +
-                      number_text(kDefaultRepeatsMahalanobisThreshold) + " for mahalanobis)");
+                      number_text(kDefaultRepeatsMahalanobisThreshold) + " for mahalanobis, " +
+                      number_text(kDefaultRepeatsSurpriseThreshold) +
+                      " for surprise, -log10 of the p-value)");
   add_output_flags(*cmd, o->out_csv, "write t_s,tpr,fpr per time to FILE.csv", &o->figures_dir,
                    "the endpoint and rate figures");
 }

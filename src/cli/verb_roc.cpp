@@ -56,6 +56,7 @@ nlohmann::json alarms_json(const AlarmSummary& a) {
           {"tpr", a.positives ? double(a.true_positives) / a.positives : 0.0},
           {"fpr", a.negatives ? double(a.false_positives) / a.negatives : 0.0},
           {"false_alarms_per_hour", a.false_alarms_per_hour},
+          {"false_alarm_episodes", a.false_alarm_episodes},
           {"healthy_hours", a.healthy_hours},
           {"latency_s", latencies},
           {"faulty_runs", a.faulty_runs},
@@ -156,13 +157,19 @@ void run_roc(const RocOptions& o) {
   if (!o.out_csv.empty()) require_writable(o.out_csv);
   if (!o.figures_dir.empty()) require_figures_possible(o.figures_dir);
   if (o.periods_s.empty()) throw InputError("--period: give at least one period");
-  DetectorSettings settings = detector_settings(o.detector, o.common.seed, o.common.threads);
-  for (const double p : o.periods_s) {
-    settings.period_s = p;
-    validate(settings);
-  }
-  const std::vector<ManifestRun> manifest = read_run_manifest(o.runs);
   const Scene scene = load_scene(o.common);
+  warn_without_process_noise(scene);
+  // Each period its own settings: a surprise threshold from a false-alarm rate depends on it.
+  std::vector<DetectorSettings> per_period;
+  for (const double p : o.periods_s) {
+    DetectorFlags flags = o.detector;
+    flags.period_s = p;
+    per_period.push_back(
+        detector_settings(flags, o.common.seed, o.common.threads, scene.calibration));
+    warn_about_threshold(flags, per_period.back(), scene.fidelity);
+  }
+  const DetectorSettings& settings = per_period.front();
+  const std::vector<ManifestRun> manifest = read_run_manifest(o.runs);
   const auto simulator = make_simulator(scene);
   std::vector<LabelledTrack> tracks;
   tracks.reserve(manifest.size());
@@ -171,8 +178,8 @@ void run_roc(const RocOptions& o) {
 
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<PeriodRoc> results;
-  for (const double p : o.periods_s) {
-    results.push_back(roc_for_period(*simulator, tracks, settings, p));
+  for (std::size_t k = 0; k < o.periods_s.size(); ++k) {
+    results.push_back(roc_for_period(*simulator, tracks, per_period[k], o.periods_s[k]));
     if (!results.back().available) throw InputError::in_file(o.runs, results.back().reason);
   }
   const double wall_s =

@@ -11,6 +11,8 @@
 #include "foresight/core/error.hpp"
 #include "foresight/core/pose.hpp"
 #include "foresight/model/scene.hpp"
+#include "foresight/predict/forecast_score.hpp"
+#include "foresight/track/labelled_track.hpp"
 
 namespace foresight::cli {
 
@@ -50,11 +52,59 @@ CLI::Option* add_list_option(CLI::App& cmd, const std::string& name, std::vector
 /// Throws InputError naming `flag` when it is not three finite numbers.
 Pose2 parse_pose(const std::string& text, const std::string& flag);
 
+/// A start's uncertainty (metres, radians).
+struct StartSigma {
+  double position_sd_m = 0.0;
+  double heading_sd_rad = 0.0;
+};
+
+/// Parses `--start-sigma X_M,HEADING_DEG` (metres, degrees), or when `text` is empty the
+/// calibration's placed-start spread. Throws InputError naming the flag for a value that is not
+/// two finite numbers >= 0, or beyond 0.1 m or 180 deg.
+StartSigma start_sigma(const std::string& text, const Calibration& calibration);
+
+/// Adds --start-sigma to `cmd`.
+void add_start_sigma_flag(CLI::App& cmd, std::string& text);
+
 /// Loads the scene the common options name.
 Scene load_scene(const CommonOptions& options);
 
+/// A warning for stderr, printed by main once the verb has succeeded (a refused run prints
+/// only its one-line reason).
+void defer_warning(const std::string& message);
+/// Prints the deferred warnings, each as `foresight: warning: MESSAGE`.
+void print_deferred_warnings();
+
+/// Warns (deferred) when the scene's calibration holds no process noise for its fidelity's
+/// preset: its predictions then spread only by the wheel and reading noise, far less than the
+/// recorded robot (calibrate spread fits one).
+void warn_without_process_noise(const Scene& scene);
+
 /// The effective settings of a run, recorded next to every result: files, fidelity, seed.
 nlohmann::json settings_json(const CommonOptions& options, const Scene& scene);
+
+/// The recorded runs `calibrate spread` and `evaluate spread` take, and how their windows are
+/// cut and predicted.
+struct SpreadDataOptions {
+  std::string runs;                  ///< manifest CSV (file,fault_onset_s)
+  std::vector<std::string> repeats;  ///< healthy runs from one hand-placed start
+  std::vector<double> periods_s{5.0, 10.0};
+  int samples = 100;
+  std::string body = "epuck";
+  std::string up = "y";
+  double max_gap_s = 0.2;
+};
+
+/// Adds the flags of SpreadDataOptions to `cmd`; `what` says what the runs are for.
+void add_spread_data_flags(CLI::App& cmd, SpreadDataOptions& o, const std::string& what);
+
+/// The manifest's runs (with their onsets), then the repeats (healthy), read with `pivot`.
+/// Throws InputError when neither is given.
+std::vector<LabelledTrack> load_spread_runs(const SpreadDataOptions& o,
+                                            const TrackingCalibration& pivot);
+
+/// A forecast summary's fields (coverage_50/90/99, mean scores, Mahalanobis median and max).
+nlohmann::json forecast_summary_json(const ForecastSummary& summary);
 
 /// Records the command line (main calls it first) and returns it, for files that say how they
 /// were produced.

@@ -11,10 +11,17 @@
 #include "foresight/core/checks.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/core/rng.hpp"
+#include "foresight/predict/forecast_score.hpp"
 #include "foresight/predict/predictor.hpp"
 
 namespace foresight {
 namespace {
+
+/// p-values are kept above this (a surprise of at most 300 decades), so that the surprise of
+/// an observation far beyond every rollout is finite.
+constexpr double kSmallestPValue = 1e-300;
+/// XORed into a window's seed for the observation noise its p-value draws.
+constexpr std::uint64_t kObservationSeedMask = 0x6F62736572766564ULL;  // "observed"
 
 /// Slack on the last window's end, so that a run of exactly k periods has k windows although
 /// its times are rounded to the microsecond.
@@ -46,15 +53,24 @@ void predict_window(const Simulator& simulator, const RobotTrack& track,
     w.skip_reason = std::string("the model refuses the start pose: ") + e.what();
     return;
   }
-  const PredictionRequest request{w.start, settings.period_s, settings.samples, w.seed,
-                                  settings.threads};
+  PredictionRequest request{w.start, settings.period_s, settings.samples, w.seed, settings.threads};
+  request.start_position_sd_m = settings.start_position_sd_m;
+  request.start_heading_sd_rad = settings.start_heading_sd_rad;
+  request.start_moving = true;  // tracked during a run: already driving
   Prediction p = predict(simulator, request);
   w.predicted_mean_m = p.mean_m;
   w.predicted_cov_m2 = p.cov_m2;
-  w.endpoints = std::move(p.endpoints);
   const std::array<double, 2> o{w.observed.x_m, w.observed.y_m};
-  w.distance_m = std::hypot(o[0] - p.mean_m[0], o[1] - p.mean_m[1]);
-  w.mahalanobis = mahalanobis_distance(o, p.mean_m, p.cov_m2, settings.position_noise_m);
+  // The observation noise drawn for the p-value from the window's seed, apart from its rollouts.
+  const ForecastScore f =
+      score_forecast(p.endpoints, o, settings.position_noise_m, w.seed ^ kObservationSeedMask);
+  w.endpoints = std::move(p.endpoints);
+  w.distance_m = f.error_m;
+  w.mahalanobis = f.mahalanobis;
+  w.p_value = f.p_value;
+  w.surprise = -std::log10(std::max(f.p_value, kSmallestPValue));
+  w.log_score = f.log_score;
+  w.energy_score_m = f.energy_score_m;
 }
 
 }  // namespace
@@ -67,20 +83,33 @@ std::string to_string(DetectionScore score) {
       return "smoothed";
     case DetectionScore::mahalanobis:
       return "mahalanobis";
+    case DetectionScore::surprise:
+      return "surprise";
   }
   return "distance";
 }
 
 DetectionScore parse_detection_score(const std::string& t) {
-  for (DetectionScore s :
-       {DetectionScore::distance, DetectionScore::smoothed, DetectionScore::mahalanobis})
+  for (const DetectionScore s : kDetectionScores)
     if (t == to_string(s)) return s;
-  throw FieldError("score", "must be distance, smoothed or mahalanobis, got '" + t + "'");
+  throw FieldError("score", "must be distance, smoothed, mahalanobis or surprise, got '" + t + "'");
 }
 
-bool score_in_metres(DetectionScore score) { return score != DetectionScore::mahalanobis; }
+bool score_in_metres(DetectionScore score) {
+  return score == DetectionScore::distance || score == DetectionScore::smoothed;
+}
 
-double default_threshold(DetectionScore score) {
+double surprise_threshold(double rate_per_h, double period_s) {
+  if (!std::isfinite(rate_per_h) || !(rate_per_h > 0.0))
+    throw FieldError("false_alarm_rate_per_h", "must be a positive finite number per hour");
+  const double alpha = rate_per_h * period_s / 3600.0;
+  if (!(alpha < 1.0))
+    throw FieldError("false_alarm_rate_per_h", "must be below one alarm per window (" +
+                                                   text(3600.0 / period_s) + " per hour)");
+  return -std::log10(alpha);
+}
+
+double default_threshold(DetectionScore score, double period_s) {
   switch (score) {
     case DetectionScore::distance:
       return kDefaultDistanceThresholdM;
@@ -88,9 +117,13 @@ double default_threshold(DetectionScore score) {
       return kDefaultSmoothedThresholdM;
     case DetectionScore::mahalanobis:
       return kDefaultMahalanobisThreshold;
+    case DetectionScore::surprise:
+      return surprise_threshold(kDefaultFalseAlarmRatePerH, period_s);
   }
   return kDefaultDistanceThresholdM;
 }
+
+bool fixed_threshold(DetectionScore score) { return score != DetectionScore::surprise; }
 
 void require_common_scoring(double threshold, double max_gap_s, double position_noise_m,
                             int threads) {
@@ -102,7 +135,11 @@ void require_common_scoring(double threshold, double max_gap_s, double position_
 
 void validate(const DetectorSettings& s) {
   require_whole_steps("period_s", s.period_s, 3600.0);
-  require_count("samples", s.samples, 1, 1000000);
+  require_count("samples", s.samples, 3, 1000000);
+  if (!(s.start_position_sd_m >= 0.0 && s.start_position_sd_m <= 0.1))
+    throw FieldError("start_position_sd_m", "must be in [0, 0.1] m");
+  if (!(s.start_heading_sd_rad >= 0.0 && s.start_heading_sd_rad <= M_PI))
+    throw FieldError("start_heading_sd_rad", "must be in [0, pi] rad");
   if (s.smooth_windows < 1 || s.smooth_windows > 1000)
     throw FieldError("smooth_windows", "must be in [1, 1000] windows");
   if (s.start_s) require_finite("start_s", *s.start_s);
@@ -133,6 +170,8 @@ double window_score(const DetectionWindow& w, DetectionScore score) {
       return w.smoothed_m;
     case DetectionScore::mahalanobis:
       return w.mahalanobis;
+    case DetectionScore::surprise:
+      return w.surprise;
   }
   return w.distance_m;
 }
@@ -189,6 +228,7 @@ DetectionRun detect(const Simulator& simulator, TrackStream& stream,
   // them gives what it gives on the whole run, since it looks only at the frames around t.
   RobotTrack buffer;
   buffer.source = stream.source();
+  TrackingNoiseEstimator noise;
   bool ended = false;
   std::size_t since_prune = 0;
   const auto read_frame = [&] {
@@ -200,6 +240,7 @@ DetectionRun detect(const Simulator& simulator, TrackStream& stream,
     }
     buffer.t_s.push_back(t_s);
     buffer.pose.push_back(pose);
+    noise.add(t_s, pose);
     ++since_prune;
     if (observer.on_frame) observer.on_frame(t_s, pose);
   };
@@ -234,12 +275,19 @@ DetectionRun detect(const Simulator& simulator, TrackStream& stream,
     if (observer.on_window) observer.on_window(run.windows.back(), stream.fraction_read());
     drop_frames_before(buffer, start + double(i + 1) * settings.period_s);
   }
+  run.tracking_noise = noise.estimate();
   if (run.windows.empty()) {
     // Every frame has been read (the loop stops only at the end of the run).
     throw InputError::in_file(
         stream.source(), "the run (tracked from " + text(start) + " to " + text(buffer.t_s.back()) +
                              " s) is shorter than one " + text(settings.period_s) + " s period");
   }
+  const auto evaluated = std::find_if(run.windows.begin(), run.windows.end(),
+                                      [](const DetectionWindow& w) { return !w.skipped; });
+  if (evaluated == run.windows.end())
+    throw InputError::in_file(
+        stream.source(), "no window could be evaluated (all " + std::to_string(run.windows.size()) +
+                             " skipped; the first: " + run.windows.front().skip_reason + ")");
   rescore(run, settings.smooth_windows, settings.score, settings.threshold);
   return run;
 }

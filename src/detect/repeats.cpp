@@ -7,12 +7,14 @@
 
 #include "foresight/core/checks.hpp"
 #include "foresight/core/error.hpp"
+#include "foresight/core/rng.hpp"
 
 namespace foresight {
 namespace {
 
 RepeatsRun observe(const RobotTrack& track, bool faulty, const PredictionOverTime& p,
-                   const RepeatsSettings& s) {
+                   const RepeatsSettings& s, std::size_t index,
+                   std::vector<std::vector<ForecastScore>>& healthy_scores) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   RepeatsRun run;
   run.source = track.source;
@@ -21,13 +23,21 @@ RepeatsRun observe(const RobotTrack& track, bool faulty, const PredictionOverTim
   run.observed.resize(n);
   run.distance_m.assign(n, kNaN);
   run.mahalanobis.assign(n, kNaN);
+  run.p_value.assign(n, kNaN);
+  run.surprise.assign(n, kNaN);
   for (std::size_t k = 0; k < n; ++k) {
     const PoseAtTime at = pose_at(track, p.times_s[k], s.max_gap_s);
     if (!at.available) continue;
     run.observed[k] = at.pose;
     const std::array<double, 2> o{at.pose.x_m, at.pose.y_m};
-    run.distance_m[k] = std::hypot(o[0] - p.mean_m[k][0], o[1] - p.mean_m[k][1]);
-    run.mahalanobis[k] = mahalanobis_distance(o, p.mean_m[k], p.cov_m2[k], s.position_noise_m);
+    // Each run and time its own observation noise.
+    const ForecastScore f =
+        score_forecast(p.poses[k], o, s.position_noise_m, Rng(s.seed, index * n + k).next());
+    run.distance_m[k] = f.error_m;
+    run.mahalanobis[k] = f.mahalanobis;
+    run.p_value[k] = f.p_value;
+    run.surprise[k] = -std::log10(std::max(f.p_value, 1e-300));
+    if (!faulty) healthy_scores[k].push_back(f);
   }
   run.start = run.observed.front();  // times_s[0] = 0
   return run;
@@ -37,14 +47,20 @@ RepeatsRun observe(const RobotTrack& track, bool faulty, const PredictionOverTim
 
 double default_repeats_threshold(DetectionScore score) {
   return score == DetectionScore::mahalanobis ? kDefaultRepeatsMahalanobisThreshold
+         : score == DetectionScore::surprise  ? kDefaultRepeatsSurpriseThreshold
                                               : kDefaultRepeatsDistanceThresholdM;
 }
 
 void validate(const RepeatsSettings& s) {
   require_in_open_closed("horizon_s", s.horizon_s, 0.0, 3600.0, "s");
-  require_count("samples", s.samples, 1, 1000000);
+  require_count("samples", s.samples, 3, 1000000);
   if (s.score == DetectionScore::smoothed)
-    throw FieldError("score", "must be distance or mahalanobis (the repeated-runs analysis)");
+    throw FieldError("score",
+                     "must be distance, mahalanobis or surprise (the repeated-runs analysis)");
+  if (!(s.start_position_sd_m >= 0.0 && s.start_position_sd_m <= 0.1))
+    throw FieldError("start_position_sd_m", "must be in [0, 0.1] m");
+  if (!(s.start_heading_sd_rad >= 0.0 && s.start_heading_sd_rad <= M_PI))
+    throw FieldError("start_heading_sd_rad", "must be in [0, pi] rad");
   require_common_scoring(s.threshold, s.max_gap_s, s.position_noise_m, s.threads);
 }
 
@@ -55,10 +71,19 @@ RepeatsResult analyse_repeats(const Simulator& simulator, const std::vector<Robo
   if (faulty.empty()) throw FieldError("faulty", "must hold at least one run");
   RepeatsResult r;
   r.settings = s;
-  const PredictionRequest request{s.nominal_start, s.horizon_s, s.samples, s.seed, s.threads};
+  PredictionRequest request{s.nominal_start, s.horizon_s, s.samples, s.seed, s.threads};
+  request.start_position_sd_m = s.start_position_sd_m;
+  request.start_heading_sd_rad = s.start_heading_sd_rad;
+  // The runs are tracked from when they already drive (the recorded repeats move at 2 cm/s in
+  // their first frame): the rollouts start moving too.
+  request.start_moving = true;
   r.prediction = predict_over_time(simulator, request, s.step_s);
-  for (const RobotTrack& t : healthy) r.runs.push_back(observe(t, false, r.prediction, s));
-  for (const RobotTrack& t : faulty) r.runs.push_back(observe(t, true, r.prediction, s));
+  std::vector<std::vector<ForecastScore>> healthy_scores(r.prediction.times_s.size());
+  for (const RobotTrack& t : healthy)
+    r.runs.push_back(observe(t, false, r.prediction, s, r.runs.size(), healthy_scores));
+  for (const RobotTrack& t : faulty)
+    r.runs.push_back(observe(t, true, r.prediction, s, r.runs.size(), healthy_scores));
+  for (const auto& scores : healthy_scores) r.healthy_spread.push_back(summarise_forecasts(scores));
 
   const std::size_t n = r.prediction.times_s.size();
   r.tpr.resize(n);
@@ -68,8 +93,9 @@ RepeatsResult analyse_repeats(const Simulator& simulator, const std::vector<Robo
   for (std::size_t k = 0; k < n; ++k) {
     int flagged[2] = {0, 0}, observed[2] = {0, 0};
     for (const RepeatsRun& run : r.runs) {
-      const double score =
-          s.score == DetectionScore::mahalanobis ? run.mahalanobis[k] : run.distance_m[k];
+      const double score = s.score == DetectionScore::mahalanobis ? run.mahalanobis[k]
+                           : s.score == DetectionScore::surprise  ? run.surprise[k]
+                                                                  : run.distance_m[k];
       if (std::isnan(score)) continue;
       observed[run.faulty] += 1;
       flagged[run.faulty] += score >= s.threshold ? 1 : 0;

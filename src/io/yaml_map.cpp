@@ -74,6 +74,12 @@ long YamlMap::integer(const std::string& key, long lo, long hi, long fallback) {
   return static_cast<long>(v);
 }
 
+long YamlMap::integer(const std::string& key, long lo, long hi) {
+  if (!has(key))
+    throw InputError(where(node_) + ": " + what_ + " lacks required key '" + key + "'");
+  return integer(key, lo, hi, 0);
+}
+
 bool YamlMap::boolean(const std::string& key, bool fallback) {
   const YAML::Node n = get(key);
   if (!n) return fallback;

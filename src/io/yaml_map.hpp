@@ -26,6 +26,8 @@ class YamlMap {
   double number(const std::string& key, double lo, double hi);
   /// An integer in [lo, hi]; `fallback` when absent.
   long integer(const std::string& key, long lo, long hi, long fallback);
+  /// A required integer in [lo, hi].
+  long integer(const std::string& key, long lo, long hi);
   bool boolean(const std::string& key, bool fallback);
   std::string text(const std::string& key, const std::string& fallback);
   /// One of `choices`; `fallback` when absent.

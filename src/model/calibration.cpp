@@ -77,6 +77,8 @@ SpreadCalibration read_spread(io::YamlMap map) {
     ProcessNoise& noise = s.process[preset];
     noise.wheel_gain_sd = f.number("wheel_gain_sd", 0.0, 1.0);
     noise.ir_gain_sd = f.number("ir_gain_sd", 0.0, 1.0);
+    noise.wheel_gain_time_s = f.number("wheel_gain_time_s", 0.0, 3600.0);
+    noise.tail_dof = static_cast<int>(f.integer("tail_dof", 0, 30));
     f.finish();
   }
   fidelities.finish();
@@ -95,6 +97,8 @@ void write_spread(YAML::Emitter& out, const SpreadCalibration& s) {
     out << YAML::Key << preset << YAML::Value << YAML::Flow << YAML::BeginMap;
     out << YAML::Key << "wheel_gain_sd" << YAML::Value << noise.wheel_gain_sd;
     out << YAML::Key << "ir_gain_sd" << YAML::Value << noise.ir_gain_sd;
+    out << YAML::Key << "wheel_gain_time_s" << YAML::Value << noise.wheel_gain_time_s;
+    out << YAML::Key << "tail_dof" << YAML::Value << noise.tail_dof;
     out << YAML::EndMap;
   }
   out << YAML::EndMap << YAML::EndMap;

@@ -5,6 +5,7 @@
 
 #include "foresight/control/controller.hpp"
 #include "foresight/core/error.hpp"
+#include "foresight/rollout/rollout_draw.hpp"
 #include "predict/parallel_chunks.hpp"
 
 namespace foresight {
@@ -17,7 +18,8 @@ std::int64_t steps_per_sample(double step_s, std::int64_t horizon_steps) {
   const std::int64_t n = std::llround(steps);
   if (!std::isfinite(step_s) || n < 1 || std::abs(steps - double(n)) > 1e-6)
     throw FieldError("step_s", "must be a whole number of 10 ms control steps");
-  if (horizon_steps % n != 0) throw FieldError("step_s", "must divide the horizon into whole steps");
+  if (horizon_steps % n != 0)
+    throw FieldError("step_s", "must divide the horizon into whole steps");
   return n;
 }
 
@@ -46,8 +48,10 @@ PredictionOverTime predict_over_time(const Simulator& simulator, const Predictio
     for (int i = begin; i < end; ++i) {
       const std::size_t column = static_cast<std::size_t>(i);
       trace.clear();
-      simulator.rollout(request.start, horizon_steps, request.seed, std::uint64_t(i), &trace);
-      out.poses[0][column] = request.start;
+      simulator.rollout(request.start_pose(), horizon_steps, request.seed, std::uint64_t(i),
+                        &trace);
+      out.poses[0][column] =
+          draw_rollout(request.start_pose(), ProcessNoise{}, request.seed, std::uint64_t(i)).start;
       for (std::size_t k = 1; k < times; ++k)
         out.poses[k][column] = trace[static_cast<std::size_t>(std::int64_t(k) * every) - 1].pose;
     }

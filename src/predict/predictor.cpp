@@ -20,6 +20,10 @@ void validate(const PredictionRequest& r) {
     throw FieldError("horizon_s", "must be at least one 10 ms control step");
   require_count("samples", r.samples, 1, 1000000);
   require_threads("threads", r.threads);
+  if (!(r.start_position_sd_m >= 0.0 && r.start_position_sd_m <= 0.1))
+    throw FieldError("start_position_sd_m", "must be in [0, 0.1] m");
+  if (!(r.start_heading_sd_rad >= 0.0 && r.start_heading_sd_rad <= M_PI))
+    throw FieldError("start_heading_sd_rad", "must be in [0, pi] rad");
 }
 
 int resolve_threads(int threads, int samples) {
@@ -62,7 +66,7 @@ Prediction predict(const Simulator& simulator, const PredictionRequest& request)
 
   // Chunks of two: the kinematic simulator runs a pair side by side.
   run_in_chunks(request.samples, 2, out.threads_used, [&](int, int begin, int end) {
-    simulator.rollouts(request.start, out.control_steps, request.seed,
+    simulator.rollouts(request.start_pose(), out.control_steps, request.seed,
                        static_cast<std::uint64_t>(begin), end - begin,
                        out.endpoints.data() + begin);
   });

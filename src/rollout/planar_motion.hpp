@@ -7,7 +7,8 @@
 // (both wheels' noise from one draw, the left wheel's from its low 32 bits). First-order motor lag
 // with time constant tau, over each step of length h:
 //   omega <- omega + (target - omega) (1 - exp(-h / tau)),    omega = target when tau = 0
-// (exact for a target held over the step). A rollout starts with the wheels at rest.
+// (exact for a target held over the step). A rollout starts with the wheels at rest, or at their
+// first targets when it starts moving (StartPose::moving).
 //
 // Planar kinematics with wheel radii r_L, r_R and separation b (the calibrated effective values
 // when the calibration has them, else the URDF's):
@@ -61,6 +62,12 @@ class MotorResponse {
   void set_gains(double left_gain, double right_gain) {
     rad_per_step_left_ = rad_per_step_ * left_gain;
     rad_per_step_right_ = rad_per_step_ * right_gain;
+  }
+
+  /// Puts the wheel speeds at the targets: wheels that have been driving at them for long.
+  void settle() {
+    left_ = target_left_;
+    right_ = target_right_;
   }
 
   /// Moves the wheel speeds one step towards the targets (at once when there is no lag).

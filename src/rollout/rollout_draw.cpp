@@ -2,6 +2,7 @@
 #include "foresight/rollout/rollout_draw.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "foresight/core/rng.hpp"
 
@@ -24,6 +25,15 @@ RolloutDraw draw_rollout(const StartPose& start, const ProcessNoise& noise, std:
   Rng rng(seed, stream + kSideStreamOffset);
   double n[5 + kIrSensorCount];
   for (double& v : n) v = rng.normal();
+  if (noise.tail_dof > 0) {
+    double chi2 = 0.0;
+    for (int j = 0; j < noise.tail_dof; ++j) {
+      const double z = rng.normal();
+      chi2 += z * z;
+    }
+    const double scale = std::sqrt(double(noise.tail_dof) / std::max(chi2, 1e-300));
+    for (int i = 3; i < 5 + kIrSensorCount; ++i) n[i] *= scale;
+  }
   if (start.position_sd_m > 0.0) {
     d.start.x_m += start.position_sd_m * n[0];
     d.start.y_m += start.position_sd_m * n[1];
@@ -34,6 +44,24 @@ RolloutDraw draw_rollout(const StartPose& start, const ProcessNoise& noise, std:
   d.right_gain = gain(noise.wheel_gain_sd, n[4]);
   for (int i = 0; i < kIrSensorCount; ++i) d.ir_gain[i] = gain(noise.ir_gain_sd, n[5 + i]);
   return d;
+}
+
+WheelGainDrift::WheelGainDrift(const RolloutDraw&, const ProcessNoise& noise, std::uint64_t seed,
+                               std::uint64_t stream) {
+  if (!(noise.wheel_gain_time_s > 0.0) || !(noise.wheel_gain_sd > 0.0)) return;
+  phi_ = std::exp(-kGainStepS / noise.wheel_gain_time_s);
+  kick_ = noise.wheel_gain_sd * std::sqrt(1.0 - phi_ * phi_);
+  every_ = std::llround(kGainStepS / kControlPeriodS);
+  rng_ = Rng(seed, stream + kSideStreamOffset);
+  // Past draw_rollout's draws.
+  for (int i = 0; i < 5 + kIrSensorCount + std::max(0, noise.tail_dof); ++i) rng_.normal();
+}
+
+bool WheelGainDrift::advance(std::int64_t k, double& left_gain, double& right_gain) {
+  if (phi_ >= 1.0 || k == 0 || k % every_ != 0) return false;
+  left_gain = std::max(0.05, 1.0 + (left_gain - 1.0) * phi_ + kick_ * rng_.normal());
+  right_gain = std::max(0.05, 1.0 + (right_gain - 1.0) * phi_ + kick_ * rng_.normal());
+  return true;
 }
 
 }  // namespace foresight

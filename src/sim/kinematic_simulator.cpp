@@ -27,7 +27,8 @@ KinematicSimulator::KinematicSimulator(std::shared_ptr<const Scene> shared_scene
       healthy_(scene_->fault.healthy()),
       every_step_(!(scene_->fidelity.sensor_refresh_hz > 0.0)),
       noise_(scene_->calibration.spread.process_for(scene_->fidelity.preset)),
-      ir_gains_(noise_.ir_gain_sd > 0.0) {
+      ir_gains_(noise_.ir_gain_sd > 0.0),
+      gains_drift_(noise_.wheel_gain_time_s > 0.0 && noise_.wheel_gain_sd > 0.0) {
   const Scene& scene = *scene_;
   const Fidelity& f = scene.fidelity;
   require_dynamics(f, Dynamics::kinematic);
@@ -275,8 +276,12 @@ struct KinematicSimulator::Rollouts {
                                       sim.scene_->fidelity.wheel_noise, sim.scene_->fidelity.dt_s),
                         std::make_index_sequence<N>())),
         draw(lane_draws<N>(start, sim.noise_, seed, first_stream)),
-        pose(lane_starts<N>(draw)) {
-    for (int r = 0; r < N; ++r) motor[r].set_gains(draw[r].left_gain, draw[r].right_gain);
+        pose(lane_starts<N>(draw)),
+        moving(start.moving) {
+    for (int r = 0; r < N; ++r) {
+      motor[r].set_gains(draw[r].left_gain, draw[r].right_gain);
+      drift[r] = WheelGainDrift(draw[r], sim.noise_, seed, first_stream + r);
+    }
     // A start drawn near the wall may lie a little beyond the free circle.
     if (start.position_sd_m > 0.0) sim.keep_inside(pose);
   }
@@ -284,9 +289,11 @@ struct KinematicSimulator::Rollouts {
   std::array<Rng, N> rng;
   std::array<MotorResponse, N> motor;
   std::array<RolloutDraw, N> draw;
+  std::array<WheelGainDrift, N> drift{};
   PlanarLanes<N> pose;
   std::array<ProximityReadings, N> ir{};
   std::int64_t last_refresh = -1;  // every lane is refreshed at the same steps
+  bool moving;                     // the wheels start at their first targets
 };
 
 template <int N>
@@ -305,7 +312,12 @@ inline void KinematicSimulator::sense(Rollouts<N>& lanes, std::int64_t k) const 
 }
 
 template <int N>
-inline void KinematicSimulator::act(Rollouts<N>& lanes, WheelCommand (&commands)[N]) const {
+inline void KinematicSimulator::act(Rollouts<N>& lanes, std::int64_t k,
+                                    WheelCommand (&commands)[N]) const {
+  if (gains_drift_)
+    for (int r = 0; r < N; ++r)
+      if (lanes.drift[r].advance(k, lanes.draw[r].left_gain, lanes.draw[r].right_gain))
+        lanes.motor[r].set_gains(lanes.draw[r].left_gain, lanes.draw[r].right_gain);
   for (int r = 0; r < N; ++r) {
     // The paper's controller called directly (inlined), any other through its interface.
     const WheelCommand law = braitenberg_
@@ -313,6 +325,7 @@ inline void KinematicSimulator::act(Rollouts<N>& lanes, WheelCommand (&commands)
                                  : scene_->controller->step(lanes.ir[r]);
     commands[r] = healthy_ ? law : apply_fault(law, scene_->fault);
     lanes.motor[r].set_command(commands[r], lanes.rng[r]);
+    if (k == 0 && lanes.moving) lanes.motor[r].settle();
   }
   const double dt = scene_->fidelity.dt_s;
   for (int j = 0; j < steps_per_control_; ++j) {
@@ -333,7 +346,7 @@ Pose2 KinematicSimulator::rollout(const StartPose& start, std::int64_t control_s
   WheelCommand command[1];
   for (std::int64_t k = 0; k < control_steps; ++k) {
     sense(lane, k);
-    act(lane, command);
+    act(lane, k, command);
     if (trace != nullptr) trace->push_back({k + 1, lane.pose.pose(0), lane.ir[0], command[0]});
   }
   return lane.pose.pose(0);
@@ -351,7 +364,7 @@ void KinematicSimulator::rollouts(const StartPose& start, std::int64_t control_s
     WheelCommand commands[2];
     for (std::int64_t k = 0; k < control_steps; ++k) {
       sense(lanes, k);
-      act(lanes, commands);
+      act(lanes, k, commands);
     }
     out[first] = lanes.pose.pose(0);
     out[first + 1] = lanes.pose.pose(1);

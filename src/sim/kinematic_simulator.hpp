@@ -59,7 +59,7 @@ class KinematicSimulator final : public Simulator {
   template <int N>
   void sense(Rollouts<N>& lanes, std::int64_t k) const;
   template <int N>
-  void act(Rollouts<N>& lanes, WheelCommand (&commands)[N]) const;
+  void act(Rollouts<N>& lanes, std::int64_t k, WheelCommand (&commands)[N]) const;
   /// The lookup model's readings `out` of N lanes at `poses`, drawing from `rng`.
   /// With `draws`, each lane's readings carry its drawn sensor gains.
   template <int N>
@@ -97,6 +97,7 @@ class KinematicSimulator final : public Simulator {
   bool every_step_;       // the sensors refresh at every control step (no refresh rate)
   ProcessNoise noise_;    // what each rollout draws once (rollout_draw.hpp)
   bool ir_gains_;         // the rollouts draw sensor gains
+  bool gains_drift_;      // the wheels' gains drift (WheelGainDrift)
   double free_radius_m_;  // the robot centre stays within this radius
   std::array<LookupSensor, kIrSensorCount> lookup_{};
   LookupReach reach_;

@@ -75,6 +75,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"predict --pose 0,0,0 --calibration DIR/bad.yaml", "bad.yaml:1"},
         BadCase{"predict --pose 0,0,0 --fidelity fancy", "unknown fidelity 'fancy'"},
         BadCase{"predict --pose 0,0,0 --fault left=2.5", "--fault"},
+        BadCase{"predict --pose 0,0,0 --start-sigma -0.001,1", "--start-sigma"},
+        BadCase{"predict --pose 0,0,0 --start-sigma nan,1", "--start-sigma"},
+        BadCase{"predict --pose 0,0,0 --start-sigma 0.001,inf", "--start-sigma"},
+        BadCase{"predict --pose 0,0,0 --start-sigma 0.001", "--start-sigma"},
         BadCase{"simulate --pose 0,0,0 --duration 0", "--duration: must be in (0, 3600] s"},
         BadCase{"simulate --pose 0,0,0 --duration 0.001", "--duration: must be at least one"}));
 

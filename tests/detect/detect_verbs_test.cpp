@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -56,11 +57,18 @@ TEST(DetectVerb, DetectsTheFaultOfTheShippedSample) {
   ASSERT_EQ(j["windows"].size(), 12u);
   for (const char* key :
        {"t0_s", "t1_s", "start", "predicted_mean_m", "predicted_cov_m2", "observed_m", "distance_m",
-        "smoothed_m", "mahalanobis", "score", "fault"})
+        "smoothed_m", "mahalanobis", "p_value", "surprise", "log_score", "energy_score_m", "score",
+        "fault"})
     EXPECT_TRUE(j["windows"][0].contains(key)) << key;
   EXPECT_EQ(j["windows"][3]["t0_s"], 30.0);
   EXPECT_EQ(j["windows_skipped"], 0);
-  EXPECT_EQ(j["score_name"], "smoothed");
+  // The default: the surprise, its threshold from one false alarm an hour at 10 s windows.
+  EXPECT_EQ(j["score_name"], "surprise");
+  EXPECT_NEAR(j["threshold"].get<double>(), -std::log10(10.0 / 3600.0), 1e-12);
+  for (const auto& w : j["windows"]) {
+    EXPECT_GT(w["p_value"].get<double>(), 0.0);
+    EXPECT_LE(w["p_value"].get<double>(), 1.0);
+  }
   EXPECT_EQ(j["fidelity"], "minimal");
   // Healthy until 60 s: no alarm before it, an alarm after it.
   ASSERT_TRUE(j["first_alarm_s"].is_number());
@@ -195,6 +203,57 @@ TEST(DetectVerb, RefusesBadInputAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+TEST(DetectVerb, RefusesABadFalseAlarmRateOrStartSigma) {
+  test::ScratchDir dir;
+  const std::string run = " --tracking " + quoted(test::repo_path(kSample));
+  const std::string pose = " --pose 0.2,-0.2,45 --healthy " +
+                           quoted(test::repo_path("data/sample/repeats/healthy_00.tracking.csv")) +
+                           " --faulty " +
+                           quoted(test::repo_path("data/sample/repeats/healthy_01.tracking.csv"));
+  for (const char* rate : {"0", "-2", "nan", "inf", "lots"})
+    test::expect_bad_input_refused(dir, "detect" + run + " --false-alarm-rate " + rate,
+                                   "--false-alarm-rate");
+  test::expect_bad_input_refused(dir, "detect" + run + " --false-alarm-rate 1 --threshold 3",
+                                 "--false-alarm-rate");
+  test::expect_bad_input_refused(dir, "detect" + run + " --false-alarm-rate 2000",
+                                 "--false-alarm-rate");
+  test::expect_bad_input_refused(dir, "repeats" + pose + " --start-sigma -0.001,2",
+                                 "--start-sigma");
+  test::expect_bad_input_refused(dir, "repeats" + pose + " --start-sigma 0.001,nan",
+                                 "--start-sigma");
+}
+
+TEST(DetectVerb, RefusesARunWithNoWindowItCouldEvaluate) {
+  test::ScratchDir dir;
+  // The sample's frames moved 2 m away, outside the arena: every window's start is refused.
+  std::vector<std::string> rows;
+  sample_head(7000, &rows);
+  std::vector<std::string> moved(rows.begin(), rows.begin() + 7);
+  for (std::size_t i = 7; i < rows.size(); ++i) {
+    std::vector<std::string> f;
+    for (std::size_t from = 0;;) {  // every field, empty trailing ones included
+      const std::size_t comma = rows[i].find(',', from);
+      f.push_back(rows[i].substr(from, comma - from));
+      if (comma == std::string::npos) break;
+      from = comma + 1;
+    }
+    std::string row;
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      std::string v = f[k];
+      // The e-puck's floor position columns (X, Z with Y up), moved by 2 m.
+      if ((k == 14 || k == 16) && !v.empty()) v = std::to_string(std::stod(v) + 2.0);
+      row += (k ? "," : "") + v;
+    }
+    moved.push_back(row);
+  }
+  const std::string path = dir.write("outside.csv", join(moved));
+  const auto r = test::run_foresight("detect --tracking " + quoted(path) + " --period 10 --out " +
+                                     quoted(dir.file("out.csv")));
+  expect_refused(r, "outside.csv: no window could be evaluated");
+  EXPECT_EQ(r.out.find("no fault detected"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("out.csv")));
+}
+
 TEST(RocVerb, GivesCurvesPerPeriodOnTheSample) {
   test::ScratchDir dir;
   const std::string manifest =
@@ -272,8 +331,9 @@ TEST(FiguresVerb, DrawsPngAndSvgAndRedrawsFromItsData) {
                                      quoted(figures) + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["figures"].size(), 7u);
-  for (const char* name : {"detect_trajectory", "detect_windows", "detect_scores"}) {
+  EXPECT_EQ(j["figures"].size(), 9u);  // four figures as PNG and SVG, and their data
+  for (const char* name :
+       {"detect_trajectory", "detect_windows", "detect_scores", "detect_reliability"}) {
     for (const char* ext : {".png", ".svg"}) {
       const std::string f = figures + "/" + name + ext;
       EXPECT_GT(std::filesystem::file_size(f), 1000u) << f;

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "foresight/core/error.hpp"
+#include "foresight/detect/alarms.hpp"
 #include "foresight/model/scene.hpp"
 #include "foresight/sim/make_simulator.hpp"
 #include "support/test_support.hpp"
@@ -26,7 +27,10 @@ DetectorSettings small_settings(int threads) {
 }
 
 TEST(Detector, FindsAFaultInARunOfTheModelItself) {
-  const Scene scene = load_scene(SceneFiles{});
+  // Without the calibration's process noise: the run's own wheel gains would otherwise be a
+  // draw of their own, and the thresholds below are for the narrow spread of the per-step noise.
+  Scene scene = load_scene(SceneFiles{});
+  scene.calibration.spread.process.clear();
   const auto sim = make_simulator(scene);
   const RobotTrack track = test::simulated_track(scene, 40.0, 40.0, 900);
   DetectorSettings s = small_settings(2);
@@ -191,9 +195,88 @@ TEST(Detector, RefusesBadSettingsAndShortRuns) {
   }
 }
 
+TEST(Detector, RefusesARunNoneOfWhoseWindowsCouldBeEvaluated) {
+  const Scene scene = load_scene(SceneFiles{});
+  const auto sim = make_simulator(scene);
+  // 30 s of frames, all outside the arena: every window's start is refused.
+  RobotTrack outside;
+  outside.source = "outside.csv";
+  for (int i = 0; i <= 3000; ++i) {
+    outside.t_s.push_back(0.01 * i);
+    outside.pose.push_back({2.0, 0.0, 0.0});
+  }
+  const std::string m = test::error_of([&] { detect(*sim, outside, DetectorSettings{}); });
+  EXPECT_EQ(m.rfind("outside.csv: no window could be evaluated", 0), 0u) << m;
+  // Two frames 30 s apart: no pose within any window's reach (gaps over max_gap_s).
+  RobotTrack sparse;
+  sparse.source = "sparse.csv";
+  sparse.t_s = {0.0, 30.0};
+  sparse.pose = {{0, 0, 0}, {0.1, 0, 0}};
+  EXPECT_NE(test::error_of([&] {
+              detect(*sim, sparse, DetectorSettings{});
+            }).find("sparse.csv: no window could be evaluated"),
+            std::string::npos);
+}
+
+/// A scene whose minimal fidelity draws `noise`.
+Scene scene_with(const ProcessNoise& noise) {
+  Scene scene = load_scene(SceneFiles{});
+  scene.calibration.spread.present = true;
+  scene.calibration.spread.process["minimal"] = noise;
+  return scene;
+}
+
+/// Flagged healthy windows over 30 healthy 2-minute runs (an hour) that `truth` makes, predicted
+/// by `model` at a 10 s period with the surprise threshold of `rate_per_h`.
+RunAlarms alarms_over_an_hour(const Scene& truth, const Scene& model, double rate_per_h) {
+  const auto sim = make_simulator(model);
+  DetectorSettings s;
+  s.period_s = 10.0;
+  s.samples = 100;
+  s.threshold = surprise_threshold(rate_per_h, s.period_s);
+  s.keep_endpoints = false;
+  RunAlarms total;
+  for (int i = 0; i < 30; ++i) {
+    const double a = 0.7 * i;
+    const RobotTrack run = test::model_run(truth, {0.15 * std::cos(a), 0.15 * std::sin(a), 2.0 * a},
+                                           120.0, 500 + i, 0.25e-3, 2.6e-3);
+    const RunAlarms r = run_alarms(detect(*sim, run, s), std::nullopt);
+    total.healthy_windows += r.healthy_windows;
+    total.false_alarm_windows += r.false_alarm_windows;
+    total.false_alarm_episodes += r.false_alarm_episodes;
+    total.healthy_s += r.healthy_s;
+  }
+  return total;
+}
+
+// Normal gains: with Student-t gains (tail_dof > 0) the rate is right on average over many
+// runs, but 30 runs, each holding its gains for 12 windows, mostly give fewer alarms (a few runs
+// far out carry the rest), which makes a poor test of the rate itself.
+TEST(Detector, AThresholdFromAFalseAlarmRateGivesThatRateOnHealthyRunsTheModelMakes) {
+  const Scene scene = scene_with({0.004, 0.2, 0.0, 0});
+  // 18 alarms an hour at 10 s: each healthy window flagged with probability 0.05; over 360
+  // windows, 18 expected, and 8 to 30 with probability above 0.998 (binomial).
+  const RunAlarms at_18 = alarms_over_an_hour(scene, scene, 18.0);
+  ASSERT_EQ(at_18.healthy_windows, 360);
+  EXPECT_GE(at_18.false_alarm_windows, 8);
+  EXPECT_LE(at_18.false_alarm_windows, 30);
+  // 3.6 an hour: p = 0.01 a window, 3.6 expected; at most 10 with probability above 0.998.
+  EXPECT_LE(alarms_over_an_hour(scene, scene, 3.6).false_alarm_windows, 10);
+  // A model narrower than the runs raises many more.
+  const RunAlarms narrow = alarms_over_an_hour(scene, scene_with({0.0005, 0.02, 0.0, 0}), 18.0);
+  EXPECT_GT(narrow.false_alarm_windows, 60);
+}
+
+TEST(Detector, SurpriseThresholdIsMinusLog10OfTheWindowsShareOfTheRate) {
+  EXPECT_DOUBLE_EQ(surprise_threshold(1.0, 10.0), -std::log10(10.0 / 3600.0));
+  EXPECT_DOUBLE_EQ(surprise_threshold(36.0, 5.0), -std::log10(0.05));
+  for (const double bad : {0.0, -1.0, std::nan(""), double(INFINITY), 1000.0})
+    EXPECT_THROW(surprise_threshold(bad, 10.0), FieldError) << bad;
+}
+
 TEST(Detector, ScoreNamesRoundTrip) {
-  for (DetectionScore s :
-       {DetectionScore::distance, DetectionScore::smoothed, DetectionScore::mahalanobis})
+  for (DetectionScore s : {DetectionScore::distance, DetectionScore::smoothed,
+                           DetectionScore::mahalanobis, DetectionScore::surprise})
     EXPECT_EQ(parse_detection_score(to_string(s)), s);
   EXPECT_THROW(parse_detection_score("mean"), InputError);
   EXPECT_TRUE(score_in_metres(DetectionScore::smoothed));

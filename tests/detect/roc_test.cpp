@@ -58,7 +58,9 @@ TEST(Roc, SuggestsThresholdsByTheDocumentedRule) {
 }
 
 TEST(Roc, ForOnePeriodSeparatesAFaultTheModelItselfMade) {
-  const Scene scene = load_scene(SceneFiles{});
+  // Without the calibration's process noise (see detector_test's FindsAFault...).
+  Scene scene = load_scene(SceneFiles{});
+  scene.calibration.spread.process.clear();
   const auto sim = make_simulator(scene);
   std::vector<LabelledTrack> tracks;
   tracks.push_back({test::simulated_track(scene, 40.0, 40.0, 700), 40.0});

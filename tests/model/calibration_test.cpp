@@ -56,6 +56,60 @@ TEST(Calibration, RefusesUnknownKeysWrongTypesAndRangesWithTheLine) {
   EXPECT_NE(m.find("absent.yaml: file not found"), std::string::npos) << m;
 }
 
+/// The shipped calibration with a spread section of known values, as YAML text.
+std::string with_spread() {
+  Calibration c = load_calibration(shipped());
+  c.spread.present = true;
+  c.spread.tracking_position_sd_m = 0.25e-3;
+  c.spread.tracking_heading_sd_rad = 2.6e-3;
+  c.spread.placed_start_position_sd_m = 2e-3;
+  c.spread.placed_start_heading_sd_rad = 0.025;
+  c.spread.process["minimal"] = {0.002, 0.15, 0.0, 2};
+  c.spread.process["raycast"] = {0.003, 0.1, 5.0, 0};
+  return format_calibration_yaml(c);
+}
+
+TEST(Calibration, SpreadRoundTripsAndFallsBackToNoNoise) {
+  test::ScratchDir dir;
+  const Calibration c = load_calibration(dir.write("c.yaml", with_spread()));
+  ASSERT_TRUE(c.spread.present);
+  EXPECT_EQ(c.spread.placed_start_heading_sd_rad, 0.025);
+  const ProcessNoise r = c.spread.process_for("raycast");
+  EXPECT_EQ(r.wheel_gain_sd, 0.003);
+  EXPECT_EQ(r.wheel_gain_time_s, 5.0);
+  EXPECT_EQ(c.spread.process_for("minimal").tail_dof, 2);
+  // A preset the file does not name draws no process noise.
+  EXPECT_EQ(c.spread.process_for("dynamic").wheel_gain_sd, 0.0);
+}
+
+TEST(Calibration, SpreadRefusesAMissingKeyOrANonFiniteValueWithTheLine) {
+  test::ScratchDir dir;
+  const std::string text = with_spread();
+  const auto edited = [&](const std::string& from, const std::string& to) {
+    const std::string out = std::regex_replace(text, std::regex(from), to);
+    EXPECT_NE(out, text) << from;
+    return dir.write("c.yaml", out);
+  };
+  std::string m =
+      error_of([&] { load_calibration(edited("  placed_start_position_sd_m: [^\\n]*\\n", "")); });
+  EXPECT_NE(m.find("c.yaml:"), std::string::npos) << m;
+  EXPECT_NE(m.find("placed_start_position_sd_m"), std::string::npos) << m;
+  m = error_of([&] { load_calibration(edited(", tail_dof: 2", "")); });
+  EXPECT_NE(m.find("c.yaml:"), std::string::npos) << m;
+  EXPECT_NE(m.find("tail_dof"), std::string::npos) << m;
+  for (const char* bad : {".nan", ".inf", "-0.1", "many"}) {
+    m = error_of([&] {
+      load_calibration(edited("tracking_heading_sd_rad: [^\\n]*",
+                              std::string("tracking_heading_sd_rad: ") + bad));
+    });
+    EXPECT_NE(m.find("c.yaml:"), std::string::npos) << bad << ": " << m;
+    EXPECT_NE(m.find("tracking_heading_sd_rad"), std::string::npos) << bad << ": " << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  }
+  m = error_of([&] { load_calibration(edited("wheel_gain_sd: 0.002", "wheel_gain_sd: .nan")); });
+  EXPECT_NE(m.find("wheel_gain_sd"), std::string::npos) << m;
+}
+
 TEST(Fidelity, PresetsAndFiles) {
   EXPECT_EQ(fidelity_preset("minimal").dynamics, Dynamics::kinematic);
   EXPECT_EQ(fidelity_preset("minimal").sensor, SensorModel::lookup);

@@ -17,10 +17,11 @@ namespace {
 
 using test::ConstantController;
 
-/// The shipped scene without noise, with the URDF's nominal wheels and no motor lag (the
-/// geometry these tests check against).
+/// The shipped scene without noise (per step or per rollout), with the URDF's nominal wheels
+/// and no motor lag (the geometry these tests check against).
 Scene noiseless_scene() {
   Scene scene = load_scene(SceneFiles{});
+  scene.calibration.spread.process.clear();
   scene.fidelity.reading_noise = false;
   scene.fidelity.wheel_noise = false;
   scene.calibration.wheels.present = false;
@@ -187,6 +188,23 @@ TEST(KinematicSimulator, LagsTheWheelsBehindTheirCommands) {
     EXPECT_NEAR(trace[k - 1].pose.x_m, expected, 1e-12) << k;
   }
   EXPECT_LT(trace[0].pose.x_m, 0.3 * v * dt);  // far behind the lag-free first step
+}
+
+TEST(KinematicSimulator, AMovingStartDrivesAtItsFirstCommandFromTheFirstStep) {
+  Scene scene = noiseless_scene();
+  scene.calibration.motor.lag_time_constant_s = 0.05;
+  scene.controller = std::make_shared<ConstantController>(WheelCommand{300, 300});
+  const KinematicSimulator sim(scene);
+  StartPose moving{0.0, 0.0, 0.0};
+  moving.moving = true;
+  std::vector<TraceRow> trace;
+  sim.rollout(moving, 100, 1, 0, &trace);
+  const double v = 300 * 2.0 * M_PI / 1000.0 * scene.robot.wheel_radius_m, dt = 0.01;
+  for (int k : {1, 5, 100}) EXPECT_NEAR(trace[k - 1].pose.x_m, v * dt * k, 1e-12) << k;
+  // Side by side, the same.
+  Pose2 out[3];
+  sim.rollouts(moving, 100, 1, 0, 3, out);
+  for (const Pose2& p : out) EXPECT_EQ(p.x_m, trace.back().pose.x_m);
 }
 
 /// rollouts() runs rollouts side by side; each must have exactly the bits rollout() gives for its

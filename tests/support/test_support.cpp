@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "foresight/core/rng.hpp"
 #include "foresight/sim/make_simulator.hpp"
 #include "foresight/track/floor_track.hpp"
 
@@ -65,6 +66,24 @@ RobotTrack simulated_track(const Scene& scene, double healthy_s, double faulty_s
     faulty.fault.left_scale = 0.85;
     simulate_into(track, faulty, {}, faulty_s, stream + 1);
   }
+  return track;
+}
+
+RobotTrack model_run(const Scene& scene, const Pose2& start, double seconds, std::uint64_t stream,
+                     double jitter_m, double jitter_rad, const std::string& source) {
+  const auto sim = make_simulator(scene);
+  std::vector<TraceRow> trace;
+  sim->rollout(start, std::llround(seconds / kControlPeriodS), 99, stream, &trace);
+  Rng jitter(98, stream);
+  RobotTrack track;
+  track.source = source;
+  const auto add = [&](double t_s, const Pose2& p) {
+    track.t_s.push_back(t_s);
+    track.pose.push_back({p.x_m + jitter_m * jitter.normal(), p.y_m + jitter_m * jitter.normal(),
+                          wrap_angle(p.theta_rad + jitter_rad * jitter.normal())});
+  };
+  add(0.0, start);
+  for (const TraceRow& row : trace) add(double(row.step) * kControlPeriodS, row.pose);
   return track;
 }
 

@@ -36,6 +36,13 @@ std::array<double, 2> healthy_repeats_mean_at(double t_s, int& runs);
 RobotTrack simulated_track(const Scene& scene, double healthy_s, double faulty_s,
                            std::uint64_t stream);
 
+/// A healthy run the model itself makes, as a tracking system would see it: one rollout of
+/// `scene` (its process noise drawn for stream `stream` of seed 99) from `start` for `seconds`,
+/// one frame per 10 ms step, each frame's position and heading given white normal jitter of
+/// `jitter_m` and `jitter_rad` (from stream `stream` of seed 98); source `source`.
+RobotTrack model_run(const Scene& scene, const Pose2& start, double seconds, std::uint64_t stream,
+                     double jitter_m, double jitter_rad, const std::string& source = "model");
+
 /// The bits of `v`, for tests that compare doubles bit for bit.
 inline std::uint64_t double_bits(double v) {
   std::uint64_t b;

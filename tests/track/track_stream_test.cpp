@@ -66,7 +66,7 @@ bool heap_is_measurable() {
 DetectorSettings light_settings() {
   DetectorSettings s;
   s.period_s = 10.0;
-  s.samples = 1;
+  s.samples = 3;
   s.threads = 1;
   s.keep_endpoints = false;
   return s;

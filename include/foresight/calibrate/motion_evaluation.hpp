@@ -7,12 +7,17 @@
 /// the centre with the calibration's pivot); N rollouts predict the pose at T; each endpoint's
 /// pivot is X_WB(endpoint) p_B; the endpoint error is
 ///     e_rT = |mean over rollouts of the pivot - tracked pivot at T|   (metres).
+/// The rollouts start from the tracked start with its uncertainty, and their pivots as a
+/// distribution are scored against the tracked pivot (forecast_score.hpp: Mahalanobis distance,
+/// p-value, log and energy score) with the tracking's noise; per horizon, the coverage of the
+/// 50/90/99 % regions and the mean scores summarise them.
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "foresight/model/calibration.hpp"
+#include "foresight/predict/forecast_score.hpp"
 #include "foresight/rollout/simulator.hpp"
 #include "foresight/track/tracked_pose.hpp"
 
@@ -25,6 +30,9 @@ struct MotionEvaluationSettings {
   double max_gap_s = 0.1;  ///< tracking gaps bridged by interpolation
   std::uint64_t seed = 1;
   int threads = 0;
+  double start_position_sd_m = 0.0;  ///< the tracked start's uncertainty
+  double start_heading_sd_rad = 0.0;
+  double observation_sd_m = 0.25e-3;  ///< the tracking's position noise (> 0)
 };
 
 /// One run at one horizon.
@@ -33,6 +41,7 @@ struct MotionEndpoint {
   std::array<double, 2> predicted_mean_m{};  ///< mean tracked point of the rollouts
   std::array<double, 2> observed_m{};        ///< the tracked point at the horizon
   double error_m = 0.0;                      ///< e_rT
+  ForecastScore score;                       ///< the rollouts' pivots against the tracked one
 };
 
 /// One run.
@@ -47,6 +56,7 @@ struct MotionHorizonSummary {
   double horizon_s = 0.0;
   double endpoint_error_m = 0.0;      ///< mean of e_rT over the runs
   double endpoint_error_rms_m = 0.0;  ///< root mean square of e_rT
+  ForecastSummary forecast;           ///< coverage and mean scores over the runs
 };
 
 /// The whole evaluation.

@@ -3,16 +3,24 @@
 /// pose at t0, predict N rollouts for P seconds, and compare the observed pose at t0 + P with
 /// the predicted distribution.
 ///
-/// Scores of window i (observed position o, predicted mean mu, predicted covariance S):
+/// Scores of window i (observed position o, predicted mean mu, predicted covariance S, the
+/// tracking's position noise sigma; forecast_score.hpp):
 ///   distance_m    d_i = |o - mu|                                  (the paper's classifier)
 ///   smoothed_m    s_i = mean of d_j over the scored windows j in [i - K + 1, i]
 ///                       (the paper's moving average over K windows; skipped windows are left
 ///                       out of the average, so the first windows average fewer than K)
-///   mahalanobis   m_i = sqrt((o - mu)^T (S + sigma^2 I)^-1 (o - mu))
-///                       (the decision ellipse; sigma, the position noise of the tracking, keeps
-///                       the matrix invertible when the rollouts barely spread)
-/// The window raises the fault flag when the chosen score is >= the threshold.
+///   mahalanobis   m_i = sqrt((o - mu)^T (S + sigma^2 I)^-1 (o - mu))   (the decision ellipse)
+///   surprise      u_i = -log10(p_i), p_i the window's p-value: the predicted probability of an
+///                       observation at least as far out as o (uniform on healthy windows when
+///                       the spread is right)
+/// The window raises the fault flag when the chosen score is >= the threshold. For the surprise,
+/// a false-alarm rate R per hour of run gives the threshold: with P-second windows a healthy
+/// window must be flagged with probability alpha = R P / 3600, i.e. when p_i <= alpha:
+///   threshold = -log10(R P / 3600).
+/// The rollouts start from the tracked pose with the tracking's uncertainty (position and
+/// heading standard deviations), each drawing its own start.
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -23,6 +31,7 @@
 #include "foresight/rollout/simulator.hpp"
 #include "foresight/track/track_stream.hpp"
 #include "foresight/track/tracked_pose.hpp"
+#include "foresight/track/tracking_noise.hpp"
 
 namespace foresight {
 
@@ -31,14 +40,16 @@ enum class DetectionScore {
   distance,     ///< d_i, metres
   smoothed,     ///< s_i, metres
   mahalanobis,  ///< m_i, dimensionless
+  surprise,     ///< u_i = -log10(p_i), decades
 };
 
 /// Every score, in the order of the enum.
-inline constexpr int kDetectionScoreCount = 3;
+inline constexpr int kDetectionScoreCount = 4;
 inline constexpr DetectionScore kDetectionScores[kDetectionScoreCount] = {
-    DetectionScore::distance, DetectionScore::smoothed, DetectionScore::mahalanobis};
+    DetectionScore::distance, DetectionScore::smoothed, DetectionScore::mahalanobis,
+    DetectionScore::surprise};
 
-/// "distance", "smoothed", "mahalanobis".
+/// "distance", "smoothed", "mahalanobis", "surprise".
 std::string to_string(DetectionScore score);
 /// Parses the names of to_string; throws FieldError (score) otherwise.
 DetectionScore parse_detection_score(const std::string& text);
@@ -57,21 +68,38 @@ bool score_in_metres(DetectionScore score);
 inline constexpr double kDefaultDistanceThresholdM = 0.070;
 inline constexpr double kDefaultSmoothedThresholdM = 0.040;
 inline constexpr double kDefaultMahalanobisThreshold = 40.0;
-/// The default threshold for `score`.
-double default_threshold(DetectionScore score);
+/// The false-alarm rate the detector is set for when no threshold is given (per hour of run).
+inline constexpr double kDefaultFalseAlarmRatePerH = 1.0;
+
+/// The surprise threshold that flags healthy P-second windows at `rate_per_h` false alarms an
+/// hour: -log10(rate_per_h P / 3600). Throws FieldError unless the rate is positive and finite
+/// and at most one alarm a window.
+double surprise_threshold(double rate_per_h, double period_s);
+
+/// The default threshold for `score` at period `period_s`: the fixed ones above, and for the
+/// surprise the threshold of kDefaultFalseAlarmRatePerH.
+double default_threshold(DetectionScore score, double period_s);
+
+/// Whether `score`'s default threshold depends on the fidelity and the period it was measured
+/// for (the fixed ones: distance, smoothed, mahalanobis), which default_threshold gives for
+/// `minimal` at 10 s.
+bool fixed_threshold(DetectionScore score);
 
 /// Everything the detector is told. Plain values with defaults; validate() checks them.
 struct DetectorSettings {
   double period_s = 10.0;  ///< P: window length and re-initialisation period
   int samples = 100;       ///< N: rollouts per window
   int smooth_windows = 3;  ///< K: windows in the moving average (1: no smoothing)
-  DetectionScore score = DetectionScore::smoothed;
-  double threshold = kDefaultSmoothedThresholdM;  ///< on `score`, in its unit
-  double max_gap_s = 0.2;                         ///< longest tracking gap bridged by interpolation
-  /// sigma of the Mahalanobis score, > 0: four times the tracking jitter measured on the recorded
-  /// runs (0.25 mm, from second differences of the tracked positions), for what the tracking
-  /// adds to the observed position beyond the predicted spread.
-  double position_noise_m = 1e-3;
+  DetectionScore score = DetectionScore::surprise;
+  /// On `score`, in its unit; the default is that of kDefaultFalseAlarmRatePerH at 10 s.
+  double threshold = -std::log10(kDefaultFalseAlarmRatePerH * 10.0 / 3600.0);
+  double max_gap_s = 0.2;  ///< longest tracking gap bridged by interpolation
+  /// sigma, the tracking's position noise (> 0): what it adds to an observed position (the
+  /// calibration's spread section holds the one measured on the recorded runs, 0.25 mm).
+  double position_noise_m = 0.25e-3;
+  /// The uncertainty of a tracked start (the tracking's noise: position and heading).
+  double start_position_sd_m = 0.25e-3;
+  double start_heading_sd_rad = 2.6e-3;
   /// Start of the first window; unset: the first tracked frame of the run.
   std::optional<double> start_s;
   std::uint64_t seed = 1;
@@ -88,9 +116,9 @@ void require_common_scoring(double threshold, double max_gap_s, double position_
                             int threads);
 
 /// Throws FieldError (naming the field) unless period_s is in (0, 3600] and a whole number of at
-/// least one 10 ms control step, samples in [1, 1000000], smooth_windows in [1, 1000], the
-/// threshold finite and >= 0, max_gap_s >= 0, position_noise_m in (0, 1], start_s finite, and
-/// threads in [0, 1024].
+/// least one 10 ms control step, samples in [3, 1000000], smooth_windows in [1, 1000], the
+/// threshold finite and >= 0, max_gap_s >= 0, position_noise_m in (0, 1], the start
+/// uncertainties in [0, 0.1] m and [0, pi] rad, start_s finite, and threads in [0, 1024].
 void validate(const DetectorSettings& settings);
 
 /// One window [t0, t1 = t0 + P] of a run.
@@ -109,8 +137,12 @@ struct DetectionWindow {
   double distance_m = 0.0;
   double smoothed_m = 0.0;
   double mahalanobis = 0.0;
-  double score = 0.0;  ///< the chosen score
-  bool fault = false;  ///< score >= threshold
+  double p_value = 1.0;         ///< p_i
+  double surprise = 0.0;        ///< -log10(p_i)
+  double log_score = 0.0;       ///< log density of o under the prediction (nats)
+  double energy_score_m = 0.0;  ///< energy score of the prediction at o (metres)
+  double score = 0.0;           ///< the chosen score
+  bool fault = false;           ///< score >= threshold
 };
 
 /// A detection run over one tracked run.
@@ -121,6 +153,9 @@ struct DetectionRun {
   std::vector<DetectionWindow> windows;  ///< every window, skipped ones included, by index
   /// t1 of the first window that raised the fault flag; unset when none did.
   std::optional<double> first_alarm_s;
+  /// The run's own tracking noise, estimated from all its frames (tracking_noise.hpp), to hold
+  /// against the settings' position_noise_m and start uncertainty.
+  TrackingNoise tracking_noise;
 };
 
 /// The seed of window `index`'s prediction: the first output of random stream `index` of
@@ -148,7 +183,8 @@ struct DetectionObserver {
 /// simulator refuses the start. Only the frames of the current window are held, so memory does
 /// not grow with the length of the run (beyond one small record per window, and the endpoints
 /// when settings.keep_endpoints). Throws InputError for bad settings, a run shorter than one
-/// period, or a bad frame anywhere in the stream.
+/// period, a run none of whose windows could be evaluated (every one skipped), or a bad frame
+/// anywhere in the stream.
 DetectionRun detect(const Simulator& simulator, TrackStream& stream,
                     const DetectorSettings& settings, const DetectionObserver& observer = {});
 

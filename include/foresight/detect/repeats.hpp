@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "foresight/detect/detector.hpp"
+#include "foresight/predict/forecast_score.hpp"
 #include "foresight/predict/prediction_over_time.hpp"
 #include "foresight/rollout/simulator.hpp"
 #include "foresight/track/tracked_pose.hpp"
@@ -27,7 +28,9 @@ namespace foresight {
 /// Mahalanobis 10.7. `foresight repeats` prints them again (healthy_max, suggested_threshold).
 inline constexpr double kDefaultRepeatsDistanceThresholdM = 0.020;
 inline constexpr double kDefaultRepeatsMahalanobisThreshold = 15.0;
-/// The default threshold of the analysis for `score` (distance or mahalanobis).
+/// For the surprise: a run flagged where its p-value is at most 1 %.
+inline constexpr double kDefaultRepeatsSurpriseThreshold = 2.0;
+/// The default threshold of the analysis for `score` (distance, mahalanobis or surprise).
 double default_repeats_threshold(DetectionScore score);
 
 /// What the analysis is told. Plain values with defaults; validate() checks them.
@@ -39,13 +42,18 @@ struct RepeatsSettings {
   DetectionScore score = DetectionScore::distance;  ///< distance or mahalanobis
   double threshold = kDefaultRepeatsDistanceThresholdM;
   double max_gap_s = DetectorSettings{}.max_gap_s;
-  double position_noise_m = DetectorSettings{}.position_noise_m;
+  double position_noise_m = DetectorSettings{}.position_noise_m;  ///< the tracking's noise
+  /// How far a run's hand-placed start may be from the nominal one (the calibration's
+  /// placed-start spread): each rollout draws its start from it.
+  double start_position_sd_m = 0.0;
+  double start_heading_sd_rad = 0.0;
   std::uint64_t seed = 1;
   int threads = 0;
 };
 
 /// Throws FieldError (naming the field) unless the horizon is in (0, 3600] s, samples in
-/// [1, 1000000], the score distance or mahalanobis, the threshold finite and >= 0, max_gap_s
+/// [3, 1000000], the score distance, mahalanobis or surprise, the start uncertainties in
+/// [0, 0.1] m and [0, pi] rad, the threshold finite and >= 0, max_gap_s
 /// >= 0, position_noise_m in (0, 1] and threads in [0, 1024]. The step is checked by
 /// predict_over_time.
 void validate(const RepeatsSettings& settings);
@@ -58,6 +66,8 @@ struct RepeatsRun {
   std::vector<std::optional<Pose2>> observed;  ///< pose at times_s[k]; unset: not tracked then
   std::vector<double> distance_m;              ///< |o - mu| at times_s[k]; NaN when unobserved
   std::vector<double> mahalanobis;             ///< NaN when unobserved
+  std::vector<double> p_value;                 ///< forecast_score.hpp; NaN when unobserved
+  std::vector<double> surprise;                ///< -log10(p_value); NaN when unobserved
 };
 
 /// The analysis.
@@ -72,6 +82,9 @@ struct RepeatsResult {
   /// rule of suggested_threshold() (roc.hpp) chooses a threshold from.
   double healthy_max_distance_m = 0.0;
   double healthy_max_mahalanobis = 0.0;
+  /// Per time: how the prediction explains the healthy runs observed then (coverage of the
+  /// 50/90/99 % regions, mean log and energy scores; forecast_score.hpp).
+  std::vector<ForecastSummary> healthy_spread;
 };
 
 /// Runs the analysis. Times are on each run's own clock (t = 0 its start). Throws InputError

@@ -18,7 +18,7 @@
 #include "foresight/detect/detector.hpp"
 #include "foresight/detect/run_manifest.hpp"
 #include "foresight/rollout/simulator.hpp"
-#include "foresight/track/tracked_pose.hpp"
+#include "foresight/track/labelled_track.hpp"
 
 namespace foresight {
 
@@ -54,12 +54,6 @@ RocCurve roc_curve(const std::vector<double>& scores, const std::vector<bool>& f
 /// rescored for the smoothing wanted first).
 void labelled_scores(const std::vector<LabelledRun>& runs, DetectionScore score,
                      std::vector<double>& scores, std::vector<bool>& faulty);
-
-/// A tracked run with the onset of its fault (unset: a healthy run).
-struct LabelledTrack {
-  RobotTrack track;
-  std::optional<double> onset_s;
-};
 
 /// The detector over labelled runs at one period, and what the ROC makes of its windows.
 struct PeriodRoc {

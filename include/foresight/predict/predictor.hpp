@@ -16,6 +16,19 @@ struct PredictionRequest {
   int samples = 100;       ///< number of rollouts, 1..1000000
   std::uint64_t seed = 1;
   int threads = 0;  ///< 0: all hardware threads; results do not depend on it
+  /// How uncertain the start is: each rollout draws its own (rollout/simulator.hpp StartPose).
+  double start_position_sd_m = 0.0;
+  double start_heading_sd_rad = 0.0;
+  /// Whether the robot is already driving at the start (StartPose::moving): a start tracked
+  /// during a run, as the detector's and the evaluations' are.
+  bool start_moving = false;
+
+  /// The start as the simulators take it.
+  StartPose start_pose() const {
+    StartPose s{start, start_position_sd_m, start_heading_sd_rad};
+    s.moving = start_moving;
+    return s;
+  }
 };
 
 /// The predicted distribution of the pose at start + horizon.
@@ -29,8 +42,9 @@ struct Prediction {
   int threads_used = 1;
 };
 
-/// Throws InputError unless the request is usable: finite start, horizon in (0, 3600] s,
-/// samples in [1, 1000000], threads in [0, 1024].
+/// Throws FieldError unless the request is usable: finite start, horizon in (0, 3600] s,
+/// samples in [1, 1000000], threads in [0, 1024], start uncertainties finite, position sd in
+/// [0, 0.1] m and heading sd in [0, pi] rad.
 void validate(const PredictionRequest& request);
 
 /// Runs request.samples rollouts of `simulator`; rollout i uses random stream i of the seed and

@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "foresight/core/pose.hpp"
+#include "foresight/core/rng.hpp"
 #include "foresight/core/robot_io.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/rollout/simulator.hpp"
@@ -27,6 +28,29 @@ struct RolloutDraw {
 /// below 0.05 (a wheel or sensor that the noise would reverse).
 RolloutDraw draw_rollout(const StartPose& start, const ProcessNoise& noise, std::uint64_t seed,
                          std::uint64_t stream);
+
+/// A rollout's wheel gains as they drift (ProcessNoise::wheel_gain_time_s > 0): every
+/// kGainStepS the gain g of each wheel takes an Ornstein-Uhlenbeck step about 1,
+///   g <- 1 + (g - 1) phi + wheel_gain_sd sqrt(1 - phi^2) n,   phi = exp(-kGainStepS / time),
+/// from its drawn value, with normals from the rollout's side stream after the draws of
+/// draw_rollout. With a time of 0 the gains stay as drawn.
+class WheelGainDrift {
+ public:
+  /// Time between two steps of the gains.
+  static constexpr double kGainStepS = 0.1;
+  WheelGainDrift() = default;  ///< no drift
+  WheelGainDrift(const RolloutDraw& draw, const ProcessNoise& noise, std::uint64_t seed,
+                 std::uint64_t stream);
+  /// Whether the gains drift.
+  bool drifting() const { return phi_ < 1.0; }
+  /// Steps the gains when control step `k` starts a new gain step; true when they changed.
+  bool advance(std::int64_t k, double& left_gain, double& right_gain);
+
+ private:
+  double phi_ = 1.0, kick_ = 0.0;
+  std::int64_t every_ = 0;
+  Rng rng_{0, 0};  // the side stream, past draw_rollout's draws
+};
 
 /// The side stream of rollout `stream`.
 inline constexpr std::uint64_t kSideStreamOffset = std::uint64_t(1) << 63;

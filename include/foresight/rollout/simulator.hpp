@@ -19,7 +19,9 @@ struct TraceRow {
 
 /// Where rollouts start: a pose, and how uncertain it is. Each rollout draws its own start from
 /// N(pose, diag(position_sd^2, position_sd^2, heading_sd^2)) (rollout_draw.hpp); with both
-/// uncertainties 0 every rollout starts at the pose itself.
+/// uncertainties 0 every rollout starts at the pose itself. A robot tracked in the middle of a
+/// run is already driving: `moving` starts its wheels at the speeds its first command asks
+/// for (as if it had been driving so for longer than the motor lag), else they start at rest.
 struct StartPose {
   StartPose(const Pose2& p) : pose(p) {}  // NOLINT(google-explicit-constructor): a sure start
   StartPose(double x_m, double y_m, double theta_rad) : pose{x_m, y_m, theta_rad} {}
@@ -28,6 +30,7 @@ struct StartPose {
   Pose2 pose;
   double position_sd_m = 0.0;
   double heading_sd_rad = 0.0;
+  bool moving = false;
 };
 
 /// Runs rollouts of one scene. Implementations hold only const data and are safe to call from

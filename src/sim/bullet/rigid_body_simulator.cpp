@@ -304,6 +304,29 @@ class RolloutWorld {
     world_.stepSimulation(h, 0, h);
   }
 
+  /// Sets the robot rolling on the floor at speed v (m/s, along its heading) and turn rate w
+  /// (rad/s), its wheels spinning at (left, right) rad/s relative to the body: every part
+  /// moves with the body's planar velocity, and each wheel spins about its axle besides.
+  void set_motion(double v_mps, double w_rad_s, double left_rad_s, double right_rad_s) {
+    const btTransform X_WB = body_pose();
+    btVector3 forward = X_WB.getBasis() * btVector3(1, 0, 0);
+    forward.setZ(0);
+    forward.normalize();
+    const btVector3 omega(0, 0, w_rad_s);
+    const btVector3 origin = X_WB.getOrigin();
+    const auto velocity_at = [&](const btVector3& p) {
+      return forward * v_mps + omega.cross(p - origin);
+    };
+    chassis_->setLinearVelocity(velocity_at(chassis_->getCenterOfMassPosition()));
+    chassis_->setAngularVelocity(omega);
+    const btVector3 axle = X_WB.getBasis() * btVector3(0, 1, 0);  // rolling forward: about +y
+    const double spin[2] = {left_rad_s, right_rad_s};
+    for (int k = 0; k < 2; ++k) {
+      wheel_[k]->setLinearVelocity(velocity_at(wheel_[k]->getCenterOfMassPosition()));
+      wheel_[k]->setAngularVelocity(omega + axle * spin[k]);
+    }
+  }
+
   /// X_WB, the robot frame's pose now.
   btTransform body_pose() const {
     return chassis_->getCenterOfMassTransform() * model_.chassis.X_B.inverse();
@@ -478,6 +501,8 @@ Pose2 RigidBodySimulator::rollout(const StartPose& from, std::int64_t control_st
   Rng rng(seed, stream);
   MotorResponse motor(scene_->calibration.motor, scene_->fidelity.wheel_noise, m.physics_step_s);
   motor.set_gains(draw.left_gain, draw.right_gain);
+  WheelGainDrift drift(draw, noise_, seed, stream);
+  double left_gain = draw.left_gain, right_gain = draw.right_gain;
   RolloutWorld world(m, scenery_->impl(),
                      body_pose(start, m.lift_m, m.rest_pitch_rad, m.axle_height_m));
   const int physics_steps = m.steps_per_control * m.substeps;
@@ -490,8 +515,17 @@ Pose2 RigidBodySimulator::rollout(const StartPose& from, std::int64_t control_st
       sensors_->read(to_rigid(world.body_pose()), rng, ir, ir_gains);
       last_refresh = refresh;
     }
+    if (drift.advance(k, left_gain, right_gain)) motor.set_gains(left_gain, right_gain);
     const WheelCommand cmd = apply_fault(controller.step(ir), scene_->fault);
     motor.set_command(cmd, rng);
+    if (k == 0 && from.moving) {
+      motor.settle();
+      const WheelGeometry g = effective_wheels(scene_->robot, scene_->calibration);
+      const double left = g.left_radius_m * motor.left_rad_s();
+      const double right = g.right_radius_m * motor.right_rad_s();
+      world.set_motion(0.5 * (left + right), (right - left) / g.separation_m, motor.left_rad_s(),
+                       motor.right_rad_s());
+    }
     for (int j = 0; j < physics_steps; ++j) {
       motor.advance();
       world.step(motor.left_rad_s(), motor.right_rad_s());

@@ -57,6 +57,26 @@ TEST(RigidBody, DrivingStraightMatchesKinematicsWithin1mmOver10s) {
   }
 }
 
+TEST(RigidBody, AMovingStartFollowsTheKinematicOneFromTheFirstSteps) {
+  // Moving starts (wheels and body already at the first command's speeds), straight and
+  // turning: the first half second as the kinematic model's moving start has it.
+  for (const WheelCommand command : {WheelCommand{200, 200}, WheelCommand{100, 300}}) {
+    const Pair pair(command);
+    const RigidBodySimulator dynamic(pair.dynamic);
+    const KinematicSimulator kinematic(pair.kinematic);
+    StartPose moving{0.0, 0.0, 0.4};
+    moving.moving = true;
+    std::vector<TraceRow> a, b, rest;
+    dynamic.rollout(moving, 50, 1, 0, &a);
+    kinematic.rollout(moving, 50, 1, 0, &b);
+    kinematic.rollout(moving.pose, 50, 1, 0, &rest);
+    // Within the half millimetre by which the two differ from rest starts too (the body
+    // settling on its wheels), against 1.2 mm between a moving and a resting start.
+    for (std::size_t k : {4u, 19u, 49u}) EXPECT_LT(distance_m(a[k].pose, b[k].pose), 0.5e-3) << k;
+    EXPECT_GT(distance_m(rest.back().pose, b.back().pose), 0.8e-3);
+  }
+}
+
 TEST(RigidBody, TurningFollowsTheKinematicArc) {
   const Pair pair({100, 300});
   const RigidBodySimulator dynamic(pair.dynamic);

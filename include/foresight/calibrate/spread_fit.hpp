@@ -1,0 +1,88 @@
+#pragma once
+/// \file Fitting a fidelity's process noise (calibration.hpp ProcessNoise) so that its predicted
+/// distributions spread as the recorded robot does.
+///
+/// Data: the healthy windows of recorded runs. For each period P, a run's windows start at
+/// t0 = its first frame + i P and end at t1 = t0 + P; a window is healthy when t1 <= the run's
+/// fault onset (every window of a healthy run). Each window is predicted as the detector does:
+/// N rollouts from the tracked pose at t0 (with the tracking's uncertainty), scored against the
+/// tracked position at t1 (forecast_score.hpp, with the tracking's noise).
+/// Fit: the wheel-gain and IR-gain standard deviations that maximise the mean log score over
+/// every window and period, found on a grid and refined by golden-section search along each
+/// axis in turn. The rollouts draw the same numbers at every trial (common random numbers), so
+/// the objective is smooth in the two parameters.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "foresight/model/calibration.hpp"
+#include "foresight/model/scene.hpp"
+#include "foresight/predict/forecast_score.hpp"
+#include "foresight/track/labelled_track.hpp"
+
+namespace foresight {
+
+/// One healthy stretch of a tracked run.
+struct SpreadWindow {
+  std::string source;
+  double t0_s = 0.0;
+  double horizon_s = 0.0;
+  Pose2 start;                         ///< robot centre at t0
+  std::array<double, 2> observed_m{};  ///< robot centre at t0 + horizon
+};
+
+/// The healthy windows of `runs` for each of `periods_s`, skipping those without a tracked pose
+/// (gaps up to `max_gap_s` bridged) at either end. Periods must be whole control steps.
+std::vector<SpreadWindow> healthy_windows(const std::vector<LabelledTrack>& runs,
+                                          const std::vector<double>& periods_s, double max_gap_s);
+
+/// How the windows are predicted and scored.
+struct SpreadSettings {
+  int samples = 100;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  double start_position_sd_m = 0.0;  ///< the tracked start's uncertainty
+  double start_heading_sd_rad = 0.0;
+  double observation_sd_m = 0.0;    ///< the tracking's position noise (> 0)
+  double max_wheel_gain_sd = 0.05;  ///< the search's bounds
+  double max_ir_gain_sd = 0.5;
+  double wheel_gain_time_s = 0.0;  ///< the drift's correlation time, held fixed (0: none)
+  int tail_dof = 0;                ///< ProcessNoise::tail_dof, held fixed
+};
+
+/// The windows predicted with one process noise.
+struct SpreadEvaluation {
+  ProcessNoise noise;
+  double mean_log_score = 0.0;  ///< the fit's objective
+  ForecastSummary summary;
+  std::vector<ForecastScore> scores;  ///< one per window, in order
+};
+
+/// Predicts every window with `scene` (its fidelity) and process noise `noise` in place of the
+/// calibration's. Throws InputError for a start the simulator refuses.
+SpreadEvaluation evaluate_spread(const Scene& scene, const ProcessNoise& noise,
+                                 const std::vector<SpreadWindow>& windows,
+                                 const SpreadSettings& settings);
+
+/// The fit.
+struct SpreadFit {
+  SpreadEvaluation best;
+  std::vector<SpreadEvaluation> tried;  ///< every trial, in order (without their scores)
+};
+
+/// Fits the process noise of `scene`'s fidelity to `windows`. Throws InputError (naming
+/// `origin`) when there are fewer than 10 windows.
+SpreadFit fit_spread(const Scene& scene, const std::vector<SpreadWindow>& windows,
+                     const SpreadSettings& settings, const std::string& origin);
+
+/// The spread of hand-placed starts: for the poses `starts` of runs meant to start at one pose,
+/// the standard deviation of their positions (per coordinate, pooled) and headings about their
+/// mean, less the tracking's own noise (`tracking`), which each tracked start also carries.
+/// Throws InputError (naming `origin`) for fewer than 3 starts.
+std::array<double, 2> placed_start_spread(const std::vector<Pose2>& starts,
+                                          double tracking_position_sd_m,
+                                          double tracking_heading_sd_rad,
+                                          const std::string& origin);
+
+}  // namespace foresight

@@ -1,0 +1,70 @@
+#pragma once
+/// \file How well a predicted distribution (the endpoints of N rollouts) explains one observed
+/// position: its error, its Mahalanobis distance, its p-value, its log score and its energy
+/// score. A prediction whose spread is right gives uniform p-values, covers the observations at
+/// the nominal rates, and scores best in log and energy score.
+///
+/// The observation carries the tracking's noise, so the predicted observation is an endpoint
+/// plus that noise: X_i = e_i + sigma n_i, n_i ~ N(0, I) (2-D, positions only), drawn from
+/// `seed`. With m, S the mean and sample covariance of the endpoints e_i (S_obs = S + sigma^2 I):
+///   error_m        |o - m|
+///   mahalanobis    sqrt((o - m)^T S_obs^-1 (o - m))
+///   log_score      log N(o; m, S_obs)                       (nats; higher is better)
+///   energy_score_m mean_i |X_i - o| - mean_{i != j} |X_i - X_j| / 2   (metres; lower is better)
+///   p_value        P(a predicted observation is at least as far out as o): the rank of
+///                  q_o = (o - mx)^T Sx^-1 (o - mx) among q_i, each X_i's squared Mahalanobis
+///                  distance from the other N - 1 (mx, Sx the mean and covariance of the X_i), so
+///                  that o and the X_i are measured alike:
+///                      p = (1 + #{q_i >= q_o}) / (N + 1)            while q_o <= u,
+///                      p = k / (N + 1) exp(-(q_o - u) / beta)       beyond,
+///                  u the k-th largest q_i (k = max(5, N / 10)) and beta the mean excess of the
+///                  larger ones over u: an exponential tail fitted to the k largest (exact for a
+///                  Gaussian, whose squared distance is chi-square with 2 degrees of freedom), so
+///                  that p reaches below 1 / (N + 1) in proportion to how far out o is.
+/// The central 100 a % predicted region covers o when p_value >= 1 - a.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "foresight/core/pose.hpp"
+
+namespace foresight {
+
+/// The scores of one observation.
+struct ForecastScore {
+  double error_m = 0.0;
+  double mahalanobis = 0.0;
+  double p_value = 1.0;
+  double log_score = 0.0;
+  double energy_score_m = 0.0;
+};
+
+/// Scores `observed_m` against `endpoints` (at least 3) with tracking noise `observation_sd_m`
+/// (> 0), the noise drawn from `seed`. Deterministic; no allocation beyond O(N).
+ForecastScore score_forecast(const std::vector<Pose2>& endpoints,
+                             const std::array<double, 2>& observed_m, double observation_sd_m,
+                             std::uint64_t seed);
+
+/// The p-value of squared distance `q_observed` among the `q` of N predicted observations, by
+/// the rule above (q is reordered).
+double tail_p_value(std::vector<double>& q, double q_observed);
+
+/// Summaries over many scored observations.
+struct ForecastSummary {
+  int count = 0;
+  std::array<double, 3>
+      coverage{};  ///< shares with p_value >= 0.5, 0.1, 0.01: the 50/90/99 % regions
+  double mean_log_score = 0.0;
+  double mean_energy_score_m = 0.0;
+  double mean_error_m = 0.0;
+  double median_mahalanobis = 0.0;
+  double max_mahalanobis = 0.0;
+};
+
+/// The nominal probabilities of ForecastSummary::coverage.
+inline constexpr std::array<double, 3> kCoverageLevels{0.5, 0.9, 0.99};
+
+/// The summary of `scores` (zeros when empty).
+ForecastSummary summarise_forecasts(const std::vector<ForecastScore>& scores);
+
+}  // namespace foresight

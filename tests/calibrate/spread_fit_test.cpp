@@ -1,0 +1,111 @@
+// Fitting the process noise (spread_fit.hpp): on runs the model makes with a known noise, the
+// fit finds that noise again, and its predictions cover the runs as they should; the placed
+// start's spread; too few windows refused.
+#include "foresight/calibrate/spread_fit.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "foresight/core/error.hpp"
+#include "foresight/core/rng.hpp"
+#include "support/test_support.hpp"
+
+namespace foresight {
+namespace {
+
+constexpr double kJitterM = 0.25e-3, kJitterRad = 2.6e-3;
+
+Scene scene_with(const ProcessNoise& noise) {
+  Scene scene = load_scene(SceneFiles{});
+  scene.calibration.spread.present = true;
+  scene.calibration.spread.process["minimal"] = noise;
+  return scene;
+}
+
+/// `count` healthy runs of 60 s that `scene` makes, from starts spread over the arena.
+std::vector<LabelledTrack> model_runs(const Scene& scene, int count) {
+  std::vector<LabelledTrack> runs;
+  Rng rng(21, 0);
+  for (int i = 0; i < count; ++i) {
+    const double r = 0.2 * rng.uniform01(), a = 2.0 * M_PI * rng.uniform01();
+    const Pose2 start{r * std::cos(a), r * std::sin(a), M_PI * (2.0 * rng.uniform01() - 1.0)};
+    runs.push_back({test::model_run(scene, start, 60.0, 100 + i, kJitterM, kJitterRad,
+                                    "run" + std::to_string(i)),
+                    std::nullopt});
+  }
+  return runs;
+}
+
+SpreadSettings settings() {
+  SpreadSettings s;
+  s.samples = 40;
+  s.start_position_sd_m = kJitterM;
+  s.start_heading_sd_rad = kJitterRad;
+  s.observation_sd_m = kJitterM;
+  return s;
+}
+
+// Ten runs draw ten pairs of wheel gains (one per run, held over its six windows): their
+// spread is known to about +-25 %, hence the tolerances.
+TEST(SpreadFit, RecoversTheProcessNoiseOfRunsTheModelMakes) {
+  const ProcessNoise truth{0.006, 0.15, 0.0, 0};
+  const std::vector<SpreadWindow> windows =
+      healthy_windows(model_runs(scene_with(truth), 10), {10.0}, 0.2);
+  ASSERT_EQ(windows.size(), 60u);
+  const Scene model = scene_with({});
+  const SpreadFit fit = fit_spread(model, windows, settings(), "model runs");
+  EXPECT_GT(fit.best.noise.wheel_gain_sd, 0.6 * truth.wheel_gain_sd);
+  EXPECT_LT(fit.best.noise.wheel_gain_sd, 1.6 * truth.wheel_gain_sd);
+  // The IR gains matter only near walls, which these runs meet often enough.
+  EXPECT_GT(fit.best.noise.ir_gain_sd, 0.5 * truth.ir_gain_sd);
+  EXPECT_LT(fit.best.noise.ir_gain_sd, 2.0 * truth.ir_gain_sd);
+  EXPECT_EQ(fit.best.noise.tail_dof, 0);
+  // Fitted, the predictions cover the runs about as nominal; without noise they do not.
+  EXPECT_GT(fit.best.summary.coverage[1], 0.75);
+  const SpreadEvaluation none = evaluate_spread(model, ProcessNoise{}, windows, settings());
+  EXPECT_LT(none.summary.coverage[1], 0.6);
+  EXPECT_GT(fit.best.mean_log_score, none.mean_log_score);
+}
+
+TEST(SpreadFit, FindsLittleNoiseWhereTheRunsHaveNone) {
+  const std::vector<SpreadWindow> windows =
+      healthy_windows(model_runs(scene_with({}), 6), {10.0}, 0.2);
+  const SpreadFit fit = fit_spread(scene_with({}), windows, settings(), "model runs");
+  EXPECT_LT(fit.best.noise.wheel_gain_sd, 0.0025);
+}
+
+TEST(SpreadFit, WindowsEndAtTheFaultOnset) {
+  std::vector<LabelledTrack> runs = model_runs(scene_with({}), 1);
+  runs[0].onset_s = 35.0;
+  const std::vector<SpreadWindow> w = healthy_windows(runs, {10.0, 5.0}, 0.2);
+  // 10 s windows ending by 35 s: 3; 5 s windows: 7.
+  ASSERT_EQ(w.size(), 10u);
+  for (const SpreadWindow& x : w) EXPECT_LE(x.t0_s + x.horizon_s, 35.0 + 1e-9);
+}
+
+TEST(SpreadFit, RefusesTooFewWindows) {
+  const std::vector<SpreadWindow> windows =
+      healthy_windows(model_runs(scene_with({}), 1), {10.0}, 0.2);
+  const std::string m =
+      test::error_of([&] { fit_spread(scene_with({}), windows, settings(), "few.csv"); });
+  EXPECT_EQ(m.rfind("few.csv: ", 0), 0u) << m;
+}
+
+TEST(SpreadFit, PlacedStartSpreadIsTheStartsScatterLessTheTrackingNoise) {
+  Rng rng(5, 0);
+  std::vector<Pose2> starts;
+  for (int i = 0; i < 400; ++i)
+    starts.push_back(
+        {0.2 + 0.002 * rng.normal(), -0.2 + 0.002 * rng.normal(), 0.78 + 0.02 * rng.normal()});
+  const auto s = placed_start_spread(starts, 0.001, 0.01, "starts");
+  EXPECT_NEAR(s[0], std::sqrt(0.002 * 0.002 - 0.001 * 0.001), 0.0002);
+  EXPECT_NEAR(s[1], std::sqrt(0.02 * 0.02 - 0.01 * 0.01), 0.002);
+  EXPECT_NE(test::error_of([&] {
+              placed_start_spread({starts[0], starts[1]}, 0.0, 0.0, "two.csv");
+            }).find("two.csv"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace foresight
