@@ -62,8 +62,11 @@ def covariance_ellipse(mean, cov, sigma_m, level, **style):
 
 
 def decision_shapes(ax, mean, cov, sigma_m, circle_m, ellipse_level, label=True,
-                    circle_name="distance"):
-    ax.add_patch(Circle(mean, circle_m, fill=False, color="k", lw=1.0, ls="--",
+                    circle_name="distance", centre=None):
+    """The distance's circle about `centre` (the rollouts' median; default the mean) and the
+    Mahalanobis ellipse about the mean."""
+    ax.add_patch(Circle(mean if centre is None else centre, circle_m, fill=False, color="k",
+                        lw=1.0, ls="--",
                         label=f"{circle_name} threshold {circle_m * 1000:g} mm" if label else None))
     ax.add_patch(covariance_ellipse(mean, cov, sigma_m, ellipse_level, color="tab:purple", lw=1.0,
                                     label=f"Mahalanobis {ellipse_level:g}" if label else None))
@@ -115,7 +118,7 @@ def detect_trajectory(d, out_dir):
         circle_name = "smoothed-distance" if d["score_name"] == "smoothed" else "distance"
         decision_shapes(ax, w["predicted_mean_m"], w["predicted_cov_m2"], d["position_noise_m"],
                         fig_ctx["circle_threshold_m"], fig_ctx["ellipse_threshold"],
-                        circle_name=circle_name)
+                        circle_name=circle_name, centre=w.get("predicted_median_m"))
         ax.annotate(f"{w['t1_s']:g}", w["observed_m"], textcoords="offset points", xytext=(5, 5),
                     fontsize=7)
     ax.set_title(f"{os.path.basename(d['tracking'])}: tracked run and predictions every "
@@ -146,13 +149,16 @@ def detect_windows(d, out_dir):
             ax.set_yticks([])
             continue
         mx, my = w["predicted_mean_m"]
+        cx, cy = w.get("predicted_median_m", (mx, my))
         ex = [(e[0] - mx) * 1000 for e in w["endpoints_m"]]
         ey = [(e[1] - my) * 1000 for e in w["endpoints_m"]]
         ax.plot(ex, ey, ".", ms=3, color=PREDICTED, alpha=0.6, label="predicted endpoints")
         cov_mm = [[c * 1e6 for c in row] for row in w["predicted_cov_m2"]]
-        ax.add_patch(Circle((0, 0), circle * 1000, fill=False, color="k", ls="--", lw=1,
-                            label=f"{d['score_name']} threshold {circle * 1000:g} mm"
-                            if d["score_name"] != "mahalanobis" else f"distance {circle * 1000:g} mm"))
+        applied = d["score_name"] in ("distance", "smoothed")
+        ax.add_patch(Circle(((cx - mx) * 1000, (cy - my) * 1000), circle * 1000, fill=False,
+                            color="k", ls="--", lw=1,
+                            label=f"{d['score_name']} threshold {circle * 1000:g} mm" if applied
+                            else f"distance {circle * 1000:g} mm (not applied)"))
         ax.add_patch(covariance_ellipse((0, 0), cov_mm, d["position_noise_m"] * 1000,
                                         fig_ctx["ellipse_threshold"], color="tab:purple", lw=1,
                                         label=f"Mahalanobis {fig_ctx['ellipse_threshold']:g}"))

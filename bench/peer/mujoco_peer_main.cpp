@@ -43,6 +43,8 @@ void run(PeerOptions& o) {
   files.calibration_yaml = o.calibration_yaml;
   files.fidelity = "dynamic";
   Scene scene = load_scene(files);
+  apply_spread(st, scene.calibration.spread);
+  validate(st);
   scene.fidelity.rays_per_sensor = o.rays;
   const std::string suffix = " rays_per_sensor=" + std::to_string(o.rays);
   scene.fidelity.name = "dynamic" + suffix;

@@ -64,6 +64,15 @@ double mean_of(const std::vector<double>& v) {
 
 }  // namespace
 
+void apply_spread(BenchSettings& st, const SpreadCalibration& spread) {
+  if (!spread.present || !(spread.tracking_position_sd_m > 0.0)) return;
+  st.position_noise_m = spread.tracking_position_sd_m;
+  st.start_position_sd_m = spread.tracking_position_sd_m;
+  st.start_heading_sd_rad = spread.tracking_heading_sd_rad;
+  st.placed_position_sd_m = spread.placed_start_position_sd_m;
+  st.placed_heading_sd_rad = spread.placed_start_heading_sd_rad;
+}
+
 void validate(const BenchSettings& s) {
   require_count("speed_samples", s.speed_samples, 1, 1000000);
   require_whole_steps("speed_horizon_s", s.speed_horizon_s, 3600.0);

@@ -33,6 +33,7 @@
 
 #include "foresight/core/pose.hpp"
 #include "foresight/detect/detector.hpp"
+#include "foresight/model/calibration.hpp"
 #include "foresight/model/fidelity.hpp"
 #include "foresight/rollout/simulator.hpp"
 #include "suite/bench_data.hpp"
@@ -71,6 +72,10 @@ struct BenchSettings {
   /// the table is read for.
   double preset_budget_s = 60.0;
 };
+
+/// Takes the tracking's noise and a placed start's spread from a calibration's spread section
+/// (unchanged when it has none).
+void apply_spread(BenchSettings& settings, const SpreadCalibration& spread);
 
 /// Throws FieldError (naming the field) unless every count is >= 1, every time and period is a
 /// positive whole number of 10 ms control steps, and the thread counts are in [1, 1024].

@@ -72,10 +72,11 @@ SpreadEvaluation evaluate_spread(const Scene& scene, const ProcessNoise& noise,
 
 SpreadFit fit_spread(const Scene& scene, const std::vector<SpreadWindow>& windows,
                      const SpreadSettings& settings, const std::string& origin) {
-  if (windows.size() < 10)
+  if (windows.size() < 10) {
     throw InputError::in_file(origin,
                               "the spread needs at least 10 healthy windows to fit, found " +
                                   std::to_string(windows.size()));
+  }
   SpreadFit fit;
   const auto trial = [&](ProcessNoise n) {
     n.wheel_gain_time_s = settings.wheel_gain_time_s;
@@ -86,9 +87,10 @@ SpreadFit fit_spread(const Scene& scene, const std::vector<SpreadWindow>& window
     fit.tried.push_back(e);
     return e.mean_log_score;
   };
-  for (const double fw : kGridFractions)
+  for (const double fw : kGridFractions) {
     for (const double fi : kGridFractions)
       trial({fw * settings.max_wheel_gain_sd, fi * settings.max_ir_gain_sd});
+  }
   // Refine along each axis between the grid neighbours of the best.
   const auto bracket = [](double best, double bound) {
     double lo = 0.0, hi = bound;
@@ -110,10 +112,11 @@ SpreadFit fit_spread(const Scene& scene, const std::vector<SpreadWindow>& window
         const double fa = trial(n);
         v = b;
         const double fb = trial(n);
-        if (fa > fb)
+        if (fa > fb) {
           hi = b;
-        else
+        } else {
           lo = a;
+        }
       }
     }
   }
@@ -124,9 +127,10 @@ std::array<double, 2> placed_start_spread(const std::vector<Pose2>& starts,
                                           double tracking_position_sd_m,
                                           double tracking_heading_sd_rad,
                                           const std::string& origin) {
-  if (starts.size() < 3)
+  if (starts.size() < 3) {
     throw InputError::in_file(origin, "a placed start's spread needs at least 3 runs, found " +
                                           std::to_string(starts.size()));
+  }
   const double n = double(starts.size());
   double mx = 0.0, my = 0.0, c = 0.0, s = 0.0;
   for (const Pose2& p : starts)

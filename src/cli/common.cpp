@@ -58,18 +58,20 @@ Pose2 parse_pose(const std::string& text, const std::string& flag) {
 }
 
 StartSigma start_sigma(const std::string& text, const Calibration& calibration) {
-  if (text.empty())
+  if (text.empty()) {
     return {calibration.spread.placed_start_position_sd_m,
             calibration.spread.placed_start_heading_sd_rad};
+  }
   std::vector<std::string> parts;
   io::split_csv_line(text, parts);
   double v[2];
   if (parts.size() != 2 || !io::parse_finite(parts[0], v[0]) || !io::parse_finite(parts[1], v[1]) ||
-      !(v[0] >= 0.0 && v[0] <= 0.1) || !(v[1] >= 0.0 && v[1] <= 180.0))
+      !(v[0] >= 0.0 && v[0] <= 0.1) || !(v[1] >= 0.0 && v[1] <= 180.0)) {
     throw InputError(
         "--start-sigma: expected X_M,HEADING_DEG, two numbers >= 0 (at most 0.1 m "
         "and 180 deg), got '" +
         text + "'");
+  }
   return {v[0], v[1] * M_PI / 180.0};
 }
 
@@ -128,9 +130,10 @@ std::vector<LabelledTrack> load_spread_runs(const SpreadDataOptions& o,
     throw InputError("--runs or --repeats: give the recorded runs");
   const UpAxis up = parse_up_axis(o.up);
   std::vector<LabelledTrack> runs;
-  if (!o.runs.empty())
+  if (!o.runs.empty()) {
     for (const ManifestRun& m : read_run_manifest(o.runs))
       runs.push_back({load_robot_track(m.file, o.body, up, pivot), m.onset_s});
+  }
   for (const std::string& file : o.repeats)
     runs.push_back({load_robot_track(file, o.body, up, pivot), std::nullopt});
   return runs;

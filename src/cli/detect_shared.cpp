@@ -81,9 +81,10 @@ DetectorSettings detector_settings(const DetectorFlags& f, std::uint64_t seed, i
   s.smooth_windows = f.smooth_windows;
   s.score = parse_detection_score(f.score);
   require_whole_steps("period_s", s.period_s, 3600.0);
-  if (f.false_alarm_rate_per_h && s.score != DetectionScore::surprise)
+  if (f.false_alarm_rate_per_h && s.score != DetectionScore::surprise) {
     throw InputError("--false-alarm-rate: sets the threshold of --score surprise, not of " +
                      to_string(s.score));
+  }
   if (f.false_alarm_rate_per_h && f.threshold)
     throw InputError("--false-alarm-rate: give it or --threshold, not both");
   s.threshold = f.threshold ? *f.threshold
@@ -165,6 +166,7 @@ nlohmann::json window_json(const DetectionWindow& w, bool endpoints) {
                    {"fault", w.fault},
                    {"start", nullptr},
                    {"predicted_mean_m", nullptr},
+                   {"predicted_median_m", nullptr},
                    {"predicted_cov_m2", nullptr},
                    {"observed_m", nullptr},
                    {"distance_m", nullptr},
@@ -181,6 +183,7 @@ nlohmann::json window_json(const DetectionWindow& w, bool endpoints) {
   }
   j["start"] = pose_json(w.start);
   j["predicted_mean_m"] = w.predicted_mean_m;
+  j["predicted_median_m"] = w.predicted_median_m;
   j["predicted_cov_m2"] = w.predicted_cov_m2;
   j["observed_m"] = {w.observed.x_m, w.observed.y_m};
   j["observed_theta_rad"] = w.observed.theta_rad;

@@ -82,14 +82,7 @@ void run(BenchOptions& o) {
   base.fidelity = "minimal";
   const Scene base_scene = load_scene(base);
   // The tracking's noise and a placed start's spread: the calibration's, unless given.
-  const SpreadCalibration& spread = base_scene.calibration.spread;
-  if (spread.present && spread.tracking_position_sd_m > 0.0) {
-    st.position_noise_m = spread.tracking_position_sd_m;
-    st.start_position_sd_m = spread.tracking_position_sd_m;
-    st.start_heading_sd_rad = spread.tracking_heading_sd_rad;
-    st.placed_position_sd_m = spread.placed_start_position_sd_m;
-    st.placed_heading_sd_rad = spread.placed_start_heading_sd_rad;
-  }
+  apply_spread(st, base_scene.calibration.spread);
   if (o.position_noise_m) st.position_noise_m = *o.position_noise_m;
   validate(st);
   const BenchData data =

@@ -276,13 +276,14 @@ void run_spread(const CalibrateSpreadOptions& o) {
   write_file_atomically(o.out_yaml, format_calibration_yaml(c));
   if (o.common.json) {
     nlohmann::json trials = nlohmann::json::array();
-    for (const SpreadEvaluation& e : fit.tried)
+    for (const SpreadEvaluation& e : fit.tried) {
       trials.push_back({{"wheel_gain_sd", e.noise.wheel_gain_sd},
                         {"ir_gain_sd", e.noise.ir_gain_sd},
                         {"mean_log_score", e.mean_log_score},
                         {"mean_energy_score_m", e.summary.mean_energy_score_m},
                         {"coverage_50", e.summary.coverage[0]},
                         {"coverage_90", e.summary.coverage[1]}});
+    }
     print_json({{"model", "spread"},
                 {"fidelity", scene.fidelity.name},
                 {"preset", scene.fidelity.preset},

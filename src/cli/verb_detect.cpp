@@ -245,11 +245,16 @@ void run_detect(const DetectOptions& o) {
     nlohmann::json data = result_json(o, scene, run, true);
     data["observed_path"] = observed.take();
     add_paths(data, *simulator, run);
-    // The circle and ellipse at the threshold applied, or at the default of the other kind.
+    // The circle and ellipse at the threshold applied, or at the default of the other kind; for
+    // the surprise, the ellipse a Gaussian prediction's p-value threshold would be: squared
+    // Mahalanobis distance 2 ln(1 / p), p = 10^-threshold.
     const bool metres = score_in_metres(settings.score);
-    data["figure"] = figure_context(scene.arena.radius_m,
-                                    metres ? settings.threshold : kDefaultDistanceThresholdM,
-                                    metres ? kDefaultMahalanobisThreshold : settings.threshold);
+    const double ellipse = settings.score == DetectionScore::mahalanobis ? settings.threshold
+                           : settings.score == DetectionScore::surprise
+                               ? std::sqrt(2.0 * std::log(10.0) * settings.threshold)
+                               : kDefaultMahalanobisThreshold;
+    data["figure"] = figure_context(
+        scene.arena.radius_m, metres ? settings.threshold : kDefaultDistanceThresholdM, ellipse);
     return data;
   };
   const std::vector<std::string> figures = write_outputs(

@@ -188,7 +188,7 @@ void run_spread(const EvaluateSpreadOptions& o) {
   }
   std::printf("spread of fidelity %s (calibration %s) on the healthy windows:\n",
               scene.fidelity.name.c_str(), scene.calibration.source.c_str());
-  for (const auto& p : periods)
+  for (const auto& p : periods) {
     std::printf(
         "  %4.1f s: %3d windows, coverage of the 50/90/99%% regions %.2f/%.2f/%.2f, "
         "Mahalanobis median %.2f max %.2f, log score %.2f, energy score %.2f mm\n",
@@ -196,6 +196,7 @@ void run_spread(const EvaluateSpreadOptions& o) {
         p["coverage_90"].get<double>(), p["coverage_99"].get<double>(),
         p["median_mahalanobis"].get<double>(), p["max_mahalanobis"].get<double>(),
         p["mean_log_score"].get<double>(), 1e3 * p["mean_energy_score_m"].get<double>());
+  }
 }
 
 void add_evaluate_verb(CLI::App& app) {

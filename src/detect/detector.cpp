@@ -64,8 +64,9 @@ void predict_window(const Simulator& simulator, const RobotTrack& track,
   // The observation noise drawn for the p-value from the window's seed, apart from its rollouts.
   const ForecastScore f =
       score_forecast(p.endpoints, o, settings.position_noise_m, w.seed ^ kObservationSeedMask);
+  w.predicted_median_m = median_position(p.endpoints);
+  w.distance_m = std::hypot(o[0] - w.predicted_median_m[0], o[1] - w.predicted_median_m[1]);
   w.endpoints = std::move(p.endpoints);
-  w.distance_m = f.error_m;
   w.mahalanobis = f.mahalanobis;
   w.p_value = f.p_value;
   w.surprise = -std::log10(std::max(f.p_value, kSmallestPValue));
@@ -103,9 +104,10 @@ double surprise_threshold(double rate_per_h, double period_s) {
   if (!std::isfinite(rate_per_h) || !(rate_per_h > 0.0))
     throw FieldError("false_alarm_rate_per_h", "must be a positive finite number per hour");
   const double alpha = rate_per_h * period_s / 3600.0;
-  if (!(alpha < 1.0))
+  if (!(alpha < 1.0)) {
     throw FieldError("false_alarm_rate_per_h", "must be below one alarm per window (" +
                                                    text(3600.0 / period_s) + " per hour)");
+  }
   return -std::log10(alpha);
 }
 
@@ -284,10 +286,11 @@ DetectionRun detect(const Simulator& simulator, TrackStream& stream,
   }
   const auto evaluated = std::find_if(run.windows.begin(), run.windows.end(),
                                       [](const DetectionWindow& w) { return !w.skipped; });
-  if (evaluated == run.windows.end())
+  if (evaluated == run.windows.end()) {
     throw InputError::in_file(
         stream.source(), "no window could be evaluated (all " + std::to_string(run.windows.size()) +
                              " skipped; the first: " + run.windows.front().skip_reason + ")");
+  }
   rescore(run, settings.smooth_windows, settings.score, settings.threshold);
   return run;
 }

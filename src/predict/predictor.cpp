@@ -26,6 +26,21 @@ void validate(const PredictionRequest& r) {
     throw FieldError("start_heading_sd_rad", "must be in [0, pi] rad");
 }
 
+std::array<double, 2> median_position(const std::vector<Pose2>& poses) {
+  if (poses.empty()) return {0.0, 0.0};
+  std::array<double, 2> m{};
+  std::vector<double> v(poses.size());
+  for (int axis = 0; axis < 2; ++axis) {
+    for (std::size_t i = 0; i < poses.size(); ++i) v[i] = axis == 0 ? poses[i].x_m : poses[i].y_m;
+    const std::size_t half = v.size() / 2;
+    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(half), v.end());
+    m[axis] = v[half];
+    if (v.size() % 2 == 0)
+      m[axis] = 0.5 * (m[axis] + *std::max_element(v.begin(), v.begin() + std::ptrdiff_t(half)));
+  }
+  return m;
+}
+
 int resolve_threads(int threads, int samples) {
   int n =
       threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

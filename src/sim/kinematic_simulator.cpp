@@ -184,11 +184,14 @@ void KinematicSimulator::read_lookup_sensors(const PlanarLanes<N>& poses, std::a
     for (int r = 0; r < N; ++r)
       if (in_reach & (1 << r)) l.table->sample(d[r], reading[r][i], amplitude[r][i]);
   }
-  if (draws != nullptr && ir_gains_)
-    for (int r = 0; r < N; ++r)
-      for (int i = 0; i < kSensors; ++i)
+  if (draws != nullptr && ir_gains_) {
+    for (int r = 0; r < N; ++r) {
+      for (int i = 0; i < kSensors; ++i) {
         reading[r][i] = reach_.far_reading[i] +
                         (*draws)[r].ir_gain[i] * (reading[r][i] - reach_.far_reading[i]);
+      }
+    }
+  }
   for (int r = 0; r < N; ++r) round_readings(reading[r], amplitude[r], noise[r], out[r]);
 }
 
@@ -302,9 +305,10 @@ inline void KinematicSimulator::sense(Rollouts<N>& lanes, std::int64_t k) const 
       every_step_ ? k : sensor_refresh_index(k, scene_->fidelity.sensor_refresh_hz);
   if (refresh == lanes.last_refresh) return;
   if (rays_) {
-    for (int r = 0; r < N; ++r)
+    for (int r = 0; r < N; ++r) {
       rays_->read(RigidTransform::planar(lanes.pose.pose(r)), lanes.rng[r], lanes.ir[r],
                   ir_gains_ ? &lanes.draw[r].ir_gain : nullptr);
+    }
   } else {
     read_lookup_sensors<N>(lanes.pose, lanes.rng, lanes.ir, &lanes.draw);
   }
@@ -314,10 +318,12 @@ inline void KinematicSimulator::sense(Rollouts<N>& lanes, std::int64_t k) const 
 template <int N>
 inline void KinematicSimulator::act(Rollouts<N>& lanes, std::int64_t k,
                                     WheelCommand (&commands)[N]) const {
-  if (gains_drift_)
-    for (int r = 0; r < N; ++r)
+  if (gains_drift_) {
+    for (int r = 0; r < N; ++r) {
       if (lanes.drift[r].advance(k, lanes.draw[r].left_gain, lanes.draw[r].right_gain))
         lanes.motor[r].set_gains(lanes.draw[r].left_gain, lanes.draw[r].right_gain);
+    }
+  }
   for (int r = 0; r < N; ++r) {
     // The paper's controller called directly (inlined), any other through its interface.
     const WheelCommand law = braitenberg_

@@ -120,3 +120,19 @@ TEST(Predictor, HorizonIsWholeControlSteps) {
 
 }  // namespace
 }  // namespace foresight
+
+namespace foresight {
+namespace {
+
+TEST(MedianPosition, IsTheMiddleOfEachCoordinateAndIgnoresAFarOutlier) {
+  EXPECT_EQ(median_position({}), (std::array<double, 2>{0.0, 0.0}));
+  const std::vector<Pose2> odd{{3.0, -1.0, 0.0}, {1.0, 5.0, 0.0}, {2.0, 0.0, 0.0}};
+  EXPECT_EQ(median_position(odd), (std::array<double, 2>{2.0, 0.0}));
+  // One rollout 100 m away moves the mean by 25 m and the median not beyond its neighbours.
+  const std::vector<Pose2> even{
+      {1.0, 1.0, 0.0}, {2.0, 2.0, 0.0}, {3.0, 3.0, 0.0}, {100.0, -100.0, 0.0}};
+  EXPECT_EQ(median_position(even), (std::array<double, 2>{2.5, 1.5}));
+}
+
+}  // namespace
+}  // namespace foresight

@@ -4,8 +4,12 @@
 /// the predicted distribution.
 ///
 /// Scores of window i (observed position o, predicted mean mu, predicted covariance S, the
-/// tracking's position noise sigma; forecast_score.hpp):
-///   distance_m    d_i = |o - mu|                                  (the paper's classifier)
+/// rollouts' median position m (per coordinate), the tracking's position noise sigma;
+/// forecast_score.hpp):
+///   distance_m    d_i = |o - m|       (the paper's classifier, whose narrow predictions had
+///                       m = mu; with per-rollout gains a few far rollouts drag mu off the
+///                       nominal path, at walls between the ways the robot may turn, where m
+///                       stays: on the recorded runs its healthy windows err 10-25 % less)
 ///   smoothed_m    s_i = mean of d_j over the scored windows j in [i - K + 1, i]
 ///                       (the paper's moving average over K windows; skipped windows are left
 ///                       out of the average, so the first windows average fewer than K)
@@ -61,10 +65,12 @@ bool score_in_metres(DetectionScore score);
 /// long runs (../shared/data/recorded/long: healthy_a, healthy_b, and fault_at_60s_a/b before
 /// 60 s) with the minimal model and the calibration of calibration/epuck.yaml that has the
 /// fitted motion model (wheel noise 16.2 steps/s, lag, wheel geometry, pivot), P = 10 s, K = 3,
-/// N = 100, seed 1. Largest healthy scores measured: distance 58.2 mm, smoothed 30.7 mm,
-/// Mahalanobis 30.8. `foresight roc --runs MANIFEST --period 10` prints them again
-/// (healthy_max, suggested_threshold) for another calibration, fidelity or period; the
-/// defaults belong to P = 10 s.
+/// N = 100, seed 1, before the calibration held a spread section (the per-step noise alone, the
+/// paper's model). Largest healthy scores measured: distance 58.2 mm, smoothed 30.7 mm,
+/// Mahalanobis 30.8. With the calibrated spread the Mahalanobis distances of healthy windows
+/// are far smaller, so its fixed default is lax; the surprise's default is set by a rate.
+/// `foresight roc --runs MANIFEST --period 10` prints them again (healthy_max, suggested_threshold)
+/// for another calibration, fidelity or period; the defaults belong to P = 10 s.
 inline constexpr double kDefaultDistanceThresholdM = 0.070;
 inline constexpr double kDefaultSmoothedThresholdM = 0.040;
 inline constexpr double kDefaultMahalanobisThreshold = 40.0;
@@ -133,7 +139,8 @@ struct DetectionWindow {
   Pose2 observed;           ///< tracked robot pose at t1
   std::array<double, 2> predicted_mean_m{};
   std::array<std::array<double, 2>, 2> predicted_cov_m2{};
-  std::vector<Pose2> endpoints;  ///< the N predicted poses at t1
+  std::array<double, 2> predicted_median_m{};  ///< m, the centre distance_m is measured from
+  std::vector<Pose2> endpoints;                ///< the N predicted poses at t1
   double distance_m = 0.0;
   double smoothed_m = 0.0;
   double mahalanobis = 0.0;

@@ -57,6 +57,10 @@ Prediction predict(const Simulator& simulator, const PredictionRequest& request)
 void position_statistics(const std::vector<Pose2>& poses, std::array<double, 2>& mean_m,
                          std::array<std::array<double, 2>, 2>& cov_m2);
 
+/// The median of the positions of `poses`, per coordinate (the mean of the middle two for an
+/// even count); zeros for none.
+std::array<double, 2> median_position(const std::vector<Pose2>& poses);
+
 /// The number of threads a request with `threads` (0: all cores) uses for `samples` rollouts.
 int resolve_threads(int threads, int samples);
 

@@ -20,7 +20,8 @@ namespace {
 
 using test::error_of;
 
-/// The dynamic and the raycast scene, both noise-free, driven by a constant command.
+/// The dynamic and the raycast scene, both noise-free (per step and per rollout), driven by a
+/// constant command.
 struct Pair {
   Scene dynamic, kinematic;
   explicit Pair(WheelCommand command) {
@@ -30,6 +31,7 @@ struct Pair {
     for (Scene* s : {&dynamic, &kinematic}) {
       s->fidelity.reading_noise = false;
       s->fidelity.wheel_noise = false;
+      s->calibration.spread.process.clear();
       s->controller = std::make_shared<test::ConstantController>(command);
     }
   }
