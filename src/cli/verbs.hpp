@@ -12,7 +12,7 @@
 #include "foresight/core/pose.hpp"
 #include "foresight/model/scene.hpp"
 #include "foresight/predict/forecast_score.hpp"
-#include "foresight/track/labelled_track.hpp"
+#include "foresight/track/tracked_pose.hpp"
 
 namespace foresight::cli {
 

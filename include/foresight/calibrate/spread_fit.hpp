@@ -19,7 +19,7 @@
 #include "foresight/model/calibration.hpp"
 #include "foresight/model/scene.hpp"
 #include "foresight/predict/forecast_score.hpp"
-#include "foresight/track/labelled_track.hpp"
+#include "foresight/track/tracked_pose.hpp"
 
 namespace foresight {
 

@@ -18,7 +18,7 @@
 #include "foresight/detect/detector.hpp"
 #include "foresight/detect/run_manifest.hpp"
 #include "foresight/rollout/simulator.hpp"
-#include "foresight/track/labelled_track.hpp"
+#include "foresight/track/tracked_pose.hpp"
 
 namespace foresight {
 

@@ -8,6 +8,7 @@
 ///     x = x_t - (cos(theta) px - sin(theta) py),   y = y_t - (sin(theta) px + cos(theta) py),
 /// with the same heading theta.
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,13 @@ struct RobotTrack {
   std::vector<Pose2> pose;  ///< robot centre pose X_WB at t_s[i], heading in (-pi, pi]
 
   std::size_t size() const { return t_s.size(); }
+};
+
+/// A tracked run with the onset of its fault (unset: a healthy run), on the run's clock: what
+/// detection, ROC and the spread's calibration are measured on.
+struct LabelledTrack {
+  RobotTrack track;
+  std::optional<double> onset_s;
 };
 
 /// The robot centre for a tracked pivot pose (the equation in the file comment).
