@@ -139,6 +139,18 @@ std::vector<LabelledTrack> load_spread_runs(const SpreadDataOptions& o,
   return runs;
 }
 
+SpreadSettings spread_settings(const SpreadDataOptions& o, const CommonOptions& common,
+                               const SpreadCalibration& spread) {
+  SpreadSettings s;
+  s.samples = o.samples;
+  s.seed = common.seed;
+  s.threads = common.threads;
+  s.start_position_sd_m = spread.tracking_position_sd_m;
+  s.start_heading_sd_rad = spread.tracking_heading_sd_rad;
+  s.observation_sd_m = spread.tracking_position_sd_m;
+  return s;
+}
+
 nlohmann::json forecast_summary_json(const ForecastSummary& s) {
   return {{"windows", s.count},
           {"coverage_50", s.coverage[0]},

@@ -256,13 +256,7 @@ void run_spread(const CalibrateSpreadOptions& o) {
     spread.placed_start_position_sd_m = placed[0];
     spread.placed_start_heading_sd_rad = placed[1];
   }
-  SpreadSettings settings;
-  settings.samples = o.data.samples;
-  settings.seed = o.common.seed;
-  settings.threads = o.common.threads;
-  settings.start_position_sd_m = spread.tracking_position_sd_m;
-  settings.start_heading_sd_rad = spread.tracking_heading_sd_rad;
-  settings.observation_sd_m = spread.tracking_position_sd_m;
+  SpreadSettings settings = spread_settings(o.data, o.common, spread);
   settings.wheel_gain_time_s = o.gain_time_s;
   settings.tail_dof = o.tail_dof;
   const std::vector<SpreadWindow> windows =

@@ -159,13 +159,7 @@ void run_spread(const EvaluateSpreadOptions& o) {
   const SpreadCalibration& spread = scene.calibration.spread;
   if (!spread.present)
     throw InputError::in_file(scene.calibration.source, "holds no spread section to evaluate");
-  SpreadSettings settings;
-  settings.samples = o.data.samples;
-  settings.seed = o.common.seed;
-  settings.threads = o.common.threads;
-  settings.start_position_sd_m = spread.tracking_position_sd_m;
-  settings.start_heading_sd_rad = spread.tracking_heading_sd_rad;
-  settings.observation_sd_m = spread.tracking_position_sd_m;
+  const SpreadSettings settings = spread_settings(o.data, o.common, spread);
   const ProcessNoise noise = spread.process_for(scene.fidelity.preset);
   nlohmann::json periods = nlohmann::json::array();
   for (const double period : o.data.periods_s) {

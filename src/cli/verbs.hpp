@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "foresight/calibrate/spread_fit.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/core/pose.hpp"
 #include "foresight/model/scene.hpp"
@@ -102,6 +103,11 @@ void add_spread_data_flags(CLI::App& cmd, SpreadDataOptions& o, const std::strin
 /// Throws InputError when neither is given.
 std::vector<LabelledTrack> load_spread_runs(const SpreadDataOptions& o,
                                             const TrackingCalibration& pivot);
+
+/// How the windows are predicted and scored: the options' samples, the common seed and threads,
+/// and the tracking's noise from `spread` as the start's uncertainty and the observation noise.
+SpreadSettings spread_settings(const SpreadDataOptions& o, const CommonOptions& common,
+                               const SpreadCalibration& spread);
 
 /// A forecast summary's fields (coverage_50/90/99, mean scores, Mahalanobis median and max).
 nlohmann::json forecast_summary_json(const ForecastSummary& summary);
