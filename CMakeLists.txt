@@ -23,6 +23,15 @@ if(FORESIGHT_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Unity builds (each target's sources compiled in batches of eight) halve a fresh build: the
+# heavy third-party headers (Eigen, Bullet, Ceres, CLI11, GoogleTest) are parsed and their inline
+# code generated once a batch instead of once a file. File-local names must therefore be unique
+# within a target. -DFORESIGHT_UNITY_BUILD=OFF gives the file-by-file build.
+option(FORESIGHT_UNITY_BUILD "Compile each target's sources in batches" ON)
+if(FORESIGHT_UNITY_BUILD AND NOT DEFINED CMAKE_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
 find_package(assimp REQUIRED)

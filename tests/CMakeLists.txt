@@ -1,15 +1,17 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Every tests/**/*_test.cpp is one GoogleTest program, named after the file.
 file(GLOB_RECURSE FORESIGHT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 if(FORESIGHT_SANITIZE)
   # It counts allocations by replacing malloc and operator new, which the sanitizers own.
   list(FILTER FORESIGHT_TEST_SOURCES EXCLUDE REGEX "/no_allocation_test\\.cpp$")
 endif()
-foreach(src ${FORESIGHT_TEST_SOURCES})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
+# Every test file goes into one program, tests/foresight_tests (one link and one unity build
+# instead of 40; run a part with --gtest_filter). -DFORESIGHT_ONE_TEST_PROGRAM=OFF makes one
+# program a file instead, named after it.
+option(FORESIGHT_ONE_TEST_PROGRAM "Build the GoogleTest suite as one program" ON)
+function(foresight_test_program name)
+  add_executable(${name} ${ARGN} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${name} PRIVATE foresight::foresight foresight_bench_suite GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
@@ -18,7 +20,22 @@ foreach(src ${FORESIGHT_TEST_SOURCES})
     FORESIGHT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
   add_dependencies(${name} foresight_cli)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
-endforeach()
+endfunction()
+if(FORESIGHT_ONE_TEST_PROGRAM)
+  # The allocation test replaces the program's allocator, so it stays a program of its own.
+  set(alone ${FORESIGHT_TEST_SOURCES})
+  list(FILTER alone INCLUDE REGEX "/no_allocation_test\\.cpp$")
+  list(FILTER FORESIGHT_TEST_SOURCES EXCLUDE REGEX "/no_allocation_test\\.cpp$")
+  foresight_test_program(foresight_tests ${FORESIGHT_TEST_SOURCES})
+  if(alone)
+    foresight_test_program(no_allocation_test ${alone})
+  endif()
+else()
+  foreach(src ${FORESIGHT_TEST_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    foresight_test_program(${name} ${src})
+  endforeach()
+endif()
 
 # The layering: folders are layers and includes point only down (scripts/check-layers), and the
 # check fails on each kind of violation planted into a copy of the tree.

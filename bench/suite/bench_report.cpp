@@ -15,10 +15,10 @@ namespace {
 
 using nlohmann::json;
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
 
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-double number_of(const json& j) { return j.is_number() ? j.get<double>() : kNaN; }
+double number_of(const json& j) { return j.is_number() ? j.get<double>() : kNoValue; }
 
 json fidelity_json(const Fidelity& f) {
   json j = json::object();
@@ -78,10 +78,10 @@ json level_json(const LevelResult& r) {
             {"source", r.source},
             {"available", r.available},
             {"fidelity_settings", fidelity_json(r.fidelity)},
-            {"rollouts_per_s", number(one ? one->rollouts_per_s : kNaN)},
-            {"realtime_factor", number(one ? one->realtime_factor : kNaN)},
-            {"ns_per_robot_step", number(one ? one->ns_per_robot_step : kNaN)},
-            {"cpu_ns_per_robot_step", number(one ? one->cpu_ns_per_robot_step : kNaN)},
+            {"rollouts_per_s", number(one ? one->rollouts_per_s : kNoValue)},
+            {"realtime_factor", number(one ? one->realtime_factor : kNoValue)},
+            {"ns_per_robot_step", number(one ? one->ns_per_robot_step : kNoValue)},
+            {"cpu_ns_per_robot_step", number(one ? one->cpu_ns_per_robot_step : kNoValue)},
             {"speedup_2_threads", number(r.speedup(2))},
             {"parallel_efficiency_2_threads", number(r.speedup(2) / 2.0)},
             {"endpoint_error_m", number(r.endpoint_error_m())},
@@ -210,7 +210,7 @@ const DetectionAccuracy* detection_at(const LevelResult& r, double p) {
 /// CPU time over wall time of the run on `threads` threads: how many cores it really had.
 double cores_obtained(const LevelResult& r, int threads) {
   const SpeedResult* s = r.speed_on(threads);
-  return s != nullptr ? s->cpu_s / s->wall_s : kNaN;
+  return s != nullptr ? s->cpu_s / s->wall_s : kNoValue;
 }
 
 std::string csv_field(const std::string& s) {
@@ -277,10 +277,10 @@ std::string bench_csv(const BenchReport& report) {
       << f.rays_per_sensor << "," << f.dt_s << "," << f.substeps << "," << f.sensor_refresh_hz;
     for (int t : st.speed_threads) {
       const SpeedResult* sp = r.speed_on(t);
-      s << "," << fmt(sp ? sp->rollouts_per_s : kNaN, 6) << ","
-        << fmt(sp ? sp->realtime_factor : kNaN, 6) << ","
-        << fmt(sp ? sp->ns_per_robot_step : kNaN, 6) << ","
-        << fmt(sp ? sp->cpu_ns_per_robot_step : kNaN, 6);
+      s << "," << fmt(sp ? sp->rollouts_per_s : kNoValue, 6) << ","
+        << fmt(sp ? sp->realtime_factor : kNoValue, 6) << ","
+        << fmt(sp ? sp->ns_per_robot_step : kNoValue, 6) << ","
+        << fmt(sp ? sp->cpu_ns_per_robot_step : kNoValue, 6);
     }
     for (int t : st.speed_threads)
       if (t != 1) s << "," << fmt(r.speedup(t), 4);
@@ -289,14 +289,14 @@ std::string bench_csv(const BenchReport& report) {
     s << "," << fmt(r.energy_score_m(), 6);
     for (double t : st.endpoint_times_s) {
       const EndpointAccuracy* e = endpoint_at(r, t);
-      s << "," << fmt(e ? e->error_m : kNaN, 6) << "," << fmt(e ? e->log_likelihood : kNaN, 6)
-        << "," << fmt(e ? e->coverage[1] : kNaN, 6) << "," << fmt(e ? e->energy_score_m : kNaN, 6);
+      s << "," << fmt(e ? e->error_m : kNoValue, 6) << "," << fmt(e ? e->log_likelihood : kNoValue, 6)
+        << "," << fmt(e ? e->coverage[1] : kNoValue, 6) << "," << fmt(e ? e->energy_score_m : kNoValue, 6);
     }
     s << "," << fmt(r.auc(), 6);
     for (double p : st.detection_periods_s) {
       const DetectionAccuracy* d = detection_at(r, p);
       const bool ok = d != nullptr && d->available;
-      s << "," << fmt(ok ? d->auc : kNaN, 6) << "," << fmt(ok ? d->tpr_at_zero_fpr : kNaN, 6);
+      s << "," << fmt(ok ? d->auc : kNoValue, 6) << "," << fmt(ok ? d->tpr_at_zero_fpr : kNoValue, 6);
     }
     s << "," << r.work.speed_samples << "," << r.work.accuracy_samples << ","
       << r.work.detection_samples << "," << (pareto_optimal(r, report.levels) ? 1 : 0) << ","
@@ -383,29 +383,29 @@ std::string bench_markdown(const BenchReport& report) {
     }
     const SpeedResult* one = r.speed_on(1);
     s << "| `" << r.name << "` | " << r.source << " | "
-      << fixed(one ? one->ns_per_robot_step : kNaN, 0) << " | "
-      << fixed(one ? one->cpu_ns_per_robot_step : kNaN, 0) << " | "
-      << fmt(one ? one->rollouts_per_s : kNaN, 4, "—") << " | "
-      << fmt(one ? one->realtime_factor : kNaN, 4, "—") << " | " << fixed(r.speedup(2), 2) << " ("
+      << fixed(one ? one->ns_per_robot_step : kNoValue, 0) << " | "
+      << fixed(one ? one->cpu_ns_per_robot_step : kNoValue, 0) << " | "
+      << fmt(one ? one->rollouts_per_s : kNoValue, 4, "—") << " | "
+      << fmt(one ? one->realtime_factor : kNoValue, 4, "—") << " | " << fixed(r.speedup(2), 2) << " ("
       << fixed(cores_obtained(r, 2), 1) << ") |";
     for (std::size_t i = 0; i < st.endpoint_times_s.size(); ++i) {
       const EndpointAccuracy* e = endpoint_at(r, st.endpoint_times_s[i]);
-      s << (i ? " / " : " ") << fixed(e ? 1e3 * e->error_m : kNaN, 1);
+      s << (i ? " / " : " ") << fixed(e ? 1e3 * e->error_m : kNoValue, 1);
     }
     s << " | " << fixed(r.log_likelihood(), 2) << " |";
     for (std::size_t i = 0; i < st.endpoint_times_s.size(); ++i) {
       const EndpointAccuracy* e = endpoint_at(r, st.endpoint_times_s[i]);
-      s << (i ? " / " : " ") << fixed(e ? e->coverage[1] : kNaN, 2);
+      s << (i ? " / " : " ") << fixed(e ? e->coverage[1] : kNoValue, 2);
     }
     s << " | " << fixed(1e3 * r.energy_score_m(), 2) << " |";
     for (std::size_t i = 0; i < st.detection_periods_s.size(); ++i) {
       const DetectionAccuracy* d = detection_at(r, st.detection_periods_s[i]);
-      s << (i ? " / " : " ") << fixed(d && d->available ? d->auc : kNaN, 3);
+      s << (i ? " / " : " ") << fixed(d && d->available ? d->auc : kNoValue, 3);
     }
     s << " |";
     for (std::size_t i = 0; i < st.detection_periods_s.size(); ++i) {
       const DetectionAccuracy* d = detection_at(r, st.detection_periods_s[i]);
-      s << (i ? " / " : " ") << fixed(d && d->available ? d->tpr_at_zero_fpr : kNaN, 2);
+      s << (i ? " / " : " ") << fixed(d && d->available ? d->tpr_at_zero_fpr : kNoValue, 2);
     }
     s << " | " << r.work.speed_samples << " / " << r.work.accuracy_samples << " / "
       << (r.work.detection_samples > 0 ? std::to_string(r.work.detection_samples)

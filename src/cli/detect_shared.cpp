@@ -33,12 +33,6 @@ std::string plot_script() {
   return script;
 }
 
-std::string number_text(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 }  // namespace
 
 void add_tracking_flags(CLI::App& cmd, DetectorFlags& f) {

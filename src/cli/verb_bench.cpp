@@ -19,6 +19,7 @@
 
 namespace foresight::cli {
 namespace {
+namespace bench_verb {
 
 struct BenchOptions {
   CommonOptions common;
@@ -192,5 +193,6 @@ void add_bench_verb(CLI::App& app) {
 
 const bool kRegistered = register_verb(90, add_bench_verb);
 
+}  // namespace bench_verb
 }  // namespace
 }  // namespace foresight::cli

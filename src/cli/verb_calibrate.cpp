@@ -26,6 +26,7 @@
 
 namespace foresight::cli {
 namespace {
+namespace calibrate_verb {
 
 /// The calibration whose other sections a fit keeps: the shipped one by default, a file, or
 /// `none` (the published motor facts and nothing fitted).
@@ -375,6 +376,7 @@ void add_calibrate_verb(CLI::App& app) {
 
 const bool kRegistered = register_verb(70, add_calibrate_verb);
 
+}  // namespace calibrate_verb
 }  // namespace
 
 }  // namespace foresight::cli

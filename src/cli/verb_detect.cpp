@@ -23,6 +23,7 @@
 
 namespace foresight::cli {
 namespace {
+namespace detect_verb {
 
 struct DetectOptions {
   CommonOptions common;
@@ -283,6 +284,7 @@ void add_detect_verb(CLI::App& app) {
 
 const bool kRegistered = register_verb(40, add_detect_verb);
 
+}  // namespace detect_verb
 }  // namespace
 
 }  // namespace foresight::cli

@@ -22,6 +22,7 @@
 
 namespace foresight::cli {
 namespace {
+namespace evaluate_verb {
 
 struct EvaluateIrOptions {
   std::string sweep;
@@ -233,6 +234,7 @@ void add_evaluate_verb(CLI::App& app) {
 
 const bool kRegistered = register_verb(80, add_evaluate_verb);
 
+}  // namespace evaluate_verb
 }  // namespace
 
 }  // namespace foresight::cli

@@ -12,6 +12,7 @@
 
 namespace foresight::cli {
 namespace {
+namespace figures_verb {
 
 struct FiguresOptions {
   std::string data;
@@ -61,6 +62,7 @@ void add_figures_verb(CLI::App& app) {
 
 const bool kRegistered = register_verb(65, add_figures_verb);
 
+}  // namespace figures_verb
 }  // namespace
 
 }  // namespace foresight::cli

@@ -11,6 +11,7 @@
 
 namespace foresight::cli {
 namespace {
+namespace predict_verb {
 
 struct PredictOptions {
   CommonOptions common;
@@ -86,6 +87,7 @@ void add_predict_verb(CLI::App& app) {
 
 const bool kRegistered = register_verb(20, add_predict_verb);
 
+}  // namespace predict_verb
 }  // namespace
 
 }  // namespace foresight::cli

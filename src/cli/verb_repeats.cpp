@@ -18,6 +18,7 @@
 
 namespace foresight::cli {
 namespace {
+namespace repeats_verb {
 
 struct RepeatsOptions {
   CommonOptions common;
@@ -35,10 +36,6 @@ struct RepeatsOptions {
 
 /// Times drawn as endpoint panels in the figure: a quarter, half and all of the horizon.
 constexpr double kFigureFractions[] = {0.25, 0.5, 1.0};
-
-nlohmann::json optional_json(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-}
 
 nlohmann::json numbers_json(const std::vector<double>& v) {
   nlohmann::json j = nlohmann::json::array();
@@ -134,12 +131,6 @@ std::string rates_csv(const RepeatsResult& r) {
     if (r.fpr[k]) s << *r.fpr[k];
     s << "," << r.healthy_observed[k] << "," << r.faulty_observed[k] << "\n";
   }
-  return s.str();
-}
-
-std::string number_text(double v) {
-  std::ostringstream s;
-  s << v;
   return s.str();
 }
 
@@ -248,6 +239,7 @@ void add_repeats_verb(CLI::App& app) {
 
 const bool kRegistered = register_verb(50, add_repeats_verb);
 
+}  // namespace repeats_verb
 }  // namespace
 
 }  // namespace foresight::cli

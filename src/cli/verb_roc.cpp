@@ -17,6 +17,7 @@
 
 namespace foresight::cli {
 namespace {
+namespace roc_verb {
 
 struct RocOptions {
   CommonOptions common;
@@ -26,10 +27,6 @@ struct RocOptions {
   std::string out_csv;
   std::string figures_dir;
 };
-
-nlohmann::json optional_json(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-}
 
 /// A threshold for JSON: +infinity (the first ROC point) as null, which JSON cannot hold.
 nlohmann::json threshold_json(double t) {
@@ -225,6 +222,7 @@ void add_roc_verb(CLI::App& app) {
 
 const bool kRegistered = register_verb(60, add_roc_verb);
 
+}  // namespace roc_verb
 }  // namespace
 
 }  // namespace foresight::cli

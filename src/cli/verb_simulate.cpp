@@ -10,6 +10,7 @@
 
 namespace foresight::cli {
 namespace {
+namespace simulate_verb {
 
 struct SimulateOptions {
   CommonOptions common;
@@ -72,6 +73,7 @@ void add_simulate_verb(CLI::App& app) {
 
 const bool kRegistered = register_verb(10, add_simulate_verb);
 
+}  // namespace simulate_verb
 }  // namespace
 
 }  // namespace foresight::cli

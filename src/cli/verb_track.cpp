@@ -15,6 +15,7 @@
 
 namespace foresight::cli {
 namespace {
+namespace track_verb {
 
 struct TrackOptions {
   std::string tracking;
@@ -114,6 +115,7 @@ void add_track_verb(CLI::App& app) {
 
 const bool kRegistered = register_verb(30, add_track_verb);
 
+}  // namespace track_verb
 }  // namespace
 
 }  // namespace foresight::cli

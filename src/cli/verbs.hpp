@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -125,6 +126,9 @@ std::string flag_message(const FieldError& error, const std::string& verb);
 
 /// Prints `j` on stdout (with --json: one object, nothing else).
 void print_json(const nlohmann::json& j);
+
+/// A value that may be missing, as JSON: the number or null.
+nlohmann::json optional_json(const std::optional<double>& v);
 
 /// A verb's subcommand and the options its flags fill in.
 template <class Options>

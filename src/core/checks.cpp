@@ -7,16 +7,6 @@
 #include "foresight/core/robot_io.hpp"
 
 namespace foresight {
-namespace {
-
-std::string text(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
-}  // namespace
-
 void require_count(const std::string& field, long value, long lo, long hi) {
   if (value < lo || value > hi)
     throw FieldError(field, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
@@ -28,11 +18,12 @@ void require_threads(const std::string& field, int threads) {
 
 void require_whole_steps(const std::string& field, double value_s, double max_s) {
   if (!(value_s > 0.0 && value_s <= max_s))
-    throw FieldError(field, "must be in (0, " + text(max_s) + "] s, got " + text(value_s));
+    throw FieldError(field,
+                     "must be in (0, " + number_text(max_s) + "] s, got " + number_text(value_s));
   const double steps = value_s / kControlPeriodS;
   if (std::llround(steps) < 1 || std::abs(steps - double(std::llround(steps))) > 1e-6)
-    throw FieldError(field,
-                     "must be a whole number of 10 ms control steps, got " + text(value_s) + " s");
+    throw FieldError(
+        field, "must be a whole number of 10 ms control steps, got " + number_text(value_s) + " s");
 }
 
 void require_non_negative(const std::string& field, double value, const std::string& unit_words) {
@@ -43,7 +34,7 @@ void require_non_negative(const std::string& field, double value, const std::str
 void require_in_open_closed(const std::string& field, double value, double lo, double hi,
                             const std::string& unit) {
   if (!(value > lo && value <= hi))
-    throw FieldError(field, "must be in (" + text(lo) + ", " + text(hi) + "]" +
+    throw FieldError(field, "must be in (" + number_text(lo) + ", " + number_text(hi) + "]" +
                                 (unit.empty() ? "" : " " + unit));
 }
 

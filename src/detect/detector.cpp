@@ -27,12 +27,6 @@ constexpr std::uint64_t kObservationSeedMask = 0x6F62736572766564ULL;  // "obser
 /// its times are rounded to the microsecond.
 constexpr double kEndToleranceS = 1e-6;
 
-std::string text(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 /// Predicts window `w` (its t0, t1 and index set) and fills its scores, or marks it skipped.
 void predict_window(const Simulator& simulator, const RobotTrack& track,
                     const DetectorSettings& settings, DetectionWindow& w) {
@@ -40,8 +34,9 @@ void predict_window(const Simulator& simulator, const RobotTrack& track,
   const PoseAtTime end = pose_at(track, w.t1_s, settings.max_gap_s);
   if (!start.available || !end.available) {
     w.skipped = true;
-    w.skip_reason = !start.available ? "no pose at t0 = " + text(w.t0_s) + " s: " + start.reason
-                                     : "no pose at t1 = " + text(w.t1_s) + " s: " + end.reason;
+    w.skip_reason = !start.available
+                        ? "no pose at t0 = " + number_text(w.t0_s) + " s: " + start.reason
+                        : "no pose at t1 = " + number_text(w.t1_s) + " s: " + end.reason;
     return;
   }
   w.start = start.pose;
@@ -106,7 +101,7 @@ double surprise_threshold(double rate_per_h, double period_s) {
   const double alpha = rate_per_h * period_s / 3600.0;
   if (!(alpha < 1.0)) {
     throw FieldError("false_alarm_rate_per_h", "must be below one alarm per window (" +
-                                                   text(3600.0 / period_s) + " per hour)");
+                                                   number_text(3600.0 / period_s) + " per hour)");
   }
   return -std::log10(alpha);
 }
@@ -280,9 +275,10 @@ DetectionRun detect(const Simulator& simulator, TrackStream& stream,
   run.tracking_noise = noise.estimate();
   if (run.windows.empty()) {
     // Every frame has been read (the loop stops only at the end of the run).
-    throw InputError::in_file(
-        stream.source(), "the run (tracked from " + text(start) + " to " + text(buffer.t_s.back()) +
-                             " s) is shorter than one " + text(settings.period_s) + " s period");
+    throw InputError::in_file(stream.source(), "the run (tracked from " + number_text(start) +
+                                                   " to " + number_text(buffer.t_s.back()) +
+                                                   " s) is shorter than one " +
+                                                   number_text(settings.period_s) + " s period");
   }
   const auto evaluated = std::find_if(run.windows.begin(), run.windows.end(),
                                       [](const DetectionWindow& w) { return !w.skipped; });

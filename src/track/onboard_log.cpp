@@ -11,7 +11,7 @@
 namespace foresight {
 namespace {
 
-constexpr std::size_t kFields = 1 + kIrSensorCount + 2;
+constexpr std::size_t kLogFields = 1 + kIrSensorCount + 2;
 
 std::vector<std::string> expected_header() {
   std::vector<std::string> names{"time_s"};
@@ -35,10 +35,10 @@ int bounded_integer(const io::CsvReader& in, const std::string& field, const std
 
 void read_row(const io::CsvReader& in, const std::vector<std::string>& f,
               const std::vector<std::string>& names, OnboardLog& log) {
-  if (f.size() != kFields) {
+  if (f.size() != kLogFields) {
     throw InputError::at_line(
         in.path(), in.line(),
-        "row has " + std::to_string(f.size()) + " fields, expected " + std::to_string(kFields));
+        "row has " + std::to_string(f.size()) + " fields, expected " + std::to_string(kLogFields));
   }
   const double t_s = in.number(f[0], "time_s");
   if (!log.t_s.empty() && !(t_s > log.t_s.back())) {
@@ -49,9 +49,9 @@ void read_row(const io::CsvReader& in, const std::vector<std::string>& f,
   std::array<int, kIrSensorCount> ir{};
   for (std::size_t i = 0; i < ir.size(); ++i)
     ir[i] = bounded_integer(in, f[1 + i], names[1 + i], 0, kIrMaxReading);
-  const int left = bounded_integer(in, f[kFields - 2], names[kFields - 2], -kMaxWheelCommandStepsS,
+  const int left = bounded_integer(in, f[kLogFields - 2], names[kLogFields - 2], -kMaxWheelCommandStepsS,
                                    kMaxWheelCommandStepsS);
-  const int right = bounded_integer(in, f[kFields - 1], names[kFields - 1], -kMaxWheelCommandStepsS,
+  const int right = bounded_integer(in, f[kLogFields - 1], names[kLogFields - 1], -kMaxWheelCommandStepsS,
                                     kMaxWheelCommandStepsS);
   log.t_s.push_back(t_s);
   log.ir.push_back(ir);

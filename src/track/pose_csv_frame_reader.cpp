@@ -12,10 +12,10 @@
 namespace foresight {
 namespace {
 
-constexpr std::size_t kFields = 4;
+constexpr std::size_t kPoseFields = 4;
 
 TimedPose read_row(const io::CsvReader& in, const std::vector<std::string>& fields) {
-  if (fields.size() != kFields) {
+  if (fields.size() != kPoseFields) {
     throw InputError::at_line(in.path(), in.line(),
                               "row has " + std::to_string(fields.size()) + " fields, expected 4");
   }

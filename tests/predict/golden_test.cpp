@@ -1,6 +1,6 @@
 // Determinism goldens: the bits of `predict` for each preset are pinned by a hash, so that a
 // change that alters results has to update tests/golden/predict.txt on purpose:
-//   FORESIGHT_UPDATE_GOLDENS=1 build/tests/golden_test
+//   FORESIGHT_UPDATE_GOLDENS=1 build/tests/foresight_tests --gtest_filter=Golden.*
 #include <gtest/gtest.h>
 
 #include <cstdint>

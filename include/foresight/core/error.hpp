@@ -6,6 +6,9 @@
 
 namespace foresight {
 
+/// `v` as a message shows it: the shortest of the default stream format ("0.1", "1e-06").
+std::string number_text(double v);
+
 /// Bad input: a file, a setting or a value that cannot be used. The message is one line,
 /// `file:line: what is wrong` (or `file: ...` when there is no line). Loading and validation
 /// throw it; the hot path never does.
