@@ -71,6 +71,10 @@ target_link_libraries(foresight
   PUBLIC Threads::Threads
   PRIVATE Eigen3::Eigen ${urdfdom_LIBRARIES} assimp::assimp yaml-cpp Ceres::ceres
           ${FORESIGHT_BULLET_LIBRARIES})
+# g++ warns (-Wsubobject-linkage) when a class of this file holds file-local types and the
+# file is compiled as part of a unity batch, so it is compiled alone.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/sim/bullet/rigid_body_simulator.cpp
+  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # Where the shipped models, calibration and scripts are (src/io/shipped_files.cpp).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/io/shipped_files.cpp PROPERTIES
   COMPILE_DEFINITIONS FORESIGHT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -8,6 +8,7 @@
 #include "cli/verbs.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/detect/run_manifest.hpp"
+#include "foresight/io/atomic_file.hpp"
 #include "foresight/track/tracked_pose.hpp"
 #include "io/csv_reader.hpp"
 
@@ -275,6 +276,14 @@ std::string flag_message(const FieldError& error, const std::string& verb) {
 }
 
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << "\n"; }
+
+void note_flag_inputs(const CLI::App& cmd) {
+  for (const CLI::Option* option : cmd.get_options()) {
+    const std::string name = option->get_name();
+    if (name == "--out" || name == "--figures") continue;
+    for (const std::string& value : option->results()) note_input(value, name);
+  }
+}
 
 nlohmann::json optional_json(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);

@@ -130,12 +130,14 @@ std::vector<std::string> write_outputs(const std::string& kind, const std::strin
                                        const std::function<nlohmann::json()>& figure_data,
                                        const std::string& out_csv,
                                        const std::function<std::string()>& csv, nlohmann::json& j) {
+  StagedOutputs outputs;  // the figures and the CSV appear together or not at all
   std::vector<std::string> figures;
+  if (!out_csv.empty()) outputs.file(out_csv, csv());
   if (!figures_dir.empty()) {
-    figures = write_figures(kind, figure_data(), figures_dir);
+    figures = write_figures(kind, figure_data(), figures_dir, outputs);
     j["figures"] = figures;
   }
-  if (!out_csv.empty()) write_file_atomically(out_csv, csv());
+  outputs.commit();
   return figures;
 }
 
@@ -205,21 +207,11 @@ nlohmann::json figure_context(double arena_radius_m, double circle_threshold_m,
 }
 
 void require_figures_possible(const std::string& dir) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
   if (dir.empty()) throw InputError("--figures: the directory name is empty");
-  if (fs::exists(dir, ec)) {
-    if (!fs::is_directory(dir, ec)) throw InputError::in_file(dir, "--figures: not a directory");
-    if (::access(dir.c_str(), W_OK) != 0)
-      throw InputError::in_file(dir, "--figures: directory is not writable");
-  } else {
-    // Created when the figures are written, so that bad input leaves nothing behind.
-    fs::path parent = fs::path(dir).parent_path();
-    if (parent.empty()) parent = ".";
-    if (!fs::is_directory(parent, ec) || ::access(parent.c_str(), W_OK) != 0) {
-      throw InputError::in_file(dir, "--figures: cannot create the directory (its parent " +
-                                         parent.string() + " is not a writable directory)");
-    }
+  try {
+    require_writable_directory(dir);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--figures: ") + e.what());
   }
   plot_script();
   try {
@@ -230,52 +222,25 @@ void require_figures_possible(const std::string& dir) {
 }
 
 std::vector<std::string> write_figures(const std::string& kind, const nlohmann::json& data,
-                                       const std::string& dir) {
+                                       const std::string& dir, StagedOutputs& outputs) {
   namespace fs = std::filesystem;
   require_figures_possible(dir);
-  std::error_code made;
-  const bool created = fs::create_directory(dir, made);
-  if (made)
-    throw InputError::in_file(dir, "--figures: cannot create the directory: " + made.message());
-  std::string tmp = (fs::path(dir) / ".figures.XXXXXX").string();
-  if (::mkdtemp(tmp.data()) == nullptr)
-    throw InputError::in_file(dir, std::string("--figures: cannot write: ") + std::strerror(errno));
-  const auto cleanup = [&tmp] {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-  };
-  const auto undo = [&] {
-    cleanup();
-    std::error_code ec;
-    if (created) fs::remove(dir, ec);  // only when still empty
-  };
+  const std::string tmp = outputs.directory(dir);
+  nlohmann::json tagged = data;
+  tagged["figure_kind"] = kind;
   const std::string data_file = (fs::path(tmp) / (kind + "_data.json")).string();
-  std::vector<std::string> written;
-  try {
-    nlohmann::json tagged = data;
-    tagged["figure_kind"] = kind;
-    write_file_atomically(data_file, tagged.dump() + "\n");
-    const int rc = run_program({plotting_python(), plot_script(), kind, data_file, tmp}, false);
-    if (rc != 0) {
-      throw InputError::in_file(plot_script(), "--figures: the plotting script failed (exit " +
-                                                   std::to_string(rc) + ", see above)");
-    }
-    std::vector<fs::path> files;
-    for (const fs::directory_entry& e : fs::directory_iterator(tmp)) files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    for (const fs::path& f : files) {
-      const fs::path target = fs::path(dir) / f.filename();
-      fs::rename(f, target);
-      written.push_back(target.string());
-    }
-  } catch (const fs::filesystem_error& e) {
-    undo();
-    throw InputError::in_file(dir, std::string("--figures: cannot write: ") + e.what());
-  } catch (...) {
-    undo();
-    throw;
+  write_file_atomically(data_file, tagged.dump() + "\n");
+  const int rc = run_program({plotting_python(), plot_script(), kind, data_file, tmp}, false);
+  if (rc != 0) {
+    throw InputError::in_file(plot_script(), "--figures: the plotting script failed (exit " +
+                                                 std::to_string(rc) + ", see above)");
   }
-  cleanup();
+  std::vector<std::string> written;
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(tmp, ec))
+    written.push_back((fs::path(dir) / e.path().filename()).string());
+  if (ec) throw InputError::in_file(dir, "--figures: cannot write: " + ec.message());
+  std::sort(written.begin(), written.end());
   return written;
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "foresight/detect/detector.hpp"
+#include "foresight/io/atomic_file.hpp"
 #include "foresight/track/motive_csv.hpp"
 #include "foresight/track/tracked_pose.hpp"
 
@@ -85,10 +86,10 @@ void require_figures_possible(const std::string& dir);
 /// Draws the figures of `kind` (detect, repeats, roc) from `data` into `dir` as PNG and SVG,
 /// with the data itself saved as DIR/KIND_data.json, its `figure_kind` set to `kind` (so
 /// `foresight figures` can redraw it).
-/// Everything is drawn in a temporary directory first and moved into `dir` only when the
-/// script succeeded; throws InputError (nothing written) when it fails. Returns the files
-/// written.
+/// Everything is drawn into a directory staged in `outputs`, which puts it in place with the
+/// run's other outputs; throws InputError when the script fails. Returns the files `dir` will
+/// hold once committed.
 std::vector<std::string> write_figures(const std::string& kind, const nlohmann::json& data,
-                                       const std::string& dir);
+                                       const std::string& dir, StagedOutputs& outputs);
 
 }  // namespace foresight::cli

@@ -6,8 +6,11 @@
 
 #include "cli/verbs.hpp"
 #include "foresight/core/error.hpp"
+#include "foresight/io/interrupt_cleanup.hpp"
 
 int main(int argc, char** argv) {
+  // First, before any thread: an interrupted run leaves no temporary and no child behind.
+  foresight::install_interrupt_cleanup();
   foresight::cli::set_command_line(argc, argv);
   CLI::App app{"foresight: predict an e-puck by simulation, study the reality gap, detect faults"};
   app.require_subcommand(1);

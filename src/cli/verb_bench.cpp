@@ -39,9 +39,9 @@ struct BenchOptions {
   BenchSettings settings;
 };
 
-/// Draws the Pareto figure with scripts/plot_bench.py (python3-matplotlib); returns the PNG's
-/// path, or "" (with a message on stderr) when it could not be drawn.
-std::string draw_figure(const std::string& json_path, const std::string& out_dir) {
+/// Draws the Pareto figure with scripts/plot_bench.py (python3-matplotlib) into `out_dir`;
+/// false (with a message on stderr) when it could not be drawn.
+bool draw_figure(const std::string& json_path, const std::string& out_dir) {
   const std::string script = shipped_path("scripts/plot_bench.py");
   const std::string png = (std::filesystem::path(out_dir) / "pareto.png").string();
   std::string python;
@@ -49,15 +49,15 @@ std::string draw_figure(const std::string& json_path, const std::string& out_dir
     python = plotting_python();
   } catch (const InputError& e) {
     std::fprintf(stderr, "foresight bench: the Pareto figure was not drawn: %s\n", e.what());
-    return "";
+    return false;
   }
   const int rc = run_program({python, script, "--json", json_path, "--out", png}, false);
-  if (rc == 0) return png;
+  if (rc == 0) return true;
   std::fprintf(stderr,
                "foresight bench: the Pareto figure was not drawn (%s %s exited with %d; it needs "
                "python3-matplotlib)\n",
                python.c_str(), script.c_str(), rc);
-  return "";
+  return false;
 }
 
 void run(BenchOptions& o) {
@@ -88,8 +88,9 @@ void run(BenchOptions& o) {
   validate(st);
   const BenchData data =
       load_bench_data(o.data_dir, o.body, parse_up_axis(o.up), base_scene.calibration.tracking);
-  if (!fs::exists(out, ec)) fs::create_directories(out, ec);
-  require_writable((out / "bench.json").string());
+  // Everything is written into a staged directory and appears in --out together at the end.
+  StagedOutputs out_dir;
+  const fs::path staged(out_dir.directory(o.out_dir));
 
   BenchReport report = run_bench_suite(
       base_scene, levels, data, st, o.scaling,
@@ -98,14 +99,19 @@ void run(BenchOptions& o) {
   report.command_line = command_line();
   for (LevelResult& l : peer_levels) report.levels.push_back(std::move(l));
 
+  StagedOutputs files;
+  files.file((staged / "bench.csv").string(), bench_csv(report));
+  files.file((staged / "scaling.csv").string(), scaling_csv(report));
+  files.file((staged / "bench.md").string(), bench_markdown(report));
+  files.file((staged / "bench.json").string(), bench_json(report));
+  files.commit();  // into the staged directory, which is still hidden
+  const bool figure_drawn =
+      !o.no_figure && draw_figure((staged / "bench.json").string(), staged.string());
+  const bool reliability_drawn = figure_drawn && fs::exists(staged / "reliability.png", ec);
+  out_dir.commit();  // the directory's files into --out
   const std::string json_path = (out / "bench.json").string();
-  write_file_atomically((out / "bench.csv").string(), bench_csv(report));
-  write_file_atomically((out / "scaling.csv").string(), scaling_csv(report));
-  write_file_atomically((out / "bench.md").string(), bench_markdown(report));
-  write_file_atomically(json_path, bench_json(report));
-  const std::string figure = o.no_figure ? "" : draw_figure(json_path, o.out_dir);
+  const std::string figure = figure_drawn ? (out / "pareto.png").string() : "";
   const std::string reliability = (out / "reliability.png").string();
-  const bool reliability_drawn = !figure.empty() && fs::exists(reliability, ec);
 
   if (o.common.json) {
     nlohmann::json j = nlohmann::json::parse(bench_json(report));

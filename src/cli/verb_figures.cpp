@@ -42,7 +42,9 @@ void run_figures(const FiguresOptions& o) {
   require_figures_possible(o.out_dir);
   const nlohmann::json data = read_data(o.data);
   const std::string kind = data["figure_kind"].get<std::string>();
-  const std::vector<std::string> written = write_figures(kind, data, o.out_dir);
+  StagedOutputs outputs;
+  const std::vector<std::string> written = write_figures(kind, data, o.out_dir, outputs);
+  outputs.commit();
   if (o.common.json) {
     print_json({{"data", o.data}, {"figure_kind", kind}, {"figures", written}});
     return;

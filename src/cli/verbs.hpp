@@ -130,6 +130,10 @@ void print_json(const nlohmann::json& j);
 /// A value that may be missing, as JSON: the number or null.
 nlohmann::json optional_json(const std::optional<double>& v);
 
+/// Records the files that `cmd`'s flags name, other than its outputs (--out, --figures), as
+/// inputs of the run (note_input), so that an output onto one of them is refused before any work.
+void note_flag_inputs(const CLI::App& cmd);
+
 /// A verb's subcommand and the options its flags fill in.
 template <class Options>
 struct Verb {
@@ -144,7 +148,10 @@ Verb<Options> add_verb(CLI::App& parent, const std::string& name, const std::str
                        Run run) {
   auto options = std::make_shared<Options>();
   CLI::App* cmd = parent.add_subcommand(name, help);
-  cmd->callback([options, run] { run(*options); });
+  cmd->callback([options, run, cmd] {
+    note_flag_inputs(*cmd);
+    run(*options);
+  });
   return {cmd, options.get()};
 }
 

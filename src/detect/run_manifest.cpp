@@ -7,7 +7,6 @@
 
 #include "foresight/core/error.hpp"
 #include "io/csv_reader.hpp"
-#include "io/file_checks.hpp"
 
 namespace foresight {
 namespace {
@@ -39,14 +38,13 @@ ManifestRun manifest_row(const io::CsvReader& in, const std::vector<std::string>
 }  // namespace
 
 std::vector<ManifestRun> read_run_manifest(const std::string& path) {
-  io::require_non_empty_file(path);
   io::CsvReader in(path);
   std::vector<std::string> fields;
-  if (!in.next(fields)) throw InputError::in_file(path, "file is empty");
+  if (!in.next(fields)) throw InputError::in_file(in.path(), "file is empty");
   std::string header;
   for (std::size_t i = 0; i < fields.size(); ++i) header += (i ? "," : "") + io::trimmed(fields[i]);
   if (header != kManifestHeader) {
-    throw InputError::at_line(path, in.line(),
+    throw InputError::at_line(in.path(), in.line(),
                               "header is '" + header + "', expected '" + kManifestHeader + "'");
   }
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
@@ -55,8 +53,8 @@ std::vector<ManifestRun> read_run_manifest(const std::string& path) {
     if (io::is_blank_line(fields)) continue;
     runs.push_back(manifest_row(in, fields, dir));
   }
-  io::require_final_line_break(path, in.line());
-  if (runs.empty()) throw InputError::in_file(path, "the manifest lists no runs");
+  in.require_final_line_break();
+  if (runs.empty()) throw InputError::in_file(in.path(), "the manifest lists no runs");
   return runs;
 }
 

@@ -3,42 +3,52 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
+#include <map>
+#include <mutex>
+#include <utility>
 
 #include "foresight/core/error.hpp"
+#include "foresight/io/interrupt_cleanup.hpp"
 
 namespace foresight {
+namespace fs = std::filesystem;
 namespace {
 
-std::filesystem::path directory_of(const std::string& path) {
-  std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  return dir.empty() ? std::filesystem::path(".") : dir;
+fs::path directory_of(const std::string& path) {
+  fs::path dir = fs::path(path).parent_path();
+  return dir.empty() ? fs::path(".") : dir;
 }
 
-}  // namespace
+struct Inputs {
+  std::mutex mutex;
+  std::map<std::pair<dev_t, ino_t>, std::string> files;  // and the flag that named each
+};
 
-void require_writable(const std::string& path) {
-  if (path.empty()) throw InputError("output path is empty");
-  const std::filesystem::path dir = directory_of(path);
-  std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec))
-    throw InputError::in_file(path, "cannot write: directory " + dir.string() + " does not exist");
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError::in_file(path, "cannot write: is a directory");
-  if (::access(dir.c_str(), W_OK) != 0)
-    throw InputError::in_file(path, "cannot write: directory " + dir.string() + " is not writable");
+Inputs& inputs() {
+  static Inputs i;
+  return i;
 }
 
-void write_file_atomically(const std::string& path, const std::string& content) {
-  require_writable(path);
+/// Whether `st` is a file this run reads; `what` is then its flag (or empty).
+bool is_input(const struct stat& st, std::string& what) {
+  Inputs& in = inputs();
+  const std::lock_guard<std::mutex> lock(in.mutex);
+  const auto it = in.files.find({st.st_dev, st.st_ino});
+  if (it == in.files.end()) return false;
+  what = it->second;
+  return true;
+}
+
+/// Writes `content` to a new temporary beside `path` and syncs it; returns its name.
+std::string write_temporary(const std::string& path, const std::string& content) {
   std::string tmp =
-      (directory_of(path) / ("." + std::filesystem::path(path).filename().string() + ".tmp.XXXXXX"))
-          .string();
-  const int fd = ::mkstemp(tmp.data());
+      (directory_of(path) / ("." + fs::path(path).filename().string() + ".tmp.XXXXXX")).string();
+  const int fd = create_temporary_file(tmp);
   if (fd < 0) throw InputError::in_file(path, std::string("cannot write: ") + std::strerror(errno));
   bool ok = true;
   const char* data = content.data();
@@ -55,15 +65,128 @@ void write_file_atomically(const std::string& path, const std::string& content) 
   }
   ok = (::fsync(fd) == 0) && ok;
   ok = (::close(fd) == 0) && ok;
-  if (ok) {
-    ::chmod(tmp.c_str(), 0644);
-    ok = std::rename(tmp.c_str(), path.c_str()) == 0;
-  }
+  if (ok) ok = ::chmod(tmp.c_str(), 0644) == 0;
   if (!ok) {
-    const std::string why = std::strerror(errno);
+    const std::string why = std::strerror(errno == 0 ? EIO : errno);
     std::remove(tmp.c_str());
+    forget_temporary(tmp);
     throw InputError::in_file(path, "cannot write: " + why);
   }
+  return tmp;
+}
+
+/// The nearest existing ancestor of `dir` (itself when it exists).
+fs::path existing_ancestor(const fs::path& dir) {
+  std::error_code ec;
+  fs::path p = fs::absolute(dir, ec);
+  while (!p.empty() && !fs::exists(p, ec) && p != p.root_path()) p = p.parent_path();
+  return p;
+}
+
+}  // namespace
+
+void note_input(const std::string& path, const std::string& what) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return;
+  Inputs& in = inputs();
+  const std::lock_guard<std::mutex> lock(in.mutex);
+  std::string& flag = in.files[{st.st_dev, st.st_ino}];
+  if (flag.empty()) flag = what;
+}
+
+void require_writable(const std::string& path) {
+  if (path.empty()) throw InputError("output path is empty");
+  const fs::path dir = directory_of(path);
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw InputError::in_file(path, "cannot write: directory " + dir.string() + " does not exist");
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) == 0) {
+    if (S_ISLNK(st.st_mode))
+      throw InputError::in_file(path, "cannot write: is a symbolic link (give the real path)");
+    if (S_ISDIR(st.st_mode)) throw InputError::in_file(path, "cannot write: is a directory");
+    if (!S_ISREG(st.st_mode))
+      throw InputError::in_file(path,
+                                "cannot write: not a regular file (a device, FIFO or socket)");
+    if (std::string flag; is_input(st, flag))
+      throw InputError::in_file(path, "cannot write: it is an input of this run" +
+                                          (flag.empty() ? "" : " (" + flag + ")"));
+  }
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw InputError::in_file(path, "cannot write: directory " + dir.string() + " is not writable");
+}
+
+void write_file_atomically(const std::string& path, const std::string& content) {
+  StagedOutputs out;
+  out.file(path, content);
+  out.commit();
+}
+
+StagedOutputs::~StagedOutputs() {
+  for (const Staged& s : staged_) {
+    if (s.temporary.empty()) continue;  // already in place
+    std::error_code ec;
+    fs::remove_all(s.temporary, ec);
+    forget_temporary(s.temporary);
+  }
+}
+
+void StagedOutputs::file(const std::string& path, const std::string& content) {
+  require_writable(path);
+  staged_.push_back({write_temporary(path, content), path, false});
+}
+
+void require_writable_directory(const std::string& dir) {
+  if (dir.empty()) throw InputError("output directory name is empty");
+  struct stat st {};
+  if (::lstat(dir.c_str(), &st) == 0) {
+    if (S_ISLNK(st.st_mode))
+      throw InputError::in_file(dir, "cannot write: is a symbolic link (give the real path)");
+    if (!S_ISDIR(st.st_mode)) throw InputError::in_file(dir, "cannot write: not a directory");
+  }
+  const fs::path home = existing_ancestor(dir);
+  std::error_code ec;
+  if (home.empty() || !fs::is_directory(home, ec) || ::access(home.c_str(), W_OK) != 0)
+    throw InputError::in_file(dir,
+                              "cannot write: " + home.string() + " is not a writable directory");
+}
+
+std::string StagedOutputs::directory(const std::string& dir) {
+  require_writable_directory(dir);
+  const fs::path home = existing_ancestor(dir);
+  std::string tmp = (home / ("." + fs::path(dir).filename().string() + ".tmp.XXXXXX")).string();
+  if (!create_temporary_directory(tmp))
+    throw InputError::in_file(dir, std::string("cannot write: ") + std::strerror(errno));
+  staged_.push_back({tmp, dir, true});
+  return tmp;
+}
+
+void StagedOutputs::commit() {
+  for (Staged& s : staged_) {
+    std::error_code ec;
+    if (!s.directory) {
+      if (std::rename(s.temporary.c_str(), s.target.c_str()) != 0)
+        throw InputError::in_file(s.target, std::string("cannot write: ") + std::strerror(errno));
+    } else if (!fs::exists(s.target, ec)) {
+      const fs::path parent = fs::path(s.target).parent_path();
+      if (!parent.empty()) fs::create_directories(parent, ec);
+      fs::rename(s.temporary, s.target, ec);
+      if (ec) throw InputError::in_file(s.target, "cannot write: " + ec.message());
+    } else {
+      std::vector<fs::path> files;
+      for (const fs::directory_entry& e : fs::directory_iterator(s.temporary, ec))
+        files.push_back(e.path());
+      std::sort(files.begin(), files.end());
+      for (const fs::path& f : files) {
+        fs::rename(f, fs::path(s.target) / f.filename(), ec);
+        if (ec) throw InputError::in_file(s.target, "cannot write: " + ec.message());
+      }
+      fs::remove(s.temporary, ec);
+    }
+    forget_temporary(s.temporary);
+    s.temporary.clear();
+  }
+  staged_.clear();
 }
 
 }  // namespace foresight

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <filesystem>
 #include <utility>
 
 #include "foresight/core/error.hpp"
@@ -73,36 +72,29 @@ void split_csv_line(std::string_view line, std::vector<std::string>& fields) {
   fields.push_back(std::move(field));
 }
 
-CsvReader::CsvReader(std::string path) : path_(std::move(path)), in_(path_, std::ios::binary) {
-  if (!in_) throw InputError::in_file(path_, "cannot open file");
-  std::error_code ec;
-  size_bytes_ = std::filesystem::file_size(path_, ec);
-  if (ec) size_bytes_ = 0;
-}
-
-double CsvReader::fraction_read() const {
-  if (size_bytes_ == 0) return 0.0;
-  const std::streamoff at = in_.tellg();
-  if (at < 0) return in_.eof() ? 1.0 : 0.0;
-  return std::min(1.0, double(at) / double(size_bytes_));
-}
+CsvReader::CsvReader(const std::string& path) : in_(path) {}
 
 bool CsvReader::next(std::vector<std::string>& fields) {
-  if (!std::getline(in_, buffer_)) {
-    if (in_.bad()) throw InputError::at_line(path_, line_ + 1, "read error");
+  if (!in_.read_line(buffer_)) {
+    if (in_.was_empty()) throw InputError::in_file(path(), "file is empty");
     return false;
   }
-  ++line_;
   if (buffer_.find('\0') != std::string::npos)
-    throw InputError::at_line(path_, line_, "binary data (NUL byte) where text was expected");
+    throw InputError::at_line(path(), line(), "binary data (NUL byte) where text was expected");
   split_csv_line(buffer_, fields);
   return true;
+}
+
+void CsvReader::require_final_line_break() const {
+  if (in_.was_empty() || in_.ended_with_line_break()) return;
+  throw InputError::at_line(path(), line(),
+                            "last row has no line break at its end: the file looks truncated");
 }
 
 double CsvReader::number(const std::string& field, const std::string& what) const {
   double v = 0.0;
   if (!parse_finite(field, v))
-    throw InputError::at_line(path_, line_, what + " is not a finite number: '" + field + "'");
+    throw InputError::at_line(path(), line(), what + " is not a finite number: '" + field + "'");
   return v;
 }
 
@@ -112,7 +104,7 @@ long CsvReader::integer(const std::string& field, const std::string& what) const
   const char* end = t.data() + t.size();
   auto [ptr, ec] = std::from_chars(t.data(), end, v);
   if (t.empty() || ec != std::errc() || ptr != end)
-    throw InputError::at_line(path_, line_, what + " is not an integer: '" + field + "'");
+    throw InputError::at_line(path(), line(), what + " is not an integer: '" + field + "'");
   return v;
 }
 

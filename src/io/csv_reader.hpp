@@ -1,29 +1,37 @@
 #pragma once
 // Line-by-line CSV reading for every importer: quoted fields, CRLF, line numbers for messages,
 // and strict number parsing (no NaN text, no trailing garbage). Internal to the library.
-#include <cstdint>
-#include <fstream>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "io/text_input.hpp"
+
 namespace foresight::io {
 
-/// Reads a CSV file one record at a time. A file that cannot be opened, or that holds NUL bytes
-/// (binary), throws InputError naming it.
+/// Reads a CSV file, a pipe or standard input ("-") one record at a time (see TextInput for the
+/// bounds). An input that cannot be opened, is a directory, is empty or holds NUL bytes
+/// (binary) throws InputError naming it.
 class CsvReader {
  public:
-  explicit CsvReader(std::string path);
+  explicit CsvReader(const std::string& path);
 
   /// Reads the next line into `fields` (unquoted). Returns false at end of file. Blank lines are
   /// returned as a single empty field.
   bool next(std::vector<std::string>& fields);
+  /// Up to `n` bytes of what next() reads next, without consuming them.
+  std::string_view peek(std::size_t n) { return in_.peek(n); }
 
   /// 1-based number of the line last returned by next().
-  long line() const { return line_; }
-  const std::string& path() const { return path_; }
+  long line() const { return in_.line(); }
+  /// The input's name in messages ("stdin" for "-").
+  const std::string& path() const { return in_.name(); }
   /// Fraction of the file's bytes read so far, in [0, 1] (for progress reports).
-  double fraction_read() const;
+  double fraction_read() const { return in_.fraction_read(); }
+  /// Throws InputError `file:line: ...` when the input, read to its end, did not end with a line
+  /// break: a machine export always ends its last row with one, so its absence means the file
+  /// was cut short.
+  void require_final_line_break() const;
 
   /// Parses a finite number from `field`; throws InputError `path:line: <what> ...` otherwise.
   double number(const std::string& field, const std::string& what) const;
@@ -31,11 +39,8 @@ class CsvReader {
   long integer(const std::string& field, const std::string& what) const;
 
  private:
-  std::string path_;
-  mutable std::ifstream in_;
-  std::uintmax_t size_bytes_ = 0;
+  TextInput in_;
   std::string buffer_;
-  long line_ = 0;
 };
 
 /// Splits one CSV line into fields, removing surrounding quotes and undoubling "" inside them.

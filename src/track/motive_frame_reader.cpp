@@ -320,7 +320,10 @@ void require_row_width(const io::CsvReader& in, const Row& row, std::size_t widt
 namespace track {
 
 MotiveFrameReader::MotiveFrameReader(const std::string& path)
-    : in_((io::require_non_empty_file(path), path)) {
+    : MotiveFrameReader(io::CsvReader(path)) {}
+
+MotiveFrameReader::MotiveFrameReader(io::CsvReader&& in) : in_(std::move(in)) {
+  const std::string& path = in_.path();
   const Header h = read_header(in_);
   require_header_rows(h, path);
   const std::map<std::string, std::string> settings = settings_of(h.settings);
@@ -375,7 +378,7 @@ bool MotiveFrameReader::next(std::vector<TrackedSample>& frame) {
   }
   if (frames_ == 0)
     throw InputError::at_line(in_.path(), in_.line(), "no data rows after the 'Frame' header row");
-  io::require_final_line_break(in_.path(), in_.line());
+  in_.require_final_line_break();
   return false;
 }
 

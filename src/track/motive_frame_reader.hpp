@@ -18,6 +18,8 @@ struct BodyColumns;
 class MotiveFrameReader {
  public:
   explicit MotiveFrameReader(const std::string& path);
+  /// Reads from an open reader (whose first bytes may have been peeked at).
+  explicit MotiveFrameReader(io::CsvReader&& in);
   ~MotiveFrameReader();
   MotiveFrameReader(const MotiveFrameReader&) = delete;
   MotiveFrameReader& operator=(const MotiveFrameReader&) = delete;

@@ -6,7 +6,6 @@
 
 #include "foresight/core/error.hpp"
 #include "io/csv_reader.hpp"
-#include "io/file_checks.hpp"
 
 namespace foresight {
 namespace {
@@ -49,10 +48,10 @@ void read_row(const io::CsvReader& in, const std::vector<std::string>& f,
   std::array<int, kIrSensorCount> ir{};
   for (std::size_t i = 0; i < ir.size(); ++i)
     ir[i] = bounded_integer(in, f[1 + i], names[1 + i], 0, kIrMaxReading);
-  const int left = bounded_integer(in, f[kLogFields - 2], names[kLogFields - 2], -kMaxWheelCommandStepsS,
-                                   kMaxWheelCommandStepsS);
-  const int right = bounded_integer(in, f[kLogFields - 1], names[kLogFields - 1], -kMaxWheelCommandStepsS,
-                                    kMaxWheelCommandStepsS);
+  const int left = bounded_integer(in, f[kLogFields - 2], names[kLogFields - 2],
+                                   -kMaxWheelCommandStepsS, kMaxWheelCommandStepsS);
+  const int right = bounded_integer(in, f[kLogFields - 1], names[kLogFields - 1],
+                                    -kMaxWheelCommandStepsS, kMaxWheelCommandStepsS);
   log.t_s.push_back(t_s);
   log.ir.push_back(ir);
   log.left_steps_s.push_back(left);
@@ -62,7 +61,6 @@ void read_row(const io::CsvReader& in, const std::vector<std::string>& f,
 }  // namespace
 
 OnboardLog read_onboard_log(const std::string& path) {
-  io::require_non_empty_file(path);
   io::CsvReader in(path);
   const std::vector<std::string> names = expected_header();
   std::vector<std::string> fields;
@@ -77,7 +75,7 @@ OnboardLog read_onboard_log(const std::string& path) {
   while (in.next(fields))
     if (!io::is_blank_line(fields)) read_row(in, fields, names, log);
   if (log.size() == 0) throw InputError::at_line(path, in.line(), "no data rows after the header");
-  io::require_final_line_break(path, in.line());
+  in.require_final_line_break();
   return log;
 }
 

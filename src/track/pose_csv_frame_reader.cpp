@@ -37,7 +37,10 @@ TimedPose read_row(const io::CsvReader& in, const std::vector<std::string>& fiel
 namespace track {
 
 PoseCsvFrameReader::PoseCsvFrameReader(const std::string& path)
-    : in_((io::require_non_empty_file(path), path)) {
+    : PoseCsvFrameReader(io::CsvReader(path)) {}
+
+PoseCsvFrameReader::PoseCsvFrameReader(io::CsvReader&& in) : in_(std::move(in)) {
+  const std::string& path = in_.path();
   if (!in_.next(fields_)) throw InputError::in_file(path, "file is empty");
   if (io::joined(fields_) != kPoseCsvHeader) {
     throw InputError::at_line(

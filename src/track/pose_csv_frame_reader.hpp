@@ -14,10 +14,14 @@ namespace foresight::track {
 class PoseCsvFrameReader {
  public:
   explicit PoseCsvFrameReader(const std::string& path);
+  /// Reads from an open reader (whose first bytes may have been peeked at).
+  explicit PoseCsvFrameReader(io::CsvReader&& in);
   /// Reads the next pose; false at the end of the file.
   bool next(TimedPose& pose);
   /// 1-based number of the line last read.
   long line() const { return in_.line(); }
+  /// The end-of-file check of the last row's line break (CsvReader::require_final_line_break).
+  void require_final_line_break() const { in_.require_final_line_break(); }
   double fraction_read() const { return in_.fraction_read(); }
 
  private:

@@ -7,21 +7,15 @@
 
 #include "foresight/core/error.hpp"
 #include "foresight/track/floor_track.hpp"
-#include "io/file_checks.hpp"
 #include "track/motive_frame_reader.hpp"
 #include "track/pose_csv_frame_reader.hpp"
 
 namespace foresight {
 namespace {
 
-/// Whether the first line of `path` starts with `t_s,` (a pose CSV). A file that cannot be
-/// read is left to the readers, which name it.
-bool looks_like_pose_csv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  char head[4] = {};
-  in.read(head, sizeof head);
-  return in.gcount() == 4 && std::string(head, 4) == "t_s,";
-}
+/// Whether the input's first line starts with `t_s,` (a pose CSV), read without consuming it
+/// (the input may be a pipe).
+bool looks_like_pose_csv(io::CsvReader& in) { return in.peek(4) == "t_s,"; }
 
 std::string body_names(const MotiveTake& take) {
   std::string names;
@@ -33,17 +27,18 @@ class FileTrackStream final : public TrackStream {
  public:
   FileTrackStream(const std::string& path, const std::string& body, UpAxis up,
                   const TrackingCalibration& pivot)
-      : path_(path), up_(up), pivot_(pivot) {
-    if (looks_like_pose_csv(path)) {
-      poses_ = std::make_unique<track::PoseCsvFrameReader>(path);
+      : path_(io::input_name(path)), up_(up), pivot_(pivot) {
+    io::CsvReader in(path);
+    if (looks_like_pose_csv(in)) {
+      poses_ = std::make_unique<track::PoseCsvFrameReader>(std::move(in));
       what_ = "the file";
       return;
     }
-    motive_ = std::make_unique<track::MotiveFrameReader>(path);
+    motive_ = std::make_unique<track::MotiveFrameReader>(std::move(in));
     const MotiveTake& take = motive_->take();
     if (body.empty()) {
       throw InputError::at_line(
-          path, take.name_row_line,
+          path_, take.name_row_line,
           "no rigid body named: choose one of the bodies " + body_names(take));
     }
     const TrackedBody& chosen = find_body(take, body);
@@ -84,7 +79,7 @@ class FileTrackStream final : public TrackStream {
   bool finish() {
     // The pose CSV reader accepts a last row without its line break; a run cut short is not
     // accepted here, as for Motive exports (whose reader checks it).
-    if (poses_) io::require_final_line_break(path_, poses_->line());
+    if (poses_) poses_->require_final_line_break();
     if (frames_ < 2) {
       throw InputError::in_file(path_, what_ + " holds " + std::to_string(frames_) +
                                            " tracked frame(s); a run needs at least two");

@@ -1,16 +1,57 @@
 #pragma once
-/// \file Writing output files so that a failure never leaves half a file behind.
+/// \file Writing output files so that a failure never leaves half a file behind, the outputs of
+/// one run appear together or not at all, and no output replaces an input, a link or a device.
 #include <string>
+#include <vector>
 
 namespace foresight {
+
+/// Records that this run reads the regular file `path` (its device and inode): an output that
+/// is the same file is then refused. The readers call it when they open a file; a front end
+/// calls it for the files its flags name (`what`: the flag, for the message).
+void note_input(const std::string& path, const std::string& what = "");
+
+/// Throws InputError naming `path` unless an output can be written there: a new name or an
+/// existing regular file (not a symbolic link, a directory, a device or a FIFO), in a writable
+/// directory, and not a file this run reads (note_input). Called before long work starts.
+void require_writable(const std::string& path);
+
+/// Throws InputError naming `dir` unless an output directory can be made or filled there: an
+/// existing directory (not a symbolic link) or a new name whose nearest existing ancestor is a
+/// writable directory.
+void require_writable_directory(const std::string& dir);
 
 /// Writes `content` to `path` atomically: to a temporary file in the same directory, then
 /// renamed over `path`. On any failure the temporary is removed and InputError is thrown
 /// naming `path`; `path` itself is untouched.
 void write_file_atomically(const std::string& path, const std::string& content);
 
-/// Throws InputError unless a file could be created at `path` (its directory exists and is
-/// writable). Called before long work starts, so that an unwritable output is refused early.
-void require_writable(const std::string& path);
+/// The outputs of one run, staged as temporaries and put in place together by commit(). Until
+/// then nothing is visible; a failure (or destruction without commit) removes every temporary.
+class StagedOutputs {
+ public:
+  StagedOutputs() = default;
+  ~StagedOutputs();
+  StagedOutputs(const StagedOutputs&) = delete;
+  StagedOutputs& operator=(const StagedOutputs&) = delete;
+
+  /// Stages `content` for the file `path` (require_writable's checks; written and synced now).
+  void file(const std::string& path, const std::string& content);
+  /// Stages the directory `dir` (created with its parents at commit() when missing; files of
+  /// the same name in an existing one are replaced): returns an empty temporary directory to
+  /// fill, on the same file system.
+  std::string directory(const std::string& dir);
+  /// Puts every staged output in place: the files renamed over their paths, the directories'
+  /// files moved into them. Throws InputError naming the output that failed.
+  void commit();
+
+ private:
+  struct Staged {
+    std::string temporary;
+    std::string target;
+    bool directory = false;
+  };
+  std::vector<Staged> staged_;
+};
 
 }  // namespace foresight

@@ -1,0 +1,164 @@
+#include "foresight/io/interrupt_cleanup.hpp"
+
+#include <fcntl.h>
+#include <pthread.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <mutex>
+#include <set>
+#include <thread>
+
+extern char** environ;
+
+namespace foresight {
+namespace {
+
+struct Registry {
+  std::mutex mutex;
+  std::set<std::string> temporaries;
+  std::set<pid_t> children;
+};
+
+Registry& registry() {
+  static Registry* r = new Registry();  // never destroyed: the signal thread may outlive main
+  return *r;
+}
+
+/// SIGINT, SIGTERM and SIGHUP, but those the process was started with ignored (as a shell
+/// starts a background job with SIGINT ignored): those stay ignored.
+const sigset_t& handled_signals() {
+  static const sigset_t set = [] {
+    sigset_t s;
+    sigemptyset(&s);
+    for (const int sig : {SIGINT, SIGTERM, SIGHUP}) {
+      struct sigaction now {};
+      if (::sigaction(sig, nullptr, &now) == 0 && now.sa_handler == SIG_IGN) continue;
+      sigaddset(&s, sig);
+    }
+    return s;
+  }();
+  return set;
+}
+
+/// Stops the children (SIGTERM, then SIGKILL after a second) and removes the temporaries.
+void clean_up(Registry& r) {
+  for (const pid_t pid : r.children) ::kill(pid, SIGTERM);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+  for (const pid_t pid : r.children) {
+    int status = 0;
+    while (::waitpid(pid, &status, WNOHANG) == 0) {
+      if (std::chrono::steady_clock::now() > deadline) {
+        ::kill(pid, SIGKILL);
+        ::waitpid(pid, &status, 0);
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  for (const std::string& path : r.temporaries) {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+}
+
+void wait_for_signals() {
+  const sigset_t& set = handled_signals();
+  int sig = 0;
+  while (sigwait(&set, &sig) != 0) {
+  }
+  Registry& r = registry();
+  r.mutex.lock();  // held until the end: nothing new is created meanwhile
+  clean_up(r);
+  // End the process by the signal itself, as an uncaught signal would.
+  ::signal(sig, SIG_DFL);
+  sigset_t one;
+  sigemptyset(&one);
+  sigaddset(&one, sig);
+  pthread_sigmask(SIG_UNBLOCK, &one, nullptr);
+  ::raise(sig);
+  std::_Exit(128 + sig);
+}
+
+}  // namespace
+
+void install_interrupt_cleanup() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    ::signal(SIGXFSZ, SIG_IGN);
+    pthread_sigmask(SIG_BLOCK, &handled_signals(), nullptr);
+    std::thread(wait_for_signals).detach();
+  });
+}
+
+int create_temporary_file(std::string& pattern) {
+  Registry& r = registry();
+  const std::lock_guard<std::mutex> lock(r.mutex);
+  const int fd = ::mkstemp(pattern.data());
+  if (fd >= 0) r.temporaries.insert(pattern);
+  return fd;
+}
+
+bool create_temporary_directory(std::string& pattern) {
+  Registry& r = registry();
+  const std::lock_guard<std::mutex> lock(r.mutex);
+  if (::mkdtemp(pattern.data()) == nullptr) return false;
+  r.temporaries.insert(pattern);
+  return true;
+}
+
+void forget_temporary(const std::string& path) {
+  Registry& r = registry();
+  const std::lock_guard<std::mutex> lock(r.mutex);
+  r.temporaries.erase(path);
+}
+
+int run_child(char* const* argv, bool quiet) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (quiet) {
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  } else {
+    posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
+  }
+  // The child starts with no signal blocked (this process blocks the ones its cleanup thread
+  // waits for) and the default actions.
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none;
+  sigemptyset(&none);
+  sigset_t defaults = handled_signals();
+  sigaddset(&defaults, SIGXFSZ);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  Registry& r = registry();
+  pid_t pid = 0;
+  int rc = 0;
+  {
+    const std::lock_guard<std::mutex> lock(r.mutex);
+    rc = posix_spawnp(&pid, argv[0], &actions, &attr, argv, environ);
+    if (rc == 0) r.children.insert(pid);
+  }
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attr);
+  if (rc != 0) return -1;
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) break;
+  }
+  {
+    const std::lock_guard<std::mutex> lock(r.mutex);
+    r.children.erase(pid);
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace foresight

@@ -1,0 +1,120 @@
+// An interrupted run leaves the directory exactly as it was: every writing verb is sent SIGINT,
+// SIGTERM or SIGHUP at several points of its run; afterwards no temporary file or folder is
+// left, no child process (the plotting script) is still running, and a re-run succeeds.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+
+#include "support/test_support.hpp"
+
+extern char** environ;
+
+namespace foresight {
+namespace {
+
+namespace fs = std::filesystem;
+using test::quoted;
+
+std::string listing(const std::string& dir) {
+  std::string names;
+  for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir))
+    names += e.path().string() + "\n";
+  return names;
+}
+
+/// Whether any process but this one has `fragment` in its command line.
+bool process_running_with(const std::string& fragment) {
+  for (const fs::directory_entry& e : fs::directory_iterator("/proc")) {
+    const std::string pid = e.path().filename().string();
+    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    if (pid == std::to_string(::getpid())) continue;
+    std::ifstream in(e.path() / "cmdline", std::ios::binary);
+    std::string cmdline((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (cmdline.find(fragment) != std::string::npos) return true;
+  }
+  return false;
+}
+
+/// Starts the CLI with `args` (shell words), its output discarded; returns its pid.
+pid_t start(const std::string& args) {
+  const std::string command =
+      "exec '" + std::string(FORESIGHT_CLI_PATH) + "' " + args + " >/dev/null 2>&1";
+  const char* argv[] = {"/bin/sh", "-c", command.c_str(), nullptr};
+  pid_t pid = 0;
+  EXPECT_EQ(posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ), 0);
+  return pid;
+}
+
+struct WritingVerb {
+  const char* name;
+  std::string args;  ///< "DIR" stands for the scratch directory
+};
+
+std::vector<WritingVerb> writing_verbs() {
+  const std::string run = quoted(test::repo_path("data/sample/long/fault_at_60s_a.tracking.csv"));
+  const std::string log = quoted(test::repo_path("data/sample/long/fault_at_60s_a.onboard.csv"));
+  std::string healthy, faulty;  // the sample has healthy repeats only: two stand in as faulty
+  for (int i = 0; i < 5; ++i)
+    (i < 3 ? healthy : faulty) +=
+        " " + quoted(test::repo_path("data/sample/repeats/healthy_0" + std::to_string(i) +
+                                     ".tracking.csv"));
+  return {
+      {"detect",
+       "detect --tracking " + run + " --period 5 --samples 30 --figures DIR/figs --out DIR/w.csv"},
+      {"repeats", "repeats --healthy" + healthy + " --faulty" + faulty +
+                      " --pose 0.2,-0.2,45 --samples 30 --figures DIR/figs --out DIR/r.csv"},
+      {"bench",
+       "bench --data " + quoted(test::repo_path("data/sample")) +
+           " --out DIR/bench --levels minimal --speed-samples 4 --min-timing 0 --samples 10"
+           " --detection-samples 4 --periods 10 --scaling none"},
+      {"calibrate",
+       "calibrate motion --tracking " + run + " --onboard " + log + " --out DIR/c.yaml"},
+      {"track", "track --body epuck --tracking " + run + " --out DIR/t.csv"},
+  };
+}
+
+TEST(Interrupts, LeaveTheDirectoryAsItWasAndNoChildRunning) {
+  const int signals[] = {SIGINT, SIGTERM, SIGHUP};
+  const int delays_ms[] = {30, 300, 1200};
+  int interrupted = 0;
+  for (const WritingVerb& verb : writing_verbs()) {
+    const test::ScratchDir dir;
+    std::string args = verb.args;
+    for (std::string::size_type p; (p = args.find("DIR")) != std::string::npos;)
+      args.replace(p, 3, dir.path());
+    std::ofstream(dir.file("keep.txt")) << "a file of the user's\n";
+    const std::string before = listing(dir.path());
+    for (int k = 0; k < 3; ++k) {
+      const pid_t pid = start(args);
+      std::this_thread::sleep_for(std::chrono::milliseconds(delays_ms[k]));
+      ::kill(pid, signals[k]);
+      int status = 0;
+      ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+      if (WIFEXITED(status)) {
+        // It finished before the signal: a whole result, nothing temporary. Start again clean.
+        EXPECT_EQ(listing(dir.path()).find(".tmp."), std::string::npos) << verb.name;
+        for (const fs::directory_entry& e : fs::directory_iterator(dir.path()))
+          if (e.path().filename() != "keep.txt") fs::remove_all(e.path());
+        continue;
+      }
+      ++interrupted;
+      EXPECT_EQ(WTERMSIG(status), signals[k]) << verb.name;
+      EXPECT_EQ(listing(dir.path()), before) << verb.name << " after " << delays_ms[k] << " ms";
+      EXPECT_FALSE(process_running_with(dir.path())) << verb.name << ": a child still runs";
+    }
+    const auto again = test::run_foresight(args);
+    EXPECT_EQ(again.exit_code, 0) << verb.name << ": " << again.err;
+  }
+  EXPECT_GE(interrupted, 5);  // most runs were caught in the middle
+}
+
+}  // namespace
+}  // namespace foresight
