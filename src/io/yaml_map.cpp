@@ -1,7 +1,13 @@
 #include "io/yaml_map.hpp"
 
+#include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
+
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
 #include <sstream>
 #include <utility>
 
@@ -10,12 +16,144 @@
 
 namespace foresight::io {
 
+namespace {
+
+/// Checks the events of a YAML file before it becomes a node tree, for what yaml-cpp accepts
+/// silently: a second document (ignored by YAML::Load), a key given twice in one mapping (the
+/// first value kept), a key that is not a plain non-empty scalar (null, empty, a sequence, a
+/// mapping or an alias), an alias to a node that contains it (a cycle), and aliases that
+/// expand to more nodes than kMaxYamlExpandedNodes (the "billion laughs": a few lines that
+/// stand for billions of nodes to anything that walks the tree). Throws InputError
+/// `file:line: what`.
+class YamlEventCheck final : public YAML::EventHandler {
+ public:
+  explicit YamlEventCheck(std::string file) : file_(std::move(file)) {}
+
+  int documents() const { return documents_; }
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents_ > 1)
+      fail(mark, "holds more than one YAML document; a settings file holds exactly one");
+  }
+  void OnDocumentEnd() override {}
+
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    if (at_key()) fail(mark, "a key is null or missing; keys must be non-empty names");
+    leaf(anchor);
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    if (at_key()) fail(mark, "a key is an alias; keys must be plain names");
+    const auto it = anchor_nodes_.find(anchor);
+    if (it == anchor_nodes_.end()) fail(mark, "alias to an anchor that contains it (a cycle)");
+    add_nodes(mark, it->second);
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                const std::string& value) override {
+    if (at_key()) {
+      if (value.empty()) fail(mark, "a key is empty; keys must be non-empty names");
+      const auto [it, inserted] = open_.back().key_lines.emplace(value, mark.line + 1);
+      if (!inserted)
+        fail(mark, "duplicate key '" + value + "' (first given at line " +
+                       std::to_string(it->second) + ")");
+    }
+    leaf(anchor);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    open(mark, anchor, false);
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                  YAML::EmitterStyle::value) override {
+    open(mark, anchor, true);
+  }
+  void OnMapEnd() override { close(); }
+
+ private:
+  struct OpenNode {
+    bool mapping = false;
+    bool next_is_key = true;  // mappings alternate key, value
+    YAML::anchor_t anchor = 0;
+    double nodes = 1.0;  // itself and, expanded, what it holds so far
+    std::map<std::string, long> key_lines;
+  };
+
+  [[noreturn]] void fail(const YAML::Mark& mark, const std::string& what) const {
+    if (mark.line >= 0) throw InputError::at_line(file_, mark.line + 1, what);
+    throw InputError::in_file(file_, what);
+  }
+
+  // Whether the node now starting is a mapping's key (and moves the mapping on to its value).
+  bool at_key() {
+    if (open_.empty() || !open_.back().mapping) return false;
+    OpenNode& m = open_.back();
+    m.next_is_key = !m.next_is_key;
+    return !m.next_is_key;
+  }
+
+  void add_nodes(const YAML::Mark& mark, double n) {
+    total_ += n;
+    if (!open_.empty()) open_.back().nodes += n;
+    if (total_ > double(kMaxYamlExpandedNodes))
+      fail(mark, "aliases expand to more than " + std::to_string(kMaxYamlExpandedNodes) + " nodes");
+  }
+
+  void leaf(YAML::anchor_t anchor) {
+    if (anchor != 0) anchor_nodes_[anchor] = 1.0;
+    total_ += 1.0;
+    if (!open_.empty()) open_.back().nodes += 1.0;
+  }
+
+  void open(const YAML::Mark& mark, YAML::anchor_t anchor, bool mapping) {
+    if (at_key())
+      fail(mark, std::string("a key is a ") + (mapping ? "mapping" : "sequence") +
+                     "; keys must be plain names");
+    total_ += 1.0;
+    OpenNode n;
+    n.mapping = mapping;
+    n.anchor = anchor;
+    open_.push_back(std::move(n));
+  }
+
+  void close() {
+    const OpenNode n = std::move(open_.back());
+    open_.pop_back();
+    if (n.anchor != 0) anchor_nodes_[n.anchor] = n.nodes;
+    if (!open_.empty()) {
+      // The parent counts the whole subtree; total_ already holds its nodes.
+      open_.back().nodes += n.nodes;
+    }
+  }
+
+  std::string file_;
+  int documents_ = 0;
+  std::vector<OpenNode> open_;
+  std::map<YAML::anchor_t, double> anchor_nodes_;  // anchors of finished nodes: their size
+  double total_ = 0.0;                             // nodes so far, aliases expanded
+};
+
+}  // namespace
+
 YAML::Node load_yaml_file(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw InputError::in_file(path, "file not found");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError::in_file(path, "cannot be opened");
+  const std::string content{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   try {
-    return YAML::LoadFile(path);
+    // yaml-cpp first, so that malformed YAML gets its message; then what it lets through.
+    YAML::Node root = YAML::Load(content);
+    std::istringstream events_in(content);
+    YAML::Parser parser(events_in);
+    YamlEventCheck check(path);
+    while (parser.HandleNextDocument(check)) {
+    }
+    return check.documents() == 0 ? YAML::Node() : root;  // empty: the reader says what it lacks
+  } catch (const YAML::DeepRecursion& e) {
+    throw InputError::at_line(
+        path, e.mark.line + 1,
+        "malformed YAML: nested deeper than " + std::to_string(e.depth()) + " levels");
   } catch (const YAML::Exception& e) {
     throw InputError::at_line(path, e.mark.line + 1, "malformed YAML: " + e.msg);
   }

@@ -9,7 +9,16 @@
 
 namespace foresight::io {
 
-/// Parses a whole YAML file; throws InputError for a missing file or malformed YAML.
+/// Most nodes a settings file may stand for with its aliases expanded (a shipped calibration
+/// holds about 2 000; a "billion laughs" file a few lines long stands for billions).
+inline constexpr long kMaxYamlExpandedNodes = 1000000;
+
+/// Parses a whole YAML file (a UTF-8 byte-order mark and CRLF line ends are fine). Throws
+/// InputError `file:line: what` for a missing file, malformed YAML, nesting deeper than
+/// yaml-cpp's limit, more than one document, a key given twice in one mapping, a key that is
+/// not a non-empty scalar (null, empty, a sequence, a mapping or an alias), an alias inside the
+/// node it refers to, or aliases that expand beyond kMaxYamlExpandedNodes. A file with no
+/// document gives a null node.
 YAML::Node load_yaml_file(const std::string& path);
 
 /// A YAML mapping being read: typed getters that record which keys were used, and finish()
