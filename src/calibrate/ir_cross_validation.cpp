@@ -12,8 +12,8 @@ std::vector<IrFold> cross_validate_ray_model(const std::vector<SweepReading>& sw
   for (const SweepSplit split : {SweepSplit::repeats, SweepSplit::cells}) {
     for (int half = 0; half < 2; ++half) {
       const IrRayFit f = fit_ray_model(split_sweep(sweep, split, half), options, origin);
-      const IrEvaluation ev =
-          evaluate_ray_model(f.model, options.rays_per_sensor, split_sweep(sweep, split, 1 - half));
+      const IrEvaluation ev = evaluate_ray_model(f.model, options.rays_per_sensor,
+                                                 split_sweep(sweep, split, 1 - half), origin);
       folds.push_back({split, half, ev.rms_counts, ev.noise_floor_counts, ev.per_sensor_rms_counts,
                        ev.per_sensor_noise_floor_counts, f.model});
     }

@@ -5,6 +5,7 @@
 #include <functional>
 
 #include "foresight/calibrate/ir_ray_fit.hpp"
+#include "foresight/core/error.hpp"
 
 namespace foresight {
 namespace {
@@ -51,7 +52,18 @@ IrEvaluation evaluate(const std::string& name, const std::vector<SweepReading>& 
 }  // namespace
 
 IrEvaluation evaluate_ray_model(const IrRayModel& model, int rays,
-                                const std::vector<SweepReading>& sweep) {
+                                const std::vector<SweepReading>& sweep,
+                                const std::string& sweep_file) {
+  for (const SweepReading& r : sweep) {
+    if (model.reflectance.count(r.surface) != 0) continue;
+    std::string known;
+    for (const auto& kv : model.reflectance) known += (known.empty() ? "" : ", ") + kv.first;
+    const std::string what =
+        "surface '" + r.surface +
+        "' has no reflectance in the calibration's ir_ray section (it has: " + known + ")";
+    if (r.line > 0) throw InputError::at_line(sweep_file, r.line, what);
+    throw InputError::in_file(sweep_file, what);
+  }
   return evaluate("ray", sweep,
                   [&](const SweepCell& c) { return expected_sweep_reading(model, rays, c); });
 }

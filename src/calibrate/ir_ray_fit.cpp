@@ -271,6 +271,7 @@ IrRayFit fit_ray_model(const std::vector<SweepReading>& sweep, const IrRayFitOpt
                       std::to_string(by_sensor[i].cells.size()) + " cells, at least " +
                       std::to_string(need) + " needed, some on '" + o.reference_surface + "'");
   }
+  check_sensors_respond(sweep, origin);
 
   IrRayFit fit;
   fit.model.max_range_m = o.max_range_m;

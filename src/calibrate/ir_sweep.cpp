@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <set>
 #include <tuple>
@@ -20,6 +21,7 @@ std::vector<SweepReading> read_sweep(const std::string& path) {
     throw InputError::at_line(path, csv.line(),
                               "expected header sensor,distance_mm,angle_deg,surface,reading");
   std::vector<SweepReading> rows;
+  std::set<std::string> surfaces;
   while (csv.next(f)) {
     if (f.size() == 1 && f[0].empty()) continue;
     if (f.size() != header.size())
@@ -39,10 +41,16 @@ std::vector<SweepReading> read_sweep(const std::string& path) {
     r.angle_rad = a_deg * M_PI / 180.0;
     if (f[3].empty()) throw InputError::at_line(path, csv.line(), "surface is empty");
     r.surface = f[3];
+    if (surfaces.insert(r.surface).second && int(surfaces.size()) > kMaxSweepSurfaces)
+      throw InputError::at_line(path, csv.line(),
+                                "more than " + std::to_string(kMaxSweepSurfaces) +
+                                    " distinct surfaces (the sheets a sweep measured); '" +
+                                    r.surface + "' is one too many");
     const long reading = csv.integer(f[4], "reading");
     if (reading < 0 || reading > kIrMaxReading)
       throw InputError::at_line(path, csv.line(), "reading " + f[4] + " is outside 0..4095");
     r.reading = static_cast<int>(reading);
+    r.line = csv.line();
     rows.push_back(std::move(r));
   }
   if (rows.empty()) throw InputError::in_file(path, "sweep holds no readings");
@@ -106,6 +114,7 @@ IrLookupModel fit_lookup_model(const std::vector<SweepReading>& sweep, const std
           "sensor " + std::to_string(i) + " was not measured at the same distances as the others");
     model.sensors[i] = table_from(pooled ? all : cells, origin);
   }
+  check_sensors_respond(sweep, origin);
   return model;
 }
 
@@ -139,6 +148,36 @@ CellKey key_of(const SweepReading& r) {
   return {r.sensor, r.surface, distance_key(r.distance_m), angle_key(r.angle_rad)};
 }
 }  // namespace
+
+void check_sensors_respond(const std::vector<SweepReading>& sweep, const std::string& origin) {
+  const std::vector<SweepCell> cells = sweep_cells(sweep);  // by sensor, then surface
+  for (std::size_t a = 0; a < cells.size();) {
+    std::size_t b = a;
+    double lo = cells[a].mean(), hi = lo, sum_sq = 0.0, dof = 0.0;
+    for (; b < cells.size() && cells[b].sensor == cells[a].sensor &&
+           cells[b].surface == cells[a].surface;
+         ++b) {
+      lo = std::min(lo, cells[b].mean());
+      hi = std::max(hi, cells[b].mean());
+      sum_sq += cells[b].sum_sq_dev();
+      dof += cells[b].readings.empty() ? 0.0 : double(cells[b].readings.size() - 1);
+    }
+    const double span = hi - lo, spread = dof > 0.0 ? std::sqrt(sum_sq / dof) : 0.0;
+    if (b - a >= 2 && (span < kSweepMinSpanCounts || span < kSweepMinSpanToNoise * spread)) {
+      char figures[160];
+      std::snprintf(figures, sizeof figures,
+                    "its mean readings span %.1f counts over %zu cells, against a spread of "
+                    "%.1f counts between repeated readings",
+                    span, b - a, spread);
+      throw InputError::in_file(
+          origin, "sensor " + std::to_string(cells[a].sensor) + " does not respond on '" +
+                      cells[a].surface + "' (blind, saturated or disconnected?): " + figures +
+                      " (at least " + number_text(kSweepMinSpanCounts) + " counts and " +
+                      number_text(kSweepMinSpanToNoise) + " times the spread needed)");
+    }
+    a = b;
+  }
+}
 
 std::vector<SweepCell> sweep_cells(const std::vector<SweepReading>& sweep) {
   std::map<CellKey, SweepCell> cells;

@@ -41,8 +41,8 @@ void run_ir(const EvaluateIrOptions& o) {
     throw InputError::in_file(c.source, "holds no ir_ray section to evaluate");
   const std::vector<SweepReading> sweep = read_sweep(o.sweep);
   const int rays = o.rays > 0 ? o.rays : fidelity_preset("raycast").rays_per_sensor;
-  const IrEvaluation ev =
-      ray ? evaluate_ray_model(c.ir_ray, rays, sweep) : evaluate_lookup_model(c.ir_lookup, sweep);
+  const IrEvaluation ev = ray ? evaluate_ray_model(c.ir_ray, rays, sweep, o.sweep)
+                              : evaluate_lookup_model(c.ir_lookup, sweep);
   const double ratio = ev.noise_floor_counts > 0 ? ev.rms_counts / ev.noise_floor_counts : 0.0;
   if (o.json) {
     nlohmann::json per_angle = nlohmann::json::array();

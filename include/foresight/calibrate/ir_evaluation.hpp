@@ -26,9 +26,11 @@ struct IrEvaluation {
 };
 
 /// The ray model (with `rays` rays per sensor) on `sweep`: each reading against
-/// expected_sweep_reading of its cell. Throws InputError for a surface the model lacks.
+/// expected_sweep_reading of its cell. Throws InputError `sweep_file:line: ...` at the first
+/// reading on a surface the model has no reflectance for.
 IrEvaluation evaluate_ray_model(const IrRayModel& model, int rays,
-                                const std::vector<SweepReading>& sweep);
+                                const std::vector<SweepReading>& sweep,
+                                const std::string& sweep_file);
 
 /// The minimal model's lookup tables on `sweep`: its single ray along the nominal axis meets the
 /// sheet at the sweep distance whatever the angle, and the tables ignore the surface, so each

@@ -1,0 +1,98 @@
+// The IR verbs refuse a sensor that does not respond, more surfaces than a sweep may hold, and
+// (naming the file and line) a surface the calibration does not know.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "support/test_support.hpp"
+
+namespace foresight {
+namespace {
+
+/// The lines of `path` after the header, each passed through `edit` (the fields split on ',').
+std::string edited_sweep_csv(const std::string& path,
+                             const std::function<void(std::vector<std::string>&)>& edit) {
+  std::istringstream in(test::read_file(path));
+  std::string line, out;
+  std::getline(in, line);
+  out = line + "\n";
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream s(line);
+    for (std::string x; std::getline(s, x, ',');) f.push_back(x);
+    edit(f);
+    for (std::size_t k = 0; k < f.size(); ++k) out += (k ? "," : "") + f[k];
+    out += "\n";
+  }
+  return out;
+}
+
+/// The sample sweep with each reading of `sensor` replaced by `reading(k)` (k counts them).
+std::string sweep_with_sensor(int sensor, const std::function<int(long)>& reading) {
+  long k = 0;
+  return edited_sweep_csv(test::repo_path("data/sample/ir_sweep.csv"),
+                          [&](std::vector<std::string>& f) {
+                            if (std::stoi(f[0]) == sensor) f[4] = std::to_string(reading(k++));
+                          });
+}
+
+void expect_ir_refused(const test::ScratchDir& dir, const std::string& sweep,
+                       const std::string& fragment) {
+  test::expect_bad_input_refused(dir, "calibrate ir --sweep " + test::quoted(sweep), fragment);
+}
+
+TEST(SweepResponse, RefusesABlindSensor) {
+  // Was fitted with exit 0 and "converged": true.
+  test::ScratchDir dir;
+  const std::string sweep = dir.write("blind.csv", sweep_with_sensor(3, [](long) { return 61; }));
+  expect_ir_refused(dir, sweep, "blind.csv: sensor 3 does not respond on 'arena_wall'");
+}
+
+TEST(SweepResponse, RefusesASaturatedSensorForTheLookupTablesToo) {
+  test::ScratchDir dir;
+  const std::string sweep =
+      dir.write("saturated.csv", sweep_with_sensor(5, [](long) { return 4095; }));
+  test::expect_bad_input_refused(dir, "calibrate ir --model lookup --sweep " + test::quoted(sweep),
+                                 "saturated.csv: sensor 5 does not respond on 'arena_wall'");
+}
+
+TEST(SweepResponse, RefusesASensorThatReadsOnlyNoise) {
+  test::ScratchDir dir;
+  std::uint64_t state = 12345;
+  const std::string sweep = dir.write("noise.csv", sweep_with_sensor(2, [&](long) {
+                                        state =
+                                            state * 6364136223846793005ull + 1442695040888963407ull;
+                                        return int((state >> 33) % 4096);
+                                      }));
+  expect_ir_refused(dir, sweep, "noise.csv: sensor 2 does not respond");
+}
+
+TEST(SweepSurfaces, RefusesMoreThanTheirMaximumAtTheLineOfTheFirstBeyond) {
+  test::ScratchDir dir;
+  std::string text = "sensor,distance_mm,angle_deg,surface,reading\n";
+  for (int s = 0; s < 5000; ++s) text += "0,10,0,sheet_" + std::to_string(s) + ",500\n";
+  const std::string sweep = dir.write("surfaces.csv", text);
+  // The header is line 1, sheet_0 line 2: the 65th surface, sheet_64, is on line 66.
+  expect_ir_refused(dir, sweep, "surfaces.csv:66: more than 64 distinct surfaces");
+}
+
+TEST(EvaluateIr, NamesTheFileAndLineOfASurfaceTheCalibrationLacks) {
+  test::ScratchDir dir;
+  std::string text = test::read_file(test::repo_path("data/sample/ir_sweep.csv"));
+  const long lines = long(std::count(text.begin(), text.end(), '\n'));
+  text += "2,10,0,chalkboard,700\n";
+  const std::string sweep = dir.write("chalk.csv", text);
+  // Was "surface 'chalkboard' has no reflectance in the calibration": no file, no line.
+  const test::CommandResult r = test::run_foresight("evaluate ir --sweep " + test::quoted(sweep));
+  test::expect_refused(r, "chalk.csv:" + std::to_string(lines + 1) + ": surface 'chalkboard'");
+}
+
+}  // namespace
+}  // namespace foresight
