@@ -28,6 +28,7 @@ bool steady_logging(const OnboardLog& log, std::size_t from, std::size_t to) {
 /// One fitted segment: the commands from the warm-up on, the tracked pivot at its start and at
 /// its checkpoints.
 struct Segment {
+  std::size_t run = 0;                 // index of its run
   std::vector<WheelCommand> commands;  // warm-up steps first
   int warmup_steps = 0;
   Pose2 start_pivot;
@@ -95,12 +96,14 @@ std::vector<Segment> make_segments(const std::vector<MotionRun>& runs, double fr
   const int checkpoints = std::clamp(o.checkpoints, 1, kMaxCheckpoints);
   const double limit = free_radius_m - o.wall_margin_m;
   std::vector<Segment> out;
-  for (const MotionRun& run : runs) {
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const MotionRun& run = runs[r];
     const OnboardLog& log = run.log;
     for (std::size_t k0 = std::size_t(warmup); k0 + std::size_t(steps) < log.size();
          k0 += std::size_t(stride)) {
       if (!steady_logging(log, k0 - std::size_t(warmup), k0 + std::size_t(steps))) continue;
       Segment seg;
+      seg.run = r;
       seg.warmup_steps = warmup;
       bool ok = true;
       // Away from the wall at every 10th step, tracked at the start and every checkpoint.
@@ -306,12 +309,31 @@ MotionFit fit_motion(const std::vector<MotionRun>& runs, const RobotModel& nomin
       summary.termination_type != ceres::NO_CONVERGENCE)
     throw InputError::in_file(origin, "the motion fit failed: " + summary.message);
 
+  // A geometry or pivot at the edge of its box is not a fit: the tracking does not follow the
+  // log at all (a static rigid body gave wheels of 0.2 times their size, 5 times apart and the
+  // pivot 50 mm off). The lag may rest at 0.
+  const char* const kBoundedNames[] = {
+      "left wheel radius", "right wheel radius", "wheel separation", "", "pivot x", "pivot y"};
+  for (int k : {kLeftRadius, kRightRadius, kSeparation, kPivotX, kPivotY}) {
+    const double margin = 1e-6 * (hi[k] - lo[k]);
+    if (x[k] <= lo[k] + margin || x[k] >= hi[k] - margin) {
+      std::ostringstream s;
+      s << "the motion fit ran into the end of the range of the " << kBoundedNames[k] << " ("
+        << x[k] << " m, range " << lo[k] << " to " << hi[k]
+        << " m): the tracked body does not move as the logs command (the wrong --body, "
+           "another run's log, or its wheels swapped?)";
+      throw InputError::in_file(origin, s.str());
+    }
+  }
+
   MotionFit fit;
   fit.converged = summary.termination_type == ceres::CONVERGENCE;
   fit.segments = int(segments.size());
-  // Plain residuals, for the RMS figures and the error scale.
+  // Plain residuals, for the RMS figures and the error scale, and each run's heading residuals.
   double sum_pos = 0.0, sum_head = 0.0, chi2 = 0.0;
   long n = 0;
+  std::vector<double> run_sum_head(runs.size(), 0.0);
+  std::vector<long> run_n(runs.size(), 0);
   std::vector<Pose2> predicted;
   for (const Segment& seg : segments) {
     simulate(seg, x, motor, predicted);
@@ -321,9 +343,24 @@ MotionFit fit_motion(const std::vector<MotionRun>& runs, const RobotModel& nomin
       const double dh = wrap_angle(predicted[j].theta_rad - seg.checkpoint_pivot[j].theta_rad);
       sum_pos += dx * dx + dy * dy;
       sum_head += dh * dh;
+      run_sum_head[seg.run] += dh * dh;
+      ++run_n[seg.run];
       chi2 += (dx * dx + dy * dy) / (o.position_sd_m * o.position_sd_m) +
               dh * dh / (o.heading_sd_rad * o.heading_sd_rad);
       ++n;
+    }
+  }
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    if (run_n[r] == 0) continue;
+    const double rms = std::sqrt(run_sum_head[r] / double(run_n[r]));
+    if (rms > o.max_run_heading_rms_rad) {
+      std::ostringstream s;
+      s.precision(2);
+      s << "does not drive " << runs[r].pivot_track.source
+        << " (another run's log, or mirrored?): its commands explain the tracked heading only to "
+        << rms << " rad RMS, against at most " << o.max_run_heading_rms_rad
+        << " rad for a log of the same run";
+      throw InputError::in_file(runs[r].log.source_file, s.str());
     }
   }
   fit.residual_rms_position_m = std::sqrt(sum_pos / double(n));

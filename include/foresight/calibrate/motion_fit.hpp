@@ -55,6 +55,18 @@ struct MotionFitOptions {
   double heading_sd_rad = 0.02;  ///< residual scale of a heading
   double robust_scale = 3.0;     ///< Huber scale, in residual scales
   double max_gap_s = 0.05;       ///< tracking gaps bridged by interpolation
+  /// Largest RMS heading error at a run's checkpoints, with the fitted parameters, for the run's
+  /// log to count as the log of its tracked run. Measured on the recorded runs
+  /// (../shared/data/recorded, 1 s segments, 4 checkpoints): each healthy run fitted alone with
+  /// its own log 0.0032 to 0.0044 rad (19 runs: 15 repeats, 4 long runs), and 0.0032 to 0.0068
+  /// rad when all 19 are fitted together; a tracking paired with another run's log (132 pairs of
+  /// equal length that the fit gets through) 0.0051 to 0.132 rad, median 0.055; every pair of
+  /// long runs at least 0.056; in a joint fit of 17 good pairs and 2 swapped ones, the swapped
+  /// runs 0.075 and 0.100, the good ones at most 0.0067. 0.015 rad is 2.2 times the worst
+  /// consistent run and a quarter of the median swapped one; the 31 swapped pairs below it are
+  /// repeats from one placed start whose runs nearly coincide (their logs differ little), and
+  /// are not told apart from consistent ones.
+  double max_run_heading_rms_rad = 0.015;
   std::vector<double> noise_windows_s{0.2, 0.4, 0.6, 0.8, 1.0};  ///< window lengths of step 2
 };
 
@@ -82,7 +94,10 @@ struct MotionFit {
 /// per revolution and speed limit, `free_radius_m` the radius within which the robot centre is
 /// free (arena radius minus body radius). Throws InputError (naming `origin`) when there are too
 /// few usable segments (fewer than 20) or windows (fewer than 10 of each length), or when the
-/// fit fails.
+/// fit fails or ends with a wheel radius, the separation or the pivot at the end of its range
+/// (0.2 to 5 times nominal, +-50 mm); and (naming the run's log and tracking) when a run's heading
+/// residual exceeds `max_run_heading_rms_rad`: its log does not drive its tracking (another run's
+/// log, wheels mirrored, the wrong rigid body or up axis).
 MotionFit fit_motion(const std::vector<MotionRun>& runs, const RobotModel& nominal,
                      const MotorCalibration& motor, double free_radius_m,
                      const MotionFitOptions& options, const std::string& origin);
