@@ -1,6 +1,10 @@
 #include <algorithm>
+#include <charconv>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
+#include <limits>
+#include <optional>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -13,6 +17,54 @@
 
 namespace foresight::cli {
 
+namespace {
+
+// The magnitude of `text`'s digits, if it is one or more decimal digits and fits in 64 bits.
+std::optional<std::uint64_t> decimal_digits(const std::string& text, std::size_t from) {
+  if (from >= text.size()) return std::nullopt;
+  for (std::size_t k = from; k < text.size(); ++k)
+    if (text[k] < '0' || text[k] > '9') return std::nullopt;
+  std::uint64_t v = 0;
+  const auto [end, ec] = std::from_chars(text.data() + from, text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return v;
+}
+
+}  // namespace
+
+bool parse_decimal_integer(const std::string& text, std::int64_t lo, std::uint64_t hi,
+                           std::int64_t& value) {
+  const bool negative = !text.empty() && text[0] == '-';
+  const std::optional<std::uint64_t> magnitude = decimal_digits(text, negative ? 1 : 0);
+  if (!magnitude) return false;
+  if (negative) {
+    // -magnitude >= lo, computed without overflow: lo < 0 and magnitude <= -lo.
+    if (lo >= 0 || *magnitude > std::uint64_t(-(lo + 1)) + 1u) return false;
+    value = *magnitude == 0 ? 0 : -std::int64_t(*magnitude - 1u) - 1;
+    return true;
+  }
+  if (*magnitude > hi || (lo > 0 && *magnitude < std::uint64_t(lo))) return false;
+  value = std::int64_t(*magnitude);  // callers with hi beyond INT64_MAX use the magnitude
+  return true;
+}
+
+CLI::Validator decimal_integer(std::int64_t lo, std::uint64_t hi) {
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  return CLI::Validator(
+      [lo, hi, range](std::string& text) -> std::string {
+        std::int64_t v = 0;
+        if (!parse_decimal_integer(text, lo, hi, v))
+          return "expected a decimal integer in " + range + ", got '" + text + "'";
+        // Without leading zeros, so that CLI11's conversion (base 0) cannot read "010" as 8.
+        const std::size_t digits = text.find_first_not_of("-0");
+        text = (text[0] == '-' ? "-" : "") +
+               (digits == std::string::npos ? std::string("0") : text.substr(digits));
+        if (text == "-0") text = "0";
+        return "";
+      },
+      "in " + range);
+}
+
 void add_json_option(CLI::App& cmd, CommonOptions& o) {
   cmd.add_flag("--json", o.json, "print one JSON object on stdout");
 }
@@ -24,13 +76,29 @@ void add_common_options(CLI::App& cmd, CommonOptions& o) {
       ->capture_default_str();
   cmd.add_option("--calibration", o.calibration_yaml,
                  "calibration YAML (default: the shipped one)");
-  cmd.add_option("--seed", o.seed, "random seed; the same seed gives the same result")
-      ->capture_default_str();
-  cmd.add_option("--threads", o.threads,
-                 "worker threads (0: all cores); results do not depend on it")
-      ->check(CLI::Range(0, 1024))
-      ->capture_default_str();
+  add_seed_option(cmd, o.seed, "random seed; the same seed gives the same result");
+  add_threads_option(cmd, o.threads, "worker threads (0: all cores); results do not depend on it");
   add_json_option(cmd, o);
+}
+
+void add_seed_option(CLI::App& cmd, unsigned long long& seed, const std::string& help) {
+  cmd.add_option("--seed", seed, help)
+      ->transform(decimal_integer(0, std::numeric_limits<std::uint64_t>::max()))
+      ->capture_default_str();
+}
+
+void add_threads_option(CLI::App& cmd, int& threads, const std::string& help) {
+  cmd.add_option("--threads", threads, help)
+      ->transform(decimal_integer(0, 1024))
+      ->capture_default_str();
+}
+
+CLI::Option* add_int_option(CLI::App& cmd, const std::string& name, int& value,
+                            const std::string& help) {
+  return cmd.add_option(name, value, help)
+      ->transform(decimal_integer(std::numeric_limits<int>::min(), std::numeric_limits<int>::max())
+                      .description(""))  // the library says which range
+      ->capture_default_str();
 }
 
 void add_start_flags(CLI::App& cmd, std::string& pose, const std::string& pose_help,
@@ -116,7 +184,7 @@ void add_spread_data_flags(CLI::App& cmd, SpreadDataOptions& o, const std::strin
   cmd.add_option("--repeats", o.repeats,
                  "healthy runs from one hand-placed start: their windows are " + what + " too");
   add_list_option(cmd, "--periods", o.periods_s, "window lengths (s)");
-  cmd.add_option("--samples", o.samples, "rollouts per window")->capture_default_str();
+  add_int_option(cmd, "--samples", o.samples, "rollouts per window");
   cmd.add_option("--body", o.body, "rigid body of the robot in Motive exports")
       ->capture_default_str();
   cmd.add_option("--up", o.up, "Motive's up axis: y or z")->capture_default_str();

@@ -46,12 +46,12 @@ void add_tracking_flags(CLI::App& cmd, DetectorFlags& f) {
   cmd.add_option("--position-noise", f.position_noise_m,
                  "the tracking's position noise sigma, added to every predicted observation "
                  "(m; default: the calibration's)");
-  cmd.add_option("--samples", f.samples, "rollouts per prediction")->capture_default_str();
+  add_int_option(cmd, "--samples", f.samples, "rollouts per prediction");
 }
 
 void add_window_flags(CLI::App& cmd, DetectorFlags& f) {
-  cmd.add_option("--smooth", f.smooth_windows, "windows in the moving average of the distance")
-      ->capture_default_str();
+  add_int_option(cmd, "--smooth", f.smooth_windows,
+                 "windows in the moving average of the distance");
   cmd.add_option("--score", f.score, "score the threshold applies to")
       ->check(CLI::IsMember({"distance", "smoothed", "mahalanobis", "surprise"}))
       ->capture_default_str();

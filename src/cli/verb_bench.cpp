@@ -140,10 +140,8 @@ void add_bench_verb(CLI::App& app) {
                   "arena URDF (default: the shipped 800 mm arena)");
   cmd->add_option("--calibration", o->common.calibration_yaml,
                   "calibration YAML (default: the shipped one)");
-  cmd->add_option("--seed", o->common.seed, "random seed")->capture_default_str();
-  cmd->add_option("--threads", o->common.threads,
-                  "threads of the accuracy predictions (0: all cores)")
-      ->capture_default_str();
+  add_seed_option(*cmd, o->common.seed, "random seed");
+  add_threads_option(*cmd, o->common.threads, "threads of the accuracy predictions (0: all cores)");
   add_json_option(*cmd, o->common);
   cmd->add_option("--levels", o->levels, "comma-separated level names, or all")
       ->capture_default_str();
@@ -156,26 +154,24 @@ void add_bench_verb(CLI::App& app) {
   cmd->add_option("--body", o->body, "rigid body of the robot in Motive exports")
       ->capture_default_str();
   cmd->add_option("--up", o->up, "Motive's up axis: y or z")->capture_default_str();
-  cmd->add_option("--speed-samples", o->settings.speed_samples,
-                  "rollouts of each speed measurement")
-      ->capture_default_str();
+  add_int_option(*cmd, "--speed-samples", o->settings.speed_samples,
+                 "rollouts of each speed measurement");
   cmd->add_option("--speed-horizon", o->settings.speed_horizon_s,
                   "horizon of each speed measurement (s)")
       ->capture_default_str();
   add_list_option(*cmd, "--threads-list", o->speed_threads,
-                  "thread counts the speed is measured on");
+                  "thread counts the speed is measured on")
+      ->transform(decimal_integer(0, 1024));
   cmd->add_option("--min-timing", o->settings.min_timing_s,
                   "each speed measurement repeats for at least this (s)")
       ->capture_default_str();
-  cmd->add_option("--samples", o->settings.accuracy_samples, "rollouts of the repeats' predictions")
-      ->capture_default_str();
+  add_int_option(*cmd, "--samples", o->settings.accuracy_samples,
+                 "rollouts of the repeats' predictions");
   add_list_option(*cmd, "--times", o->times_s, "times of the endpoint accuracy (s)");
-  cmd->add_option("--detection-samples", o->settings.detection_samples,
-                  "rollouts per detector window")
-      ->capture_default_str();
+  add_int_option(*cmd, "--detection-samples", o->settings.detection_samples,
+                 "rollouts per detector window");
   add_list_option(*cmd, "--periods", o->periods_s, "detector periods (s)");
-  cmd->add_option("--smooth", o->settings.smooth_windows, "detector moving-average windows")
-      ->capture_default_str();
+  add_int_option(*cmd, "--smooth", o->settings.smooth_windows, "detector moving-average windows");
   cmd->add_option("--max-gap", o->settings.max_gap_s, "longest tracking gap bridged (s)")
       ->capture_default_str();
   cmd->add_option("--position-noise", o->position_noise_m,

@@ -329,7 +329,7 @@ void add_calibrate_verb(CLI::App& app) {
   ir_cmd
       ->add_option("--rays", ir->rays,
                    "rays per sensor of the ray model (default: the raycast preset's)")
-      ->check(CLI::Range(1, 64));
+      ->transform(decimal_integer(1, 64));
   ir_cmd->add_flag(
       "--cross-validate", ir->cross_validate,
       "also fit each half of the sweep (by repeats, by cells) and score it on the other");
@@ -369,7 +369,7 @@ void add_calibrate_verb(CLI::App& app) {
       ->add_option("--tail-dof", sp->tail_dof,
                    "degrees of freedom of the gains' Student t (0: normal; 2 gave the held-out "
                    "coverage, see calibration/README.md)")
-      ->check(CLI::Range(0, 30))
+      ->transform(decimal_integer(0, 30))
       ->capture_default_str();
   sp_cmd->add_option("--out", sp->out_yaml, "calibration YAML to write")->required();
 }

@@ -208,7 +208,7 @@ void add_evaluate_verb(CLI::App& app) {
   ir_cmd->add_option("--model", ir->model, "auto (ray when the calibration has it), ray or lookup")
       ->capture_default_str();
   ir_cmd->add_option("--rays", ir->rays, "rays per sensor (default: the raycast preset's)")
-      ->check(CLI::Range(1, 64));
+      ->transform(decimal_integer(1, 64));
   ir_cmd->add_flag("--json", ir->json, "print one JSON object on stdout");
 
   auto [sp_cmd, sp] = add_model_verb<EvaluateSpreadOptions>(
@@ -229,7 +229,7 @@ void add_evaluate_verb(CLI::App& app) {
   mo_cmd->add_option("--body", mo->body, "rigid body of the robot")->capture_default_str();
   mo_cmd->add_option("--up", mo->up, "Motive's up axis: y or z")->capture_default_str();
   add_list_option(*mo_cmd, "--horizons", mo->horizons_s, "horizons (s)");
-  mo_cmd->add_option("--samples", mo->samples, "rollouts per prediction")->capture_default_str();
+  add_int_option(*mo_cmd, "--samples", mo->samples, "rollouts per prediction");
 }
 
 const bool kRegistered = register_verb(80, add_evaluate_verb);

@@ -80,7 +80,7 @@ void add_predict_verb(CLI::App& app) {
       app, "predict", "N noisy rollouts from one pose: the predicted distribution", run);
   add_start_flags(*cmd, o->pose, "start pose", o->fault, "simulate a faulty robot, e.g. left=0.85");
   cmd->add_option("--horizon", o->horizon_s, "prediction horizon (s)")->capture_default_str();
-  cmd->add_option("--samples", o->samples, "number of rollouts")->capture_default_str();
+  add_int_option(*cmd, "--samples", o->samples, "number of rollouts");
   add_start_sigma_flag(*cmd, o->start_sigma);
   add_output_flags(*cmd, o->out_csv, "write every rollout's endpoint to FILE.csv");
 }

@@ -3,6 +3,7 @@
 // subcommand to the app; its callback does the work, prints JSON on stdout with --json, and
 // throws foresight::InputError for bad input (main turns that into one line and exit 2).
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -28,6 +29,28 @@ struct CommonOptions {
   int threads = 0;  ///< 0: all cores
   bool json = false;
 };
+
+/// Whether `text` is a decimal integer in [lo, hi] and nothing else: digits, with a leading '-'
+/// only for a negative value; no '+', spaces, hexadecimal or octal prefix, exponent or
+/// fraction. Sets `value` (for hi beyond INT64_MAX only the check is meaningful).
+bool parse_decimal_integer(const std::string& text, std::int64_t lo, std::uint64_t hi,
+                           std::int64_t& value);
+
+/// A CLI11 transform for an integer flag: parse_decimal_integer in [lo, hi], else the message
+/// `expected a decimal integer in [lo, hi], got 'TEXT'` (CLI11 puts the flag before it); it
+/// drops leading zeros before CLI11 converts the text.
+/// CLI11's own conversion (strtoull/strtoll in base 0) reads "-1" as 2^64-1 and anything above
+/// 2^64-1 as 2^64-1 for an unsigned flag, and "010" as 8, "0x10" as 16 for any.
+CLI::Validator decimal_integer(std::int64_t lo, std::uint64_t hi);
+
+/// Adds --seed (a decimal integer in [0, 2^64-1]) filling `seed`.
+void add_seed_option(CLI::App& cmd, unsigned long long& seed, const std::string& help);
+/// Adds --threads (a decimal integer in [0, 1024]) filling `threads`.
+void add_threads_option(CLI::App& cmd, int& threads, const std::string& help);
+/// Adds integer option `name` (a decimal integer that fits an int; the library checks its
+/// range and names the field) with its default shown in --help.
+CLI::Option* add_int_option(CLI::App& cmd, const std::string& name, int& value,
+                            const std::string& help);
 
 /// Adds --robot, --arena, --fidelity, --calibration, --seed, --threads, --json to `cmd`.
 void add_common_options(CLI::App& cmd, CommonOptions& options);
