@@ -72,6 +72,11 @@ SpreadEvaluation evaluate_spread(const Scene& scene, const ProcessNoise& noise,
 
 SpreadFit fit_spread(const Scene& scene, const std::vector<SpreadWindow>& windows,
                      const SpreadSettings& settings, const std::string& origin) {
+  // The bounds a calibration file holds them to (load_calibration), so that what is written
+  // loads again.
+  if (!(settings.wheel_gain_time_s >= 0.0 && settings.wheel_gain_time_s <= 3600.0))
+    throw FieldError("wheel_gain_time_s", "must be in [0, 3600] s");
+  require_count("tail_dof", settings.tail_dof, 0, 30);
   if (windows.size() < 10) {
     throw InputError::in_file(origin,
                               "the spread needs at least 10 healthy windows to fit, found " +

@@ -319,6 +319,9 @@ const FlagName kFlagNames[] = {
     {"preset_budget_s", "--preset-budget"},
     {"accuracy_threads", "--threads"},
     {"levels", "--levels"},
+    {"periods_s", "--periods"},
+    {"wheel_gain_time_s", "--gain-time"},
+    {"tail_dof", "--tail-dof"},
 };
 
 /// Where a verb's flag for a field is not the one above.

@@ -62,5 +62,23 @@ TEST(StrictIntegerFlags, AListOfIntegersIsReadStrictlyToo) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("bench")));
 }
 
+TEST(FlagNames, SpreadPeriodsNameTheFlag) {
+  const std::string repeat =
+      test::quoted(test::repo_path("data/sample/repeats/healthy_00.tracking.csv"));
+  // Was "periods_s must be a whole number of 10 ms control steps": the field, not the flag.
+  test::expect_refused(run_foresight("evaluate spread --repeats " + repeat + " --periods 0.005"),
+                       "--periods: must be a whole number");
+}
+
+TEST(FlagNames, ASpreadFitRefusesAGainTimeItsCalibrationCouldNotLoad) {
+  // Was written as wheel_gain_time_s: -5 with exit 0, a file every verb then refused to load.
+  test::ScratchDir dir;
+  std::string args = "calibrate spread --samples 3 --gain-time -5";
+  for (int i = 0; i < 3; ++i)
+    args += " --repeats " + test::quoted(test::repo_path("data/sample/repeats/healthy_0" +
+                                                         std::to_string(i) + ".tracking.csv"));
+  test::expect_bad_input_refused(dir, args, "--gain-time: must be in [0, 3600] s");
+}
+
 }  // namespace
 }  // namespace foresight

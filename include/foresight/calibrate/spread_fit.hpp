@@ -71,8 +71,9 @@ struct SpreadFit {
   std::vector<SpreadEvaluation> tried;  ///< every trial, in order (without their scores)
 };
 
-/// Fits the process noise of `scene`'s fidelity to `windows`. Throws InputError (naming
-/// `origin`) when there are fewer than 10 windows.
+/// Fits the process noise of `scene`'s fidelity to `windows`. Throws FieldError for a
+/// wheel_gain_time_s outside [0, 3600] s or a tail_dof outside [0, 30] (the calibration
+/// file's bounds), and InputError (naming `origin`) when there are fewer than 10 windows.
 SpreadFit fit_spread(const Scene& scene, const std::vector<SpreadWindow>& windows,
                      const SpreadSettings& settings, const std::string& origin);
 
