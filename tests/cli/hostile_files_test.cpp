@@ -25,13 +25,6 @@ using test::quoted;
 const std::string kRun = "data/sample/repeats/healthy_00.tracking.csv";
 const std::string kLong = "data/sample/long/fault_at_60s_a.tracking.csv";
 
-std::string listing(const std::string& dir) {
-  std::string names;
-  for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir))
-    names += e.path().string() + "\n";
-  return names;
-}
-
 std::vector<std::vector<std::string>> rows_of(const std::string& path) {
   io::CsvReader in(path);
   std::vector<std::vector<std::string>> rows;
@@ -154,7 +147,7 @@ TEST(HostileFiles, OutputsOntoALinkAFifoOrADirectoryAreRefusedAndLeftAsTheyWere)
   const std::string fifo = dir.file("fifo");
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   const std::string run = quoted(test::repo_path(kRun));
-  const std::string before = listing(dir.path());
+  const std::string before = test::tree_listing(dir.path());
   test::expect_refused(
       test::run_foresight("track --body epuck --tracking " + run + " --out " + quoted(link)),
       "symbolic link");
@@ -171,7 +164,7 @@ TEST(HostileFiles, OutputsOntoALinkAFifoOrADirectoryAreRefusedAndLeftAsTheyWere)
   EXPECT_EQ(test::read_file(target), "keep me\n");
   EXPECT_TRUE(fs::is_symlink(link));
   EXPECT_TRUE(fs::is_fifo(fifo));
-  EXPECT_EQ(listing(dir.path()), before);
+  EXPECT_EQ(test::tree_listing(dir.path()), before);
 }
 
 TEST(StagedOutputs, NothingAppearsUnlessEveryOutputIsWritten) {
@@ -183,12 +176,12 @@ TEST(StagedOutputs, NothingAppearsUnlessEveryOutputIsWritten) {
     std::ofstream(figures + "/plot.svg") << "<svg/>";
     EXPECT_THROW(out.file(dir.file("missing/b.csv"), "b\n"), InputError);
   }  // destroyed without commit
-  EXPECT_EQ(listing(dir.path()), "");
+  EXPECT_EQ(test::tree_listing(dir.path()), "");
   StagedOutputs out;
   out.file(dir.file("a.csv"), "a\n");
   const std::string figures = out.directory(dir.file("figs/nested"));
   std::ofstream(figures + "/plot.svg") << "<svg/>";
-  EXPECT_EQ(listing(dir.path()).find("/a.csv\n"), std::string::npos);
+  EXPECT_EQ(test::tree_listing(dir.path()).find("/a.csv\n"), std::string::npos);
   out.commit();
   EXPECT_EQ(test::read_file(dir.file("a.csv")), "a\n");
   EXPECT_EQ(test::read_file(dir.file("figs/nested/plot.svg")), "<svg/>");
@@ -214,7 +207,8 @@ TEST(HostileFiles, AFailingOutputLeavesNoFiguresAndFailingFiguresLeaveNoOutput) 
   EXPECT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 2);
   EXPECT_FALSE(fs::exists(dir.file("out2.csv")));
   EXPECT_FALSE(fs::exists(dir.file("figs2")));
-  EXPECT_EQ(listing(dir.path()).find(".tmp."), std::string::npos) << listing(dir.path());
+  EXPECT_EQ(test::tree_listing(dir.path()).find(".tmp."), std::string::npos)
+      << test::tree_listing(dir.path());
 }
 
 }  // namespace

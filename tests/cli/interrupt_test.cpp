@@ -23,13 +23,6 @@ namespace {
 namespace fs = std::filesystem;
 using test::quoted;
 
-std::string listing(const std::string& dir) {
-  std::string names;
-  for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir))
-    names += e.path().string() + "\n";
-  return names;
-}
-
 /// Whether any process but this one has `fragment` in its command line.
 bool process_running_with(const std::string& fragment) {
   for (const fs::directory_entry& e : fs::directory_iterator("/proc")) {
@@ -91,7 +84,7 @@ TEST(Interrupts, LeaveTheDirectoryAsItWasAndNoChildRunning) {
     for (std::string::size_type p; (p = args.find("DIR")) != std::string::npos;)
       args.replace(p, 3, dir.path());
     std::ofstream(dir.file("keep.txt")) << "a file of the user's\n";
-    const std::string before = listing(dir.path());
+    const std::string before = test::tree_listing(dir.path());
     for (int k = 0; k < 3; ++k) {
       const pid_t pid = start(args);
       std::this_thread::sleep_for(std::chrono::milliseconds(delays_ms[k]));
@@ -100,14 +93,15 @@ TEST(Interrupts, LeaveTheDirectoryAsItWasAndNoChildRunning) {
       ASSERT_EQ(::waitpid(pid, &status, 0), pid);
       if (WIFEXITED(status)) {
         // It finished before the signal: a whole result, nothing temporary. Start again clean.
-        EXPECT_EQ(listing(dir.path()).find(".tmp."), std::string::npos) << verb.name;
+        EXPECT_EQ(test::tree_listing(dir.path()).find(".tmp."), std::string::npos) << verb.name;
         for (const fs::directory_entry& e : fs::directory_iterator(dir.path()))
           if (e.path().filename() != "keep.txt") fs::remove_all(e.path());
         continue;
       }
       ++interrupted;
       EXPECT_EQ(WTERMSIG(status), signals[k]) << verb.name;
-      EXPECT_EQ(listing(dir.path()), before) << verb.name << " after " << delays_ms[k] << " ms";
+      EXPECT_EQ(test::tree_listing(dir.path()), before)
+          << verb.name << " after " << delays_ms[k] << " ms";
       EXPECT_FALSE(process_running_with(dir.path())) << verb.name << ": a child still runs";
     }
     const auto again = test::run_foresight(args);

@@ -155,6 +155,14 @@ CommandResult run_foresight(const std::string& args) {
   return r;
 }
 
+std::string tree_listing(const std::string& dir) {
+  std::string names;
+  for (const std::filesystem::directory_entry& e :
+       std::filesystem::recursive_directory_iterator(dir))
+    names += e.path().string() + "\n";
+  return names;
+}
+
 void expect_refused(const CommandResult& r, const std::string& names) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_TRUE(r.out.empty()) << r.out;

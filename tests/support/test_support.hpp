@@ -146,6 +146,9 @@ struct BadCase {
 /// on stdout and no output file.
 void expect_bad_input_refused(const ScratchDir& dir, std::string args, const std::string& fragment);
 
+/// Every path under `dir`, one a line, in the order the directory walk gives them.
+std::string tree_listing(const std::string& dir);
+
 /// Reads a whole file into a string ("" if it cannot be read).
 std::string read_file(const std::string& path);
 
