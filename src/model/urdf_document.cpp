@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "foresight/core/error.hpp"
+#include "model/urdf_limits.hpp"
 
 namespace foresight::urdf_document {
 namespace {
@@ -47,22 +48,42 @@ void release(urdf::ModelInterfaceSharedPtr& model) {
   model.reset();
 }
 
-}  // namespace
-
-urdf::ModelInterfaceSharedPtr parse_urdf_file(const std::string& path) {
+/// The whole file, refused when it is not a regular file or holds more than kMaxUrdfBytes.
+std::string read_bounded(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw InputError::in_file(path, "file not found");
+  const auto too_big = [&] {
+    return InputError::in_file(path, "file is larger than " + std::to_string(kMaxUrdfBytes >> 20) +
+                                         " MiB (the most a URDF may hold)");
+  };
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxUrdfBytes) throw too_big();
   std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in && !in.eof()) throw InputError::in_file(path, "cannot read file");
+  if (!in) throw InputError::in_file(path, "cannot open file");
+  // Read in chunks, stopping past the limit: the file may grow while it is read.
+  std::string text;
+  char chunk[1 << 16];
+  while (text.size() <= kMaxUrdfBytes && in.read(chunk, sizeof chunk).gcount() > 0)
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  if (in.bad()) throw InputError::in_file(path, "cannot read file");
+  if (text.size() > kMaxUrdfBytes) throw too_big();
+  return text;
+}
+
+}  // namespace
+
+urdf::ModelInterfaceSharedPtr parse_urdf_file(const std::string& path) {
+  const std::string text = read_bounded(path);
+  // TinyXML recurses once per nested element and urdfdom's cost grows with the counts:
+  // bounded first, by a scan that does not recurse.
+  check_urdf_limits(path, text);
   // urdfdom passes some text from the file to console_bridge as a printf format string, so a
   // '%' in an attribute would be interpreted (a "%n" crashes). It also logs an error and drops
   // the element for some malformed elements (a visual with a bad origin) yet returns a model.
   // So the file is first parsed with every '%' replaced, only to capture urdfdom's first error,
   // and then, without an output handler (console_bridge then formats nothing), for the model.
-  std::string safe = text.str();
+  std::string safe = text;
   std::replace(safe.begin(), safe.end(), '%', '?');
   CapturingHandler handler;
   console_bridge::useOutputHandler(&handler);
@@ -77,7 +98,7 @@ urdf::ModelInterfaceSharedPtr parse_urdf_file(const std::string& path) {
     throw InputError::in_file(path, "malformed URDF: " + why);
   }
   console_bridge::noOutputHandler();
-  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.str());
+  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text);
   console_bridge::restorePreviousOutputHandler();
   // No loop check again: the first parse refused duplicate link names, so replacing '%' kept
   // the names apart and both parses have the same joint graph.

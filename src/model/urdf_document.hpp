@@ -12,7 +12,8 @@
 namespace foresight::urdf_document {
 
 /// Parses a URDF file. Throws InputError `file: what` for a missing file, malformed XML or
-/// URDF (urdfdom's first error), and joints that form a loop.
+/// URDF (urdfdom's first error), and joints that form a loop, and `file:line: what` for a file
+/// beyond the bounds of urdf_limits.hpp (size, nesting, counts), checked before urdfdom.
 urdf::ModelInterfaceSharedPtr parse_urdf_file(const std::string& path);
 
 /// A urdfdom pose as an Eigen transform.
