@@ -14,8 +14,8 @@
 namespace foresight {
 namespace {
 
+using urdf_document::placed_mesh;
 using urdf_document::pose_in_root;
-using urdf_document::resolve_mesh_path;
 using urdf_document::to_eigen;
 
 bool has_mesh(const urdf::LinkConstSharedPtr& link) {
@@ -100,8 +100,9 @@ Obstacle read_obstacle(const std::string& path, const urdf::LinkConstSharedPtr& 
       if (mesh.filename.empty())
         throw InputError::in_file(path, "obstacle '" + o.name + "' names an empty mesh file");
       o.shape = ObstacleShape::mesh;
-      o.mesh = load_mesh(resolve_mesh_path(path, mesh.filename),
-                         {mesh.scale.x, mesh.scale.y, mesh.scale.z});
+      // Placed by `t` below, with the other shapes.
+      o.mesh = placed_mesh(path, "obstacle '" + o.name + "'", mesh.filename, mesh.scale,
+                           Eigen::Isometry3d::Identity());
       break;
     }
     default:
@@ -198,16 +199,30 @@ Arena load_arena(const std::string& urdf_path) {
   Arena arena;
   arena.source = urdf_path;
   arena.radius_m = INFINITY;
+  // Each mesh is bounded on its own (load_mesh); the arena's meshes together as well, since a
+  // URDF may name a large mesh many times.
+  std::size_t triangles = 0;
+  const auto count = [&](const TriangleMesh& m) {
+    triangles += m.triangles.size();
+    if (triangles > kMaxMeshTriangles) {
+      throw InputError::in_file(urdf_path, "the arena's meshes hold more than " +
+                                               std::to_string(kMaxMeshTriangles) +
+                                               " triangles in all");
+    }
+  };
   for (const auto& [name, link] : model->links_) {
     if (is_obstacle(link)) {
-      for (std::size_t k = 0; k < link->collision_array.size(); ++k)
+      for (std::size_t k = 0; k < link->collision_array.size(); ++k) {
         arena.obstacles.push_back(read_obstacle(urdf_path, link, k));
+        count(arena.obstacles.back().mesh);
+      }
       continue;
     }
     if (!has_mesh(link)) continue;
     WallPanel panel;
     panel.surface = surface_of(urdf_path, link, "wall");
     panel.mesh = urdf_document::link_mesh(urdf_path, link);
+    count(panel.mesh);
     std::vector<double> azimuths;
     for (const auto& v : panel.mesh.vertices_m) {
       arena.radius_m = std::min(arena.radius_m, std::hypot(v[0], v[1]));

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "foresight/core/error.hpp"
+#include "io/file_checks.hpp"
 #include "model/urdf_limits.hpp"
 
 namespace foresight::urdf_document {
@@ -159,11 +160,23 @@ TriangleMesh link_mesh(const std::string& urdf_path, const urdf::LinkConstShared
   const auto& mesh = static_cast<const urdf::Mesh&>(*geometry);
   if (mesh.filename.empty())
     throw InputError::in_file(urdf_path, "link '" + link->name + "' names an empty mesh file");
-  TriangleMesh out = load_mesh(resolve_mesh_path(urdf_path, mesh.filename),
-                               {mesh.scale.x, mesh.scale.y, mesh.scale.z});
-  const Eigen::Isometry3d t = pose_in_root(link) * to_eigen(origin);
+  return placed_mesh(urdf_path, "link '" + link->name + "'", mesh.filename, mesh.scale,
+                     pose_in_root(link) * to_eigen(origin));
+}
+
+TriangleMesh placed_mesh(const std::string& urdf_path, const std::string& owner,
+                         const std::string& filename, const urdf::Vector3& scale,
+                         const Eigen::Isometry3d& X_RM) {
+  require_mesh_scale(urdf_path, owner, {scale.x, scale.y, scale.z});
+  TriangleMesh out = load_mesh(resolve_mesh_path(urdf_path, filename), {scale.x, scale.y, scale.z});
   for (auto& v : out.vertices_m) {
-    const Eigen::Vector3d p = t * Eigen::Vector3d(v[0], v[1], v[2]);
+    const Eigen::Vector3d p = X_RM * Eigen::Vector3d(v[0], v[1], v[2]);
+    if (!(p.array().abs() <= io::kMaxAbsCoordinateM).all()) {
+      throw InputError::in_file(urdf_path, owner + ": a vertex of its mesh is " +
+                                               (p.allFinite() ? "farther than 1 km from the root"
+                                                              : std::string("not finite")) +
+                                               " once placed by its origin");
+    }
     v = {p.x(), p.y(), p.z()};
   }
   return out;

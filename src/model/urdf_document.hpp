@@ -31,6 +31,14 @@ std::string resolve_mesh_path(const std::string& urdf_path, const std::string& f
 /// frame. Throws InputError when the link has no mesh or the mesh cannot be read.
 TriangleMesh link_mesh(const std::string& urdf_path, const urdf::LinkConstSharedPtr& link);
 
+/// The mesh `filename` of a URDF's <mesh> with its `scale`, loaded (load_mesh) and placed by
+/// `X_RM` (the mesh's pose in the root frame). Throws InputError naming the URDF, `owner` (e.g.
+/// "link 'base_link'") and the problem when the scale is not finite and positive or a placed
+/// vertex is not finite or farther than 1 km from the root, and what load_mesh throws.
+TriangleMesh placed_mesh(const std::string& urdf_path, const std::string& owner,
+                         const std::string& filename, const urdf::Vector3& scale,
+                         const Eigen::Isometry3d& X_RM);
+
 /// Throws InputError naming `path` unless lo_m <= value_m <= hi_m (`what` names the quantity).
 void require_in_range(const std::string& path, const std::string& what, double value_m, double lo_m,
                       double hi_m);

@@ -66,7 +66,9 @@ struct Arena {
 ///   obstacle (one per collision element).
 /// The inner radius is the smallest horizontal distance of any wall vertex from the origin.
 /// Throws InputError for a malformed URDF, a missing or empty mesh, a wall or obstacle without
-/// a material, an obstacle of another geometry (sphere) or of non-positive size, or no wall.
+/// a material, an obstacle of another geometry (sphere) or of non-positive size, or no wall;
+/// for a URDF or mesh beyond its bounds (src/model/urdf_limits.hpp, load_mesh), and for more
+/// than kMaxMeshTriangles triangles in all the arena's meshes and obstacle surfaces.
 Arena load_arena(const std::string& urdf_path);
 
 /// The surface of a box of full edge lengths `size_m` centred on its frame, as 12 triangles

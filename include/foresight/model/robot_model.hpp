@@ -49,7 +49,9 @@ struct RobotModel {
 /// wheel), the fixed links `ir0`..`ir7`, and the links' inertials. Relative mesh paths resolve
 /// against the URDF's directory.
 /// Throws InputError (`file: what`) for a missing or malformed URDF, a missing or empty mesh,
-/// missing wheels or sensors, or implausible dimensions.
+/// missing wheels or sensors, or implausible dimensions, and (`file:line: what`) for a URDF
+/// beyond its bounds: larger than 16 MiB, nested deeper than 64 levels, more than 2000 links or
+/// joints (src/model/urdf_limits.hpp); and for a mesh beyond those of load_mesh.
 RobotModel load_robot(const std::string& urdf_path);
 
 }  // namespace foresight
