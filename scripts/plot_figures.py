@@ -13,11 +13,15 @@ import math
 import os
 import sys
 
-import matplotlib
+try:
+    import matplotlib
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.patches import Circle, Ellipse  # noqa: E402
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Circle, Ellipse
+except Exception as e:  # noqa: BLE001 (one line, never a traceback)
+    sys.stderr.write(f"plot_figures: cannot import matplotlib: {' '.join(str(e).split())}\n")
+    sys.exit(2)
 
 # Reproducible SVG: no date, fixed element ids.
 plt.rcParams["svg.hashsalt"] = "foresight"
@@ -29,6 +33,19 @@ HEALTHY = "tab:blue"
 FAULTY = "tab:red"
 PREDICTED = "tab:green"
 OBSERVED = "0.25"
+
+
+def shown(text):
+    """`text` (a file or fidelity name) drawn as it is: matplotlib reads $...$ as mathematics."""
+    return str(text).replace("$", r"\$")
+
+
+def run_name(d):
+    return shown(os.path.basename(d["tracking"]))
+
+
+def fidelity_name(d):
+    return shown(d["fidelity"])
 
 
 def save(fig, out_dir, name):
@@ -121,8 +138,8 @@ def detect_trajectory(d, out_dir):
                         circle_name=circle_name, centre=w.get("predicted_median_m"))
         ax.annotate(f"{w['t1_s']:g}", w["observed_m"], textcoords="offset points", xytext=(5, 5),
                     fontsize=7)
-    ax.set_title(f"{os.path.basename(d['tracking'])}: tracked run and predictions every "
-                 f"{d['period_s']:g} s\n({d['samples']} rollouts each, fidelity {d['fidelity']}; "
+    ax.set_title(f"{run_name(d)}: tracked run and predictions every {d['period_s']:g} s\n"
+                 f"({d['samples']} rollouts each, fidelity {fidelity_name(d)}; "
                  "labels: window end t1 in s)")
     unique_legend(ax, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8)
     save(fig, out_dir, "detect_trajectory")
@@ -143,7 +160,8 @@ def detect_windows(d, out_dir):
         w = ws[k]
         ax.set_title(f"{w['t0_s']:g}-{w['t1_s']:g} s", fontsize=9)
         if w["skipped"]:
-            ax.text(0.5, 0.5, "skipped:\n" + w.get("skip_reason", ""), ha="center", va="center",
+            reason = shown(w.get("skip_reason", ""))
+            ax.text(0.5, 0.5, "skipped:\n" + reason, ha="center", va="center",
                     wrap=True, fontsize=7, transform=ax.transAxes)
             ax.set_xticks([])
             ax.set_yticks([])
@@ -177,7 +195,7 @@ def detect_windows(d, out_dir):
             ax.set_xlabel("x - predicted mean (mm)")
         if k == 0:
             ax.legend(fontsize=6, loc="upper left")
-    fig.suptitle(f"{os.path.basename(d['tracking'])}: observed endpoint against the predicted "
+    fig.suptitle(f"{run_name(d)}: observed endpoint against the predicted "
                  f"distribution, per {d['period_s']:g} s window")
     fig.tight_layout()
     save(fig, out_dir, "detect_windows")
@@ -205,7 +223,7 @@ def detect_scores(d, out_dir):
     mark_onset_and_alarm(ax1, d)
     ax1.set_ylabel("distance to predicted mean (mm)")
     ax1.legend(fontsize=8, loc="upper left")
-    ax1.set_title(f"{os.path.basename(d['tracking'])}: classifier output per window "
+    ax1.set_title(f"{run_name(d)}: classifier output per window "
                   f"(period {d['period_s']:g} s; score '{score}' raises the flag)")
     if score == "surprise":
         ax2.plot(t, [w["surprise"] for w in ws], "^-", color="tab:purple",
@@ -284,7 +302,7 @@ def detect_reliability(d, out_dir):
     healthy = [w["p_value"] for w in ws if onset is None or w["t1_s"] <= onset]
     faulty = [w["p_value"] for w in ws if onset is not None and w["t1_s"] > onset]
     reliability(healthy, faulty,
-                f"{os.path.basename(d['tracking'])}: reliability of fidelity {d['fidelity']} "
+                f"{run_name(d)}: reliability of fidelity {fidelity_name(d)} "
                 f"at a {d['period_s']:g} s period", out_dir, "detect_reliability")
 
 
@@ -297,7 +315,8 @@ def repeats_reliability(d, out_dir):
             if t > 0 and p is not None:
                 (faulty if run["faulty"] else healthy).append(p)
     reliability(healthy, faulty,
-                f"repeated runs: reliability of fidelity {d['fidelity']} over 0-{d['horizon_s']:g} s "
+                f"repeated runs: reliability of fidelity {fidelity_name(d)} "
+                f"over 0-{d['horizon_s']:g} s "
                 "(every time pooled)", out_dir, "repeats_reliability")
 
 
@@ -357,7 +376,7 @@ def repeats_endpoints(d, out_dir):
         unique_legend(ax, fontsize=8, loc="best")
     fig.suptitle(f"repeated runs from ({d['nominal_start'][0]:g} m, {d['nominal_start'][1]:g} m, "
                  f"{math.degrees(d['nominal_start'][2]):.0f} deg): predicted ({d['samples']} rollouts,"
-                 f" fidelity {d['fidelity']}) against observed")
+                 f" fidelity {fidelity_name(d)}) against observed")
     fig.tight_layout(rect=(0, 0, 1, 0.97))
     save(fig, out_dir, "repeats_endpoints")
 
@@ -425,7 +444,7 @@ def roc_curves(d, out_dir):
     c0 = d["curves"][0]
     fig.suptitle(f"ROC of the detector over {len(c0.get('runs', []))} runs ({c0['negatives']} "
                  f"healthy, {c0['positives']} faulty windows at P = {c0['period_s']:g} s; "
-                 f"{d['samples']} rollouts, fidelity {d['fidelity']})")
+                 f"{d['samples']} rollouts, fidelity {fidelity_name(d)})")
     fig.tight_layout()
     save(fig, out_dir, "roc_curves")
 
@@ -438,7 +457,7 @@ def roc_scores(d, out_dir):
         for k, run in enumerate(curve["runs"]):
             ws = [w for w in run["windows"] if not w["skipped"]]
             color = f"C{k % 10}"
-            name = os.path.basename(run["tracking"]).replace(".tracking.csv", "")
+            name = shown(os.path.basename(run["tracking"]).replace(".tracking.csv", ""))
             ax.plot([w["t1_s"] for w in ws], [w["distance_m"] * 1000 for w in ws], "o:", ms=3,
                     color=color, lw=0.8, alpha=0.7)
             ax.plot([w["t1_s"] for w in ws], [w["smoothed_m"] * 1000 for w in ws], "-", color=color,
@@ -464,14 +483,32 @@ FIGURES = {
 }
 
 
+def one_line(error):
+    """An exception as one line: its kind and message (a missing key named as such)."""
+    if isinstance(error, KeyError):
+        text = f"missing key {error}"
+    else:
+        text = f"{type(error).__name__}: {error}" if str(error) else type(error).__name__
+    text = " ".join(text.split())
+    return text if len(text) <= 300 else text[:300] + "..."
+
+
 def main(argv):
     if len(argv) != 4 or argv[1] not in FIGURES:
         sys.stderr.write(__doc__)
         return 2
-    with open(argv[2], encoding="utf-8") as f:
-        data = json.load(f)
-    for draw in FIGURES[argv[1]]:
-        draw(data, argv[3])
+    # Bad data, or a figure that cannot be drawn from it: one line on stderr and exit status 2,
+    # never a traceback.
+    try:
+        with open(argv[2], encoding="utf-8") as f:
+            data = json.load(f)
+        if not isinstance(data, dict):
+            raise ValueError("not a JSON object")
+        for draw in FIGURES[argv[1]]:
+            draw(data, argv[3])
+    except Exception as e:  # noqa: BLE001
+        sys.stderr.write(f"plot_figures: {argv[2]}: {one_line(e)}\n")
+        return 2
     return 0
 
 

@@ -1,12 +1,10 @@
 // `foresight figures`: redraws the figures of a detect, repeats or roc run from the data file
 // that its --figures wrote (DIR/KIND_data.json), without computing anything again.
 #include <cstdio>
-#include <fstream>
-#include <memory>
-#include <sstream>
 #include <string>
 
 #include "cli/detect_shared.hpp"
+#include "cli/figure_data.hpp"
 #include "cli/verbs.hpp"
 #include "foresight/core/error.hpp"
 
@@ -20,27 +18,10 @@ struct FiguresOptions {
   CommonOptions common;
 };
 
-nlohmann::json read_data(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError::in_file(path, "cannot open file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (text.str().empty()) throw InputError::in_file(path, "file is empty");
-  nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, false);
-  if (j.is_discarded() || !j.is_object())
-    throw InputError::in_file(path, "not a JSON object (expected a KIND_data.json of --figures)");
-  const auto kind = j.find("figure_kind");
-  if (kind == j.end() || !kind->is_string())
-    throw InputError::in_file(path, "no 'figure_kind' (expected a KIND_data.json of --figures)");
-  const std::string k = kind->get<std::string>();
-  if (k != "detect" && k != "repeats" && k != "roc")
-    throw InputError::in_file(path, "unknown figure_kind '" + k + "'");
-  return j;
-}
-
 void run_figures(const FiguresOptions& o) {
+  // The data first: bad data is refused whether or not matplotlib is there.
+  const nlohmann::json data = read_figure_data(o.data);
   require_figures_possible(o.out_dir);
-  const nlohmann::json data = read_data(o.data);
   const std::string kind = data["figure_kind"].get<std::string>();
   const std::vector<std::string> written = write_figures(kind, data, o.out_dir);
   if (o.common.json) {
