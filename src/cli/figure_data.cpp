@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <vector>
 
@@ -328,9 +329,13 @@ void check_roc(const Check& c, const json& d) {
   }
 }
 
-/// The file's bytes; refused beyond kMaxFigureDataBytes (read at most one byte past it, as
-/// the file may grow while it is read).
+/// The file's bytes; refused when it is no regular file, or beyond kMaxFigureDataBytes (read at
+/// most one byte past it, as the file may grow while it is read).
 std::string read_bounded(const std::string& path) {
+  // A FIFO would block the open for ever, a device never end.
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw InputError::in_file(path, "not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError::in_file(path, "cannot open file");
   std::string text;

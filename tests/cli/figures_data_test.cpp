@@ -2,6 +2,7 @@
 // kind needs, one line on stderr, exit status 2 and nothing left behind. The drawing itself is
 // replaced by a stand-in python (FORESIGHT_PYTHON) so that the checks run in no time.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -190,6 +191,12 @@ TEST(FiguresData, RefusesAFileTooLargeAndBadJsonNamingTheLine) {
   test::ScratchDir dir3;
   expect_figures_refuse(dir3, dir3.write("kind.json", "{\"figure_kind\": \"pie\"}"),
                         "unknown figure_kind 'pie'");
+  // A FIFO blocked the command for ever; a device never ended.
+  test::ScratchDir dir4;
+  const std::string fifo = dir4.file("fifo.json");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  expect_figures_refuse(dir4, fifo, "not a regular file");
+  expect_figures_refuse(dir4, "/dev/zero", "not a regular file");
 }
 
 TEST(FiguresData, AcceptsWhatDetectRepeatsAndRocWriteAndRefusesTheirDataDamaged) {
