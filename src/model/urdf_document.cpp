@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include "foresight/core/error.hpp"
+#include "io/file_checks.hpp"
+#include "model/urdf_limits.hpp"
 
 namespace foresight::urdf_document {
 namespace {
@@ -47,22 +49,42 @@ void release(urdf::ModelInterfaceSharedPtr& model) {
   model.reset();
 }
 
-}  // namespace
-
-urdf::ModelInterfaceSharedPtr parse_urdf_file(const std::string& path) {
+/// The whole file, refused when it is not a regular file or holds more than kMaxUrdfBytes.
+std::string read_bounded(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw InputError::in_file(path, "file not found");
+  const auto too_big = [&] {
+    return InputError::in_file(path, "file is larger than " + std::to_string(kMaxUrdfBytes >> 20) +
+                                         " MiB (the most a URDF may hold)");
+  };
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxUrdfBytes) throw too_big();
   std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in && !in.eof()) throw InputError::in_file(path, "cannot read file");
+  if (!in) throw InputError::in_file(path, "cannot open file");
+  // Read in chunks, stopping past the limit: the file may grow while it is read.
+  std::string text;
+  char chunk[1 << 16];
+  while (text.size() <= kMaxUrdfBytes && in.read(chunk, sizeof chunk).gcount() > 0)
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  if (in.bad()) throw InputError::in_file(path, "cannot read file");
+  if (text.size() > kMaxUrdfBytes) throw too_big();
+  return text;
+}
+
+}  // namespace
+
+urdf::ModelInterfaceSharedPtr parse_urdf_file(const std::string& path) {
+  const std::string text = read_bounded(path);
+  // TinyXML recurses once per nested element and urdfdom's cost grows with the counts:
+  // bounded first, by a scan that does not recurse.
+  check_urdf_limits(path, text);
   // urdfdom passes some text from the file to console_bridge as a printf format string, so a
   // '%' in an attribute would be interpreted (a "%n" crashes). It also logs an error and drops
   // the element for some malformed elements (a visual with a bad origin) yet returns a model.
   // So the file is first parsed with every '%' replaced, only to capture urdfdom's first error,
   // and then, without an output handler (console_bridge then formats nothing), for the model.
-  std::string safe = text.str();
+  std::string safe = text;
   std::replace(safe.begin(), safe.end(), '%', '?');
   CapturingHandler handler;
   console_bridge::useOutputHandler(&handler);
@@ -77,7 +99,7 @@ urdf::ModelInterfaceSharedPtr parse_urdf_file(const std::string& path) {
     throw InputError::in_file(path, "malformed URDF: " + why);
   }
   console_bridge::noOutputHandler();
-  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.str());
+  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text);
   console_bridge::restorePreviousOutputHandler();
   // No loop check again: the first parse refused duplicate link names, so replacing '%' kept
   // the names apart and both parses have the same joint graph.
@@ -138,11 +160,23 @@ TriangleMesh link_mesh(const std::string& urdf_path, const urdf::LinkConstShared
   const auto& mesh = static_cast<const urdf::Mesh&>(*geometry);
   if (mesh.filename.empty())
     throw InputError::in_file(urdf_path, "link '" + link->name + "' names an empty mesh file");
-  TriangleMesh out = load_mesh(resolve_mesh_path(urdf_path, mesh.filename),
-                               {mesh.scale.x, mesh.scale.y, mesh.scale.z});
-  const Eigen::Isometry3d t = pose_in_root(link) * to_eigen(origin);
+  return placed_mesh(urdf_path, "link '" + link->name + "'", mesh.filename, mesh.scale,
+                     pose_in_root(link) * to_eigen(origin));
+}
+
+TriangleMesh placed_mesh(const std::string& urdf_path, const std::string& owner,
+                         const std::string& filename, const urdf::Vector3& scale,
+                         const Eigen::Isometry3d& X_RM) {
+  require_mesh_scale(urdf_path, owner, {scale.x, scale.y, scale.z});
+  TriangleMesh out = load_mesh(resolve_mesh_path(urdf_path, filename), {scale.x, scale.y, scale.z});
   for (auto& v : out.vertices_m) {
-    const Eigen::Vector3d p = t * Eigen::Vector3d(v[0], v[1], v[2]);
+    const Eigen::Vector3d p = X_RM * Eigen::Vector3d(v[0], v[1], v[2]);
+    if (!(p.array().abs() <= io::kMaxAbsCoordinateM).all()) {
+      throw InputError::in_file(urdf_path, owner + ": a vertex of its mesh is " +
+                                               (p.allFinite() ? "farther than 1 km from the root"
+                                                              : std::string("not finite")) +
+                                               " once placed by its origin");
+    }
     v = {p.x(), p.y(), p.z()};
   }
   return out;
