@@ -32,6 +32,9 @@ target_link_libraries(foresight_bench PRIVATE foresight::foresight benchmark::be
 if(mujoco_FOUND)
   message(STATUS "MuJoCo found: building the MuJoCo peer benchmarks")
   add_library(foresight_mujoco_peer_lib STATIC ${CMAKE_CURRENT_SOURCE_DIR}/peer/mujoco_peer.cpp)
+  # A class of this file holds file-local types: g++ warns when it is compiled in a unity batch.
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/peer/mujoco_peer.cpp
+    PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
   target_include_directories(foresight_mujoco_peer_lib PUBLIC ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(foresight_mujoco_peer_lib PRIVATE ${FORESIGHT_BENCH_WARNINGS})
   target_link_libraries(foresight_mujoco_peer_lib PUBLIC foresight::foresight foresight_mujoco)
