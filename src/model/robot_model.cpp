@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -92,13 +93,28 @@ RigidInertia merge(const RigidInertia& a, const RigidInertia& b) {
   return out;
 }
 
-/// The mass properties of `link` and every link fixed to it (through fixed joints), merged.
+/// The mass properties of `link` and every link fixed to it (through fixed joints), merged:
+/// each link with its fixed children's groups in their order. Without recursion, so that a
+/// long chain of links cannot overflow the stack.
 RigidInertia rigid_group_inertia(const urdf::LinkConstSharedPtr& link) {
-  RigidInertia total = link_inertia(link);
-  for (const auto& child : link->child_links)
-    if (child->parent_joint && child->parent_joint->type == urdf::Joint::FIXED)
-      total = merge(total, rigid_group_inertia(child));
-  return total;
+  const auto fixed_children = [](const urdf::LinkConstSharedPtr& l) {
+    std::vector<urdf::LinkConstSharedPtr> out;
+    for (const auto& child : l->child_links)
+      if (child->parent_joint && child->parent_joint->type == urdf::Joint::FIXED)
+        out.push_back(child);
+    return out;
+  };
+  std::vector<urdf::LinkConstSharedPtr> order{link};  // breadth first: parents before children
+  for (std::size_t i = 0; i < order.size(); ++i)
+    for (const urdf::LinkConstSharedPtr& child : fixed_children(order[i])) order.push_back(child);
+  std::map<const urdf::Link*, RigidInertia> group;
+  for (auto it = order.rbegin(); it != order.rend(); ++it) {  // children before parents
+    RigidInertia total = link_inertia(*it);
+    for (const urdf::LinkConstSharedPtr& child : fixed_children(*it))
+      total = merge(total, group.at(child.get()));
+    group[it->get()] = total;
+  }
+  return group.at(link.get());
 }
 
 }  // namespace

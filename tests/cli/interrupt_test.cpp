@@ -51,7 +51,7 @@ struct WritingVerb {
   std::string args;  ///< "DIR" stands for the scratch directory
 };
 
-std::vector<WritingVerb> writing_verbs() {
+std::vector<WritingVerb> writing_verbs(const test::ScratchDir& inputs) {
   const std::string run = quoted(test::repo_path("data/sample/long/fault_at_60s_a.tracking.csv"));
   const std::string log = quoted(test::repo_path("data/sample/long/fault_at_60s_a.onboard.csv"));
   std::string healthy, faulty;  // the sample has healthy repeats only: two stand in as faulty
@@ -59,7 +59,12 @@ std::vector<WritingVerb> writing_verbs() {
     (i < 3 ? healthy : faulty) +=
         " " + quoted(test::repo_path("data/sample/repeats/healthy_0" + std::to_string(i) +
                                      ".tracking.csv"));
+  const std::string manifest = inputs.write(
+      "runs.csv", "file,fault_onset_s\n" +
+                      test::repo_path("data/sample/long/fault_at_60s_a.tracking.csv") + ",60\n");
   return {
+      {"roc", "roc --runs " + quoted(manifest) +
+                  " --period 10 --samples 20 --figures DIR/figs --out DIR/roc.csv"},
       {"detect",
        "detect --tracking " + run + " --period 5 --samples 30 --figures DIR/figs --out DIR/w.csv"},
       {"repeats", "repeats --healthy" + healthy + " --faulty" + faulty +
@@ -78,7 +83,8 @@ TEST(Interrupts, LeaveTheDirectoryAsItWasAndNoChildRunning) {
   const int signals[] = {SIGINT, SIGTERM, SIGHUP};
   const int delays_ms[] = {30, 300, 1200};
   int interrupted = 0;
-  for (const WritingVerb& verb : writing_verbs()) {
+  const test::ScratchDir inputs;
+  for (const WritingVerb& verb : writing_verbs(inputs)) {
     const test::ScratchDir dir;
     std::string args = verb.args;
     for (std::string::size_type p; (p = args.find("DIR")) != std::string::npos;)
@@ -107,7 +113,24 @@ TEST(Interrupts, LeaveTheDirectoryAsItWasAndNoChildRunning) {
     const auto again = test::run_foresight(args);
     EXPECT_EQ(again.exit_code, 0) << verb.name << ": " << again.err;
   }
-  EXPECT_GE(interrupted, 5);  // most runs were caught in the middle
+  EXPECT_GE(interrupted, 6);  // most runs were caught in the middle
+}
+
+TEST(Interrupts, AnOutputOverTheFileSizeLimitFailsAsAnErrorAndLeavesNothing) {
+  // SIGXFSZ is ignored, so the write that crosses `ulimit -f` fails (EFBIG) and the run ends
+  // like any failed write: exit 2, one line, its temporary removed.
+  const test::ScratchDir dir, logs;
+  const std::string before = test::tree_listing(dir.path());
+  const std::string cmd =
+      "ulimit -f 8; '" + std::string(FORESIGHT_CLI_PATH) + "' track --body epuck --tracking " +
+      quoted(test::repo_path("data/sample/long/fault_at_60s_a.tracking.csv")) + " --out " +
+      quoted(dir.file("poses.csv")) + " 2>" + quoted(logs.file("err"));
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal";
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  const std::string err = test::read_file(logs.file("err"));
+  EXPECT_NE(err.find("poses.csv: cannot write"), std::string::npos) << err;
+  EXPECT_EQ(test::tree_listing(dir.path()), before);
 }
 
 }  // namespace
