@@ -34,6 +34,15 @@ Inputs& inputs() {
   return i;
 }
 
+/// Records the regular file `st` as an input (`what`: the flag that named it, or empty).
+void remember_input(const struct stat& st, const std::string& what) {
+  if (!S_ISREG(st.st_mode)) return;
+  Inputs& in = inputs();
+  const std::lock_guard<std::mutex> lock(in.mutex);
+  std::string& flag = in.files[{st.st_dev, st.st_ino}];
+  if (flag.empty()) flag = what;
+}
+
 /// Whether `st` is a file this run reads; `what` is then its flag (or empty).
 bool is_input(const struct stat& st, std::string& what) {
   Inputs& in = inputs();
@@ -87,11 +96,12 @@ fs::path existing_ancestor(const fs::path& dir) {
 
 void note_input(const std::string& path, const std::string& what) {
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return;
-  Inputs& in = inputs();
-  const std::lock_guard<std::mutex> lock(in.mutex);
-  std::string& flag = in.files[{st.st_dev, st.st_ino}];
-  if (flag.empty()) flag = what;
+  if (::stat(path.c_str(), &st) == 0) remember_input(st, what);
+}
+
+void note_input_descriptor(int fd) {
+  struct stat st {};
+  if (::fstat(fd, &st) == 0) remember_input(st, "");
 }
 
 void require_writable(const std::string& path) {

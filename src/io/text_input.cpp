@@ -59,7 +59,7 @@ TextInput::TextInput(const std::string& path)
   regular_ = S_ISREG(st.st_mode);
   if (regular_) {
     size_bytes_ = static_cast<std::uint64_t>(st.st_size);
-    note_input(path);
+    note_input_descriptor(fd_);  // also standard input redirected from a file
   }
 }
 

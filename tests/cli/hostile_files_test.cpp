@@ -136,6 +136,10 @@ TEST(HostileFiles, AnOutputThatIsAnInputIsRefusedAndTheInputKept) {
                           quoted(test::repo_path("data/sample/ir_sweep.csv")) + " --calibration " +
                           quoted(calibration) + " --out " + quoted(calibration)),
       "it is an input of this run (--calibration)");
+  // Standard input redirected from the file that --out names.
+  test::expect_refused(test::run_foresight("track --body epuck --tracking - --out " + quoted(run) +
+                                           " < " + quoted(run)),
+                       "it is an input of this run");
   EXPECT_EQ(test::read_file(run), before);
 }
 

@@ -10,6 +10,8 @@ namespace foresight {
 /// is the same file is then refused. The readers call it when they open a file; a front end
 /// calls it for the files its flags name (`what`: the flag, for the message).
 void note_input(const std::string& path, const std::string& what = "");
+/// note_input for the file open as descriptor `fd` (standard input redirected from a file too).
+void note_input_descriptor(int fd);
 
 /// Throws InputError naming `path` unless an output can be written there: a new name or an
 /// existing regular file (not a symbolic link, a directory, a device or a FIFO), in a writable
