@@ -157,11 +157,11 @@ std::string mesh_count_limit(const std::string& what, std::size_t max) {
 /// may instance a mesh many times).
 void append_nodes(const std::string& path, const aiScene& scene, const std::array<double, 3>& scale,
                   TriangleMesh& out) {
-  std::vector<std::pair<const aiNode*, aiMatrix4x4>> todo{{scene.mRootNode, aiMatrix4x4()}};
+  std::vector<std::pair<const aiNode*, aiMatrix4x4>> pending{{scene.mRootNode, aiMatrix4x4()}};
   std::size_t nodes = 0;
-  while (!todo.empty()) {
-    const auto [node, parent] = todo.back();
-    todo.pop_back();
+  while (!pending.empty()) {
+    const auto [node, parent] = pending.back();
+    pending.pop_back();
     if (++nodes > kMaxMeshNodes)
       throw InputError::in_file(path, mesh_count_limit("nodes", kMaxMeshNodes));
     const aiMatrix4x4 transform = parent * node->mTransformation;
@@ -202,7 +202,7 @@ void append_nodes(const std::string& path, const aiScene& scene, const std::arra
     }
     if (node->mNumChildren > 0 && node->mChildren == nullptr) continue;
     for (unsigned c = node->mNumChildren; c-- > 0;)
-      if (node->mChildren[c] != nullptr) todo.emplace_back(node->mChildren[c], transform);
+      if (node->mChildren[c] != nullptr) pending.emplace_back(node->mChildren[c], transform);
   }
 }
 

@@ -31,24 +31,6 @@ void expect_motion_refused(const test::ScratchDir& dir, const std::string& track
   EXPECT_FALSE(std::filesystem::exists(dir.file("m.yaml")));
 }
 
-/// The lines of `path` after the header, each passed through `edit` (the fields split on ',').
-std::string edited_log_csv(const std::string& path,
-                           const std::function<void(std::vector<std::string>&)>& edit) {
-  std::istringstream in(test::read_file(path));
-  std::string line, out;
-  std::getline(in, line);
-  out = line + "\n";
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream s(line);
-    for (std::string x; std::getline(s, x, ',');) f.push_back(x);
-    edit(f);
-    for (std::size_t k = 0; k < f.size(); ++k) out += (k ? "," : "") + f[k];
-    out += "\n";
-  }
-  return out;
-}
-
 TEST(MotionPairing, RefusesATrackingWithAnotherRunsLog) {
   // Was fitted with exit 0: heading residual 0.059 rad against 0.0032 for the right log.
   test::ScratchDir dir;
@@ -61,8 +43,8 @@ TEST(MotionPairing, RefusesALogWithItsWheelsSwapped) {
   test::ScratchDir dir;
   const std::string mirrored =
       dir.write("mirrored.onboard.csv",
-                edited_log_csv(sample_repeat_file("healthy_00.onboard.csv"),
-                               [](std::vector<std::string>& f) { std::swap(f[9], f[10]); }));
+                test::edited_csv(sample_repeat_file("healthy_00.onboard.csv"),
+                                 [](std::vector<std::string>& f) { std::swap(f[9], f[10]); }));
   // The fit pushes the separation to 5 times nominal to turn the wrong way as little as it can.
   expect_motion_refused(dir, sample_repeat_file("healthy_00.tracking.csv"), mirrored, "",
                         "healthy_00.tracking.csv: the motion fit ran into the end of the range of "
@@ -72,13 +54,14 @@ TEST(MotionPairing, RefusesALogWithItsWheelsSwapped) {
 TEST(MotionPairing, RefusesALogHalfASecondLate) {
   // Within check_matching_logs's 1 s of the tracking's start, so only the fit can tell.
   test::ScratchDir dir;
-  const std::string late = dir.write(
-      "late.onboard.csv",
-      edited_log_csv(sample_repeat_file("healthy_00.onboard.csv"), [](std::vector<std::string>& f) {
-        char t[32];
-        std::snprintf(t, sizeof t, "%.3f", std::stod(f[0]) + 0.5);
-        f[0] = t;
-      }));
+  const std::string late =
+      dir.write("late.onboard.csv", test::edited_csv(sample_repeat_file("healthy_00.onboard.csv"),
+                                                     [](std::vector<std::string>& f) {
+                                                       char t[32];
+                                                       std::snprintf(t, sizeof t, "%.3f",
+                                                                     std::stod(f[0]) + 0.5);
+                                                       f[0] = t;
+                                                     }));
   expect_motion_refused(dir, sample_repeat_file("healthy_00.tracking.csv"), late, "",
                         "late.onboard.csv: does not drive");
 }

@@ -16,28 +16,10 @@
 namespace foresight {
 namespace {
 
-/// The lines of `path` after the header, each passed through `edit` (the fields split on ',').
-std::string edited_sweep_csv(const std::string& path,
-                             const std::function<void(std::vector<std::string>&)>& edit) {
-  std::istringstream in(test::read_file(path));
-  std::string line, out;
-  std::getline(in, line);
-  out = line + "\n";
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream s(line);
-    for (std::string x; std::getline(s, x, ',');) f.push_back(x);
-    edit(f);
-    for (std::size_t k = 0; k < f.size(); ++k) out += (k ? "," : "") + f[k];
-    out += "\n";
-  }
-  return out;
-}
-
 /// The sample sweep with each reading of `sensor` replaced by `reading(k)` (k counts them).
 std::string sweep_with_sensor(int sensor, const std::function<int(long)>& reading) {
   long k = 0;
-  return edited_sweep_csv(test::repo_path("data/sample/ir_sweep.csv"),
+  return test::edited_csv(test::repo_path("data/sample/ir_sweep.csv"),
                           [&](std::vector<std::string>& f) {
                             if (std::stoi(f[0]) == sensor) f[4] = std::to_string(reading(k++));
                           });

@@ -155,6 +155,23 @@ CommandResult run_foresight(const std::string& args) {
   return r;
 }
 
+std::string edited_csv(const std::string& path,
+                       const std::function<void(std::vector<std::string>&)>& edit) {
+  std::istringstream in(test::read_file(path));
+  std::string line, out;
+  std::getline(in, line);
+  out = line + "\n";
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream s(line);
+    for (std::string x; std::getline(s, x, ',');) f.push_back(x);
+    edit(f);
+    for (std::size_t k = 0; k < f.size(); ++k) out += (k ? "," : "") + f[k];
+    out += "\n";
+  }
+  return out;
+}
+
 std::string tree_listing(const std::string& dir) {
   std::string names;
   for (const std::filesystem::directory_entry& e :

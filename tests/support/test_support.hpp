@@ -10,6 +10,7 @@
 #include <cstring>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "foresight/control/controller.hpp"
 #include "foresight/core/error.hpp"
@@ -145,6 +146,11 @@ struct BadCase {
 /// cli.md's contract for bad input: exit 2, one line on stderr containing `fragment`, nothing
 /// on stdout and no output file.
 void expect_bad_input_refused(const ScratchDir& dir, std::string args, const std::string& fragment);
+
+/// The CSV file at `path` with `edit` applied to the fields of every row after the header (a
+/// naive split on commas: for the shipped logs and sweeps, which quote nothing).
+std::string edited_csv(const std::string& path,
+                       const std::function<void(std::vector<std::string>&)>& edit);
 
 /// Every path under `dir`, one a line, in the order the directory walk gives them.
 std::string tree_listing(const std::string& dir);
