@@ -18,7 +18,9 @@ function(foresight_test_program name)
     FORESIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FORESIGHT_CLI_PATH="$<TARGET_FILE:foresight_cli>"
     FORESIGHT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  add_dependencies(${name} foresight_cli)
+  # The CLI tests run the command: its link waits for the command (not its compiling, which
+  # add_dependencies would hold back until the command is linked).
+  set_property(TARGET ${name} APPEND PROPERTY LINK_DEPENDS $<TARGET_FILE:foresight_cli>)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 if(FORESIGHT_ONE_TEST_PROGRAM)

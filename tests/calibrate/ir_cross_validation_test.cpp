@@ -11,6 +11,7 @@ namespace foresight {
 namespace {
 
 TEST(IrCrossValidation, ScoresEachHalfOnTheOtherNearItsNoiseFloor) {
+  FORESIGHT_STATISTICAL_TEST();
   const auto sweep = read_sweep(test::repo_path("data/sample/ir_sweep.csv"));
   IrRayFitOptions o;
   o.rays_per_sensor = fidelity_preset("raycast").rays_per_sensor;
@@ -34,6 +35,32 @@ TEST(IrCrossValidation, ScoresEachHalfOnTheOtherNearItsNoiseFloor) {
         fit_lookup_model(split_sweep(sweep, f.split, f.fit_half), "arena_wall", false, "train"),
         split_sweep(sweep, f.split, 1 - f.fit_half));
     EXPECT_GT(lookup.rms_counts, 3.0 * f.rms_counts);
+  }
+}
+
+// Cheap enough for the sanitizer build: each fold's model is the fit of exactly its half, scored
+// on the other half only (a fold that saw the whole sweep would score the readings it fitted).
+TEST(IrCrossValidation, EachFoldIsTheFitOfItsHalfScoredOnTheOther) {
+  const auto sweep = read_sweep(test::repo_path("data/sample/ir_sweep.csv"));
+  IrRayFitOptions o;
+  o.rays_per_sensor = 1;
+  o.passes = 1;
+  o.max_iterations = 10;
+  const std::vector<IrFold> folds = cross_validate_ray_model(sweep, o, "sweep");
+  ASSERT_EQ(folds.size(), 4u);
+  for (const IrFold& f : folds) {
+    const std::vector<SweepReading> fit_half = split_sweep(sweep, f.split, f.fit_half);
+    const std::vector<SweepReading> other = split_sweep(sweep, f.split, 1 - f.fit_half);
+    ASSERT_FALSE(fit_half.empty());
+    ASSERT_FALSE(other.empty());
+    EXPECT_LT(fit_half.size(), sweep.size());
+    const IrRayFit own = fit_ray_model(fit_half, o, "half");
+    for (int i = 0; i < kIrSensorCount; ++i)
+      EXPECT_EQ(test::double_bits(f.model.sensors[i].gain_counts),
+                test::double_bits(own.model.sensors[i].gain_counts))
+          << to_string(f.split) << " " << f.fit_half << " sensor " << i;
+    EXPECT_EQ(f.rms_counts,
+              evaluate_ray_model(own.model, o.rays_per_sensor, other, "other").rms_counts);
   }
 }
 

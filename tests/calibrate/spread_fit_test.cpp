@@ -49,6 +49,7 @@ SpreadSettings settings() {
 // Ten runs draw ten pairs of wheel gains (one per run, held over its six windows): their
 // spread is known to about +-25 %, hence the tolerances.
 TEST(SpreadFit, RecoversTheProcessNoiseOfRunsTheModelMakes) {
+  FORESIGHT_STATISTICAL_TEST();
   const ProcessNoise truth{0.006, 0.15, 0.0, 0};
   const std::vector<SpreadWindow> windows =
       healthy_windows(model_runs(scene_with(truth), 10), {10.0}, 0.2);
@@ -69,10 +70,35 @@ TEST(SpreadFit, RecoversTheProcessNoiseOfRunsTheModelMakes) {
 }
 
 TEST(SpreadFit, FindsLittleNoiseWhereTheRunsHaveNone) {
+  FORESIGHT_STATISTICAL_TEST();
   const std::vector<SpreadWindow> windows =
       healthy_windows(model_runs(scene_with({}), 6), {10.0}, 0.2);
   const SpreadFit fit = fit_spread(scene_with({}), windows, settings(), "model runs");
   EXPECT_LT(fit.best.noise.wheel_gain_sd, 0.0025);
+}
+
+// Cheap enough for the sanitizer build: the whole fit (grid, line searches, every window) on two
+// runs with few rollouts gives the same bits on one thread as on two.
+TEST(SpreadFit, IsTheSameBitsOnOneThreadAsOnTwo) {
+  const std::vector<SpreadWindow> windows =
+      healthy_windows(model_runs(scene_with({0.006, 0.15, 0.0, 0}), 2), {10.0}, 0.2);
+  ASSERT_EQ(windows.size(), 12u);
+  SpreadSettings s = settings();
+  s.samples = 6;
+  s.threads = 1;
+  const SpreadFit one = fit_spread(scene_with({}), windows, s, "model runs");
+  s.threads = 2;
+  const SpreadFit two = fit_spread(scene_with({}), windows, s, "model runs");
+  ASSERT_EQ(one.tried.size(), two.tried.size());
+  EXPECT_GT(one.tried.size(), 4u);
+  for (std::size_t i = 0; i < one.tried.size(); ++i)
+    EXPECT_EQ(test::double_bits(one.tried[i].mean_log_score),
+              test::double_bits(two.tried[i].mean_log_score))
+        << i;
+  EXPECT_EQ(test::double_bits(one.best.noise.wheel_gain_sd),
+            test::double_bits(two.best.noise.wheel_gain_sd));
+  ASSERT_EQ(one.best.scores.size(), windows.size());
+  EXPECT_TRUE(std::isfinite(one.best.mean_log_score));
 }
 
 TEST(SpreadFit, WindowsEndAtTheFaultOnset) {

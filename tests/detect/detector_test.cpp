@@ -253,6 +253,7 @@ RunAlarms alarms_over_an_hour(const Scene& truth, const Scene& model, double rat
 // runs, but 30 runs, each holding its gains for 12 windows, mostly give fewer alarms (a few runs
 // far out carry the rest), which makes a poor test of the rate itself.
 TEST(Detector, AThresholdFromAFalseAlarmRateGivesThatRateOnHealthyRunsTheModelMakes) {
+  FORESIGHT_STATISTICAL_TEST();
   const Scene scene = scene_with({0.004, 0.2, 0.0, 0});
   // 18 alarms an hour at 10 s: each healthy window flagged with probability 0.05; over 360
   // windows, 18 expected, and 8 to 30 with probability above 0.998 (binomial).

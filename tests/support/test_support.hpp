@@ -19,6 +19,29 @@
 
 namespace foresight::test {
 
+/// Whether this build runs under AddressSanitizer (scripts/test's second part).
+constexpr bool under_sanitizers() {
+#if defined(__SANITIZE_ADDRESS__)
+  return true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  return true;
+#else
+  return false;
+#endif
+#else
+  return false;
+#endif
+}
+
+/// Opens a statistical test: one that checks a rate or a recovery over thousands of rollouts or
+/// several fits (seconds in Release, minutes under the sanitizers). It runs in the Release suite
+/// and skips itself under the sanitizers, where cheaper tests run the same code (the fits, the
+/// rollouts, the detector) on fewer windows.
+#define FORESIGHT_STATISTICAL_TEST()         \
+  if (::foresight::test::under_sanitizers()) \
+  GTEST_SKIP() << "statistical: run by the Release suite, skipped under the sanitizers"
+
 /// Absolute path of a file in the repository (e.g. "data/sample/ir_sweep.csv").
 std::string repo_path(const std::string& relative);
 /// Absolute path under ../shared, or "" when ../shared is absent (tests then GTEST_SKIP).
