@@ -35,9 +35,17 @@ std::string plot_script() {
 
 }  // namespace
 
-void add_tracking_flags(CLI::App& cmd, DetectorFlags& f) {
-  cmd.add_option("--body", f.body, "rigid body of a Motive export (ignored for a pose CSV)")
-      ->capture_default_str();
+void add_tracking_flags(CLI::App& cmd, DetectorFlags& f, std::vector<std::string>* bodies) {
+  if (bodies != nullptr) {
+    *bodies = {f.body};
+    cmd.add_option("--body", *bodies,
+                   "rigid body to watch (repeatable with --follow, or 'all': every body of the "
+                   "stream; the name of a pose CSV's one body)")
+        ->capture_default_str();
+  } else {
+    cmd.add_option("--body", f.body, "rigid body of a Motive export (ignored for a pose CSV)")
+        ->capture_default_str();
+  }
   cmd.add_option("--up", f.up, "Motive's up axis: y (Motive default) or z")
       ->check(CLI::IsMember({"y", "z"}))
       ->capture_default_str();

@@ -28,8 +28,10 @@ struct DetectorFlags {
   std::optional<double> position_noise_m;  ///< unset: the calibration's tracking noise
 };
 
-/// Adds --body, --up, --max-gap, --position-noise and --samples to `cmd`.
-void add_tracking_flags(CLI::App& cmd, DetectorFlags& flags);
+/// Adds --body, --up, --max-gap, --position-noise and --samples to `cmd`. With `bodies`,
+/// --body is repeatable and fills it (its default: flags.body).
+void add_tracking_flags(CLI::App& cmd, DetectorFlags& flags,
+                        std::vector<std::string>* bodies = nullptr);
 /// Adds --smooth, --score, --threshold and --false-alarm-rate to `cmd` (each verb adds its own
 /// --period).
 void add_window_flags(CLI::App& cmd, DetectorFlags& flags);

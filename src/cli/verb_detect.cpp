@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "cli/detect_follow.hpp"
 #include "cli/detect_shared.hpp"
 #include "cli/verbs.hpp"
 #include "foresight/core/error.hpp"
@@ -33,6 +34,8 @@ struct DetectOptions {
   std::optional<double> onset_s;
   std::string out_csv;
   std::string figures_dir;
+  std::vector<std::string> bodies;
+  FollowFlags follow;
 };
 
 /// Sampling step of the trajectories drawn in the figures (s).
@@ -209,7 +212,18 @@ class Progress {
   std::chrono::steady_clock::time_point last_;
 };
 
-void run_detect(const DetectOptions& o) {
+void run_detect(DetectOptions o) {
+  if (o.follow.follow) {
+    if (!o.out_csv.empty() || !o.figures_dir.empty())
+      throw InputError(
+          "--follow prints each window as it closes: --out and --figures are for a recorded "
+          "run (detect without --follow)");
+    run_follow({o.common, o.detector, o.bodies, o.tracking, o.start_s, o.onset_s, o.follow});
+    return;
+  }
+  if (o.bodies.size() != 1 || o.bodies[0] == "all")
+    throw InputError("--body: detect watches one body of a recording; --follow watches several");
+  o.detector.body = o.bodies[0];
   if (!o.out_csv.empty()) require_writable(o.out_csv);
   if (!o.figures_dir.empty()) require_figures_possible(o.figures_dir);
   if (o.onset_s && !std::isfinite(*o.onset_s)) throw InputError("--onset: must be finite");
@@ -268,9 +282,11 @@ void add_detect_verb(CLI::App& app) {
   auto [cmd, o] = add_model_verb<DetectOptions>(
       app, "detect", "run-time fault detection over a tracked run: predict each period, compare",
       run_detect);
-  cmd->add_option("--tracking", o->tracking, "Motive CSV export or pose CSV of the run")
+  cmd->add_option("--tracking", o->tracking,
+                  "Motive CSV export, pose CSV or frame lines of the run ('-': standard input)")
       ->required();
-  add_tracking_flags(*cmd, o->detector);
+  add_tracking_flags(*cmd, o->detector, &o->bodies);
+  add_follow_flags(*cmd, o->follow);
   cmd->add_option("--period", o->detector.period_s,
                   "re-initialisation period and prediction horizon (s)")
       ->capture_default_str();

@@ -11,65 +11,11 @@
 #include "foresight/core/checks.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/core/rng.hpp"
+#include "foresight/detect/live_detector.hpp"
 #include "foresight/predict/forecast_score.hpp"
 #include "foresight/predict/predictor.hpp"
 
 namespace foresight {
-namespace {
-
-/// p-values are kept above this (a surprise of at most 300 decades), so that the surprise of
-/// an observation far beyond every rollout is finite.
-constexpr double kSmallestPValue = 1e-300;
-/// XORed into a window's seed for the observation noise its p-value draws.
-constexpr std::uint64_t kObservationSeedMask = 0x6F62736572766564ULL;  // "observed"
-
-/// Slack on the last window's end, so that a run of exactly k periods has k windows although
-/// its times are rounded to the microsecond.
-constexpr double kEndToleranceS = 1e-6;
-
-/// Predicts window `w` (its t0, t1 and index set) and fills its scores, or marks it skipped.
-void predict_window(const Simulator& simulator, const RobotTrack& track,
-                    const DetectorSettings& settings, DetectionWindow& w) {
-  const PoseAtTime start = pose_at(track, w.t0_s, settings.max_gap_s);
-  const PoseAtTime end = pose_at(track, w.t1_s, settings.max_gap_s);
-  if (!start.available || !end.available) {
-    w.skipped = true;
-    w.skip_reason = !start.available
-                        ? "no pose at t0 = " + number_text(w.t0_s) + " s: " + start.reason
-                        : "no pose at t1 = " + number_text(w.t1_s) + " s: " + end.reason;
-    return;
-  }
-  w.start = start.pose;
-  w.observed = end.pose;
-  try {
-    simulator.check_start(w.start);
-  } catch (const InputError& e) {
-    w.skipped = true;
-    w.skip_reason = std::string("the model refuses the start pose: ") + e.what();
-    return;
-  }
-  PredictionRequest request{w.start, settings.period_s, settings.samples, w.seed, settings.threads};
-  request.start_position_sd_m = settings.start_position_sd_m;
-  request.start_heading_sd_rad = settings.start_heading_sd_rad;
-  request.start_moving = true;  // tracked during a run: already driving
-  Prediction p = predict(simulator, request);
-  w.predicted_mean_m = p.mean_m;
-  w.predicted_cov_m2 = p.cov_m2;
-  const std::array<double, 2> o{w.observed.x_m, w.observed.y_m};
-  // The observation noise drawn for the p-value from the window's seed, apart from its rollouts.
-  const ForecastScore f =
-      score_forecast(p.endpoints, o, settings.position_noise_m, w.seed ^ kObservationSeedMask);
-  w.predicted_median_m = median_position(p.endpoints);
-  w.distance_m = std::hypot(o[0] - w.predicted_median_m[0], o[1] - w.predicted_median_m[1]);
-  w.endpoints = std::move(p.endpoints);
-  w.mahalanobis = f.mahalanobis;
-  w.p_value = f.p_value;
-  w.surprise = -std::log10(std::max(f.p_value, kSmallestPValue));
-  w.log_score = f.log_score;
-  w.energy_score_m = f.energy_score_m;
-}
-
-}  // namespace
 
 std::string to_string(DetectionScore score) {
   switch (score) {
@@ -198,87 +144,40 @@ void rescore(DetectionRun& run, int smooth_windows, DetectionScore score, double
   }
 }
 
-namespace {
-
-/// Frames read between two prunings of the frames before the current window.
-constexpr std::size_t kPruneEvery = 4096;
-
-/// Removes the frames of `buffer` that no pose_at(buffer, t, ...) with t >= `from_s` needs: all
-/// but the last frame that lies before from_s (beyond the time tolerance).
-void drop_frames_before(RobotTrack& buffer, double from_s) {
-  const double before = from_s - 2.0 * kEndToleranceS;
-  const auto first_needed =
-      std::lower_bound(buffer.t_s.begin(), buffer.t_s.end(), before);  // first frame >= before
-  const std::size_t keep_from =
-      first_needed == buffer.t_s.begin() ? 0 : std::size_t(first_needed - buffer.t_s.begin()) - 1;
-  if (keep_from == 0) return;
-  buffer.t_s.erase(buffer.t_s.begin(), buffer.t_s.begin() + std::ptrdiff_t(keep_from));
-  buffer.pose.erase(buffer.pose.begin(), buffer.pose.begin() + std::ptrdiff_t(keep_from));
-}
-
-}  // namespace
-
 DetectionRun detect(const Simulator& simulator, TrackStream& stream,
                     const DetectorSettings& settings, const DetectionObserver& observer) {
-  validate(settings);
-  // The frames from just before the current window's start to just after its end: pose_at on
-  // them gives what it gives on the whole run, since it looks only at the frames around t.
-  RobotTrack buffer;
-  buffer.source = stream.source();
-  TrackingNoiseEstimator noise;
-  bool ended = false;
-  std::size_t since_prune = 0;
-  const auto read_frame = [&] {
-    double t_s = 0.0;
-    Pose2 pose;
-    if (!stream.next(t_s, pose)) {
-      ended = true;
-      return;
-    }
-    buffer.t_s.push_back(t_s);
-    buffer.pose.push_back(pose);
-    noise.add(t_s, pose);
-    ++since_prune;
-    if (observer.on_frame) observer.on_frame(t_s, pose);
-  };
-  while (!ended && buffer.size() < 2) read_frame();
-  if (buffer.size() < 2)
-    throw InputError::in_file(stream.source(), "the run holds fewer than two frames");
-
-  const double start = settings.start_s ? *settings.start_s : buffer.t_s.front();
+  LiveDetector live(simulator, settings, stream.source());
   DetectionRun run;
   run.source = stream.source();
   run.settings = settings;
-  run.horizon_s = double(std::llround(settings.period_s / kControlPeriodS)) * kControlPeriodS;
-  for (int i = 0;; ++i) {
-    DetectionWindow w;
-    w.index = i;
-    // Times as start + i P (not by accumulation), so that window i is the same in every run.
-    w.t0_s = start + double(i) * settings.period_s;
-    w.t1_s = w.t0_s + settings.period_s;
-    // Read up to the first frame after t1, so that the frames around t1 are all there.
-    while (!ended && buffer.t_s.back() <= w.t1_s + kEndToleranceS) {
-      read_frame();
-      if (since_prune >= kPruneEvery) {
-        drop_frames_before(buffer, w.t0_s);
-        since_prune = 0;
-      }
+  run.horizon_s = live.horizon_s();
+  std::vector<DetectionWindow> closed;
+  const auto keep = [&] {
+    for (DetectionWindow& w : closed) {
+      run.windows.push_back(std::move(w));
+      if (observer.on_window) observer.on_window(run.windows.back(), stream.fraction_read());
     }
-    if (w.t1_s > buffer.t_s.back() + kEndToleranceS) break;  // the run ends before t1
-    w.seed = window_seed(settings.seed, i);
-    predict_window(simulator, buffer, settings, w);
-    if (!settings.keep_endpoints) w.endpoints = std::vector<Pose2>();
-    run.windows.push_back(std::move(w));
-    if (observer.on_window) observer.on_window(run.windows.back(), stream.fraction_read());
-    drop_frames_before(buffer, start + double(i + 1) * settings.period_s);
+    closed.clear();
+  };
+  double t_s = 0.0;
+  Pose2 pose;
+  while (stream.next(t_s, pose)) {
+    if (observer.on_frame) observer.on_frame(t_s, pose);
+    live.add_frame(t_s, pose, closed);
+    keep();
   }
-  run.tracking_noise = noise.estimate();
+  live.finish(closed);
+  keep();
+  if (live.frames() < 2)
+    throw InputError::in_file(stream.source(), "the run holds fewer than two frames");
+  run.tracking_noise = live.tracking_noise();
+  run.first_alarm_s = live.first_alarm_s();
   if (run.windows.empty()) {
     // Every frame has been read (the loop stops only at the end of the run).
-    throw InputError::in_file(stream.source(), "the run (tracked from " + number_text(start) +
-                                                   " to " + number_text(buffer.t_s.back()) +
-                                                   " s) is shorter than one " +
-                                                   number_text(settings.period_s) + " s period");
+    throw InputError::in_file(stream.source(),
+                              "the run (tracked from " + number_text(*live.start_s()) + " to " +
+                                  number_text(live.last_frame_s()) + " s) is shorter than one " +
+                                  number_text(settings.period_s) + " s period");
   }
   const auto evaluated = std::find_if(run.windows.begin(), run.windows.end(),
                                       [](const DetectionWindow& w) { return !w.skipped; });
@@ -287,7 +186,6 @@ DetectionRun detect(const Simulator& simulator, TrackStream& stream,
         stream.source(), "no window could be evaluated (all " + std::to_string(run.windows.size()) +
                              " skipped; the first: " + run.windows.front().skip_reason + ")");
   }
-  rescore(run, settings.smooth_windows, settings.score, settings.threshold);
   return run;
 }
 

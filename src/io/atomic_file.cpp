@@ -172,6 +172,12 @@ std::string StagedOutputs::directory(const std::string& dir) {
 }
 
 void StagedOutputs::commit() {
+  std::vector<std::string> targets;
+  for (const Staged& s : staged_) targets.push_back(s.target);
+  place_outputs(targets, [&] { commit_now(); });
+}
+
+void StagedOutputs::commit_now() {
   for (Staged& s : staged_) {
     std::error_code ec;
     if (!s.directory) {

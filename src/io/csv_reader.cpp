@@ -72,7 +72,8 @@ void split_csv_line(std::string_view line, std::vector<std::string>& fields) {
   fields.push_back(std::move(field));
 }
 
-CsvReader::CsvReader(const std::string& path) : in_(path) {}
+CsvReader::CsvReader(const std::string& path, std::optional<FollowInput> follow)
+    : in_(path, follow) {}
 
 bool CsvReader::next(std::vector<std::string>& fields) {
   if (!in_.read_line(buffer_)) {

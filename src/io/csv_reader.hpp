@@ -14,7 +14,7 @@ namespace foresight::io {
 /// (binary) throws InputError naming it.
 class CsvReader {
  public:
-  explicit CsvReader(const std::string& path);
+  explicit CsvReader(const std::string& path, std::optional<FollowInput> follow = std::nullopt);
 
   /// Reads the next line into `fields` (unquoted). Returns false at end of file. Blank lines are
   /// returned as a single empty field.
@@ -32,6 +32,8 @@ class CsvReader {
   /// break: a machine export always ends its last row with one, so its absence means the file
   /// was cut short.
   void require_final_line_break() const;
+  /// Followed: the bytes of an unfinished last line that were not given out (TextInput).
+  std::size_t dropped_unfinished_bytes() const { return in_.dropped_unfinished_bytes(); }
 
   /// Parses a finite number from `field`; throws InputError `path:line: <what> ...` otherwise.
   double number(const std::string& field, const std::string& what) const;

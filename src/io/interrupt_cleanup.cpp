@@ -21,10 +21,14 @@ namespace foresight {
 namespace {
 
 struct Registry {
-  std::mutex mutex;
+  std::recursive_mutex mutex;  // recursive: placing outputs forgets their temporaries
   std::set<std::string> temporaries;
   std::set<pid_t> children;
+  bool finishing = false;  // outputs are in place: interrupts no longer end the process
 };
+
+/// The flag stop_on_interrupt registered, or nullptr.
+std::atomic<std::atomic<bool>*> graceful_stop{nullptr};
 
 Registry& registry() {
   static Registry* r = new Registry();  // never destroyed: the signal thread may outlive main
@@ -71,10 +75,16 @@ void clean_up(Registry& r) {
 void wait_for_signals() {
   const sigset_t& set = handled_signals();
   int sig = 0;
-  while (sigwait(&set, &sig) != 0) {
+  for (;;) {
+    while (sigwait(&set, &sig) != 0) {
+    }
+    std::atomic<bool>* stop = graceful_stop.load();
+    if (stop != nullptr && !stop->exchange(true)) continue;  // a live run ends its input
+    registry().mutex.lock();  // held until the end: nothing new is created meanwhile
+    if (!registry().finishing) break;
+    registry().mutex.unlock();  // the outputs are in place: the run ends normally
   }
   Registry& r = registry();
-  r.mutex.lock();  // held until the end: nothing new is created meanwhile
   clean_up(r);
   // End the process by the signal itself, as an uncaught signal would.
   ::signal(sig, SIG_DFL);
@@ -97,9 +107,26 @@ void install_interrupt_cleanup() {
   });
 }
 
+void stop_on_interrupt(std::atomic<bool>* flag) { graceful_stop.store(flag); }
+
+void place_outputs(const std::vector<std::string>& targets, const std::function<void()>& place) {
+  Registry& r = registry();
+  const std::lock_guard<std::recursive_mutex> lock(r.mutex);
+  bool user_folders = false;
+  for (const std::string& t : targets) {
+    bool inside = false;
+    for (const std::string& tmp : r.temporaries)
+      inside = inside || (t.size() > tmp.size() && t.compare(0, tmp.size(), tmp) == 0 &&
+                          t[tmp.size()] == '/');
+    user_folders = user_folders || !inside;
+  }
+  place();
+  if (user_folders) r.finishing = true;
+}
+
 int create_temporary_file(std::string& pattern) {
   Registry& r = registry();
-  const std::lock_guard<std::mutex> lock(r.mutex);
+  const std::lock_guard<std::recursive_mutex> lock(r.mutex);
   const int fd = ::mkstemp(pattern.data());
   if (fd >= 0) r.temporaries.insert(pattern);
   return fd;
@@ -107,7 +134,7 @@ int create_temporary_file(std::string& pattern) {
 
 bool create_temporary_directory(std::string& pattern) {
   Registry& r = registry();
-  const std::lock_guard<std::mutex> lock(r.mutex);
+  const std::lock_guard<std::recursive_mutex> lock(r.mutex);
   if (::mkdtemp(pattern.data()) == nullptr) return false;
   r.temporaries.insert(pattern);
   return true;
@@ -115,7 +142,7 @@ bool create_temporary_directory(std::string& pattern) {
 
 void forget_temporary(const std::string& path) {
   Registry& r = registry();
-  const std::lock_guard<std::mutex> lock(r.mutex);
+  const std::lock_guard<std::recursive_mutex> lock(r.mutex);
   r.temporaries.erase(path);
 }
 
@@ -143,7 +170,7 @@ int run_child(char* const* argv, bool quiet) {
   pid_t pid = 0;
   int rc = 0;
   {
-    const std::lock_guard<std::mutex> lock(r.mutex);
+    const std::lock_guard<std::recursive_mutex> lock(r.mutex);
     rc = posix_spawnp(&pid, argv[0], &actions, &attr, argv, environ);
     if (rc == 0) r.children.insert(pid);
   }
@@ -155,7 +182,7 @@ int run_child(char* const* argv, bool quiet) {
     if (errno != EINTR) break;
   }
   {
-    const std::lock_guard<std::mutex> lock(r.mutex);
+    const std::lock_guard<std::recursive_mutex> lock(r.mutex);
     r.children.erase(pid);
   }
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -7,9 +7,11 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <thread>
 
 #include "foresight/core/error.hpp"
 #include "foresight/io/atomic_file.hpp"
@@ -18,6 +20,8 @@ namespace foresight::io {
 namespace {
 
 constexpr std::size_t kChunkBytes = 64 * 1024;
+/// How often a followed input that has nothing new looks again (and at its stop flag).
+constexpr int kFollowSliceMs = 20;
 constexpr std::string_view kByteOrderMark = "\xEF\xBB\xBF";
 
 double read_timeout_s() {
@@ -35,8 +39,8 @@ double read_timeout_s() {
 
 std::string input_name(const std::string& path) { return path == "-" ? "stdin" : path; }
 
-TextInput::TextInput(const std::string& path)
-    : name_(input_name(path)), timeout_s_(read_timeout_s()) {
+TextInput::TextInput(const std::string& path, std::optional<FollowInput> follow)
+    : name_(input_name(path)), timeout_s_(read_timeout_s()), follow_(follow) {
   if (path.empty()) throw InputError("input path is empty");
   if (path == "-") {
     fd_ = STDIN_FILENO;
@@ -81,7 +85,9 @@ TextInput::TextInput(TextInput&& o) noexcept
       last_byte_(o.last_byte_),
       line_(o.line_),
       at_start_(o.at_start_),
-      timeout_s_(o.timeout_s_) {
+      timeout_s_(o.timeout_s_),
+      follow_(o.follow_),
+      dropped_bytes_(o.dropped_bytes_) {
   o.fd_ = -1;
   o.owns_fd_ = false;
 }
@@ -92,13 +98,23 @@ bool TextInput::fill() {
     buffer_.erase(0, start_);
     start_ = 0;
   }
+  const auto stopped = [&] {
+    return follow_ && follow_->stop != nullptr && follow_->stop->load(std::memory_order_relaxed);
+  };
   for (;;) {
+    if (stopped()) {
+      end_ = true;
+      return false;
+    }
     if (!regular_) {
-      // Wait for data (or the writer's end) at most the read timeout.
+      // Wait for data (or the writer's end): followed, for ever, a slice at a time; else at
+      // most the read timeout.
       pollfd p{fd_, POLLIN, 0};
-      const int ms = static_cast<int>(std::min(timeout_s_ * 1000.0, 2.0e9));
+      const int ms =
+          follow_ ? kFollowSliceMs : static_cast<int>(std::min(timeout_s_ * 1000.0, 2.0e9));
       const int rc = ::poll(&p, 1, ms);
       if (rc < 0 && errno == EINTR) continue;
+      if (rc == 0 && follow_) continue;
       if (rc == 0)
         throw InputError::at_line(
             name_, line_ + 1,
@@ -115,17 +131,35 @@ bool TextInput::fill() {
     }
     buffer_.resize(old + static_cast<std::size_t>(n));
     if (n == 0) {
+      if (follow_ && regular_ && wait_for_growth()) continue;
       end_ = true;
       return false;
     }
     received_ += static_cast<std::uint64_t>(n);
     last_byte_ = buffer_.back();
-    if (!regular_ && received_ > kMaxStreamBytes)
+    if (!regular_ && !follow_ && received_ > kMaxStreamBytes)
       throw InputError::at_line(name_, line_ + 1,
                                 "more than " + std::to_string(kMaxStreamBytes >> 20) +
                                     " MiB from a stream that is not a regular file");
     return true;
   }
+}
+
+bool TextInput::wait_for_growth() {
+  // The quiet time counts from each time the end is reached.
+  const auto quiet_until =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(follow_->quiet_s);
+  while (std::chrono::steady_clock::now() < quiet_until) {
+    if (follow_->stop != nullptr && follow_->stop->load(std::memory_order_relaxed)) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(kFollowSliceMs));
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0) return false;
+    // Grown: read on. Shorter than what was read: truncated or replaced, which ends the run.
+    const auto size = static_cast<std::uint64_t>(st.st_size);
+    if (size > received_) return true;
+    if (size < received_) return false;
+  }
+  return false;
 }
 
 void TextInput::drop_byte_order_mark() {
@@ -168,6 +202,11 @@ bool TextInput::read_line(std::string& line) {
     searched -= before - start_;  // fill() may have moved the unconsumed bytes to the front
   }
   if (start_ >= buffer_.size()) return false;
+  if (follow_) {  // followed, an unfinished last line may be half written: it is not given out
+    dropped_bytes_ = buffer_.size() - start_;
+    start_ = buffer_.size();
+    return false;
+  }
   line.assign(buffer_, start_, std::string::npos);  // a last line without its line break
   consumed_ += buffer_.size() - start_;
   start_ = buffer_.size();
@@ -176,7 +215,7 @@ bool TextInput::read_line(std::string& line) {
 }
 
 double TextInput::fraction_read() const {
-  if (!regular_ || size_bytes_ == 0) return 0.0;
+  if (!regular_ || size_bytes_ == 0 || follow_) return 0.0;
   return std::min(1.0, double(consumed_) / double(size_bytes_));
 }
 

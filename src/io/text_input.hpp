@@ -2,10 +2,16 @@
 // Text read from a file, a pipe, a FIFO or standard input ("-"), line by line, with bounds: a
 // line is at most kMaxLineBytes, a stream that is not a regular file gives at most
 // kMaxStreamBytes, and a stream that sends nothing for the read timeout is refused instead of
-// waited on for ever. A UTF-8 byte-order mark at the start is dropped. Internal to the library.
+// waited on for ever. A UTF-8 byte-order mark at the start is dropped. Followed (FollowInput),
+// a stream has neither bound (it is live: its lines are read and let go), a regular file is
+// read as it grows, and a last line without its line break is not given out (it may be half
+// written). Internal to the library.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
+
+#include "foresight/io/follow.hpp"
 
 namespace foresight::io {
 
@@ -24,7 +30,7 @@ class TextInput {
  public:
   /// Opens `path` ("-": standard input). Throws InputError naming it when it cannot be opened
   /// or is a directory.
-  explicit TextInput(const std::string& path);
+  explicit TextInput(const std::string& path, std::optional<FollowInput> follow = std::nullopt);
   ~TextInput();
   TextInput(const TextInput&) = delete;
   TextInput& operator=(const TextInput&) = delete;
@@ -46,11 +52,15 @@ class TextInput {
   bool was_empty() const { return consumed_ == 0 && end_ && buffer_.empty(); }
   /// Whether the input ended with a line break (known once read_line() returned false).
   bool ended_with_line_break() const { return last_byte_ == '\n'; }
+  /// Followed: the bytes of an unfinished last line that read_line() did not give out (0 when
+  /// the input ended with a line break; known once read_line() returned false).
+  std::size_t dropped_unfinished_bytes() const { return dropped_bytes_; }
   /// Fraction of a regular file's bytes consumed, in [0, 1]; 0 for a stream of unknown length.
   double fraction_read() const;
 
  private:
   bool fill();                  // reads more into buffer_; false at the end
+  bool wait_for_growth();       // followed regular file at its end: false once quiet
   void drop_byte_order_mark();  // once, before the first line or peek
 
   std::string name_;
@@ -67,6 +77,8 @@ class TextInput {
   long line_ = 0;
   bool at_start_ = true;  // a byte-order mark may still be dropped
   double timeout_s_ = kDefaultReadTimeoutS;
+  std::optional<FollowInput> follow_;
+  std::size_t dropped_bytes_ = 0;
 };
 
 }  // namespace foresight::io

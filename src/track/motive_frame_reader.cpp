@@ -322,7 +322,8 @@ namespace track {
 MotiveFrameReader::MotiveFrameReader(const std::string& path)
     : MotiveFrameReader(io::CsvReader(path)) {}
 
-MotiveFrameReader::MotiveFrameReader(io::CsvReader&& in) : in_(std::move(in)) {
+MotiveFrameReader::MotiveFrameReader(io::CsvReader&& in, bool live)
+    : in_(std::move(in)), live_(live) {
   const std::string& path = in_.path();
   const Header h = read_header(in_);
   require_header_rows(h, path);
@@ -354,13 +355,13 @@ bool MotiveFrameReader::next(std::vector<TrackedSample>& frame) {
     require_row_width(in_, row_, width_);
     const long number = in_.integer(row_[0], "frame number");
     const double t_s = in_.number(row_[1], "time");
-    if (frames_ > 0 && number <= previous_frame_) {
+    if (!live_ && frames_ > 0 && number <= previous_frame_) {
       throw InputError::at_line(in_.path(), in_.line(),
                                 "frame number " + std::to_string(number) +
                                     " does not increase (previous " +
                                     std::to_string(previous_frame_) + ")");
     }
-    if (frames_ > 0 && !(t_s > previous_t_s_)) {
+    if (!live_ && frames_ > 0 && !(t_s > previous_t_s_)) {
       throw InputError::at_line(in_.path(), in_.line(),
                                 "time " + row_[1] + " s does not increase (previous frame at " +
                                     std::to_string(previous_t_s_) + " s)");
@@ -376,6 +377,7 @@ bool MotiveFrameReader::next(std::vector<TrackedSample>& frame) {
     ++frames_;
     return true;
   }
+  if (live_) return false;
   if (frames_ == 0)
     throw InputError::at_line(in_.path(), in_.line(), "no data rows after the 'Frame' header row");
   in_.require_final_line_break();

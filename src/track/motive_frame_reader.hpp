@@ -18,8 +18,10 @@ struct BodyColumns;
 class MotiveFrameReader {
  public:
   explicit MotiveFrameReader(const std::string& path);
-  /// Reads from an open reader (whose first bytes may have been peeked at).
-  explicit MotiveFrameReader(io::CsvReader&& in);
+  /// Reads from an open reader (whose first bytes may have been peeked at). `live`: a stream
+  /// read as it is written (body_stream.hpp), where rows out of order are left to the caller to
+  /// drop and the end has no checks (a live stream may stop anywhere).
+  explicit MotiveFrameReader(io::CsvReader&& in, bool live = false);
   ~MotiveFrameReader();
   MotiveFrameReader(const MotiveFrameReader&) = delete;
   MotiveFrameReader& operator=(const MotiveFrameReader&) = delete;
@@ -31,6 +33,8 @@ class MotiveFrameReader {
   bool next(std::vector<TrackedSample>& frame);
   /// Fraction of the file's bytes read so far, in [0, 1].
   double fraction_read() const;
+  /// The reader it reads from (its line number, its unfinished last line).
+  const io::CsvReader& input() const { return in_; }
 
  private:
   io::CsvReader in_;
@@ -42,6 +46,7 @@ class MotiveFrameReader {
   std::size_t frames_ = 0;
   long previous_frame_ = 0;
   double previous_t_s_ = 0.0;
+  bool live_ = false;
 };
 
 }  // namespace foresight::track

@@ -39,7 +39,8 @@ namespace track {
 PoseCsvFrameReader::PoseCsvFrameReader(const std::string& path)
     : PoseCsvFrameReader(io::CsvReader(path)) {}
 
-PoseCsvFrameReader::PoseCsvFrameReader(io::CsvReader&& in) : in_(std::move(in)) {
+PoseCsvFrameReader::PoseCsvFrameReader(io::CsvReader&& in, bool live)
+    : in_(std::move(in)), live_(live) {
   const std::string& path = in_.path();
   if (!in_.next(fields_)) throw InputError::in_file(path, "file is empty");
   if (io::joined(fields_) != kPoseCsvHeader) {
@@ -53,7 +54,7 @@ bool PoseCsvFrameReader::next(TimedPose& pose) {
   while (in_.next(fields_)) {
     if (io::is_blank_line(fields_)) continue;
     const TimedPose p = read_row(in_, fields_);
-    if (any_ && !(p.t_s > previous_t_s_)) {
+    if (!live_ && any_ && !(p.t_s > previous_t_s_)) {
       throw InputError::at_line(in_.path(), in_.line(),
                                 "t_s " + fields_[0] + " does not increase (previous row at " +
                                     std::to_string(previous_t_s_) + " s)");

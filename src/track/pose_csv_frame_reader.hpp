@@ -15,7 +15,8 @@ class PoseCsvFrameReader {
  public:
   explicit PoseCsvFrameReader(const std::string& path);
   /// Reads from an open reader (whose first bytes may have been peeked at).
-  explicit PoseCsvFrameReader(io::CsvReader&& in);
+  /// `live`: as MotiveFrameReader's (rows out of order are given, left to the caller).
+  explicit PoseCsvFrameReader(io::CsvReader&& in, bool live = false);
   /// Reads the next pose; false at the end of the file.
   bool next(TimedPose& pose);
   /// 1-based number of the line last read.
@@ -23,12 +24,15 @@ class PoseCsvFrameReader {
   /// The end-of-file check of the last row's line break (CsvReader::require_final_line_break).
   void require_final_line_break() const { in_.require_final_line_break(); }
   double fraction_read() const { return in_.fraction_read(); }
+  /// The reader it reads from (its unfinished last line).
+  const io::CsvReader& input() const { return in_; }
 
  private:
   io::CsvReader in_;
   std::vector<std::string> fields_;
   bool any_ = false;
   double previous_t_s_ = 0.0;
+  bool live_ = false;
 };
 
 }  // namespace foresight::track

@@ -6,9 +6,11 @@
 #include <vector>
 
 #include "foresight/core/error.hpp"
+#include "foresight/track/body_stream.hpp"
 #include "foresight/track/floor_track.hpp"
 #include "track/motive_frame_reader.hpp"
 #include "track/pose_csv_frame_reader.hpp"
+#include "track/stream_of_bodies.hpp"
 
 namespace foresight {
 namespace {
@@ -29,6 +31,15 @@ class FileTrackStream final : public TrackStream {
                   const TrackingCalibration& pivot)
       : path_(io::input_name(path)), up_(up), pivot_(pivot) {
     io::CsvReader in(path);
+    if (in.peek(9) == "t_s,body,") {  // frame lines: their one asked-for body
+      BodyStreamOptions options;
+      options.bodies = {body};
+      options.up = up;
+      options.pivot = pivot;
+      bodies_ = track::open_body_stream(std::move(in), options);
+      what_ = "body '" + body + "'";
+      return;
+    }
     if (looks_like_pose_csv(in)) {
       poses_ = std::make_unique<track::PoseCsvFrameReader>(std::move(in));
       what_ = "the file";
@@ -48,6 +59,17 @@ class FileTrackStream final : public TrackStream {
 
   bool next(double& t_s, Pose2& pose) override {
     if (ended_) return false;
+    if (bodies_) {
+      while (given_ >= rows_.size()) {
+        rows_.clear();
+        given_ = 0;
+        if (!bodies_->next(rows_)) return finish();
+      }
+      t_s = rows_[given_].t_s;
+      pose = rows_[given_++].pose;
+      ++frames_;
+      return true;
+    }
     Pose2 tracked;
     if (poses_) {
       TimedPose p;
@@ -69,6 +91,7 @@ class FileTrackStream final : public TrackStream {
 
   double fraction_read() const override {
     if (ended_) return 1.0;
+    if (bodies_) return 0.0;
     return poses_ ? poses_->fraction_read() : motive_->fraction_read();
   }
 
@@ -93,6 +116,9 @@ class FileTrackStream final : public TrackStream {
   TrackingCalibration pivot_;
   std::unique_ptr<track::PoseCsvFrameReader> poses_;
   std::unique_ptr<track::MotiveFrameReader> motive_;
+  std::unique_ptr<BodyStream> bodies_;  // frame lines
+  std::vector<BodyFrame> rows_;
+  std::size_t given_ = 0;
   std::size_t body_index_ = 0;
   std::vector<TrackedSample> frame_;
   std::string what_;

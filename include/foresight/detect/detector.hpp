@@ -179,15 +179,16 @@ double mahalanobis_distance(const std::array<double, 2>& observed_m,
 struct DetectionObserver {
   /// Every tracked frame, as it is read.
   std::function<void(double t_s, const Pose2& pose)> on_frame;
-  /// Every window, once predicted and scored (before smoothing), with the fraction of the input
-  /// read so far.
+  /// Every window, once predicted and scored (its smoothed distance and fault flag set), with
+  /// the fraction of the input read so far.
   std::function<void(const DetectionWindow& window, double fraction_read)> on_window;
 };
 
 /// Runs the detector over a run read frame by frame: windows i = 0, 1, ... with
 /// t0 = start + i P while t1 <= the last tracked frame. A window is skipped (with the reason)
 /// when the pose at t0 or t1 is unavailable (pose_at with settings.max_gap_s) or when the
-/// simulator refuses the start. Only the frames of the current window are held, so memory does
+/// simulator refuses the start. A loop over a LiveDetector (live_detector.hpp), each window's
+/// prediction running while its frames are read. Only a few frames are held, so memory does
 /// not grow with the length of the run (beyond one small record per window, and the endpoints
 /// when settings.keep_endpoints). Throws InputError for bad settings, a run shorter than one
 /// period, a run none of whose windows could be evaluated (every one skipped), or a bad frame

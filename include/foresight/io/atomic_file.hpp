@@ -44,10 +44,13 @@ class StagedOutputs {
   /// fill, on the same file system.
   std::string directory(const std::string& dir);
   /// Puts every staged output in place: the files renamed over their paths, the directories'
-  /// files moved into them. Throws InputError naming the output that failed.
+  /// files moved into them, with no interrupt in the middle (place_outputs,
+  /// interrupt_cleanup.hpp). Throws InputError naming the output that failed.
   void commit();
 
  private:
+  void commit_now();  // commit's renames, which place_outputs (interrupt_cleanup.hpp) runs
+
   struct Staged {
     std::string temporary;
     std::string target;

@@ -4,7 +4,10 @@
 /// a thread removes the temporaries, stops the children and ends the process by the same signal.
 #include <sys/types.h>
 
+#include <atomic>
+#include <functional>
 #include <string>
+#include <vector>
 
 namespace foresight {
 
@@ -12,6 +15,18 @@ namespace foresight {
 /// the file-size limit then fails as an error, which removes its temporary). Call at the start
 /// of main, before any other thread exists (threads inherit the blocked signals). Idempotent.
 void install_interrupt_cleanup();
+
+/// While `flag` is registered, the first SIGINT, SIGTERM or SIGHUP sets it instead of ending the
+/// process (a live run then ends as at the end of its input and reports); a second one ends the
+/// process as before. nullptr unregisters.
+void stop_on_interrupt(std::atomic<bool>* flag);
+
+/// Runs `place`, which puts a run's outputs (`targets`) in place, so that an interrupt cannot
+/// come in the middle of it (the cleanup waits). Once outputs are in place in the user's
+/// folders (not inside a registered temporary folder), the run's result is whole and it is
+/// finishing: a later interrupt no longer ends the process, so that an interrupted run either
+/// leaves the folders as they were or ends normally with its result.
+void place_outputs(const std::vector<std::string>& targets, const std::function<void()>& place);
 
 /// Creates a temporary file from `pattern` (mkstemp: ends in XXXXXX, replaced in place) and
 /// registers it; returns its descriptor, or -1 with errno set.

@@ -1,0 +1,89 @@
+#pragma once
+/// \file The detector of detector.hpp fed one tracked frame at a time, as frames arrive: each
+/// window's prediction starts (on a thread of its own) as soon as the frame after its start is
+/// in, so that its verdict is ready when the frame after its end arrives. detect() is a loop
+/// over it, so a live run gives the windows, scores and flags of detect() on the whole file, bit
+/// for bit, for the same settings.
+#include <cstddef>
+#include <deque>
+#include <future>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "foresight/core/pose.hpp"
+#include "foresight/detect/detector.hpp"
+#include "foresight/predict/predictor.hpp"
+#include "foresight/rollout/simulator.hpp"
+#include "foresight/track/tracked_pose.hpp"
+#include "foresight/track/tracking_noise.hpp"
+
+namespace foresight {
+
+class LiveDetector {
+ public:
+  /// `simulator` must outlive the detector. Throws FieldError for bad settings (validate()).
+  LiveDetector(const Simulator& simulator, const DetectorSettings& settings, std::string source);
+  /// Waits for a prediction still running.
+  ~LiveDetector();
+  LiveDetector(const LiveDetector&) = delete;
+  LiveDetector& operator=(const LiveDetector&) = delete;
+
+  /// Adds the next tracked frame (its time after the previous frame's; robot centre pose).
+  /// The windows it closes are appended to `closed`, in order, with every score, the smoothed
+  /// distance, the chosen score and the fault flag set as rescore() sets them.
+  void add_frame(double t_s, const Pose2& pose, std::vector<DetectionWindow>& closed);
+  /// The input has ended: closes the windows its last frames allow, as detect() does, and
+  /// forgets the one that runs past the end.
+  void finish(std::vector<DetectionWindow>& closed);
+
+  /// Frames added so far.
+  std::size_t frames() const { return frames_; }
+  /// Time of the last frame added (meaningful once frames() > 0).
+  double last_frame_s() const { return buffer_.t_s.empty() ? 0.0 : buffer_.t_s.back(); }
+  /// Start of the first window (set by the first frame, or by the settings' start_s).
+  std::optional<double> start_s() const { return start_s_; }
+  /// t1 of the first window that raised the fault flag.
+  std::optional<double> first_alarm_s() const { return first_alarm_s_; }
+  /// Windows closed so far, and of them skipped and flagged.
+  int windows() const { return next_index_; }
+  int skipped_windows() const { return skipped_; }
+  int fault_windows() const { return faults_; }
+  /// The tracking noise of the frames so far (tracking_noise.hpp).
+  TrackingNoise tracking_noise() const { return noise_.estimate(); }
+  /// The horizon predicted (the period in whole control steps).
+  double horizon_s() const { return horizon_s_; }
+  const DetectorSettings& settings() const { return settings_; }
+
+ private:
+  /// Starts the current window's prediction once its start pose is known: when a frame after t0
+  /// is in, or at the end.
+  void try_start(bool ended);
+  /// Closes the current window when a frame after t1 is in (or at the end, when t1 is not past
+  /// the last frame); returns whether it did.
+  bool try_close(bool ended, std::vector<DetectionWindow>& closed);
+  /// Sets the smoothed distance, the chosen score and the fault flag of `w`, the newest window.
+  void score_window(DetectionWindow& w);
+  double t0_of(int index) const;
+
+  const Simulator& simulator_;
+  DetectorSettings settings_;
+  std::string source_;
+  double horizon_s_ = 0.0;
+  RobotTrack buffer_;  ///< the frames from just before the next time needed on
+  TrackingNoiseEstimator noise_;
+  std::size_t frames_ = 0;
+  std::optional<double> start_s_;
+  int next_index_ = 0;  ///< the current window
+  bool started_ = false;
+  PoseAtTime start_pose_;               ///< the current window's, once started
+  std::string refused_start_;           ///< the simulator's refusal of that start, if any
+  std::future<Prediction> prediction_;  ///< the current window's, while running
+  /// (skipped, distance_m) of the last smooth_windows windows, oldest first.
+  std::deque<std::pair<bool, double>> recent_;
+  std::optional<double> first_alarm_s_;
+  int skipped_ = 0;
+  int faults_ = 0;
+};
+
+}  // namespace foresight
