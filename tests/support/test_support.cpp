@@ -142,17 +142,31 @@ std::string read_file(const std::string& path) {
   return s.str();
 }
 
-CommandResult run_foresight(const std::string& args) {
+namespace {
+
+/// Runs `feed` (a shell command, or "") piped into the CLI with `args`.
+CommandResult run_cli(const std::string& feed, const std::string& args) {
   ScratchDir dir;
   const std::string out = dir.file("out"), err = dir.file("err");
-  const std::string cmd =
-      std::string("'") + FORESIGHT_CLI_PATH + "' " + args + " >'" + out + "' 2>'" + err + "'";
+  const std::string cmd = (feed.empty() ? "" : feed + " | ") + "'" + FORESIGHT_CLI_PATH + "' " +
+                          args + " >'" + out + "' 2>'" + err + "'";
   const int status = std::system(cmd.c_str());
   CommandResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = read_file(out);
   r.err = read_file(err);
   return r;
+}
+
+}  // namespace
+
+CommandResult run_foresight(const std::string& args) { return run_cli("", args); }
+
+CommandResult run_foresight_fed(const std::string& producer, const std::string& args) {
+  std::string feed = producer;
+  for (std::string::size_type p; (p = feed.find("FORESIGHT")) != std::string::npos;)
+    feed.replace(p, 9, std::string("'") + FORESIGHT_CLI_PATH + "'");
+  return run_cli(feed, args);
 }
 
 std::string edited_csv(const std::string& path,

@@ -151,6 +151,10 @@ struct CommandResult {
 /// Runs the built foresight command with `args` (a shell-quoted argument string).
 CommandResult run_foresight(const std::string& args);
 
+/// Runs the built foresight command with `args`, its standard input a pipe from the shell
+/// command `producer` (in which `FORESIGHT` stands for the command itself).
+CommandResult run_foresight_fed(const std::string& producer, const std::string& args);
+
 /// `s` in single quotes, for a path in run_foresight's argument string.
 inline std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
