@@ -151,6 +151,10 @@ void run_follow(const FollowRun& r) {
     } else {
       write_record(window_line(name, w));
     }
+    if (w.skipped) {  // a gap in the tracking (or a start the model refuses)
+      std::fprintf(stderr, "detect: body '%s', window %d (t = %.2f to %.2f s) skipped: %s\n",
+                   name.c_str(), w.index, w.t0_s, w.t1_s, w.skip_reason.c_str());
+    }
     if (w.fault) {
       std::fprintf(stderr,
                    "detect: ALARM: body '%s', window %d (t = %.2f to %.2f s): %s %.4g >= %.4g\n",

@@ -27,8 +27,9 @@ class TrackStream {
 };
 
 /// Opens a tracked run for reading frame by frame, with the rules and checks of
-/// load_robot_track (tracked_pose.hpp): the format is told by the first line, body `body` of a
-/// Motive export is taken (a missing or unknown body is refused at once, from the header), each
+/// load_robot_track (tracked_pose.hpp): the format is told by the first line (a Motive export, a
+/// pose CSV, or frame lines: body_stream.hpp), body `body` of a Motive export or frame lines is
+/// taken (a missing or unknown body is refused at once, from the header), each
 /// tracked pivot pose is moved to the robot centre. At the end, a run with fewer than two
 /// tracked frames or without a final line break is refused.
 std::unique_ptr<TrackStream> open_track_stream(const std::string& path, const std::string& body,
