@@ -50,6 +50,7 @@ foreach(lib BulletDynamics BulletCollision LinearMath)
 endforeach()
 find_path(FORESIGHT_BULLET_INCLUDE_DIR btBulletDynamicsCommon.h PATH_SUFFIXES bullet REQUIRED)
 
+include(GNUInstallDirs)
 set(FORESIGHT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
 # The library: everything but the command's entry point. Sources are listed by directory so that
@@ -57,27 +58,50 @@ set(FORESIGHT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-
 file(GLOB_RECURSE FORESIGHT_LIB_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(FILTER FORESIGHT_LIB_SOURCES EXCLUDE REGEX "/src/cli/")
-add_library(foresight ${FORESIGHT_LIB_SOURCES})
+# A shared library: its public headers show only the standard library, so a program linking it
+# needs none of its dependencies' headers or libraries; and it finds the shipped files relative
+# to itself (src/io/shipped_files.cpp), in the build tree as once installed.
+add_library(foresight SHARED ${FORESIGHT_LIB_SOURCES})
 add_library(foresight::foresight ALIAS foresight)
+target_compile_features(foresight PUBLIC cxx_std_17)
+set_target_properties(foresight PROPERTIES
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
 target_include_directories(foresight
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${urdfdom_INCLUDE_DIRS})
 target_include_directories(foresight SYSTEM PRIVATE ${FORESIGHT_BULLET_INCLUDE_DIR})
 target_compile_definitions(foresight PRIVATE BT_USE_DOUBLE_PRECISION)
 # No errno from math functions (nothing reads it) and no floating-point traps (none are enabled):
-# sqrt becomes one instruction on the hot paths. Neither option changes a result's bits.
-target_compile_options(foresight PRIVATE ${FORESIGHT_WARNINGS} -fno-math-errno -fno-trapping-math)
+# sqrt becomes one instruction on the hot paths. Neither option changes a result's bits. Calls
+# inside the library go straight to their functions, not through the PLT (no interposition).
+target_compile_options(foresight PRIVATE ${FORESIGHT_WARNINGS} -fno-math-errno -fno-trapping-math
+  -fno-semantic-interposition)
+# The libraries it uses inside; the tests, micro-benchmarks and fuzzers, which reach into src/,
+# link them too (FORESIGHT_INTERNAL_DEPENDENCIES), a program of the public API does not.
+set(FORESIGHT_INTERNAL_DEPENDENCIES Eigen3::Eigen ${urdfdom_LIBRARIES} assimp::assimp yaml-cpp
+  Ceres::ceres ${FORESIGHT_BULLET_LIBRARIES})
 target_link_libraries(foresight
   PUBLIC Threads::Threads
-  PRIVATE Eigen3::Eigen ${urdfdom_LIBRARIES} assimp::assimp yaml-cpp Ceres::ceres
-          ${FORESIGHT_BULLET_LIBRARIES})
+  PRIVATE ${CMAKE_DL_LIBS} ${FORESIGHT_INTERNAL_DEPENDENCIES})
 # g++ warns (-Wsubobject-linkage) when a class of this file holds file-local types and the
 # file is compiled as part of a unity batch, so it is compiled alone.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/sim/bullet/rigid_body_simulator.cpp
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-# Where the shipped models, calibration and scripts are (src/io/shipped_files.cpp).
+# Where the shipped files (models, calibration, scripts, sample data) are, relative to the
+# library: DATADIR/foresight. The build tree mirrors the installed layout with links to the
+# source folders, so the same relative path serves both.
+file(RELATIVE_PATH FORESIGHT_LIB_TO_DATA
+  ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR} ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/foresight)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/io/shipped_files.cpp PROPERTIES
-  COMPILE_DEFINITIONS FORESIGHT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  COMPILE_DEFINITIONS FORESIGHT_LIB_TO_DATA="${FORESIGHT_LIB_TO_DATA}")
+set(FORESIGHT_SHIPPED_FOLDERS models calibration scripts data)
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/foresight)
+foreach(folder ${FORESIGHT_SHIPPED_FOLDERS})
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${folder}
+    ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/foresight/${folder} SYMBOLIC)
+endforeach()
 
 # The speed-versus-accuracy suite (bench/suite/): its own library, which the `bench` verb and
 # the tests link; it writes its JSON with nlohmann_json, which the library itself does not use.
@@ -92,10 +116,43 @@ target_link_libraries(foresight_bench_suite PUBLIC foresight::foresight
 file(GLOB FORESIGHT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(foresight_cli ${FORESIGHT_CLI_SOURCES})
 set_target_properties(foresight_cli PROPERTIES OUTPUT_NAME foresight)
+file(RELATIVE_PATH FORESIGHT_BIN_TO_LIB
+  ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR} ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
 target_include_directories(foresight_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(foresight_cli PRIVATE ${FORESIGHT_WARNINGS})
 target_link_libraries(foresight_cli PRIVATE foresight::foresight foresight_bench_suite CLI11::CLI11
   nlohmann_json::nlohmann_json)
+
+set_target_properties(foresight_cli PROPERTIES
+  INSTALL_RPATH "$ORIGIN/${FORESIGHT_BIN_TO_LIB}")
+
+# Installed: cmake --install build --prefix P gives P/bin/foresight, the library, its public
+# headers, P/share/foresight (models, calibration, plotting scripts, sample data), the CMake
+# package foresight::foresight (find_package(foresight)) and foresight.pc.
+install(TARGETS foresight EXPORT foresightTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS foresight_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/foresight DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY models calibration DESTINATION ${CMAKE_INSTALL_DATADIR}/foresight)
+install(DIRECTORY data/sample DESTINATION ${CMAKE_INSTALL_DATADIR}/foresight/data)
+install(FILES scripts/plot_figures.py scripts/plot_bench.py
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/foresight/scripts)
+include(CMakePackageConfigHelpers)
+install(EXPORT foresightTargets NAMESPACE foresight::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/foresight)
+configure_package_config_file(cmake/foresightConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/foresightConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/foresight)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/foresightConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/foresightConfig.cmake
+  ${CMAKE_BINARY_DIR}/foresightConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/foresight)
+# The .pc file names its prefix relative to where it lies, so the installed tree can be moved.
+file(RELATIVE_PATH FORESIGHT_PC_TO_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
+configure_file(cmake/foresight.pc.in ${CMAKE_BINARY_DIR}/foresight.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/foresight.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 if(FORESIGHT_BUILD_TESTS)
   enable_testing()

@@ -13,7 +13,8 @@ option(FORESIGHT_ONE_TEST_PROGRAM "Build the GoogleTest suite as one program" ON
 function(foresight_test_program name)
   add_executable(${name} ${ARGN} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(${name} PRIVATE foresight::foresight foresight_bench_suite GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE foresight::foresight foresight_bench_suite GTest::gtest_main
+    ${FORESIGHT_INTERNAL_DEPENDENCIES})
   target_compile_definitions(${name} PRIVATE
     FORESIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FORESIGHT_CLI_PATH="$<TARGET_FILE:foresight_cli>"
@@ -21,7 +22,9 @@ function(foresight_test_program name)
   # The CLI tests run the command: its link waits for the command (not its compiling, which
   # add_dependencies would hold back until the command is linked).
   set_property(TARGET ${name} APPEND PROPERTY LINK_DEPENDS $<TARGET_FILE:foresight_cli>)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # The tests and the commands they run keep their mesh cache in the build tree, not the user's.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "FORESIGHT_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 endfunction()
 if(FORESIGHT_ONE_TEST_PROGRAM)
   # The allocation test replaces the program's allocator, so it stays a program of its own.
@@ -38,6 +41,16 @@ else()
     get_filename_component(name ${src} NAME_WE)
     foresight_test_program(${name} ${src})
   endforeach()
+endif()
+
+# The installed package, with the example built out of tree against it (not under the
+# sanitizers: a program linking the instrumented library would need their runtime too).
+if(NOT FORESIGHT_SANITIZE)
+  add_test(NAME Install.TheExampleBuildsOutOfTreeAgainstTheMovedInstallAndAgreesWithTheCommand
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Install.TheExampleBuildsOutOfTreeAgainstTheMovedInstallAndAgreesWithTheCommand
+    PROPERTIES ENVIRONMENT "FORESIGHT_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 endif()
 
 # The layering: folders are layers and includes point only down (scripts/check-layers), and the

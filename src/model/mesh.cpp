@@ -18,11 +18,14 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 #include "foresight/core/error.hpp"
 #include "io/file_checks.hpp"
+#include "model/mesh_cache.hpp"
 #include "model/xml_scan.hpp"
 
 namespace foresight {
@@ -244,11 +247,14 @@ TriangleMesh load_mesh(const std::string& path, const std::array<double, 3>& sca
                                         std::to_string(kMaxMeshBytes >> 20) +
                                         " MiB (the most a mesh may hold)");
   }
+  std::vector<char> bytes;
+  const std::string problem = read_regular_file(path.c_str(), kMaxMeshBytes, bytes);
+  if (!problem.empty()) throw InputError::in_file(path, "cannot read mesh: it " + problem);
+  const std::string cache = mesh_cache::folder();
+  const std::string key = mesh_cache::key(std::string_view(bytes.data(), bytes.size()), scale);
+  if (std::optional<TriangleMesh> cached = mesh_cache::find(cache, key, path)) return *cached;
   if (ext == ".dae") {
     // assimp's COLLADA reader recurses once per nested element (100 000 levels crash it).
-    std::vector<char> bytes;
-    const std::string problem = read_regular_file(path.c_str(), kMaxMeshBytes, bytes);
-    if (!problem.empty()) throw InputError::in_file(path, "cannot read mesh: it " + problem);
     std::size_t elements = 0;
     xml_scan::scan_elements(path, std::string_view(bytes.data(), bytes.size()), kMaxColladaDepth,
                             kMaxColladaAttributes, [&](std::string_view, long line) {
@@ -272,6 +278,7 @@ TriangleMesh load_mesh(const std::string& path, const std::array<double, 3>& sca
   mesh.source = path;
   append_nodes(path, *scene, scale, mesh);
   if (mesh.triangles.empty()) throw InputError::in_file(path, "mesh holds no triangles");
+  mesh_cache::store(cache, key, mesh);
   return mesh;
 }
 
