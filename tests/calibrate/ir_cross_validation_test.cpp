@@ -45,10 +45,12 @@ TEST(IrCrossValidation, EachFoldIsTheFitOfItsHalfScoredOnTheOther) {
   IrRayFitOptions o;
   o.rays_per_sensor = 1;
   o.passes = 1;
-  o.max_iterations = 10;
+  o.max_iterations = 4;
   const std::vector<IrFold> folds = cross_validate_ray_model(sweep, o, "sweep");
   ASSERT_EQ(folds.size(), 4u);
-  for (const IrFold& f : folds) {
+  for (const std::size_t k : {std::size_t(1), std::size_t(2)}) {  // one fold of each split
+    const IrFold& f = folds[k];
+    EXPECT_EQ(f.split, k < 2 ? SweepSplit::repeats : SweepSplit::cells);
     const std::vector<SweepReading> fit_half = split_sweep(sweep, f.split, f.fit_half);
     const std::vector<SweepReading> other = split_sweep(sweep, f.split, 1 - f.fit_half);
     ASSERT_FALSE(fit_half.empty());

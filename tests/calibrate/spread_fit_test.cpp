@@ -77,11 +77,11 @@ TEST(SpreadFit, FindsLittleNoiseWhereTheRunsHaveNone) {
   EXPECT_LT(fit.best.noise.wheel_gain_sd, 0.0025);
 }
 
-// Cheap enough for the sanitizer build: the whole fit (grid, line searches, every window) on two
-// runs with few rollouts gives the same bits on one thread as on two.
+// Cheap enough for the sanitizer build: the whole fit (grid, line searches, every window) on one
+// run's twelve 5 s windows with few rollouts gives the same bits on one thread as on two.
 TEST(SpreadFit, IsTheSameBitsOnOneThreadAsOnTwo) {
   const std::vector<SpreadWindow> windows =
-      healthy_windows(model_runs(scene_with({0.006, 0.15, 0.0, 0}), 2), {10.0}, 0.2);
+      healthy_windows(model_runs(scene_with({0.006, 0.15, 0.0, 0}), 1), {5.0}, 0.2);
   ASSERT_EQ(windows.size(), 12u);
   SpreadSettings s = settings();
   s.samples = 6;

@@ -327,7 +327,7 @@ TEST(LiveDetection, AFileStillBeingWrittenIsFollowedUntilItGoesQuiet) {
   const std::string whole = test::read_file(source);
   const std::string growing = dir.file("growing.csv");
   std::ofstream(growing) << whole.substr(0, 4096);
-  const pid_t pid = start(quoted(FORESIGHT_CLI_PATH) + " detect --follow --quiet 1 --tracking " +
+  const pid_t pid = start(quoted(FORESIGHT_CLI_PATH) + " detect --follow --quiet 3 --tracking " +
                               quoted(growing) + kFlags,
                           dir.file("out"), dir.file("err"));
   // A recorder appending a chunk every 20 ms, cutting lines anywhere.

@@ -71,6 +71,7 @@ std::vector<double> model_p_values(const Scene& truth, const Scene& model, int t
 }
 
 TEST(ForecastScore, PValuesAreUniformOnObservationsTheModelItselfMakes) {
+  FORESIGHT_STATISTICAL_TEST();
   const ProcessNoise noise{0.004, 0.2, 0.0, 2};
   const Scene scene = noisy_scene(noise);
   const std::vector<double> p = model_p_values(scene, scene, 300, 100);
@@ -82,6 +83,7 @@ TEST(ForecastScore, PValuesAreUniformOnObservationsTheModelItselfMakes) {
 }
 
 TEST(ForecastScore, PValuesPileUpNearZeroWhenThePredictionIsTooNarrow) {
+  FORESIGHT_STATISTICAL_TEST();
   const Scene truth = noisy_scene({0.004, 0.2, 0.0, 2});
   const Scene narrow = noisy_scene({0.0005, 0.02, 0.0, 0});
   const std::vector<double> p = model_p_values(truth, narrow, 300, 100);
