@@ -332,7 +332,7 @@ Pose2 MujocoPeer::rollout(const StartPose& from, std::int64_t control_steps, std
   const Pose2 start = draw_rollout(from, ProcessNoise{}, seed, stream).start;
   const Model& md = *model_;
   MujocoPeerWorld world(*this, start);
-  const Controller& controller = *scene_.controller;
+  const std::unique_ptr<ControllerRun> controller = scene_.controller->start();
   Rng rng(seed, stream);
   MotorResponse motor(scene_.calibration.motor, scene_.fidelity.wheel_noise,
                       md.geometry.physics_step_s);
@@ -344,7 +344,8 @@ Pose2 MujocoPeer::rollout(const StartPose& from, std::int64_t control_steps, std
       world.read_sensors(rng, ir);
       last_refresh = refresh;
     }
-    const WheelCommand cmd = apply_fault(controller.step(ir), scene_.fault);
+    const WheelCommand cmd =
+        apply_fault(controller->step(ir, double(k) * kControlPeriodS), scene_.fault);
     motor.set_command(cmd, rng);
     if (k == 0 && from.moving) {
       motor.settle();

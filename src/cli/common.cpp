@@ -77,6 +77,9 @@ void add_common_options(CLI::App& cmd, CommonOptions& o) {
       ->capture_default_str();
   cmd.add_option("--calibration", o.calibration_yaml,
                  "calibration YAML (default: the shipped one)");
+  cmd.add_option("--controller", o.controller,
+                 "the robot's controller: braitenberg (the spec's) or wall_follower")
+      ->capture_default_str();
   add_seed_option(cmd, o.seed, "random seed; the same seed gives the same result");
   add_threads_option(cmd, o.threads, "worker threads (0: all cores); results do not depend on it");
   add_json_option(cmd, o);
@@ -152,7 +155,7 @@ void add_start_sigma_flag(CLI::App& cmd, std::string& text) {
 
 Scene load_scene(const CommonOptions& o) {
   return foresight::load_scene(
-      SceneFiles{o.robot_urdf, o.arena_urdf, o.calibration_yaml, o.fidelity});
+      SceneFiles{o.robot_urdf, o.arena_urdf, o.calibration_yaml, o.fidelity, o.controller});
 }
 
 std::vector<std::string>& deferred_warnings() {
@@ -241,6 +244,7 @@ nlohmann::json settings_json(const CommonOptions& o, const Scene& scene) {
       {"arena", scene.arena.source},
       {"calibration", scene.calibration.source},
       {"fidelity_settings", fidelity},
+      {"controller", scene.controller->name()},
       {"fault", {{"left_scale", scene.fault.left_scale}, {"right_scale", scene.fault.right_scale}}},
       {"seed", o.seed}};
 }
@@ -288,6 +292,7 @@ struct FlagName {
 
 /// The library's fields and the flags that set them, in every verb that has them.
 const FlagName kFlagNames[] = {
+    {"controller", "--controller"},
     {"start", "--pose"},
     {"horizon_s", "--horizon"},
     {"samples", "--samples"},

@@ -25,6 +25,7 @@ struct CommonOptions {
   std::string arena_urdf;  ///< default: the shipped 800 mm arena
   std::string fidelity = "minimal";
   std::string calibration_yaml;  ///< default: the shipped calibration
+  std::string controller = "braitenberg";
   unsigned long long seed = 1;
   int threads = 0;  ///< 0: all cores
   bool json = false;

@@ -1,11 +1,13 @@
 #include "foresight/model/scene.hpp"
 
+#include "foresight/control/controllers.hpp"
 #include "foresight/io/shipped_files.hpp"
 
 namespace foresight {
 
 Scene load_scene(const SceneFiles& files) {
   Scene scene;
+  scene.controller = make_controller(files.controller);
   scene.robot = load_robot(or_shipped(files.robot_urdf, default_robot_urdf));
   scene.arena = load_arena(or_shipped(files.arena_urdf, default_arena_urdf));
   scene.calibration =

@@ -284,6 +284,8 @@ struct KinematicSimulator::Rollouts {
     for (int r = 0; r < N; ++r) {
       motor[r].set_gains(draw[r].left_gain, draw[r].right_gain);
       drift[r] = WheelGainDrift(draw[r], sim.noise_, seed, first_stream + r);
+      // Each rollout its own controller run (the paper's controller, called inline, has none).
+      if (sim.braitenberg_ == nullptr) controller[r] = sim.scene_->controller->start();
     }
     // A start drawn near the wall may lie a little beyond the free circle.
     if (start.position_sd_m > 0.0) sim.keep_inside(pose);
@@ -295,6 +297,7 @@ struct KinematicSimulator::Rollouts {
   std::array<WheelGainDrift, N> drift{};
   PlanarLanes<N> pose;
   std::array<ProximityReadings, N> ir{};
+  std::array<std::unique_ptr<ControllerRun>, N> controller;
   std::int64_t last_refresh = -1;  // every lane is refreshed at the same steps
   bool moving;                     // the wheels start at their first targets
 };
@@ -325,10 +328,10 @@ inline void KinematicSimulator::act(Rollouts<N>& lanes, std::int64_t k,
     }
   }
   for (int r = 0; r < N; ++r) {
-    // The paper's controller called directly (inlined), any other through its interface.
-    const WheelCommand law = braitenberg_
-                                 ? braitenberg_->ObstacleAvoidanceController::step(lanes.ir[r])
-                                 : scene_->controller->step(lanes.ir[r]);
+    // The paper's controller called directly (inlined), any other through its rollout's run.
+    const WheelCommand law =
+        braitenberg_ ? braitenberg_->ObstacleAvoidanceController::step(lanes.ir[r])
+                     : lanes.controller[r]->step(lanes.ir[r], double(k) * kControlPeriodS);
     commands[r] = healthy_ ? law : apply_fault(law, scene_->fault);
     lanes.motor[r].set_command(commands[r], lanes.rng[r]);
     if (k == 0 && lanes.moving) lanes.motor[r].settle();

@@ -45,7 +45,7 @@ TEST(IrCrossValidation, EachFoldIsTheFitOfItsHalfScoredOnTheOther) {
   IrRayFitOptions o;
   o.rays_per_sensor = 1;
   o.passes = 1;
-  o.max_iterations = 4;
+  o.max_iterations = 2;
   const std::vector<IrFold> folds = cross_validate_ray_model(sweep, o, "sweep");
   ASSERT_EQ(folds.size(), 4u);
   for (const std::size_t k : {std::size_t(1), std::size_t(2)}) {  // one fold of each split

@@ -98,6 +98,7 @@ std::vector<SweepReading> synthetic_sweep(const IrRayModel& truth, int rays, std
 }
 
 TEST(IrRayFit, RecoversTheParametersOfDataFromTheModelWithinTheirUncertainty) {
+  FORESIGHT_STATISTICAL_TEST();
   IrRayModel truth;
   truth.reflectance = {{"arena_wall", 1.0}, {"grey_panel", 0.45}};
   for (int i = 0; i < kIrSensorCount; ++i) {

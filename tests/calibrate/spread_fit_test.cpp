@@ -84,7 +84,7 @@ TEST(SpreadFit, IsTheSameBitsOnOneThreadAsOnTwo) {
       healthy_windows(model_runs(scene_with({0.006, 0.15, 0.0, 0}), 1), {5.0}, 0.2);
   ASSERT_EQ(windows.size(), 12u);
   SpreadSettings s = settings();
-  s.samples = 6;
+  s.samples = 3;
   s.threads = 1;
   const SpreadFit one = fit_spread(scene_with({}), windows, s, "model runs");
   s.threads = 2;

@@ -82,6 +82,10 @@ std::vector<WritingVerb> writing_verbs(const test::ScratchDir& inputs) {
 TEST(Interrupts, LeaveTheDirectoryAsItWasAndNoChildRunning) {
   const int signals[] = {SIGINT, SIGTERM, SIGHUP};
   const int delays_ms[] = {30, 300, 1200};
+  // Under the sanitizers (whose runs are ten times slower) one signal a verb, mid-run, and no
+  // re-run: the three signals and the re-run are the Release suite's.
+  const int tries = test::under_sanitizers() ? 1 : 3;
+  const int first = test::under_sanitizers() ? 1 : 0;
   int interrupted = 0;
   const test::ScratchDir inputs;
   for (const WritingVerb& verb : writing_verbs(inputs)) {
@@ -91,7 +95,7 @@ TEST(Interrupts, LeaveTheDirectoryAsItWasAndNoChildRunning) {
       args.replace(p, 3, dir.path());
     std::ofstream(dir.file("keep.txt")) << "a file of the user's\n";
     const std::string before = test::tree_listing(dir.path());
-    for (int k = 0; k < 3; ++k) {
+    for (int k = first; k < first + tries; ++k) {
       const pid_t pid = start(args);
       std::this_thread::sleep_for(std::chrono::milliseconds(delays_ms[k]));
       ::kill(pid, signals[k]);
@@ -110,10 +114,11 @@ TEST(Interrupts, LeaveTheDirectoryAsItWasAndNoChildRunning) {
           << verb.name << " after " << delays_ms[k] << " ms";
       EXPECT_FALSE(process_running_with(dir.path())) << verb.name << ": a child still runs";
     }
+    if (test::under_sanitizers()) continue;
     const auto again = test::run_foresight(args);
     EXPECT_EQ(again.exit_code, 0) << verb.name << ": " << again.err;
   }
-  EXPECT_GE(interrupted, 6);  // most runs were caught in the middle
+  EXPECT_GE(interrupted, test::under_sanitizers() ? 3 : 6);  // most were caught mid-run
 }
 
 TEST(Interrupts, AnOutputOverTheFileSizeLimitFailsAsAnErrorAndLeavesNothing) {

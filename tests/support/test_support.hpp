@@ -118,10 +118,11 @@ void expect_input_error_message(F read, const std::string& message) {
 std::string error_of(const std::function<void()>& f);
 
 /// A controller that ignores its readings and always commands `c`.
-class ConstantController final : public Controller {
+class ConstantController final : public StatelessController {
  public:
   explicit ConstantController(WheelCommand c) : c_(c) {}
   WheelCommand step(const ProximityReadings&) const override { return c_; }
+  std::string name() const override { return "constant"; }
 
  private:
   WheelCommand c_;

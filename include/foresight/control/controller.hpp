@@ -1,19 +1,44 @@
 #pragma once
-/// \file The robot's controller: eight proximity readings in, two wheel commands out.
+/// \file The robot's controller: eight proximity readings in, two wheel commands out, every
+/// control step; per rollout, with whatever it remembers.
 #include <algorithm>
 #include <array>
+#include <memory>
+#include <string>
 
 #include "foresight/core/robot_io.hpp"
 
 namespace foresight {
 
-/// A controller maps one step's readings to that step's commands. Implementations are immutable
-/// and shared by all rollouts (step is const and thread-safe); the hot path: no allocation.
+/// One rollout's controller: created fresh for each rollout (Controller::start) and stepped once
+/// a control step with that step's readings and time; it may remember what it saw (a state
+/// machine, a timer). It belongs to its rollout alone, so it needs no locking, and rollouts
+/// never share state, whatever the thread count.
+class ControllerRun {
+ public:
+  virtual ~ControllerRun() = default;
+  /// The commands for readings `p` at time `t_s` (seconds since the rollout's start: the
+  /// control step's index times kControlPeriodS).
+  virtual WheelCommand step(const ProximityReadings& p, double t_s) = 0;
+};
+
+/// A controller: immutable and shared by all rollouts, each of which steps its own run.
 class Controller {
  public:
   virtual ~Controller() = default;
-  /// The commands for readings `p`.
+  /// A fresh run, for one rollout (called once a rollout, before its first step).
+  virtual std::unique_ptr<ControllerRun> start() const = 0;
+  /// Its name, as --controller takes it (controllers.hpp).
+  virtual std::string name() const = 0;
+};
+
+/// A controller without memory: the commands are a function of the step's readings alone.
+class StatelessController : public Controller {
+ public:
+  /// The commands for readings `p` (thread-safe; the hot path: no allocation).
   virtual WheelCommand step(const ProximityReadings& p) const = 0;
+  /// A run that calls step(p).
+  std::unique_ptr<ControllerRun> start() const override;
 };
 
 /// Rounds half away from zero (2.5 -> 3, -2.5 -> -3), as the robot's firmware does; for
@@ -29,8 +54,9 @@ inline int round_half_away_from_zero(double value) {
 ///   left  = base + sum_{i: p[i] > threshold} WL[i] p[i],  right likewise with WR[i] = WL[7-i],
 ///   each clamped to [-1000, 1000] and rounded half away from zero;
 /// threshold 300 counts, base 200 steps/s, WL = [-2.2, -1.4, -0.3, 0, 0, 0.1, 0.7, 1.1].
-class ObstacleAvoidanceController final : public Controller {
+class ObstacleAvoidanceController final : public StatelessController {
  public:
+  std::string name() const override { return "braitenberg"; }
   /// Inline, so that a simulator that knows the controller can call it without the interface.
   WheelCommand step(const ProximityReadings& p) const override {
     double left = kBaseSteps;

@@ -28,10 +28,12 @@ struct SceneFiles {
   std::string robot_urdf;
   std::string arena_urdf;
   std::string calibration_yaml;
-  std::string fidelity = "minimal";  ///< a preset name or a .yaml file
+  std::string fidelity = "minimal";        ///< a preset name or a .yaml file
+  std::string controller = "braitenberg";  ///< a name of controllers.hpp
 };
 
-/// Loads robot, arena, calibration and fidelity. Throws InputError for any bad file.
+/// Loads robot, arena, calibration and fidelity, and makes the controller. Throws InputError for
+/// any bad file, FieldError (controller) for an unknown controller.
 Scene load_scene(const SceneFiles& files);
 
 }  // namespace foresight

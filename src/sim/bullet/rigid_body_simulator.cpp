@@ -492,7 +492,7 @@ Pose2 RigidBodySimulator::rollout(const StartPose& from, std::int64_t control_st
                                   std::uint64_t seed, std::uint64_t stream,
                                   std::vector<TraceRow>* trace) const {
   const Model& m = *model_;
-  const Controller& controller = *scene_->controller;
+  const std::unique_ptr<ControllerRun> controller = scene_->controller->start();
   const double refresh_hz = scene_->fidelity.sensor_refresh_hz;
   const RolloutDraw draw = draw_rollout(from, noise_, seed, stream);
   const Pose2& start = draw.start;
@@ -516,7 +516,8 @@ Pose2 RigidBodySimulator::rollout(const StartPose& from, std::int64_t control_st
       last_refresh = refresh;
     }
     if (drift.advance(k, left_gain, right_gain)) motor.set_gains(left_gain, right_gain);
-    const WheelCommand cmd = apply_fault(controller.step(ir), scene_->fault);
+    const WheelCommand cmd =
+        apply_fault(controller->step(ir, double(k) * kControlPeriodS), scene_->fault);
     motor.set_command(cmd, rng);
     if (k == 0 && from.moving) {
       motor.settle();
