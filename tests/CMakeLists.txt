@@ -13,9 +13,9 @@ option(FORESIGHT_ONE_TEST_PROGRAM "Build the GoogleTest suite as one program" ON
 function(foresight_test_program name)
   add_executable(${name} ${ARGN} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
-  # The tests' own code is compiled for a quick build (what they test is the library, compiled
-  # as it ships): -O1, and -O0 under the sanitizers.
-  target_compile_options(${name} PRIVATE $<IF:$<BOOL:${FORESIGHT_SANITIZE}>,-O0,-O1>)
+  # The tests' own code is compiled for a quicker build (what they test is the library, compiled
+  # as it ships): -O1 (-O0 makes the tests' own loops slower than the build it saves).
+  target_compile_options(${name} PRIVATE -O1)
   target_link_libraries(${name} PRIVATE foresight::foresight foresight_bench_suite GTest::gtest_main
     ${FORESIGHT_INTERNAL_DEPENDENCIES})
   target_compile_definitions(${name} PRIVATE

@@ -14,10 +14,18 @@ configure() {
   cmake -G Ninja -S . -B "$dir" "${launcher[@]}" "$@" >/dev/null
 }
 
-# The sanitizer build, shared by the test suite and the fuzzers: clang with AddressSanitizer and
-# UBSan, libFuzzer's coverage in every object, line tables only (-g1) for the stack traces.
+# The sanitizer build of the test suite (scripts/test): clang with AddressSanitizer and UBSan,
+# line tables only (-g1) for the stack traces; its fuzz targets replay their seeds.
 configure_sanitized() {
   CXX=clang++ CC=clang configure build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DFORESIGHT_BUILD_FUZZ=ON -DFORESIGHT_BUILD_BENCH=OFF \
+    -DFORESIGHT_SANITIZE=ON -DFORESIGHT_BUILD_BENCH=OFF \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
+}
+
+# The fuzzing build (scripts/fuzz): the same, with libFuzzer's coverage in every object, and
+# only the library and the fuzz targets.
+configure_fuzzing() {
+  CXX=clang++ CC=clang configure build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DFORESIGHT_BUILD_FUZZ=ON -DFORESIGHT_BUILD_TESTS=OFF -DFORESIGHT_BUILD_BENCH=OFF \
     "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
 }

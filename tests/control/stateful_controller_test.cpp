@@ -74,6 +74,19 @@ class DriveThenStop final : public Controller {
   };
 };
 
+/// `samples` rollouts from `start` for `horizon_s` (seed 1), predicted on one thread and on two.
+std::array<Prediction, 2> on_one_and_two_threads(const Simulator& sim, const Pose2& start,
+                                                 double horizon_s, int samples) {
+  PredictionRequest r;
+  r.start = start;
+  r.horizon_s = horizon_s;
+  r.samples = samples;
+  r.threads = 1;
+  const Prediction one = predict(sim, r);
+  r.threads = 2;
+  return {one, predict(sim, r)};
+}
+
 TEST(StatefulController, RolloutsDoNotShareStateAndThreadsDoNotChangeBits) {
   for (const char* preset : {"minimal", "raycast"}) {
     SceneFiles files;
@@ -81,17 +94,11 @@ TEST(StatefulController, RolloutsDoNotShareStateAndThreadsDoNotChangeBits) {
     Scene scene = load_scene(files);
     scene.controller = std::make_shared<DriveThenStop>();
     const auto sim = make_simulator(scene);
-    PredictionRequest r;
-    r.start = {0.0, 0.0, 0.3};
-    r.horizon_s = 3.0;
-    r.samples = 5;
-    r.threads = 1;
-    const Prediction one = predict(*sim, r);
-    r.threads = 2;
-    const Prediction two = predict(*sim, r);
-    for (int i = 0; i < r.samples; ++i) {
+    const Pose2 start{0.0, 0.0, 0.3};
+    const auto [one, two] = on_one_and_two_threads(*sim, start, 3.0, 5);
+    for (int i = 0; i < 5; ++i) {
       // Each rollout alone, its run fresh: the same bits as among the others.
-      const Pose2 alone = sim->rollout(r.start_pose(), 300, r.seed, std::uint64_t(i), nullptr);
+      const Pose2 alone = sim->rollout(StartPose{start}, 300, 1, std::uint64_t(i), nullptr);
       EXPECT_EQ(test::double_bits(one.endpoints[i].x_m), test::double_bits(alone.x_m)) << preset;
       EXPECT_EQ(test::double_bits(two.endpoints[i].x_m), test::double_bits(alone.x_m)) << preset;
       EXPECT_EQ(test::double_bits(two.endpoints[i].y_m), test::double_bits(alone.y_m)) << preset;
@@ -107,24 +114,17 @@ TEST(StatefulController, TheWallFollowerGivesTheSameBitsOnOneThreadAsOnTwo) {
   const Scene scene = load_scene(files);
   EXPECT_EQ(scene.controller->name(), "wall_follower");
   const auto sim = make_simulator(scene);
-  PredictionRequest r;
-  r.start = {0.25, 0.0, 1.2};  // heading for the wall
-  r.horizon_s = 20.0;
-  r.samples = 16;
-  r.threads = 1;
-  const Prediction one = predict(*sim, r);
-  r.threads = 2;
-  const Prediction two = predict(*sim, r);
-  for (int i = 0; i < r.samples; ++i) {
+  const Pose2 start{0.25, 0.0, 1.2};  // heading for the wall
+  const auto [one, two] = on_one_and_two_threads(*sim, start, 20.0, 16);
+  for (int i = 0; i < 16; ++i) {
     EXPECT_EQ(test::double_bits(one.endpoints[i].x_m), test::double_bits(two.endpoints[i].x_m));
     EXPECT_EQ(test::double_bits(one.endpoints[i].theta_rad),
               test::double_bits(two.endpoints[i].theta_rad));
   }
   // It behaves otherwise than the obstacle avoider from the same start.
   const auto braitenberg = make_simulator(load_scene(SceneFiles{}));
-  EXPECT_GT(std::hypot(predict(*braitenberg, r).mean_m[0] - one.mean_m[0],
-                       predict(*braitenberg, r).mean_m[1] - one.mean_m[1]),
-            0.01);
+  const Prediction other = on_one_and_two_threads(*braitenberg, start, 20.0, 16)[0];
+  EXPECT_GT(std::hypot(other.mean_m[0] - one.mean_m[0], other.mean_m[1] - one.mean_m[1]), 0.01);
 }
 
 TEST(StatefulController, TheCommandPicksOneByNameAndRefusesAnUnknownOne) {
