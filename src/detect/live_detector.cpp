@@ -78,9 +78,10 @@ double LiveDetector::t0_of(int index) const {
 }
 
 void LiveDetector::add_frame(double t_s, const Pose2& pose, std::vector<DetectionWindow>& closed) {
-  if (!buffer_.t_s.empty() && !(t_s > buffer_.t_s.back()))
+  if (!buffer_.t_s.empty() && !(t_s > buffer_.t_s.back())) {
     throw InputError::in_file(
         source_, "frame at t = " + number_text(t_s) + " s is not after the previous one");
+  }
   buffer_.t_s.push_back(t_s);
   buffer_.pose.push_back(pose);
   noise_.add(t_s, pose);

@@ -115,9 +115,10 @@ void place_outputs(const std::vector<std::string>& targets, const std::function<
   bool user_folders = false;
   for (const std::string& t : targets) {
     bool inside = false;
-    for (const std::string& tmp : r.temporaries)
+    for (const std::string& tmp : r.temporaries) {
       inside = inside || (t.size() > tmp.size() && t.compare(0, tmp.size(), tmp) == 0 &&
                           t[tmp.size()] == '/');
+    }
     user_folders = user_folders || !inside;
   }
   place();

@@ -137,10 +137,11 @@ bool TextInput::fill() {
     }
     received_ += static_cast<std::uint64_t>(n);
     last_byte_ = buffer_.back();
-    if (!regular_ && !follow_ && received_ > kMaxStreamBytes)
+    if (!regular_ && !follow_ && received_ > kMaxStreamBytes) {
       throw InputError::at_line(name_, line_ + 1,
                                 "more than " + std::to_string(kMaxStreamBytes >> 20) +
                                     " MiB from a stream that is not a regular file");
+    }
     return true;
   }
 }

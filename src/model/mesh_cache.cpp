@@ -91,9 +91,11 @@ std::optional<TriangleMesh> find(const std::string& dir, const std::string& key,
   mesh.source = path;
   mesh.vertices_m.resize(vertices);
   mesh.triangles.resize(triangles);
-  for (auto& v : mesh.vertices_m)
-    for (double& c : v)
+  for (auto& v : mesh.vertices_m) {
+    for (double& c : v) {
       if (!get(bytes, at, c) || !std::isfinite(c)) return std::nullopt;
+    }
+  }
   for (auto& t : mesh.triangles) {
     for (int& i : t) {
       std::int32_t index = 0;
