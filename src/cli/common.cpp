@@ -293,6 +293,8 @@ struct FlagName {
 /// The library's fields and the flags that set them, in every verb that has them.
 const FlagName kFlagNames[] = {
     {"controller", "--controller"},
+    {"quiet_s", "--quiet"},
+    {"lost_after_s", "--lost-after"},
     {"start", "--pose"},
     {"horizon_s", "--horizon"},
     {"samples", "--samples"},

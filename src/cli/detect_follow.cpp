@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "foresight/core/checks.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/detect/live_monitor.hpp"
 #include "foresight/io/interrupt_cleanup.hpp"
@@ -18,8 +19,8 @@
 namespace foresight::cli {
 namespace {
 
-/// Longest quiet time and lost-after time accepted (s).
-constexpr double kMaxWaitS = 86400.0;
+/// Longest quiet time accepted (s).
+constexpr double kMaxQuietS = 86400.0;
 
 double unix_time_s() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -31,11 +32,6 @@ void write_record(const std::string& line) {
   std::fwrite(line.data(), 1, line.size(), stdout);
   std::fputc('\n', stdout);
   std::fflush(stdout);
-}
-
-void require_wait(const char* flag, double s) {
-  if (!std::isfinite(s) || !(s > 0.0) || s > kMaxWaitS)
-    throw InputError(std::string(flag) + ": must be a number of seconds in (0, 86400]");
 }
 
 /// The bodies asked for: {"all"} gives every body (an empty selection).
@@ -77,8 +73,7 @@ void add_follow_flags(CLI::App& cmd, FollowFlags& f) {
 }
 
 void run_follow(const FollowRun& r) {
-  require_wait("--quiet", r.follow.quiet_s);
-  require_wait("--lost-after", r.follow.lost_after_s);
+  require_in_open_closed("quiet_s", r.follow.quiet_s, 0.0, kMaxQuietS, "s");
   if (r.onset_s && !std::isfinite(*r.onset_s)) throw InputError("--onset: must be finite");
   const std::vector<std::string> bodies = selection(r.bodies);
   const Scene scene = load_scene(r.common);

@@ -10,6 +10,7 @@
 
 #include "cli/verbs.hpp"
 #include "foresight/core/error.hpp"
+#include "foresight/track/track_format.hpp"
 #include "io/csv_reader.hpp"
 #include "io/text_input.hpp"
 
@@ -26,10 +27,6 @@ struct ReplayOptions {
   CommonOptions common;  // --json only, refused: the output is the stream itself
 };
 
-bool starts_with(const std::string& text, const std::string& prefix) {
-  return text.compare(0, prefix.size(), prefix) == 0;
-}
-
 void write_line(const std::string& line) {
   std::fwrite(line.data(), 1, line.size(), stdout);
   std::fputc('\n', stdout);
@@ -45,10 +42,11 @@ void run_replay(const ReplayOptions& o) {
   // The column of each data row's time, and whether the data rows have begun.
   std::size_t time_field = 0;
   bool data = true;
-  if (starts_with(line, "Format Version") || starts_with(line, "\"Format Version")) {
+  const TrackFormat format = track_format(line);
+  if (format == TrackFormat::motive) {
     time_field = 1;  // Frame, Time (Seconds), ...
     data = false;    // after the 'Frame' header row
-  } else if (!starts_with(line, "t_s,")) {
+  } else if (format == TrackFormat::unknown) {
     throw InputError::at_line(in.name(), 1,
                               "not a tracking file: expected a Motive CSV export, a pose CSV or "
                               "frame lines");

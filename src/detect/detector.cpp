@@ -119,29 +119,34 @@ double window_score(const DetectionWindow& w, DetectionScore score) {
   return w.distance_m;
 }
 
+WindowScorer::WindowScorer(int smooth_windows, DetectionScore score, double threshold)
+    : smooth_windows_(std::size_t(smooth_windows)), score_(score), threshold_(threshold) {}
+
+void WindowScorer::score(DetectionWindow& w) {
+  recent_.emplace_back(w.skipped, w.distance_m);
+  while (recent_.size() > smooth_windows_) recent_.pop_front();
+  w.fault = false;
+  if (w.skipped) return;
+  double sum = 0.0;
+  int n = 0;
+  for (const auto& [skipped, distance] : recent_) {
+    if (skipped) continue;
+    sum += distance;
+    ++n;
+  }
+  w.smoothed_m = sum / double(n);
+  w.score = window_score(w, score_);
+  w.fault = w.score >= threshold_;
+  if (w.fault && !first_alarm_s_) first_alarm_s_ = w.t1_s;
+}
+
 void rescore(DetectionRun& run, int smooth_windows, DetectionScore score, double threshold) {
   run.settings.smooth_windows = smooth_windows;
   run.settings.score = score;
   run.settings.threshold = threshold;
-  run.first_alarm_s.reset();
-  std::vector<DetectionWindow>& ws = run.windows;
-  for (std::size_t i = 0; i < ws.size(); ++i) {
-    DetectionWindow& w = ws[i];
-    w.fault = false;
-    if (w.skipped) continue;
-    double sum = 0.0;
-    int n = 0;
-    const std::size_t first = i + 1 >= std::size_t(smooth_windows) ? i + 1 - smooth_windows : 0;
-    for (std::size_t j = first; j <= i; ++j) {
-      if (ws[j].skipped) continue;
-      sum += ws[j].distance_m;
-      ++n;
-    }
-    w.smoothed_m = sum / double(n);
-    w.score = window_score(w, score);
-    w.fault = w.score >= threshold;
-    if (w.fault && !run.first_alarm_s) run.first_alarm_s = w.t1_s;
-  }
+  WindowScorer scorer(smooth_windows, score, threshold);
+  for (DetectionWindow& w : run.windows) scorer.score(w);
+  run.first_alarm_s = scorer.first_alarm_s();
 }
 
 DetectionRun detect(const Simulator& simulator, TrackStream& stream,

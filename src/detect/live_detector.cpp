@@ -61,7 +61,10 @@ void score_prediction(Prediction p, double position_noise_m, DetectionWindow& w)
 
 LiveDetector::LiveDetector(const Simulator& simulator, const DetectorSettings& settings,
                            std::string source)
-    : simulator_(simulator), settings_(settings), source_(std::move(source)) {
+    : simulator_(simulator),
+      settings_(settings),
+      source_(std::move(source)),
+      scorer_(settings.smooth_windows, settings.score, settings.threshold) {
   validate(settings_);
   horizon_s_ = double(std::llround(settings_.period_s / kControlPeriodS)) * kControlPeriodS;
   buffer_.source = source_;
@@ -116,6 +119,7 @@ void LiveDetector::try_start(bool ended) {
   if (!ended && !(buffer_.t_s.back() > t0 + kEndToleranceS)) return;
   if (ended && t0 + settings_.period_s > buffer_.t_s.back() + kEndToleranceS) return;
   started_ = true;
+  seed_ = window_seed(settings_.seed, next_index_);
   refused_start_.clear();
   start_pose_ = pose_at(buffer_, t0, settings_.max_gap_s);
   if (!start_pose_.available) return;
@@ -125,8 +129,8 @@ void LiveDetector::try_start(bool ended) {
     refused_start_ = std::string("the model refuses the start pose: ") + e.what();
     return;
   }
-  PredictionRequest request{start_pose_.pose, settings_.period_s, settings_.samples,
-                            window_seed(settings_.seed, next_index_), settings_.threads};
+  PredictionRequest request{start_pose_.pose, settings_.period_s, settings_.samples, seed_,
+                            settings_.threads};
   request.start_position_sd_m = settings_.start_position_sd_m;
   request.start_heading_sd_rad = settings_.start_heading_sd_rad;
   request.start_moving = true;  // tracked during a run: already driving
@@ -145,7 +149,7 @@ bool LiveDetector::try_close(bool ended, std::vector<DetectionWindow>& closed) {
   // Closed by a frame after t1 (every frame around t1 is in), or at the end when t1 is not
   // past the last frame; a window that runs past the end is not closed.
   if (ended ? w.t1_s > last + kEndToleranceS : !(last > w.t1_s + kEndToleranceS)) return false;
-  w.seed = window_seed(settings_.seed, next_index_);
+  w.seed = seed_;
   const PoseAtTime end = pose_at(buffer_, w.t1_s, settings_.max_gap_s);
   std::optional<Prediction> prediction;
   if (prediction_.valid()) prediction = prediction_.get();
@@ -165,36 +169,13 @@ bool LiveDetector::try_close(bool ended, std::vector<DetectionWindow>& closed) {
     score_prediction(std::move(*prediction), settings_.position_noise_m, w);
     if (!settings_.keep_endpoints) w.endpoints = std::vector<Pose2>();
   }
-  score_window(w);
+  scorer_.score(w);
+  skipped_ += w.skipped ? 1 : 0;
+  faults_ += w.fault ? 1 : 0;
   closed.push_back(std::move(w));
   ++next_index_;
   started_ = false;
   return true;
-}
-
-void LiveDetector::score_window(DetectionWindow& w) {
-  recent_.emplace_back(w.skipped, w.distance_m);
-  while (recent_.size() > std::size_t(settings_.smooth_windows)) recent_.pop_front();
-  w.fault = false;
-  if (w.skipped) {
-    ++skipped_;
-    return;
-  }
-  // As rescore(): the mean over the scored windows among the last K, oldest first.
-  double sum = 0.0;
-  int n = 0;
-  for (const auto& [skipped, distance] : recent_) {
-    if (skipped) continue;
-    sum += distance;
-    ++n;
-  }
-  w.smoothed_m = sum / double(n);
-  w.score = window_score(w, settings_.score);
-  w.fault = w.score >= settings_.threshold;
-  if (w.fault) {
-    ++faults_;
-    if (!first_alarm_s_) first_alarm_s_ = w.t1_s;
-  }
 }
 
 }  // namespace foresight

@@ -1,9 +1,7 @@
 // Live detection of every body in a stream (see foresight/detect/live_monitor.hpp).
 #include "foresight/detect/live_monitor.hpp"
 
-#include <cmath>
-
-#include "foresight/core/error.hpp"
+#include "foresight/core/checks.hpp"
 
 namespace foresight {
 
@@ -11,8 +9,7 @@ LiveMonitor::LiveMonitor(const Simulator& simulator, const DetectorSettings& set
                          double lost_after_s)
     : simulator_(simulator), settings_(settings), lost_after_s_(lost_after_s) {
   validate(settings_);
-  if (!std::isfinite(lost_after_s) || !(lost_after_s > 0.0))
-    throw InputError("--lost-after: must be a positive number of seconds");
+  require_in_open_closed("lost_after_s", lost_after_s, 0.0, kMaxLostAfterS, "s");
 }
 
 LiveMonitor::~LiveMonitor() = default;

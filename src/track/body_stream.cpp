@@ -11,6 +11,7 @@
 #include "foresight/core/error.hpp"
 #include "foresight/track/motive_csv.hpp"
 #include "foresight/track/pose_csv.hpp"
+#include "foresight/track/track_format.hpp"
 #include "foresight/track/tracked_pose.hpp"
 #include "io/csv_reader.hpp"
 #include "io/file_checks.hpp"
@@ -25,10 +26,6 @@ constexpr std::size_t kFrameLineFields = 5;
 /// Longest body name in a frame line.
 constexpr std::size_t kMaxBodyNameBytes = 256;
 
-bool starts_with(std::string_view text, std::string_view prefix) {
-  return text.substr(0, prefix.size()) == prefix;
-}
-
 void require_distinct(const std::vector<std::string>& bodies) {
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     if (bodies[i].empty()) throw InputError("--body: a body name is empty");
@@ -42,8 +39,8 @@ class StreamOfBodies final : public BodyStream {
   StreamOfBodies(io::CsvReader&& in, const BodyStreamOptions& options)
       : options_(options), source_(in.path()) {
     require_distinct(options_.bodies);
-    const std::string_view head = in.peek(std::string_view(kFrameLinesHeader).size() + 1);
-    if (starts_with(head, "t_s,body,")) {
+    const TrackFormat format = track_format(in.peek(kTrackFormatBytes));
+    if (format == TrackFormat::frames) {
       format_ = "frames";
       lines_ = std::make_unique<io::CsvReader>(std::move(in));
       std::vector<std::string> header;
@@ -54,11 +51,11 @@ class StreamOfBodies final : public BodyStream {
             "header is '" + io::joined(header) + "', expected '" + kFrameLinesHeader + "'");
       }
       for (const std::string& b : options_.bodies) add_body(b);
-    } else if (starts_with(head, "t_s,")) {
+    } else if (format == TrackFormat::poses) {
       format_ = "poses";
       poses_ = std::make_unique<track::PoseCsvFrameReader>(std::move(in), options_.live);
       add_body(options_.bodies.size() == 1 ? options_.bodies[0] : "robot");
-    } else if (starts_with(head, "Format Version") || starts_with(head, "\"Format Version")) {
+    } else if (format == TrackFormat::motive) {
       format_ = "motive";
       motive_ = std::make_unique<track::MotiveFrameReader>(std::move(in), options_.live);
       const MotiveTake& take = motive_->take();
@@ -163,11 +160,7 @@ class StreamOfBodies final : public BodyStream {
                   lines_->number(fields_[4], "heading_rad")};
     if (name.empty() || name.size() > kMaxBodyNameBytes)
       throw InputError::at_line(source_, lines_->line(), "body name empty or over 256 bytes");
-    if (std::abs(tracked.x_m) > io::kMaxAbsCoordinateM ||
-        std::abs(tracked.y_m) > io::kMaxAbsCoordinateM) {
-      throw InputError::at_line(source_, lines_->line(),
-                                "coordinate beyond 1000 m is not a plausible floor position");
-    }
+    io::require_floor_position(*lines_, tracked.x_m, tracked.y_m);
     clock_s_ = std::max(clock_s_, t_s);
     const auto known = std::find(names_.begin(), names_.end(), name);
     if (known == names_.end() && !options_.bodies.empty()) {

@@ -24,11 +24,7 @@ TimedPose read_row(const io::CsvReader& in, const std::vector<std::string>& fiel
   p.pose.x_m = in.number(fields[1], "x_m");
   p.pose.y_m = in.number(fields[2], "y_m");
   p.pose.theta_rad = in.number(fields[3], "theta_rad");
-  if (std::abs(p.pose.x_m) > io::kMaxAbsCoordinateM ||
-      std::abs(p.pose.y_m) > io::kMaxAbsCoordinateM) {
-    throw InputError::at_line(in.path(), in.line(),
-                              "coordinate beyond 1000 m is not a plausible floor position");
-  }
+  io::require_floor_position(in, p.pose.x_m, p.pose.y_m);
   return p;
 }
 

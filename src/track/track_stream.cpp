@@ -8,16 +8,13 @@
 #include "foresight/core/error.hpp"
 #include "foresight/track/body_stream.hpp"
 #include "foresight/track/floor_track.hpp"
+#include "foresight/track/track_format.hpp"
 #include "track/motive_frame_reader.hpp"
 #include "track/pose_csv_frame_reader.hpp"
 #include "track/stream_of_bodies.hpp"
 
 namespace foresight {
 namespace {
-
-/// Whether the input's first line starts with `t_s,` (a pose CSV), read without consuming it
-/// (the input may be a pipe).
-bool looks_like_pose_csv(io::CsvReader& in) { return in.peek(4) == "t_s,"; }
 
 std::string body_names(const MotiveTake& take) {
   std::string names;
@@ -31,7 +28,9 @@ class FileTrackStream final : public TrackStream {
                   const TrackingCalibration& pivot)
       : path_(io::input_name(path)), up_(up), pivot_(pivot) {
     io::CsvReader in(path);
-    if (in.peek(9) == "t_s,body,") {  // frame lines: their one asked-for body
+    // Told by a peek, not a second open: the input may be a pipe.
+    const TrackFormat format = track_format(in.peek(kTrackFormatBytes));
+    if (format == TrackFormat::frames) {  // frame lines: their one asked-for body
       BodyStreamOptions options;
       options.bodies = {body};
       options.up = up;
@@ -40,7 +39,7 @@ class FileTrackStream final : public TrackStream {
       what_ = "body '" + body + "'";
       return;
     }
-    if (looks_like_pose_csv(in)) {
+    if (format == TrackFormat::poses) {
       poses_ = std::make_unique<track::PoseCsvFrameReader>(std::move(in));
       what_ = "the file";
       return;

@@ -26,9 +26,11 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "foresight/core/pose.hpp"
@@ -202,6 +204,25 @@ DetectionRun detect(const Simulator& simulator, const RobotTrack& track,
 
 /// The value of `score` for a scored window.
 double window_score(const DetectionWindow& window, DetectionScore score);
+
+/// Sets the smoothed distance, the chosen score and the fault flag of a run's windows given one
+/// by one in index order, each as it closes: the mean distance over the scored windows among the
+/// last `smooth_windows` (oldest first), the score, and score >= threshold (a skipped window is
+/// never flagged). rescore() is a loop over it, and a LiveDetector scores each window with it.
+class WindowScorer {
+ public:
+  WindowScorer(int smooth_windows, DetectionScore score, double threshold);
+  void score(DetectionWindow& w);
+  /// t1 of the first window flagged so far.
+  std::optional<double> first_alarm_s() const { return first_alarm_s_; }
+
+ private:
+  std::size_t smooth_windows_;
+  DetectionScore score_;
+  double threshold_;
+  std::deque<std::pair<bool, double>> recent_;  ///< (skipped, distance_m), oldest first
+  std::optional<double> first_alarm_s_;
+};
 
 /// Recomputes the smoothed score of every window for `smooth_windows` windows, then the chosen
 /// score, the fault flags and the first alarm for (`score`, `threshold`); settings records them.

@@ -5,7 +5,6 @@
 /// over it, so a live run gives the windows, scores and flags of detect() on the whole file, bit
 /// for bit, for the same settings.
 #include <cstddef>
-#include <deque>
 #include <future>
 #include <optional>
 #include <string>
@@ -44,7 +43,7 @@ class LiveDetector {
   /// Start of the first window (set by the first frame, or by the settings' start_s).
   std::optional<double> start_s() const { return start_s_; }
   /// t1 of the first window that raised the fault flag.
-  std::optional<double> first_alarm_s() const { return first_alarm_s_; }
+  std::optional<double> first_alarm_s() const { return scorer_.first_alarm_s(); }
   /// Windows closed so far, and of them skipped and flagged.
   int windows() const { return next_index_; }
   int skipped_windows() const { return skipped_; }
@@ -62,8 +61,6 @@ class LiveDetector {
   /// Closes the current window when a frame after t1 is in (or at the end, when t1 is not past
   /// the last frame); returns whether it did.
   bool try_close(bool ended, std::vector<DetectionWindow>& closed);
-  /// Sets the smoothed distance, the chosen score and the fault flag of `w`, the newest window.
-  void score_window(DetectionWindow& w);
   double t0_of(int index) const;
 
   const Simulator& simulator_;
@@ -78,10 +75,9 @@ class LiveDetector {
   bool started_ = false;
   PoseAtTime start_pose_;               ///< the current window's, once started
   std::string refused_start_;           ///< the simulator's refusal of that start, if any
+  std::uint64_t seed_ = 0;              ///< the current window's (window_seed)
   std::future<Prediction> prediction_;  ///< the current window's, while running
-  /// (skipped, distance_m) of the last smooth_windows windows, oldest first.
-  std::deque<std::pair<bool, double>> recent_;
-  std::optional<double> first_alarm_s_;
+  WindowScorer scorer_;
   int skipped_ = 0;
   int faults_ = 0;
 };

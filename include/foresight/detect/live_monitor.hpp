@@ -47,10 +47,13 @@ struct LiveBodySummary {
   TrackingNoise tracking_noise;
 };
 
+/// Longest lost-after time accepted: a day.
+inline constexpr double kMaxLostAfterS = 86400.0;
+
 class LiveMonitor {
  public:
-  /// `simulator` must outlive the monitor. Throws FieldError for bad settings, and InputError
-  /// unless lost_after_s is positive and finite.
+  /// `simulator` must outlive the monitor. Throws FieldError for bad settings, and for a
+  /// lost_after_s outside (0, kMaxLostAfterS].
   LiveMonitor(const Simulator& simulator, const DetectorSettings& settings, double lost_after_s);
   ~LiveMonitor();
   LiveMonitor(const LiveMonitor&) = delete;
