@@ -60,7 +60,7 @@ set(FORESIGHT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-
 # a new concept is one new file pair, not a CMake edit.
 file(GLOB_RECURSE FORESIGHT_LIB_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-list(FILTER FORESIGHT_LIB_SOURCES EXCLUDE REGEX "/src/cli/")
+list(FILTER FORESIGHT_LIB_SOURCES EXCLUDE REGEX "/src/(cli|python)/")
 # A shared library: its public headers show only the standard library, so a program linking it
 # needs none of its dependencies' headers or libraries; and it finds the shipped files relative
 # to itself (src/io/shipped_files.cpp), in the build tree as once installed.
@@ -128,6 +128,36 @@ target_link_libraries(foresight_cli PRIVATE foresight::foresight foresight_bench
 
 set_target_properties(foresight_cli PROPERTIES
   INSTALL_RPATH "$ORIGIN/${FORESIGHT_BIN_TO_LIB}")
+
+# The Python module (src/python/module.cpp): built whenever pybind11 and Python's development
+# files are found (Debian: pybind11-dev, python3-dev; at run time python3-numpy and python3-yaml)
+# into build/python/, so that PYTHONPATH=build/python finds it. Debian's own Python is preferred:
+# its NumPy is Debian's. Not in a sanitizer build (an instrumented module needs an instrumented
+# interpreter).
+option(FORESIGHT_BUILD_PYTHON "Build the Python module when pybind11 is found" ON)
+set(FORESIGHT_PYTHON_MODULE OFF)
+if(FORESIGHT_BUILD_PYTHON AND NOT FORESIGHT_SANITIZE)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python 3 COMPONENTS Interpreter Development.Module)
+  if(Python_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(pybind11_FOUND)
+    set(FORESIGHT_PYTHON_MODULE ON)
+    pybind11_add_module(foresight_python MODULE NO_EXTRAS src/python/module.cpp)
+    set_target_properties(foresight_python PROPERTIES OUTPUT_NAME foresight
+      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python
+      INSTALL_RPATH "$ORIGIN/../..")
+    target_compile_options(foresight_python PRIVATE ${FORESIGHT_WARNINGS})
+    target_link_libraries(foresight_python PRIVATE foresight::foresight)
+    install(TARGETS foresight_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
+  else()
+    message(STATUS "foresight: no pybind11 (Debian pybind11-dev): the Python module is not built")
+  endif()
+endif()
 
 # Installed: cmake --install build --prefix P gives P/bin/foresight, the library, its public
 # headers, P/share/foresight (models, calibration, plotting scripts, sample data), the CMake

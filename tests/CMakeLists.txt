@@ -64,3 +64,12 @@ add_test(NAME Layering.IncludesPointDown
                  --root ${PROJECT_SOURCE_DIR})
 add_test(NAME Layering.CheckFailsOnPlantedViolations
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers_test.py)
+
+# The Python module, against the command (tests/python; pytest from Debian's python3-pytest).
+if(FORESIGHT_PYTHON_MODULE)
+  add_test(NAME Python.TheModuleGivesTheCommandsBits
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.TheModuleGivesTheCommandsBits PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FORESIGHT_CLI=$<TARGET_FILE:foresight_cli>;FORESIGHT_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
+endif()

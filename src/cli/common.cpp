@@ -330,6 +330,10 @@ const FlagName kFlagNames[] = {
     {"periods_s", "--periods"},
     {"wheel_gain_time_s", "--gain-time"},
     {"tail_dof", "--tail-dof"},
+    {"model", "--model"},
+    {"rays_per_sensor", "--rays"},
+    {"tracking", "--tracking"},
+    {"onboard", "--onboard"},
 };
 
 /// Where a verb's flag for a field is not the one above.

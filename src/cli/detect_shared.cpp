@@ -83,23 +83,9 @@ DetectorSettings detector_settings(const DetectorFlags& f, std::uint64_t seed, i
   s.smooth_windows = f.smooth_windows;
   s.score = parse_detection_score(f.score);
   require_whole_steps("period_s", s.period_s, 3600.0);
-  if (f.false_alarm_rate_per_h && s.score != DetectionScore::surprise) {
-    throw InputError("--false-alarm-rate: sets the threshold of --score surprise, not of " +
-                     to_string(s.score));
-  }
-  if (f.false_alarm_rate_per_h && f.threshold)
-    throw InputError("--false-alarm-rate: give it or --threshold, not both");
-  s.threshold = f.threshold ? *f.threshold
-                : f.false_alarm_rate_per_h
-                    ? surprise_threshold(*f.false_alarm_rate_per_h, s.period_s)
-                    : default_threshold(s.score, s.period_s);
+  s.threshold = chosen_threshold(s.score, f.threshold, f.false_alarm_rate_per_h, s.period_s);
   s.max_gap_s = f.max_gap_s;
-  const SpreadCalibration& spread = calibration.spread;
-  if (spread.present && spread.tracking_position_sd_m > 0.0) {
-    s.position_noise_m = spread.tracking_position_sd_m;
-    s.start_position_sd_m = spread.tracking_position_sd_m;
-    s.start_heading_sd_rad = spread.tracking_heading_sd_rad;
-  }
+  use_tracking_noise(s, calibration.spread);
   if (f.position_noise_m) s.position_noise_m = *f.position_noise_m;
   s.seed = seed;
   s.threads = threads;

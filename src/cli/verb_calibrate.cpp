@@ -10,6 +10,7 @@
 #include "foresight/calibrate/ir_ray_fit.hpp"
 #include "foresight/calibrate/ir_sweep.hpp"
 #include "foresight/calibrate/motion_fit.hpp"
+#include "foresight/calibrate/refit.hpp"
 #include "foresight/calibrate/spread_fit.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/detect/run_manifest.hpp"
@@ -72,40 +73,36 @@ nlohmann::json cross_validation_json(const std::vector<IrFold>& folds) {
 
 void run_ir(const CalibrateIrOptions& o) {
   require_writable(o.out_yaml);
-  if (o.model != "lookup" && o.model != "ray" && o.model != "both")
-    throw InputError("--model: expected lookup, ray or both, got '" + o.model + "'");
   const std::vector<SweepReading> sweep = read_sweep(o.sweep);
-  Calibration c = base_calibration(o.base);
+  IrRefitOptions options;
+  options.surface = o.surface;
+  options.pooled = o.pooled;
+  options.models = parse_ir_models(o.model);
+  options.rays_per_sensor = o.rays;
+  IrRefit refit = refit_ir(sweep, options, base_calibration(o.base), o.sweep);
+  Calibration& c = refit.calibration;
   nlohmann::json parameters = nlohmann::json::object();
   nlohmann::json out;
   double residual_rms = 0.0;
-  if (o.model != "ray") {
-    c.ir_lookup = fit_lookup_model(sweep, o.surface, o.pooled, o.sweep);
+  if (refit.lookup) {
     nlohmann::json tables = nlohmann::json::array();
     for (const IrLookupTable& t : c.ir_lookup.sensors)
       tables.push_back({{"distance_m", t.distance_m()},
                         {"reading", t.reading()},
                         {"noise_amplitude", t.noise_amplitude()}});
     parameters["ir_lookup"] = {{"surface", o.surface}, {"pooled", o.pooled}, {"sensors", tables}};
-    // The tables on the readings they were fitted to.
-    const IrEvaluation ev = evaluate_lookup_model(c.ir_lookup, face_on_readings(sweep, o.surface));
-    out["lookup_residual_rms_counts"] = ev.rms_counts;
-    residual_rms = ev.rms_counts;
+    out["lookup_residual_rms_counts"] = refit.lookup->rms_counts;
+    residual_rms = refit.lookup->rms_counts;
   }
   std::string summary;
-  if (o.model != "lookup") {
-    IrRayFitOptions fo;
-    fo.rays_per_sensor = o.rays > 0 ? o.rays : fidelity_preset("raycast").rays_per_sensor;
-    if (c.has_ir_ray) fo.max_range_m = c.ir_ray.max_range_m;
-    const IrRayFit f = fit_ray_model(sweep, fo, o.sweep);
-    c.ir_ray = f.model;
-    c.has_ir_ray = true;
+  if (refit.ray) {
+    const IrRayFit& f = *refit.ray;
     nlohmann::json sensors = nlohmann::json::array(), errors = nlohmann::json::array();
     for (int i = 0; i < kIrSensorCount; ++i) {
       sensors.push_back(ray_parameters_json(f.model.sensors[i]));
       errors.push_back(ray_parameters_json(f.standard_error[i]));
     }
-    parameters["ir_ray"] = {{"rays_per_sensor", fo.rays_per_sensor},
+    parameters["ir_ray"] = {{"rays_per_sensor", refit.rays_per_sensor},
                             {"max_range_m", f.model.max_range_m},
                             {"reflectance", f.model.reflectance},
                             {"reflectance_standard_error", f.reflectance_standard_error},
@@ -117,12 +114,16 @@ void run_ir(const CalibrateIrOptions& o) {
     out["reduced_chi2"] = f.reduced_chi2;
     out["converged"] = f.converged;
     residual_rms = f.residual_rms_counts;
-    if (o.cross_validate)
+    if (o.cross_validate) {
+      IrRayFitOptions fo;
+      fo.rays_per_sensor = refit.rays_per_sensor;
+      fo.max_range_m = f.model.max_range_m;
       out["cross_validation"] = cross_validation_json(cross_validate_ray_model(sweep, fo, o.sweep));
+    }
     char line[200];
     std::snprintf(line, sizeof line,
                   "ray model (%d rays): residual RMS %.2f counts, noise floor %.2f",
-                  fo.rays_per_sensor, f.residual_rms_counts, f.noise_floor_counts);
+                  refit.rays_per_sensor, f.residual_rms_counts, f.noise_floor_counts);
     summary = line;
   }
   c.produced_by = produced_by(c);
@@ -155,28 +156,14 @@ struct CalibrateMotionOptions {
 
 void run_motion(const CalibrateMotionOptions& o) {
   require_writable(o.out_yaml);
-  if (o.tracking.size() != o.onboard.size())
-    throw InputError("--tracking and --onboard must name the same number of files (" +
-                     std::to_string(o.tracking.size()) + " and " +
-                     std::to_string(o.onboard.size()) + "), paired in order");
-  const UpAxis up = parse_up_axis(o.up);
-  std::vector<MotionRun> runs;
-  for (std::size_t i = 0; i < o.tracking.size(); ++i) {
-    MotionRun run{load_robot_track(o.tracking[i], o.body, up, TrackingCalibration{}),
-                  read_onboard_log(o.onboard[i])};
-    check_matching_logs(run.pivot_track, run.log);
-    runs.push_back(std::move(run));
-  }
+  const std::vector<MotionRun> runs =
+      load_motion_runs(o.tracking, o.onboard, o.body, parse_up_axis(o.up));
   const RobotModel robot = load_robot(or_shipped(o.robot_urdf, default_robot_urdf));
   const Arena arena = load_arena(or_shipped(o.arena_urdf, default_arena_urdf));
-  Calibration c = base_calibration(o.base);
-  const std::string origin = o.tracking.front();
-  const MotionFit f = fit_motion(runs, robot, c.motor, arena.radius_m - robot.body_radius_m,
-                                 MotionFitOptions{}, origin);
-  c.wheels = f.wheels;
-  c.motor.lag_time_constant_s = f.lag_time_constant_s;
-  c.motor.wheel_speed_noise_steps_s = f.wheel_speed_noise_steps_s;
-  c.tracking = f.pivot;
+  MotionRefit refit =
+      refit_motion(runs, robot, arena, base_calibration(o.base), o.tracking.front());
+  const MotionFit& f = refit.fit;
+  Calibration& c = refit.calibration;
   c.produced_by = produced_by(c);
   write_file_atomically(o.out_yaml, format_calibration_yaml(c));
   if (o.json) {

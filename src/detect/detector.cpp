@@ -66,6 +66,26 @@ double default_threshold(DetectionScore score, double period_s) {
   return kDefaultDistanceThresholdM;
 }
 
+double chosen_threshold(DetectionScore score, const std::optional<double>& threshold,
+                        const std::optional<double>& false_alarm_rate_per_h, double period_s) {
+  if (false_alarm_rate_per_h && score != DetectionScore::surprise) {
+    throw FieldError("false_alarm_rate_per_h",
+                     "sets the threshold of the surprise score, not of " + to_string(score));
+  }
+  if (false_alarm_rate_per_h && threshold)
+    throw FieldError("false_alarm_rate_per_h", "give it or the threshold, not both");
+  if (threshold) return *threshold;
+  if (false_alarm_rate_per_h) return surprise_threshold(*false_alarm_rate_per_h, period_s);
+  return default_threshold(score, period_s);
+}
+
+void use_tracking_noise(DetectorSettings& settings, const SpreadCalibration& spread) {
+  if (!spread.present || !(spread.tracking_position_sd_m > 0.0)) return;
+  settings.position_noise_m = spread.tracking_position_sd_m;
+  settings.start_position_sd_m = spread.tracking_position_sd_m;
+  settings.start_heading_sd_rad = spread.tracking_heading_sd_rad;
+}
+
 bool fixed_threshold(DetectionScore score) { return score != DetectionScore::surprise; }
 
 void require_common_scoring(double threshold, double max_gap_s, double position_noise_m,

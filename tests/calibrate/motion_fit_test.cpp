@@ -144,7 +144,7 @@ TEST(CalibrateCommand, RefusesBadInput) {
                  "does not match", out);
   expect_refused("calibrate motion --tracking " + s + ".tracking.csv " + l +
                      ".tracking.csv --onboard " + s + ".onboard.csv --out " + out,
-                 "the same number of files", out);
+                 "--onboard: must name as many files as the tracking", out);
 }
 
 TEST(CalibrateCommand, FitsTheSampleRunsAndEvaluatesTheShippedSweep) {

@@ -49,4 +49,21 @@ assert j["mean_m"] == mean, (j["mean_m"], mean)
 assert [j["cov_m2"][0][0], j["cov_m2"][0][1], j["cov_m2"][1][1]] == cov, (j["cov_m2"], cov)
 assert j["robot"].startswith(sys.argv[3] + "/share/foresight/"), j["robot"]
 PY
+# The Python module, when it was built: imported from the moved prefix, it finds the same data
+# and gives the same prediction.
+module=$(find "$prefix" -name 'foresight.cpython-*.so' | head -n 1)
+if [ -n "$module" ]; then
+  py=python3
+  [ -x /usr/bin/python3 ] && py=/usr/bin/python3
+  PYTHONPATH=$(dirname "$module") "$py" - "$tmp/cli.json" "$prefix" <<'PY' || fail "the installed Python module differs"
+import json, math, sys
+import foresight
+j = json.load(open(sys.argv[1]))
+scene = foresight.Scene()
+p = scene.predict((0.2, -0.2, 45 * math.pi / 180), horizon_s=5, samples=100,
+                  start_sigma=(0.0, 0.0))
+assert p["mean_m"].tolist() == j["mean_m"], (p["mean_m"], j["mean_m"])
+assert scene.robot.startswith(sys.argv[2] + "/share/foresight/"), scene.robot
+PY
+fi
 echo "install test: ok ($(head -n 1 "$tmp/example.txt"))"

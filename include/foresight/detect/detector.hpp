@@ -88,6 +88,12 @@ double surprise_threshold(double rate_per_h, double period_s);
 /// surprise the threshold of kDefaultFalseAlarmRatePerH.
 double default_threshold(DetectionScore score, double period_s);
 
+/// The threshold a front end's choices give: `threshold` when set; else, for the surprise, that
+/// of `false_alarm_rate_per_h` when set; else default_threshold(score, period_s). Throws
+/// FieldError (false_alarm_rate_per_h) for a rate with another score or with a threshold, or a
+/// rate out of range.
+double chosen_threshold(DetectionScore score, const std::optional<double>& threshold,
+                        const std::optional<double>& false_alarm_rate_per_h, double period_s);
 /// Whether `score`'s default threshold depends on the fidelity and the period it was measured
 /// for (the fixed ones: distance, smoothed, mahalanobis), which default_threshold gives for
 /// `minimal` at 10 s.
@@ -117,6 +123,9 @@ struct DetectorSettings {
   bool keep_endpoints = true;
 };
 
+/// Sets the settings' observation noise and start uncertainty to the tracking noise that
+/// `spread` holds (when it holds one: present, position sd > 0).
+void use_tracking_noise(DetectorSettings& settings, const SpreadCalibration& spread);
 /// Throws FieldError unless threshold is finite and >= 0, max_gap_s finite and >= 0,
 /// position_noise_m in (0, 1] and threads in [0, 1024]: the checks the detector's and the
 /// repeated-runs analysis' settings share.

@@ -1,0 +1,66 @@
+#pragma once
+/// \file Refitting sections of a calibration from recorded data, keeping the others: what
+/// `foresight calibrate ir` and `calibrate motion` write, and what the Python module's
+/// calibrate_ir and calibrate_motion return.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "foresight/calibrate/ir_evaluation.hpp"
+#include "foresight/calibrate/ir_ray_fit.hpp"
+#include "foresight/calibrate/ir_sweep.hpp"
+#include "foresight/calibrate/motion_fit.hpp"
+#include "foresight/model/arena.hpp"
+#include "foresight/model/calibration.hpp"
+#include "foresight/model/robot_model.hpp"
+
+namespace foresight {
+
+/// Which IR models a refit fits.
+enum class IrModels { lookup, ray, both };
+
+/// "lookup", "ray" or "both"; throws FieldError (model) otherwise.
+IrModels parse_ir_models(const std::string& text);
+
+/// How the IR models are fitted.
+struct IrRefitOptions {
+  std::string surface = "arena_wall";  ///< the surface the lookup tables are measured on
+  bool pooled = false;                 ///< one lookup table for all sensors
+  IrModels models = IrModels::both;
+  int rays_per_sensor = 0;  ///< of the ray model; 0: the raycast preset's
+};
+
+/// What an IR refit found.
+struct IrRefit {
+  Calibration calibration;  ///< the base with the fitted sections replaced
+  /// With the lookup model: the fitted tables on the face-on readings they were fitted to.
+  std::optional<IrEvaluation> lookup;
+  std::optional<IrRayFit> ray;  ///< with the ray model: its fit
+  int rays_per_sensor = 0;      ///< the ray model's (resolved from 0)
+};
+
+/// Fits the IR models `options` asks for to `sweep` (read from `origin`) and puts them into
+/// `base`; the ray model keeps the base's range when it has a ray model. Throws FieldError
+/// (rays_per_sensor) outside [0, 64], InputError (naming `origin`) where a fit fails.
+IrRefit refit_ir(const std::vector<SweepReading>& sweep, const IrRefitOptions& options,
+                 Calibration base, const std::string& origin);
+
+/// Reads the motion fit's runs: tracking[i] (its pivot: a zero pivot) with its on-board log
+/// onboard[i], checked to belong together (check_matching_logs). Throws FieldError (tracking)
+/// for no run, (onboard) unless the two lists are as long, and InputError for a bad file.
+std::vector<MotionRun> load_motion_runs(const std::vector<std::string>& tracking,
+                                        const std::vector<std::string>& onboard,
+                                        const std::string& body, UpAxis up);
+
+/// What a motion refit found.
+struct MotionRefit {
+  Calibration calibration;  ///< the base with wheels, lag, wheel noise and pivot replaced
+  MotionFit fit;
+};
+
+/// Fits the motion model to `runs` (fit_motion, default options; `nominal` and `arena` give the
+/// starting geometry and the free radius) and puts it into `base`.
+MotionRefit refit_motion(const std::vector<MotionRun>& runs, const RobotModel& nominal,
+                         const Arena& arena, Calibration base, const std::string& origin);
+
+}  // namespace foresight

@@ -1,0 +1,613 @@
+// The `foresight` Python module (pybind11, NumPy arrays): scenes, predictions, single rollouts,
+// fault detection and calibration, through the library the `foresight` command uses, with the
+// same defaults, so the same seed gives the command's bits. Units are SI as in the library
+// (poses are (x_m, y_m, theta_rad)). Computation runs with the GIL released. Bad input raises
+// ValueError with the command's message, naming the Python argument where the command names
+// its flag. The only file that sees pybind11.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "foresight/calibrate/ir_sweep.hpp"
+#include "foresight/calibrate/refit.hpp"
+#include "foresight/control/controllers.hpp"
+#include "foresight/control/fault.hpp"
+#include "foresight/core/checks.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/detect/detector.hpp"
+#include "foresight/io/shipped_files.hpp"
+#include "foresight/model/calibration.hpp"
+#include "foresight/model/fidelity.hpp"
+#include "foresight/model/scene.hpp"
+#include "foresight/predict/predictor.hpp"
+#include "foresight/sim/make_simulator.hpp"
+#include "foresight/track/floor_track.hpp"
+#include "foresight/track/pose_csv.hpp"
+#include "foresight/track/track_stream.hpp"
+#include "foresight/track/tracked_pose.hpp"
+
+namespace py = pybind11;
+
+namespace foresight::python {
+namespace {
+
+/// The Python argument that sets a library field, where its name is not the field's.
+std::string argument_of(const std::string& field) {
+  if (field == "start") return "pose";
+  if (field == "start_position_sd_m" || field == "start_heading_sd_rad") return "start_sigma";
+  return field;
+}
+
+/// A bad argument: ValueError `argument: problem`.
+[[noreturn]] void bad_argument(const std::string& argument, const std::string& problem) {
+  throw py::value_error(argument + ": " + problem);
+}
+
+using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+/// `value` as a C-contiguous array of doubles; ValueError naming `argument` when it is not a
+/// number array (or a sequence of numbers) or holds a value that is not finite.
+DoubleArray finite_array(const py::handle& value, const std::string& argument) {
+  DoubleArray a;
+  try {
+    a = py::cast<DoubleArray>(value);
+  } catch (const py::cast_error&) {
+    bad_argument(argument, "expected an array of numbers");
+  } catch (const py::error_already_set&) {  // NumPy could not convert it
+    bad_argument(argument, "expected an array of numbers");
+  }
+  if (!a) bad_argument(argument, "expected an array of numbers");
+  const double* p = a.data();
+  for (py::ssize_t i = 0; i < a.size(); ++i)
+    if (!std::isfinite(p[i])) bad_argument(argument, "every value must be finite");
+  return a;
+}
+
+std::string shape_text(const DoubleArray& a) {
+  std::string s = "(";
+  for (py::ssize_t d = 0; d < a.ndim(); ++d) s += (d > 0 ? ", " : "") + std::to_string(a.shape(d));
+  return s + (a.ndim() == 1 ? ",)" : ")");
+}
+
+/// A pose (x_m, y_m, theta_rad) from any sequence or array of shape (3,).
+Pose2 pose_argument(const py::handle& value, const std::string& argument) {
+  const DoubleArray a = finite_array(value, argument);
+  if (a.ndim() != 1 || a.shape(0) != 3)
+    bad_argument(argument,
+                 "expected (x_m, y_m, theta_rad), shape (3,), got shape " + shape_text(a));
+  return {a.data()[0], a.data()[1], wrap_angle(a.data()[2])};
+}
+
+/// The fidelity of a preset name, a fidelity YAML file, or a dict of the keys of a fidelity file
+/// (`preset` first, then any axis); an unknown key, a value of the wrong type or out of range
+/// raises ValueError naming `fidelity`.
+Fidelity fidelity_argument(const py::handle& value) {
+  if (py::isinstance<py::str>(value)) return load_fidelity(value.cast<std::string>());
+  if (!py::isinstance<py::dict>(value))
+    bad_argument("fidelity", "expected a preset name, a fidelity YAML file or a dict");
+  const py::dict d = py::reinterpret_borrow<py::dict>(value);
+  const auto text = [&](const char* key, const std::string& fallback) {
+    if (!d.contains(key)) return fallback;
+    if (!py::isinstance<py::str>(d[key]))
+      bad_argument(std::string("fidelity['") + key + "']", "expected a string");
+    return d[key].cast<std::string>();
+  };
+  Fidelity f = fidelity_preset(text("preset", "minimal"));
+  for (const auto& item : d) {
+    if (!py::isinstance<py::str>(item.first)) bad_argument("fidelity", "keys must be strings");
+    const std::string key = item.first.cast<std::string>();
+    const py::handle v = item.second;
+    const std::string where = "fidelity['" + key + "']";
+    const bool is_bool = py::isinstance<py::bool_>(v);
+    const bool is_int = py::isinstance<py::int_>(v) && !is_bool;
+    const bool is_number = is_int || py::isinstance<py::float_>(v);
+    const auto integer = [&]() {
+      if (!is_int) bad_argument(where, "expected an integer");
+      return v.cast<long long>();
+    };
+    const auto number = [&]() {
+      if (!is_number) bad_argument(where, "expected a number");
+      return v.cast<double>();
+    };
+    const auto flag = [&]() {
+      if (!is_bool) bad_argument(where, "expected True or False");
+      return v.cast<bool>();
+    };
+    const auto choice = [&](const std::string& a, const std::string& b) {
+      const std::string s = text(key.c_str(), "");
+      if (s != a && s != b) bad_argument(where, "expected " + a + " or " + b + ", got '" + s + "'");
+      return s == a;
+    };
+    if (key == "preset") continue;
+    if (key == "dynamics") {
+      f.dynamics = choice("kinematic", "rigid_body") ? Dynamics::kinematic : Dynamics::rigid_body;
+    } else if (key == "sensor") {
+      f.sensor = choice("lookup", "ray") ? SensorModel::lookup : SensorModel::ray;
+    } else if (key == "rays_per_sensor") {
+      const long long n = integer();
+      if (n < 1 || n > 64) bad_argument(where, "must be in [1, 64]");
+      f.rays_per_sensor = int(n);
+    } else if (key == "substeps") {
+      const long long n = integer();
+      if (n < 1 || n > 100) bad_argument(where, "must be in [1, 100]");
+      f.substeps = int(n);
+    } else if (key == "dt_s") {
+      f.dt_s = number();
+    } else if (key == "sensor_refresh_hz") {
+      f.sensor_refresh_hz = number();
+    } else if (key == "reading_noise") {
+      f.reading_noise = flag();
+    } else if (key == "wheel_noise") {
+      f.wheel_noise = flag();
+    } else {
+      std::string known;
+      visit_axes(f, [&known](const char* k, const auto&) {
+        if (std::string(k) != "name") known += std::string(known.empty() ? "" : ", ") + k;
+      });
+      bad_argument("fidelity", "unknown key '" + key + "' (known: " + known + ")");
+    }
+  }
+  f.name = d.size() == (d.contains("preset") ? 1u : 0u) ? f.preset : f.preset + " (modified)";
+  validate(f, "fidelity");
+  return f;
+}
+
+/// A path argument: None (the shipped file) or a string.
+std::string path_argument(const py::handle& value, const std::string& argument) {
+  if (value.is_none()) return "";
+  if (!py::isinstance<py::str>(value)) bad_argument(argument, "expected a file name or None");
+  return value.cast<std::string>();
+}
+
+/// A 1-D array of n doubles (copied).
+py::array_t<double> vector_array(const std::vector<double>& v) {
+  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+/// Poses as an (n, 3) array.
+py::array_t<double> poses_array(const std::vector<Pose2>& poses) {
+  py::array_t<double> a({static_cast<py::ssize_t>(poses.size()), py::ssize_t(3)});
+  double* p = a.mutable_data();
+  for (const Pose2& q : poses) {
+    *p++ = q.x_m;
+    *p++ = q.y_m;
+    *p++ = q.theta_rad;
+  }
+  return a;
+}
+
+py::array_t<double> matrix_array(const std::array<std::array<double, 2>, 2>& m) {
+  py::array_t<double> a({py::ssize_t(2), py::ssize_t(2)});
+  double* p = a.mutable_data();
+  for (const auto& row : m)
+    for (double v : row) *p++ = v;
+  return a;
+}
+
+/// A calibration as a dict: the YAML that load_calibration reads, parsed by PyYAML.
+py::dict calibration_dict(const Calibration& c) {
+  const std::string text = format_calibration_yaml(c);
+  return py::module_::import("yaml").attr("safe_load")(text);
+}
+
+/// A loaded scene with the simulator of its fidelity (for the healthy robot; a fault makes its
+/// own). Immutable once made, so it can be shared by Python threads.
+class PyScene {
+ public:
+  PyScene(const py::handle& fidelity, const py::handle& robot, const py::handle& arena,
+          const py::handle& calibration, const std::string& controller) {
+    SceneFiles files{path_argument(robot, "robot"), path_argument(arena, "arena"),
+                     path_argument(calibration, "calibration"), "minimal", controller};
+    std::optional<Fidelity> f;
+    if (py::isinstance<py::str>(fidelity))
+      files.fidelity = fidelity.cast<std::string>();
+    else
+      f = fidelity_argument(fidelity);
+    auto scene = std::make_shared<Scene>();
+    {
+      py::gil_scoped_release release;
+      *scene = load_scene(files);
+      if (f) scene->fidelity = *f;
+      scene_ = scene;
+      healthy_ = make_simulator(scene_);
+    }
+  }
+
+  const Scene& scene() const { return *scene_; }
+
+  py::dict fidelity() const {
+    py::dict d;
+    visit_axes(scene_->fidelity, [&d](const char* key, const auto& v) { d[key] = v; });
+    return d;
+  }
+
+  py::dict predict(const py::handle& pose, double horizon_s, int samples, std::uint64_t seed,
+                   int threads, const py::handle& start_sigma, const std::string& fault) const {
+    PredictionRequest request{pose_argument(pose, "pose"), horizon_s, samples, seed, threads};
+    request.start_position_sd_m = scene_->calibration.spread.placed_start_position_sd_m;
+    request.start_heading_sd_rad = scene_->calibration.spread.placed_start_heading_sd_rad;
+    if (!start_sigma.is_none()) {
+      const DoubleArray s = finite_array(start_sigma, "start_sigma");
+      if (s.ndim() != 1 || s.shape(0) != 2)
+        bad_argument(
+            "start_sigma",
+            "expected (position_sd_m, heading_sd_rad), shape (2,), got shape " + shape_text(s));
+      request.start_position_sd_m = s.data()[0];
+      request.start_heading_sd_rad = s.data()[1];
+    }
+    validate(request);
+    Prediction p;
+    {
+      py::gil_scoped_release release;
+      const auto faulty = simulator_with(fault);
+      p = foresight::predict(faulty ? *faulty : *healthy_, request);
+    }
+    py::dict out;
+    out["endpoints"] = poses_array(p.endpoints);
+    out["mean_m"] = vector_array({p.mean_m[0], p.mean_m[1]});
+    out["cov_m2"] = matrix_array(p.cov_m2);
+    out["mean_theta_rad"] = p.mean_theta_rad;
+    out["horizon_s"] = p.horizon_s;
+    out["threads"] = p.threads_used;
+    return out;
+  }
+
+  py::dict simulate(const py::handle& pose, double duration_s, std::uint64_t seed,
+                    const std::string& fault) const {
+    PredictionRequest request;  // one rollout: the checks of a prediction of one sample
+    request.start = pose_argument(pose, "pose");
+    request.horizon_s = duration_s;
+    request.samples = 1;
+    try {
+      validate(request);
+    } catch (const FieldError& e) {
+      if (e.field() == "horizon_s") bad_argument("duration_s", e.problem());
+      throw;
+    }
+    const std::int64_t steps = std::llround(duration_s / kControlPeriodS);
+    std::vector<TraceRow> trace;
+    {
+      py::gil_scoped_release release;
+      const auto faulty = simulator_with(fault);
+      const Simulator& simulator = faulty ? *faulty : *healthy_;
+      simulator.check_start(request.start);
+      trace.reserve(static_cast<std::size_t>(steps));
+      simulator.rollout(request.start, steps, seed, 0, &trace);
+    }
+    const auto n = static_cast<py::ssize_t>(trace.size());
+    py::array_t<double> t({n + 1});
+    py::array_t<double> poses({n + 1, py::ssize_t(3)});
+    py::array_t<int> ir({n, py::ssize_t(kIrSensorCount)});
+    py::array_t<int> commands({n, py::ssize_t(2)});
+    auto tv = t.mutable_unchecked<1>();
+    auto pv = poses.mutable_unchecked<2>();
+    auto iv = ir.mutable_unchecked<2>();
+    auto cv = commands.mutable_unchecked<2>();
+    tv(0) = 0.0;
+    pv(0, 0) = request.start.x_m;
+    pv(0, 1) = request.start.y_m;
+    pv(0, 2) = request.start.theta_rad;
+    for (py::ssize_t k = 0; k < n; ++k) {
+      const TraceRow& r = trace[static_cast<std::size_t>(k)];
+      tv(k + 1) = double(r.step) * kControlPeriodS;
+      pv(k + 1, 0) = r.pose.x_m;
+      pv(k + 1, 1) = r.pose.y_m;
+      pv(k + 1, 2) = r.pose.theta_rad;
+      for (int s = 0; s < kIrSensorCount; ++s) iv(k, s) = r.ir[static_cast<std::size_t>(s)];
+      cv(k, 0) = r.command.left_steps_s;
+      cv(k, 1) = r.command.right_steps_s;
+    }
+    py::dict out;
+    out["t_s"] = t;
+    out["pose"] = poses;
+    out["ir"] = ir;
+    out["command_steps_s"] = commands;
+    return out;
+  }
+
+  py::dict detect(const py::handle& tracking, const py::handle& t_s, const py::handle& poses,
+                  double period_s, int samples, int smooth_windows, const std::string& score,
+                  std::optional<double> threshold, std::optional<double> false_alarm_rate_per_h,
+                  double max_gap_s, std::optional<double> position_noise_m,
+                  std::optional<double> start_s, std::uint64_t seed, int threads,
+                  const std::string& body, const std::string& up, bool endpoints) const {
+    DetectorSettings s;
+    s.period_s = period_s;
+    s.samples = samples;
+    s.smooth_windows = smooth_windows;
+    s.score = parse_detection_score(score);
+    require_whole_steps("period_s", s.period_s, 3600.0);
+    s.threshold = chosen_threshold(s.score, threshold, false_alarm_rate_per_h, s.period_s);
+    s.max_gap_s = max_gap_s;
+    use_tracking_noise(s, scene_->calibration.spread);
+    if (position_noise_m) s.position_noise_m = *position_noise_m;
+    s.start_s = start_s;
+    s.seed = seed;
+    s.threads = threads;
+    s.keep_endpoints = endpoints;
+    validate(s);
+    const bool from_file = !tracking.is_none();
+    if (from_file == (!t_s.is_none() || !poses.is_none()))
+      bad_argument("tracking", "give a tracking file, or the arrays t_s and poses, not both");
+    DetectionRun run;
+    if (from_file) {
+      const std::string path = path_argument(tracking, "tracking");
+      const UpAxis axis = parse_up_axis(up);
+      py::gil_scoped_release release;
+      const std::unique_ptr<TrackStream> stream =
+          open_track_stream(path, body, axis, scene_->calibration.tracking);
+      run = foresight::detect(*healthy_, *stream, s);
+    } else {
+      const RobotTrack track = track_argument(t_s, poses);
+      py::gil_scoped_release release;
+      run = foresight::detect(*healthy_, track, s);
+    }
+    return windows_dict(run, endpoints);
+  }
+
+ private:
+  /// The simulator of the scene with `fault` (parse_fault), or null for a healthy robot.
+  std::unique_ptr<Simulator> simulator_with(const std::string& fault) const {
+    const WheelFault f = parse_fault(fault);
+    if (f.left_scale == 1.0 && f.right_scale == 1.0) return nullptr;
+    Scene faulty = *scene_;
+    faulty.fault = f;
+    return make_simulator(faulty);
+  }
+
+  /// The robot track of tracked poses (the tracker's pivot, as a pose CSV holds them) moved to
+  /// the robot centre with the calibration's pivot.
+  RobotTrack track_argument(const py::handle& t_s, const py::handle& poses) const {
+    if (t_s.is_none() || poses.is_none()) bad_argument("poses", "give both t_s and poses");
+    const DoubleArray t = finite_array(t_s, "t_s");
+    const DoubleArray p = finite_array(poses, "poses");
+    if (t.ndim() != 1) bad_argument("t_s", "expected shape (n,), got shape " + shape_text(t));
+    if (p.ndim() != 2 || p.shape(1) != 3 || p.shape(0) != t.shape(0)) {
+      bad_argument("poses", "expected shape (n, 3) with n = len(t_s) = " +
+                                std::to_string(t.shape(0)) + ", got shape " + shape_text(p));
+    }
+    if (t.shape(0) < 2) bad_argument("t_s", "needs at least two frames");
+    std::vector<TimedPose> tracked;
+    for (py::ssize_t i = 0; i < t.shape(0); ++i) {
+      const double* q = p.data() + 3 * i;
+      if (i > 0 && !(t.data()[i] > t.data()[i - 1]))
+        bad_argument("t_s", "times must increase strictly (t_s[" + std::to_string(i) + "])");
+      tracked.push_back({t.data()[i], {q[0], q[1], q[2]}});
+    }
+    return robot_track(tracked, scene_->calibration.tracking, "poses");
+  }
+
+  /// The window fields returned as float arrays, as `foresight detect --out` names them.
+  static constexpr const char* kColumns[] = {
+      "t0_s",          "t1_s",          "start_x_m",  "start_y_m",      "start_theta_rad",
+      "predicted_x_m", "predicted_y_m", "cov_xx_m2",  "cov_xy_m2",      "cov_yy_m2",
+      "observed_x_m",  "observed_y_m",  "distance_m", "smoothed_m",     "mahalanobis",
+      "p_value",       "surprise",      "log_score",  "energy_score_m", "score"};
+
+  static py::dict windows_dict(const DetectionRun& run, bool endpoints) {
+    const auto n = static_cast<py::ssize_t>(run.windows.size());
+    const double nan = std::nan("");
+    std::vector<py::array_t<double>> columns;
+    constexpr std::size_t kColumnCount = sizeof kColumns / sizeof kColumns[0];
+    for (std::size_t c = 0; c < kColumnCount; ++c) columns.emplace_back(n);
+    py::array_t<std::int64_t> index(n);
+    py::array_t<std::uint64_t> seeds(n);
+    py::array_t<bool> skipped(n), fault(n);
+    py::list reasons;
+    for (py::ssize_t i = 0; i < n; ++i) {
+      const DetectionWindow& w = run.windows[static_cast<std::size_t>(i)];
+      const double values[kColumnCount] = {w.t0_s,
+                                           w.t1_s,
+                                           w.start.x_m,
+                                           w.start.y_m,
+                                           w.start.theta_rad,
+                                           w.predicted_mean_m[0],
+                                           w.predicted_mean_m[1],
+                                           w.predicted_cov_m2[0][0],
+                                           w.predicted_cov_m2[0][1],
+                                           w.predicted_cov_m2[1][1],
+                                           w.observed.x_m,
+                                           w.observed.y_m,
+                                           w.distance_m,
+                                           w.smoothed_m,
+                                           w.mahalanobis,
+                                           w.p_value,
+                                           w.surprise,
+                                           w.log_score,
+                                           w.energy_score_m,
+                                           w.score};
+      for (std::size_t c = 0; c < kColumnCount; ++c)
+        columns[c].mutable_data()[i] = w.skipped && c >= 2 ? nan : values[c];
+      index.mutable_data()[i] = w.index;
+      seeds.mutable_data()[i] = w.seed;
+      skipped.mutable_data()[i] = w.skipped;
+      fault.mutable_data()[i] = w.fault;
+      reasons.append(w.skip_reason);
+    }
+    py::dict out;
+    out["source"] = run.source;
+    out["period_s"] = run.settings.period_s;
+    out["horizon_s"] = run.horizon_s;
+    out["score_name"] = to_string(run.settings.score);
+    out["threshold"] = run.settings.threshold;
+    out["first_alarm_s"] = run.first_alarm_s ? py::cast(*run.first_alarm_s) : py::none();
+    out["index"] = index;
+    out["seed"] = seeds;
+    out["skipped"] = skipped;
+    out["skip_reason"] = reasons;
+    for (std::size_t c = 0; c < kColumnCount; ++c) out[kColumns[c]] = columns[c];
+    out["fault"] = fault;
+    if (endpoints) {
+      const auto samples = static_cast<py::ssize_t>(run.settings.samples);
+      py::array_t<double> e({n, samples, py::ssize_t(3)});
+      double* p = e.mutable_data();
+      for (const DetectionWindow& w : run.windows) {
+        for (py::ssize_t k = 0; k < samples; ++k) {
+          const bool have = static_cast<std::size_t>(k) < w.endpoints.size();
+          const Pose2& q = have ? w.endpoints[static_cast<std::size_t>(k)] : Pose2{};
+          *p++ = have ? q.x_m : nan;
+          *p++ = have ? q.y_m : nan;
+          *p++ = have ? q.theta_rad : nan;
+        }
+      }
+      out["endpoints"] = e;
+    }
+    return out;
+  }
+
+  std::shared_ptr<const Scene> scene_;
+  std::shared_ptr<const Simulator> healthy_;
+};
+
+/// The base calibration of a refit: None (the shipped one), "none" (nothing fitted) or a file.
+Calibration base_calibration(const py::handle& value) {
+  const std::string path = path_argument(value, "calibration");
+  if (path == "none") return Calibration{};
+  return load_calibration(or_shipped(path, default_calibration_yaml));
+}
+
+/// How a calibration made from Python says where it comes from.
+std::string produced_by(const Calibration& base, const std::string& call) {
+  const std::string here = "python: foresight." + call;
+  return base.produced_by.empty() ? here : base.produced_by + " && " + here;
+}
+
+py::dict calibrate_ir(const std::string& sweep_file, const std::string& surface, bool pooled,
+                      const std::string& model, int rays_per_sensor,
+                      const py::handle& calibration) {
+  IrRefitOptions options;
+  options.surface = surface;
+  options.pooled = pooled;
+  options.models = parse_ir_models(model);
+  options.rays_per_sensor = rays_per_sensor;
+  Calibration base = base_calibration(calibration);
+  IrRefit refit;
+  {
+    py::gil_scoped_release release;
+    const std::vector<SweepReading> sweep = read_sweep(sweep_file);
+    refit = refit_ir(sweep, options, std::move(base), sweep_file);
+  }
+  refit.calibration.produced_by =
+      produced_by(refit.calibration, "calibrate_ir('" + sweep_file + "', model='" + model + "')");
+  return calibration_dict(refit.calibration);
+}
+
+py::dict calibrate_motion(const std::vector<std::string>& tracking,
+                          const std::vector<std::string>& onboard, const std::string& body,
+                          const std::string& up, const py::handle& robot, const py::handle& arena,
+                          const py::handle& calibration) {
+  const std::string robot_file = path_argument(robot, "robot");
+  const std::string arena_file = path_argument(arena, "arena");
+  Calibration base = base_calibration(calibration);
+  const UpAxis axis = parse_up_axis(up);
+  MotionRefit refit;
+  {
+    py::gil_scoped_release release;
+    const std::vector<MotionRun> runs = load_motion_runs(tracking, onboard, body, axis);
+    const RobotModel nominal = load_robot(or_shipped(robot_file, default_robot_urdf));
+    const Arena walls = load_arena(or_shipped(arena_file, default_arena_urdf));
+    refit = refit_motion(runs, nominal, walls, std::move(base), tracking.front());
+  }
+  refit.calibration.produced_by = produced_by(
+      refit.calibration, "calibrate_motion(" + std::to_string(tracking.size()) + " runs)");
+  return calibration_dict(refit.calibration);
+}
+
+}  // namespace
+}  // namespace foresight::python
+
+PYBIND11_MODULE(foresight, m) {
+  using foresight::python::PyScene;
+  namespace fp = foresight::python;
+  m.doc() =
+      "foresight: predict an e-puck by simulation, study the reality gap, detect faults.\n"
+      "SI units throughout: poses are (x_m, y_m, theta_rad). The same seed gives the same bits "
+      "as the foresight command, for any thread count.";
+  m.attr("__version__") = "0.1.0";
+
+  // pybind11's translators take the exception_ptr by value.
+  py::register_exception_translator([](std::exception_ptr p) {  // NOLINT(performance-*)
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const foresight::FieldError& e) {
+      PyErr_SetString(PyExc_ValueError, (fp::argument_of(e.field()) + ": " + e.problem()).c_str());
+    } catch (const foresight::InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+
+  m.def("controller_names", &foresight::controller_names, "The controllers a scene can run.");
+
+  py::class_<PyScene, std::shared_ptr<PyScene>>(m, "Scene",
+                                                "A robot, arena, calibration, fidelity and "
+                                                "controller, loaded once and shared by calls.")
+      .def(py::init<const py::handle&, const py::handle&, const py::handle&, const py::handle&,
+                    const std::string&>(),
+           py::arg("fidelity") = "minimal", py::arg("robot") = py::none(),
+           py::arg("arena") = py::none(), py::arg("calibration") = py::none(),
+           py::arg("controller") = "braitenberg",
+           "fidelity: a preset (minimal, raycast, dynamic), a fidelity YAML file or a dict of "
+           "its keys; robot, arena, calibration: files (None: the shipped ones).")
+      .def_property_readonly("fidelity", &PyScene::fidelity, "The fidelity's axes, as a dict.")
+      .def_property_readonly(
+          "robot", [](const PyScene& s) { return s.scene().robot.source; }, "The robot URDF.")
+      .def_property_readonly(
+          "arena", [](const PyScene& s) { return s.scene().arena.source; }, "The arena URDF.")
+      .def_property_readonly(
+          "calibration", [](const PyScene& s) { return s.scene().calibration.source; },
+          "The calibration file.")
+      .def_property_readonly(
+          "controller", [](const PyScene& s) { return s.scene().controller->name(); },
+          "The controller's name.")
+      .def_property_readonly(
+          "arena_radius_m", [](const PyScene& s) { return s.scene().arena.radius_m; },
+          "Inner radius of the arena wall (m).")
+      .def("predict", &PyScene::predict, py::arg("pose"), py::arg("horizon_s") = 5.0,
+           py::arg("samples") = 100, py::arg("seed") = 1, py::arg("threads") = 0,
+           py::arg("start_sigma") = py::none(), py::arg("fault") = "",
+           "N noisy rollouts from pose (x_m, y_m, theta_rad) over horizon_s: a dict with "
+           "endpoints (N, 3), mean_m (2,), cov_m2 (2, 2), mean_theta_rad, horizon_s, threads. "
+           "start_sigma (position_sd_m, heading_sd_rad): the start's uncertainty (None: the "
+           "calibration's hand-placed start). fault: e.g. 'left=0.85'.")
+      .def("simulate", &PyScene::simulate, py::arg("pose"), py::arg("duration_s") = 10.0,
+           py::arg("seed") = 1, py::arg("fault") = "",
+           "One rollout: a dict with t_s (n+1,), pose (n+1, 3), ir (n, 8) readings and "
+           "command_steps_s (n, 2), one row per 10 ms control step (pose row 0: the start).")
+      .def("detect", &PyScene::detect, py::arg("tracking") = py::none(), py::kw_only(),
+           py::arg("t_s") = py::none(), py::arg("poses") = py::none(), py::arg("period_s") = 10.0,
+           py::arg("samples") = 100, py::arg("smooth_windows") = 3, py::arg("score") = "surprise",
+           py::arg("threshold") = py::none(), py::arg("false_alarm_rate_per_h") = py::none(),
+           py::arg("max_gap_s") = 0.2, py::arg("position_noise_m") = py::none(),
+           py::arg("start_s") = py::none(), py::arg("seed") = 1, py::arg("threads") = 0,
+           py::arg("body") = "epuck", py::arg("up") = "y", py::arg("endpoints") = false,
+           "Fault detection over a tracking file (Motive CSV, pose CSV or frame lines) or over "
+           "arrays t_s (n,) and poses (n, 3) as the tracker sees them (as a pose CSV holds them: "
+           "the "
+           "tracked pivot, moved to the robot centre with the calibration's pivot): a dict of the "
+           "windows, one "
+           "array per field of `foresight detect --out` (NaN where a window is skipped), with "
+           "first_alarm_s, threshold and score_name; endpoints=True adds the predicted "
+           "endpoints (windows, samples, 3).");
+
+  m.def("calibrate_ir", &fp::calibrate_ir, py::arg("sweep"), py::arg("surface") = "arena_wall",
+        py::arg("pooled") = false, py::arg("model") = "both", py::arg("rays_per_sensor") = 0,
+        py::arg("calibration") = py::none(),
+        "Fits the IR models (lookup, ray or both) to a sweep CSV, keeping the other sections "
+        "of calibration (None: the shipped one; 'none': nothing fitted); returns the "
+        "calibration as a dict (the YAML `foresight calibrate ir` writes).");
+  m.def("calibrate_motion", &fp::calibrate_motion, py::arg("tracking"), py::arg("onboard"),
+        py::arg("body") = "epuck", py::arg("up") = "y", py::arg("robot") = py::none(),
+        py::arg("arena") = py::none(), py::arg("calibration") = py::none(),
+        "Fits wheel geometry, motor lag, wheel noise and the tracked pivot to tracked runs and "
+        "their on-board logs (paired in order); returns the calibration as a dict.");
+}

@@ -1,0 +1,297 @@
+"""Tests of the foresight Python module against the foresight command.
+
+Run by ctest (Python.module) with PYTHONPATH holding the built module and FORESIGHT_CLI naming
+the command; by hand:
+    PYTHONPATH=build/python FORESIGHT_CLI=build/foresight python3 -m pytest tests/python
+"""
+import io
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import threading
+
+import numpy as np
+import pytest
+import yaml
+
+import foresight
+
+CLI = os.environ.get("FORESIGHT_CLI", "build/foresight")
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+SAMPLE = os.path.join(REPO, "data", "sample")
+LONG_RUN = os.path.join(SAMPLE, "long", "fault_at_60s_a.tracking.csv")
+REPEATS = [os.path.join(SAMPLE, "repeats", "healthy_%02d" % i) for i in range(5)]
+# The command takes degrees and converts them as the library does: DEG * pi / 180.
+START_CLI = "0.2,-0.2,45"
+START = (0.2, -0.2, 45 * math.pi / 180)
+
+
+def run_cli(*args, check=True):
+    """The command's result: (exit status, stdout, stderr)."""
+    done = subprocess.run([CLI, *args], capture_output=True, text=True)
+    if check and done.returncode != 0:
+        raise AssertionError("%s failed: %s" % (" ".join(args), done.stderr))
+    return done.returncode, done.stdout, done.stderr
+
+
+def cli_message(*args):
+    """The one-line message the command prints for bad input, without its prefix."""
+    status, _, err = run_cli(*args, check=False)
+    assert status == 2, err
+    line = err.strip()
+    assert line.startswith("foresight: ") and "\n" not in line, err
+    return line[len("foresight: "):]
+
+
+def read_csv(path):
+    """A CSV file's columns by name, as float arrays (empty cells: NaN)."""
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+        rows = [[float(v) if v else math.nan for v in line.strip().split(",")] for line in f]
+    table = np.array(rows)
+    return {name: table[:, k] for k, name in enumerate(header)}
+
+
+@pytest.fixture(scope="module")
+def minimal():
+    return foresight.Scene()
+
+
+@pytest.mark.parametrize("fidelity,samples", [("minimal", 50), ("raycast", 8)])
+def test_predict_is_the_commands_bits(tmp_path, fidelity, samples):
+    out = tmp_path / "endpoints.csv"
+    _, text, _ = run_cli("predict", "--pose", START_CLI, "--horizon", "4", "--samples",
+                         str(samples), "--seed", "7", "--fidelity", fidelity, "--json",
+                         "--out", str(out))
+    cli = json.loads(text)
+    p = foresight.Scene(fidelity=fidelity).predict(START, horizon_s=4.0, samples=samples, seed=7)
+    assert p["endpoints"].shape == (samples, 3)
+    csv = read_csv(out)
+    expected = np.column_stack([csv["x_m"], csv["y_m"], csv["theta_rad"]])
+    assert np.array_equal(p["endpoints"], expected)
+    assert p["mean_m"].tolist() == cli["mean_m"]
+    assert p["cov_m2"].tolist() == cli["cov_m2"]
+    assert p["mean_theta_rad"] == cli["mean_theta_rad"]
+    assert p["horizon_s"] == cli["horizon_s"]
+
+
+def test_predict_does_not_depend_on_threads_and_seeds_differ(minimal):
+    one = minimal.predict(START, horizon_s=3.0, samples=40, seed=11, threads=1)
+    two = minimal.predict(START, horizon_s=3.0, samples=40, seed=11, threads=2)
+    other = minimal.predict(START, horizon_s=3.0, samples=40, seed=12, threads=2)
+    assert np.array_equal(one["endpoints"], two["endpoints"])
+    assert not np.array_equal(one["endpoints"], other["endpoints"])
+
+
+def test_predict_takes_start_sigma_and_fault_as_the_command_does(tmp_path, minimal):
+    out = tmp_path / "endpoints.csv"
+    run_cli("predict", "--pose", START_CLI, "--horizon", "5", "--samples", "20", "--seed", "3",
+            "--start-sigma", "0.002,1.5", "--fault", "left=0.8", "--out", str(out))
+    p = minimal.predict(START, horizon_s=5.0, samples=20, seed=3,
+                        start_sigma=(0.002, 1.5 * math.pi / 180), fault="left=0.8")
+    csv = read_csv(out)
+    assert np.array_equal(p["endpoints"], np.column_stack([csv["x_m"], csv["y_m"],
+                                                           csv["theta_rad"]]))
+    healthy = minimal.predict(START, horizon_s=5.0, samples=20, seed=3)
+    assert not np.array_equal(p["endpoints"], healthy["endpoints"])
+
+
+def test_simulate_is_the_commands_rollout(tmp_path, minimal):
+    out = tmp_path / "trace.csv"
+    _, text, _ = run_cli("simulate", "--pose", START_CLI, "--duration", "6", "--seed", "5",
+                         "--json", "--out", str(out))
+    cli = json.loads(text)
+    trace = minimal.simulate(START, duration_s=6.0, seed=5)
+    assert trace["pose"].shape == (601, 3) and trace["ir"].shape == (600, 8)
+    assert trace["command_steps_s"].shape == (600, 2)
+    assert trace["pose"][-1].tolist() == cli["final_pose"]
+    csv = read_csv(out)  # the trace CSV holds 10 significant digits
+    assert np.allclose(trace["t_s"], csv["t_s"], rtol=0, atol=1e-9)
+    assert np.allclose(trace["pose"][:, 0], csv["x_m"], rtol=1e-9, atol=0)
+    ir = np.column_stack([csv["ir%d" % k] for k in range(8)])[1:]
+    assert np.array_equal(trace["ir"], ir.astype(int))
+    commands = np.column_stack([csv["left_steps_s"], csv["right_steps_s"]])[1:]
+    assert np.array_equal(trace["command_steps_s"], commands.astype(int))
+
+
+DETECT_COLUMNS = ["t0_s", "t1_s", "start_x_m", "start_y_m", "start_theta_rad", "predicted_x_m",
+                  "predicted_y_m", "cov_xx_m2", "cov_xy_m2", "cov_yy_m2", "observed_x_m",
+                  "observed_y_m", "distance_m", "smoothed_m", "mahalanobis", "p_value",
+                  "surprise", "log_score", "energy_score_m", "score"]
+
+
+def assert_windows_equal(a, b):
+    for name in DETECT_COLUMNS:
+        assert np.array_equal(a[name], b[name], equal_nan=True), name
+    assert np.array_equal(a["fault"], b["fault"])
+    assert np.array_equal(a["skipped"], b["skipped"])
+
+
+def test_detect_is_the_commands_windows(tmp_path, minimal):
+    out = tmp_path / "windows.csv"
+    _, text, _ = run_cli("detect", "--tracking", LONG_RUN, "--samples", "20", "--period", "5",
+                         "--seed", "9", "--json", "--out", str(out))
+    cli = json.loads(text)
+    w = minimal.detect(LONG_RUN, samples=20, period_s=5.0, seed=9)
+    csv = read_csv(out)
+    csv["fault"] = csv["fault"] == 1
+    csv["skipped"] = csv["skipped"] == 1
+    assert_windows_equal(w, csv)
+    assert w["first_alarm_s"] == cli["first_alarm_s"]
+    assert w["threshold"] == cli["threshold"]
+    assert w["fault"].any()  # the run's fault (60 s) is found
+
+
+def test_detect_over_arrays_is_detect_over_the_file(tmp_path, minimal):
+    poses_csv = tmp_path / "poses.csv"
+    run_cli("track", "--tracking", LONG_RUN, "--body", "epuck", "--out", str(poses_csv))
+    table = np.loadtxt(poses_csv, delimiter=",", skiprows=1)
+    from_arrays = minimal.detect(t_s=table[:, 0], poses=table[:, 1:], samples=20, seed=4,
+                                 endpoints=True)
+    from_file = minimal.detect(str(poses_csv), samples=20, seed=4)
+    assert_windows_equal(from_arrays, from_file)
+    assert from_arrays["endpoints"].shape == (len(from_arrays["t0_s"]), 20, 3)
+
+
+def test_calibrate_ir_returns_the_commands_calibration(tmp_path):
+    out = tmp_path / "ir.yaml"
+    sweep = os.path.join(SAMPLE, "ir_sweep.csv")
+    run_cli("calibrate", "ir", "--sweep", sweep, "--model", "lookup", "--out", str(out))
+    with open(out) as f:
+        cli = yaml.safe_load(f)
+    got = foresight.calibrate_ir(sweep, model="lookup")
+    assert got.pop("produced_by").startswith(cli.pop("produced_by").split(" && ")[0])
+    assert got == cli
+
+
+def test_calibrate_motion_returns_the_commands_calibration(tmp_path):
+    out = tmp_path / "motion.yaml"
+    tracking = [r + ".tracking.csv" for r in REPEATS]
+    onboard = [r + ".onboard.csv" for r in REPEATS]
+    run_cli("calibrate", "motion", "--tracking", *tracking, "--onboard", *onboard, "--out",
+            str(out))
+    with open(out) as f:
+        cli = yaml.safe_load(f)
+    got = foresight.calibrate_motion(tracking, onboard)
+    got.pop("produced_by"), cli.pop("produced_by")
+    assert got == cli
+    # The dict is a calibration: written as YAML it loads as a scene's calibration.
+    written = tmp_path / "written.yaml"
+    written.write_text(yaml.safe_dump(got))
+    assert foresight.Scene(calibration=str(written)).calibration == str(written)
+
+
+def test_bad_input_raises_value_error_naming_the_argument(minimal):
+    cases = [
+        (lambda: minimal.predict((0.1, 0.2)), "pose: expected (x_m, y_m, theta_rad)"),
+        (lambda: minimal.predict(np.zeros((3, 1))), "pose: expected"),
+        (lambda: minimal.predict((0.0, math.inf, 0.0)), "pose: every value must be finite"),
+        (lambda: minimal.predict("abc"), "pose:"),
+        (lambda: minimal.predict(START, horizon_s=-1.0), "horizon_s:"),
+        (lambda: minimal.predict(START, samples=0), "samples:"),
+        (lambda: minimal.predict(START, start_sigma=(0.001,)), "start_sigma:"),
+        (lambda: minimal.predict(START, start_sigma=(1.0, 0.0)), "start_sigma:"),
+        (lambda: minimal.predict(START, fault="left=9"), "fault:"),
+        (lambda: minimal.simulate(START, duration_s=0.0), "duration_s:"),
+        (lambda: minimal.detect(t_s=np.arange(5.0), poses=np.zeros((4, 3))), "poses: expected"),
+        (lambda: minimal.detect(t_s=np.zeros(5), poses=np.zeros((5, 3))), "t_s: times must"),
+        (lambda: minimal.detect(t_s=np.arange(3.0), poses=np.full((3, 3), np.nan)),
+         "poses: every value must be finite"),
+        (lambda: minimal.detect(LONG_RUN, t_s=np.arange(3.0), poses=np.zeros((3, 3))),
+         "tracking:"),
+        (lambda: minimal.detect(LONG_RUN, score="loud"), "score:"),
+        (lambda: minimal.detect(LONG_RUN, score="distance", false_alarm_rate_per_h=1.0),
+         "false_alarm_rate_per_h:"),
+        (lambda: foresight.Scene(fidelity={"preset": "raycast", "rays": 3}),
+         "fidelity: unknown key 'rays'"),
+        (lambda: foresight.Scene(fidelity={"rays_per_sensor": 0}), "fidelity['rays_per_sensor']"),
+        (lambda: foresight.Scene(fidelity={"rays_per_sensor": 2.5}), "fidelity['rays_per_sensor']"),
+        (lambda: foresight.Scene(fidelity={"dynamics": "quantum"}), "fidelity['dynamics']"),
+        (lambda: foresight.Scene(fidelity={"dt_s": 0.003}), "fidelity"),
+        (lambda: foresight.Scene(fidelity=3), "fidelity:"),
+        (lambda: foresight.calibrate_motion([], []), "tracking:"),
+        (lambda: foresight.calibrate_ir(os.path.join(SAMPLE, "ir_sweep.csv"), model="all"),
+         "model:"),
+    ]
+    for call, start in cases:
+        with pytest.raises(ValueError) as caught:
+            call()
+        assert str(caught.value).startswith(start), (start, str(caught.value))
+
+
+def test_file_errors_are_the_commands_messages(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("motor:\n  steps_per_revolution: [1, 2\n")
+    for kwargs, flag in [({"calibration": str(bad)}, "--calibration"),
+                         ({"fidelity": str(bad)}, "--fidelity"),
+                         ({"robot": str(tmp_path / "missing.urdf")}, "--robot")]:
+        with pytest.raises(ValueError) as caught:
+            foresight.Scene(**kwargs)
+        assert str(caught.value) == cli_message("predict", "--pose", START_CLI, flag,
+                                                kwargs[next(iter(kwargs))])
+    with pytest.raises(ValueError) as caught:
+        foresight.Scene().detect(str(bad))
+    assert str(caught.value) == cli_message("detect", "--tracking", str(bad))
+
+
+def test_unknown_controller_lists_the_known_ones():
+    assert "braitenberg" in foresight.controller_names()
+    with pytest.raises(ValueError) as caught:
+        foresight.Scene(controller="pid")
+    for name in foresight.controller_names():
+        assert name in str(caught.value)
+    assert foresight.Scene(controller="wall_follower").controller == "wall_follower"
+
+
+def test_fidelity_dict_is_the_fidelity_file(tmp_path):
+    settings = {"preset": "raycast", "rays_per_sensor": 3, "sensor_refresh_hz": 32.0}
+    f = tmp_path / "fidelity.yaml"
+    f.write_text(yaml.safe_dump(settings))
+    from_dict = foresight.Scene(fidelity=settings)
+    from_file = foresight.Scene(fidelity=str(f))
+    for key in ["dynamics", "sensor", "rays_per_sensor", "sensor_refresh_hz", "dt_s"]:
+        assert from_dict.fidelity[key] == from_file.fidelity[key]
+    assert from_dict.fidelity["rays_per_sensor"] == 3
+    a = from_dict.predict(START, horizon_s=2.0, samples=4, seed=2)
+    b = from_file.predict(START, horizon_s=2.0, samples=4, seed=2)
+    assert np.array_equal(a["endpoints"], b["endpoints"])
+
+
+def test_the_gil_is_released_while_predicting(minimal):
+    """Another Python thread runs while a prediction is computed (not only between calls)."""
+    counter = [0]
+    stop = threading.Event()
+
+    def count():
+        while not stop.is_set():
+            counter[0] += 1
+
+    previous = sys.getswitchinterval()
+    sys.setswitchinterval(1e-4)
+    worker = threading.Thread(target=count)
+    worker.start()
+    try:
+        before = counter[0]
+        minimal.predict(START, horizon_s=20.0, samples=4000, threads=1)
+        during = counter[0] - before
+    finally:
+        stop.set()
+        worker.join()
+        sys.setswitchinterval(previous)
+    # Holding the GIL for the whole call, the counter could move only as the call starts and
+    # ends (a handful of increments); released, it runs on the other core all along.
+    assert during > 10000, during
+
+
+def test_example_draws_the_three_fidelities(tmp_path):
+    png = tmp_path / "clouds.png"
+    example = os.path.join(REPO, "examples", "python", "endpoint_clouds.py")
+    done = subprocess.run([sys.executable, example, "--samples", "30", "--out", str(png)],
+                          capture_output=True, text=True, env=dict(os.environ, MPLBACKEND="Agg"))
+    assert done.returncode == 0, done.stderr
+    assert png.stat().st_size > 10000
+    for fidelity in ["minimal", "raycast", "dynamic"]:
+        assert fidelity in done.stdout
