@@ -14,7 +14,7 @@
 #include "foresight/rollout/simulator.hpp"
 #include "foresight/sim/make_simulator.hpp"
 #include "micro/bench_scenes.hpp"
-#include "sim/bullet/ir_sensors.hpp"
+#include "rollout/ir_sensors.hpp"
 #include "sim/bullet/scenery.hpp"
 #include "sim/kinematic_simulator.hpp"
 

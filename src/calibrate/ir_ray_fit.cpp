@@ -93,7 +93,7 @@ struct CellMeanResidual {
       if (!(cos_incidence > T(0.0))) continue;
       const T t = normal_distance_m / cos_incidence;
       if (t > T(max_range_m)) continue;
-      sum += fan->weight[j] * ir_ray::signal(t, cos_incidence, exp(x[kKnee]), x[kFalloff],
+      sum += fan->weight[j] * ir_ray::signal(t, cos_incidence, x[kKnee], x[kFalloff],
                                              x[kShape], x[kAngle], x[kKneeAngle]);
     }
     const T signal = exp(x[kGain]) * rho * sum;
@@ -165,7 +165,7 @@ void initial_guess(const SensorCells& s, const std::string& reference, IrRayPara
     if (c->surface != reference || std::abs(c->angle_rad) > 1e-9 || c->clamped_count() > 0)
       continue;
     const double shape =
-        ir_ray::signal(c->distance_m, 1.0, p.falloff_distance_m, p.falloff_exponent,
+        ir_ray::signal(c->distance_m, 1.0, std::log(p.falloff_distance_m), p.falloff_exponent,
                        p.falloff_shape, p.angle_exponent, p.angle_knee_exponent);
     if (c->mean() - lowest > 20.0) gains.push_back((c->mean() - lowest) / shape);
   }

@@ -68,13 +68,14 @@ RayFan make_ray_fan(const IrRayParameters& p, int rays) {
 
 double mean_ray_reading(const IrRayParameters& p, const RayFan& fan, const RayHit* hits) {
   double signal = 0.0;
+  double log_knee_m = NAN;  // once a fan, when a ray hits
   for (std::size_t j = 0; j < fan.weight.size(); ++j) {
     const RayHit& h = hits[j];
     if (!h.hit) continue;
-    signal +=
-        fan.weight[j] * h.reflectance *
-        ir_ray::signal(h.distance_m, h.cos_incidence, p.falloff_distance_m, p.falloff_exponent,
-                       p.falloff_shape, p.angle_exponent, p.angle_knee_exponent);
+    if (std::isnan(log_knee_m)) log_knee_m = std::log(p.falloff_distance_m);
+    signal += fan.weight[j] * h.reflectance *
+              ir_ray::signal(h.distance_m, h.cos_incidence, log_knee_m, p.falloff_exponent,
+                             p.falloff_shape, p.angle_exponent, p.angle_knee_exponent);
   }
   return p.offset_counts + p.gain_counts * signal;
 }

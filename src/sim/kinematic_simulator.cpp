@@ -12,7 +12,8 @@
 #include "foresight/core/error.hpp"
 #include "foresight/core/rng.hpp"
 #include "foresight/rollout/rollout_draw.hpp"
-#include "sim/bullet/ir_sensors.hpp"
+#include "rollout/ir_sensors.hpp"
+#include "rollout/planar_scenery.hpp"
 
 namespace foresight {
 
@@ -74,10 +75,12 @@ KinematicSimulator::KinematicSimulator(std::shared_ptr<const Scene> shared_scene
   steps_per_control_ = steps_per_control_period(f);
   if (f.sensor == SensorModel::ray) {
     obstacles_ = obstacle_footprints(scene.arena, scene.robot.body_height_m, f.name);
+    // Planar motion casts horizontal rays from the mounting heights: the arena cut at them.
+    std::vector<double> heights_m;
+    for (const IrMount& m : scene.robot.ir) heights_m.push_back(m.z_m);
     rays_ = std::make_unique<IrSensors>(
-        scene,
-        std::make_shared<Scenery>(scene.arena, &scene.calibration.ir_ray, scene.calibration.source,
-                                  ray_origins(scene.robot, Dynamics::kinematic)));
+        scene, std::make_shared<PlanarScenery>(scene.arena, &scene.calibration.ir_ray,
+                                               scene.calibration.source, heights_m));
   }
 }
 

@@ -6,7 +6,7 @@
 //   circle of radius R, read through the distance-only lookup table
 //   (foresight/sensor/ir_lookup.hpp); it cannot see obstacles, so it refuses an arena that has any;
 // - sensor = ray (preset `raycast`): cones of rays cast with Bullet against the wall's and the
-//   obstacles' triangles (sim/bullet/ir_sensors.hpp), the angle- and reflectance-aware response
+//   obstacles' triangles (rollout/ir_sensors.hpp), the angle- and reflectance-aware response
 //   of foresight/sensor/ir_ray_model.hpp.
 // Each wheel's speed is its command plus U(-a, a) steps/s, drawn once per 10 ms control step,
 // clamped to the motor limit and lagged. The wall is a hard boundary: a body that would cross

@@ -14,7 +14,7 @@
 #include "foresight/rollout/rollout_draw.hpp"
 #include "rollout/arena_geometry.hpp"
 #include "rollout/planar_motion.hpp"
-#include "sim/bullet/ir_sensors.hpp"
+#include "rollout/ir_sensors.hpp"
 #include "sim/bullet/scenery_impl.hpp"
 
 namespace foresight {

@@ -85,17 +85,6 @@ struct Segment {
   }
 };
 
-/// A pseudo-azimuth of (x, y) in [0, 4): a monotonic function of the azimuth (0 on +x, 1 on +y,
-/// 2 on -x, 3 on -y) without trigonometry, that turns by 2 when the azimuth turns by pi.
-double pseudo_azimuth(double x, double y) {
-  if (x == 0.0 && y == 0.0) return 0.0;
-  if (y >= 0.0) return x >= 0.0 ? y / (x + y) : 1.0 - x / (y - x);
-  return x < 0.0 ? 2.0 - y / (-x - y) : 3.0 + x / (x - y);
-}
-
-/// Wraps a pseudo-azimuth difference into [-2, 2).
-double wrap_pseudo(double d) { return d - 4.0 * std::floor((d + 2.0) / 4.0); }
-
 /// The bin (0 .. kWallBins - 1) of pseudo-azimuth `p` in [0, 4).
 int wall_bin(double p) {
   return std::clamp(static_cast<int>(p / 4.0 * kWallBins), 0, kWallBins - 1);
@@ -224,13 +213,7 @@ Scenery::Scenery(const Arena& arena, const IrRayModel* ray_model,
                  const std::string& calibration_source, const RayOrigins& origins)
     : impl_(std::make_unique<Impl>()) {
   const auto reflectance = [&](const std::string& surface, const std::string& what) {
-    if (ray_model == nullptr) return 1.0;
-    const auto it = ray_model->reflectance.find(surface);
-    if (it == ray_model->reflectance.end())
-      throw InputError::in_file(calibration_source,
-                                "surface '" + surface + "' of " + what + " in " + arena.source +
-                                    " has no reflectance in ir_ray.reflectance");
-    return it->second;
+    return surface_reflectance(ray_model, surface, what, arena.source, calibration_source);
   };
   impl_->wall_clearance_m = foresight::wall_clearance_m(arena);
   for (const WallPanel& p : arena.panels) {

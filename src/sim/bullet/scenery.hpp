@@ -25,19 +25,11 @@
 #include "core/rigid_transform.hpp"
 #include "foresight/model/arena.hpp"
 #include "foresight/sensor/ir_ray_model.hpp"
+#include "rollout/ray_caster.hpp"
 
 namespace foresight {
 
-/// Where rays may start (the sensors' mounting points, wherever the robot can be): inside the
-/// walls, between these heights.
-struct RayOrigins {
-  double z_min_m = 0.0;
-  double z_max_m = INFINITY;
-  /// false: cast against every triangle (only to test that culling changes nothing)
-  bool cull = true;
-};
-
-class Scenery {
+class Scenery final : public RayCaster {
  public:
   /// Builds the walls and obstacles of `arena`. Each surface takes its reflectance from
   /// `ray_model` (all 1 when it is null: the lookup model ignores surfaces); throws InputError
@@ -52,19 +44,11 @@ class Scenery {
   Scenery(const Scenery&) = delete;
   Scenery& operator=(const Scenery&) = delete;
 
-  /// The nearest surface along the segment from `from_m` in unit direction `direction` up to
-  /// `length_m`: distance, cos of the incidence angle (from the hit triangle's normal) and the
-  /// surface's reflectance; hit = false when there is none. `walls_only` ignores obstacles.
-  /// Reads only: safe from any thread.
+  /// RayCaster::cast and cast_fan against the meshes, with Bullet's ray-triangle test.
   RayHit cast(const Vec3& from_m, const Vec3& direction, double length_m,
-              bool walls_only = false) const;
-
-  /// `count` casts from `from_m` along the unit `directions`, each up to `length_m`, into
-  /// `hits`: the same as `count` calls of cast(), but a fan whose rays all end inside the wall
-  /// clearance and whose origin is beyond every obstacle's reach is answered without casting
-  /// (none of its rays can hit anything). Reads only: safe from any thread.
+              bool walls_only = false) const override;
   void cast_fan(const Vec3& from_m, const Vec3* directions, int count, double length_m,
-                RayHit* hits) const;
+                RayHit* hits) const override;
 
   /// The nearest any wall point comes to the arena's vertical axis (horizontally).
   double wall_clearance_m() const;

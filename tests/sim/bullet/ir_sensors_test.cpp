@@ -1,6 +1,7 @@
-// The ray-cast IR sensors (src/sim/bullet/ir_sensors.hpp, scenery.hpp): geometry against
+// The ray-cast IR sensors (src/rollout/ir_sensors.hpp, scenery.hpp): geometry against
 // analytic values, reflectance, obstacles, agreement with the lookup model, refresh.
-#include "sim/bullet/ir_sensors.hpp"
+#include "rollout/ir_sensors.hpp"
+#include "sim/bullet/scenery.hpp"
 
 #include <gtest/gtest.h>
 

@@ -11,7 +11,7 @@
 
 #include "foresight/core/rng.hpp"
 #include "sim/bullet/bullet_test_support.hpp"
-#include "sim/bullet/ir_sensors.hpp"
+#include "rollout/ir_sensors.hpp"
 
 namespace foresight {
 namespace {

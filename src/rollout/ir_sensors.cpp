@@ -1,4 +1,4 @@
-#include "sim/bullet/ir_sensors.hpp"
+#include "rollout/ir_sensors.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -34,7 +34,7 @@ void require_ray_calibration(const Scene& scene) {
                                   "the minimal fidelity)");
 }
 
-IrSensors::IrSensors(const Scene& scene, std::shared_ptr<const Scenery> scenery, bool skip_empty)
+IrSensors::IrSensors(const Scene& scene, std::shared_ptr<const RayCaster> scenery, bool skip_empty)
     : scenery_(std::move(scenery)),
       lookup_(scene.fidelity.sensor == SensorModel::lookup),
       noise_(scene.fidelity.reading_noise),

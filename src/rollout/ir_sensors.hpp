@@ -1,6 +1,7 @@
 #pragma once
-// The IR sensors of the Bullet-backed fidelities: each sensor casts its rays into the shared
-// scenery (scenery.hpp) and turns what they see into a reading.
+// The IR sensors of the ray-cast fidelities: each sensor casts its rays into the shared
+// scenery (ray_caster.hpp: the planar scenery for planar motion, Bullet's otherwise) and turns
+// what they see into a reading.
 //
 // - sensor model `ray`: the cone of rays and the response of foresight/sensor/ir_ray_model.hpp (ray
 // j
@@ -9,7 +10,7 @@
 // - sensor model `lookup`: one ray along the nominal axis, cast up to the table's last
 //   distance d_n; the reading is the lookup table of foresight/sensor/ir_lookup.hpp at the hit
 //   distance (d_n when nothing is hit), so that obstacles and any wall shape are seen.
-// A sensor whose rays can reach nothing (Scenery::cast_fan) casts none of them: they would all
+// A sensor whose rays can reach nothing (RayCaster::cast_fan) casts none of them: they would all
 // miss, so the reading is the same.
 #include <array>
 #include <memory>
@@ -18,7 +19,7 @@
 #include "core/rigid_transform.hpp"
 #include "foresight/control/controller.hpp"
 #include "foresight/model/scene.hpp"
-#include "sim/bullet/scenery.hpp"
+#include "rollout/ray_caster.hpp"
 
 namespace foresight {
 
@@ -41,7 +42,7 @@ class IrSensors {
   /// The sensors of `scene.robot` with the scene fidelity's sensor model and ray count, casting
   /// into `scenery` (shared, read-only). `skip_empty` false casts every ray even where nothing
   /// can be hit (only to test that skipping changes nothing).
-  IrSensors(const Scene& scene, std::shared_ptr<const Scenery> scenery, bool skip_empty = true);
+  IrSensors(const Scene& scene, std::shared_ptr<const RayCaster> scenery, bool skip_empty = true);
 
   /// Readings at body pose X_WB: noise drawn from `rng` as the model says (ray: one normal
   /// number per sensor; lookup: one uniform number per sensor), when the fidelity has reading
@@ -72,7 +73,7 @@ class IrSensors {
   };
   double mean_reading(const RigidTransform& X_WB, int i) const;
 
-  std::shared_ptr<const Scenery> scenery_;
+  std::shared_ptr<const RayCaster> scenery_;
   bool lookup_;
   bool noise_;
   bool skip_empty_;
