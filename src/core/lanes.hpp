@@ -1,10 +1,20 @@
 #pragma once
 // N doubles, one per rollout lane, operated on together. Each operation is the IEEE operation on
 // each lane alone (no fused multiply-add, no reassociation), so a lane's bits do not depend on
-// whether it runs alone or beside another. With SSE2 two lanes take one instruction.
+// whether it runs alone or beside another. With SSE2 two lanes take one instruction; with AVX2
+// four, in code compiled for it (FORESIGHT_AVX2 functions, chosen at run time where the CPU has
+// it: cpu_has_avx2()).
 #include <cmath>
 #if defined(__SSE2__) && defined(__x86_64__)
 #include <emmintrin.h>
+#endif
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+/// Code for AVX2 alone: not FMA, so no multiply and add is ever fused into one rounding.
+#define FORESIGHT_AVX2 __attribute__((target("avx2")))
+#define FORESIGHT_HAS_AVX2_LANES 1
+#else
+#define FORESIGHT_HAS_AVX2_LANES 0
 #endif
 
 namespace foresight {
@@ -21,7 +31,7 @@ struct Splat {
 /// N lanes, one operation at a time on each.
 template <int N>
 struct Lanes {
-  static_assert(N >= 1 && N <= 2, "a Splat holds two lanes");
+  static_assert(N >= 1 && N <= 2, "a Splat holds two lanes; four are Lanes<4> for AVX2");
   /// A comparison's result, lane by lane.
   struct Mask {
     bool m[N];
@@ -126,6 +136,57 @@ struct Lanes<2> {
   friend Lanes root_minus_where_negative(Lanes c, Lanes q, Lanes p) {
     const __m128d negative = _mm_cmplt_pd(c.v, _mm_setzero_pd());
     return Lanes(_mm_and_pd(negative, _mm_sub_pd(_mm_sqrt_pd(q.v), p.v)));
+  }
+};
+#endif
+
+#if FORESIGHT_HAS_AVX2_LANES
+/// Whether this CPU runs AVX2 code.
+inline bool cpu_has_avx2() { return __builtin_cpu_supports("avx2"); }
+
+/// Four lanes in one AVX register, for FORESIGHT_AVX2 code only. The comparisons are those of
+/// the SSE2 lanes: ordered (false on NaN), but not_less unordered (true on NaN).
+template <>
+struct Lanes<4> {
+  struct Mask {
+    __m256d m;
+  };
+  __m256d v;
+
+  Lanes() = default;
+  FORESIGHT_AVX2 explicit Lanes(double all) : v(_mm256_set1_pd(all)) {}
+  FORESIGHT_AVX2 explicit Lanes(const Splat& all) : v(_mm256_broadcast_sd(all.v)) {}
+  FORESIGHT_AVX2 explicit Lanes(__m256d x) : v(x) {}
+  FORESIGHT_AVX2 static Lanes of(const double (&x)[4]) { return Lanes(_mm256_loadu_pd(x)); }
+  FORESIGHT_AVX2 double operator[](int r) const {
+    alignas(32) double lane[4];
+    _mm256_store_pd(lane, v);
+    return lane[r];
+  }
+
+  FORESIGHT_AVX2 friend Lanes operator+(Lanes a, Lanes b) { return Lanes(_mm256_add_pd(a.v, b.v)); }
+  FORESIGHT_AVX2 friend Lanes operator-(Lanes a, Lanes b) { return Lanes(_mm256_sub_pd(a.v, b.v)); }
+  FORESIGHT_AVX2 friend Lanes operator*(Lanes a, Lanes b) { return Lanes(_mm256_mul_pd(a.v, b.v)); }
+  FORESIGHT_AVX2 friend Mask operator<(Lanes a, Lanes b) {
+    return {_mm256_cmp_pd(a.v, b.v, _CMP_LT_OQ)};
+  }
+  FORESIGHT_AVX2 friend Mask operator>(Lanes a, Lanes b) {
+    return {_mm256_cmp_pd(a.v, b.v, _CMP_GT_OQ)};
+  }
+  FORESIGHT_AVX2 friend Mask operator<=(Lanes a, Lanes b) {
+    return {_mm256_cmp_pd(a.v, b.v, _CMP_LE_OQ)};
+  }
+  FORESIGHT_AVX2 friend Mask not_less(Lanes a, Lanes b) {
+    return {_mm256_cmp_pd(a.v, b.v, _CMP_NLT_UQ)};
+  }
+  FORESIGHT_AVX2 friend int bits(Mask m) { return _mm256_movemask_pd(m.m); }
+  FORESIGHT_AVX2 friend Lanes select(Mask m, Lanes a, Lanes b) {
+    return Lanes(_mm256_blendv_pd(b.v, a.v, m.m));
+  }
+  /// The four roots in one instruction, as Lanes<2>'s two.
+  FORESIGHT_AVX2 friend Lanes root_minus_where_negative(Lanes c, Lanes q, Lanes p) {
+    const __m256d negative = _mm256_cmp_pd(c.v, _mm256_setzero_pd(), _CMP_LT_OQ);
+    return Lanes(_mm256_and_pd(negative, _mm256_sub_pd(_mm256_sqrt_pd(q.v), p.v)));
   }
 };
 #endif

@@ -79,8 +79,8 @@ Prediction predict(const Simulator& simulator, const PredictionRequest& request)
   out.endpoints.resize(static_cast<std::size_t>(request.samples));
   out.threads_used = resolve_threads(request.threads, request.samples);
 
-  // Chunks of two: the kinematic simulator runs a pair side by side.
-  run_in_chunks(request.samples, 2, out.threads_used, [&](int, int begin, int end) {
+  // Chunks of four: the kinematic simulator runs four side by side (two without AVX2).
+  run_in_chunks(request.samples, 4, out.threads_used, [&](int, int begin, int end) {
     simulator.rollouts(request.start_pose(), out.control_steps, request.seed,
                        static_cast<std::uint64_t>(begin), end - begin,
                        out.endpoints.data() + begin);

@@ -73,6 +73,11 @@ KinematicSimulator::KinematicSimulator(std::shared_ptr<const Scene> shared_scene
   const double inner_m = scene.arena.radius_m - reach_radius_m - 1e-6;
   if (inner_m > 0.0) reach_.all_beyond_radius2_m2 = inner_m * inner_m;
   steps_per_control_ = steps_per_control_period(f);
+#if FORESIGHT_HAS_AVX2_LANES
+  four_lanes_ = cpu_has_avx2();
+#else
+  four_lanes_ = false;
+#endif
   if (f.sensor == SensorModel::ray) {
     obstacles_ = obstacle_footprints(scene.arena, scene.robot.body_height_m, f.name);
     // Planar motion casts horizontal rays from the mounting heights: the arena cut at them.
@@ -351,6 +356,23 @@ inline void KinematicSimulator::act(Rollouts<N>& lanes, std::int64_t k,
   }
 }
 
+#if FORESIGHT_HAS_AVX2_LANES
+// Compiled for AVX2 with everything it calls inlined into it (flatten), so that the four lanes'
+// operations are AVX instructions; the functions it inlines keep their default-target copies
+// for the other paths.
+__attribute__((target("avx2"), flatten)) void KinematicSimulator::rollouts4(
+    const StartPose& start, std::int64_t control_steps, std::uint64_t seed,
+    std::uint64_t first_stream, Pose2* out) const {
+  Rollouts<4> lanes(*this, start, seed, first_stream);
+  WheelCommand commands[4];
+  for (std::int64_t k = 0; k < control_steps; ++k) {
+    sense(lanes, k);
+    act(lanes, k, commands);
+  }
+  for (int r = 0; r < 4; ++r) out[r] = lanes.pose.pose(r);
+}
+#endif
+
 Pose2 KinematicSimulator::rollout(const StartPose& start, std::int64_t control_steps,
                                   std::uint64_t seed, std::uint64_t stream,
                                   std::vector<TraceRow>* trace) const {
@@ -367,10 +389,17 @@ Pose2 KinematicSimulator::rollout(const StartPose& start, std::int64_t control_s
 void KinematicSimulator::rollouts(const StartPose& start, std::int64_t control_steps,
                                   std::uint64_t seed, std::uint64_t first_stream, int count,
                                   Pose2* out) const {
-  // Two rollouts at a time as two lanes, an odd one alone. Sharing SSE2 instructions, a pair
-  // measured 42 against 50 ns per robot-step where it had only interleaved the two rollouts'
-  // scalar operations (and those 53 against 60 ns one rollout at a time).
+  // Four rollouts at a time as four AVX2 lanes where the CPU has them, then two at a time as
+  // two SSE2 lanes, an odd one alone. Sharing SSE2 instructions, a pair measured 42 against 50
+  // ns per robot-step where it had only interleaved the two rollouts' scalar operations (and
+  // those 53 against 60 ns one rollout at a time).
   int first = 0;
+#if FORESIGHT_HAS_AVX2_LANES
+  if (four_lanes_) {
+    for (; first + 4 <= count; first += 4)
+      rollouts4(start, control_steps, seed, first_stream + std::uint64_t(first), out + first);
+  }
+#endif
   for (; first + 2 <= count; first += 2) {
     Rollouts<2> lanes(*this, start, seed, first_stream + std::uint64_t(first));
     WheelCommand commands[2];

@@ -48,6 +48,10 @@ class KinematicSimulator final : public Simulator {
   /// Noisy readings of all sensors at `pose` (draws 8 numbers from `rng` when noise is on).
   void read_sensors(const Pose2& pose, Rng& rng, ProximityReadings& out) const;
 
+  /// How many rollouts rollouts() runs side by side: 4 where the CPU has AVX2, else 2. Which
+  /// never changes a result's bits.
+  int lanes() const { return four_lanes_ ? 4 : 2; }
+
  private:
   /// Everything N rollouts that run side by side (the lanes) change as they run.
   template <int N>
@@ -70,6 +74,12 @@ class KinematicSimulator final : public Simulator {
   template <int N>
   void keep_inside(PlanarLanes<N>& poses) const;
   void keep_inside_slow(Pose2& pose) const;
+#if FORESIGHT_HAS_AVX2_LANES
+  /// Four rollouts side by side in AVX2 registers (where four_lanes_), their endpoints into
+  /// out[0..3].
+  void rollouts4(const StartPose& start, std::int64_t control_steps, std::uint64_t seed,
+                 std::uint64_t first_stream, Pose2* out) const;
+#endif
 
   /// What the lookup model needs of one sensor: its mount m (robot frame), axis e = (cos, sin)
   /// of its heading, m.e, |m|^2, the end of its reach w = m + reach e and |w|^2 - R^2 (R: the
@@ -104,6 +114,7 @@ class KinematicSimulator final : public Simulator {
   int steps_per_control_;
   std::vector<ObstacleFootprint> obstacles_;
   std::unique_ptr<const IrSensors> rays_;  // the ray model's sensors; null for the lookup model
+  bool four_lanes_ = false;  // the CPU has AVX2: rollouts run four side by side, else two
 };
 
 }  // namespace foresight

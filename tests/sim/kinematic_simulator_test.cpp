@@ -219,7 +219,9 @@ TEST(KinematicSimulator, RolloutsSideBySideHaveTheBitsOfSingleRollouts) {
   scenes[3].arena.obstacles.erase(scenes[3].arena.obstacles.begin() + 1);
   for (std::size_t s = 0; s < scenes.size(); ++s) {
     const KinematicSimulator sim(scenes[s]);
-    for (int count : {1, 2, 5}) {
+    // Four lanes (AVX2) for 4, 5, 7 and 8 where the CPU has them, then pairs (SSE2), then one
+    // alone; the scalar path has no fused multiply-add, so one fused in a lane path would show.
+    for (int count : {1, 2, 3, 4, 5, 7, 8}) {
       std::vector<Pose2> together(static_cast<std::size_t>(count));
       const Pose2 start{0.2, -0.2, 0.8};
       sim.rollouts(start, 1000, 7, 3, count, together.data());  // 10 s: it meets the wall
@@ -227,10 +229,24 @@ TEST(KinematicSimulator, RolloutsSideBySideHaveTheBitsOfSingleRollouts) {
         const Pose2 alone = sim.rollout(start, 1000, 7, 3 + std::uint64_t(i), nullptr);
         EXPECT_EQ(std::memcmp(&alone, &together[std::size_t(i)], sizeof(Pose2)), 0)
             << "scene " << s << ", count " << count << ", rollout " << i;
+        // The same rollout in a pair of lanes.
+        Pose2 pair[2];
+        sim.rollouts(start, 1000, 7, 3 + std::uint64_t(i), 2, pair);
+        EXPECT_EQ(std::memcmp(&pair[0], &together[std::size_t(i)], sizeof(Pose2)), 0)
+            << "scene " << s << ", count " << count << ", rollout " << i << " as a pair";
       }
       if (count > 1) EXPECT_NE(together[0].x_m, together[1].x_m);  // the streams differ
     }
   }
+}
+
+TEST(KinematicSimulator, RunsFourLanesWhereTheCpuHasAvx2) {
+  const KinematicSimulator sim(load_scene(SceneFiles{}));
+#if FORESIGHT_HAS_AVX2_LANES
+  EXPECT_EQ(sim.lanes(), cpu_has_avx2() ? 4 : 2);
+#else
+  EXPECT_EQ(sim.lanes(), 2);
+#endif
 }
 
 }  // namespace
