@@ -39,6 +39,7 @@ IrSensors::IrSensors(const Scene& scene, std::shared_ptr<const RayCaster> scener
       lookup_(scene.fidelity.sensor == SensorModel::lookup),
       noise_(scene.fidelity.reading_noise),
       skip_empty_(skip_empty),
+      planar_(scene.fidelity.dynamics == Dynamics::kinematic),
       rays_(lookup_ ? 1 : std::clamp(scene.fidelity.rays_per_sensor, 1, kMaxRaysPerSensor)),
       range_m_(0.0) {
   for (int i = 0; i < kIrSensorCount; ++i) {
@@ -65,7 +66,17 @@ void IrSensors::cast_rays(const RigidTransform& X_WB, int i, RayHit* hits) const
   const Vec3 from = X_WB.apply(s.position_m);
   const int n = static_cast<int>(s.direction.size());
   std::array<Vec3, kMaxRaysPerSensor> directions;
-  for (int j = 0; j < n; ++j) directions[j] = X_WB.rotate(s.direction[j]);
+  if (planar_) {
+    // X_WB turns only about the vertical and the rays are horizontal: rotate() without its
+    // products by zero (the same values).
+    const double c = X_WB.rotation[0][0], sn = X_WB.rotation[1][0];
+    for (int j = 0; j < n; ++j) {
+      const Vec3& d = s.direction[j];
+      directions[j] = {c * d[0] - sn * d[1], sn * d[0] + c * d[1], 0.0};
+    }
+  } else {
+    for (int j = 0; j < n; ++j) directions[j] = X_WB.rotate(s.direction[j]);
+  }
   if (skip_empty_) {
     scenery_->cast_fan(from, directions.data(), n, range, hits);
   } else {

@@ -77,6 +77,7 @@ class IrSensors {
   bool lookup_;
   bool noise_;
   bool skip_empty_;
+  bool planar_;  // kinematic motion: bodies turn only about the vertical
   int rays_;
   double range_m_;
   std::array<Sensor, kIrSensorCount> sensors_;

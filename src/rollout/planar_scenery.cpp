@@ -110,76 +110,80 @@ double PlanarScenery::wall_reflectance(double x_m, double y_m) const {
   return 1.0;  // not reached: the kinematic models' wall covers every azimuth
 }
 
+bool PlanarScenery::wall_hit(double px_m, double py_m, double dx, double dy, double c_m2,
+                             double length_m, RayHit& hit) const {
+  // Where p + t d leaves the circle, |p + t d|^2 = R^2 (c = |p|^2 - R^2): the larger root.
+  const double b = px_m * dx + py_m * dy;
+  const double t = -b + std::sqrt(b * b - c_m2);
+  if (!(t > 0.0 && t < length_m)) return false;  // as Bullet's: a hit lies before the end
+  const double hx = px_m + t * dx, hy = py_m + t * dy;
+  hit.hit = true;
+  hit.distance_m = t;
+  hit.cos_incidence = std::min(1.0, std::abs(hx * dx + hy * dy) / radius_m_);
+  hit.reflectance = wall_reflectance(hx, hy);
+  return true;
+}
+
+void PlanarScenery::obstacle_hit(const Slice& slice, double px_m, double py_m, double dx,
+                                 double dy, double length_m, RayHit& hit) {
+  double best_m = hit.hit ? hit.distance_m : length_m;
+  for (const Slice::Bound& o : slice.bounds) {
+    const double wx = o.cx_m - px_m, wy = o.cy_m - py_m;
+    const double along = std::clamp(wx * dx + wy * dy, 0.0, length_m);
+    const double cx = wx - along * dx, cy = wy - along * dy;
+    if (cx * cx + cy * cy > o.radius_m * o.radius_m) continue;
+    for (int k = o.first; k < o.first + o.count; ++k) {
+      const Segment& s = slice.segments[k];
+      const double denom = dx * s.ey_m - dy * s.ex_m;
+      if (denom == 0.0) continue;  // parallel
+      const double sx = s.ax_m - px_m, sy = s.ay_m - py_m;
+      const double t = (sx * s.ey_m - sy * s.ex_m) / denom;
+      if (!(t > 0.0 && t < best_m)) continue;
+      const double u = (sx * dy - sy * dx) / denom;
+      if (!(u >= 0.0 && u <= 1.0)) continue;
+      best_m = t;
+      hit.hit = true;
+      hit.distance_m = t;
+      hit.cos_incidence = std::min(1.0, std::abs(s.nx * dx + s.ny * dy));
+      hit.reflectance = s.reflectance;
+    }
+  }
+}
+
 RayHit PlanarScenery::cast(const Vec3& from_m, const Vec3& direction, double length_m,
                            bool walls_only) const {
   if (direction[2] != 0.0) throw std::logic_error("planar scenery: a ray that is not horizontal");
-  return cast_in(slice_at(from_m[2]), from_m, direction, length_m, walls_only);
-}
-
-RayHit PlanarScenery::cast_in(const Slice& slice, const Vec3& from_m, const Vec3& direction,
-                              double length_m, bool walls_only) const {
-  const double px = from_m[0], py = from_m[1], dx = direction[0], dy = direction[1];
+  const Slice& slice = slice_at(from_m[2]);
+  const double px = from_m[0], py = from_m[1];
   RayHit hit;
-  double best_m = length_m;  // as Bullet's: a hit lies before the ray's end
-  if (slice.wall) {
-    // Where p + t d leaves the circle: |p + t d|^2 = R^2, the larger root.
-    const double b = px * dx + py * dy, c = px * px + py * py - radius_m_ * radius_m_;
-    const double t = -b + std::sqrt(b * b - c);
-    if (t > 0.0 && t < best_m) {
-      best_m = t;
-      const double hx = px + t * dx, hy = py + t * dy;
-      hit.hit = true;
-      hit.cos_incidence = std::min(1.0, std::abs(hx * dx + hy * dy) / radius_m_);
-      hit.reflectance = wall_reflectance(hx, hy);
-    }
-  }
-  if (!walls_only) {
-    for (const Slice::Bound& o : slice.bounds) {
-      const double wx = o.cx_m - px, wy = o.cy_m - py;
-      const double along = std::clamp(wx * dx + wy * dy, 0.0, length_m);
-      const double cx = wx - along * dx, cy = wy - along * dy;
-      if (cx * cx + cy * cy > o.radius_m * o.radius_m) continue;
-      for (int k = o.first; k < o.first + o.count; ++k) {
-        const Segment& s = slice.segments[k];
-        const double denom = dx * s.ey_m - dy * s.ex_m;
-        if (denom == 0.0) continue;  // parallel
-        const double sx = s.ax_m - px, sy = s.ay_m - py;
-        const double t = (sx * s.ey_m - sy * s.ex_m) / denom;
-        if (!(t > 0.0 && t < best_m)) continue;
-        const double u = (sx * dy - sy * dx) / denom;
-        if (!(u >= 0.0 && u <= 1.0)) continue;
-        best_m = t;
-        hit.hit = true;
-        hit.cos_incidence = std::min(1.0, std::abs(s.nx * dx + s.ny * dy));
-        hit.reflectance = s.reflectance;
-      }
-    }
-  }
-  if (hit.hit) hit.distance_m = best_m;
+  if (slice.wall)
+    wall_hit(px, py, direction[0], direction[1], px * px + py * py - radius_m_ * radius_m_,
+             length_m, hit);
+  if (!walls_only) obstacle_hit(slice, px, py, direction[0], direction[1], length_m, hit);
   return hit;
 }
 
-void PlanarScenery::cast_fan(const Vec3& from_m, const Vec3* directions, int count, double length_m,
-                             RayHit* hits) const {
+void PlanarScenery::cast_fan(const Vec3& from_m, const Vec3* directions, int count,
+                             double length_m, RayHit* hits) const {
   const Slice& slice = slice_at(from_m[2]);
-  // As Scenery::cast_fan: the disc inside the wall is convex, so rays whose ends all lie inside
-  // it meet no wall; obstacles by their bounding circles.
-  const double r2 = radius_m_ * radius_m_;
-  bool possible = false;
-  for (int j = 0; j < count; ++j) {
-    if (directions[j][2] != 0.0)
-      throw std::logic_error("planar scenery: a ray that is not horizontal");
-    const double x = from_m[0] + length_m * directions[j][0],
-                 y = from_m[1] + length_m * directions[j][1];
-    possible = possible || (slice.wall && x * x + y * y >= r2);
-  }
-  for (std::size_t k = 0; k < slice.bounds.size() && !possible; ++k) {
+  const double px = from_m[0], py = from_m[1];
+  // Each ray as cast() casts it, with what the fan shares once: |p|^2 - R^2, and whether any
+  // obstacle's bounding circle is within its reach.
+  const double c = px * px + py * py - radius_m_ * radius_m_;
+  bool obstacles = false;
+  for (std::size_t k = 0; k < slice.bounds.size() && !obstacles; ++k) {
     const Slice::Bound& o = slice.bounds[k];
-    const double dx = from_m[0] - o.cx_m, dy = from_m[1] - o.cy_m, r = length_m + o.radius_m;
-    possible = dx * dx + dy * dy <= r * r;
+    const double dx = px - o.cx_m, dy = py - o.cy_m, r = length_m + o.radius_m;
+    obstacles = dx * dx + dy * dy <= r * r;
   }
-  for (int j = 0; j < count; ++j)
-    hits[j] = possible ? cast_in(slice, from_m, directions[j], length_m, false) : RayHit{};
+  for (int j = 0; j < count; ++j) {
+    const Vec3& d = directions[j];
+    if (d[2] != 0.0) throw std::logic_error("planar scenery: a ray that is not horizontal");
+    RayHit hit;
+    if (slice.wall) wall_hit(px, py, d[0], d[1], c, length_m, hit);
+    if (obstacles) obstacle_hit(slice, px, py, d[0], d[1], length_m, hit);
+    hits[j] = hit;
+  }
 }
 
 }  // namespace foresight

@@ -64,8 +64,13 @@ class PlanarScenery final : public RayCaster {
     double reflectance;
   };
   const Slice& slice_at(double z_m) const;
-  RayHit cast_in(const Slice& slice, const Vec3& from_m, const Vec3& direction, double length_m,
-                 bool walls_only) const;
+  /// Sets `hit` to the wall circle's along the ray from p in direction d (c = |p|^2 - R^2) if it
+  /// lies before `length_m`; returns whether it does.
+  bool wall_hit(double px_m, double py_m, double dx, double dy, double c_m2, double length_m,
+                RayHit& hit) const;
+  /// Sets `hit` to the nearest obstacle segment before it (or before `length_m`).
+  static void obstacle_hit(const Slice& slice, double px_m, double py_m, double dx, double dy,
+                           double length_m, RayHit& hit);
   double wall_reflectance(double x_m, double y_m) const;
 
   double radius_m_;
