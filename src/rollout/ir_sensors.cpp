@@ -26,12 +26,13 @@ RayOrigins ray_origins(const RobotModel& robot, Dynamics dynamics) {
 }
 
 void require_ray_calibration(const Scene& scene) {
-  if (scene.fidelity.sensor == SensorModel::ray && !scene.calibration.has_ir_ray)
+  if (scene.fidelity.sensor == SensorModel::ray && !scene.calibration.has_ir_ray) {
     throw InputError::in_file(scene.calibration.source,
                               "fidelity " + scene.fidelity.name +
                                   " uses the ray IR model, but this calibration has no ir_ray "
                                   "section (fit one with `foresight calibrate ir`, or use "
                                   "the minimal fidelity)");
+  }
 }
 
 IrSensors::IrSensors(const Scene& scene, std::shared_ptr<const RayCaster> scenery, bool skip_empty)

@@ -124,8 +124,8 @@ bool PlanarScenery::wall_hit(double px_m, double py_m, double dx, double dy, dou
   return true;
 }
 
-void PlanarScenery::obstacle_hit(const Slice& slice, double px_m, double py_m, double dx,
-                                 double dy, double length_m, RayHit& hit) {
+void PlanarScenery::obstacle_hit(const Slice& slice, double px_m, double py_m, double dx, double dy,
+                                 double length_m, RayHit& hit) {
   double best_m = hit.hit ? hit.distance_m : length_m;
   for (const Slice::Bound& o : slice.bounds) {
     const double wx = o.cx_m - px_m, wy = o.cy_m - py_m;
@@ -156,15 +156,16 @@ RayHit PlanarScenery::cast(const Vec3& from_m, const Vec3& direction, double len
   const Slice& slice = slice_at(from_m[2]);
   const double px = from_m[0], py = from_m[1];
   RayHit hit;
-  if (slice.wall)
+  if (slice.wall) {
     wall_hit(px, py, direction[0], direction[1], px * px + py * py - radius_m_ * radius_m_,
              length_m, hit);
+  }
   if (!walls_only) obstacle_hit(slice, px, py, direction[0], direction[1], length_m, hit);
   return hit;
 }
 
-void PlanarScenery::cast_fan(const Vec3& from_m, const Vec3* directions, int count,
-                             double length_m, RayHit* hits) const {
+void PlanarScenery::cast_fan(const Vec3& from_m, const Vec3* directions, int count, double length_m,
+                             RayHit* hits) const {
   const Slice& slice = slice_at(from_m[2]);
   const double px = from_m[0], py = from_m[1];
   // Each ray as cast() casts it, with what the fan shares once: |p|^2 - R^2, and whether any

@@ -103,12 +103,7 @@ TEST(PlanarScenery, FindsWhatBulletFindsInTheShippedArena) {
 }
 
 TEST(PlanarScenery, FindsWhatBulletFindsAmongObstacles) {
-  Scene scene = test::scene_with_ray_model("raycast");
-  scene.calibration.ir_ray.reflectance["test_board"] = 0.8;
-  scene.arena.obstacles.push_back(
-      test::box_obstacle("board", "test_board", {0.05, 0.02, 0.05}, 0.1, 0.05, 0.4));
-  scene.arena.obstacles.push_back(
-      test::cylinder_obstacle("post", "test_board", 0.02, 0.05, -0.15, -0.1));
+  Scene scene = test::scene_with_test_obstacles("raycast");
   // Lower than the sensors: no ray meets it.
   scene.arena.obstacles.push_back(
       test::box_obstacle("step", "test_board", {0.1, 0.1, 0.02}, -0.2, 0.2, 0.0));

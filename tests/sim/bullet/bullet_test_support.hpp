@@ -67,4 +67,15 @@ inline Obstacle cylinder_obstacle(const std::string& name, const std::string& su
   return o;
 }
 
+/// The shipped scene with fidelity `fidelity` and a ray model, with two obstacles of surface
+/// `test_board` (reflectance 0.8): an upright box at (0.1, 0.05) and a cylinder at (-0.15, -0.1).
+inline Scene scene_with_test_obstacles(const std::string& fidelity) {
+  Scene scene = scene_with_ray_model(fidelity);
+  scene.calibration.ir_ray.reflectance["test_board"] = 0.8;
+  scene.arena.obstacles.push_back(
+      box_obstacle("board", "test_board", {0.05, 0.02, 0.05}, 0.1, 0.05, 0.4));
+  scene.arena.obstacles.push_back(cylinder_obstacle("post", "test_board", 0.02, 0.05, -0.15, -0.1));
+  return scene;
+}
+
 }  // namespace foresight::test

@@ -54,12 +54,7 @@ void intersect(const TriangleMesh& mesh, double reflectance, const Vec3& o, cons
 }
 
 TEST(Scenery, CastsFindTheNearestSurfaceABruteForceSearchFinds) {
-  Scene scene = test::scene_with_ray_model("dynamic");
-  scene.calibration.ir_ray.reflectance["test_board"] = 0.8;
-  scene.arena.obstacles.push_back(
-      test::box_obstacle("board", "test_board", {0.05, 0.02, 0.05}, 0.1, 0.05, 0.4));
-  scene.arena.obstacles.push_back(
-      test::cylinder_obstacle("post", "test_board", 0.02, 0.05, -0.15, -0.1));
+  Scene scene = test::scene_with_test_obstacles("dynamic");
   // Origins anywhere a tilting robot's sensors can be: faces that cannot face them are culled.
   const RayOrigins origins = ray_origins(scene.robot, Dynamics::rigid_body);
   const Scenery scenery(scene.arena, &scene.calibration.ir_ray, "test", origins);
