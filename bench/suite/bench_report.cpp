@@ -252,6 +252,17 @@ std::string level_summary(const LevelResult& r) {
   return line;
 }
 
+double cost_relative_to_minimal(const LevelResult& level, const BenchReport& report) {
+  const SpeedResult* one = level.speed_on(1);
+  for (const LevelResult& r : report.levels) {
+    if (r.name != "minimal" || !r.available) continue;
+    const SpeedResult* base = r.speed_on(1);
+    if (one == nullptr || base == nullptr || !(base->cpu_ns_per_robot_step > 0.0)) break;
+    return one->cpu_ns_per_robot_step / base->cpu_ns_per_robot_step;
+  }
+  return kNoValue;
+}
+
 std::string bench_csv(const BenchReport& report) {
   const BenchSettings& st = report.settings;
   std::ostringstream s;
@@ -262,6 +273,7 @@ std::string bench_csv(const BenchReport& report) {
       << "t,cpu_ns_per_robot_step_" << t << "t";
   for (int t : st.speed_threads)
     if (t != 1) s << ",speedup_" << t << "t";
+  s << ",cpu_relative_to_minimal";
   s << ",endpoint_error_m,log_likelihood,coverage_50,coverage_90,coverage_99,energy_score_m";
   for (double t : st.endpoint_times_s)
     s << ",endpoint_error_" << fmt(t, 6) << "s_m,log_likelihood_" << fmt(t, 6) << "s,coverage_90_"
@@ -284,6 +296,7 @@ std::string bench_csv(const BenchReport& report) {
     }
     for (int t : st.speed_threads)
       if (t != 1) s << "," << fmt(r.speedup(t), 4);
+    s << "," << fmt(cost_relative_to_minimal(r, report), 6);
     s << "," << fmt(r.endpoint_error_m(), 6) << "," << fmt(r.log_likelihood(), 6);
     for (int level = 0; level < 3; ++level) s << "," << fmt(r.coverage(level), 6);
     s << "," << fmt(r.energy_score_m(), 6);
@@ -350,6 +363,7 @@ std::string bench_json(const BenchReport& report) {
   for (const LevelResult& r : report.levels) {
     json l = level_json(r);
     l["pareto"] = pareto_optimal(r, report.levels);
+    l["cpu_relative_to_minimal"] = number(cost_relative_to_minimal(r, report));
     j["levels"].push_back(l);
   }
   j["scaling_level"] = report.scaling_level;
@@ -363,8 +377,8 @@ std::string bench_json(const BenchReport& report) {
 std::string bench_markdown(const BenchReport& report) {
   const BenchSettings& st = report.settings;
   std::ostringstream s;
-  s << "| level | source | ns/robot-step (1 thread, wall) | CPU ns/robot-step | rollouts/s (1 "
-       "thread) | "
+  s << "| level | source | ns/robot-step (1 thread, wall) | CPU ns/robot-step | CPU x `minimal` "
+       "| rollouts/s (1 thread) | "
        "real-time factor | speedup on 2 threads (cores it got) | endpoint error (mm)";
   for (double t : st.endpoint_times_s) s << " " << fmt(t, 4) << " s";
   s << " | log-likelihood (mean) | 90 % region holds";
@@ -374,7 +388,7 @@ std::string bench_markdown(const BenchReport& report) {
   s << " | TPR at 0 FPR";
   for (double p : st.detection_periods_s) s << " " << fmt(p, 4) << " s";
   s << " | samples (speed / accuracy / detection) | Pareto |\n"
-       "|---|---|---:|---:|---:|---:|---:|---|---:|---|---:|---|---|---|:-:|\n";
+       "|---|---|---:|---:|---:|---:|---:|---:|---|---:|---|---:|---|---|---|:-:|\n";
   std::ostringstream missing;
   for (const LevelResult& r : report.levels) {
     if (!r.available) {
@@ -385,6 +399,7 @@ std::string bench_markdown(const BenchReport& report) {
     s << "| `" << r.name << "` | " << r.source << " | "
       << fixed(one ? one->ns_per_robot_step : kNoValue, 0) << " | "
       << fixed(one ? one->cpu_ns_per_robot_step : kNoValue, 0) << " | "
+      << fmt(cost_relative_to_minimal(r, report), 3, "—") << " | "
       << fmt(one ? one->rollouts_per_s : kNoValue, 4, "—") << " | "
       << fmt(one ? one->realtime_factor : kNoValue, 4, "—") << " | " << fixed(r.speedup(2), 2) << " ("
       << fixed(cores_obtained(r, 2), 1) << ") |";

@@ -36,7 +36,13 @@ struct BenchReport {
 /// thread, mean endpoint error, AUC and how long it took (or why it is not available).
 std::string level_summary(const LevelResult& level);
 
+/// A level's one-thread CPU time a robot-step as a multiple of the `minimal` level's in the same
+/// report (its cost in units of the paper's model measured beside it); NaN without a `minimal`
+/// row or a one-thread timing.
+double cost_relative_to_minimal(const LevelResult& level, const BenchReport& report);
+
 /// One row per level: name, axis, source, availability, the speed columns on 1 and 2 threads,
+/// the cost relative to `minimal`,
 /// endpoint error and log-likelihood at each time, AUC and TPR at zero FPR for each period.
 std::string bench_csv(const BenchReport& report);
 /// The scaling points as CSV.

@@ -151,7 +151,7 @@ struct PlanarLanes {
 /// precision for |w dt / 2| < 0.025), and they are renormalised to first order each step, so they
 /// stay the heading's cosine and sine to within rounding.
 template <int N>
-inline void advance_arcs(PlanarLanes<N>& p, Lanes<N> v, Lanes<N> w, double dt_s) {
+inline void advance_arcs(PlanarLanes<N>& p, const Lanes<N>& v, const Lanes<N>& w, double dt_s) {
   using L = Lanes<N>;
   const L half = w * L(dt_s) * L(0.5);
   const L x2 = half * half;

@@ -191,6 +191,16 @@ TEST(BenchSuite, MeasuresTheSampleDataAndReadsItsJsonBack) {
   EXPECT_EQ(back[0].endpoint_error_m(), r.endpoint_error_m());
   EXPECT_EQ(back[0].auc(), r.auc());
   EXPECT_EQ(back[0].work.accuracy_samples, r.work.accuracy_samples);
+  // Each level's cost in units of `minimal`'s, measured in the same run.
+  EXPECT_EQ(cost_relative_to_minimal(r, report), 1.0);
+  LevelResult dearer = r;
+  dearer.name = "raycast";
+  for (SpeedResult& sp : dearer.speed) sp.cpu_ns_per_robot_step *= 23.0;
+  EXPECT_NEAR(cost_relative_to_minimal(dearer, report), 23.0, 1e-12);
+  BenchReport without_minimal;
+  without_minimal.levels.push_back(dearer);
+  EXPECT_TRUE(std::isnan(cost_relative_to_minimal(dearer, without_minimal)));
+  EXPECT_NE(bench_json(report).find("\"cpu_relative_to_minimal\": 1.0"), std::string::npos);
   EXPECT_NE(bench_csv(report).find("\nminimal,preset,foresight,1,"), std::string::npos);
   EXPECT_NE(bench_markdown(report).find("| `minimal` |"), std::string::npos);
   EXPECT_THROW(read_bench_levels(dir.write("bad.json", "{\"levels\": [{}]}")), InputError);
