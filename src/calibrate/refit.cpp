@@ -17,8 +17,9 @@ IrModels parse_ir_models(const std::string& text) {
 
 IrRefit refit_ir(const std::vector<SweepReading>& sweep, const IrRefitOptions& options,
                  Calibration base, const std::string& origin) {
-  if (options.rays_per_sensor < 0 || options.rays_per_sensor > 64)
+  if (options.rays_per_sensor < 0 || options.rays_per_sensor > 64) {
     throw FieldError("rays_per_sensor", "must be in [0, 64] (0: the raycast preset's)");
+  }
   IrRefit out;
   out.calibration = std::move(base);
   Calibration& c = out.calibration;

@@ -33,9 +33,8 @@ class RayCaster {
                       bool walls_only = false) const = 0;
 
   /// `count` casts from `from_m` along the unit `directions`, each up to `length_m`, into
-  /// `hits`: the same as `count` calls of cast(), but a fan whose rays all end inside the wall
-  /// clearance and whose origin is beyond every obstacle's reach is answered without casting
-  /// (none of its rays can hit anything).
+  /// `hits`: the same as `count` calls of cast(), with what the rays share done once (Bullet's
+  /// answers a fan that can reach nothing without casting it).
   virtual void cast_fan(const Vec3& from_m, const Vec3* directions, int count, double length_m,
                         RayHit* hits) const = 0;
 };
