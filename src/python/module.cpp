@@ -86,11 +86,36 @@ Pose2 pose_argument(const py::handle& value, const std::string& argument) {
   return {a.data()[0], a.data()[1], wrap_angle(a.data()[2])};
 }
 
+/// A path argument: None (the shipped file), a string or an os.PathLike (pathlib.Path).
+std::string path_argument(const py::handle& value, const std::string& argument) {
+  if (value.is_none()) return "";
+  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  if (py::hasattr(value, "__fspath__")) {  // a pathlib.Path or another os.PathLike
+    const py::object path = py::module_::import("os").attr("fspath")(value);
+    if (py::isinstance<py::str>(path)) return path.cast<std::string>();
+  }
+  bad_argument(argument, "expected a file name (str or os.PathLike) or None");
+}
+
+/// A list of paths: a sequence of them, or one.
+std::vector<std::string> paths_argument(const py::handle& value, const std::string& argument) {
+  if (py::isinstance<py::str>(value) || py::hasattr(value, "__fspath__"))
+    return {path_argument(value, argument)};
+  if (!py::isinstance<py::sequence>(value)) bad_argument(argument, "expected a list of file names");
+  std::vector<std::string> paths;
+  for (const py::handle item : py::reinterpret_borrow<py::sequence>(value)) {
+    if (item.is_none()) bad_argument(argument, "expected a list of file names");
+    paths.push_back(path_argument(item, argument));
+  }
+  return paths;
+}
+
 /// The fidelity of a preset name, a fidelity YAML file, or a dict of the keys of a fidelity file
 /// (`preset` first, then any axis); an unknown key, a value of the wrong type or out of range
 /// raises ValueError naming `fidelity`.
 Fidelity fidelity_argument(const py::handle& value) {
-  if (py::isinstance<py::str>(value)) return load_fidelity(value.cast<std::string>());
+  if (py::isinstance<py::str>(value) || py::hasattr(value, "__fspath__"))
+    return load_fidelity(path_argument(value, "fidelity"));
   if (!py::isinstance<py::dict>(value))
     bad_argument("fidelity", "expected a preset name, a fidelity YAML file or a dict");
   const py::dict d = py::reinterpret_borrow<py::dict>(value);
@@ -160,13 +185,6 @@ Fidelity fidelity_argument(const py::handle& value) {
   return f;
 }
 
-/// A path argument: None (the shipped file) or a string.
-std::string path_argument(const py::handle& value, const std::string& argument) {
-  if (value.is_none()) return "";
-  if (!py::isinstance<py::str>(value)) bad_argument(argument, "expected a file name or None");
-  return value.cast<std::string>();
-}
-
 /// A 1-D array of n doubles (copied).
 py::array_t<double> vector_array(const std::vector<double>& v) {
   py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
@@ -209,8 +227,8 @@ class PyScene {
     SceneFiles files{path_argument(robot, "robot"), path_argument(arena, "arena"),
                      path_argument(calibration, "calibration"), "minimal", controller};
     std::optional<Fidelity> f;
-    if (py::isinstance<py::str>(fidelity))
-      files.fidelity = fidelity.cast<std::string>();
+    if (py::isinstance<py::str>(fidelity) || py::hasattr(fidelity, "__fspath__"))
+      files.fidelity = path_argument(fidelity, "fidelity");
     else
       f = fidelity_argument(fidelity);
     auto scene = std::make_shared<Scene>();
@@ -482,9 +500,11 @@ std::string produced_by(const Calibration& base, const std::string& call) {
   return base.produced_by.empty() ? here : base.produced_by + " && " + here;
 }
 
-py::dict calibrate_ir(const std::string& sweep_file, const std::string& surface, bool pooled,
+py::dict calibrate_ir(const py::handle& sweep, const std::string& surface, bool pooled,
                       const std::string& model, int rays_per_sensor,
                       const py::handle& calibration) {
+  const std::string sweep_file = path_argument(sweep, "sweep");
+  if (sweep_file.empty()) bad_argument("sweep", "expected a file name");
   IrRefitOptions options;
   options.surface = surface;
   options.pooled = pooled;
@@ -494,18 +514,19 @@ py::dict calibrate_ir(const std::string& sweep_file, const std::string& surface,
   IrRefit refit;
   {
     py::gil_scoped_release release;
-    const std::vector<SweepReading> sweep = read_sweep(sweep_file);
-    refit = refit_ir(sweep, options, std::move(base), sweep_file);
+    const std::vector<SweepReading> readings = read_sweep(sweep_file);
+    refit = refit_ir(readings, options, std::move(base), sweep_file);
   }
   refit.calibration.produced_by =
       produced_by(refit.calibration, "calibrate_ir('" + sweep_file + "', model='" + model + "')");
   return calibration_dict(refit.calibration);
 }
 
-py::dict calibrate_motion(const std::vector<std::string>& tracking,
-                          const std::vector<std::string>& onboard, const std::string& body,
-                          const std::string& up, const py::handle& robot, const py::handle& arena,
-                          const py::handle& calibration) {
+py::dict calibrate_motion(const py::handle& tracking_files, const py::handle& onboard_files,
+                          const std::string& body, const std::string& up, const py::handle& robot,
+                          const py::handle& arena, const py::handle& calibration) {
+  const std::vector<std::string> tracking = paths_argument(tracking_files, "tracking");
+  const std::vector<std::string> onboard = paths_argument(onboard_files, "onboard");
   const std::string robot_file = path_argument(robot, "robot");
   const std::string arena_file = path_argument(arena, "arena");
   Calibration base = base_calibration(calibration);

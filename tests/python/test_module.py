@@ -4,10 +4,10 @@ Run by ctest (Python.module) with PYTHONPATH holding the built module and FORESI
 the command; by hand:
     PYTHONPATH=build/python FORESIGHT_CLI=build/foresight python3 -m pytest tests/python
 """
-import io
 import json
 import math
 import os
+import pathlib
 import subprocess
 import sys
 import tempfile
@@ -295,3 +295,21 @@ def test_example_draws_the_three_fidelities(tmp_path):
     assert png.stat().st_size > 10000
     for fidelity in ["minimal", "raycast", "dynamic"]:
         assert fidelity in done.stdout
+
+
+def test_paths_may_be_pathlib_paths(tmp_path):
+    run = pathlib.Path(LONG_RUN)
+    by_path = foresight.Scene(calibration=pathlib.Path(REPO) / "calibration" / "epuck.yaml")
+    assert_windows_equal(by_path.detect(run, samples=20, seed=4),
+                         foresight.Scene().detect(LONG_RUN, samples=20, seed=4))
+    tracking = [pathlib.Path(r + ".tracking.csv") for r in REPEATS]
+    onboard = [pathlib.Path(r + ".onboard.csv") for r in REPEATS]
+    assert foresight.calibrate_motion(tracking, onboard)["wheels"] == \
+        foresight.calibrate_motion([str(p) for p in tracking], [str(p) for p in onboard])["wheels"]
+    sweep = pathlib.Path(SAMPLE) / "ir_sweep.csv"
+    assert foresight.calibrate_ir(sweep, model="lookup")["ir_lookup"] == \
+        foresight.calibrate_ir(str(sweep), model="lookup")["ir_lookup"]
+    for bad in [lambda: foresight.Scene(robot=3), lambda: foresight.calibrate_ir(None),
+                lambda: foresight.calibrate_motion(5, 6)]:
+        with pytest.raises(ValueError):
+            bad()
