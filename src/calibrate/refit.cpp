@@ -28,12 +28,11 @@ IrRefit refit_ir(const std::vector<SweepReading>& sweep, const IrRefitOptions& o
     out.lookup = evaluate_lookup_model(c.ir_lookup, face_on_readings(sweep, options.surface));
   }
   if (options.models != IrModels::lookup) {
-    IrRayFitOptions fo;
+    IrRayFitOptions& fo = out.ray_options;
     fo.rays_per_sensor = options.rays_per_sensor > 0 ? options.rays_per_sensor
                                                      : fidelity_preset("raycast").rays_per_sensor;
     if (c.has_ir_ray) fo.max_range_m = c.ir_ray.max_range_m;
     out.ray = fit_ray_model(sweep, fo, origin);
-    out.rays_per_sensor = fo.rays_per_sensor;
     c.ir_ray = out.ray->model;
     c.has_ir_ray = true;
   }

@@ -14,7 +14,6 @@
 
 #include "cli/plotting.hpp"
 #include "cli/verbs.hpp"
-#include "foresight/core/checks.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/io/atomic_file.hpp"
 #include "foresight/io/shipped_files.hpp"
@@ -77,20 +76,18 @@ void add_window_flags(CLI::App& cmd, DetectorFlags& f) {
 
 DetectorSettings detector_settings(const DetectorFlags& f, std::uint64_t seed, int threads,
                                    const Calibration& calibration) {
-  DetectorSettings s;
-  s.period_s = f.period_s;
-  s.samples = f.samples;
-  s.smooth_windows = f.smooth_windows;
-  s.score = parse_detection_score(f.score);
-  require_whole_steps("period_s", s.period_s, 3600.0);
-  s.threshold = chosen_threshold(s.score, f.threshold, f.false_alarm_rate_per_h, s.period_s);
-  s.max_gap_s = f.max_gap_s;
-  use_tracking_noise(s, calibration.spread);
-  if (f.position_noise_m) s.position_noise_m = *f.position_noise_m;
-  s.seed = seed;
-  s.threads = threads;
-  validate(s);
-  return s;
+  DetectorChoices c;
+  c.period_s = f.period_s;
+  c.samples = f.samples;
+  c.smooth_windows = f.smooth_windows;
+  c.score = parse_detection_score(f.score);
+  c.threshold = f.threshold;
+  c.false_alarm_rate_per_h = f.false_alarm_rate_per_h;
+  c.max_gap_s = f.max_gap_s;
+  c.position_noise_m = f.position_noise_m;
+  c.seed = seed;
+  c.threads = threads;
+  return foresight::detector_settings(c, calibration.spread);
 }
 
 void warn_about_threshold(const DetectorFlags& f, const DetectorSettings& s,

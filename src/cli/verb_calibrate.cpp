@@ -102,7 +102,7 @@ void run_ir(const CalibrateIrOptions& o) {
       sensors.push_back(ray_parameters_json(f.model.sensors[i]));
       errors.push_back(ray_parameters_json(f.standard_error[i]));
     }
-    parameters["ir_ray"] = {{"rays_per_sensor", refit.rays_per_sensor},
+    parameters["ir_ray"] = {{"rays_per_sensor", refit.ray_options.rays_per_sensor},
                             {"max_range_m", f.model.max_range_m},
                             {"reflectance", f.model.reflectance},
                             {"reflectance_standard_error", f.reflectance_standard_error},
@@ -115,15 +115,13 @@ void run_ir(const CalibrateIrOptions& o) {
     out["converged"] = f.converged;
     residual_rms = f.residual_rms_counts;
     if (o.cross_validate) {
-      IrRayFitOptions fo;
-      fo.rays_per_sensor = refit.rays_per_sensor;
-      fo.max_range_m = f.model.max_range_m;
-      out["cross_validation"] = cross_validation_json(cross_validate_ray_model(sweep, fo, o.sweep));
+      out["cross_validation"] =
+          cross_validation_json(cross_validate_ray_model(sweep, refit.ray_options, o.sweep));
     }
     char line[200];
     std::snprintf(line, sizeof line,
                   "ray model (%d rays): residual RMS %.2f counts, noise floor %.2f",
-                  refit.rays_per_sensor, f.residual_rms_counts, f.noise_floor_counts);
+                  refit.ray_options.rays_per_sensor, f.residual_rms_counts, f.noise_floor_counts);
     summary = line;
   }
   c.produced_by = produced_by(c);

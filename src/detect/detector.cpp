@@ -66,26 +66,6 @@ double default_threshold(DetectionScore score, double period_s) {
   return kDefaultDistanceThresholdM;
 }
 
-double chosen_threshold(DetectionScore score, const std::optional<double>& threshold,
-                        const std::optional<double>& false_alarm_rate_per_h, double period_s) {
-  if (false_alarm_rate_per_h && score != DetectionScore::surprise) {
-    throw FieldError("false_alarm_rate_per_h",
-                     "sets the threshold of the surprise score, not of " + to_string(score));
-  }
-  if (false_alarm_rate_per_h && threshold)
-    throw FieldError("false_alarm_rate_per_h", "give it or the threshold, not both");
-  if (threshold) return *threshold;
-  if (false_alarm_rate_per_h) return surprise_threshold(*false_alarm_rate_per_h, period_s);
-  return default_threshold(score, period_s);
-}
-
-void use_tracking_noise(DetectorSettings& settings, const SpreadCalibration& spread) {
-  if (!spread.present || !(spread.tracking_position_sd_m > 0.0)) return;
-  settings.position_noise_m = spread.tracking_position_sd_m;
-  settings.start_position_sd_m = spread.tracking_position_sd_m;
-  settings.start_heading_sd_rad = spread.tracking_heading_sd_rad;
-}
-
 bool fixed_threshold(DetectionScore score) { return score != DetectionScore::surprise; }
 
 void require_common_scoring(double threshold, double max_gap_s, double position_noise_m,
@@ -94,6 +74,36 @@ void require_common_scoring(double threshold, double max_gap_s, double position_
   require_non_negative("max_gap_s", max_gap_s, " of seconds");
   require_in_open_closed("position_noise_m", position_noise_m, 0.0, 1.0, "m");
   require_threads("threads", threads);
+}
+
+DetectorSettings detector_settings(const DetectorChoices& c, const SpreadCalibration& spread) {
+  DetectorSettings s;
+  s.period_s = c.period_s;
+  s.samples = c.samples;
+  s.smooth_windows = c.smooth_windows;
+  s.score = c.score;
+  require_whole_steps("period_s", s.period_s, 3600.0);  // before a rate is turned into a threshold
+  if (c.false_alarm_rate_per_h && s.score != DetectionScore::surprise) {
+    throw FieldError("false_alarm_rate_per_h",
+                     "sets the threshold of the surprise score, not of " + to_string(s.score));
+  }
+  if (c.false_alarm_rate_per_h && c.threshold)
+    throw FieldError("false_alarm_rate_per_h", "give it or the threshold, not both");
+  s.threshold = c.threshold ? *c.threshold
+                : c.false_alarm_rate_per_h
+                    ? surprise_threshold(*c.false_alarm_rate_per_h, s.period_s)
+                    : default_threshold(s.score, s.period_s);
+  s.max_gap_s = c.max_gap_s;
+  if (spread.present && spread.tracking_position_sd_m > 0.0) {
+    s.position_noise_m = spread.tracking_position_sd_m;
+    s.start_position_sd_m = spread.tracking_position_sd_m;
+    s.start_heading_sd_rad = spread.tracking_heading_sd_rad;
+  }
+  if (c.position_noise_m) s.position_noise_m = *c.position_noise_m;
+  s.seed = c.seed;
+  s.threads = c.threads;
+  validate(s);
+  return s;
 }
 
 void validate(const DetectorSettings& s) {

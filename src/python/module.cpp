@@ -20,7 +20,6 @@
 #include "foresight/calibrate/refit.hpp"
 #include "foresight/control/controllers.hpp"
 #include "foresight/control/fault.hpp"
-#include "foresight/core/checks.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/detect/detector.hpp"
 #include "foresight/io/shipped_files.hpp"
@@ -339,19 +338,19 @@ class PyScene {
                   double max_gap_s, std::optional<double> position_noise_m,
                   std::optional<double> start_s, std::uint64_t seed, int threads,
                   const std::string& body, const std::string& up, bool endpoints) const {
-    DetectorSettings s;
-    s.period_s = period_s;
-    s.samples = samples;
-    s.smooth_windows = smooth_windows;
-    s.score = parse_detection_score(score);
-    require_whole_steps("period_s", s.period_s, 3600.0);
-    s.threshold = chosen_threshold(s.score, threshold, false_alarm_rate_per_h, s.period_s);
-    s.max_gap_s = max_gap_s;
-    use_tracking_noise(s, scene_->calibration.spread);
-    if (position_noise_m) s.position_noise_m = *position_noise_m;
+    DetectorChoices c;
+    c.period_s = period_s;
+    c.samples = samples;
+    c.smooth_windows = smooth_windows;
+    c.score = parse_detection_score(score);
+    c.threshold = threshold;
+    c.false_alarm_rate_per_h = false_alarm_rate_per_h;
+    c.max_gap_s = max_gap_s;
+    c.position_noise_m = position_noise_m;
+    c.seed = seed;
+    c.threads = threads;
+    DetectorSettings s = detector_settings(c, scene_->calibration.spread);
     s.start_s = start_s;
-    s.seed = seed;
-    s.threads = threads;
     s.keep_endpoints = endpoints;
     validate(s);
     const bool from_file = !tracking.is_none();

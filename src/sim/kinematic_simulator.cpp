@@ -75,8 +75,6 @@ KinematicSimulator::KinematicSimulator(std::shared_ptr<const Scene> shared_scene
   steps_per_control_ = steps_per_control_period(f);
 #if FORESIGHT_HAS_AVX2_LANES
   four_lanes_ = cpu_has_avx2();
-#else
-  four_lanes_ = false;
 #endif
   if (f.sensor == SensorModel::ray) {
     obstacles_ = obstacle_footprints(scene.arena, scene.robot.body_height_m, f.name);

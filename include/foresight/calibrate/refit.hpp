@@ -36,7 +36,7 @@ struct IrRefit {
   /// With the lookup model: the fitted tables on the face-on readings they were fitted to.
   std::optional<IrEvaluation> lookup;
   std::optional<IrRayFit> ray;  ///< with the ray model: its fit
-  int rays_per_sensor = 0;      ///< the ray model's (resolved from 0)
+  IrRayFitOptions ray_options;  ///< with the ray model: how it was fitted (rays resolved from 0)
 };
 
 /// Fits the IR models `options` asks for to `sweep` (read from `origin`) and puts them into

@@ -88,12 +88,6 @@ double surprise_threshold(double rate_per_h, double period_s);
 /// surprise the threshold of kDefaultFalseAlarmRatePerH.
 double default_threshold(DetectionScore score, double period_s);
 
-/// The threshold a front end's choices give: `threshold` when set; else, for the surprise, that
-/// of `false_alarm_rate_per_h` when set; else default_threshold(score, period_s). Throws
-/// FieldError (false_alarm_rate_per_h) for a rate with another score or with a threshold, or a
-/// rate out of range.
-double chosen_threshold(DetectionScore score, const std::optional<double>& threshold,
-                        const std::optional<double>& false_alarm_rate_per_h, double period_s);
 /// Whether `score`'s default threshold depends on the fidelity and the period it was measured
 /// for (the fixed ones: distance, smoothed, mahalanobis), which default_threshold gives for
 /// `minimal` at 10 s.
@@ -123,9 +117,6 @@ struct DetectorSettings {
   bool keep_endpoints = true;
 };
 
-/// Sets the settings' observation noise and start uncertainty to the tracking noise that
-/// `spread` holds (when it holds one: present, position sd > 0).
-void use_tracking_noise(DetectorSettings& settings, const SpreadCalibration& spread);
 /// Throws FieldError unless threshold is finite and >= 0, max_gap_s finite and >= 0,
 /// position_noise_m in (0, 1] and threads in [0, 1024]: the checks the detector's and the
 /// repeated-runs analysis' settings share.
@@ -137,6 +128,29 @@ void require_common_scoring(double threshold, double max_gap_s, double position_
 /// threshold finite and >= 0, max_gap_s >= 0, position_noise_m in (0, 1], the start
 /// uncertainties in [0, 0.1] m and [0, pi] rad, start_s finite, and threads in [0, 1024].
 void validate(const DetectorSettings& settings);
+
+/// What a user chooses of the detector (a command's flags, a Python call's arguments); the
+/// threshold and the tracking's noise follow from these and the calibration (detector_settings).
+struct DetectorChoices {
+  double period_s = DetectorSettings{}.period_s;
+  int samples = DetectorSettings{}.samples;
+  int smooth_windows = DetectorSettings{}.smooth_windows;
+  DetectionScore score = DetectorSettings{}.score;
+  std::optional<double> threshold;  ///< unset: the false-alarm rate's, else default_threshold
+  std::optional<double> false_alarm_rate_per_h;  ///< for the surprise only
+  double max_gap_s = DetectorSettings{}.max_gap_s;
+  std::optional<double> position_noise_m;  ///< unset: the calibration's tracking noise
+  std::uint64_t seed = 1;
+  int threads = 0;
+};
+
+/// The settings of `choices`: the threshold given, or for the surprise that of the false-alarm
+/// rate given (surprise_threshold), or default_threshold(score, period_s); the observation noise
+/// and the start's uncertainty the tracking noise `spread` holds (when it holds one: present,
+/// position sd > 0) unless position_noise_m is given. Throws FieldError for a period that is
+/// not whole control steps, a rate with another score or with a threshold, a rate out of range,
+/// and whatever validate() refuses.
+DetectorSettings detector_settings(const DetectorChoices& choices, const SpreadCalibration& spread);
 
 /// One window [t0, t1 = t0 + P] of a run.
 struct DetectionWindow {
