@@ -619,6 +619,30 @@ PYBIND11_MODULE(foresight, m) {
            "first_alarm_s, threshold and score_name; endpoints=True adds the predicted "
            "endpoints (windows, samples, 3).");
 
+  // The contract's module-level calls: the shipped robot, arena and calibration, or those given.
+  m.def(
+      "predict",
+      [](const py::handle& pose, double horizon_s, int samples, std::uint64_t seed, int threads,
+         const py::handle& start_sigma, const std::string& fault, const py::handle& fidelity,
+         const py::handle& calibration) {
+        const PyScene scene(fidelity, py::none(), py::none(), calibration, "braitenberg");
+        return scene.predict(pose, horizon_s, samples, seed, threads, start_sigma, fault);
+      },
+      py::arg("pose"), py::arg("horizon_s") = 5.0, py::arg("samples") = 100, py::arg("seed") = 1,
+      py::arg("threads") = 0, py::arg("start_sigma") = py::none(), py::arg("fault") = "",
+      py::arg("fidelity") = "minimal", py::arg("calibration") = py::none(),
+      "Scene(fidelity, calibration=calibration).predict(...): the shipped robot and arena.");
+  m.def(
+      "simulate",
+      [](const py::handle& pose, double duration_s, std::uint64_t seed, const std::string& fault,
+         const py::handle& fidelity, const py::handle& calibration) {
+        const PyScene scene(fidelity, py::none(), py::none(), calibration, "braitenberg");
+        return scene.simulate(pose, duration_s, seed, fault);
+      },
+      py::arg("pose"), py::arg("duration_s") = 10.0, py::arg("seed") = 1, py::arg("fault") = "",
+      py::arg("fidelity") = "minimal", py::arg("calibration") = py::none(),
+      "Scene(fidelity, calibration=calibration).simulate(...): the shipped robot and arena.");
+
   m.def("calibrate_ir", &fp::calibrate_ir, py::arg("sweep"), py::arg("surface") = "arena_wall",
         py::arg("pooled") = false, py::arg("model") = "both", py::arg("rays_per_sensor") = 0,
         py::arg("calibration") = py::none(),

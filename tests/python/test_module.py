@@ -78,6 +78,27 @@ def test_predict_is_the_commands_bits(tmp_path, fidelity, samples):
     assert p["horizon_s"] == cli["horizon_s"]
 
 
+def test_module_level_predict_and_simulate_are_the_contracts_calls(tmp_path):
+    # ../shared/spec/cli.md: foresight.predict(pose=, horizon_s=, samples=, seed=) is the
+    # command's result for the same seed, on the shipped robot, arena and calibration.
+    _, text, _ = run_cli("predict", "--pose", START_CLI, "--horizon", "3", "--samples", "30",
+                         "--seed", "5", "--json")
+    cli = json.loads(text)
+    p = foresight.predict(pose=START, horizon_s=3.0, samples=30, seed=5)
+    assert p["endpoints"].shape == (30, 3)
+    assert p["mean_m"].tolist() == cli["mean_m"]
+    assert p["cov_m2"].tolist() == cli["cov_m2"]
+    r = foresight.predict(pose=START, horizon_s=3.0, samples=4, seed=5, fidelity="raycast")
+    assert np.array_equal(r["endpoints"], foresight.Scene(fidelity="raycast").predict(
+        START, horizon_s=3.0, samples=4, seed=5)["endpoints"])
+    _, text, _ = run_cli("simulate", "--pose", START_CLI, "--duration", "2", "--seed", "4",
+                         "--json")
+    s = foresight.simulate(pose=START, duration_s=2.0, seed=4)
+    assert s["pose"][-1].tolist() == json.loads(text)["final_pose"]
+    with pytest.raises(ValueError, match="^samples"):
+        foresight.predict(pose=START, samples=0)
+
+
 def test_predict_does_not_depend_on_threads_and_seeds_differ(minimal):
     one = minimal.predict(START, horizon_s=3.0, samples=40, seed=11, threads=1)
     two = minimal.predict(START, horizon_s=3.0, samples=40, seed=11, threads=2)
