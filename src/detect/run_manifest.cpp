@@ -12,13 +12,16 @@ namespace foresight {
 namespace {
 
 constexpr const char* kManifestHeader = "file,fault_onset_s";
+constexpr const char* kLabelledManifestHeader = "file,fault_onset_s,fault";
 
 ManifestRun manifest_row(const io::CsvReader& in, const std::vector<std::string>& fields,
-                         const std::filesystem::path& dir) {
-  if (fields.size() != 2) {
-    throw InputError::at_line(
-        in.path(), in.line(),
-        "row has " + std::to_string(fields.size()) + " fields, expected 2 (file,fault_onset_s)");
+                         const std::filesystem::path& dir, bool labelled) {
+  const std::size_t expected = labelled ? 3 : 2;
+  if (fields.size() != expected) {
+    throw InputError::at_line(in.path(), in.line(),
+                              "row has " + std::to_string(fields.size()) + " fields, expected " +
+                                  std::to_string(expected) + " (" +
+                                  (labelled ? kLabelledManifestHeader : kManifestHeader) + ")");
   }
   ManifestRun run;
   run.line = in.line();
@@ -32,6 +35,10 @@ ManifestRun manifest_row(const io::CsvReader& in, const std::vector<std::string>
     if (t < 0.0) throw InputError::at_line(in.path(), in.line(), "fault_onset_s is negative");
     run.onset_s = t;
   }
+  run.fault = labelled ? io::trimmed(fields[2]) : "";
+  if (run.fault.empty()) run.fault = run.onset_s ? "unlabelled" : "none";
+  if (!run.onset_s && run.fault != "none")
+    throw InputError::at_line(in.path(), in.line(), "a fault without an onset");
   return run;
 }
 
@@ -43,15 +50,17 @@ std::vector<ManifestRun> read_run_manifest(const std::string& path) {
   if (!in.next(fields)) throw InputError::in_file(in.path(), "file is empty");
   std::string header;
   for (std::size_t i = 0; i < fields.size(); ++i) header += (i ? "," : "") + io::trimmed(fields[i]);
-  if (header != kManifestHeader) {
+  const bool labelled = header == kLabelledManifestHeader;
+  if (header != kManifestHeader && !labelled) {
     throw InputError::at_line(in.path(), in.line(),
-                              "header is '" + header + "', expected '" + kManifestHeader + "'");
+                              "header is '" + header + "', expected '" + kManifestHeader +
+                                  "' or '" + kLabelledManifestHeader + "'");
   }
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   std::vector<ManifestRun> runs;
   while (in.next(fields)) {
     if (io::is_blank_line(fields)) continue;
-    runs.push_back(manifest_row(in, fields, dir));
+    runs.push_back(manifest_row(in, fields, dir, labelled));
   }
   in.require_final_line_break();
   if (runs.empty()) throw InputError::in_file(in.path(), "the manifest lists no runs");

@@ -13,6 +13,7 @@
 #include <iterator>
 #include <vector>
 
+#include "foresight/core/hash.hpp"
 #include "foresight/io/interrupt_cleanup.hpp"
 
 namespace foresight::mesh_cache {
@@ -20,14 +21,6 @@ namespace {
 
 /// The first bytes of an entry: the format, and its version (a new layout is a new name).
 constexpr char kMagic[8] = {'F', 'S', 'M', 'E', 'S', 'H', '1', '\n'};
-
-std::uint64_t fnv1a(std::string_view bytes, std::uint64_t h = 1469598103934665603ULL) {
-  for (const char c : bytes) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
 
 std::string entry_path(const std::string& dir, const std::string& key) {
   return dir + "/mesh-" + key + ".bin";

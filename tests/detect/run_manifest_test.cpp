@@ -1,4 +1,4 @@
-// The run manifest: `file,fault_onset_s`, relative paths from the manifest's folder.
+// The run manifest: `file,fault_onset_s[,fault]`, relative paths from the manifest's folder.
 #include "foresight/detect/run_manifest.hpp"
 
 #include <gtest/gtest.h>
@@ -25,6 +25,20 @@ TEST(RunManifest, ReadsAManifest) {
   EXPECT_EQ(runs[1].line, 4);
 }
 
+TEST(RunManifest, AThirdColumnLabelsTheFault) {
+  test::ScratchDir dir;
+  const std::string m = dir.write(
+      "runs.csv", "file,fault_onset_s,fault\na.csv,60,left=0.85@60\nb.csv,,\nc.csv,30,\n");
+  const std::vector<ManifestRun> runs = read_run_manifest(m);
+  ASSERT_EQ(runs.size(), 3u);
+  EXPECT_EQ(runs[0].fault, "left=0.85@60");
+  EXPECT_EQ(runs[1].fault, "none");
+  EXPECT_EQ(runs[2].fault, "unlabelled");
+  const std::string two = dir.write("two.csv", "file,fault_onset_s\na.csv,60\nb.csv,\n");
+  EXPECT_EQ(read_run_manifest(two)[0].fault, "unlabelled");
+  EXPECT_EQ(read_run_manifest(two)[1].fault, "none");
+}
+
 TEST(RunManifest, RefusesBadManifests) {
   test::ScratchDir dir;
   const auto refused = [&](const std::string& name, const std::string& text,
@@ -44,6 +58,8 @@ TEST(RunManifest, RefusesBadManifests) {
   refused("negative.csv", "file,fault_onset_s\na.csv,-1\n", ":2:");
   refused("none.csv", "file,fault_onset_s\n", ": ");
   refused("cut.csv", "file,fault_onset_s\na.csv,6", ":2:");
+  refused("healthy_fault.csv", "file,fault_onset_s,fault\na.csv,,left=0.9\n", ":2:");
+  refused("two_of_three.csv", "file,fault_onset_s,fault\na.csv,60\n", ":2:");
   refused("binary.csv", std::string("file,fault_onset_s\n\0\1\2,3\n", 25), ":2:");
 }
 
