@@ -106,9 +106,14 @@ CLI::Option* add_int_option(CLI::App& cmd, const std::string& name, int& value,
 }
 
 void add_start_flags(CLI::App& cmd, std::string& pose, const std::string& pose_help,
-                     std::string& fault, const std::string& fault_help) {
+                     std::vector<std::string>& faults, const std::string& fault_help) {
   cmd.add_option("--pose", pose, pose_help + " X,Y,DEG (m, m, deg)")->required();
-  cmd.add_option("--fault", fault, fault_help);
+  cmd.add_option("--fault", faults,
+                 fault_help +
+                     " (repeatable): left|right=SCALE, left|right=stuck, bias=left|right:STEPS, "
+                     "irI=dead|stuck|noisy:SD, each with an optional @ONSET (s)")
+      ->expected(1)
+      ->take_all();
 }
 
 void add_output_flags(CLI::App& cmd, std::string& out, const std::string& out_help,
@@ -235,18 +240,39 @@ nlohmann::json forecast_summary_json(const ForecastSummary& s) {
           {"max_mahalanobis", s.max_mahalanobis}};
 }
 
+nlohmann::json faults_json(const Faults& faults) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const Fault& f : faults.list) {
+    nlohmann::json item = {{"text", format_fault(f)},
+                           {"kind", fault_kind_name(f.kind)},
+                           {"target", fault_target_name(f)},
+                           {"onset_s", f.onset_s}};
+    if (f.kind == FaultKind::wheel_scale) item["scale"] = f.value;
+    if (f.kind == FaultKind::wheel_bias) item["bias_steps_s"] = f.value;
+    if (f.kind == FaultKind::ir_noisy) item["noise_sd"] = f.value;
+    list.push_back(item);
+  }
+  // The wheels' scales once every fault has begun (1 and 1 for a robot without a scale fault).
+  const FaultSchedule schedule(faults);
+  const FaultEffect& last =
+      schedule.healthy() ? schedule.none() : schedule.effect(schedule.onsets_s().size() - 1);
+  return {{"text", format_faults(faults)},
+          {"faults", list},
+          {"left_scale", last.wheel_scale[kLeftWheel]},
+          {"right_scale", last.wheel_scale[kRightWheel]}};
+}
+
 nlohmann::json settings_json(const CommonOptions& o, const Scene& scene) {
   nlohmann::json fidelity = nlohmann::json::object();
   visit_axes(scene.fidelity,
              [&fidelity](const char* key, const auto& value) { fidelity[key] = value; });
-  return {
-      {"robot", scene.robot.source},
-      {"arena", scene.arena.source},
-      {"calibration", scene.calibration.source},
-      {"fidelity_settings", fidelity},
-      {"controller", scene.controller->name()},
-      {"fault", {{"left_scale", scene.fault.left_scale}, {"right_scale", scene.fault.right_scale}}},
-      {"seed", o.seed}};
+  return {{"robot", scene.robot.source},
+          {"arena", scene.arena.source},
+          {"calibration", scene.calibration.source},
+          {"fidelity_settings", fidelity},
+          {"controller", scene.controller->name()},
+          {"fault", faults_json(scene.faults)},
+          {"seed", o.seed}};
 }
 
 namespace {
@@ -300,6 +326,11 @@ const FlagName kFlagNames[] = {
     {"samples", "--samples"},
     {"threads", "--threads"},
     {"fault", "--fault"},
+    {"t0_s", "--t0"},
+    {"duration_s", "--duration"},
+    {"take_name", "--tracking-out"},
+    {"tracking_rate_hz", "--tracking-rate"},
+    {"dropout_rate", "--dropout"},
     {"step_s", "--step"},
     {"period_s", "--period"},
     {"smooth_windows", "--smooth"},
@@ -362,7 +393,9 @@ void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << "\n"; }
 void note_flag_inputs(const CLI::App& cmd) {
   for (const CLI::Option* option : cmd.get_options()) {
     const std::string name = option->get_name();
-    if (name == "--out" || name == "--figures") continue;
+    if (name == "--out" || name == "--figures" || name == "--tracking-out" ||
+        name == "--onboard-out")
+      continue;
     for (const std::string& value : option->results()) note_input(value, name);
   }
 }

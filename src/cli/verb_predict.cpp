@@ -18,7 +18,8 @@ struct PredictOptions {
   std::string pose;
   double horizon_s = 5.0;
   int samples = 100;
-  std::string fault;
+  std::vector<std::string> faults;
+  double t0_s = 0.0;
   std::string start_sigma;
   std::string out_csv;
 };
@@ -37,10 +38,11 @@ void run(const PredictOptions& o) {
   if (!o.out_csv.empty()) require_writable(o.out_csv);
   PredictionRequest request{parse_pose(o.pose, "--pose"), o.horizon_s, o.samples, o.common.seed,
                             o.common.threads};
+  request.t0_s = o.t0_s;
   validate(request);
   Scene scene = load_scene(o.common);
   warn_without_process_noise(scene);
-  scene.fault = parse_fault(o.fault);
+  scene.faults = parse_faults(o.faults);
   const StartSigma sigma = start_sigma(o.start_sigma, scene.calibration);
   request.start_position_sd_m = sigma.position_sd_m;
   request.start_heading_sd_rad = sigma.heading_sd_rad;
@@ -60,6 +62,7 @@ void run(const PredictOptions& o) {
     j["samples"] = request.samples;
     j["start_sigma"] = {request.start_position_sd_m, request.start_heading_sd_rad};
     j["horizon_s"] = p.horizon_s;
+    j["t0_s"] = request.t0_s;
     j["fidelity"] = scene.fidelity.name;
     j["threads"] = p.threads_used;
     j["wall_time_s"] = wall_s;
@@ -78,7 +81,11 @@ void run(const PredictOptions& o) {
 void add_predict_verb(CLI::App& app) {
   auto [cmd, o] = add_model_verb<PredictOptions>(
       app, "predict", "N noisy rollouts from one pose: the predicted distribution", run);
-  add_start_flags(*cmd, o->pose, "start pose", o->fault, "simulate a faulty robot, e.g. left=0.85");
+  add_start_flags(*cmd, o->pose, "start pose", o->faults,
+                  "simulate a faulty robot, e.g. left=0.85@60");
+  cmd->add_option("--t0", o->t0_s,
+                  "run time at which the rollouts start (s): a fault's onset is a run time")
+      ->capture_default_str();
   cmd->add_option("--horizon", o->horizon_s, "prediction horizon (s)")->capture_default_str();
   add_int_option(*cmd, "--samples", o->samples, "number of rollouts");
   add_start_sigma_flag(*cmd, o->start_sigma);

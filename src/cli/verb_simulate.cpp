@@ -16,7 +16,7 @@ struct SimulateOptions {
   CommonOptions common;
   std::string pose;
   double duration_s = 10.0;
-  std::string fault;
+  std::vector<std::string> faults;
   std::string out_csv;
 };
 
@@ -42,7 +42,7 @@ void run(const SimulateOptions& o) {
   request.samples = 1;
   validate(request);
   Scene scene = load_scene(o.common);
-  scene.fault = parse_fault(o.fault);
+  scene.faults = parse_faults(o.faults);
   const auto simulator = make_simulator(scene);
   simulator->check_start(request.start);
   const std::int64_t steps = std::llround(o.duration_s / kControlPeriodS);
@@ -66,7 +66,7 @@ void run(const SimulateOptions& o) {
 void add_simulate_verb(CLI::App& app) {
   auto [cmd, o] = add_model_verb<SimulateOptions>(
       app, "simulate", "one rollout of the controller in the simulated robot", run);
-  add_start_flags(*cmd, o->pose, "start pose", o->fault, "a faulty robot, e.g. left=0.85");
+  add_start_flags(*cmd, o->pose, "start pose", o->faults, "a faulty robot, e.g. left=0.85@60");
   cmd->add_option("--duration", o->duration_s, "simulated time (s)")->capture_default_str();
   add_output_flags(*cmd, o->out_csv, "write the trace (pose, readings, commands) to FILE.csv");
 }

@@ -58,9 +58,10 @@ void add_common_options(CLI::App& cmd, CommonOptions& options);
 /// Adds only --json (for verbs that do not build a model, such as `track`).
 void add_json_option(CLI::App& cmd, CommonOptions& options);
 
-/// Adds the required --pose X,Y,DEG (`pose_help` says which pose) and --fault (`fault_help`).
+/// Adds the required --pose X,Y,DEG (`pose_help` says which pose) and the repeatable --fault
+/// (`fault_help`; each occurrence one text of foresight/control/fault.hpp's grammar).
 void add_start_flags(CLI::App& cmd, std::string& pose, const std::string& pose_help,
-                     std::string& fault, const std::string& fault_help);
+                     std::vector<std::string>& faults, const std::string& fault_help);
 
 /// Adds --out FILE (`out_help` says what it writes) and, with `figures`, --figures DIR
 /// (`figures_help` says what is drawn).
@@ -108,6 +109,9 @@ void warn_without_process_noise(const Scene& scene);
 
 /// The effective settings of a run, recorded next to every result: files, fidelity, seed.
 nlohmann::json settings_json(const CommonOptions& options, const Scene& scene);
+/// The faults as settings_json records them (`fault`): their text, each fault's kind, target,
+/// value and onset, and the wheels' scales once every fault has begun (left_scale, right_scale).
+nlohmann::json faults_json(const Faults& faults);
 
 /// The recorded runs `calibrate spread` and `evaluate spread` take, and how their windows are
 /// cut and predicted.

@@ -24,6 +24,7 @@ void validate(const PredictionRequest& r) {
     throw FieldError("start_position_sd_m", "must be in [0, 0.1] m");
   if (!(r.start_heading_sd_rad >= 0.0 && r.start_heading_sd_rad <= M_PI))
     throw FieldError("start_heading_sd_rad", "must be in [0, pi] rad");
+  if (!(r.t0_s >= 0.0 && r.t0_s <= 1e9)) throw FieldError("t0_s", "must be in [0, 1e9] s");
 }
 
 std::array<double, 2> median_position(const std::vector<Pose2>& poses) {

@@ -249,8 +249,10 @@ class PyScene {
   }
 
   py::dict predict(const py::handle& pose, double horizon_s, int samples, std::uint64_t seed,
-                   int threads, const py::handle& start_sigma, const std::string& fault) const {
+                   int threads, const py::handle& start_sigma, const py::handle& fault,
+                   double t0_s) const {
     PredictionRequest request{pose_argument(pose, "pose"), horizon_s, samples, seed, threads};
+    request.t0_s = t0_s;
     request.start_position_sd_m = scene_->calibration.spread.placed_start_position_sd_m;
     request.start_heading_sd_rad = scene_->calibration.spread.placed_start_heading_sd_rad;
     if (!start_sigma.is_none()) {
@@ -263,10 +265,11 @@ class PyScene {
       request.start_heading_sd_rad = s.data()[1];
     }
     validate(request);
+    const Faults faults = faults_argument(fault);
     Prediction p;
     {
       py::gil_scoped_release release;
-      const auto faulty = simulator_with(fault);
+      const auto faulty = simulator_with(faults);
       p = foresight::predict(faulty ? *faulty : *healthy_, request);
     }
     py::dict out;
@@ -280,7 +283,7 @@ class PyScene {
   }
 
   py::dict simulate(const py::handle& pose, double duration_s, std::uint64_t seed,
-                    const std::string& fault) const {
+                    const py::handle& fault) const {
     PredictionRequest request;  // one rollout: the checks of a prediction of one sample
     request.start = pose_argument(pose, "pose");
     request.horizon_s = duration_s;
@@ -292,10 +295,11 @@ class PyScene {
       throw;
     }
     const std::int64_t steps = std::llround(duration_s / kControlPeriodS);
+    const Faults faults = faults_argument(fault);
     std::vector<TraceRow> trace;
     {
       py::gil_scoped_release release;
-      const auto faulty = simulator_with(fault);
+      const auto faulty = simulator_with(faults);
       const Simulator& simulator = faulty ? *faulty : *healthy_;
       simulator.check_start(request.start);
       trace.reserve(static_cast<std::size_t>(steps));
@@ -373,12 +377,27 @@ class PyScene {
   }
 
  private:
-  /// The simulator of the scene with `fault` (parse_fault), or null for a healthy robot.
-  std::unique_ptr<Simulator> simulator_with(const std::string& fault) const {
-    const WheelFault f = parse_fault(fault);
-    if (f.left_scale == 1.0 && f.right_scale == 1.0) return nullptr;
+  /// The faults of a `fault` argument: one text of the `--fault` grammar, or a sequence of
+  /// them (as `--fault` repeated).
+  static Faults faults_argument(const py::handle& fault) {
+    if (fault.is_none()) return {};
+    if (py::isinstance<py::str>(fault)) return parse_faults(fault.cast<std::string>());
+    if (!py::isinstance<py::sequence>(fault))
+      bad_argument("fault", "expected a str such as 'left=0.85@60' or a sequence of them");
+    std::vector<std::string> texts;
+    for (const py::handle item : fault) {
+      if (!py::isinstance<py::str>(item))
+        bad_argument("fault", "expected a str such as 'left=0.85@60' or a sequence of them");
+      texts.push_back(item.cast<std::string>());
+    }
+    return parse_faults(texts);
+  }
+
+  /// The simulator of the scene with `faults`, or null for a healthy robot.
+  std::unique_ptr<Simulator> simulator_with(const Faults& faults) const {
+    if (faults.healthy()) return nullptr;
     Scene faulty = *scene_;
-    faulty.fault = f;
+    faulty.faults = faults;
     return make_simulator(faulty);
   }
 
@@ -594,11 +613,13 @@ PYBIND11_MODULE(foresight, m) {
           "Inner radius of the arena wall (m).")
       .def("predict", &PyScene::predict, py::arg("pose"), py::arg("horizon_s") = 5.0,
            py::arg("samples") = 100, py::arg("seed") = 1, py::arg("threads") = 0,
-           py::arg("start_sigma") = py::none(), py::arg("fault") = "",
+           py::arg("start_sigma") = py::none(), py::arg("fault") = "", py::arg("t0_s") = 0.0,
            "N noisy rollouts from pose (x_m, y_m, theta_rad) over horizon_s: a dict with "
            "endpoints (N, 3), mean_m (2,), cov_m2 (2, 2), mean_theta_rad, horizon_s, threads. "
            "start_sigma (position_sd_m, heading_sd_rad): the start's uncertainty (None: the "
-           "calibration's hand-placed start). fault: e.g. 'left=0.85'.")
+           "calibration's hand-placed start). fault: the command's --fault text, e.g. "
+           "'left=0.85@60' or 'ir3=dead@30', or a list of them; t0_s: the run time at which the "
+           "rollouts start (the faults' onsets are run times).")
       .def("simulate", &PyScene::simulate, py::arg("pose"), py::arg("duration_s") = 10.0,
            py::arg("seed") = 1, py::arg("fault") = "",
            "One rollout: a dict with t_s (n+1,), pose (n+1, 3), ir (n, 8) readings and "

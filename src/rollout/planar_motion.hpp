@@ -64,6 +64,13 @@ class MotorResponse {
     rad_per_step_right_ = rad_per_step_ * right_gain;
   }
 
+  /// Stops the stuck wheels (a fault): their targets and speeds are 0 until the next
+  /// set_command, which the caller follows with stop() again while they stay stuck.
+  void stop(bool left, bool right) {
+    if (left) target_left_ = left_ = 0.0;
+    if (right) target_right_ = right_ = 0.0;
+  }
+
   /// Puts the wheel speeds at the targets: wheels that have been driving at them for long.
   void settle() {
     left_ = target_left_;

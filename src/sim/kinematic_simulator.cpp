@@ -25,7 +25,8 @@ KinematicSimulator::KinematicSimulator(std::shared_ptr<const Scene> shared_scene
       wheels_(effective_wheels(scene_->robot, scene_->calibration)),
       velocity_(wheels_),
       braitenberg_(dynamic_cast<const ObstacleAvoidanceController*>(scene_->controller.get())),
-      healthy_(scene_->fault.healthy()),
+      faults_(scene_->faults),
+      healthy_(faults_.healthy()),
       every_step_(!(scene_->fidelity.sensor_refresh_hz > 0.0)),
       noise_(scene_->calibration.spread.process_for(scene_->fidelity.preset)),
       ir_gains_(noise_.ir_gain_sd > 0.0),
@@ -286,6 +287,9 @@ struct KinematicSimulator::Rollouts {
                         std::make_index_sequence<N>())),
         draw(lane_draws<N>(start, sim.noise_, seed, first_stream)),
         pose(lane_starts<N>(draw)),
+        fault_rng(
+            lane_rngs(seed, first_stream + kFaultStreamOffset, std::make_index_sequence<N>())),
+        faults(sim.faults_, start.t0_s),
         moving(start.moving) {
     for (int r = 0; r < N; ++r) {
       motor[r].set_gains(draw[r].left_gain, draw[r].right_gain);
@@ -304,6 +308,8 @@ struct KinematicSimulator::Rollouts {
   PlanarLanes<N> pose;
   std::array<ProximityReadings, N> ir{};
   std::array<std::unique_ptr<ControllerRun>, N> controller;
+  std::array<Rng, N> fault_rng;    // the fault stream of each lane (IR noise faults)
+  FaultTimeline faults;            // every lane starts at the same run time
   std::int64_t last_refresh = -1;  // every lane is refreshed at the same steps
   bool moving;                     // the wheels start at their first targets
 };
@@ -313,6 +319,10 @@ inline void KinematicSimulator::sense(Rollouts<N>& lanes, std::int64_t k) const 
   const std::int64_t refresh =
       every_step_ ? k : sensor_refresh_index(k, scene_->fidelity.sensor_refresh_hz);
   if (refresh == lanes.last_refresh) return;
+  const FaultEffect* effect = healthy_ ? nullptr : &lanes.faults.at(k);
+  const bool faulty_readings = effect != nullptr && effect->changes_readings;
+  std::array<ProximityReadings, N> before;
+  if (faulty_readings) before = lanes.ir;
   if (rays_) {
     for (int r = 0; r < N; ++r) {
       rays_->read(RigidTransform::planar(lanes.pose.pose(r)), lanes.rng[r], lanes.ir[r],
@@ -320,6 +330,11 @@ inline void KinematicSimulator::sense(Rollouts<N>& lanes, std::int64_t k) const 
     }
   } else {
     read_lookup_sensors<N>(lanes.pose, lanes.rng, lanes.ir, &lanes.draw);
+  }
+  if (faulty_readings) {
+    for (int r = 0; r < N; ++r)
+      effect->apply_to_readings(lanes.ir[r], before[r], lanes.last_refresh >= 0,
+                                lanes.fault_rng[r]);
   }
   lanes.last_refresh = refresh;
 }
@@ -333,13 +348,16 @@ inline void KinematicSimulator::act(Rollouts<N>& lanes, std::int64_t k,
         lanes.motor[r].set_gains(lanes.draw[r].left_gain, lanes.draw[r].right_gain);
     }
   }
+  const FaultEffect* effect = healthy_ ? nullptr : &lanes.faults.at(k);
   for (int r = 0; r < N; ++r) {
     // The paper's controller called directly (inlined), any other through its rollout's run.
     const WheelCommand law =
         braitenberg_ ? braitenberg_->ObstacleAvoidanceController::step(lanes.ir[r])
                      : lanes.controller[r]->step(lanes.ir[r], double(k) * kControlPeriodS);
-    commands[r] = healthy_ ? law : apply_fault(law, scene_->fault);
+    commands[r] = effect == nullptr ? law : effect->command(law);
     lanes.motor[r].set_command(commands[r], lanes.rng[r]);
+    if (effect != nullptr && effect->stops_a_wheel)
+      lanes.motor[r].stop(effect->wheel_stuck[kLeftWheel], effect->wheel_stuck[kRightWheel]);
     if (k == 0 && lanes.moving) lanes.motor[r].settle();
   }
   const double dt = scene_->fidelity.dt_s;

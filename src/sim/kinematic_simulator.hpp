@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/lanes.hpp"
+#include "foresight/control/fault.hpp"
 #include "foresight/core/rng.hpp"
 #include "foresight/rollout/rollout_draw.hpp"
 #include "foresight/rollout/simulator.hpp"
@@ -57,7 +58,8 @@ class KinematicSimulator final : public Simulator {
   template <int N>
   struct Rollouts;
   /// Control step k of N lanes, in two phases: the readings (when the sensors refresh at k),
-  /// then the commands and the motion, with commands[r] the command lane r gave. Each lane does
+  /// then the commands and the motion, with commands[r] the command lane r gave; the scene's
+  /// faults act on both. Each lane does
   /// exactly what it would do alone; with N = 2 their arithmetic shares instructions
   /// (sim/lanes.hpp) and their chains of dependent operations overlap.
   template <int N>
@@ -103,7 +105,8 @@ class KinematicSimulator final : public Simulator {
   WheelGeometry wheels_;
   BodyVelocityFactors velocity_;
   const ObstacleAvoidanceController* braitenberg_;  // the scene's controller when it is that one
-  bool healthy_;                                    // the scene's fault is none
+  FaultSchedule faults_;                            // the scene's faults, by run time
+  bool healthy_;                                    // the scene has no fault
   bool every_step_;       // the sensors refresh at every control step (no refresh rate)
   ProcessNoise noise_;    // what each rollout draws once (rollout_draw.hpp)
   bool ir_gains_;         // the rollouts draw sensor gains

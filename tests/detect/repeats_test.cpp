@@ -48,7 +48,7 @@ TEST(PredictionOverTime, EndsWhereThePredictorEndsForAnyThreadCount) {
 
 RobotTrack simulated_run(const Scene& scene, double left_scale, std::uint64_t stream) {
   Scene s = scene;
-  s.fault.left_scale = left_scale;
+  if (left_scale != 1.0) s.faults.list.push_back({FaultKind::wheel_scale, kLeftWheel, left_scale});
   const auto sim = make_simulator(s);
   RobotTrack t;
   t.source = "simulated " + std::to_string(stream);

@@ -99,6 +99,26 @@ def test_predict_takes_start_sigma_and_fault_as_the_command_does(tmp_path, minim
     assert not np.array_equal(p["endpoints"], healthy["endpoints"])
 
 
+def test_fault_takes_the_commands_texts_with_onsets_and_a_list_of_them(tmp_path, minimal):
+    out = tmp_path / "endpoints.csv"
+    run_cli("predict", "--pose", START_CLI, "--horizon", "5", "--samples", "8", "--seed", "3",
+            "--fault", "left=0.85@52", "--fault", "ir3=dead@51", "--t0", "50", "--out", str(out))
+    listed = minimal.predict(START, horizon_s=5.0, samples=8, seed=3, t0_s=50.0,
+                             fault=["left=0.85@52", "ir3=dead@51"])
+    joined = minimal.predict(START, horizon_s=5.0, samples=8, seed=3, t0_s=50.0,
+                             fault="left=0.85@52,ir3=dead@51")
+    csv = read_csv(out)
+    assert np.array_equal(listed["endpoints"], np.column_stack([csv["x_m"], csv["y_m"],
+                                                                csv["theta_rad"]]))
+    assert np.array_equal(listed["endpoints"], joined["endpoints"])
+    # Before its onset a fault changes nothing.
+    later = minimal.predict(START, horizon_s=5.0, samples=8, seed=3, fault="left=0.5@5")
+    healthy = minimal.predict(START, horizon_s=5.0, samples=8, seed=3)
+    assert np.array_equal(later["endpoints"], healthy["endpoints"])
+    trace = minimal.simulate(START, duration_s=3.0, fault=["ir2=stuck@1", "right=stuck@2"])
+    assert (trace["ir"][100:, 2] == trace["ir"][99, 2]).all()
+
+
 def test_simulate_is_the_commands_rollout(tmp_path, minimal):
     out = tmp_path / "trace.csv"
     _, text, _ = run_cli("simulate", "--pose", START_CLI, "--duration", "6", "--seed", "5",
@@ -195,6 +215,10 @@ def test_bad_input_raises_value_error_naming_the_argument(minimal):
         (lambda: minimal.predict(START, start_sigma=(0.001,)), "start_sigma:"),
         (lambda: minimal.predict(START, start_sigma=(1.0, 0.0)), "start_sigma:"),
         (lambda: minimal.predict(START, fault="left=9"), "fault:"),
+        (lambda: minimal.predict(START, fault="left=0.9@-2"), "fault:"),
+        (lambda: minimal.predict(START, fault=["left=0.9", 3]), "fault:"),
+        (lambda: minimal.predict(START, fault=3), "fault:"),
+        (lambda: minimal.predict(START, t0_s=-1.0), "t0_s:"),
         (lambda: minimal.simulate(START, duration_s=0.0), "duration_s:"),
         (lambda: minimal.detect(t_s=np.arange(5.0), poses=np.zeros((4, 3))), "poses: expected"),
         (lambda: minimal.detect(t_s=np.zeros(5), poses=np.zeros((5, 3))), "t_s: times must"),

@@ -211,12 +211,19 @@ TEST(KinematicSimulator, AMovingStartDrivesAtItsFirstCommandFromTheFirstStep) {
 /// stream, for odd and even counts, in open space and at the wall, with a fault, a sensor refresh
 /// rate and obstacles (every path of a step).
 TEST(KinematicSimulator, RolloutsSideBySideHaveTheBitsOfSingleRollouts) {
-  std::vector<Scene> scenes(4, load_scene(SceneFiles{}));
-  scenes[1].fault.left_scale = 0.4;
+  std::vector<Scene> scenes(6, load_scene(SceneFiles{}));
+  scenes[1].faults = parse_faults("left=0.4");
   scenes[2].fidelity.sensor_refresh_hz = 64.0;
   scenes[3] = load_scene({"", "", "", "raycast"});  // ray-cast sensors, and obstacles but the prism
   scenes[3].arena = load_arena(shipped_path("models/arena/arena_with_obstacles.urdf"));
   scenes[3].arena.obstacles.erase(scenes[3].arena.obstacles.begin() + 1);
+  // Every kind of fault, with onsets during the rollouts (the wall is met after some 4 s).
+  const std::string every_fault =
+      "left=0.9@2,bias=right:+35@4.5,right=stuck@8,ir0=noisy:40@1,ir1=dead@3,ir2=stuck@5,"
+      "ir6=noisy:15@6,ir7=stuck@0";
+  scenes[4].faults = parse_faults(every_fault);
+  scenes[5] = load_scene({"", "", "", "raycast"});  // and with a sensor refresh rate
+  scenes[5].faults = parse_faults(every_fault);
   for (std::size_t s = 0; s < scenes.size(); ++s) {
     const KinematicSimulator sim(scenes[s]);
     // Four lanes (AVX2) for 4, 5, 7 and 8 where the CPU has them, then pairs (SSE2), then one
@@ -238,6 +245,32 @@ TEST(KinematicSimulator, RolloutsSideBySideHaveTheBitsOfSingleRollouts) {
       if (count > 1) EXPECT_NE(together[0].x_m, together[1].x_m);  // the streams differ
     }
   }
+}
+
+/// The same with faults and a start in the middle of a run (its run time shifts the onsets) that
+/// is uncertain (each lane draws its own).
+TEST(KinematicSimulator, FaultyRolloutsSideBySideFromARunTimeHaveTheBitsOfSingleRollouts) {
+  Scene scene = load_scene(SceneFiles{});
+  scene.faults = parse_faults("left=0.85@60,ir3=dead@52,ir4=noisy:20@51,right=stuck@57");
+  const KinematicSimulator sim(scene);
+  StartPose start({0.1, 0.1, 2.0}, 0.003, 0.05);
+  start.t0_s = 50.0;
+  start.moving = true;
+  const int count = 9;
+  std::vector<Pose2> together(count);
+  sim.rollouts(start, 1200, 11, 0, count, together.data());
+  for (int i = 0; i < count; ++i) {
+    const Pose2 alone = sim.rollout(start, 1200, 11, std::uint64_t(i), nullptr);
+    EXPECT_EQ(std::memcmp(&alone, &together[std::size_t(i)], sizeof(Pose2)), 0) << i;
+  }
+  StartPose from_zero = start;
+  from_zero.t0_s = 0.0;  // the faults have not begun in the rollouts' 12 s
+  Scene healthy = scene;
+  healthy.faults = {};
+  const Pose2 a = sim.rollout(from_zero, 1200, 11, 0, nullptr);
+  const Pose2 b = KinematicSimulator(healthy).rollout(from_zero, 1200, 11, 0, nullptr);
+  EXPECT_EQ(std::memcmp(&a, &b, sizeof(Pose2)), 0);
+  EXPECT_NE(std::memcmp(&a, &together[0], sizeof(Pose2)), 0);
 }
 
 TEST(KinematicSimulator, RunsFourLanesWhereTheCpuHasAvx2) {

@@ -63,7 +63,7 @@ RobotTrack simulated_track(const Scene& scene, double healthy_s, double faulty_s
   simulate_into(track, scene, {0.0, 0.0, M_PI / 6}, healthy_s, stream);
   if (faulty_s > 0.0) {
     Scene faulty = scene;
-    faulty.fault.left_scale = 0.85;
+    faulty.faults = parse_faults("left=0.85");
     simulate_into(track, faulty, {}, faulty_s, stream + 1);
   }
   return track;

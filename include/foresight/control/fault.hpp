@@ -1,30 +1,216 @@
 #pragma once
-/// \file Faults of the simulated robot: what a partial motor failure does to its commands.
+/// \file Faults of the simulated robot, as data: what fails (a wheel, an IR sensor, the
+/// controller's output), how, and from which run time on.
+///
+/// The text form, as `--fault` and the Python module's `fault=` take it (items separated by
+/// commas, and `--fault` repeatable; "" or "none" is healthy):
+///
+///   fault  := what [ "@" ONSET [ "s" ] ]         ONSET: run time in seconds, finite, >= 0
+///   what   := WHEEL "=" SCALE                    the wheel's command times SCALE, in [0, 2]
+///           | WHEEL "=stuck"                     the wheel does not turn, whatever it is told
+///           | "bias=" WHEEL ":" STEPS            STEPS steps/s (signed, within +-2000) added to
+///                                                the wheel's command after the control law
+///           | "ir" I "=dead"                     IR sensor I (0..7) reads kDeadIrReading
+///           | "ir" I "=stuck"                    IR sensor I holds the reading it had at the onset
+///           | "ir" I "=noisy:" SD                extra Gaussian noise of SD counts, in (0, 4095]
+///   WHEEL  := "left" | "right"
+///
+/// e.g. `left=0.85` (the recorded fault, from t = 0), `left=0.85@60`, `ir3=dead@30`,
+/// `bias=right:-40@10s`, `left=0.9,ir5=noisy:25@20`.
+///
+/// What the faults do at a control step, with the faults whose onset has come:
+///   command = clamp(round((law + bias) * scale), -1000, 1000) per wheel (rounded half away
+///   from zero, as the firmware does): the command the robot gives and logs (the recorded fault
+///   was a firmware scale); several scales of one wheel multiply, biases add;
+///   a stuck wheel's speed is 0 (its motor neither turns nor creeps with noise), whatever the
+///   command, which the robot still gives and logs;
+///   an IR sensor's reading as the controller sees (and logs) it, from the sensor's first refresh
+///   at or after the onset: dead wins over stuck, stuck over noisy; noisy SDs add in quadrature:
+///     dead:  kDeadIrReading;
+///     stuck: the reading it gave at its last refresh before (its first reading when the rollout
+///            starts after the onset);
+///     noisy: clamp(round(reading + SD n), 0, 4095), n ~ N(0, 1) drawn at each refresh from the
+///            rollout's fault stream (stream s + kFaultStreamOffset of the seed for rollout s),
+///            so that the rollout's other draws are those of the healthy robot, and a seed fixes
+///            the bits whatever the thread count.
+/// A fault's onset is a run time: a rollout that starts at run time t0 (StartPose::t0_s)
+/// applies it from its first control step k with t0 + k * 10 ms >= onset.
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <limits>
 #include <string>
+#include <vector>
 
 #include "foresight/control/controller.hpp"
+#include "foresight/core/rng.hpp"
 #include "foresight/core/robot_io.hpp"
 
 namespace foresight {
 
-/// A partial motor failure: each wheel's command is multiplied by its scale after the control
-/// law and rounded again half away from zero. Healthy is 1 and 1; the recorded fault is
-/// left_scale = 0.85.
-struct WheelFault {
-  double left_scale = 1.0;
-  double right_scale = 1.0;
-  bool healthy() const { return left_scale == 1.0 && right_scale == 1.0; }
+/// What a dead e-puck proximity sensor reads. The e-puck reports each sensor as the difference
+/// between its photodiode's reading with the IR emitter on and with it off (the ambient light
+/// cancels): with a dead emitter or a dead receiver the two are equal, so the reading is 0, a
+/// constant without noise (below the floor value of a working sensor with nothing in sight).
+inline constexpr int kDeadIrReading = 0;
+
+/// The noise of IR noise faults comes from this side stream of each rollout (see the file note).
+inline constexpr std::uint64_t kFaultStreamOffset = 1ULL << 62;
+
+/// At most this many faults in one list.
+inline constexpr int kMaxFaults = 64;
+
+enum class FaultKind {
+  wheel_scale,  ///< value: the scale of the wheel's command, in [0, 2]
+  wheel_stuck,  ///< the wheel does not turn
+  wheel_bias,   ///< value: steps/s added to the wheel's command, within +-2000
+  ir_dead,      ///< the sensor reads kDeadIrReading
+  ir_stuck,     ///< the sensor holds its reading
+  ir_noisy,     ///< value: the SD (counts) of extra Gaussian noise, in (0, 4095]
 };
 
-/// Applies `fault` to `command` (unchanged when healthy).
-inline WheelCommand apply_fault(const WheelCommand& command, const WheelFault& fault) {
-  if (fault.healthy()) return command;
-  return {round_half_away_from_zero(command.left_steps_s * fault.left_scale),
-          round_half_away_from_zero(command.right_steps_s * fault.right_scale)};
+/// Which wheel a wheel fault hits (Fault::target).
+inline constexpr int kLeftWheel = 0;
+inline constexpr int kRightWheel = 1;
+
+/// One fault: kind, target (a wheel: kLeftWheel or kRightWheel; a sensor: its index 0..7),
+/// value (see FaultKind) and onset (run time, s).
+struct Fault {
+  FaultKind kind = FaultKind::wheel_scale;
+  int target = kLeftWheel;
+  double value = 1.0;
+  double onset_s = 0.0;
+  bool operator==(const Fault& o) const {
+    return kind == o.kind && target == o.target && value == o.value && onset_s == o.onset_s;
+  }
+};
+
+/// The faults of a simulated robot, in the order given; none: the healthy robot.
+struct Faults {
+  std::vector<Fault> list;
+  bool healthy() const { return list.empty(); }
+};
+
+/// Parses the text form above. Throws FieldError("fault", ...) naming the bad item: an unknown
+/// target or kind, a number that is not one or is out of range, a bad onset, more than
+/// kMaxFaults faults.
+Faults parse_faults(const std::string& text);
+/// The faults of every text in turn (a repeated `--fault`), as one list.
+Faults parse_faults(const std::vector<std::string>& texts);
+
+/// Throws FieldError("fault", ...) unless every fault of `faults` is one parse_faults could
+/// give (targets, values and onsets in range, at most kMaxFaults).
+void validate(const Faults& faults);
+
+/// The text form of one fault (parse_faults reads it back to an equal value), e.g.
+/// "left=0.85@60"; the onset is left out when it is 0.
+std::string format_fault(const Fault& fault);
+/// The faults' text forms joined by commas; "none" for none.
+std::string format_faults(const Faults& faults);
+/// "wheel_scale", "wheel_stuck", ... (the enumerator's name).
+const char* fault_kind_name(FaultKind kind);
+/// "left", "right", or "ir0".."ir7": what the fault hits.
+std::string fault_target_name(const Fault& fault);
+
+/// How an IR sensor's fault shows, from the least to the most: dead wins.
+enum class IrFaultMode : std::uint8_t { none, noisy, stuck, dead };
+
+/// What the faults whose onset has come do together (the composition rules of the file note).
+struct FaultEffect {
+  std::array<double, 2> wheel_scale{1.0, 1.0};  ///< [kLeftWheel], [kRightWheel]
+  std::array<double, 2> wheel_bias_steps_s{0.0, 0.0};
+  std::array<bool, 2> wheel_stuck{false, false};
+  std::array<IrFaultMode, kIrSensorCount> ir{};
+  std::array<double, kIrSensorCount> ir_noise_sd{};  ///< counts, for IrFaultMode::noisy
+  bool changes_commands = false;  ///< a scale other than 1 or a bias other than 0
+  bool stops_a_wheel = false;     ///< a wheel is stuck
+  bool changes_readings = false;  ///< a sensor is faulty
+
+  /// The command the robot gives for the control law's `law`.
+  WheelCommand command(const WheelCommand& law) const {
+    if (!changes_commands) return law;
+    return {faulty_command(law.left_steps_s, kLeftWheel),
+            faulty_command(law.right_steps_s, kRightWheel)};
+  }
+
+  /// Turns a sensor refresh's healthy readings `readings` into the faulty ones. `before` holds the
+  /// readings the controller saw until this refresh, `has_before` whether there were any (not
+  /// at the rollout's first refresh); noise is drawn from `fault_rng`.
+  void apply_to_readings(ProximityReadings& readings, const ProximityReadings& before,
+                         bool has_before, Rng& fault_rng) const;
+
+ private:
+  int faulty_command(int law_steps_s, int wheel) const;
+};
+
+inline int FaultEffect::faulty_command(int law_steps_s, int wheel) const {
+  const double lim = kMaxWheelCommandStepsS;
+  return round_half_away_from_zero(std::clamp(
+      (law_steps_s + wheel_bias_steps_s[std::size_t(wheel)]) * wheel_scale[std::size_t(wheel)],
+      -lim, lim));
 }
 
-/// Parses a fault description such as "left=0.85", "right=0.9" or "left=0.85,right=0.95";
-/// "none" or "" is healthy. Scales must lie in [0, 2]. Throws FieldError (fault) otherwise.
-WheelFault parse_fault(const std::string& text);
+/// The faults of a scene as a schedule of run times: the effect from each distinct onset on.
+/// Built once with the immutable scene; rollouts read it through a FaultTimeline.
+class FaultSchedule {
+ public:
+  FaultSchedule() = default;
+  /// Throws FieldError as validate() does.
+  explicit FaultSchedule(const Faults& faults);
+
+  bool healthy() const { return onsets_s_.empty(); }
+  /// The distinct onsets, increasing (s).
+  const std::vector<double>& onsets_s() const { return onsets_s_; }
+  /// The effect from onsets_s()[j] until the next onset.
+  const FaultEffect& effect(std::size_t j) const { return effects_[j]; }
+  /// The effect before the first onset: none.
+  const FaultEffect& none() const { return none_; }
+  /// The effect at run time `t_s`.
+  const FaultEffect& at_time(double t_s) const;
+
+  /// The first control step k >= 0 of a rollout that starts at run time t0_s whose time
+  /// t0_s + k * 10 ms is at or after onset_s (to within 1 ns, so that 60 s from 50 s is step
+  /// 1000); the largest int64 when that is beyond any rollout.
+  static std::int64_t onset_step(double onset_s, double t0_s);
+
+ private:
+  std::vector<double> onsets_s_;
+  std::vector<FaultEffect> effects_;
+  FaultEffect none_;
+};
+
+/// A rollout's walk through a schedule, step by step: at(k) for k that never decreases. Holds
+/// only a pointer and two counters (no allocation).
+class FaultTimeline {
+ public:
+  /// For a rollout that starts at run time t0_s (s).
+  FaultTimeline(const FaultSchedule& schedule, double t0_s)
+      : schedule_(&schedule), t0_s_(t0_s), current_(&schedule.none()) {
+    next_step_ =
+        schedule.healthy() ? kNever : FaultSchedule::onset_step(schedule.onsets_s()[0], t0_s);
+    advance(0);
+  }
+  /// The effect at control step k.
+  const FaultEffect& at(std::int64_t k) {
+    if (k >= next_step_) advance(k);
+    return *current_;
+  }
+
+ private:
+  static constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
+  void advance(std::int64_t k) {
+    const std::vector<double>& onsets = schedule_->onsets_s();
+    while (next_ < onsets.size() && k >= next_step_) {
+      current_ = &schedule_->effect(next_);
+      ++next_;
+      next_step_ = next_ < onsets.size() ? FaultSchedule::onset_step(onsets[next_], t0_s_) : kNever;
+    }
+  }
+  const FaultSchedule* schedule_;
+  double t0_s_;
+  const FaultEffect* current_;
+  std::size_t next_ = 0;  // the next onset to come
+  std::int64_t next_step_ = kNever;
+};
 
 }  // namespace foresight

@@ -19,7 +19,7 @@ struct Scene {
   Arena arena;
   Calibration calibration;
   Fidelity fidelity;
-  WheelFault fault;  ///< the simulated robot's fault (healthy by default)
+  Faults faults;  ///< the simulated robot's faults, with their onsets (none by default)
   std::shared_ptr<const Controller> controller = std::make_shared<ObstacleAvoidanceController>();
 };
 

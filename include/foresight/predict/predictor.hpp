@@ -22,11 +22,15 @@ struct PredictionRequest {
   /// Whether the robot is already driving at the start (StartPose::moving): a start tracked
   /// during a run, as the detector's and the evaluations' are.
   bool start_moving = false;
+  /// The run time at which the rollouts start (s, StartPose::t0_s): the scene's faults have
+  /// onsets in run time.
+  double t0_s = 0.0;
 
   /// The start as the simulators take it.
   StartPose start_pose() const {
     StartPose s{start, start_position_sd_m, start_heading_sd_rad};
     s.moving = start_moving;
+    s.t0_s = t0_s;
     return s;
   }
 };
@@ -44,7 +48,7 @@ struct Prediction {
 
 /// Throws FieldError unless the request is usable: finite start, horizon in (0, 3600] s,
 /// samples in [1, 1000000], threads in [0, 1024], start uncertainties finite, position sd in
-/// [0, 0.1] m and heading sd in [0, pi] rad.
+/// [0, 0.1] m and heading sd in [0, pi] rad, t0_s in [0, 1e9] s.
 void validate(const PredictionRequest& request);
 
 /// Runs request.samples rollouts of `simulator`; rollout i uses random stream i of the seed and

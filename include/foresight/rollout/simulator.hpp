@@ -14,7 +14,8 @@ struct TraceRow {
   std::int64_t step = 0;   ///< control step index k; time is k * 10 ms after the start
   Pose2 pose;              ///< pose after the step
   ProximityReadings ir{};  ///< readings the controller used at the step
-  WheelCommand command;    ///< commands it gave (after any fault)
+  WheelCommand command;    ///< commands it gave: after a fault's scale and bias, which the robot
+                           ///< gives and logs (a stuck wheel ignores its command)
 };
 
 /// Where rollouts start: a pose, and how uncertain it is. Each rollout draws its own start from
@@ -22,6 +23,9 @@ struct TraceRow {
 /// uncertainties 0 every rollout starts at the pose itself. A robot tracked in the middle of a
 /// run is already driving: `moving` starts its wheels at the speeds its first command asks
 /// for (as if it had been driving so for longer than the motor lag), else they start at rest.
+/// `t0_s` is the run time at which the rollout starts: the scene's faults have onsets in run
+/// time, so a rollout started at t0_s = 50 of a run with a fault at 60 s has it from its 10th
+/// second (control step 1000).
 struct StartPose {
   StartPose(const Pose2& p) : pose(p) {}  // NOLINT(google-explicit-constructor): a sure start
   StartPose(double x_m, double y_m, double theta_rad) : pose{x_m, y_m, theta_rad} {}
@@ -31,6 +35,7 @@ struct StartPose {
   double position_sd_m = 0.0;
   double heading_sd_rad = 0.0;
   bool moving = false;
+  double t0_s = 0.0;
 };
 
 /// Runs rollouts of one scene. Implementations hold only const data and are safe to call from

@@ -13,8 +13,8 @@
 #include "foresight/core/rng.hpp"
 #include "foresight/rollout/rollout_draw.hpp"
 #include "rollout/arena_geometry.hpp"
-#include "rollout/planar_motion.hpp"
 #include "rollout/ir_sensors.hpp"
+#include "rollout/planar_motion.hpp"
 #include "sim/bullet/scenery_impl.hpp"
 
 namespace foresight {
@@ -410,7 +410,8 @@ RigidBodySimulator::RigidBodySimulator(const Scene& scene)
 
 RigidBodySimulator::RigidBodySimulator(std::shared_ptr<const Scene> shared_scene)
     : scene_(std::move(shared_scene)),
-      noise_(scene_->calibration.spread.process_for(scene_->fidelity.preset)) {
+      noise_(scene_->calibration.spread.process_for(scene_->fidelity.preset)),
+      faults_(scene_->faults) {
   const Scene& scene = *scene_;
   const Fidelity& f = scene.fidelity;
   require_dynamics(f, Dynamics::rigid_body);
@@ -509,16 +510,23 @@ Pose2 RigidBodySimulator::rollout(const StartPose& from, std::int64_t control_st
   ProximityReadings ir{};
   std::int64_t last_refresh = -1;
   Pose2 pose = start;
+  FaultTimeline faults(faults_, from.t0_s);
+  Rng fault_rng(seed, stream + kFaultStreamOffset);
   for (std::int64_t k = 0; k < control_steps; ++k) {
+    const FaultEffect& effect = faults.at(k);
     const std::int64_t refresh = sensor_refresh_index(k, refresh_hz);
     if (refresh != last_refresh) {
+      const ProximityReadings before = ir;
       sensors_->read(to_rigid(world.body_pose()), rng, ir, ir_gains);
+      if (effect.changes_readings)
+        effect.apply_to_readings(ir, before, last_refresh >= 0, fault_rng);
       last_refresh = refresh;
     }
     if (drift.advance(k, left_gain, right_gain)) motor.set_gains(left_gain, right_gain);
-    const WheelCommand cmd =
-        apply_fault(controller->step(ir, double(k) * kControlPeriodS), scene_->fault);
+    const WheelCommand cmd = effect.command(controller->step(ir, double(k) * kControlPeriodS));
     motor.set_command(cmd, rng);
+    if (effect.stops_a_wheel)
+      motor.stop(effect.wheel_stuck[kLeftWheel], effect.wheel_stuck[kRightWheel]);
     if (k == 0 && from.moving) {
       motor.settle();
       const WheelGeometry g = effective_wheels(scene_->robot, scene_->calibration);

@@ -42,6 +42,7 @@
 // bodies the double build's cost is small.
 #include <memory>
 
+#include "foresight/control/fault.hpp"
 #include "foresight/rollout/simulator.hpp"
 
 namespace foresight {
@@ -85,9 +86,9 @@ class RigidBodySimulator final : public Simulator {
   struct Model;
 
  private:
-  std::shared_ptr<const Scene> scene_;
-  ProcessNoise noise_;  // what each rollout draws once (rollout_draw.hpp)  // everything the
-                        // rollouts read; they own it together
+  std::shared_ptr<const Scene> scene_;  // everything the rollouts read; they own it together
+  ProcessNoise noise_;                  // what each rollout draws once (rollout_draw.hpp)
+  FaultSchedule faults_;                // the scene's faults, by run time
   std::shared_ptr<const Scenery> scenery_;
   std::unique_ptr<const IrSensors> sensors_;
   std::unique_ptr<const Model> model_;
