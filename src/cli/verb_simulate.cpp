@@ -1,4 +1,5 @@
-// `foresight simulate`: one rollout, optionally its whole trace as CSV.
+// `foresight simulate`: one rollout, optionally its whole trace as CSV, and recorded as a
+// synthetic labelled run (a Motive tracking export and an on-board log; sim/synthetic_run.hpp).
 #include <cstdio>
 #include <sstream>
 
@@ -7,6 +8,7 @@
 #include "foresight/io/atomic_file.hpp"
 #include "foresight/predict/predictor.hpp"
 #include "foresight/sim/make_simulator.hpp"
+#include "foresight/sim/synthetic_run.hpp"
 
 namespace foresight::cli {
 namespace {
@@ -18,7 +20,25 @@ struct SimulateOptions {
   double duration_s = 10.0;
   std::vector<std::string> faults;
   std::string out_csv;
+  std::string tracking_out;
+  std::string onboard_out;
+  double tracking_rate_hz = 120.0;
+  double dropout_rate = 0.0;
 };
+
+/// The take name of a tracking export written to `path`: its file name without the
+/// `.tracking.csv` (or `.csv`) ending, as the recorded runs are named.
+std::string take_name_of(const std::string& path) {
+  std::string name = path.substr(path.find_last_of('/') + 1);
+  for (const std::string ending : {".tracking.csv", ".csv"}) {
+    if (name.size() > ending.size() &&
+        name.compare(name.size() - ending.size(), ending.size(), ending) == 0) {
+      name.resize(name.size() - ending.size());
+      break;
+    }
+  }
+  return name;
+}
 
 std::string trace_csv(const Pose2& start, const std::vector<TraceRow>& trace) {
   std::ostringstream s;
@@ -35,7 +55,14 @@ std::string trace_csv(const Pose2& start, const std::vector<TraceRow>& trace) {
 }
 
 void run(const SimulateOptions& o) {
-  if (!o.out_csv.empty()) require_writable(o.out_csv);
+  const std::string* outs[] = {&o.out_csv, &o.tracking_out, &o.onboard_out};
+  for (const std::string* out : outs) {
+    if (out->empty()) continue;
+    require_writable(*out);
+    for (const std::string* other : outs)
+      if (other != out && *other == *out)
+        throw InputError(*out + ": named by two outputs (--out, --tracking-out, --onboard-out)");
+  }
   PredictionRequest request;  // one rollout: the same validation as a prediction of one sample
   request.start = parse_pose(o.pose, "--pose");
   request.horizon_s = o.duration_s;
@@ -43,19 +70,50 @@ void run(const SimulateOptions& o) {
   validate(request);
   Scene scene = load_scene(o.common);
   scene.faults = parse_faults(o.faults);
-  const auto simulator = make_simulator(scene);
-  simulator->check_start(request.start);
-  const std::int64_t steps = std::llround(o.duration_s / kControlPeriodS);
-  std::vector<TraceRow> trace;
-  trace.reserve(static_cast<std::size_t>(steps));
-  const Pose2 end = simulator->rollout(request.start, steps, o.common.seed, 0, &trace);
-  if (!o.out_csv.empty()) write_file_atomically(o.out_csv, trace_csv(request.start, trace));
+  const bool record = !o.tracking_out.empty() || !o.onboard_out.empty();
+  SyntheticRun run;
+  if (record) {
+    // The run as the testbed would have recorded it: the same rollout, then its recording.
+    SyntheticRunRequest r;
+    r.start = request.start;
+    r.duration_s = o.duration_s;
+    r.seed = o.common.seed;
+    r.tracking_rate_hz = o.tracking_rate_hz;
+    r.dropout_rate = o.dropout_rate;
+    if (!o.tracking_out.empty()) r.take_name = take_name_of(o.tracking_out);
+    run = synthesize_run(scene, r);
+  } else {
+    const auto simulator = make_simulator(scene);
+    simulator->check_start(request.start);
+    const std::int64_t steps = std::llround(o.duration_s / kControlPeriodS);
+    run.trace.reserve(static_cast<std::size_t>(steps));
+    simulator->rollout(request.start, steps, o.common.seed, 0, &run.trace);
+  }
+  const std::vector<TraceRow>& trace = run.trace;
+  const std::int64_t steps = static_cast<std::int64_t>(trace.size());
+  const Pose2 end = trace.empty() ? request.start : trace.back().pose;
+  StagedOutputs outputs;  // the trace and the run's files appear together or not at all
+  if (!o.out_csv.empty()) outputs.file(o.out_csv, trace_csv(request.start, trace));
+  if (!o.tracking_out.empty()) outputs.file(o.tracking_out, format_motive_csv(run.tracking));
+  if (!o.onboard_out.empty()) outputs.file(o.onboard_out, format_onboard_log(run.onboard));
+  outputs.commit();
   if (o.common.json) {
     nlohmann::json j = settings_json(o.common, scene);
     j["start"] = {request.start.x_m, request.start.y_m, request.start.theta_rad};
     j["final_pose"] = {end.x_m, end.y_m, end.theta_rad};
     j["duration_s"] = double(steps) * kControlPeriodS;
     j["fidelity"] = scene.fidelity.name;
+    if (!o.tracking_out.empty()) {
+      const TrackedBody& robot = run.tracking.bodies.back();
+      j["tracking"] = {{"file", o.tracking_out},
+                       {"body", robot.name},
+                       {"rate_hz", o.tracking_rate_hz},
+                       {"frames", robot.samples.size()},
+                       {"valid_frames", robot.valid_count()},
+                       {"dropout_rate", o.dropout_rate}};
+    }
+    if (!o.onboard_out.empty())
+      j["onboard"] = {{"file", o.onboard_out}, {"rows", run.onboard.size()}};
     print_json(j);
   } else {
     std::printf("after %.2f s: x = %.4f m, y = %.4f m, heading %.1f deg\n",
@@ -69,6 +127,16 @@ void add_simulate_verb(CLI::App& app) {
   add_start_flags(*cmd, o->pose, "start pose", o->faults, "a faulty robot, e.g. left=0.85@60");
   cmd->add_option("--duration", o->duration_s, "simulated time (s)")->capture_default_str();
   add_output_flags(*cmd, o->out_csv, "write the trace (pose, readings, commands) to FILE.csv");
+  cmd->add_option("--tracking-out", o->tracking_out,
+                  "record the run as a Motive tracking export RUN.tracking.csv (body epuck; the "
+                  "calibration's pivot and tracking noise)");
+  cmd->add_option("--onboard-out", o->onboard_out,
+                  "record the robot's on-board log RUN.onboard.csv (readings and commands)");
+  cmd->add_option("--tracking-rate", o->tracking_rate_hz, "frame rate of --tracking-out (Hz)")
+      ->capture_default_str();
+  cmd->add_option("--dropout", o->dropout_rate,
+                  "chance that a frame of --tracking-out misses the robot (empty cells)")
+      ->capture_default_str();
 }
 
 const bool kRegistered = register_verb(10, add_simulate_verb);

@@ -1,6 +1,8 @@
 // The robot's on-board log (see foresight/track/onboard_log.hpp).
 #include "foresight/track/onboard_log.hpp"
 
+#include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -77,6 +79,36 @@ OnboardLog read_onboard_log(const std::string& path) {
   if (log.size() == 0) throw InputError::at_line(path, in.line(), "no data rows after the header");
   in.require_final_line_break();
   return log;
+}
+
+std::string format_onboard_log(const OnboardLog& log) {
+  const std::size_t n = log.size();
+  if (log.ir.size() != n || log.left_steps_s.size() != n || log.right_steps_s.size() != n)
+    throw InputError("on-board log: its columns differ in length");
+  if (n == 0) throw InputError("on-board log: no rows");
+  std::string text = io::joined(expected_header()) + "\n";
+  char row[160];
+  for (std::size_t k = 0; k < n; ++k) {
+    const bool increases =
+        k == 0 || std::round(log.t_s[k] * 1000.0) > std::round(log.t_s[k - 1] * 1000.0);
+    if (!std::isfinite(log.t_s[k]) || !increases)
+      throw InputError("on-board log: time_s must be finite and increase by at least 1 ms, row " +
+                       std::to_string(k));
+    for (const int r : log.ir[k])
+      if (r < 0 || r > kIrMaxReading)
+        throw InputError("on-board log: reading " + std::to_string(r) + " outside 0..4095, row " +
+                         std::to_string(k));
+    for (const int c : {log.left_steps_s[k], log.right_steps_s[k]})
+      if (c < -kMaxWheelCommandStepsS || c > kMaxWheelCommandStepsS)
+        throw InputError("on-board log: command " + std::to_string(c) +
+                         " outside -1000..1000, row " + std::to_string(k));
+    const auto& ir = log.ir[k];
+    std::snprintf(row, sizeof row, "%.3f,%d,%d,%d,%d,%d,%d,%d,%d,%d,%d\n", log.t_s[k], ir[0], ir[1],
+                  ir[2], ir[3], ir[4], ir[5], ir[6], ir[7], log.left_steps_s[k],
+                  log.right_steps_s[k]);
+    text += row;
+  }
+  return text;
 }
 
 }  // namespace foresight

@@ -110,10 +110,10 @@ TEST_P(EveryFidelity, AStuckWheelDoesNotTurn) {
 }
 
 TEST_P(EveryFidelity, ANoisySensorAddsNoiseOfItsSdFromItsOwnStream) {
-  if (std::string(GetParam()) == "dynamic") GTEST_SKIP() << "the kinematic fidelities suffice";
   const Scene healthy = scene_with(GetParam(), ""),
               noisy = scene_with(GetParam(), "ir0=noisy:10@3");
-  const int n = 100;
+  const bool dynamic = std::string(GetParam()) == "dynamic";
+  const int n = dynamic ? 50 : 100;  // the rigid bodies' rollouts take longer
   double sum2 = 0.0;
   for (int s = 0; s < n; ++s) {
     const std::vector<TraceRow> h = trace_of(healthy, kOnsetStep + 1, std::uint64_t(s));
@@ -123,7 +123,8 @@ TEST_P(EveryFidelity, ANoisySensorAddsNoiseOfItsSdFromItsOwnStream) {
       EXPECT_EQ(fk.ir[std::size_t(i)], hk.ir[std::size_t(i)]);
     sum2 += double(fk.ir[0] - hk.ir[0]) * double(fk.ir[0] - hk.ir[0]);
   }
-  EXPECT_NEAR(std::sqrt(sum2 / n), 10.0, 3.0);  // the SD's standard error is 0.7
+  // Within 4 standard errors of the SD (0.7 for 100 draws, 1 for 50).
+  EXPECT_NEAR(std::sqrt(sum2 / n), 10.0, dynamic ? 4.0 : 3.0);
 }
 
 TEST_P(EveryFidelity, TheStartsRunTimeShiftsTheOnsets) {

@@ -19,6 +19,9 @@ struct TrackedSample {
   double qy = 0.0;  ///< identity when !valid
   double qz = 0.0;
   double qw = 1.0;
+  /// Motive's `Mean Marker Error` (m), which format_motive_csv writes; read_motive_csv does not
+  /// read it (0).
+  double mean_marker_error_m = 0.0;
 };
 
 /// One rigid body of a take: one sample per exported frame, in file order (strictly increasing
@@ -61,5 +64,17 @@ MotiveTake read_motive_csv(const std::string& path);
 const TrackedBody& find_body(const MotiveTake& take, const std::string& name);
 /// Refused: the result would refer into a temporary take. Keep the take in a variable.
 const TrackedBody& find_body(MotiveTake&& take, const std::string& name) = delete;
+
+/// The text of `take` as Motive exports it (Format Version 1.23, the layout of the recorded
+/// runs: the settings row with `Take Name` and `Export Frame Rate` from the take, Meters and
+/// Quaternion, a blank row, the Type, Name and (when the first body has an ID) ID rows, the row
+/// grouping each body's Rotation X Y Z W, Position X Y Z and Mean Marker Error columns, the
+/// Frame row, then one row a frame with six decimals, a body's eight cells empty where it is not
+/// valid), which read_motive_csv reads back. Every body must have the same frames (numbers and
+/// times) as the first; throws InputError otherwise, for no body or frame, frames or times (to
+/// the microsecond) that do not increase, a name or ID with a comma, quote or line break, or a
+/// value that is not finite or beyond 1000.
+std::string format_motive_csv(const MotiveTake& take,
+                              const std::string& capture_start_time = "2000-01-01 12.00.00.000 PM");
 
 }  // namespace foresight

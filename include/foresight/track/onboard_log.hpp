@@ -31,4 +31,10 @@ struct OnboardLog {
 /// command outside -1000..1000, or time that does not strictly increase.
 OnboardLog read_onboard_log(const std::string& path);
 
+/// The text of `log` as a robot writes it, which read_onboard_log reads back to equal values
+/// (times rounded to the millisecond, with three decimals). Throws InputError for what the
+/// reader would refuse: no rows, columns of different lengths, times that are not finite or do not
+/// increase by at least 1 ms, a reading outside 0..4095 or a command outside -1000..1000.
+std::string format_onboard_log(const OnboardLog& log);
+
 }  // namespace foresight
