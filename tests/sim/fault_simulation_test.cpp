@@ -116,12 +116,19 @@ TEST_P(EveryFidelity, ANoisySensorAddsNoiseOfItsSdFromItsOwnStream) {
   const int n = dynamic ? 50 : 100;  // the rigid bodies' rollouts take longer
   double sum2 = 0.0;
   for (int s = 0; s < n; ++s) {
-    const std::vector<TraceRow> h = trace_of(healthy, kOnsetStep + 1, std::uint64_t(s));
-    const std::vector<TraceRow> f = trace_of(noisy, kOnsetStep + 1, std::uint64_t(s));
-    const TraceRow &hk = h.back(), &fk = f.back();
-    for (int i = 1; i < kIrSensorCount; ++i)  // the other sensors keep the healthy draws
-      EXPECT_EQ(fk.ir[std::size_t(i)], hk.ir[std::size_t(i)]);
-    sum2 += double(fk.ir[0] - hk.ir[0]) * double(fk.ir[0] - hk.ir[0]);
+    const std::vector<TraceRow> h = trace_of(healthy, kOnsetStep + 10, std::uint64_t(s));
+    const std::vector<TraceRow> f = trace_of(noisy, kOnsetStep + 10, std::uint64_t(s));
+    // The robot's other draws are the healthy robot's: the other sensors read what it reads
+    // and, as its controller ignores readings below 300 (the middle of the arena), it drives
+    // as it does, bit for bit.
+    for (std::size_t k = kOnsetStep; k < f.size(); ++k) {
+      for (int i = 1; i < kIrSensorCount; ++i)
+        ASSERT_EQ(f[k].ir[std::size_t(i)], h[k].ir[std::size_t(i)]) << s << ", step " << k;
+      ASSERT_LT(f[k].ir[0], 300);
+      ASSERT_EQ(std::memcmp(&f[k].pose, &h[k].pose, sizeof(Pose2)), 0) << s << ", step " << k;
+    }
+    const int d = f[kOnsetStep].ir[0] - h[kOnsetStep].ir[0];
+    sum2 += double(d) * double(d);
   }
   // Within 4 standard errors of the SD (0.7 for 100 draws, 1 for 50).
   EXPECT_NEAR(std::sqrt(sum2 / n), 10.0, dynamic ? 4.0 : 3.0);
