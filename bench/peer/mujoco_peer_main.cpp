@@ -22,6 +22,7 @@ using namespace foresight;
 
 struct PeerOptions {
   std::string data_dir;
+  std::string runs;
   std::string out_json;
   std::string calibration_yaml;
   std::string body = "epuck";
@@ -49,11 +50,14 @@ void run(PeerOptions& o) {
   const std::string suffix = " rays_per_sensor=" + std::to_string(o.rays);
   scene.fidelity.name = "dynamic" + suffix;
   const BenchData data =
-      load_bench_data(o.data_dir, o.body, parse_up_axis(o.up), scene.calibration.tracking);
+      load_bench_data(o.data_dir, o.body, parse_up_axis(o.up), scene.calibration.tracking, o.runs);
 
   const auto t0 = std::chrono::steady_clock::now();
   BenchReport report;
   report.data_directory = o.data_dir;
+  report.long_runs_manifest = data.manifest;
+  for (const BenchRun& run : data.long_runs)
+    report.long_runs.push_back({run.track.source, run.onset_s});
   report.command_line = "foresight_mujoco_peer";
   report.settings = st;
   report.speed_start = data.repeats.empty() ? Pose2{} : repeats_start(data, st.max_gap_s);
@@ -102,6 +106,8 @@ int main(int argc, char** argv) {
   PeerOptions o;
   app.add_option("--data", o.data_dir, "data directory laid out like shared/data/recorded")
       ->required();
+  app.add_option("--runs", o.runs,
+                 "manifest of the long runs (file,fault_onset_s[,fault]) instead of DIR/long/");
   app.add_option("--out", o.out_json, "bench JSON to write")->required();
   app.add_option("--calibration", o.calibration_yaml, "calibration YAML with an ir_ray section");
   app.add_option("--rays", o.rays, "rays per sensor of both")
@@ -112,7 +118,9 @@ int main(int argc, char** argv) {
   app.add_option("--body", o.body, "rigid body of the robot in Motive exports")
       ->capture_default_str();
   app.add_option("--up", o.up, "Motive's up axis: y or z")->capture_default_str();
-  app.add_option("--seed", o.settings.seed, "random seed")->capture_default_str();
+  app.add_option("--seed", o.settings.seed, "first seed (speed: this one)")->capture_default_str();
+  app.add_option("--seeds", o.settings.seeds, "seeds of the accuracy and detection measurements")
+      ->capture_default_str();
   app.add_option("--speed-samples", o.settings.speed_samples, "rollouts of each speed measurement")
       ->capture_default_str();
   app.add_option("--speed-horizon", o.settings.speed_horizon_s,

@@ -56,16 +56,25 @@ std::optional<double> fault_onset_from_name(const std::string& file_name) {
 }
 
 BenchData load_bench_data(const std::string& directory, const std::string& body, UpAxis up,
-                          const TrackingCalibration& pivot) {
+                          const TrackingCalibration& pivot, const std::string& manifest) {
   std::error_code ec;
   if (!fs::is_directory(directory, ec))
     throw InputError::in_file(
         directory, "not a directory (expected a data directory with repeats/ and long/)");
+  // The manifest first: a bad one is refused before any tracking file is read.
+  const std::vector<ManifestRun> listed =
+      manifest.empty() ? std::vector<ManifestRun>{} : read_run_manifest(manifest);
   BenchData data;
   data.directory = directory;
+  data.manifest = manifest;
   const fs::path dir(directory);
   data.repeats = load_runs(tracking_files(dir / "repeats", "healthy_"), body, up, pivot);
-  data.long_runs = load_runs(tracking_files(dir / "long", ""), body, up, pivot);
+  if (manifest.empty()) {
+    data.long_runs = load_runs(tracking_files(dir / "long", ""), body, up, pivot);
+  } else {
+    for (const ManifestRun& m : listed)
+      data.long_runs.push_back({load_robot_track(m.file, body, up, pivot), m.onset_s});
+  }
   if (data.repeats.empty() && data.long_runs.empty())
     throw InputError::in_file(
         directory, "no runs: expected repeats/healthy_*.tracking.csv or long/*.tracking.csv");

@@ -86,6 +86,7 @@ void validate(const BenchSettings& s) {
   for (double t : s.endpoint_times_s) require_whole_steps("endpoint_times_s", t, 3600.0);
   for (double p : s.detection_periods_s) require_whole_steps("detection_periods_s", p, 3600.0);
   require_count("smooth_windows", s.smooth_windows, 1, 1000);
+  require_count("seeds", s.seeds, 1, 1000);
   require_non_negative("max_gap_s", s.max_gap_s, " of seconds");
   require_in_open_closed("position_noise_m", s.position_noise_m, 0.0, 1.0, "m");
   require_non_negative("start_position_sd_m", s.start_position_sd_m, " of metres");
@@ -237,35 +238,67 @@ const SpeedResult* LevelResult::speed_on(int threads) const {
   return nullptr;
 }
 
-double LevelResult::endpoint_error_m() const {
+const EndpointAccuracy* SeedAccuracy::endpoint_at(double time_s) const {
+  for (const EndpointAccuracy& e : endpoints)
+    if (std::abs(e.time_s - time_s) < 1e-9) return &e;
+  return nullptr;
+}
+
+const DetectionAccuracy* SeedAccuracy::detection_at(double period_s) const {
+  for (const DetectionAccuracy& d : detection)
+    if (d.available && std::abs(d.period_s - period_s) < 1e-9) return &d;
+  return nullptr;
+}
+
+double SeedAccuracy::endpoint_error_m() const {
   std::vector<double> v;
   for (const EndpointAccuracy& e : endpoints) v.push_back(e.error_m);
   return mean_of(v);
 }
 
-double LevelResult::log_likelihood() const {
+double SeedAccuracy::log_likelihood() const {
   std::vector<double> v;
   for (const EndpointAccuracy& e : endpoints) v.push_back(e.log_likelihood);
   return mean_of(v);
 }
 
-double LevelResult::coverage(int level) const {
+double SeedAccuracy::coverage(int level) const {
   std::vector<double> v;
   for (const EndpointAccuracy& e : endpoints) v.push_back(e.coverage.at(std::size_t(level)));
   return mean_of(v);
 }
 
-double LevelResult::energy_score_m() const {
+double SeedAccuracy::energy_score_m() const {
   std::vector<double> v;
   for (const EndpointAccuracy& e : endpoints) v.push_back(e.energy_score_m);
   return mean_of(v);
 }
 
-double LevelResult::auc() const {
+double SeedAccuracy::auc() const {
   std::vector<double> v;
   for (const DetectionAccuracy& d : detection)
     if (d.available) v.push_back(d.auc);
   return mean_of(v);
+}
+
+SeedInterval LevelResult::endpoint_error_m() const {
+  return across_seeds([](const SeedAccuracy& s) { return s.endpoint_error_m(); }, kNonNegative);
+}
+
+SeedInterval LevelResult::log_likelihood() const {
+  return across_seeds([](const SeedAccuracy& s) { return s.log_likelihood(); }, kAnyValue);
+}
+
+SeedInterval LevelResult::coverage(int level) const {
+  return across_seeds([level](const SeedAccuracy& s) { return s.coverage(level); }, kShare);
+}
+
+SeedInterval LevelResult::energy_score_m() const {
+  return across_seeds([](const SeedAccuracy& s) { return s.energy_score_m(); }, kNonNegative);
+}
+
+SeedInterval LevelResult::auc() const {
+  return across_seeds([](const SeedAccuracy& s) { return s.auc(); }, kShare);
 }
 
 double LevelResult::speedup(int threads) const {
@@ -351,16 +384,23 @@ LevelResult measure_level(const BenchLevel& level, const Simulator& simulator,
     r.speed.push_back(measure_speed(simulator, start, r.work.speed_samples,
                                     settings.speed_horizon_s, threads, settings.min_timing_s,
                                     settings.seed));
-  r.endpoints = measure_endpoints(simulator, data, planned);
-  if (r.work.detection_samples > 0) {
-    r.detection = measure_detection(simulator, data, planned);
-  } else if (settings.measure_detection) {
-    for (double period : settings.detection_periods_s) {
-      DetectionAccuracy d;
-      d.period_s = period;
-      d.reason = data.long_runs.empty() ? "no long runs in the data" : r.work.detection_note;
-      r.detection.push_back(d);
+  for (int k = 0; k < settings.seeds; ++k) {
+    BenchSettings seeded = planned;
+    seeded.seed = settings.seed + std::uint64_t(k);
+    SeedAccuracy a;
+    a.seed = seeded.seed;
+    a.endpoints = measure_endpoints(simulator, data, seeded);
+    if (r.work.detection_samples > 0) {
+      a.detection = measure_detection(simulator, data, seeded);
+    } else if (settings.measure_detection) {
+      for (double period : settings.detection_periods_s) {
+        DetectionAccuracy d;
+        d.period_s = period;
+        d.reason = data.long_runs.empty() ? "no long runs in the data" : r.work.detection_note;
+        a.detection.push_back(d);
+      }
     }
+    r.seeds.push_back(std::move(a));
   }
   r.measure_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;

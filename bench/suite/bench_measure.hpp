@@ -25,7 +25,14 @@
 /// - long/*.tracking.csv: a file whose name holds `fault_at_<N>s` has its fault onset at N
 ///   seconds; every other file is a healthy run. The detector (detector.hpp) runs over each for
 ///   each period P (5, 10, 15 s); the ROC of its windows (roc.hpp labels) gives AUC and the
-///   largest TPR at zero FPR.
+///   largest TPR at zero FPR. A manifest (`--runs`, run_manifest.hpp) may list the long runs and
+///   their onsets instead (bench_data.hpp).
+///
+/// Seeds: the accuracy and detection measurements are repeated with seeds S, S+1, ..., S+K-1
+/// (settings.seed, settings.seeds); every accuracy and detection value of the report is the mean
+/// over the seeds, with its 95 % interval across them (bench_intervals.hpp). Speed is measured
+/// once, with seed S: a timing does not depend on the seed, and the fastest of its repeats is
+/// kept.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -37,6 +44,7 @@
 #include "foresight/model/fidelity.hpp"
 #include "foresight/rollout/simulator.hpp"
 #include "suite/bench_data.hpp"
+#include "suite/bench_intervals.hpp"
 #include "suite/bench_levels.hpp"
 
 namespace foresight {
@@ -62,11 +70,15 @@ struct BenchSettings {
   /// The spread of the repeats' hand-placed start about their mean start.
   double placed_position_sd_m = 0.0;
   double placed_heading_sd_rad = 0.0;
-  std::uint64_t seed = 1;
+  std::uint64_t seed = 1;  ///< the first seed, and the seed of the speed measurements
+  /// Seeds of the accuracy and detection measurements: seed, seed + 1, ..., seed + seeds - 1.
+  int seeds = 3;
   int accuracy_threads = 0;  ///< threads of the accuracy predictions (0: all cores)
   bool measure_detection = true;
   /// CPU seconds a level along an axis may spend (0: no limit). A slow level's sample counts
   /// are scaled down to fit (see plan_level_work); the counts used are recorded with its results.
+  /// The accuracy and detection shares are each seed's, so that a level measures with the same
+  /// sample counts whatever the number of seeds (K seeds take up to 1/4 + 3K/4 budgets).
   double level_budget_s = 20.0;
   /// The same for the presets and peers (levels whose axis is "preset" or "peer"), the rows
   /// the table is read for.
@@ -77,8 +89,9 @@ struct BenchSettings {
 /// (unchanged when it has none).
 void apply_spread(BenchSettings& settings, const SpreadCalibration& spread);
 
-/// Throws FieldError (naming the field) unless every count is >= 1, every time and period is a
-/// positive whole number of 10 ms control steps, and the thread counts are in [1, 1024].
+/// Throws FieldError (naming the field) unless every count is >= 1 (seeds in [1, 1000]), every time
+/// and period is a positive whole number of 10 ms control steps, and the thread counts are in [1,
+/// 1024].
 void validate(const BenchSettings& settings);
 
 /// One speed measurement.
@@ -156,22 +169,16 @@ struct LevelWork {
 LevelWork plan_level_work(const BenchSettings& settings, double budget_s, double cpu_s_per_step,
                           std::int64_t long_run_steps);
 
-/// Everything measured for one level.
-struct LevelResult {
-  std::string name;
-  std::string axis;
-  std::string source = "foresight";  ///< who measured it: foresight, or a peer's program
-  Fidelity fidelity;
-  bool available = true;  ///< false: the level could not be built (unavailable_reason)
-  std::string unavailable_reason;
-  std::vector<SpeedResult> speed;  ///< one per thread count
+/// The accuracy and detection measured with one seed.
+struct SeedAccuracy {
+  std::uint64_t seed = 0;
   std::vector<EndpointAccuracy> endpoints;
   std::vector<DetectionAccuracy> detection;
-  LevelWork work;               ///< the sample counts used
-  double measure_wall_s = 0.0;  ///< how long measuring this level took
 
-  /// The speed measured on `threads` threads, or null.
-  const SpeedResult* speed_on(int threads) const;
+  /// The endpoint at `time_s`, or null.
+  const EndpointAccuracy* endpoint_at(double time_s) const;
+  /// The detection of period `period_s` when it has a ROC, else null.
+  const DetectionAccuracy* detection_at(double period_s) const;
   /// Mean endpoint error over the times measured (NaN when none).
   double endpoint_error_m() const;
   /// Mean log-likelihood over the times measured (NaN when none).
@@ -182,13 +189,46 @@ struct LevelResult {
   double energy_score_m() const;
   /// Mean AUC over the periods with a ROC (NaN when none).
   double auc() const;
+};
+
+/// Everything measured for one level.
+struct LevelResult {
+  std::string name;
+  std::string axis;
+  std::string source = "foresight";  ///< who measured it: foresight, or a peer's program
+  Fidelity fidelity;
+  bool available = true;  ///< false: the level could not be built (unavailable_reason)
+  std::string unavailable_reason;
+  std::vector<SpeedResult> speed;   ///< one per thread count
+  std::vector<SeedAccuracy> seeds;  ///< accuracy and detection, one per seed, in seed order
+  LevelWork work;                   ///< the sample counts used (the same for every seed)
+  double measure_wall_s = 0.0;      ///< how long measuring this level took
+
+  /// The speed measured on `threads` threads, or null.
+  const SpeedResult* speed_on(int threads) const;
+  /// A value of each seed's measurements (NaN where a seed has none), its mean over the seeds
+  /// and its 95 % interval, clipped to `range`.
+  template <typename Value>
+  SeedInterval across_seeds(Value value_of_seed, ValueRange range) const {
+    std::vector<double> v;
+    v.reserve(seeds.size());
+    for (const SeedAccuracy& s : seeds) v.push_back(value_of_seed(s));
+    return seed_interval(v, range);
+  }
+  /// The means over the seeds of SeedAccuracy's values of the same names.
+  SeedInterval endpoint_error_m() const;
+  SeedInterval log_likelihood() const;
+  SeedInterval coverage(int level) const;
+  SeedInterval energy_score_m() const;
+  SeedInterval auc() const;
   /// wall(1 thread) / wall(`threads` threads) (NaN when either is missing).
   double speedup(int threads) const;
 };
 
 /// Measures `simulator` as level `level`: a pilot rollout, then (with the counts of
-/// plan_level_work, within the preset or the level budget) speed on each thread count,
-/// endpoints, detection.
+/// plan_level_work, within the preset or the level budget) speed on each thread count, and for
+/// each of the settings' seeds the endpoints and detection. The same settings give the same
+/// accuracy and detection bits for any accuracy_threads.
 LevelResult measure_level(const BenchLevel& level, const Simulator& simulator,
                           const BenchData& data, const BenchSettings& settings);
 

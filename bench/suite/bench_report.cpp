@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "foresight/core/error.hpp"
+#include "suite/bench_intervals.hpp"
 
 namespace foresight {
 namespace {
@@ -71,6 +72,112 @@ SpeedResult speed_from(const json& j) {
   return s;
 }
 
+/// `key`, `key`_low and `key`_high of `v` (null where undefined).
+void put_interval(json& j, const std::string& key, const SeedInterval& v) {
+  j[key] = number(v.mean);
+  j[key + "_low"] = number(v.low);
+  j[key + "_high"] = number(v.high);
+}
+
+/// A value of the endpoint at `time_s` across the seeds (NaN for a seed without that time).
+template <typename Value>
+SeedInterval endpoint_interval(const LevelResult& r, double time_s, Value value, ValueRange range) {
+  return r.across_seeds(
+      [&](const SeedAccuracy& s) {
+        const EndpointAccuracy* e = s.endpoint_at(time_s);
+        return e != nullptr ? value(*e) : kNoValue;
+      },
+      range);
+}
+
+/// A value of the detection of period `period_s` across the seeds (NaN for a seed without a ROC).
+template <typename Value>
+SeedInterval detection_interval(const LevelResult& r, double period_s, Value value) {
+  return r.across_seeds(
+      [&](const SeedAccuracy& s) {
+        const DetectionAccuracy* d = s.detection_at(period_s);
+        return d != nullptr ? value(*d) : kNoValue;
+      },
+      kShare);
+}
+
+SeedInterval error_at(const LevelResult& r, double t) {
+  return endpoint_interval(
+      r, t, [](const EndpointAccuracy& e) { return e.error_m; }, kNonNegative);
+}
+SeedInterval log_likelihood_at(const LevelResult& r, double t) {
+  return endpoint_interval(
+      r, t, [](const EndpointAccuracy& e) { return e.log_likelihood; }, kAnyValue);
+}
+SeedInterval coverage_at(const LevelResult& r, double t, int level) {
+  return endpoint_interval(
+      r, t, [level](const EndpointAccuracy& e) { return e.coverage[std::size_t(level)]; }, kShare);
+}
+SeedInterval energy_at(const LevelResult& r, double t) {
+  return endpoint_interval(
+      r, t, [](const EndpointAccuracy& e) { return e.energy_score_m; }, kNonNegative);
+}
+SeedInterval auc_at(const LevelResult& r, double p) {
+  return detection_interval(r, p, [](const DetectionAccuracy& d) { return d.auc; });
+}
+SeedInterval tpr_at(const LevelResult& r, double p) {
+  return detection_interval(r, p, [](const DetectionAccuracy& d) { return d.tpr_at_zero_fpr; });
+}
+
+json endpoint_json(const EndpointAccuracy& e) {
+  return {{"time_s", e.time_s},
+          {"observed_runs", e.observed_runs},
+          {"observed_mean_m", e.observed_mean_m},
+          {"predicted_mean_m", e.predicted_mean_m},
+          {"predicted_cov_m2", e.predicted_cov_m2},
+          {"error_m", e.error_m},
+          {"log_likelihood", number(e.log_likelihood)},
+          {"coverage_50", number(e.coverage[0])},
+          {"coverage_90", number(e.coverage[1])},
+          {"coverage_99", number(e.coverage[2])},
+          {"energy_score_m", number(e.energy_score_m)}};
+}
+
+json detection_json(const DetectionAccuracy& d) {
+  json dj = {{"period_s", d.period_s},
+             {"available", d.available},
+             {"auc", d.available ? number(d.auc) : json(nullptr)},
+             {"tpr_at_zero_fpr", d.available ? number(d.tpr_at_zero_fpr) : json(nullptr)},
+             {"positives", d.positives},
+             {"negatives", d.negatives}};
+  if (!d.available) dj["reason"] = d.reason;
+  return dj;
+}
+
+/// One seed's measurements in full, with its means over times and periods.
+json seed_json(const SeedAccuracy& a) {
+  json j = {{"seed", a.seed},
+            {"endpoint_error_m", number(a.endpoint_error_m())},
+            {"log_likelihood", number(a.log_likelihood())},
+            {"coverage_50", number(a.coverage(0))},
+            {"coverage_90", number(a.coverage(1))},
+            {"coverage_99", number(a.coverage(2))},
+            {"energy_score_m", number(a.energy_score_m())},
+            {"auc", number(a.auc())}};
+  j["endpoints"] = json::array();
+  for (const EndpointAccuracy& e : a.endpoints) j["endpoints"].push_back(endpoint_json(e));
+  j["detection"] = json::array();
+  for (const DetectionAccuracy& d : a.detection) j["detection"].push_back(detection_json(d));
+  return j;
+}
+
+/// The times (or periods) any seed measured, in the first seed's order then any others.
+std::vector<double> endpoint_times(const LevelResult& r) {
+  std::vector<double> times;
+  for (const SeedAccuracy& s : r.seeds)
+    for (const EndpointAccuracy& e : s.endpoints) {
+      bool seen = false;
+      for (double t : times) seen = seen || std::abs(t - e.time_s) < 1e-9;
+      if (!seen) times.push_back(e.time_s);
+    }
+  return times;
+}
+
 json level_json(const LevelResult& r) {
   const SpeedResult* one = r.speed_on(1);
   json j = {{"fidelity", r.name},
@@ -84,13 +191,7 @@ json level_json(const LevelResult& r) {
             {"cpu_ns_per_robot_step", number(one ? one->cpu_ns_per_robot_step : kNoValue)},
             {"speedup_2_threads", number(r.speedup(2))},
             {"parallel_efficiency_2_threads", number(r.speedup(2) / 2.0)},
-            {"endpoint_error_m", number(r.endpoint_error_m())},
-            {"log_likelihood", number(r.log_likelihood())},
-            {"coverage_50", number(r.coverage(0))},
-            {"coverage_90", number(r.coverage(1))},
-            {"coverage_99", number(r.coverage(2))},
-            {"energy_score_m", number(r.energy_score_m())},
-            {"auc", number(r.auc())},
+            {"seeds", r.seeds.size()},
             {"measure_wall_s", r.measure_wall_s},
             {"work",
              {{"pilot_cpu_ns_per_robot_step", r.work.pilot_cpu_ns_per_robot_step},
@@ -98,37 +199,90 @@ json level_json(const LevelResult& r) {
               {"accuracy_samples", r.work.accuracy_samples},
               {"detection_samples", r.work.detection_samples},
               {"detection_note", r.work.detection_note}}}};
+  put_interval(j, "endpoint_error_m", r.endpoint_error_m());
+  put_interval(j, "log_likelihood", r.log_likelihood());
+  put_interval(j, "coverage_50", r.coverage(0));
+  put_interval(j, "coverage_90", r.coverage(1));
+  put_interval(j, "coverage_99", r.coverage(2));
+  put_interval(j, "energy_score_m", r.energy_score_m());
+  put_interval(j, "auc", r.auc());
   if (!r.available) j["unavailable_reason"] = r.unavailable_reason;
   j["speed"] = json::array();
   for (const SpeedResult& s : r.speed) j["speed"].push_back(speed_json(s));
+  // Each time and period across the seeds; what the seeds share (the observed runs, the windows)
+  // from the first seed that has it.
   j["endpoints"] = json::array();
-  for (const EndpointAccuracy& e : r.endpoints)
-    j["endpoints"].push_back({{"time_s", e.time_s},
-                              {"observed_runs", e.observed_runs},
-                              {"observed_mean_m", e.observed_mean_m},
-                              {"predicted_mean_m", e.predicted_mean_m},
-                              {"predicted_cov_m2", e.predicted_cov_m2},
-                              {"error_m", e.error_m},
-                              {"log_likelihood", number(e.log_likelihood)},
-                              {"coverage_50", number(e.coverage[0])},
-                              {"coverage_90", number(e.coverage[1])},
-                              {"coverage_99", number(e.coverage[2])},
-                              {"energy_score_m", number(e.energy_score_m)}});
-  j["detection"] = json::array();
-  for (const DetectionAccuracy& d : r.detection) {
-    json dj = {{"period_s", d.period_s},
-               {"available", d.available},
-               {"auc", d.available ? number(d.auc) : json(nullptr)},
-               {"tpr_at_zero_fpr", d.available ? number(d.tpr_at_zero_fpr) : json(nullptr)},
-               {"positives", d.positives},
-               {"negatives", d.negatives}};
-    if (!d.available) dj["reason"] = d.reason;
-    j["detection"].push_back(dj);
+  for (double t : endpoint_times(r)) {
+    const EndpointAccuracy* first = nullptr;
+    for (const SeedAccuracy& s : r.seeds)
+      if (first == nullptr) first = s.endpoint_at(t);
+    json e = {{"time_s", t},
+              {"observed_runs", first->observed_runs},
+              {"observed_mean_m", first->observed_mean_m}};
+    put_interval(e, "error_m", error_at(r, t));
+    put_interval(e, "log_likelihood", log_likelihood_at(r, t));
+    put_interval(e, "coverage_50", coverage_at(r, t, 0));
+    put_interval(e, "coverage_90", coverage_at(r, t, 1));
+    put_interval(e, "coverage_99", coverage_at(r, t, 2));
+    put_interval(e, "energy_score_m", energy_at(r, t));
+    j["endpoints"].push_back(e);
   }
+  j["detection"] = json::array();
+  if (!r.seeds.empty())
+    for (const DetectionAccuracy& d0 : r.seeds.front().detection) {
+      const DetectionAccuracy* first = nullptr;
+      for (const SeedAccuracy& s : r.seeds)
+        if (first == nullptr) first = s.detection_at(d0.period_s);
+      json d = detection_json(first != nullptr ? *first : d0);
+      put_interval(d, "auc", auc_at(r, d0.period_s));
+      put_interval(d, "tpr_at_zero_fpr", tpr_at(r, d0.period_s));
+      j["detection"].push_back(d);
+    }
+  j["per_seed"] = json::array();
+  for (const SeedAccuracy& s : r.seeds) j["per_seed"].push_back(seed_json(s));
   return j;
 }
 
-LevelResult level_from(const json& j) {
+EndpointAccuracy endpoint_from(const json& e) {
+  EndpointAccuracy a;
+  a.time_s = e.at("time_s").get<double>();
+  a.observed_runs = e.at("observed_runs").get<int>();
+  a.observed_mean_m = e.at("observed_mean_m").get<std::array<double, 2>>();
+  a.predicted_mean_m = e.at("predicted_mean_m").get<std::array<double, 2>>();
+  a.predicted_cov_m2 = e.at("predicted_cov_m2").get<std::array<std::array<double, 2>, 2>>();
+  a.error_m = e.at("error_m").get<double>();
+  a.log_likelihood = number_of(e.at("log_likelihood"));
+  // Reports written before the spread was measured lack these.
+  a.coverage = {number_of(e.value("coverage_50", json())),
+                number_of(e.value("coverage_90", json())),
+                number_of(e.value("coverage_99", json()))};
+  a.energy_score_m = number_of(e.value("energy_score_m", json()));
+  return a;
+}
+
+DetectionAccuracy detection_from(const json& d) {
+  DetectionAccuracy a;
+  a.period_s = d.at("period_s").get<double>();
+  a.available = d.at("available").get<bool>();
+  a.reason = d.value("reason", "");
+  a.auc = number_of(d.at("auc"));
+  a.tpr_at_zero_fpr = number_of(d.at("tpr_at_zero_fpr"));
+  a.positives = d.at("positives").get<int>();
+  a.negatives = d.at("negatives").get<int>();
+  return a;
+}
+
+/// One seed's measurements from `j` (a `per_seed` entry, or a level of a report written before
+/// there were seeds, whose seed was `seed`).
+SeedAccuracy seed_from(const json& j, std::uint64_t seed) {
+  SeedAccuracy a;
+  a.seed = j.contains("seed") ? j.at("seed").get<std::uint64_t>() : seed;
+  for (const json& e : j.at("endpoints")) a.endpoints.push_back(endpoint_from(e));
+  for (const json& d : j.at("detection")) a.detection.push_back(detection_from(d));
+  return a;
+}
+
+LevelResult level_from(const json& j, std::uint64_t seed) {
   LevelResult r;
   r.name = j.at("fidelity").get<std::string>();
   r.axis = j.at("axis").get<std::string>();
@@ -144,32 +298,10 @@ LevelResult level_from(const json& j) {
   r.work.detection_samples = w.at("detection_samples").get<int>();
   r.work.detection_note = w.at("detection_note").get<std::string>();
   for (const json& s : j.at("speed")) r.speed.push_back(speed_from(s));
-  for (const json& e : j.at("endpoints")) {
-    EndpointAccuracy a;
-    a.time_s = e.at("time_s").get<double>();
-    a.observed_runs = e.at("observed_runs").get<int>();
-    a.observed_mean_m = e.at("observed_mean_m").get<std::array<double, 2>>();
-    a.predicted_mean_m = e.at("predicted_mean_m").get<std::array<double, 2>>();
-    a.predicted_cov_m2 = e.at("predicted_cov_m2").get<std::array<std::array<double, 2>, 2>>();
-    a.error_m = e.at("error_m").get<double>();
-    a.log_likelihood = number_of(e.at("log_likelihood"));
-    // Reports written before the spread was measured lack these.
-    a.coverage = {number_of(e.value("coverage_50", json())),
-                  number_of(e.value("coverage_90", json())),
-                  number_of(e.value("coverage_99", json()))};
-    a.energy_score_m = number_of(e.value("energy_score_m", json()));
-    r.endpoints.push_back(a);
-  }
-  for (const json& d : j.at("detection")) {
-    DetectionAccuracy a;
-    a.period_s = d.at("period_s").get<double>();
-    a.available = d.at("available").get<bool>();
-    a.reason = d.value("reason", "");
-    a.auc = number_of(d.at("auc"));
-    a.tpr_at_zero_fpr = number_of(d.at("tpr_at_zero_fpr"));
-    a.positives = d.at("positives").get<int>();
-    a.negatives = d.at("negatives").get<int>();
-    r.detection.push_back(a);
+  if (j.contains("per_seed")) {
+    for (const json& s : j.at("per_seed")) r.seeds.push_back(seed_from(s, seed));
+  } else {
+    r.seeds.push_back(seed_from(j, seed));  // one seed, before there were several
   }
   return r;
 }
@@ -195,16 +327,33 @@ std::string fixed(double v, int decimals, const char* missing = "—") {
   return buf;
 }
 
-const EndpointAccuracy* endpoint_at(const LevelResult& r, double t) {
-  for (const EndpointAccuracy& e : r.endpoints)
-    if (std::abs(e.time_s - t) < 1e-9) return &e;
-  return nullptr;
+/// " [low, high]" of `v` scaled by `scale` with `decimals`, or "" where the interval is undefined.
+std::string bracketed(const SeedInterval& v, double scale, int decimals) {
+  if (!std::isfinite(v.low) || !std::isfinite(v.high)) return "";
+  return " [" + fixed(scale * v.low, decimals) + ", " + fixed(scale * v.high, decimals) + "]";
 }
 
-const DetectionAccuracy* detection_at(const LevelResult& r, double p) {
-  for (const DetectionAccuracy& d : r.detection)
-    if (std::abs(d.period_s - p) < 1e-9) return &d;
-  return nullptr;
+/// The mean of `v` scaled, with its interval when it has one; "—" when it has no mean.
+std::string with_interval(const SeedInterval& v, double scale, int decimals) {
+  if (!std::isfinite(v.mean)) return "—";
+  return fixed(scale * v.mean, decimals) + bracketed(v, scale, decimals);
+}
+
+/// The CSV columns of `v`: mean, low, high.
+std::string csv_interval(const SeedInterval& v) {
+  return fmt(v.mean, 6) + "," + fmt(v.low, 6) + "," + fmt(v.high, 6);
+}
+
+/// The CSV header of an interval column `name`: name, name_low, name_high.
+std::string csv_interval_header(const std::string& name) {
+  return "," + name + "," + name + "_low," + name + "_high";
+}
+
+/// The seeds of a report's settings, as text: "1" or "1..3".
+std::string seeds_text(const BenchSettings& st) {
+  const std::string first = std::to_string(st.seed);
+  if (st.seeds <= 1) return first;
+  return first + ".." + std::to_string(st.seed + std::uint64_t(st.seeds - 1));
 }
 
 /// CPU time over wall time of the run on `threads` threads: how many cores it really had.
@@ -223,11 +372,11 @@ std::string csv_field(const std::string& s) {
 /// Whether no other available level is at least as fast and as accurate and better in one.
 bool pareto_optimal(const LevelResult& r, const std::vector<LevelResult>& all) {
   const SpeedResult* s = r.speed_on(1);
-  const double e = r.endpoint_error_m();
+  const double e = r.endpoint_error_m().mean;
   if (!r.available || s == nullptr || !std::isfinite(e)) return false;
   for (const LevelResult& o : all) {
     const SpeedResult* os = o.speed_on(1);
-    const double oe = o.endpoint_error_m();
+    const double oe = o.endpoint_error_m().mean;
     if (&o == &r || !o.available || os == nullptr || !std::isfinite(oe)) continue;
     const bool no_worse = os->cpu_ns_per_robot_step <= s->cpu_ns_per_robot_step && oe <= e;
     const bool better = os->cpu_ns_per_robot_step < s->cpu_ns_per_robot_step || oe < e;
@@ -239,16 +388,19 @@ bool pareto_optimal(const LevelResult& r, const std::vector<LevelResult>& all) {
 }  // namespace
 
 std::string level_summary(const LevelResult& r) {
-  char line[256];
+  char line[320];
   if (!r.available) {
     std::snprintf(line, sizeof line, "%-36s not available: %s", r.name.c_str(),
                   r.unavailable_reason.c_str());
     return line;
   }
   const SpeedResult* one = r.speed_on(1);
-  std::snprintf(line, sizeof line, "%-36s %8.0f ns/robot-step  error %.1f mm  AUC %.3f  (%.1f s)",
-                r.name.c_str(), one ? one->ns_per_robot_step : 0.0, 1e3 * r.endpoint_error_m(),
-                r.auc(), r.measure_wall_s);
+  const SeedInterval error = r.endpoint_error_m();
+  const SeedInterval auc = r.auc();
+  std::snprintf(
+      line, sizeof line, "%-36s %8.0f ns/robot-step  error %.1f mm%s  AUC %.3f%s  (%.1f s)",
+      r.name.c_str(), one ? one->ns_per_robot_step : 0.0, 1e3 * error.mean,
+      bracketed(error, 1e3, 1).c_str(), auc.mean, bracketed(auc, 1.0, 3).c_str(), r.measure_wall_s);
   return line;
 }
 
@@ -273,14 +425,20 @@ std::string bench_csv(const BenchReport& report) {
       << "t,cpu_ns_per_robot_step_" << t << "t";
   for (int t : st.speed_threads)
     if (t != 1) s << ",speedup_" << t << "t";
-  s << ",cpu_relative_to_minimal";
-  s << ",endpoint_error_m,log_likelihood,coverage_50,coverage_90,coverage_99,energy_score_m";
-  for (double t : st.endpoint_times_s)
-    s << ",endpoint_error_" << fmt(t, 6) << "s_m,log_likelihood_" << fmt(t, 6) << "s,coverage_90_"
-      << fmt(t, 6) << "s,energy_score_" << fmt(t, 6) << "s_m";
-  s << ",auc";
+  s << ",cpu_relative_to_minimal,seeds,interval";
+  for (const char* name : {"endpoint_error_m", "log_likelihood", "coverage_50", "coverage_90",
+                           "coverage_99", "energy_score_m"})
+    s << csv_interval_header(name);
+  for (double t : st.endpoint_times_s) {
+    const std::string at = fmt(t, 6) + "s";
+    s << csv_interval_header("endpoint_error_" + at + "_m")
+      << csv_interval_header("log_likelihood_" + at) << csv_interval_header("coverage_90_" + at)
+      << csv_interval_header("energy_score_" + at + "_m");
+  }
+  s << csv_interval_header("auc");
   for (double p : st.detection_periods_s)
-    s << ",auc_" << fmt(p, 6) << "s,tpr_at_zero_fpr_" << fmt(p, 6) << "s";
+    s << csv_interval_header("auc_" + fmt(p, 6) + "s")
+      << csv_interval_header("tpr_at_zero_fpr_" + fmt(p, 6) + "s");
   s << ",speed_samples,accuracy_samples,detection_samples,pareto,measure_wall_s\n";
   for (const LevelResult& r : report.levels) {
     const Fidelity& f = r.fidelity;
@@ -296,21 +454,17 @@ std::string bench_csv(const BenchReport& report) {
     }
     for (int t : st.speed_threads)
       if (t != 1) s << "," << fmt(r.speedup(t), 4);
-    s << "," << fmt(cost_relative_to_minimal(r, report), 6);
-    s << "," << fmt(r.endpoint_error_m(), 6) << "," << fmt(r.log_likelihood(), 6);
-    for (int level = 0; level < 3; ++level) s << "," << fmt(r.coverage(level), 6);
-    s << "," << fmt(r.energy_score_m(), 6);
-    for (double t : st.endpoint_times_s) {
-      const EndpointAccuracy* e = endpoint_at(r, t);
-      s << "," << fmt(e ? e->error_m : kNoValue, 6) << "," << fmt(e ? e->log_likelihood : kNoValue, 6)
-        << "," << fmt(e ? e->coverage[1] : kNoValue, 6) << "," << fmt(e ? e->energy_score_m : kNoValue, 6);
-    }
-    s << "," << fmt(r.auc(), 6);
-    for (double p : st.detection_periods_s) {
-      const DetectionAccuracy* d = detection_at(r, p);
-      const bool ok = d != nullptr && d->available;
-      s << "," << fmt(ok ? d->auc : kNoValue, 6) << "," << fmt(ok ? d->tpr_at_zero_fpr : kNoValue, 6);
-    }
+    s << "," << fmt(cost_relative_to_minimal(r, report), 6) << "," << r.seeds.size() << ","
+      << csv_field(kSeedIntervalMethod);
+    s << "," << csv_interval(r.endpoint_error_m()) << "," << csv_interval(r.log_likelihood());
+    for (int level = 0; level < 3; ++level) s << "," << csv_interval(r.coverage(level));
+    s << "," << csv_interval(r.energy_score_m());
+    for (double t : st.endpoint_times_s)
+      s << "," << csv_interval(error_at(r, t)) << "," << csv_interval(log_likelihood_at(r, t))
+        << "," << csv_interval(coverage_at(r, t, 1)) << "," << csv_interval(energy_at(r, t));
+    s << "," << csv_interval(r.auc());
+    for (double p : st.detection_periods_s)
+      s << "," << csv_interval(auc_at(r, p)) << "," << csv_interval(tpr_at(r, p));
     s << "," << r.work.speed_samples << "," << r.work.accuracy_samples << ","
       << r.work.detection_samples << "," << (pareto_optimal(r, report.levels) ? 1 : 0) << ","
       << fmt(r.measure_wall_s, 4) << "\n";
@@ -350,6 +504,7 @@ std::string bench_json(const BenchReport& report) {
               {"max_gap_s", st.max_gap_s},
               {"position_noise_m", st.position_noise_m},
               {"seed", st.seed},
+              {"seeds", st.seeds},
               {"accuracy_threads", st.accuracy_threads},
               {"measure_detection", st.measure_detection},
               {"level_budget_s", st.level_budget_s},
@@ -359,6 +514,20 @@ std::string bench_json(const BenchReport& report) {
             {"machine_before", machine_json(report.machine_before)},
             {"machine_after", machine_json(report.machine_after)},
             {"wall_time_s", report.wall_time_s}};
+  j["seeds"] = json::array();
+  for (int k = 0; k < st.seeds; ++k) j["seeds"].push_back(st.seed + std::uint64_t(k));
+  j["interval"] = {{"method", "student_t"},
+                   {"confidence", 0.95},
+                   {"across", "seeds"},
+                   {"description", kSeedIntervalMethod},
+                   {"undefined", "with one seed: X_low and X_high are null"}};
+  j["long_runs_manifest"] =
+      report.long_runs_manifest.empty() ? json(nullptr) : json(report.long_runs_manifest);
+  j["long_runs_onsets_from"] = report.long_runs_manifest.empty() ? "file names" : "manifest";
+  j["long_runs"] = json::array();
+  for (const BenchRunInfo& run : report.long_runs)
+    j["long_runs"].push_back(
+        {{"file", run.file}, {"fault_onset_s", run.onset_s ? json(*run.onset_s) : json(nullptr)}});
   j["levels"] = json::array();
   for (const LevelResult& r : report.levels) {
     json l = level_json(r);
@@ -377,18 +546,23 @@ std::string bench_json(const BenchReport& report) {
 std::string bench_markdown(const BenchReport& report) {
   const BenchSettings& st = report.settings;
   std::ostringstream s;
+  s << "Accuracy and detection: the mean over seed" << (st.seeds > 1 ? "s " : " ") << seeds_text(st)
+    << "; [low, high]: "
+    << (st.seeds > 1 ? std::string(kSeedIntervalMethod) : std::string("none with one seed"))
+    << "; per time and period the means only. Speed: seed " << st.seed
+    << ", the fastest of each timing's repeats.\n\n";
   s << "| level | source | ns/robot-step (1 thread, wall) | CPU ns/robot-step | CPU x `minimal` "
        "| rollouts/s (1 thread) | "
        "real-time factor | speedup on 2 threads (cores it got) | endpoint error (mm)";
   for (double t : st.endpoint_times_s) s << " " << fmt(t, 4) << " s";
-  s << " | log-likelihood (mean) | 90 % region holds";
+  s << " | endpoint error (mm, mean) [95 %] | log-likelihood (mean) [95 %] | 90 % region holds";
   for (double t : st.endpoint_times_s) s << " " << fmt(t, 4) << " s";
-  s << " | energy score (mm, mean) | AUC";
+  s << " | 90 % region holds (mean) [95 %] | energy score (mm, mean) [95 %] | AUC";
   for (double p : st.detection_periods_s) s << " " << fmt(p, 4) << " s";
-  s << " | TPR at 0 FPR";
+  s << " | AUC (mean) [95 %] | TPR at 0 FPR";
   for (double p : st.detection_periods_s) s << " " << fmt(p, 4) << " s";
   s << " | samples (speed / accuracy / detection) | Pareto |\n"
-       "|---|---|---:|---:|---:|---:|---:|---:|---|---:|---|---:|---|---|---|:-:|\n";
+       "|---|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---|---:|---:|---|---:|---|---|:-:|\n";
   std::ostringstream missing;
   for (const LevelResult& r : report.levels) {
     if (!r.available) {
@@ -401,27 +575,21 @@ std::string bench_markdown(const BenchReport& report) {
       << fixed(one ? one->cpu_ns_per_robot_step : kNoValue, 0) << " | "
       << fmt(cost_relative_to_minimal(r, report), 3, "—") << " | "
       << fmt(one ? one->rollouts_per_s : kNoValue, 4, "—") << " | "
-      << fmt(one ? one->realtime_factor : kNoValue, 4, "—") << " | " << fixed(r.speedup(2), 2) << " ("
-      << fixed(cores_obtained(r, 2), 1) << ") |";
-    for (std::size_t i = 0; i < st.endpoint_times_s.size(); ++i) {
-      const EndpointAccuracy* e = endpoint_at(r, st.endpoint_times_s[i]);
-      s << (i ? " / " : " ") << fixed(e ? 1e3 * e->error_m : kNoValue, 1);
-    }
-    s << " | " << fixed(r.log_likelihood(), 2) << " |";
-    for (std::size_t i = 0; i < st.endpoint_times_s.size(); ++i) {
-      const EndpointAccuracy* e = endpoint_at(r, st.endpoint_times_s[i]);
-      s << (i ? " / " : " ") << fixed(e ? e->coverage[1] : kNoValue, 2);
-    }
-    s << " | " << fixed(1e3 * r.energy_score_m(), 2) << " |";
-    for (std::size_t i = 0; i < st.detection_periods_s.size(); ++i) {
-      const DetectionAccuracy* d = detection_at(r, st.detection_periods_s[i]);
-      s << (i ? " / " : " ") << fixed(d && d->available ? d->auc : kNoValue, 3);
-    }
-    s << " |";
-    for (std::size_t i = 0; i < st.detection_periods_s.size(); ++i) {
-      const DetectionAccuracy* d = detection_at(r, st.detection_periods_s[i]);
-      s << (i ? " / " : " ") << fixed(d && d->available ? d->tpr_at_zero_fpr : kNoValue, 2);
-    }
+      << fmt(one ? one->realtime_factor : kNoValue, 4, "—") << " | " << fixed(r.speedup(2), 2)
+      << " (" << fixed(cores_obtained(r, 2), 1) << ") |";
+    for (std::size_t i = 0; i < st.endpoint_times_s.size(); ++i)
+      s << (i ? " / " : " ") << fixed(1e3 * error_at(r, st.endpoint_times_s[i]).mean, 1);
+    s << " | " << with_interval(r.endpoint_error_m(), 1e3, 1) << " | "
+      << with_interval(r.log_likelihood(), 1.0, 2) << " |";
+    for (std::size_t i = 0; i < st.endpoint_times_s.size(); ++i)
+      s << (i ? " / " : " ") << fixed(coverage_at(r, st.endpoint_times_s[i], 1).mean, 2);
+    s << " | " << with_interval(r.coverage(1), 1.0, 2) << " | "
+      << with_interval(r.energy_score_m(), 1e3, 2) << " |";
+    for (std::size_t i = 0; i < st.detection_periods_s.size(); ++i)
+      s << (i ? " / " : " ") << fixed(auc_at(r, st.detection_periods_s[i]).mean, 3);
+    s << " | " << with_interval(r.auc(), 1.0, 3) << " |";
+    for (std::size_t i = 0; i < st.detection_periods_s.size(); ++i)
+      s << (i ? " / " : " ") << fixed(tpr_at(r, st.detection_periods_s[i]).mean, 2);
     s << " | " << r.work.speed_samples << " / " << r.work.accuracy_samples << " / "
       << (r.work.detection_samples > 0 ? std::to_string(r.work.detection_samples)
                                        : std::string("—"))
@@ -447,8 +615,11 @@ std::vector<LevelResult> read_bench_levels(const std::string& json_path) {
   if (!in) throw InputError::in_file(json_path, "cannot open");
   try {
     const json j = json::parse(in);
+    // A report from before there were seeds measured its levels with the settings' one seed.
+    const std::uint64_t seed =
+        j.contains("settings") ? j["settings"].value("seed", std::uint64_t{1}) : std::uint64_t{1};
     std::vector<LevelResult> levels;
-    for (const json& l : j.at("levels")) levels.push_back(level_from(l));
+    for (const json& l : j.at("levels")) levels.push_back(level_from(l, seed));
     return levels;
   } catch (const json::exception& e) {
     throw InputError::in_file(json_path, std::string("not a bench JSON file: ") + e.what());

@@ -17,6 +17,9 @@ BenchReport run_bench_suite(const Scene& base, const std::vector<BenchLevel>& le
   const auto t0 = std::chrono::steady_clock::now();
   BenchReport report;
   report.data_directory = data.directory;
+  report.long_runs_manifest = data.manifest;
+  for (const BenchRun& run : data.long_runs)
+    report.long_runs.push_back({run.track.source, run.onset_s});
   report.settings = settings;
   report.speed_start = data.repeats.empty() ? Pose2{} : repeats_start(data, settings.max_gap_s);
   report.machine_before = machine_info();

@@ -13,6 +13,7 @@ namespace foresight {
 /// Measures every level of `levels`: each with `base` (robot, arena, calibration) and the
 /// level's fidelity; a level whose simulator cannot be built is reported unavailable with why.
 /// The scaling is measured on the level named `scaling_level` ("" or an unknown name: none).
+/// The report lists the long runs and where their onsets came from (the data's manifest).
 /// `on_level` (optional) sees each level's result as soon as it is measured. The report's
 /// command line is left for the caller to fill in. Throws FieldError for bad settings.
 BenchReport run_bench_suite(const Scene& base, const std::vector<BenchLevel>& levels,

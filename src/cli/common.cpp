@@ -324,6 +324,7 @@ const FlagName kFlagNames[] = {
     {"endpoint_times_s", "--times"},
     {"detection_periods_s", "--periods"},
     {"level_budget_s", "--level-budget"},
+    {"seeds", "--seeds"},
     {"preset_budget_s", "--preset-budget"},
     {"accuracy_threads", "--threads"},
     {"levels", "--levels"},

@@ -24,6 +24,7 @@ namespace bench_verb {
 struct BenchOptions {
   CommonOptions common;
   std::string data_dir;
+  std::string runs;  ///< manifest of the long runs ("": DIR/long/, onsets from file names)
   std::string out_dir;
   std::string levels = "all";
   std::string scaling = "minimal";
@@ -35,6 +36,7 @@ struct BenchOptions {
   std::vector<double> periods_s{5.0, 10.0, 15.0};
   bool no_detection = false;
   bool no_figure = false;
+  int seeds = BenchSettings{}.seeds;
   std::optional<double> position_noise_m;
   BenchSettings settings;
 };
@@ -68,6 +70,7 @@ void run(BenchOptions& o) {
   st.detection_periods_s = o.periods_s;
   st.measure_detection = !o.no_detection;
   st.seed = o.common.seed;
+  st.seeds = o.seeds;
   st.accuracy_threads = o.common.threads;
   validate(st);
   const std::vector<BenchLevel> levels = select_bench_levels(o.levels);
@@ -86,8 +89,14 @@ void run(BenchOptions& o) {
   apply_spread(st, base_scene.calibration.spread);
   if (o.position_noise_m) st.position_noise_m = *o.position_noise_m;
   validate(st);
-  const BenchData data =
-      load_bench_data(o.data_dir, o.body, parse_up_axis(o.up), base_scene.calibration.tracking);
+  const BenchData data = load_bench_data(o.data_dir, o.body, parse_up_axis(o.up),
+                                         base_scene.calibration.tracking, o.runs);
+  if (data.manifest.empty() && !data.long_runs.empty() && st.measure_detection)
+    std::fprintf(stderr,
+                 "foresight bench: the fault onsets of the %zu long runs are taken from their file "
+                 "names in %s (fault_at_<N>s; any other name is a healthy run); --runs "
+                 "MANIFEST.csv gives them instead\n",
+                 data.long_runs.size(), (std::filesystem::path(o.data_dir) / "long").c_str());
   // Everything is written into a staged directory and appears in --out together at the end.
   StagedOutputs out_dir;
   const fs::path staged(out_dir.directory(o.out_dir));
@@ -136,8 +145,12 @@ void add_bench_verb(CLI::App& app) {
   auto [cmd, o] = add_verb<BenchOptions>(
       app, "bench", "the speed-versus-accuracy suite over every fidelity level", run);
   cmd->add_option("--data", o->data_dir,
-                  "data directory laid out like shared/data/recorded (repeats/, long/)")
+                  "data directory laid out like shared/data/recorded (repeats/, long/); its "
+                  "long runs' onsets come from their file names (fault_at_<N>s) unless --runs")
       ->required();
+  cmd->add_option("--runs", o->runs,
+                  "manifest of the long runs for detection (file,fault_onset_s[,fault], as roc "
+                  "--runs; - for stdin): replaces DIR/long/ and its file names' onsets");
   cmd->add_option("--out", o->out_dir,
                   "directory for bench.csv, bench.json, bench.md, scaling.csv, pareto.png")
       ->required();
@@ -146,7 +159,11 @@ void add_bench_verb(CLI::App& app) {
                   "arena URDF (default: the shipped 800 mm arena)");
   cmd->add_option("--calibration", o->common.calibration_yaml,
                   "calibration YAML (default: the shipped one)");
-  add_seed_option(*cmd, o->common.seed, "random seed");
+  add_seed_option(*cmd, o->common.seed,
+                  "first seed: accuracy and detection use seeds S..S+N-1, speed seed S");
+  add_int_option(*cmd, "--seeds", o->seeds,
+                 "seeds N of the accuracy and detection measurements: each value is their mean "
+                 "with its 95 % Student-t interval across the seeds");
   add_threads_option(*cmd, o->common.threads, "threads of the accuracy predictions (0: all cores)");
   add_json_option(*cmd, o->common);
   cmd->add_option("--levels", o->levels, "comma-separated level names, or all")

@@ -68,7 +68,8 @@ TEST(BenchSuite, MeasuresEveryLevelAndSaysWhyOneIsUnavailable) {
   EXPECT_EQ(seen, (std::vector<std::string>{"minimal", "raycast"}));
   ASSERT_EQ(r.levels.size(), 2u);
   EXPECT_TRUE(r.levels[0].available);
-  ASSERT_EQ(r.levels[0].endpoints.size(), 1u);
+  ASSERT_EQ(r.levels[0].seeds.size(), 3u);  // seeds 1, 2, 3 by default
+  ASSERT_EQ(r.levels[0].seeds[0].endpoints.size(), 1u);
   EXPECT_FALSE(r.levels[1].available);
   EXPECT_NE(r.levels[1].unavailable_reason.find("ir_ray"), std::string::npos)
       << r.levels[1].unavailable_reason;
@@ -173,14 +174,17 @@ TEST(BenchSuite, MeasuresTheSampleDataAndReadsItsJsonBack) {
   EXPECT_GT(r.speed_on(1)->rollouts_per_s, 0.0);
   EXPECT_NEAR(r.speed_on(1)->realtime_factor, r.speed_on(1)->rollouts_per_s * 10.0,
               1e-6 * r.speed_on(1)->realtime_factor);
-  ASSERT_EQ(r.endpoints.size(), 4u);
-  EXPECT_LT(r.endpoint_error_m(), 0.05);  // the minimal model is within a few cm of the repeats
-  ASSERT_EQ(r.detection.size(), 1u);
-  ASSERT_TRUE(r.detection[0].available) << r.detection[0].reason;
-  EXPECT_GT(r.detection[0].positives, 0);
-  EXPECT_GT(r.detection[0].negatives, 0);
-  EXPECT_GE(r.auc(), 0.0);
-  EXPECT_LE(r.auc(), 1.0);
+  ASSERT_EQ(r.seeds.size(), 3u);
+  const SeedAccuracy& first = r.seeds.front();
+  ASSERT_EQ(first.endpoints.size(), 4u);
+  // the minimal model is within a few cm of the repeats
+  EXPECT_LT(r.endpoint_error_m().mean, 0.05);
+  ASSERT_EQ(first.detection.size(), 1u);
+  ASSERT_TRUE(first.detection[0].available) << first.detection[0].reason;
+  EXPECT_GT(first.detection[0].positives, 0);
+  EXPECT_GT(first.detection[0].negatives, 0);
+  EXPECT_GE(r.auc().mean, 0.0);
+  EXPECT_LE(r.auc().mean, 1.0);
 
   const test::ScratchDir dir;
   write_file_atomically(dir.file("bench.json"), bench_json(report));
@@ -188,8 +192,14 @@ TEST(BenchSuite, MeasuresTheSampleDataAndReadsItsJsonBack) {
   ASSERT_EQ(back.size(), 1u);
   EXPECT_EQ(back[0].name, "minimal");
   EXPECT_EQ(back[0].speed_on(1)->wall_s, r.speed_on(1)->wall_s);
-  EXPECT_EQ(back[0].endpoint_error_m(), r.endpoint_error_m());
-  EXPECT_EQ(back[0].auc(), r.auc());
+  ASSERT_EQ(back[0].seeds.size(), r.seeds.size());
+  for (std::size_t k = 0; k < r.seeds.size(); ++k) {
+    EXPECT_EQ(back[0].seeds[k].seed, r.seeds[k].seed);
+    EXPECT_EQ(back[0].seeds[k].endpoint_error_m(), r.seeds[k].endpoint_error_m()) << k;
+    EXPECT_EQ(back[0].seeds[k].auc(), r.seeds[k].auc()) << k;
+  }
+  EXPECT_EQ(back[0].endpoint_error_m().mean, r.endpoint_error_m().mean);
+  EXPECT_EQ(back[0].endpoint_error_m().high, r.endpoint_error_m().high);
   EXPECT_EQ(back[0].work.accuracy_samples, r.work.accuracy_samples);
   // Each level's cost in units of `minimal`'s, measured in the same run.
   EXPECT_EQ(cost_relative_to_minimal(r, report), 1.0);
@@ -224,6 +234,10 @@ TEST(BenchVerb, JsonHasTheContractFields) {
   EXPECT_FALSE(j.at("scaling").empty());
   for (const char* f : {"bench.csv", "bench.json", "bench.md", "scaling.csv"})
     EXPECT_TRUE(std::filesystem::is_regular_file(dir.file(f))) << f;
+  // Without --runs the long runs' onsets come from their names, and the run says so.
+  EXPECT_NE(r.err.find("taken from their file names"), std::string::npos) << r.err;
+  EXPECT_EQ(j.at("long_runs_onsets_from"), "file names");
+  EXPECT_TRUE(j.at("long_runs_manifest").is_null());
 }
 
 TEST(BenchVerb, MissingDataDirectoryIsBadInputAndWritesNothing) {
