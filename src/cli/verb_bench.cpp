@@ -93,10 +93,11 @@ void run(BenchOptions& o) {
                                          base_scene.calibration.tracking, o.runs);
   if (data.manifest.empty() && !data.long_runs.empty() && st.measure_detection)
     std::fprintf(stderr,
-                 "foresight bench: the fault onsets of the %zu long runs are taken from their file "
-                 "names in %s (fault_at_<N>s; any other name is a healthy run); --runs "
+                 "foresight bench: the fault onsets of the %zu long run%s are taken from their "
+                 "file names in %s (fault_at_<N>s; any other name is a healthy run); --runs "
                  "MANIFEST.csv gives them instead\n",
-                 data.long_runs.size(), (std::filesystem::path(o.data_dir) / "long").c_str());
+                 data.long_runs.size(), data.long_runs.size() == 1 ? "" : "s",
+                 (std::filesystem::path(o.data_dir) / "long").c_str());
   // Everything is written into a staged directory and appears in --out together at the end.
   StagedOutputs out_dir;
   const fs::path staged(out_dir.directory(o.out_dir));
