@@ -84,7 +84,7 @@ target_compile_options(foresight PRIVATE ${FORESIGHT_WARNINGS} -fno-math-errno -
 # The libraries it uses inside; the tests, micro-benchmarks and fuzzers, which reach into src/,
 # link them too (FORESIGHT_INTERNAL_DEPENDENCIES), a program of the public API does not.
 set(FORESIGHT_INTERNAL_DEPENDENCIES Eigen3::Eigen ${urdfdom_LIBRARIES} assimp::assimp yaml-cpp
-  Ceres::ceres ${FORESIGHT_BULLET_LIBRARIES})
+  Ceres::ceres ${FORESIGHT_BULLET_LIBRARIES} nlohmann_json::nlohmann_json)
 target_link_libraries(foresight
   PUBLIC Threads::Threads
   PRIVATE ${CMAKE_DL_LIBS} ${FORESIGHT_INTERNAL_DEPENDENCIES})
@@ -107,7 +107,7 @@ foreach(folder ${FORESIGHT_SHIPPED_FOLDERS})
 endforeach()
 
 # The speed-versus-accuracy suite (bench/suite/): its own library, which the `bench` verb and
-# the tests link; it writes its JSON with nlohmann_json, which the library itself does not use.
+# the tests link; it writes its JSON with nlohmann_json (which the library uses only for sweeps).
 file(GLOB FORESIGHT_SUITE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/suite/*.cpp)
 add_library(foresight_bench_suite ${FORESIGHT_SUITE_SOURCES})
 target_include_directories(foresight_bench_suite PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bench)

@@ -475,11 +475,71 @@ def roc_scores(d, out_dir):
     fig.tight_layout()
     save(fig, out_dir, "roc_scores")
 
+# ---------------------------------------------------------------------------- sweep
+def sweep_summary(d, out_dir):
+    """Per group of the sweep (its axes' values), the AUC and the share of faulty runs detected
+    per fault label, and the false alarms an hour of healthy windows, with 95 % intervals."""
+    rows = d["rows"]
+    groups = []
+    for r in rows:
+        key = ", ".join(f"{a}={r['group'][a]}" for a in d["axes"]) or "all jobs"
+        if key not in groups:
+            groups.append(key)
+    faults = []
+    for r in rows:
+        if r["fault"] != "none" and r["fault"] not in faults:
+            faults.append(r["fault"])
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.8))
+    width = 0.8 / max(1, len(faults))
+    panels = [("auc", "AUC of the window score", (0.0, 1.02)),
+              ("detected_share", "faulty runs detected after onset", (0.0, 1.02))]
+    for ax, (key, title, ylim) in zip(axes[:2], panels):
+        for k, fault in enumerate(faults):
+            xs, ys, lo, hi = [], [], [], []
+            for g, name in enumerate(groups):
+                for r in rows:
+                    key_r = ", ".join(f"{a}={r['group'][a]}" for a in d["axes"]) or "all jobs"
+                    v = r[key]
+                    if key_r == name and r["fault"] == fault and v["estimate"] is not None:
+                        xs.append(g + (k - (len(faults) - 1) / 2) * width)
+                        ys.append(v["estimate"])
+                        lo.append(v["estimate"] - (v["low"] if v["low"] is not None else v["estimate"]))
+                        hi.append((v["high"] if v["high"] is not None else v["estimate"]) - v["estimate"])
+            ax.errorbar(xs, ys, yerr=[lo, hi], fmt="o", capsize=4, label=fault)
+        ax.set_title(title)
+        ax.set_ylim(*ylim)
+        ax.set_xticks(range(len(groups)))
+        ax.set_xticklabels(groups, rotation=20, ha="right", fontsize=7)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7, title="fault", title_fontsize=7)
+    ax = axes[2]
+    xs, ys, lo, hi = [], [], [], []
+    for g, name in enumerate(groups):
+        for r in rows:
+            key_r = ", ".join(f"{a}={r['group'][a]}" for a in d["axes"]) or "all jobs"
+            v = r["false_alarms_per_h"]
+            if key_r == name and r["fault"] == "none" and v["estimate"] is not None:
+                xs.append(g)
+                ys.append(v["estimate"])
+                lo.append(v["estimate"] - v["low"])
+                hi.append(v["high"] - v["estimate"])
+    ax.errorbar(xs, ys, yerr=[lo, hi], fmt="s", color="k", capsize=4)
+    ax.set_title("false alarms per hour of healthy windows")
+    ax.set_xticks(range(len(groups)))
+    ax.set_xticklabels(groups, rotation=20, ha="right", fontsize=7)
+    ax.set_ylim(bottom=0)
+    ax.grid(True, alpha=0.3)
+    fig.suptitle(f"sweep of {d['jobs']} jobs: estimates and 95 % bootstrap intervals "
+                 f"({d['resamples']} resamples of whole jobs)")
+    fig.tight_layout()
+    save(fig, out_dir, "sweep_summary")
+
 
 FIGURES = {
     "detect": [detect_trajectory, detect_windows, detect_scores, detect_reliability],
     "repeats": [repeats_endpoints, repeats_rates, repeats_reliability],
     "roc": [roc_curves, roc_scores],
+    "sweep": [sweep_summary],
 }
 
 

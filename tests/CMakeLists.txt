@@ -73,3 +73,21 @@ if(FORESIGHT_PYTHON_MODULE)
   set_tests_properties(Python.TheModuleGivesTheCommandsBits PROPERTIES ENVIRONMENT
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FORESIGHT_CLI=$<TARGET_FILE:foresight_cli>;FORESIGHT_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
 endif()
+
+# The sweep engines (docs/sweep.md): GNU parallel, and a real single-node Slurm started by the
+# test (skipped, saying why, where it cannot be started). Not under the sanitizers: they run the
+# same jobs as the serial run, which the sanitized suite covers.
+if(NOT FORESIGHT_SANITIZE)
+  add_test(NAME Engines.GnuParallelGivesTheSerialRunsBits
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/engines/parallel_test.sh
+                   $<TARGET_FILE:foresight_cli> ${PROJECT_SOURCE_DIR})
+  add_test(NAME Engines.SlurmArrayGivesTheSerialRunsBits
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/engines/slurm_test.sh
+                   $<TARGET_FILE:foresight_cli> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Engines.GnuParallelGivesTheSerialRunsBits Engines.SlurmArrayGivesTheSerialRunsBits
+    PROPERTIES ENVIRONMENT "FORESIGHT_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache")
+  set_tests_properties(Engines.SlurmArrayGivesTheSerialRunsBits PROPERTIES SKIP_RETURN_CODE 77)
+  # Mostly waiting (on Slurm, on processes): started first, they overlap the rest of the suite.
+  set_tests_properties(Engines.GnuParallelGivesTheSerialRunsBits Engines.SlurmArrayGivesTheSerialRunsBits
+    PROPERTIES COST 1000)
+endif()

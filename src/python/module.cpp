@@ -644,18 +644,18 @@ PYBIND11_MODULE(foresight, m) {
   m.def(
       "predict",
       [](const py::handle& pose, double horizon_s, int samples, std::uint64_t seed, int threads,
-         const py::handle& start_sigma, const std::string& fault, const py::handle& fidelity,
-         const py::handle& calibration) {
+         const py::handle& start_sigma, const py::handle& fault, double t0_s,
+         const py::handle& fidelity, const py::handle& calibration) {
         const PyScene scene(fidelity, py::none(), py::none(), calibration, "braitenberg");
-        return scene.predict(pose, horizon_s, samples, seed, threads, start_sigma, fault);
+        return scene.predict(pose, horizon_s, samples, seed, threads, start_sigma, fault, t0_s);
       },
       py::arg("pose"), py::arg("horizon_s") = 5.0, py::arg("samples") = 100, py::arg("seed") = 1,
       py::arg("threads") = 0, py::arg("start_sigma") = py::none(), py::arg("fault") = "",
-      py::arg("fidelity") = "minimal", py::arg("calibration") = py::none(),
+      py::arg("t0_s") = 0.0, py::arg("fidelity") = "minimal", py::arg("calibration") = py::none(),
       "Scene(fidelity, calibration=calibration).predict(...): the shipped robot and arena.");
   m.def(
       "simulate",
-      [](const py::handle& pose, double duration_s, std::uint64_t seed, const std::string& fault,
+      [](const py::handle& pose, double duration_s, std::uint64_t seed, const py::handle& fault,
          const py::handle& fidelity, const py::handle& calibration) {
         const PyScene scene(fidelity, py::none(), py::none(), calibration, "braitenberg");
         return scene.simulate(pose, duration_s, seed, fault);

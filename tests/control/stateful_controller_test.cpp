@@ -16,7 +16,7 @@ namespace {
 
 using State = WallFollowerController::State;
 
-ProximityReadings open_space() { return {70, 70, 70, 70, 70, 70, 70, 70}; }
+ProximityReadings nothing_in_sight() { return {70, 70, 70, 70, 70, 70, 70, 70}; }
 
 TEST(WallFollower, FindsFollowsTurnsAwayAndSearchesAgain) {
   WallFollowerRun run;
@@ -26,9 +26,9 @@ TEST(WallFollower, FindsFollowsTurnsAwayAndSearchesAgain) {
     t += kControlPeriodS;
     return c;
   };
-  EXPECT_EQ(step(open_space()), (WheelCommand{250, 250}));
+  EXPECT_EQ(step(nothing_in_sight()), (WheelCommand{250, 250}));
   EXPECT_EQ(run.state(), State::search);
-  ProximityReadings wall = open_space();
+  ProximityReadings wall = nothing_in_sight();
   wall[2] = 600;  // at the set distance on the right: straight on
   EXPECT_EQ(step(wall), (WheelCommand{250, 250}));
   EXPECT_EQ(run.state(), State::follow);
@@ -42,10 +42,10 @@ TEST(WallFollower, FindsFollowsTurnsAwayAndSearchesAgain) {
   step(ahead);
   EXPECT_EQ(run.state(), State::follow);
   // The wall lost: it keeps following (its memory) for a second, then searches.
-  for (int i = 0; i < 99; ++i) step(open_space());
+  for (int i = 0; i < 99; ++i) step(nothing_in_sight());
   EXPECT_EQ(run.state(), State::follow);
-  step(open_space());
-  step(open_space());
+  step(nothing_in_sight());
+  step(nothing_in_sight());
   EXPECT_EQ(run.state(), State::search);
   // Turning for ever (something ahead that never clears) gives up after 3 s.
   ahead[0] = 1000;

@@ -1,0 +1,434 @@
+// Expanding a sweep spec into jobs, and the jobs file (see foresight/study/sweep_plan.hpp).
+#include "foresight/study/sweep_plan.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "foresight/control/fault.hpp"
+#include "foresight/core/error.hpp"
+#include "foresight/core/hash.hpp"
+#include "foresight/core/rng.hpp"
+#include "foresight/detect/detector.hpp"
+#include "foresight/detect/run_manifest.hpp"
+#include "foresight/io/atomic_file.hpp"
+#include "foresight/model/calibration.hpp"
+#include "foresight/model/fidelity.hpp"
+#include "io/text_input.hpp"
+#include "io/yaml_map.hpp"
+
+namespace foresight {
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+/// The random stream of a synthetic run's seed that its start is drawn from (disc starts).
+constexpr std::uint64_t kStartStream = 7;
+
+/// The axes a spec may hold, in the order docs/sweep.md lists them.
+const std::vector<std::string> kAxes = {"fidelity",
+                                        "calibration",
+                                        "period_s",
+                                        "samples",
+                                        "smooth_windows",
+                                        "score",
+                                        "false_alarm_rate_per_h",
+                                        "threshold",
+                                        "seed",
+                                        "run"};
+
+/// A path of the spec made absolute (relative ones are taken from the spec's folder).
+std::string spec_path_of(const std::string& text, const fs::path& dir) {
+  const fs::path p(text);
+  return (p.is_absolute() ? p : fs::absolute(dir / p)).lexically_normal().string();
+}
+
+/// Throws InputError (at `where`) unless `path` is a regular file.
+void require_file(const std::string& path, const std::string& where) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw InputError(where + ": " + path + ": no such file");
+}
+
+/// The scalar text of an axis value; refuses anything else.
+std::string scalar_text(const YAML::Node& n, const io::YamlMap& spec, const std::string& axis) {
+  if (!n.IsScalar() || n.Scalar().empty())
+    throw InputError(spec.where(n) + ": axis " + axis + ": expected a value, got " +
+                     (n.IsMap()        ? "a mapping"
+                      : n.IsSequence() ? "a sequence"
+                                       : "nothing"));
+  return n.Scalar();
+}
+
+double number_of(const YAML::Node& n, const io::YamlMap& spec, const std::string& axis) {
+  const std::string text = scalar_text(n, spec, axis);
+  std::size_t used = 0;
+  double v = NAN;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !std::isfinite(v))
+    throw InputError(spec.where(n) + ": axis " + axis + ": '" + text + "' is not a finite number");
+  return v;
+}
+
+long integer_of(const YAML::Node& n, const io::YamlMap& spec, const std::string& axis, long lo,
+                long hi) {
+  const double v = number_of(n, spec, axis);
+  if (v != std::floor(v) || v < double(lo) || v > double(hi))
+    throw InputError(spec.where(n) + ": axis " + axis + ": '" + n.Scalar() +
+                     "' is not a whole number in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "]");
+  return static_cast<long>(v);
+}
+
+/// The onset of a fault text ("left=0.85@60": 60); none without '@'.
+std::optional<double> onset_of(const std::string& fault_text) {
+  std::optional<double> first;
+  for (const Fault& f : parse_faults(fault_text).list)
+    if (!first || f.onset_s < *first) first = f.onset_s;
+  return first;
+}
+
+/// The runs of one item of the run axis: a file, {file, fault_onset_s, fault}, {manifest} or
+/// {synthetic: {...}}.
+std::vector<SweepRun> runs_of(const YAML::Node& item, const io::YamlMap& spec,
+                              const fs::path& dir) {
+  if (item.IsScalar()) {
+    SweepRun r;
+    r.file = spec_path_of(scalar_text(item, spec, "run"), dir);
+    require_file(r.file, spec.where(item));
+    return {r};
+  }
+  io::YamlMap m(item, spec.file(), "a run");
+  std::vector<SweepRun> runs;
+  if (m.has("manifest")) {
+    const std::string manifest = spec_path_of(m.text("manifest", ""), dir);
+    for (const ManifestRun& mr : read_run_manifest(manifest)) {
+      SweepRun r;
+      r.file = mr.file;
+      r.onset_s = mr.onset_s;
+      r.fault = mr.fault;
+      runs.push_back(r);
+    }
+  } else if (m.has("file")) {
+    SweepRun r;
+    r.file = spec_path_of(m.text("file", ""), dir);
+    require_file(r.file, spec.where(item));
+    if (m.has("fault_onset_s")) r.onset_s = m.number("fault_onset_s", 0.0, 1e9);
+    r.fault = m.text("fault", r.onset_s ? "unlabelled" : "none");
+    runs.push_back(r);
+  } else if (m.has("synthetic")) {
+    io::YamlMap g = m.map("synthetic");
+    SyntheticRunSpec s;
+    s.fidelity = g.text("fidelity", s.fidelity);
+    if (s.fidelity.size() > 5 && s.fidelity.find(".yaml") != std::string::npos)
+      s.fidelity = spec_path_of(s.fidelity, dir);
+    load_fidelity(s.fidelity);  // refuses an unknown preset or a bad file now, not in a job
+    std::string fault = g.text("fault", "none");
+    if (fault != "none") {
+      try {
+        parse_faults(fault);
+      } catch (const FieldError& e) {
+        throw InputError(spec.where(item) + ": synthetic fault: " + e.problem());
+      }
+      s.faults = {fault};
+    }
+    s.x_m = g.number("x_m", -100.0, 100.0, s.x_m);
+    s.y_m = g.number("y_m", -100.0, 100.0, s.y_m);
+    s.heading_rad = g.number("heading_rad", -100.0, 100.0, s.heading_rad);
+    s.duration_s = g.number("duration_s", 1.0, 3600.0, s.duration_s);
+    s.dropout_rate = g.number("dropout_rate", 0.0, 0.5, s.dropout_rate);
+    const long count = g.integer("count", 1, 10000, 1);
+    // Starts spread over a disc about the arena's centre, drawn from the run's seed here, so
+    // that the job holds the start it simulates from.
+    const double disc_m = g.number("start_disc_radius_m", 0.0, 10.0, 0.0);
+    g.finish();
+    for (long k = 1; k <= count; ++k) {
+      SweepRun r;
+      r.synthetic = s;
+      r.synthetic->run_seed = static_cast<std::uint64_t>(k);
+      if (disc_m > 0.0) {
+        Rng draw(static_cast<std::uint64_t>(k), kStartStream);
+        const double radius = disc_m * std::sqrt(draw.uniform01());
+        const double angle = 2.0 * M_PI * draw.uniform01();
+        r.synthetic->x_m = radius * std::cos(angle);
+        r.synthetic->y_m = radius * std::sin(angle);
+        r.synthetic->heading_rad = 2.0 * M_PI * draw.uniform01() - M_PI;
+      }
+      r.onset_s = s.faults.empty() ? std::nullopt : onset_of(fault);
+      r.fault = s.faults.empty() ? "none" : fault;
+      runs.push_back(r);
+    }
+  } else {
+    throw InputError(spec.where(item) + ": a run is a file, or a mapping with file, manifest or " +
+                     "synthetic");
+  }
+  m.finish();
+  return runs;
+}
+
+json nullable_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+json synthetic_json(const SyntheticRunSpec& s) {
+  return {{"fidelity", s.fidelity},
+          {"faults", s.faults},
+          {"start", {s.x_m, s.y_m, s.heading_rad}},
+          {"duration_s", s.duration_s},
+          {"dropout_rate", s.dropout_rate},
+          {"run_seed", s.run_seed}};
+}
+
+/// Everything a job does, as JSON: what its id is the hash of.
+json content_json(const SweepJob& j) {
+  json run = {{"file", j.run.file},
+              {"onset_s", nullable_json(j.run.onset_s)},
+              {"fault", j.run.fault},
+              {"synthetic", j.run.synthetic ? synthetic_json(*j.run.synthetic) : json(nullptr)}};
+  json group = json::array();
+  for (const auto& [axis, value] : j.group) group.push_back({axis, value});
+  return {{"task", "detect"},
+          {"fidelity", j.fidelity},
+          {"calibration", j.calibration},
+          {"period_s", j.period_s},
+          {"samples", j.samples},
+          {"smooth_windows", j.smooth_windows},
+          {"score", j.score},
+          {"false_alarm_rate_per_h", nullable_json(j.false_alarm_rate_per_h)},
+          {"threshold", nullable_json(j.threshold)},
+          {"seed", j.seed},
+          {"run", run},
+          {"group", group}};
+}
+
+std::string job_id(const SweepJob& j) { return hex16(fnv1a(content_json(j).dump())); }
+
+/// The values of one axis as the job fields they set.
+using Setter = std::function<void(SweepJob&)>;
+struct AxisValues {
+  std::string axis;
+  std::vector<std::string> texts;  ///< per value, its text for the group
+  std::vector<Setter> set;
+};
+
+AxisValues axis_values(const std::string& axis, const YAML::Node& node, const io::YamlMap& spec,
+                       const fs::path& dir) {
+  AxisValues a{axis, {}, {}};
+  std::vector<YAML::Node> items;
+  if (node.IsSequence()) {
+    for (const YAML::Node& n : node) items.push_back(n);
+  } else if (node.IsScalar()) {
+    items.push_back(node);
+  }
+  if (items.empty()) throw InputError(spec.where(node) + ": axis " + axis + " is empty");
+  for (const YAML::Node& n : items) {
+    if (axis == "run") {
+      for (const SweepRun& r : runs_of(n, spec, dir)) {
+        a.texts.push_back(r.file.empty() ? "synthetic" : r.file);
+        a.set.push_back([r](SweepJob& j) { j.run = r; });
+      }
+      continue;
+    }
+    const std::string text = scalar_text(n, spec, axis);
+    a.texts.push_back(text);
+    if (axis == "fidelity") {
+      const bool file = text.find('/') != std::string::npos || text.find(".y") != std::string::npos;
+      const std::string f = file ? spec_path_of(text, dir) : text;
+      try {
+        load_fidelity(f);
+      } catch (const InputError& e) {
+        throw InputError(spec.where(n) + ": axis fidelity: " + e.what());
+      }
+      a.set.push_back([f](SweepJob& j) { j.fidelity = f; });
+    } else if (axis == "calibration") {
+      const std::string c = text == "shipped" ? "" : spec_path_of(text, dir);
+      if (!c.empty()) load_calibration(c);  // its own file:line message when it is bad
+      a.set.push_back([c](SweepJob& j) { j.calibration = c; });
+    } else if (axis == "period_s") {
+      const double v = number_of(n, spec, axis);
+      a.set.push_back([v](SweepJob& j) { j.period_s = v; });
+    } else if (axis == "samples") {
+      const int v = static_cast<int>(integer_of(n, spec, axis, 3, 1000000));
+      a.set.push_back([v](SweepJob& j) { j.samples = v; });
+    } else if (axis == "smooth_windows") {
+      const int v = static_cast<int>(integer_of(n, spec, axis, 1, 1000));
+      a.set.push_back([v](SweepJob& j) { j.smooth_windows = v; });
+    } else if (axis == "score") {
+      try {
+        parse_detection_score(text);
+      } catch (const FieldError& e) {
+        throw InputError(spec.where(n) + ": axis score: " + e.problem());
+      }
+      a.set.push_back([text](SweepJob& j) { j.score = text; });
+    } else if (axis == "false_alarm_rate_per_h") {
+      const double v = number_of(n, spec, axis);
+      a.set.push_back([v](SweepJob& j) { j.false_alarm_rate_per_h = v; });
+    } else if (axis == "threshold") {
+      const double v = number_of(n, spec, axis);
+      a.set.push_back([v](SweepJob& j) { j.threshold = v; });
+    } else {  // seed
+      const auto v = static_cast<std::uint64_t>(integer_of(n, spec, axis, 0, 1L << 53));
+      a.set.push_back([v](SweepJob& j) { j.seed = v; });
+    }
+  }
+  return a;
+}
+
+/// Throws InputError (at `where`) unless the detector accepts the job's settings.
+void check_settings(const SweepJob& j, const std::string& where) {
+  DetectorChoices c;
+  c.period_s = j.period_s;
+  c.samples = j.samples;
+  c.smooth_windows = j.smooth_windows;
+  c.score = parse_detection_score(j.score);
+  c.threshold = j.threshold;
+  c.false_alarm_rate_per_h = j.false_alarm_rate_per_h;
+  try {
+    detector_settings(c, SpreadCalibration{});
+  } catch (const FieldError& e) {
+    throw InputError(where + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+SweepPlan plan_sweep(const std::string& spec_path) {
+  note_input(spec_path);
+  const YAML::Node root = io::load_yaml_file(spec_path);
+  io::YamlMap spec(root, spec_path, "a sweep spec");
+  const fs::path dir = fs::absolute(fs::path(spec_path)).parent_path();
+  SweepPlan plan;
+  plan.name = spec.text("sweep", fs::path(spec_path).stem().string());
+  spec.choice("task", {"detect"}, "detect");
+  std::vector<AxisValues> values;
+  for (const std::string& axis : spec.keys_of("axes")) {
+    const YAML::Node node = root["axes"][axis];
+    if (std::find(kAxes.begin(), kAxes.end(), axis) == kAxes.end()) {
+      std::string known;
+      for (const std::string& k : kAxes) known += (known.empty() ? "" : ", ") + k;
+      throw InputError(spec.where(node) + ": unknown axis '" + axis + "' (known: " + known + ")");
+    }
+    values.push_back(axis_values(axis, node, spec, dir));
+  }
+  spec.finish();
+  if (values.empty()) throw InputError(spec.where(root) + ": the spec has no axes");
+  long count = 1;
+  for (const AxisValues& a : values) {
+    count *= static_cast<long>(a.set.size());
+    if (count > kMaxSweepJobs)
+      throw InputError(spec.where(root["axes"]) + ": the axes make more than " +
+                       std::to_string(kMaxSweepJobs) + " jobs (the most a sweep may hold)");
+  }
+  plan.jobs.reserve(static_cast<std::size_t>(count));
+  std::vector<std::size_t> at(values.size(), 0);  // odometer, the last axis fastest
+  for (long k = 0; k < count; ++k) {
+    SweepJob j;
+    j.index = static_cast<int>(k);
+    for (std::size_t a = 0; a < values.size(); ++a) {
+      values[a].set[at[a]](j);
+      if (values[a].axis != "seed" && values[a].axis != "run")
+        j.group.emplace_back(values[a].axis, values[a].texts[at[a]]);
+    }
+    check_settings(j, spec.where(root["axes"]));
+    j.id = job_id(j);
+    plan.jobs.push_back(std::move(j));
+    for (std::size_t a = values.size(); a-- > 0;) {
+      if (++at[a] < values[a].set.size()) break;
+      at[a] = 0;
+    }
+  }
+  std::set<std::string> ids;
+  std::uint64_t h = fnv1a(plan.name);
+  for (const SweepJob& j : plan.jobs) {
+    if (!ids.insert(j.id).second)
+      throw InputError(spec.where(root["axes"]) + ": two jobs are the same (job " +
+                       std::to_string(j.index) + "): an axis lists a value twice");
+    h = fnv1a(j.id, h);
+  }
+  plan.spec_hash = hex16(h);
+  for (SweepJob& j : plan.jobs) j.spec_hash = plan.spec_hash;
+  return plan;
+}
+
+std::string jobs_jsonl(const SweepPlan& plan) {
+  std::string out;
+  for (const SweepJob& j : plan.jobs) {
+    json line = {{"index", j.index},
+                 {"id", j.id},
+                 {"spec_hash", j.spec_hash},
+                 {"sweep", plan.name},
+                 {"job", content_json(j)}};
+    out += line.dump() + "\n";
+  }
+  return out;
+}
+
+std::vector<SweepJob> read_jobs(const std::string& path) {
+  note_input(path);
+  io::TextInput in(path);
+  std::vector<SweepJob> jobs;
+  std::string text;
+  while (in.read_line(text)) {
+    const long line = in.line();
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+    if (text.empty()) continue;
+    const auto bad = [&](const std::string& what) {
+      return InputError::at_line(in.name(), line, what);
+    };
+    SweepJob j;
+    try {
+      const json l = json::parse(text);
+      const json& c = l.at("job");
+      j.index = l.at("index").get<int>();
+      j.id = l.at("id").get<std::string>();
+      j.spec_hash = l.at("spec_hash").get<std::string>();
+      if (c.at("task").get<std::string>() != "detect") throw bad("unknown task");
+      j.fidelity = c.at("fidelity").get<std::string>();
+      j.calibration = c.at("calibration").get<std::string>();
+      j.period_s = c.at("period_s").get<double>();
+      j.samples = c.at("samples").get<int>();
+      j.smooth_windows = c.at("smooth_windows").get<int>();
+      j.score = c.at("score").get<std::string>();
+      if (!c.at("false_alarm_rate_per_h").is_null())
+        j.false_alarm_rate_per_h = c.at("false_alarm_rate_per_h").get<double>();
+      if (!c.at("threshold").is_null()) j.threshold = c.at("threshold").get<double>();
+      j.seed = c.at("seed").get<std::uint64_t>();
+      const json& r = c.at("run");
+      j.run.file = r.at("file").get<std::string>();
+      if (!r.at("onset_s").is_null()) j.run.onset_s = r.at("onset_s").get<double>();
+      j.run.fault = r.at("fault").get<std::string>();
+      if (!r.at("synthetic").is_null()) {
+        const json& s = r.at("synthetic");
+        SyntheticRunSpec g;
+        g.fidelity = s.at("fidelity").get<std::string>();
+        g.faults = s.at("faults").get<std::vector<std::string>>();
+        g.x_m = s.at("start").at(0).get<double>();
+        g.y_m = s.at("start").at(1).get<double>();
+        g.heading_rad = s.at("start").at(2).get<double>();
+        g.duration_s = s.at("duration_s").get<double>();
+        g.dropout_rate = s.at("dropout_rate").get<double>();
+        g.run_seed = s.at("run_seed").get<std::uint64_t>();
+        j.run.synthetic = g;
+      }
+      for (const json& g : c.at("group"))
+        j.group.emplace_back(g.at(0).get<std::string>(), g.at(1).get<std::string>());
+    } catch (const json::exception& e) {
+      throw bad(std::string("not a sweep job (") + e.what() + ")");
+    }
+    if (job_id(j) != j.id) throw bad("the job's id does not match what it holds (edited?)");
+    if (j.index != static_cast<int>(jobs.size()))
+      throw bad("job index " + std::to_string(j.index) + ", expected " +
+                std::to_string(jobs.size()));
+    if (!jobs.empty() && j.spec_hash != jobs.front().spec_hash)
+      throw bad("a job of another spec (spec hash " + j.spec_hash + ", the first line's " +
+                jobs.front().spec_hash + ")");
+    jobs.push_back(std::move(j));
+  }
+  if (jobs.empty()) throw InputError::in_file(in.name(), "holds no jobs");
+  return jobs;
+}
+
+}  // namespace foresight
