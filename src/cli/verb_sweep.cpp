@@ -88,15 +88,17 @@ std::vector<int> chosen_jobs(const RunOptions& o, std::size_t job_count) {
 }
 
 void run_run(const RunOptions& o) {
-  const std::vector<SweepJob> jobs = read_jobs(o.jobs);
-  const std::vector<int> chosen = chosen_jobs(o, jobs.size());
+  std::size_t job_count = 0;
+  const std::vector<SweepJob> jobs = read_jobs(o.jobs, [&](std::size_t count) {
+    job_count = count;
+    return chosen_jobs(o, count);
+  });
   require_writable_directory(o.results);
   SweepRunner runner(o.threads);
   std::vector<int> ran, done;
-  for (const int k : chosen) {
-    const JobOutcome outcome =
-        runner.run_into(jobs[static_cast<std::size_t>(k)], jobs.size(), o.results);
-    (outcome == JobOutcome::ran ? ran : done).push_back(k);
+  for (const SweepJob& job : jobs) {
+    const JobOutcome outcome = runner.run_into(job, job_count, o.results);
+    (outcome == JobOutcome::ran ? ran : done).push_back(job.index);
   }
   if (o.json) {
     print_json({{"ran", ran}, {"already_done", done}, {"results", o.results}});

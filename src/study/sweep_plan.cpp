@@ -366,21 +366,27 @@ std::string jobs_jsonl(const SweepPlan& plan) {
   return out;
 }
 
-std::vector<SweepJob> read_jobs(const std::string& path) {
+std::vector<SweepJob> read_jobs(const std::string& path,
+                                const std::function<std::vector<int>(std::size_t)>& choose) {
   note_input(path);
   io::TextInput in(path);
-  std::vector<SweepJob> jobs;
+  // Every line is kept, so that a process running a few jobs of a large sweep parses only those.
+  std::vector<std::pair<long, std::string>> lines;  // (line number, text) of each job
   std::string text;
   while (in.read_line(text)) {
-    const long line = in.line();
     if (!text.empty() && text.back() == '\r') text.pop_back();
-    if (text.empty()) continue;
-    const auto bad = [&](const std::string& what) {
+    if (!text.empty()) lines.emplace_back(in.line(), std::move(text));
+  }
+  if (lines.empty()) throw InputError::in_file(in.name(), "holds no jobs");
+  std::vector<SweepJob> jobs;
+  for (const int k : choose(lines.size())) {
+    const auto& [line, job_text] = lines.at(static_cast<std::size_t>(k));
+    const auto bad = [&, line = line](const std::string& what) {
       return InputError::at_line(in.name(), line, what);
     };
     SweepJob j;
     try {
-      const json l = json::parse(text);
+      const json l = json::parse(job_text);
       const json& c = l.at("job");
       j.index = l.at("index").get<int>();
       j.id = l.at("id").get<std::string>();
@@ -419,16 +425,22 @@ std::vector<SweepJob> read_jobs(const std::string& path) {
       throw bad(std::string("not a sweep job (") + e.what() + ")");
     }
     if (job_id(j) != j.id) throw bad("the job's id does not match what it holds (edited?)");
-    if (j.index != static_cast<int>(jobs.size()))
-      throw bad("job index " + std::to_string(j.index) + ", expected " +
-                std::to_string(jobs.size()));
+    if (j.index != k)
+      throw bad("job index " + std::to_string(j.index) + ", expected " + std::to_string(k));
     if (!jobs.empty() && j.spec_hash != jobs.front().spec_hash)
-      throw bad("a job of another spec (spec hash " + j.spec_hash + ", the first line's " +
-                jobs.front().spec_hash + ")");
+      throw bad("a job of another spec (spec hash " + j.spec_hash + ", job " +
+                std::to_string(jobs.front().index) + "'s " + jobs.front().spec_hash + ")");
     jobs.push_back(std::move(j));
   }
-  if (jobs.empty()) throw InputError::in_file(in.name(), "holds no jobs");
   return jobs;
+}
+
+std::vector<SweepJob> read_jobs(const std::string& path) {
+  return read_jobs(path, [](std::size_t count) {
+    std::vector<int> every(count);
+    for (std::size_t k = 0; k < count; ++k) every[k] = static_cast<int>(k);
+    return every;
+  });
 }
 
 }  // namespace foresight

@@ -3,6 +3,7 @@
 /// `foresight sweep plan`; the format is docs/sweep.md. Each job runs the detector over one run
 /// (recorded, or synthetic and made by the job) with one value of every axis.
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -71,5 +72,12 @@ std::string jobs_jsonl(const SweepPlan& plan);
 /// is not such a job (or whose id does not match its content), jobs of different specs, indices
 /// out of order, or no jobs.
 std::vector<SweepJob> read_jobs(const std::string& path);
+
+/// The jobs `choose` picks of a jobs file: it is given the number of jobs in the file and
+/// returns indices (each in [0, count)), which are parsed and checked as read_jobs checks every
+/// line; the other lines are only counted. Throws what read_jobs throws for the lines parsed,
+/// and what `choose` throws.
+std::vector<SweepJob> read_jobs(const std::string& path,
+                                const std::function<std::vector<int>(std::size_t)>& choose);
 
 }  // namespace foresight
