@@ -65,10 +65,11 @@ std::vector<int> chosen_jobs(const RunOptions& o, std::size_t job_count) {
   std::string text = o.job;
   if (text.empty()) {
     const char* task = std::getenv("SLURM_ARRAY_TASK_ID");
-    if (!task || !*task)
+    if (!task || !*task) {
       throw InputError(
           "--job: give --job N or --all, or run in a Slurm array "
           "(SLURM_ARRAY_TASK_ID)");
+    }
     text = task;
   }
   if (o.chunk < 1) throw InputError("--chunk: must be at least 1");
@@ -76,9 +77,10 @@ std::vector<int> chosen_jobs(const RunOptions& o, std::size_t job_count) {
       (job_count + static_cast<std::size_t>(o.chunk) - 1) / static_cast<std::size_t>(o.chunk);
   std::vector<int> out;
   try {
-    for (const int c : parse_job_indices(text, o.chunk == 1 ? job_count : chunks))
+    for (const int c : parse_job_indices(text, o.chunk == 1 ? job_count : chunks)) {
       for (int k = c * o.chunk; k < (c + 1) * o.chunk && k < static_cast<int>(job_count); ++k)
         out.push_back(k);
+    }
   } catch (const FieldError& e) {
     throw InputError(std::string(o.job.empty() ? "SLURM_ARRAY_TASK_ID" : "--job") + ": " +
                      e.problem() +

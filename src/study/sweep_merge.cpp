@@ -214,10 +214,11 @@ SweepTables merge_sweep(const std::string& results_dir, int resamples) {
     json r;
     try {
       r = json::parse(read_all(f));
-      if (r.at("spec_hash").get<std::string>() != t.spec_hash)
+      if (r.at("spec_hash").get<std::string>() != t.spec_hash) {
         throw InputError::in_file(f, "a result of another sweep (spec hash " +
                                          r.at("spec_hash").get<std::string>() + ", the folder's " +
                                          t.spec_hash + ")");
+      }
       const int index = r.at("index").get<int>();
       if (index < 0 || static_cast<std::size_t>(index) >= expected)
         throw InputError::in_file(f, "job index " + std::to_string(index) + " out of range");
@@ -236,16 +237,18 @@ SweepTables merge_sweep(const std::string& results_dir, int resamples) {
     }
   }
   std::size_t missing = 0, first_missing = 0;
-  for (std::size_t k = by_index.size(); k-- > 0;)
+  for (std::size_t k = by_index.size(); k-- > 0;) {
     if (!by_index[k]) {
       ++missing;
       first_missing = k;
     }
-  if (missing > 0)
+  }
+  if (missing > 0) {
     throw InputError::in_file(results_dir, std::to_string(missing) + " of " +
                                                std::to_string(expected) +
                                                " jobs have no result (the first: job " +
                                                std::to_string(first_missing) + ")");
+  }
   t.jobs = static_cast<int>(expected);
 
   // Groups in the order their first job comes.
@@ -274,9 +277,10 @@ SweepTables merge_sweep(const std::string& results_dir, int resamples) {
     std::vector<const JobSummary*> draw;
     for (int b = 0; b < resamples; ++b) {
       draw.clear();
-      for (const auto& [label, members] : strata)
+      for (const auto& [label, members] : strata) {
         for (std::size_t k = 0; k < members.size(); ++k)
           draw.push_back(members[static_cast<std::size_t>(rng.next() % members.size())]);
+      }
       boot.push_back(statistics(draw, faults));
     }
     const auto collect = [&](auto get) {
@@ -331,9 +335,10 @@ std::string sweep_csv(const SweepTables& t) {
   for (const SweepRow& r : t.rows) {
     for (const auto& [axis, value] : r.group) out += csv_field(value) + ",";
     out += csv_field(r.fault) + "," + std::to_string(r.jobs) + "," + std::to_string(r.windows);
-    for (const auto& [name, i] : intervals_of(r))
+    for (const auto& [name, i] : intervals_of(r)) {
       out +=
           "," + cell_number(i->estimate) + "," + cell_number(i->low) + "," + cell_number(i->high);
+    }
     out += "\n";
   }
   return out;

@@ -53,11 +53,12 @@ void require_file(const std::string& path, const std::string& where) {
 
 /// The scalar text of an axis value; refuses anything else.
 std::string scalar_text(const YAML::Node& n, const io::YamlMap& spec, const std::string& axis) {
-  if (!n.IsScalar() || n.Scalar().empty())
+  if (!n.IsScalar() || n.Scalar().empty()) {
     throw InputError(spec.where(n) + ": axis " + axis + ": expected a value, got " +
                      (n.IsMap()        ? "a mapping"
                       : n.IsSequence() ? "a sequence"
                                        : "nothing"));
+  }
   return n.Scalar();
 }
 
@@ -78,10 +79,11 @@ double number_of(const YAML::Node& n, const io::YamlMap& spec, const std::string
 long integer_of(const YAML::Node& n, const io::YamlMap& spec, const std::string& axis, long lo,
                 long hi) {
   const double v = number_of(n, spec, axis);
-  if (v != std::floor(v) || v < double(lo) || v > double(hi))
+  if (v != std::floor(v) || v < double(lo) || v > double(hi)) {
     throw InputError(spec.where(n) + ": axis " + axis + ": '" + n.Scalar() +
                      "' is not a whole number in [" + std::to_string(lo) + ", " +
                      std::to_string(hi) + "]");
+  }
   return static_cast<long>(v);
 }
 
@@ -318,9 +320,10 @@ SweepPlan plan_sweep(const std::string& spec_path) {
   long count = 1;
   for (const AxisValues& a : values) {
     count *= static_cast<long>(a.set.size());
-    if (count > kMaxSweepJobs)
+    if (count > kMaxSweepJobs) {
       throw InputError(spec.where(root["axes"]) + ": the axes make more than " +
                        std::to_string(kMaxSweepJobs) + " jobs (the most a sweep may hold)");
+    }
   }
   plan.jobs.reserve(static_cast<std::size_t>(count));
   std::vector<std::size_t> at(values.size(), 0);  // odometer, the last axis fastest
@@ -343,9 +346,10 @@ SweepPlan plan_sweep(const std::string& spec_path) {
   std::set<std::string> ids;
   std::uint64_t h = fnv1a(plan.name);
   for (const SweepJob& j : plan.jobs) {
-    if (!ids.insert(j.id).second)
+    if (!ids.insert(j.id).second) {
       throw InputError(spec.where(root["axes"]) + ": two jobs are the same (job " +
                        std::to_string(j.index) + "): an axis lists a value twice");
+    }
     h = fnv1a(j.id, h);
   }
   plan.spec_hash = hex16(h);
@@ -427,9 +431,10 @@ std::vector<SweepJob> read_jobs(const std::string& path,
     if (job_id(j) != j.id) throw bad("the job's id does not match what it holds (edited?)");
     if (j.index != k)
       throw bad("job index " + std::to_string(j.index) + ", expected " + std::to_string(k));
-    if (!jobs.empty() && j.spec_hash != jobs.front().spec_hash)
+    if (!jobs.empty() && j.spec_hash != jobs.front().spec_hash) {
       throw bad("a job of another spec (spec hash " + j.spec_hash + ", job " +
                 std::to_string(jobs.front().index) + "'s " + jobs.front().spec_hash + ")");
+    }
     jobs.push_back(std::move(j));
   }
   return jobs;

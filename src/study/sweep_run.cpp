@@ -63,9 +63,10 @@ void claim_results_dir(const std::string& dir, const SweepJob& job, std::size_t 
   } catch (const json::exception&) {
     throw InputError(marker + ": not a sweep's results marker");
   }
-  if (hash != job.spec_hash)
+  if (hash != job.spec_hash) {
     throw InputError(dir + ": holds the results of another sweep (spec hash " + hash +
                      ", this one's " + job.spec_hash + "): use another results folder");
+  }
 }
 
 /// Whether `path` holds the finished result of `job`.
@@ -221,9 +222,10 @@ std::vector<int> parse_job_indices(const std::string& text, std::size_t job_coun
       used = 0;
     }
     if (t.empty() || used != t.size() || v < 0) throw bad("not a job index (0, 1, ...)");
-    if (static_cast<std::size_t>(v) >= job_count)
+    if (static_cast<std::size_t>(v) >= job_count) {
       throw bad("out of range: the sweep has " + std::to_string(job_count) + " jobs (0 to " +
                 std::to_string(job_count - 1) + ")");
+    }
     return static_cast<int>(v);
   };
   std::vector<int> out;

@@ -18,7 +18,7 @@ inline std::uint64_t fnv1a(std::string_view bytes, std::uint64_t h = 14695981039
 
 /// `h` as 16 lower-case hex digits.
 inline std::string hex16(std::uint64_t h) {
-  static const char kDigits[] = "0123456789abcdef";
+  constexpr char kDigits[] = "0123456789abcdef";
   std::string s(16, '0');
   for (int i = 15; i >= 0; --i, h >>= 4) s[static_cast<std::size_t>(i)] = kDigits[h & 15U];
   return s;
