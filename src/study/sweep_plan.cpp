@@ -281,21 +281,26 @@ AxisValues axis_values(const std::string& axis, const YAML::Node& node, const io
 
 /// Throws InputError (at `where`) unless the detector accepts the job's settings.
 void check_settings(const SweepJob& j, const std::string& where) {
-  DetectorChoices c;
-  c.period_s = j.period_s;
-  c.samples = j.samples;
-  c.smooth_windows = j.smooth_windows;
-  c.score = parse_detection_score(j.score);
-  c.threshold = j.threshold;
-  c.false_alarm_rate_per_h = j.false_alarm_rate_per_h;
   try {
-    detector_settings(c, SpreadCalibration{});
+    detector_settings(detector_choices(j), SpreadCalibration{});
   } catch (const FieldError& e) {
     throw InputError(where + ": " + e.what());
   }
 }
 
 }  // namespace
+
+DetectorChoices detector_choices(const SweepJob& job) {
+  DetectorChoices c;
+  c.period_s = job.period_s;
+  c.samples = job.samples;
+  c.smooth_windows = job.smooth_windows;
+  c.score = parse_detection_score(job.score);
+  c.threshold = job.threshold;
+  c.false_alarm_rate_per_h = job.false_alarm_rate_per_h;
+  c.seed = job.seed;
+  return c;
+}
 
 SweepPlan plan_sweep(const std::string& spec_path) {
   note_input(spec_path);

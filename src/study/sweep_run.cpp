@@ -111,14 +111,7 @@ const SweepRunner::Loaded& SweepRunner::loaded(const std::string& fidelity,
 std::string SweepRunner::run(const SweepJob& job) {
   const Loaded& model = loaded(job.fidelity, job.calibration);
   const Calibration& calibration = model.scene->calibration;
-  DetectorChoices c;
-  c.period_s = job.period_s;
-  c.samples = job.samples;
-  c.smooth_windows = job.smooth_windows;
-  c.score = parse_detection_score(job.score);
-  c.threshold = job.threshold;
-  c.false_alarm_rate_per_h = job.false_alarm_rate_per_h;
-  c.seed = job.seed;
+  DetectorChoices c = detector_choices(job);
   c.threads = threads_;
   DetectorSettings settings = detector_settings(c, calibration.spread);
   settings.keep_endpoints = false;

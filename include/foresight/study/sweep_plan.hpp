@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "foresight/detect/detector.hpp"
+
 namespace foresight {
 
 /// Most jobs a spec may expand to (the product of its axes' lengths).
@@ -59,6 +61,10 @@ struct SweepPlan {
   std::string spec_hash;
   std::vector<SweepJob> jobs;
 };
+
+/// What the job asks of the detector (its period, samples, smoothing, score, threshold or rate,
+/// seed); the threads are the runner's.
+DetectorChoices detector_choices(const SweepJob& job);
 
 /// Expands the spec at `spec_path` (paths in it relative to its folder). Throws InputError
 /// `file:line: what` for bad YAML, an unknown key or axis, an empty axis, a bad value, a
