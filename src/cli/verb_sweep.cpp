@@ -114,6 +114,9 @@ void run_merge(const MergeOptions& o) {
   if (o.resamples < 100 || o.resamples > 1000000)
     throw InputError("--resamples: must be in [100, 1000000]");
   require_writable_directory(o.out);
+  if (is_results_folder(o.out))
+    throw InputError("--out: " + o.out +
+                     " is a sweep's results folder: write the tables elsewhere");
   const SweepTables tables = merge_sweep(o.results, o.resamples);
   std::filesystem::create_directories(o.out);
   StagedOutputs outputs;  // the tables and the figure appear together or not at all

@@ -14,6 +14,7 @@
 #include "foresight/core/rng.hpp"
 #include "foresight/detect/alarms.hpp"
 #include "foresight/detect/roc.hpp"
+#include "foresight/study/sweep_plan.hpp"
 
 namespace foresight {
 namespace {
@@ -42,7 +43,7 @@ std::string read_all(const std::string& path) {
   return s.str();
 }
 
-JobSummary summarise(const std::string& path, const json& r) {
+JobSummary summarise(const json& r) {
   JobSummary s;
   s.index = r.at("index").get<int>();
   const json& run = r.at("run");
@@ -73,7 +74,6 @@ JobSummary summarise(const std::string& path, const json& r) {
     if (flag && !previous_flagged) ++s.false_alarm_episodes;
     previous_flagged = flag;
   }
-  (void)path;
   return s;
 }
 
@@ -202,6 +202,9 @@ SweepTables merge_sweep(const std::string& results_dir, int resamples) {
   } catch (const json::exception&) {
     throw InputError::in_file(marker, "not a sweep's results marker");
   }
+  if (expected < 1 || expected > static_cast<std::size_t>(kMaxSweepJobs))
+    throw InputError::in_file(marker, "a sweep of " + std::to_string(expected) + " jobs (1 to " +
+                                          std::to_string(kMaxSweepJobs) + ")");
   std::vector<std::string> files;
   for (const auto& e : fs::directory_iterator(results_dir)) {
     const std::string name = e.path().filename().string();
@@ -222,7 +225,7 @@ SweepTables merge_sweep(const std::string& results_dir, int resamples) {
       const int index = r.at("index").get<int>();
       if (index < 0 || static_cast<std::size_t>(index) >= expected)
         throw InputError::in_file(f, "job index " + std::to_string(index) + " out of range");
-      JobSummary s = summarise(f, r);
+      JobSummary s = summarise(r);
       std::string key;
       for (const json& g : r.at("group")) {
         s.group.emplace_back(g.at(0).get<std::string>(), g.at(1).get<std::string>());

@@ -1,7 +1,6 @@
 // Running sweep jobs (see foresight/study/sweep_run.hpp).
 #include "foresight/study/sweep_run.hpp"
 
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -43,7 +42,8 @@ void claim_results_dir(const std::string& dir, const SweepJob& job, std::size_t 
   if (!fs::is_directory(dir)) throw InputError(dir + ": cannot make the results folder");
   const std::string marker = dir + "/" + kMarkerName;
   if (!fs::exists(marker)) {
-    const std::string temporary = marker + ".tmp." + std::to_string(::getpid());
+    // Named by the job and the process: unique among the tasks of an array on a shared folder.
+    const std::string temporary = marker + ".tmp." + job.id + "." + std::to_string(::getpid());
     {
       std::ofstream out(temporary);
       out << marker_text(job, job_count);
@@ -181,6 +181,19 @@ std::string SweepRunner::run(const SweepJob& job) {
                        {"windows", windows},
                        {"first_alarm_s", optional_number(run.first_alarm_s)}};
   return result.dump() + "\n";
+}
+
+bool is_results_folder(const std::string& dir) {
+  std::ifstream in(dir + "/" + kMarkerName);
+  if (!in) return false;
+  std::stringstream text;
+  text << in.rdbuf();
+  try {
+    const json m = json::parse(text.str());
+    return m.is_object() && m.contains("spec_hash") && m.contains("jobs") && !m.contains("rows");
+  } catch (const json::exception&) {
+    return false;
+  }
 }
 
 std::string job_result_path(const std::string& results_dir, const SweepJob& job) {

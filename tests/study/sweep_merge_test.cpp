@@ -147,6 +147,12 @@ TEST(SweepMerge, MissingForeignAndBrokenResultsAreRefused) {
     EXPECT_NE(test::error_of([&] { merge_sweep(dir.path()); }).find("no sweep.json"),
               std::string::npos);
   }
+  {
+    const ScratchDir dir;  // an edited marker must not make the merge allocate without bound
+    write_marker(dir, 2000000000);
+    EXPECT_NE(test::error_of([&] { merge_sweep(dir.path()); }).find("a sweep of 2000000000 jobs"),
+              std::string::npos);
+  }
 }
 
 TEST(SweepMerge, PercentileIntervalInterpolatesBetweenOrderStatistics) {

@@ -125,6 +125,12 @@ TEST(SweepVerb, RunsTheJobOfTheSlurmArrayTaskAndRefusesAnIndexOutOfRange) {
                                                         " --out " + test::quoted(dir.file("t")));
   test::expect_refused(merge, "1 of 2 jobs have no result (the first: job 0)");
   EXPECT_FALSE(std::filesystem::exists(dir.file("t/sweep.csv")));
+  // The tables never go into a results folder (their sweep.json would replace its marker).
+  const std::string marker = test::read_file(results + "/sweep.json");
+  test::expect_refused(test::run_foresight("sweep merge " + test::quoted(results) + " --out " +
+                                           test::quoted(results)),
+                       "is a sweep's results folder");
+  EXPECT_EQ(test::read_file(results + "/sweep.json"), marker);
 }
 
 TEST(SweepVerb, ABadSpecLeavesNoJobsFile) {

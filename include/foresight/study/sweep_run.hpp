@@ -48,6 +48,10 @@ class SweepRunner {
   std::map<std::string, std::unique_ptr<Loaded>> loaded_;
 };
 
+/// Whether `dir` is a sweep's results folder (it holds the marker of one), which no other output
+/// may be written into.
+bool is_results_folder(const std::string& dir);
+
 /// The path of a job's result in `results_dir`.
 std::string job_result_path(const std::string& results_dir, const SweepJob& job);
 
