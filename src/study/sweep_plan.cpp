@@ -45,6 +45,14 @@ std::string spec_path_of(const std::string& text, const fs::path& dir) {
   return (p.is_absolute() ? p : fs::absolute(dir / p)).lexically_normal().string();
 }
 
+/// A fidelity as a job holds it: a preset's name, or a fidelity file's absolute path (a value
+/// with a '/' or a YAML extension).
+std::string fidelity_of(const std::string& text, const fs::path& dir) {
+  const std::string ext = fs::path(text).extension().string();
+  const bool file = text.find('/') != std::string::npos || ext == ".yaml" || ext == ".yml";
+  return file ? spec_path_of(text, dir) : text;
+}
+
 /// Throws InputError (at `where`) unless `path` is a regular file.
 void require_file(const std::string& path, const std::string& where) {
   std::error_code ec;
@@ -126,10 +134,12 @@ std::vector<SweepRun> runs_of(const YAML::Node& item, const io::YamlMap& spec,
   } else if (m.has("synthetic")) {
     io::YamlMap g = m.map("synthetic");
     SyntheticRunSpec s;
-    s.fidelity = g.text("fidelity", s.fidelity);
-    if (s.fidelity.size() > 5 && s.fidelity.find(".yaml") != std::string::npos)
-      s.fidelity = spec_path_of(s.fidelity, dir);
-    load_fidelity(s.fidelity);  // refuses an unknown preset or a bad file now, not in a job
+    s.fidelity = fidelity_of(g.text("fidelity", s.fidelity), dir);
+    try {
+      load_fidelity(s.fidelity);  // an unknown preset or a bad file refused now, not in a job
+    } catch (const InputError& e) {
+      throw InputError(spec.where(item) + ": synthetic fidelity: " + e.what());
+    }
     std::string fault = g.text("fault", "none");
     if (fault != "none") {
       try {
@@ -237,8 +247,7 @@ AxisValues axis_values(const std::string& axis, const YAML::Node& node, const io
     const std::string text = scalar_text(n, spec, axis);
     a.texts.push_back(text);
     if (axis == "fidelity") {
-      const bool file = text.find('/') != std::string::npos || text.find(".y") != std::string::npos;
-      const std::string f = file ? spec_path_of(text, dir) : text;
+      const std::string f = fidelity_of(text, dir);
       try {
         load_fidelity(f);
       } catch (const InputError& e) {
