@@ -1,6 +1,7 @@
 // Expanding a sweep spec into jobs, and the jobs file (see foresight/study/sweep_plan.hpp).
 #include "foresight/study/sweep_plan.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -331,6 +332,10 @@ SweepPlan plan_sweep(const std::string& spec_path) {
   }
   spec.finish();
   if (values.empty()) throw InputError(spec.where(root) + ": the spec has no axes");
+  if (std::none_of(values.begin(), values.end(),
+                   [](const AxisValues& a) { return a.axis == "run"; }))
+    throw InputError(spec.where(root["axes"]) +
+                     ": the spec has no run axis (the runs to detect on)");
   long count = 1;
   for (const AxisValues& a : values) {
     count *= static_cast<long>(a.set.size());

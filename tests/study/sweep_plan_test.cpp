@@ -115,6 +115,10 @@ TEST(SweepPlan, BadSpecsAreRefusedNamingFileAndLine) {
             std::string::npos);
   EXPECT_NE(test::error_of([&] { plan_sweep(dir.write("n.yaml", "sweep: t\n")); }).find("axes"),
             std::string::npos);
+  EXPECT_NE(test::error_of([&] {
+              plan_sweep(dir.write("r.yaml", "axes:\n  seed: [1]\n"));
+            }).find("no run axis"),
+            std::string::npos);
 }
 
 TEST(SweepPlan, AProductBeyondTheMaximumIsRefusedBeforeExpanding) {
