@@ -15,13 +15,7 @@ function(foresight_test_program name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
   # The tests' own code is compiled for a quicker build (what they test is the library, compiled
   # as it ships): -O1 (-O0 makes the tests' own loops slower than the build it saves).
-  # Under the sanitizers -O0: their build is the longer part of the test command, and the tests'
-  # own code is little of what they run there (the statistical tests skip themselves).
-  if(FORESIGHT_SANITIZE)
-    target_compile_options(${name} PRIVATE -O0)
-  else()
-    target_compile_options(${name} PRIVATE -O1)
-  endif()
+  target_compile_options(${name} PRIVATE -O1)
   # Batches of 16 files: each batch parses GoogleTest and the library's headers once.
   set_target_properties(${name} PROPERTIES UNITY_BUILD_BATCH_SIZE 16)
   target_link_libraries(${name} PRIVATE foresight::foresight foresight_bench_suite GTest::gtest_main
