@@ -2,7 +2,6 @@
 // (docs/sweep.md).
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 
 #include "cli/detect_shared.hpp"
 #include "cli/verbs.hpp"
@@ -118,14 +117,17 @@ void run_merge(const MergeOptions& o) {
     throw InputError("--out: " + o.out +
                      " is a sweep's results folder: write the tables elsewhere");
   const SweepTables tables = merge_sweep(o.results, o.resamples);
-  std::filesystem::create_directories(o.out);
-  StagedOutputs outputs;  // the tables and the figure appear together or not at all
-  const std::string base = o.out + "/sweep";
-  outputs.file(base + ".csv", sweep_csv(tables));
-  outputs.file(base + ".md", sweep_markdown(tables));
+  // The tables and the figure appear together, in a folder made only then, or not at all.
+  StagedOutputs outputs;
+  const std::string staged = outputs.directory(o.out);
   const std::string json_text = sweep_json(tables);
-  outputs.file(base + ".json", json_text);
-  std::vector<std::string> written = {base + ".csv", base + ".md", base + ".json"};
+  std::vector<std::string> written;
+  for (const auto& [ext, text] : {std::pair<std::string, std::string>{".csv", sweep_csv(tables)},
+                                  {".md", sweep_markdown(tables)},
+                                  {".json", json_text}}) {
+    write_file_atomically(staged + "/sweep" + ext, text);
+    written.push_back(o.out + "/sweep" + ext);
+  }
   const std::vector<std::string> figures =
       write_figures("sweep", nlohmann::json::parse(json_text), o.out, outputs);
   outputs.commit();

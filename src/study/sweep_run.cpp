@@ -8,11 +8,13 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "foresight/core/error.hpp"
 #include "foresight/detect/detector.hpp"
 #include "foresight/io/atomic_file.hpp"
+#include "foresight/io/interrupt_cleanup.hpp"
 #include "foresight/model/scene.hpp"
 #include "foresight/rollout/simulator.hpp"
 #include "foresight/sim/make_simulator.hpp"
@@ -28,60 +30,91 @@ constexpr const char* kMarkerName = "sweep.json";
 
 json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
-/// The marker of a results folder: which spec its results belong to.
-std::string marker_text(const SweepJob& job, std::size_t job_count) {
-  return json{{"spec_hash", job.spec_hash}, {"jobs", job_count}}.dump() + "\n";
+/// The JSON a file holds; none when it cannot be read or is not JSON.
+std::optional<json> json_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  std::stringstream text;
+  text << in.rdbuf();
+  try {
+    return json::parse(text.str());
+  } catch (const json::exception&) {
+    return std::nullopt;
+  }
 }
 
-/// Makes `dir` the results folder of the job's spec, or checks that it is: the first job to get
-/// there writes the marker (linked into place, so two jobs starting at once cannot both write
-/// one), every other reads it.
-void claim_results_dir(const std::string& dir, const SweepJob& job, std::size_t job_count) {
+/// The spec hash a results folder's marker holds; none without a marker.
+std::optional<std::string> marker_hash(const std::string& dir) {
+  const std::string marker = dir + "/" + kMarkerName;
+  if (!fs::exists(marker)) return std::nullopt;
+  const std::optional<json> m = json_file(marker);
+  if (!m || !m->is_object() || !m->contains("spec_hash") || !(*m)["spec_hash"].is_string())
+    throw InputError(marker + ": not a sweep's results marker");
+  return (*m)["spec_hash"].get<std::string>();
+}
+
+/// Throws InputError unless `dir` is free for the job's spec: no marker yet, or its spec's.
+void check_results_dir(const std::string& dir, const SweepJob& job) {
+  const std::optional<std::string> hash = marker_hash(dir);
+  if (hash && *hash != job.spec_hash) {
+    throw InputError(dir + ": holds the results of another sweep (spec hash " + *hash +
+                     ", this one's " + job.spec_hash + "): use another results folder");
+  }
+}
+
+/// Text in a registered temporary file (removed on an interrupt) made from `pattern`
+/// (ending in XXXXXX); returns its path. The caller removes it and forgets it.
+std::string temporary_file(std::string pattern, const std::string& content) {
+  const int fd = create_temporary_file(pattern);
+  if (fd < 0) throw InputError(pattern + ": cannot make a temporary file: " + std::strerror(errno));
+  std::size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int error = errno;
+      ::close(fd);
+      std::error_code ec;
+      fs::remove(pattern, ec);
+      forget_temporary(pattern);
+      throw InputError(pattern + ": cannot write: " + std::strerror(error));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  return pattern;
+}
+
+void remove_temporary(const std::string& path) {
+  std::error_code ec;
+  fs::remove(path, ec);
+  forget_temporary(path);
+}
+
+/// Makes `dir` the results folder of the job's spec (the job has run: nothing is made for a job
+/// that fails): the first job to get there places the marker, linked into place so that two
+/// jobs finishing at once cannot both place one; then checks it is the job's spec's.
+void mark_results_dir(const std::string& dir, const SweepJob& job, std::size_t job_count) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (!fs::is_directory(dir)) throw InputError(dir + ": cannot make the results folder");
   const std::string marker = dir + "/" + kMarkerName;
   if (!fs::exists(marker)) {
-    // Named by the job and the process: unique among the tasks of an array on a shared folder.
-    const std::string temporary = marker + ".tmp." + job.id + "." + std::to_string(::getpid());
-    {
-      std::ofstream out(temporary);
-      out << marker_text(job, job_count);
-      if (!out) throw InputError(dir + ": cannot write " + kMarkerName);
-    }
+    const std::string temporary = temporary_file(
+        marker + ".XXXXXX", json{{"spec_hash", job.spec_hash}, {"jobs", job_count}}.dump() + "\n");
     const int linked = ::link(temporary.c_str(), marker.c_str());
     const int error = errno;
-    fs::remove(temporary, ec);
+    remove_temporary(temporary);
     if (linked != 0 && error != EEXIST) throw InputError(marker + ": " + std::strerror(error));
   }
-  std::ifstream in(marker);
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string hash;
-  try {
-    hash = json::parse(text.str()).at("spec_hash").get<std::string>();
-  } catch (const json::exception&) {
-    throw InputError(marker + ": not a sweep's results marker");
-  }
-  if (hash != job.spec_hash) {
-    throw InputError(dir + ": holds the results of another sweep (spec hash " + hash +
-                     ", this one's " + job.spec_hash + "): use another results folder");
-  }
+  check_results_dir(dir, job);
 }
 
 /// Whether `path` holds the finished result of `job`.
 bool finished(const std::string& path, const SweepJob& job) {
-  std::ifstream in(path);
-  if (!in) return false;
-  std::stringstream text;
-  text << in.rdbuf();
-  try {
-    const json j = json::parse(text.str());
-    return j.at("id").get<std::string>() == job.id &&
-           j.at("spec_hash").get<std::string>() == job.spec_hash;
-  } catch (const json::exception&) {
-    return false;  // not a result (an older, broken one): run the job again
-  }
+  const std::optional<json> j = json_file(path);
+  return j && j->is_object() && j->value("id", "") == job.id &&
+         j->value("spec_hash", "") == job.spec_hash;
 }
 
 }  // namespace
@@ -131,19 +164,15 @@ std::string SweepRunner::run(const SweepJob& job) {
     request.seed = g.run_seed;
     const SyntheticRun made = synthesize_run(robot, request);
     const std::string file =
-        (fs::temp_directory_path() /
-         ("foresight-synthetic-" + std::to_string(::getpid()) + "-" + job.id + ".tracking.csv"))
-            .string();
-    write_file_atomically(file, format_motive_csv(made.tracking));
+        temporary_file((fs::temp_directory_path() / "foresight-synthetic-XXXXXX").string(),
+                       format_motive_csv(made.tracking));
     try {
       track = load_robot_track(file, request.body, UpAxis::y, calibration.tracking);
     } catch (...) {
-      std::error_code ec;
-      fs::remove(file, ec);
+      remove_temporary(file);
       throw;
     }
-    std::error_code ec;
-    fs::remove(file, ec);
+    remove_temporary(file);
     source = "synthetic " + g.fidelity + " " + format_faults(robot.faults) + " run " +
              std::to_string(g.run_seed);
   } else {
@@ -184,16 +213,9 @@ std::string SweepRunner::run(const SweepJob& job) {
 }
 
 bool is_results_folder(const std::string& dir) {
-  std::ifstream in(dir + "/" + kMarkerName);
-  if (!in) return false;
-  std::stringstream text;
-  text << in.rdbuf();
-  try {
-    const json m = json::parse(text.str());
-    return m.is_object() && m.contains("spec_hash") && m.contains("jobs") && !m.contains("rows");
-  } catch (const json::exception&) {
-    return false;
-  }
+  const std::optional<json> m = json_file(dir + "/" + kMarkerName);
+  return m && m->is_object() && m->contains("spec_hash") && m->contains("jobs") &&
+         !m->contains("rows");
 }
 
 std::string job_result_path(const std::string& results_dir, const SweepJob& job) {
@@ -202,7 +224,7 @@ std::string job_result_path(const std::string& results_dir, const SweepJob& job)
 
 JobOutcome SweepRunner::run_into(const SweepJob& job, std::size_t job_count,
                                  const std::string& results_dir) {
-  claim_results_dir(results_dir, job, job_count);
+  check_results_dir(results_dir, job);
   const std::string path = job_result_path(results_dir, job);
   if (finished(path, job)) return JobOutcome::already_done;
   std::string result;
@@ -211,6 +233,7 @@ JobOutcome SweepRunner::run_into(const SweepJob& job, std::size_t job_count,
   } catch (const InputError& e) {
     throw InputError("job " + std::to_string(job.index) + ": " + e.what());
   }
+  mark_results_dir(results_dir, job, job_count);
   write_file_atomically(path, result);
   return JobOutcome::ran;
 }

@@ -87,6 +87,20 @@ TEST(SweepRun, ASyntheticJobMakesItsRunAndGivesTheSameBytesAgain) {
   EXPECT_EQ(first_flagged_t0_s, 30.0) << r;
 }
 
+TEST(SweepRun, AJobThatFailsLeavesNoResultsFolder) {
+  const ScratchDir dir;
+  const std::string bad_run = dir.write("bad.tracking.csv", "not,a,tracking,export\n1,2,3,4\n");
+  const std::string spec =
+      dir.write("spec.yaml", "axes:\n  samples: [5]\n  run:\n    - " + bad_run + "\n");
+  const SweepPlan plan = plan_sweep(spec);
+  SweepRunner runner(1);
+  const std::string results = dir.file("results");
+  const std::string message =
+      test::error_of([&] { runner.run_into(plan.jobs[0], plan.jobs.size(), results); });
+  EXPECT_EQ(message.rfind("job 0: " + bad_run, 0), 0u) << message;
+  EXPECT_FALSE(std::filesystem::exists(results));
+}
+
 TEST(SweepRun, JobIndicesTakeRangesAndListsAndRefuseTheRest) {
   EXPECT_EQ(parse_job_indices("3", 5), std::vector<int>{3});
   EXPECT_EQ(parse_job_indices("0-2,4", 5), (std::vector<int>{0, 1, 2, 4}));

@@ -35,8 +35,9 @@ class SweepRunner {
   /// distance, Mahalanobis distance and flag. The same job gives the same bytes.
   std::string run(const SweepJob& job);
 
-  /// Runs `job` of a sweep of `job_count` jobs into `results_dir` (created when missing) unless
-  /// its result is already there. Throws InputError when the folder holds results of another
+  /// Runs `job` of a sweep of `job_count` jobs into `results_dir` unless its result is already
+  /// there; the folder (and its marker) is made once the job has run, so a job that fails
+  /// leaves nothing behind. Throws InputError when the folder holds results of another
   /// spec (RESULTS/sweep.json), and what run() throws (a bad run file) naming the job.
   JobOutcome run_into(const SweepJob& job, std::size_t job_count, const std::string& results_dir);
 
