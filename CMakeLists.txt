@@ -118,7 +118,9 @@ target_link_libraries(foresight_bench_suite PUBLIC foresight::foresight
 # The command.
 file(GLOB FORESIGHT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(foresight_cli ${FORESIGHT_CLI_SOURCES})
-set_target_properties(foresight_cli PROPERTIES OUTPUT_NAME foresight)
+# All its files in one unity batch: each includes CLI11, whose inline code a batch compiles once
+# (a fresh build: 34 s of compiling instead of 79 s in Release, 50 s instead of 88 s sanitized).
+set_target_properties(foresight_cli PROPERTIES OUTPUT_NAME foresight UNITY_BUILD_BATCH_SIZE 32)
 file(RELATIVE_PATH FORESIGHT_BIN_TO_LIB
   ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR} ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
 target_include_directories(foresight_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

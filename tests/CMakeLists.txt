@@ -16,8 +16,8 @@ function(foresight_test_program name)
   # The tests' own code is compiled for a quicker build (what they test is the library, compiled
   # as it ships): -O1 (-O0 makes the tests' own loops slower than the build it saves).
   target_compile_options(${name} PRIVATE -O1)
-  # Batches of 16 files: each batch parses GoogleTest and the library's headers once.
-  set_target_properties(${name} PROPERTIES UNITY_BUILD_BATCH_SIZE 16)
+  # Batches of 32 files: each batch parses GoogleTest and the library's headers once.
+  set_target_properties(${name} PROPERTIES UNITY_BUILD_BATCH_SIZE 32)
   target_link_libraries(${name} PRIVATE foresight::foresight foresight_bench_suite GTest::gtest_main
     ${FORESIGHT_INTERNAL_DEPENDENCIES})
   target_compile_definitions(${name} PRIVATE

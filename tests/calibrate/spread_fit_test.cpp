@@ -16,13 +16,6 @@ namespace {
 
 constexpr double kJitterM = 0.25e-3, kJitterRad = 2.6e-3;
 
-Scene scene_with(const ProcessNoise& noise) {
-  Scene scene = load_scene(SceneFiles{});
-  scene.calibration.spread.present = true;
-  scene.calibration.spread.process["minimal"] = noise;
-  return scene;
-}
-
 /// `count` healthy runs of 60 s that `scene` makes, from starts spread over the arena.
 std::vector<LabelledTrack> model_runs(const Scene& scene, int count) {
   std::vector<LabelledTrack> runs;
@@ -52,9 +45,9 @@ TEST(SpreadFit, RecoversTheProcessNoiseOfRunsTheModelMakes) {
   FORESIGHT_STATISTICAL_TEST();
   const ProcessNoise truth{0.006, 0.15, 0.0, 0};
   const std::vector<SpreadWindow> windows =
-      healthy_windows(model_runs(scene_with(truth), 10), {10.0}, 0.2);
+      healthy_windows(model_runs(test::minimal_scene_with(truth), 10), {10.0}, 0.2);
   ASSERT_EQ(windows.size(), 60u);
-  const Scene model = scene_with({});
+  const Scene model = test::minimal_scene_with({});
   const SpreadFit fit = fit_spread(model, windows, settings(), "model runs");
   EXPECT_GT(fit.best.noise.wheel_gain_sd, 0.6 * truth.wheel_gain_sd);
   EXPECT_LT(fit.best.noise.wheel_gain_sd, 1.6 * truth.wheel_gain_sd);
@@ -72,8 +65,8 @@ TEST(SpreadFit, RecoversTheProcessNoiseOfRunsTheModelMakes) {
 TEST(SpreadFit, FindsLittleNoiseWhereTheRunsHaveNone) {
   FORESIGHT_STATISTICAL_TEST();
   const std::vector<SpreadWindow> windows =
-      healthy_windows(model_runs(scene_with({}), 6), {10.0}, 0.2);
-  const SpreadFit fit = fit_spread(scene_with({}), windows, settings(), "model runs");
+      healthy_windows(model_runs(test::minimal_scene_with({}), 6), {10.0}, 0.2);
+  const SpreadFit fit = fit_spread(test::minimal_scene_with({}), windows, settings(), "model runs");
   EXPECT_LT(fit.best.noise.wheel_gain_sd, 0.0025);
 }
 
@@ -81,14 +74,14 @@ TEST(SpreadFit, FindsLittleNoiseWhereTheRunsHaveNone) {
 // run's twelve 5 s windows with few rollouts gives the same bits on one thread as on two.
 TEST(SpreadFit, IsTheSameBitsOnOneThreadAsOnTwo) {
   const std::vector<SpreadWindow> windows =
-      healthy_windows(model_runs(scene_with({0.006, 0.15, 0.0, 0}), 1), {5.0}, 0.2);
+      healthy_windows(model_runs(test::minimal_scene_with({0.006, 0.15, 0.0, 0}), 1), {5.0}, 0.2);
   ASSERT_EQ(windows.size(), 12u);
   SpreadSettings s = settings();
   s.samples = 3;
   s.threads = 1;
-  const SpreadFit one = fit_spread(scene_with({}), windows, s, "model runs");
+  const SpreadFit one = fit_spread(test::minimal_scene_with({}), windows, s, "model runs");
   s.threads = 2;
-  const SpreadFit two = fit_spread(scene_with({}), windows, s, "model runs");
+  const SpreadFit two = fit_spread(test::minimal_scene_with({}), windows, s, "model runs");
   ASSERT_EQ(one.tried.size(), two.tried.size());
   EXPECT_GT(one.tried.size(), 4u);
   for (std::size_t i = 0; i < one.tried.size(); ++i)
@@ -102,7 +95,7 @@ TEST(SpreadFit, IsTheSameBitsOnOneThreadAsOnTwo) {
 }
 
 TEST(SpreadFit, WindowsEndAtTheFaultOnset) {
-  std::vector<LabelledTrack> runs = model_runs(scene_with({}), 1);
+  std::vector<LabelledTrack> runs = model_runs(test::minimal_scene_with({}), 1);
   runs[0].onset_s = 35.0;
   const std::vector<SpreadWindow> w = healthy_windows(runs, {10.0, 5.0}, 0.2);
   // 10 s windows ending by 35 s: 3; 5 s windows: 7.
@@ -112,9 +105,9 @@ TEST(SpreadFit, WindowsEndAtTheFaultOnset) {
 
 TEST(SpreadFit, RefusesTooFewWindows) {
   const std::vector<SpreadWindow> windows =
-      healthy_windows(model_runs(scene_with({}), 1), {10.0}, 0.2);
-  const std::string m =
-      test::error_of([&] { fit_spread(scene_with({}), windows, settings(), "few.csv"); });
+      healthy_windows(model_runs(test::minimal_scene_with({}), 1), {10.0}, 0.2);
+  const std::string m = test::error_of(
+      [&] { fit_spread(test::minimal_scene_with({}), windows, settings(), "few.csv"); });
   EXPECT_EQ(m.rfind("few.csv: ", 0), 0u) << m;
 }
 

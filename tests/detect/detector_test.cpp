@@ -218,14 +218,6 @@ TEST(Detector, RefusesARunNoneOfWhoseWindowsCouldBeEvaluated) {
             std::string::npos);
 }
 
-/// A scene whose minimal fidelity draws `noise`.
-Scene scene_with(const ProcessNoise& noise) {
-  Scene scene = load_scene(SceneFiles{});
-  scene.calibration.spread.present = true;
-  scene.calibration.spread.process["minimal"] = noise;
-  return scene;
-}
-
 /// Flagged healthy windows over 30 healthy 2-minute runs (an hour) that `truth` makes, predicted
 /// by `model` at a 10 s period with the surprise threshold of `rate_per_h`.
 RunAlarms alarms_over_an_hour(const Scene& truth, const Scene& model, double rate_per_h) {
@@ -254,7 +246,7 @@ RunAlarms alarms_over_an_hour(const Scene& truth, const Scene& model, double rat
 // far out carry the rest), which makes a poor test of the rate itself.
 TEST(Detector, AThresholdFromAFalseAlarmRateGivesThatRateOnHealthyRunsTheModelMakes) {
   FORESIGHT_STATISTICAL_TEST();
-  const Scene scene = scene_with({0.004, 0.2, 0.0, 0});
+  const Scene scene = test::minimal_scene_with({0.004, 0.2, 0.0, 0});
   // 18 alarms an hour at 10 s: each healthy window flagged with probability 0.05; over 360
   // windows, 18 expected, and 8 to 30 with probability above 0.998 (binomial).
   const RunAlarms at_18 = alarms_over_an_hour(scene, scene, 18.0);
@@ -264,7 +256,8 @@ TEST(Detector, AThresholdFromAFalseAlarmRateGivesThatRateOnHealthyRunsTheModelMa
   // 3.6 an hour: p = 0.01 a window, 3.6 expected; at most 10 with probability above 0.998.
   EXPECT_LE(alarms_over_an_hour(scene, scene, 3.6).false_alarm_windows, 10);
   // A model narrower than the runs raises many more.
-  const RunAlarms narrow = alarms_over_an_hour(scene, scene_with({0.0005, 0.02, 0.0, 0}), 18.0);
+  const RunAlarms narrow =
+      alarms_over_an_hour(scene, test::minimal_scene_with({0.0005, 0.02, 0.0, 0}), 18.0);
   EXPECT_GT(narrow.false_alarm_windows, 60);
 }
 

@@ -69,6 +69,13 @@ RobotTrack simulated_track(const Scene& scene, double healthy_s, double faulty_s
   return track;
 }
 
+Scene minimal_scene_with(const ProcessNoise& noise) {
+  Scene scene = load_scene(SceneFiles{});
+  scene.calibration.spread.present = true;
+  scene.calibration.spread.process["minimal"] = noise;
+  return scene;
+}
+
 RobotTrack model_run(const Scene& scene, const Pose2& start, double seconds, std::uint64_t stream,
                      double jitter_m, double jitter_rad, const std::string& source) {
   const auto sim = make_simulator(scene);

@@ -67,6 +67,9 @@ RobotTrack simulated_track(const Scene& scene, double healthy_s, double faulty_s
 RobotTrack model_run(const Scene& scene, const Pose2& start, double seconds, std::uint64_t stream,
                      double jitter_m, double jitter_rad, const std::string& source = "model");
 
+/// The shipped scene, its `minimal` fidelity drawing process noise `noise`.
+Scene minimal_scene_with(const ProcessNoise& noise);
+
 /// The bits of `v`, for tests that compare doubles bit for bit.
 inline std::uint64_t double_bits(double v) {
   std::uint64_t b;
