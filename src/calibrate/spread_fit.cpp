@@ -76,7 +76,8 @@ SpreadFit fit_spread(const Scene& scene, const std::vector<SpreadWindow>& window
   // loads again.
   if (!(settings.wheel_gain_time_s >= 0.0 && settings.wheel_gain_time_s <= 3600.0))
     throw FieldError("wheel_gain_time_s", "must be in [0, 3600] s");
-  require_count("tail_dof", settings.tail_dof, 0, 30);
+  if (!(settings.tail_dof >= 0.0 && settings.tail_dof <= 30.0))
+    throw FieldError("tail_dof", "must be in [0, 30]");
   if (windows.size() < 10) {
     throw InputError::in_file(origin,
                               "the spread needs at least 10 healthy windows to fit, found " +
@@ -126,6 +127,25 @@ SpreadFit fit_spread(const Scene& scene, const std::vector<SpreadWindow>& window
     }
   }
   return fit;
+}
+
+SpreadTailFit fit_spread_and_tail(const Scene& scene, const std::vector<SpreadWindow>& windows,
+                                  const SpreadSettings& settings,
+                                  const std::vector<double>& tail_dofs, const std::string& origin) {
+  if (tail_dofs.empty()) throw FieldError("tail_dof", "needs at least one candidate");
+  SpreadTailFit out;
+  for (const double dof : tail_dofs) {
+    SpreadSettings s = settings;
+    s.tail_dof = dof;
+    SpreadFit fit = fit_spread(scene, windows, s, origin);
+    TailTrial trial{dof, fit.best};
+    trial.best.scores.clear();
+    const bool better = out.tails.empty() || fit.best.summary.p_value_cramer_von_mises <
+                                                 out.fit.best.summary.p_value_cramer_von_mises;
+    out.tails.push_back(std::move(trial));
+    if (better) out.fit = std::move(fit);
+  }
+  return out;
 }
 
 std::array<double, 2> placed_start_spread(const std::vector<Pose2>& starts,

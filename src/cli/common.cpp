@@ -237,7 +237,8 @@ nlohmann::json forecast_summary_json(const ForecastSummary& s) {
           {"mean_energy_score_m", s.mean_energy_score_m},
           {"mean_error_m", s.mean_error_m},
           {"median_mahalanobis", s.median_mahalanobis},
-          {"max_mahalanobis", s.max_mahalanobis}};
+          {"max_mahalanobis", s.max_mahalanobis},
+          {"p_value_cramer_von_mises", s.p_value_cramer_von_mises}};
 }
 
 nlohmann::json faults_json(const Faults& faults) {

@@ -1,8 +1,12 @@
 // `foresight calibrate ir|motion`: fit models to recorded data and write a calibration YAML.
+#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <map>
 #include <memory>
+#include <optional>
+#include <system_error>
 
 #include "cli/verbs.hpp"
 #include "foresight/calibrate/ir_cross_validation.hpp"
@@ -208,11 +212,24 @@ struct CalibrateSpreadOptions {
   CommonOptions common;
   SpreadDataOptions data;
   double gain_time_s = 0.0;
-  int tail_dof = 2;
+  std::string tail_dof = "auto";
   std::string out_yaml;
 };
 
+/// --tail-dof's value: nothing for `auto`, else a plain decimal number in [0, 30].
+std::optional<double> tail_dof_flag(const std::string& text) {
+  if (text == "auto") return std::nullopt;
+  double v = 0.0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v, std::chars_format::fixed);
+  if (text.empty() || ec != std::errc() || ptr != end || !(v >= 0.0 && v <= 30.0))
+    throw InputError("--tail-dof: expected auto or a decimal number in [0, 30], got '" + text +
+                     "'");
+  return v;
+}
+
 void run_spread(const CalibrateSpreadOptions& o) {
+  const std::optional<double> tail_dof = tail_dof_flag(o.tail_dof);
   require_writable(o.out_yaml);
   Scene scene = load_scene(o.common);
   const std::vector<LabelledTrack> runs = load_spread_runs(o.data, scene.calibration.tracking);
@@ -244,11 +261,19 @@ void run_spread(const CalibrateSpreadOptions& o) {
   }
   SpreadSettings settings = spread_settings(o.data, o.common, spread);
   settings.wheel_gain_time_s = o.gain_time_s;
-  settings.tail_dof = o.tail_dof;
   const std::vector<SpreadWindow> windows =
       healthy_windows(runs, o.data.periods_s, o.data.max_gap_s);
-  const SpreadFit fit = fit_spread(scene, windows, settings,
-                                   o.data.runs.empty() ? o.data.repeats.front() : o.data.runs);
+  const std::string origin = o.data.runs.empty() ? o.data.repeats.front() : o.data.runs;
+  SpreadTailFit tailed;
+  if (tail_dof) {
+    settings.tail_dof = *tail_dof;
+    tailed.fit = fit_spread(scene, windows, settings, origin);
+  } else {
+    tailed =
+        fit_spread_and_tail(scene, windows, settings,
+                            {std::begin(kTailDofCandidates), std::end(kTailDofCandidates)}, origin);
+  }
+  const SpreadFit& fit = tailed.fit;
   spread.process[scene.fidelity.preset] = fit.best.noise;
   Calibration& c = scene.calibration;
   c.produced_by = produced_by(c);
@@ -264,6 +289,13 @@ void run_spread(const CalibrateSpreadOptions& o) {
                         {"coverage_50", e.summary.coverage[0]},
                         {"coverage_90", e.summary.coverage[1]}});
     }
+    nlohmann::json tails = nlohmann::json::array();
+    for (const TailTrial& t : tailed.tails) {
+      tails.push_back({{"tail_dof", t.tail_dof},
+                       {"wheel_gain_sd", t.best.noise.wheel_gain_sd},
+                       {"ir_gain_sd", t.best.noise.ir_gain_sd},
+                       {"fitted", forecast_summary_json(t.best.summary)}});
+    }
     print_json({{"model", "spread"},
                 {"fidelity", scene.fidelity.name},
                 {"preset", scene.fidelity.preset},
@@ -273,24 +305,27 @@ void run_spread(const CalibrateSpreadOptions& o) {
                   {"placed_start_position_sd_m", spread.placed_start_position_sd_m},
                   {"placed_start_heading_sd_rad", spread.placed_start_heading_sd_rad},
                   {"wheel_gain_sd", fit.best.noise.wheel_gain_sd},
-                  {"ir_gain_sd", fit.best.noise.ir_gain_sd}}},
+                  {"ir_gain_sd", fit.best.noise.ir_gain_sd},
+                  {"tail_dof", fit.best.noise.tail_dof}}},
                 {"fitted", forecast_summary_json(fit.best.summary)},
                 {"without_process_noise", forecast_summary_json(none.summary)},
                 {"residual_rms", fit.best.summary.mean_error_m},
                 {"trials", trials},
+                {"tails", tails},
                 {"out", o.out_yaml}});
     return;
   }
   std::printf(
       "spread of fidelity %s from %d windows: tracking noise %.3f mm, %.2f mrad; placed start "
-      "%.2f mm, %.1f mrad; wheel gain sd %.4f, IR gain sd %.3f; coverage of the 50/90/99%% "
+      "%.2f mm, %.1f mrad; wheel gain sd %.4f, IR gain sd %.3f, tail dof %g; coverage of the "
+      "50/90/99%% "
       "regions %.2f/%.2f/%.2f (without process noise %.2f/%.2f/%.2f); wrote %s\n",
       scene.fidelity.name.c_str(), fit.best.summary.count, 1e3 * spread.tracking_position_sd_m,
       1e3 * spread.tracking_heading_sd_rad, 1e3 * spread.placed_start_position_sd_m,
       1e3 * spread.placed_start_heading_sd_rad, fit.best.noise.wheel_gain_sd,
-      fit.best.noise.ir_gain_sd, fit.best.summary.coverage[0], fit.best.summary.coverage[1],
-      fit.best.summary.coverage[2], none.summary.coverage[0], none.summary.coverage[1],
-      none.summary.coverage[2], o.out_yaml.c_str());
+      fit.best.noise.ir_gain_sd, fit.best.noise.tail_dof, fit.best.summary.coverage[0],
+      fit.best.summary.coverage[1], fit.best.summary.coverage[2], none.summary.coverage[0],
+      none.summary.coverage[1], none.summary.coverage[2], o.out_yaml.c_str());
 }
 
 const char* const kBaseHelp =
@@ -352,9 +387,9 @@ void add_calibrate_verb(CLI::App& app) {
       ->capture_default_str();
   sp_cmd
       ->add_option("--tail-dof", sp->tail_dof,
-                   "degrees of freedom of the gains' Student t (0: normal; 2 gave the held-out "
-                   "coverage, see calibration/README.md)")
-      ->transform(decimal_integer(0, 30))
+                   "degrees of freedom of the gains' Student t, in [0, 30] (0: normal), or auto: "
+                   "each of 0, 1, 1.25, 1.5, 1.75, 2, 3, 5 fitted, keeping the one whose windows' "
+                   "p-values are closest to uniform")
       ->capture_default_str();
   sp_cmd->add_option("--out", sp->out_yaml, "calibration YAML to write")->required();
 }

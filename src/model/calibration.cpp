@@ -78,7 +78,7 @@ SpreadCalibration read_spread(io::YamlMap map) {
     noise.wheel_gain_sd = f.number("wheel_gain_sd", 0.0, 1.0);
     noise.ir_gain_sd = f.number("ir_gain_sd", 0.0, 1.0);
     noise.wheel_gain_time_s = f.number("wheel_gain_time_s", 0.0, 3600.0);
-    noise.tail_dof = static_cast<int>(f.integer("tail_dof", 0, 30));
+    noise.tail_dof = f.number("tail_dof", 0.0, 30.0);
     f.finish();
   }
   fidelities.finish();

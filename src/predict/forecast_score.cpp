@@ -114,8 +114,9 @@ ForecastSummary summarise_forecasts(const std::vector<ForecastScore>& scores) {
   ForecastSummary s;
   s.count = int(scores.size());
   if (scores.empty()) return s;
-  std::vector<double> m;
+  std::vector<double> m, p;
   for (const ForecastScore& f : scores) {
+    p.push_back(f.p_value);
     for (std::size_t k = 0; k < kCoverageLevels.size(); ++k)
       s.coverage[k] += f.p_value >= 1.0 - kCoverageLevels[k] ? 1.0 : 0.0;
     s.mean_log_score += f.log_score;
@@ -128,6 +129,13 @@ ForecastSummary summarise_forecasts(const std::vector<ForecastScore>& scores) {
   s.mean_log_score /= n;
   s.mean_energy_score_m /= n;
   s.mean_error_m /= n;
+  std::sort(p.begin(), p.end());
+  double w2 = 1.0 / (12.0 * n);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double d = p[i] - (2.0 * double(i) + 1.0) / (2.0 * n);
+    w2 += d * d;
+  }
+  s.p_value_cramer_von_mises = w2 / n;
   std::sort(m.begin(), m.end());
   s.median_mahalanobis =
       m.size() % 2 ? m[m.size() / 2] : 0.5 * (m[m.size() / 2 - 1] + m[m.size() / 2]);

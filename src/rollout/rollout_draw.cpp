@@ -13,7 +13,29 @@ constexpr double kMinGain = 0.05;
 
 double gain(double sd, double n) { return sd > 0.0 ? std::max(kMinGain, 1.0 + sd * n) : 1.0; }
 
+/// The whole degrees of freedom, drawn as squared normals of the side stream.
+int whole_dof(const ProcessNoise& noise) {
+  return noise.tail_dof > 0.0 ? int(std::floor(noise.tail_dof)) : 0;
+}
+
 }  // namespace
+
+double gamma_below_one(double shape, Rng& rng) {
+  const double d = shape + 1.0 - 1.0 / 3.0, c = 1.0 / std::sqrt(9.0 * d);
+  double g = 0.0;
+  for (;;) {
+    const double x = rng.normal(), v = 1.0 + c * x;
+    if (v <= 0.0) continue;
+    const double v3 = v * v * v, u = rng.uniform01();
+    if (u > 0.0 && std::log(u) < 0.5 * x * x + d - d * v3 + d * std::log(v3)) {
+      g = d * v3;
+      break;
+    }
+  }
+  double u = rng.uniform01();
+  while (u <= 0.0) u = rng.uniform01();
+  return g * std::pow(u, 1.0 / shape);
+}
 
 RolloutDraw draw_rollout(const StartPose& start, const ProcessNoise& noise, std::uint64_t seed,
                          std::uint64_t stream) {
@@ -25,13 +47,19 @@ RolloutDraw draw_rollout(const StartPose& start, const ProcessNoise& noise, std:
   Rng rng(seed, stream + kSideStreamOffset);
   double n[5 + kIrSensorCount];
   for (double& v : n) v = rng.normal();
-  if (noise.tail_dof > 0) {
+  if (noise.tail_dof > 0.0) {
     double chi2 = 0.0;
-    for (int j = 0; j < noise.tail_dof; ++j) {
+    const int whole = whole_dof(noise);
+    for (int j = 0; j < whole; ++j) {
       const double z = rng.normal();
       chi2 += z * z;
     }
-    const double scale = std::sqrt(double(noise.tail_dof) / std::max(chi2, 1e-300));
+    const double fraction = noise.tail_dof - double(whole);
+    if (fraction > 0.0) {
+      Rng tail(seed, stream + kTailStreamOffset);
+      chi2 += 2.0 * gamma_below_one(0.5 * fraction, tail);
+    }
+    const double scale = std::sqrt(noise.tail_dof / std::max(chi2, 1e-300));
     for (int i = 3; i < 5 + kIrSensorCount; ++i) n[i] *= scale;
   }
   if (start.position_sd_m > 0.0) {
@@ -54,7 +82,7 @@ WheelGainDrift::WheelGainDrift(const RolloutDraw&, const ProcessNoise& noise, st
   every_ = std::llround(kGainStepS / kControlPeriodS);
   rng_ = Rng(seed, stream + kSideStreamOffset);
   // Past draw_rollout's draws.
-  for (int i = 0; i < 5 + kIrSensorCount + std::max(0, noise.tail_dof); ++i) rng_.normal();
+  for (int i = 0; i < 5 + kIrSensorCount + whole_dof(noise); ++i) rng_.normal();
 }
 
 bool WheelGainDrift::advance(std::int64_t k, double& left_gain, double& right_gain) {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "foresight/core/error.hpp"
@@ -124,6 +125,31 @@ TEST(SpreadFit, PlacedStartSpreadIsTheStartsScatterLessTheTrackingNoise) {
               placed_start_spread({starts[0], starts[1]}, 0.0, 0.0, "two.csv");
             }).find("two.csv"),
             std::string::npos);
+}
+
+// Cheap enough for the sanitizer build: each candidate tail is fitted, and the fit kept is the
+// one whose windows' p-values are closest to uniform.
+TEST(SpreadFit, KeepsTheTailWhosePValuesAreClosestToUniform) {
+  const std::vector<SpreadWindow> windows =
+      healthy_windows(model_runs(test::minimal_scene_with({0.006, 0.15, 0.0, 1.5}), 1), {5.0}, 0.2);
+  SpreadSettings s = settings();
+  s.samples = 6;
+  const SpreadTailFit fit =
+      fit_spread_and_tail(test::minimal_scene_with({}), windows, s, {0.0, 1.5, 4.0}, "model runs");
+  ASSERT_EQ(fit.tails.size(), 3u);
+  double least = INFINITY;
+  for (const TailTrial& t : fit.tails) {
+    least = std::min(least, t.best.summary.p_value_cramer_von_mises);
+    EXPECT_EQ(t.best.noise.tail_dof, t.tail_dof);
+    EXPECT_TRUE(t.best.scores.empty());
+  }
+  EXPECT_EQ(fit.fit.best.summary.p_value_cramer_von_mises, least);
+  ASSERT_EQ(fit.fit.best.scores.size(), windows.size());
+  for (const std::vector<double>& bad : {std::vector<double>{}, std::vector<double>{31.0}}) {
+    const std::string m = test::error_of(
+        [&] { fit_spread_and_tail(test::minimal_scene_with({}), windows, s, bad, "model runs"); });
+    EXPECT_NE(m.find("tail_dof"), std::string::npos) << m;
+  }
 }
 
 }  // namespace

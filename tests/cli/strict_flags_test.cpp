@@ -40,7 +40,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"predict --pose 0,0,0 --horizon 1 --samples 0x20", "--samples"},
         BadCase{"predict --pose 0,0,0 --horizon 1 --samples 4294967297", "--samples"},
         BadCase{"calibrate ir --sweep DIR/none.csv --rays -1", "--rays"},
-        BadCase{"calibrate spread --repeats DIR/none.csv --tail-dof 0x1", "--tail-dof"}));
+        BadCase{"calibrate spread --repeats DIR/none.csv --tail-dof 0x1", "--tail-dof"},
+        BadCase{"calibrate spread --repeats DIR/none.csv --tail-dof 1e1", "--tail-dof"},
+        BadCase{"calibrate spread --repeats DIR/none.csv --tail-dof 30.5", "--tail-dof"}));
 
 TEST(StrictIntegerFlags, TakeTheLargestSeedAndReadLeadingZerosAsDecimal) {
   auto r = run_foresight("simulate --pose 0,0,0 --duration 0.1 --seed 18446744073709551615 --json");

@@ -64,7 +64,7 @@ std::string with_spread() {
   c.spread.tracking_heading_sd_rad = 2.6e-3;
   c.spread.placed_start_position_sd_m = 2e-3;
   c.spread.placed_start_heading_sd_rad = 0.025;
-  c.spread.process["minimal"] = {0.002, 0.15, 0.0, 2};
+  c.spread.process["minimal"] = {0.002, 0.15, 0.0, 1.5};
   c.spread.process["raycast"] = {0.003, 0.1, 5.0, 0};
   return format_calibration_yaml(c);
 }
@@ -77,7 +77,7 @@ TEST(Calibration, SpreadRoundTripsAndFallsBackToNoNoise) {
   const ProcessNoise r = c.spread.process_for("raycast");
   EXPECT_EQ(r.wheel_gain_sd, 0.003);
   EXPECT_EQ(r.wheel_gain_time_s, 5.0);
-  EXPECT_EQ(c.spread.process_for("minimal").tail_dof, 2);
+  EXPECT_EQ(c.spread.process_for("minimal").tail_dof, 1.5);
   // A preset the file does not name draws no process noise.
   EXPECT_EQ(c.spread.process_for("dynamic").wheel_gain_sd, 0.0);
 }
@@ -94,9 +94,14 @@ TEST(Calibration, SpreadRefusesAMissingKeyOrANonFiniteValueWithTheLine) {
       error_of([&] { load_calibration(edited("  placed_start_position_sd_m: [^\\n]*\\n", "")); });
   EXPECT_NE(m.find("c.yaml:"), std::string::npos) << m;
   EXPECT_NE(m.find("placed_start_position_sd_m"), std::string::npos) << m;
-  m = error_of([&] { load_calibration(edited(", tail_dof: 2", "")); });
+  m = error_of([&] { load_calibration(edited(", tail_dof: 1.5", "")); });
   EXPECT_NE(m.find("c.yaml:"), std::string::npos) << m;
   EXPECT_NE(m.find("tail_dof"), std::string::npos) << m;
+  for (const char* bad : {".nan", "31", "-1"}) {
+    m = error_of(
+        [&] { load_calibration(edited("tail_dof: 1.5", std::string("tail_dof: ") + bad)); });
+    EXPECT_NE(m.find("tail_dof"), std::string::npos) << bad << ": " << m;
+  }
   for (const char* bad : {".nan", ".inf", "-0.1", "many"}) {
     m = error_of([&] {
       load_calibration(edited("tracking_heading_sd_rad: [^\\n]*",

@@ -166,5 +166,20 @@ TEST(ForecastScore, SummaryCountsCoverageAtTheNominalLevels) {
   EXPECT_DOUBLE_EQ(f.max_mahalanobis, 4.0);
 }
 
+// The Cramer-von Mises distance of the p-values from uniform: T / n with
+// T = 1 / (12 n) + sum (p_(i) - (2 i - 1) / (2 n))^2, whatever the order they come in.
+TEST(ForecastSummary, MeasuresHowFarThePValuesAreFromUniform) {
+  const auto cvm = [](std::vector<double> p) {
+    std::vector<ForecastScore> s;
+    for (const double v : p) s.push_back({0.0, 0.0, v, 0.0, 0.0});
+    return summarise_forecasts(s).p_value_cramer_von_mises;
+  };
+  // The midpoints of four equal bins: T = 1 / 48, the least any four values can give.
+  EXPECT_DOUBLE_EQ(cvm({0.875, 0.125, 0.625, 0.375}), 1.0 / 48.0 / 4.0);
+  // All at 1 (a spread far too wide): T = 1/48 + (7/8)^2 + (5/8)^2 + (3/8)^2 + (1/8)^2.
+  EXPECT_DOUBLE_EQ(cvm({1.0, 1.0, 1.0, 1.0}), (1.0 / 48.0 + 84.0 / 64.0) / 4.0);
+  EXPECT_GT(cvm({0.01, 0.02, 0.03, 0.04}), cvm({0.1, 0.4, 0.6, 0.9}));
+}
+
 }  // namespace
 }  // namespace foresight

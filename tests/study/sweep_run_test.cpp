@@ -68,7 +68,7 @@ TEST(SweepRun, ASyntheticJobMakesItsRunAndGivesTheSameBytesAgain) {
   const ScratchDir dir;
   const std::string spec = dir.write(
       "syn.yaml",
-      "axes:\n  samples: [5]\n  period_s: [10]\n  run:\n"
+      "axes:\n  samples: [30]\n  period_s: [10]\n  run:\n"
       "    - synthetic: {fault: left=0.5@30, duration_s: 60, count: 1, dropout_rate: 0.01}\n");
   const SweepPlan plan = plan_sweep(spec);
   ASSERT_EQ(plan.jobs.size(), 1u);
@@ -78,7 +78,8 @@ TEST(SweepRun, ASyntheticJobMakesItsRunAndGivesTheSameBytesAgain) {
   EXPECT_NE(r.find("\"onset_s\":30.0"), std::string::npos) << r.substr(0, 300);
   EXPECT_NE(r.find("synthetic raycast left=0.5@30 run 1"), std::string::npos) << r.substr(0, 300);
   // Six 10 s windows over the 60 s run; a wheel at half speed from 30 s is far off the healthy
-  // prediction: the first window flagged is the one that starts at the onset.
+  // prediction: the first window flagged is the one that starts at the onset. (30 rollouts: the
+  // covariance of 5 Student-t rollouts is too unsure to score a healthy window by.)
   const nlohmann::json j = nlohmann::json::parse(r);
   ASSERT_EQ(j.at("windows").size(), 6u);
   double first_flagged_t0_s = -1.0;

@@ -11,6 +11,10 @@
 /// every window and period, found on a grid and refined by golden-section search along each
 /// axis in turn. The rollouts draw the same numbers at every trial (common random numbers), so
 /// the objective is smooth in the two parameters.
+/// The tail (ProcessNoise::tail_dof) is either held fixed or chosen (fit_spread_and_tail): the
+/// log score sees the endpoints' mean and covariance only, not how peaked their distribution
+/// is, so each candidate tail is fitted as above and the one whose windows' p-values are
+/// closest to uniform (ForecastSummary::p_value_cramer_von_mises) is kept.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -48,7 +52,7 @@ struct SpreadSettings {
   double max_wheel_gain_sd = 0.05;  ///< the search's bounds
   double max_ir_gain_sd = 0.5;
   double wheel_gain_time_s = 0.0;  ///< the drift's correlation time, held fixed (0: none)
-  int tail_dof = 0;                ///< ProcessNoise::tail_dof, held fixed
+  double tail_dof = 0.0;           ///< ProcessNoise::tail_dof, held fixed
 };
 
 /// The windows predicted with one process noise.
@@ -76,6 +80,29 @@ struct SpreadFit {
 /// file's bounds), and InputError (naming `origin`) when there are fewer than 10 windows.
 SpreadFit fit_spread(const Scene& scene, const std::vector<SpreadWindow>& windows,
                      const SpreadSettings& settings, const std::string& origin);
+
+/// The tails fit_spread_and_tail tries by default: normal gains and Student-t gains of 1 to 5
+/// degrees of freedom, finest where the recorded robot's lie.
+inline constexpr double kTailDofCandidates[] = {0.0, 1.0, 1.25, 1.5, 1.75, 2.0, 3.0, 5.0};
+
+/// One tail tried by fit_spread_and_tail: its fit's best evaluation (without its scores).
+struct TailTrial {
+  double tail_dof = 0.0;
+  SpreadEvaluation best;
+};
+
+/// The fit with its tail chosen.
+struct SpreadTailFit {
+  SpreadFit fit;                 ///< the chosen tail's fit
+  std::vector<TailTrial> tails;  ///< every tail tried, in order
+};
+
+/// fit_spread with settings.tail_dof set to each of `tail_dofs` in turn, keeping the fit whose
+/// windows' p-values have the smallest Cramer-von Mises distance from uniform (the first of
+/// equals). Throws as fit_spread does, and FieldError for no candidate or one outside [0, 30].
+SpreadTailFit fit_spread_and_tail(const Scene& scene, const std::vector<SpreadWindow>& windows,
+                                  const SpreadSettings& settings,
+                                  const std::vector<double>& tail_dofs, const std::string& origin);
 
 /// The spread of hand-placed starts: for the poses `starts` of runs meant to start at one pose,
 /// the standard deviation of their positions (per coordinate, pooled) and headings about their

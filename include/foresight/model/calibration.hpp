@@ -48,10 +48,11 @@ struct ProcessNoise {
   /// Ornstein-Uhlenbeck process of this correlation time (s) with standard deviation
   /// wheel_gain_sd (rollout_draw.hpp WheelGainDrift).
   double wheel_gain_time_s = 0.0;
-  /// 0: the gains' deviations are normal; k > 0: each rollout scales all its deviations by
-  /// sqrt(k / chi2_k) (one chi-square draw with k degrees of freedom), so that they follow
-  /// Student's t with k degrees of freedom: most rollouts close to the nominal robot, a few far.
-  int tail_dof = 0;
+  /// 0: the gains' deviations are normal; k > 0 (any real number up to 30): each rollout scales
+  /// all its deviations by sqrt(k / chi2_k) (one chi-square draw with k degrees of freedom), so
+  /// that they follow Student's t with k degrees of freedom: most rollouts close to the nominal
+  /// robot, a few far (rollout_draw.hpp says how chi2_k is drawn).
+  double tail_dof = 0.0;
 };
 
 /// How far predictions spread, and how uncertain what they start from is.

@@ -59,6 +59,12 @@ struct ForecastSummary {
   double mean_error_m = 0.0;
   double median_mahalanobis = 0.0;
   double max_mahalanobis = 0.0;
+  /// How far the p-values are from uniform: T / n, T the Cramer-von Mises statistic
+  ///   T = 1 / (12 n) + sum_i (p_(i) - (2 i - 1) / (2 n))^2
+  /// over the sorted p-values p_(1) <= ... <= p_(n) (T is below 0.46 for 95 % of samples of a
+  /// uniform distribution). T / n is the mean squared distance between the p-values' empirical
+  /// distribution function and the uniform's, comparable across sets of windows of any size.
+  double p_value_cramer_von_mises = 0.0;
 };
 
 /// The nominal probabilities of ForecastSummary::coverage.

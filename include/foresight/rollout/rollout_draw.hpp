@@ -26,6 +26,10 @@ struct RolloutDraw {
 /// The draws of rollout `stream` of `seed`: 13 standard normals of its side stream, in the
 /// order x, y, theta, left, right, IR0..IR7, whichever of them are used. A gain is not allowed
 /// below 0.05 (a wheel or sensor that the noise would reverse).
+/// With Student-t gains (ProcessNoise::tail_dof k > 0), chi2_k is the sum of the squares of the
+/// next floor(k) normals of the side stream, plus, for a fractional part f = k - floor(k) > 0,
+/// 2 Gamma(f / 2) drawn from the rollout's tail stream (kTailStreamOffset), whose rejection
+/// sampling uses as many draws as it needs without moving the side stream.
 RolloutDraw draw_rollout(const StartPose& start, const ProcessNoise& noise, std::uint64_t seed,
                          std::uint64_t stream);
 
@@ -54,5 +58,12 @@ class WheelGainDrift {
 
 /// The side stream of rollout `stream`.
 inline constexpr std::uint64_t kSideStreamOffset = std::uint64_t(1) << 63;
+/// The tail stream of rollout `stream` (stream + 3 2^62, apart from the side stream and the
+/// fault stream, stream + 2^62).
+inline constexpr std::uint64_t kTailStreamOffset = kSideStreamOffset + (std::uint64_t(1) << 62);
+
+/// A Gamma(shape, 1) variate for 0 < shape < 1 from `rng`: Gamma(shape + 1) by Marsaglia and
+/// Tsang's method times U^(1 / shape).
+double gamma_below_one(double shape, Rng& rng);
 
 }  // namespace foresight
