@@ -317,9 +317,8 @@ void run_spread(const CalibrateSpreadOptions& o) {
   }
   std::printf(
       "spread of fidelity %s from %d windows: tracking noise %.3f mm, %.2f mrad; placed start "
-      "%.2f mm, %.1f mrad; wheel gain sd %.4f, IR gain sd %.3f, tail dof %g; coverage of the "
-      "50/90/99%% "
-      "regions %.2f/%.2f/%.2f (without process noise %.2f/%.2f/%.2f); wrote %s\n",
+      "%.2f mm, %.1f mrad; wheel gain sd %.4f, IR gain sd %.3f, tail dof %g; coverage of "
+      "the 50/90/99%% regions %.2f/%.2f/%.2f (without process noise %.2f/%.2f/%.2f); wrote %s\n",
       scene.fidelity.name.c_str(), fit.best.summary.count, 1e3 * spread.tracking_position_sd_m,
       1e3 * spread.tracking_heading_sd_rad, 1e3 * spread.placed_start_position_sd_m,
       1e3 * spread.placed_start_heading_sd_rad, fit.best.noise.wheel_gain_sd,

@@ -7,9 +7,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <nlohmann/json.hpp>
 
 #include "foresight/core/error.hpp"
 #include "foresight/core/rng.hpp"
+#include "foresight/model/calibration.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {
@@ -150,6 +153,34 @@ TEST(SpreadFit, KeepsTheTailWhosePValuesAreClosestToUniform) {
         [&] { fit_spread_and_tail(test::minimal_scene_with({}), windows, s, bad, "model runs"); });
     EXPECT_NE(m.find("tail_dof"), std::string::npos) << m;
   }
+}
+
+// The command with --tail-dof auto (its default): every candidate tail fitted and listed, the
+// one written the one whose p-values are closest to uniform, and the file loads with it.
+TEST(CalibrateSpreadCommand, ChoosesTheTailAndWritesIt) {
+  // Eight fits: about 3 s here, ten times that sanitized, where the choice itself is
+  // SpreadFit.KeepsTheTailWhosePValuesAreClosestToUniform's.
+  if (test::under_sanitizers()) GTEST_SKIP() << "eight fits are the Release suite's";
+  test::ScratchDir dir;
+  std::string args =
+      "calibrate spread --samples 3 --periods 10 --json --out " + test::quoted(dir.file("c.yaml"));
+  for (int i = 0; i < 5; ++i)
+    args += " --repeats " + test::quoted(test::repo_path("data/sample/repeats/healthy_0" +
+                                                         std::to_string(i) + ".tracking.csv"));
+  const test::CommandResult r = test::run_foresight(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const nlohmann::json& tails = j.at("tails");
+  ASSERT_EQ(tails.size(), std::size(kTailDofCandidates));
+  double least = INFINITY, least_dof = -1.0;
+  for (std::size_t i = 0; i < tails.size(); ++i) {
+    EXPECT_EQ(tails[i].at("tail_dof").get<double>(), kTailDofCandidates[i]);
+    const double d = tails[i].at("fitted").at("p_value_cramer_von_mises").get<double>();
+    if (d < least) least = d, least_dof = kTailDofCandidates[i];
+  }
+  EXPECT_EQ(j.at("parameters").at("tail_dof").get<double>(), least_dof);
+  const Calibration written = load_calibration(dir.file("c.yaml"));
+  EXPECT_EQ(written.spread.process_for("minimal").tail_dof, least_dof);
 }
 
 }  // namespace

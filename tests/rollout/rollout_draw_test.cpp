@@ -30,6 +30,7 @@ double student_t_cdf(double x, double dof) {
 /// The left wheel's standardised deviation (gain - 1) / sd of `count` rollouts.
 std::vector<double> left_deviations(const ProcessNoise& noise, int count) {
   std::vector<double> out;
+  out.reserve(std::size_t(count));
   const StartPose start{{0.0, 0.0, 0.0}, 0.0, 0.0};
   for (int s = 0; s < count; ++s)
     out.push_back((draw_rollout(start, noise, 7, std::uint64_t(s)).left_gain - 1.0) /
