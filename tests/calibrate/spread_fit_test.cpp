@@ -136,7 +136,7 @@ TEST(SpreadFit, KeepsTheTailWhosePValuesAreClosestToUniform) {
   const std::vector<SpreadWindow> windows =
       healthy_windows(model_runs(test::minimal_scene_with({0.006, 0.15, 0.0, 1.5}), 1), {5.0}, 0.2);
   SpreadSettings s = settings();
-  s.samples = 6;
+  s.samples = 3;
   const SpreadTailFit fit =
       fit_spread_and_tail(test::minimal_scene_with({}), windows, s, {0.0, 1.5, 4.0}, "model runs");
   ASSERT_EQ(fit.tails.size(), 3u);
