@@ -47,6 +47,8 @@ void validate(const Fidelity& f, const std::string& origin) {
   if (std::abs(n * f.dt_s - kControlPeriodS) > 1e-9)
     fail("dt_s must divide the 10 ms control period into a whole number of steps");
   if (f.substeps < 1 || f.substeps > 100) fail("substeps must be in [1, 100]");
+  if (f.solver_iterations < 1 || f.solver_iterations > 100)
+    fail("solver_iterations must be in [1, 100]");
   if (f.rays_per_sensor < 1 || f.rays_per_sensor > 64) fail("rays_per_sensor must be in [1, 64]");
   if (!(f.sensor_refresh_hz == 0.0 ||
         (f.sensor_refresh_hz >= 1.0 && f.sensor_refresh_hz <= 1000.0)))
@@ -80,6 +82,8 @@ Fidelity load_fidelity(const std::string& name_or_file) {
   f.rays_per_sensor = static_cast<int>(map.integer("rays_per_sensor", 1, 64, f.rays_per_sensor));
   f.dt_s = map.number("dt_s", 1e-4, kControlPeriodS, f.dt_s);
   f.substeps = static_cast<int>(map.integer("substeps", 1, 100, f.substeps));
+  f.solver_iterations =
+      static_cast<int>(map.integer("solver_iterations", 1, 100, f.solver_iterations));
   f.sensor_refresh_hz = map.number("sensor_refresh_hz", 0.0, 1000.0, f.sensor_refresh_hz);
   f.reading_noise = map.boolean("reading_noise", f.reading_noise);
   f.wheel_noise = map.boolean("wheel_noise", f.wheel_noise);

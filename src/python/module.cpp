@@ -163,6 +163,10 @@ Fidelity fidelity_argument(const py::handle& value) {
       const long long n = integer();
       if (n < 1 || n > 100) bad_argument(where, "must be in [1, 100]");
       f.substeps = int(n);
+    } else if (key == "solver_iterations") {
+      const long long n = integer();
+      if (n < 1 || n > 100) bad_argument(where, "must be in [1, 100]");
+      f.solver_iterations = int(n);
     } else if (key == "dt_s") {
       f.dt_s = number();
     } else if (key == "sensor_refresh_hz") {

@@ -25,6 +25,7 @@ TEST(FidelityPresets, BundleTheAxes) {
   EXPECT_EQ(d.dynamics, Dynamics::rigid_body);
   EXPECT_EQ(d.sensor, SensorModel::ray);
   EXPECT_EQ(d.substeps, 2);
+  EXPECT_EQ(d.solver_iterations, 10);
   EXPECT_EQ(steps_per_control_period(d), 1);
   for (const Fidelity& f : {m, r, d}) {
     EXPECT_NO_THROW(validate(f, f.name));
@@ -48,6 +49,7 @@ TEST(FidelityFiles, SetEveryAxisAlone) {
       {"dt_s: 0.0025",
        [](const Fidelity& f) { return f.dt_s == 0.0025 && steps_per_control_period(f) == 4; }},
       {"substeps: 8", [](const Fidelity& f) { return f.substeps == 8; }},
+      {"solver_iterations: 4", [](const Fidelity& f) { return f.solver_iterations == 4; }},
       {"sensor_refresh_hz: 50", [](const Fidelity& f) { return f.sensor_refresh_hz == 50.0; }},
       {"reading_noise: false", [](const Fidelity& f) { return !f.reading_noise; }},
       {"wheel_noise: false", [](const Fidelity& f) { return !f.wheel_noise; }},
@@ -61,9 +63,11 @@ TEST(FidelityFiles, SetEveryAxisAlone) {
     // Everything else stays the preset's.
     int same = (f.dynamics == base.dynamics) + (f.sensor == base.sensor) +
                (f.rays_per_sensor == base.rays_per_sensor) + (f.dt_s == base.dt_s) +
-               (f.substeps == base.substeps) + (f.sensor_refresh_hz == base.sensor_refresh_hz) +
+               (f.substeps == base.substeps) +
+               (f.solver_iterations == base.solver_iterations) +
+               (f.sensor_refresh_hz == base.sensor_refresh_hz) +
                (f.reading_noise == base.reading_noise) + (f.wheel_noise == base.wheel_noise);
-    EXPECT_EQ(same, 7) << c.line;
+    EXPECT_EQ(same, 8) << c.line;
   }
   const Fidelity f = load_fidelity(dir.write("g.yaml", "preset: dynamic\nsensor: lookup\n"));
   EXPECT_EQ(f.dynamics, Dynamics::rigid_body);
@@ -80,6 +84,8 @@ TEST(FidelityFiles, NameTheFileAndLineOfABadSetting) {
   };
   check("preset: raycast\nray_count: 3\n", "bad.yaml:2: unknown key 'ray_count'");
   check("substeps: two\n", "bad.yaml:1: substeps must be");
+  check("solver_iterations: 0\n", "bad.yaml:1: solver_iterations = 0 is outside");
+  check("solver_iterations: 101\n", "bad.yaml:1: solver_iterations = 101 is outside");
   check("rays_per_sensor: 2.5\n", "bad.yaml:1: rays_per_sensor must be an integer");
   check("rays_per_sensor: 65\n", "bad.yaml:1: rays_per_sensor = 65 is outside");
   check("dt_s: 0.02\n", "bad.yaml:1: dt_s = 0.02 is outside");

@@ -255,6 +255,8 @@ def test_bad_input_raises_value_error_naming_the_argument(minimal):
         (lambda: foresight.Scene(fidelity={"rays_per_sensor": 0}), "fidelity['rays_per_sensor']"),
         (lambda: foresight.Scene(fidelity={"rays_per_sensor": 2.5}), "fidelity['rays_per_sensor']"),
         (lambda: foresight.Scene(fidelity={"dynamics": "quantum"}), "fidelity['dynamics']"),
+        (lambda: foresight.Scene(fidelity={"solver_iterations": 0}),
+         "fidelity['solver_iterations']"),
         (lambda: foresight.Scene(fidelity={"dt_s": 0.003}), "fidelity"),
         (lambda: foresight.Scene(fidelity=3), "fidelity:"),
         (lambda: foresight.calibrate_motion([], []), "tracking:"),
@@ -292,12 +294,14 @@ def test_unknown_controller_lists_the_known_ones():
 
 
 def test_fidelity_dict_is_the_fidelity_file(tmp_path):
-    settings = {"preset": "raycast", "rays_per_sensor": 3, "sensor_refresh_hz": 32.0}
+    settings = {"preset": "raycast", "rays_per_sensor": 3, "sensor_refresh_hz": 32.0,
+                "solver_iterations": 4}
     f = tmp_path / "fidelity.yaml"
     f.write_text(yaml.safe_dump(settings))
     from_dict = foresight.Scene(fidelity=settings)
     from_file = foresight.Scene(fidelity=str(f))
-    for key in ["dynamics", "sensor", "rays_per_sensor", "sensor_refresh_hz", "dt_s"]:
+    for key in ["dynamics", "sensor", "rays_per_sensor", "sensor_refresh_hz", "dt_s",
+                "solver_iterations"]:
         assert from_dict.fidelity[key] == from_file.fidelity[key]
     assert from_dict.fidelity["rays_per_sensor"] == 3
     a = from_dict.predict(START, horizon_s=2.0, samples=4, seed=2)

@@ -32,10 +32,10 @@ constexpr int kRobotGroups = kChassisGroup | kWheelGroup;
 constexpr double kStepperGain = 0.3;
 constexpr double kStepperSlipRad = 2.0 * 2.0 * M_PI / 1000.0;
 
-/// Sequential-impulse iterations per physics step. At 8 the tyres of a robot driving straight at
-/// 45 degrees to the world axes already creep sideways; 10 keep it within 0.01 mm of the
-/// kinematic path over 3 s. The first kWarmupSteps steps use kWarmupIterations (a cold start).
-constexpr int kSolverIterations = 10;
+/// Sequential-impulse iterations per physics step: the fidelity's solver_iterations (10 in the
+/// preset: at 8 the tyres of a robot driving straight at 45 degrees to the world axes already
+/// creep sideways; 10 keep it within 0.01 mm of the kinematic path over 3 s). The first
+/// kWarmupSteps steps use at least kWarmupIterations (a cold start).
 constexpr int kWarmupSteps = 20;
 constexpr int kWarmupIterations = 50;
 
@@ -119,6 +119,7 @@ struct RigidBodySimulator::Model {
   double rest_pitch_rad = 0.0;
   int steps_per_control = 1;
   int substeps = 1;
+  int solver_iterations = 10;  ///< once warm (Fidelity::solver_iterations)
   double physics_step_s = 0.01;
 };
 
@@ -240,7 +241,7 @@ class RolloutWorld {
     // Two friction directions per contact; the tyres' are theirs (align_tyre_friction).
     info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD | SOLVER_USE_2_FRICTION_DIRECTIONS |
                         SOLVER_ENABLE_FRICTION_DIRECTION_CACHING;
-    info.m_numIterations = kSolverIterations;
+    info.m_numIterations = model.solver_iterations;
     add_static(scenery.floor, btTransform(btQuaternion(0, 0, 0, 1)), kFloorGroup, kFloorFriction);
     for (const SceneryObject& o : scenery.walls)
       add_static(o.contact_shape(), o.contact_pose(), kSceneryGroup, kSceneryFriction);
@@ -299,7 +300,8 @@ class RolloutWorld {
     // iterate longer, so that contacts and hinges carry the robot's weight at once instead of
     // letting the chassis sag and rock for a fifth of a second.
     world_.getSolverInfo().m_numIterations =
-        steps_ < kWarmupSteps ? kWarmupIterations : kSolverIterations;
+        steps_ < kWarmupSteps ? std::max(kWarmupIterations, model_.solver_iterations)
+                              : model_.solver_iterations;
     ++steps_;
     world_.stepSimulation(h, 0, h);
   }
@@ -445,6 +447,7 @@ RigidBodySimulator::RigidBodySimulator(std::shared_ptr<const Scene> shared_scene
       rest_pitch(robot, model->chassis, *model->chassis_shape, model->axle_height_m, model->lift_m);
   model->steps_per_control = steps_per_control_period(f);
   model->substeps = f.substeps;
+  model->solver_iterations = f.solver_iterations;
   model->physics_step_s = f.dt_s / f.substeps;
   model_ = std::move(model);
   // Bullet's contact callback is one global; every rigid-body simulator sets the same function,

@@ -25,7 +25,8 @@
 // Clock: each control period (10 ms) is steps_per_control_period(fidelity) steps of dt, each
 // `substeps` physics steps of h = dt / substeps, every one a single btDiscreteDynamicsWorld
 // step of exactly h (stepSimulation(h, 0): no accumulator, no interpolation); sequential
-// impulses with 10 iterations (50 for the first 20 steps: the solver starts cold). Each rollout
+// impulses with the fidelity's solver_iterations (10 in the preset; at least 50 for the first 20
+// steps: the solver starts cold). Each rollout
 // builds its own world from the immutable model, so rollouts share no mutable state and a seed
 // fixes the result bit for bit whatever the thread count.
 //

@@ -221,6 +221,27 @@ void expect_same_bits(const Prediction& a, const Prediction& b) {
   }
 }
 
+// The solver's iterations reach Bullet (3 give other bits than the preset's 10), and both stay
+// near the path of a solver iterated to convergence (50) through a meeting with the wall: on
+// this path, measured, 10 iterations end 0.4 mm and 3 end 1.1 mm from it after 10 s.
+TEST(RigidBody, SolverIterationsConvergeOnThePath) {
+  Scene scene = test::scene_with_ray_model("dynamic");
+  scene.fidelity.reading_noise = false;
+  scene.fidelity.wheel_noise = false;
+  scene.calibration.spread.process.clear();
+  EXPECT_EQ(scene.fidelity.solver_iterations, 10);
+  const auto end = [&](int iterations) {
+    Scene s = scene;
+    s.fidelity.solver_iterations = iterations;
+    return RigidBodySimulator(s).rollout({0.2, -0.2, M_PI / 4}, 1000, 1, 0, nullptr);
+  };
+  const Pose2 converged = end(50), preset = end(10), few = end(3);
+  EXPECT_NE(few.x_m, preset.x_m);
+  EXPECT_LT(distance_m(preset, converged), 1e-3);
+  EXPECT_LT(distance_m(few, converged), 2e-3);
+  EXPECT_GT(distance_m(converged, {0.2, -0.2, 0.0}), 0.15);  // it drove, and met the wall
+}
+
 TEST(RigidBody, OneAndTwoThreadsGiveTheSameBits) {
   for (const char* preset : {"raycast", "dynamic"}) {
     const Scene scene = test::scene_with_ray_model(preset);
