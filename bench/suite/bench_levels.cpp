@@ -46,8 +46,8 @@ std::vector<BenchLevel> bench_levels() {
     levels.push_back(along("dynamic", "substeps", std::to_string(substeps),
                            [substeps](Fidelity& f) { f.substeps = substeps; }));
   // The constraint solver's iterations, the largest part of a rigid-body step after contacts.
-  levels.push_back(along("dynamic", "solver_iterations", "3",
-                         [](Fidelity& f) { f.solver_iterations = 3; }));
+  levels.push_back(
+      along("dynamic", "solver_iterations", "3", [](Fidelity& f) { f.solver_iterations = 3; }));
   // Dynamics on under the minimal model's sensors, with the dynamic preset's sub-steps (off under
   // the dynamic preset's sensors is raycast itself).
   levels.push_back(along("minimal", "dynamics", "rigid_body", [](Fidelity& f) {

@@ -99,8 +99,8 @@ TEST(BenchSuite, LevelsCoverThePresetsAndEachAxis) {
   }
   for (const char* preset : {"minimal", "raycast", "dynamic"})
     EXPECT_TRUE(names.count(preset)) << preset;
-  for (const char* axis :
-       {"rays_per_sensor", "dt_s", "substeps", "solver_iterations", "sensor_refresh_hz", "dynamics"})
+  for (const char* axis : {"rays_per_sensor", "dt_s", "substeps", "solver_iterations",
+                           "sensor_refresh_hz", "dynamics"})
     EXPECT_TRUE(axes.count(axis)) << axis;
   EXPECT_EQ(rays, (std::set<int>{1, 3, 5, 7}));
   EXPECT_EQ(select_bench_levels("minimal,dynamic").size(), 2u);

@@ -63,8 +63,7 @@ TEST(FidelityFiles, SetEveryAxisAlone) {
     // Everything else stays the preset's.
     int same = (f.dynamics == base.dynamics) + (f.sensor == base.sensor) +
                (f.rays_per_sensor == base.rays_per_sensor) + (f.dt_s == base.dt_s) +
-               (f.substeps == base.substeps) +
-               (f.solver_iterations == base.solver_iterations) +
+               (f.substeps == base.substeps) + (f.solver_iterations == base.solver_iterations) +
                (f.sensor_refresh_hz == base.sensor_refresh_hz) +
                (f.reading_noise == base.reading_noise) + (f.wheel_noise == base.wheel_noise);
     EXPECT_EQ(same, 8) << c.line;

@@ -26,9 +26,9 @@ struct Fidelity {
   std::string preset = "minimal";  ///< the preset it is, or that its file starts from
   Dynamics dynamics = Dynamics::kinematic;
   SensorModel sensor = SensorModel::lookup;
-  int rays_per_sensor = 1;         ///< rays in each sensor's cone (ray model), 1..64
-  double dt_s = 0.01;              ///< simulation step; the 10 ms control period is a multiple
-  int substeps = 1;                ///< physics sub-steps per simulation step (rigid body), 1..100
+  int rays_per_sensor = 1;  ///< rays in each sensor's cone (ray model), 1..64
+  double dt_s = 0.01;       ///< simulation step; the 10 ms control period is a multiple
+  int substeps = 1;         ///< physics sub-steps per simulation step (rigid body), 1..100
   /// Bullet's constraint-solver iterations per physics step once the solver is warm (rigid body),
   /// 1..100: fewer are cheaper and further from the converged contacts (bench/results/README.md).
   int solver_iterations = 10;
