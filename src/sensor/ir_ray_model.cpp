@@ -63,19 +63,30 @@ RayFan make_ray_fan(const IrRayParameters& p, int rays) {
     total += w;
   }
   for (double& w : fan.weight) w /= total;
+  fan.log_knee_m = std::log(p.falloff_distance_m);
   return fan;
 }
 
 double mean_ray_reading(const IrRayParameters& p, const RayFan& fan, const RayHit* hits) {
+  const ir_ray::SignalConstants constants{fan.log_knee_m, p.falloff_exponent / p.falloff_shape,
+                                          p.falloff_shape, p.angle_exponent, p.angle_knee_exponent};
+  // Rays two at a time (one SSE2 register), the sum over the rays that hit in their order.
   double signal = 0.0;
-  double log_knee_m = NAN;  // once a fan, when a ray hits
-  for (std::size_t j = 0; j < fan.weight.size(); ++j) {
-    const RayHit& h = hits[j];
-    if (!h.hit) continue;
-    if (std::isnan(log_knee_m)) log_knee_m = std::log(p.falloff_distance_m);
-    signal += fan.weight[j] * h.reflectance *
-              ir_ray::signal(h.distance_m, h.cos_incidence, log_knee_m, p.falloff_exponent,
-                             p.falloff_shape, p.angle_exponent, p.angle_knee_exponent);
+  const std::size_t n = fan.weight.size();
+  std::size_t j = 0;
+  for (; j + 2 <= n; j += 2) {
+    const RayHit &a = hits[j], &b = hits[j + 1];
+    if (!a.hit && !b.hit) continue;
+    const Lanes<2> s =
+        ir_ray::lane_signal(Lanes<2>::of({a.distance_m, b.distance_m}),
+                            Lanes<2>::of({a.cos_incidence, b.cos_incidence}), constants);
+    if (a.hit) signal += fan.weight[j] * a.reflectance * s[0];
+    if (b.hit) signal += fan.weight[j + 1] * b.reflectance * s[1];
+  }
+  if (j < n && hits[j].hit) {
+    const Lanes<1> s = ir_ray::lane_signal(Lanes<1>(hits[j].distance_m),
+                                           Lanes<1>(hits[j].cos_incidence), constants);
+    signal += fan.weight[j] * hits[j].reflectance * s[0];
   }
   return p.offset_counts + p.gain_counts * signal;
 }

@@ -92,17 +92,20 @@ struct IrRayModel {
   double reflectance_of(const std::string& surface) const;
 };
 
-/// The directions and weights of one sensor's rays for a given ray count: computed once per
-/// scene, not per step.
+/// The directions and weights of one sensor's rays for a given ray count, and the logarithm of
+/// its knee: computed once per scene, not per step.
 struct RayFan {
   std::vector<double> angle_rad;  ///< phi_j + delta_i: relative to the nominal heading
   std::vector<double> weight;     ///< w_j, summing to 1
+  double log_knee_m = 0.0;        ///< log c of the sensor it was made for
 };
 
 /// The fan of sensor parameters `p` with `rays` rays (>= 1).
 RayFan make_ray_fan(const IrRayParameters& p, int rays);
 
-/// Mean reading R (counts, not clamped) for the hits of one fan; no allocation.
+/// Mean reading R (counts, not clamped) for the hits of one fan; no allocation. The simulators'
+/// evaluation of the signal: with the fast logarithm and exponential (core/fast_math.hpp),
+/// within about 1e-15 of the standard library's that the calibration fits with.
 double mean_ray_reading(const IrRayParameters& p, const RayFan& fan, const RayHit* hits);
 
 /// The noisy integer reading for mean `mean_counts`: adds Gaussian noise (when `noise`),
