@@ -3,7 +3,7 @@
 // `signal`, a template that the calibration evaluates with doubles and with its automatic
 // differentiation's ceres::Jet, using the standard library's logarithms and exponentials; and
 // `lane_signal`, the same expression step for step on N rays at once with core/fast_math.hpp's,
-// which the simulators evaluate (the two agree to about 1e-15 of the signal:
+// which the simulators evaluate (the two agree within 1e-12 of the signal:
 // tests/core/fast_math_test.cpp). Internal to the library.
 #include <cmath>
 

@@ -105,7 +105,7 @@ RayFan make_ray_fan(const IrRayParameters& p, int rays);
 
 /// Mean reading R (counts, not clamped) for the hits of one fan; no allocation. The simulators'
 /// evaluation of the signal: with the fast logarithm and exponential (core/fast_math.hpp),
-/// within about 1e-15 of the standard library's that the calibration fits with.
+/// within 1e-12 (relative) of the standard library's that the calibration fits with.
 double mean_ray_reading(const IrRayParameters& p, const RayFan& fan, const RayHit* hits);
 
 /// The noisy integer reading for mean `mean_counts`: adds Gaussian noise (when `noise`),

@@ -26,9 +26,9 @@
 // `substeps` physics steps of h = dt / substeps, every one a single btDiscreteDynamicsWorld
 // step of exactly h (stepSimulation(h, 0): no accumulator, no interpolation); sequential
 // impulses with the fidelity's solver_iterations (10 in the preset; at least 50 for the first 20
-// steps: the solver starts cold). Each rollout
-// builds its own world from the immutable model, so rollouts share no mutable state and a seed
-// fixes the result bit for bit whatever the thread count.
+// steps: the solver starts cold). Each rollout builds its own world from the immutable model,
+// so rollouts share no mutable state and a seed fixes the result bit for bit whatever the
+// thread count.
 //
 // Start: the robot stands with its axle midpoint above the start position, its heading the
 // start heading, on wheels of the calibrated effective radii, and (a two-wheeled robot whose
