@@ -37,6 +37,8 @@ inline constexpr double kRoundingShift = 6755399441055744.0;
 // The tables' step: 2^(j / 64) for the exponential, 1 + i / 64 for the logarithm.
 inline constexpr int kSteps = 64;
 inline constexpr double kSmallestNormal = 2.2250738585072014e-308;
+// The exponent's bias in steps of the table: k + kBiasSteps >= 0 for every k of the domain.
+inline constexpr std::int64_t kBiasSteps = std::int64_t{1023} * kSteps;
 
 struct Tables {
   std::array<double, kSteps> exp2_fraction;     // 2^(j / 64), j = 0 .. 63
@@ -66,7 +68,7 @@ inline void exp_parts(Lanes<N> shifted, Lanes<N>& fraction, Lanes<N>& scale) {
   for (int lane = 0; lane < N; ++lane) {
     const std::uint64_t k = bits_of(shifted[lane]) - bits_of(kRoundingShift);
     f[lane] = kTables.exp2_fraction[k & (kSteps - 1)];
-    s[lane] = from_bits(((k + 1023 * kSteps) >> 6) << 52);
+    s[lane] = from_bits(((k + std::uint64_t{kBiasSteps}) >> 6) << 52);
   }
   fraction = Lanes<N>::of(f);
   scale = Lanes<N>::of(s);
@@ -112,7 +114,7 @@ inline void exp_parts<2>(Lanes<2> shifted, Lanes<2>& fraction, Lanes<2>& scale) 
   fraction = Lanes<2>(
       load_pair(kTables.exp2_fraction.data(), _mm_and_si128(k, _mm_set1_epi64x(kSteps - 1))));
   scale = Lanes<2>(_mm_castsi128_pd(
-      _mm_slli_epi64(_mm_srli_epi64(_mm_add_epi64(k, _mm_set1_epi64x(1023 * kSteps)), 6), 52)));
+      _mm_slli_epi64(_mm_srli_epi64(_mm_add_epi64(k, _mm_set1_epi64x(kBiasSteps)), 6), 52)));
 }
 template <>
 inline void log_parts<2>(Lanes<2> x, Lanes<2>& e, Lanes<2>& m, Lanes<2>& node, Lanes<2>& inverse,
