@@ -182,9 +182,4 @@ template <int N>
   return select(z > cut, z, fast::log(Lanes<N>(1.0) + fast::exp(z)));
 }
 
-/// One value: the lane functions on one lane.
-inline double exp(double x) { return fast::exp(Lanes<1>(x))[0]; }
-inline double log(double x) { return fast::log(Lanes<1>(x))[0]; }
-inline double log1p_exp(double z) { return fast::log1p_exp(Lanes<1>(z))[0]; }
-
 }  // namespace foresight::fast

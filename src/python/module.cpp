@@ -133,9 +133,12 @@ Fidelity fidelity_argument(const py::handle& value) {
     const bool is_bool = py::isinstance<py::bool_>(v);
     const bool is_int = py::isinstance<py::int_>(v) && !is_bool;
     const bool is_number = is_int || py::isinstance<py::float_>(v);
-    const auto integer = [&]() {
+    const auto integer = [&](long long lo, long long hi) {
       if (!is_int) bad_argument(where, "expected an integer");
-      return v.cast<long long>();
+      const long long n = v.cast<long long>();
+      if (n < lo || n > hi)
+        bad_argument(where, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      return int(n);
     };
     const auto number = [&]() {
       if (!is_number) bad_argument(where, "expected a number");
@@ -156,17 +159,11 @@ Fidelity fidelity_argument(const py::handle& value) {
     } else if (key == "sensor") {
       f.sensor = choice("lookup", "ray") ? SensorModel::lookup : SensorModel::ray;
     } else if (key == "rays_per_sensor") {
-      const long long n = integer();
-      if (n < 1 || n > 64) bad_argument(where, "must be in [1, 64]");
-      f.rays_per_sensor = int(n);
+      f.rays_per_sensor = integer(1, 64);
     } else if (key == "substeps") {
-      const long long n = integer();
-      if (n < 1 || n > 100) bad_argument(where, "must be in [1, 100]");
-      f.substeps = int(n);
+      f.substeps = integer(1, 100);
     } else if (key == "solver_iterations") {
-      const long long n = integer();
-      if (n < 1 || n > 100) bad_argument(where, "must be in [1, 100]");
-      f.solver_iterations = int(n);
+      f.solver_iterations = integer(1, 100);
     } else if (key == "dt_s") {
       f.dt_s = number();
     } else if (key == "sensor_refresh_hz") {

@@ -64,12 +64,13 @@ RayFan make_ray_fan(const IrRayParameters& p, int rays) {
   }
   for (double& w : fan.weight) w /= total;
   fan.log_knee_m = std::log(p.falloff_distance_m);
+  fan.exponent_over_shape = p.falloff_exponent / p.falloff_shape;
   return fan;
 }
 
 double mean_ray_reading(const IrRayParameters& p, const RayFan& fan, const RayHit* hits) {
-  const ir_ray::SignalConstants constants{fan.log_knee_m, p.falloff_exponent / p.falloff_shape,
-                                          p.falloff_shape, p.angle_exponent, p.angle_knee_exponent};
+  const ir_ray::SignalConstants constants{fan.log_knee_m, fan.exponent_over_shape, p.falloff_shape,
+                                          p.angle_exponent, p.angle_knee_exponent};
   // Rays two at a time (one SSE2 register), the sum over the rays that hit in their order.
   double signal = 0.0;
   const std::size_t n = fan.weight.size();

@@ -15,6 +15,11 @@
 namespace foresight {
 namespace {
 
+// The lane functions on one lane.
+double fast_exp(double x) { return fast::exp(Lanes<1>(x))[0]; }
+double fast_log(double x) { return fast::log(Lanes<1>(x))[0]; }
+double fast_log1p_exp(double z) { return fast::log1p_exp(Lanes<1>(z))[0]; }
+
 // Distance in units in the last place between two finite doubles of the same sign.
 double ulps(double a, double b) {
   if (a == b) return 0.0;
@@ -27,19 +32,19 @@ TEST(FastMath, ExpIsWithinFourUlpsOfTheStandardOne) {
   for (int k = 0; k < 400000; ++k) {
     // Wide arguments, and the narrow ones the ray model mostly takes.
     const double x = k % 2 == 0 ? rng.uniform_symmetric(708.0) : rng.uniform_symmetric(30.0);
-    worst = std::max(worst, ulps(fast::exp(x), std::exp(x)));
+    worst = std::max(worst, ulps(fast_exp(x), std::exp(x)));
   }
   EXPECT_LE(worst, 4.0);
   for (double x : {0.0, -0.0, 1.0, -1.0, 0.5 * std::log(2.0), -0.5 * std::log(2.0), 708.0, 709.0,
                    -708.0, 1e-300, -1e-300})
-    EXPECT_LE(ulps(fast::exp(x), std::exp(x)), 4.0) << x;
-  EXPECT_EQ(fast::exp(0.0), 1.0);
+    EXPECT_LE(ulps(fast_exp(x), std::exp(x)), 4.0) << x;
+  EXPECT_EQ(fast_exp(0.0), 1.0);
   // Beyond the domain: zero below it, e^709 above it, never a wrapped exponent.
-  EXPECT_EQ(fast::exp(-708.5), 0.0);
-  EXPECT_EQ(fast::exp(-1e6), 0.0);
-  EXPECT_EQ(fast::exp(-std::numeric_limits<double>::infinity()), 0.0);
-  EXPECT_EQ(fast::exp(1e6), fast::exp(709.0));
-  EXPECT_TRUE(std::isfinite(fast::exp(std::numeric_limits<double>::infinity())));
+  EXPECT_EQ(fast_exp(-708.5), 0.0);
+  EXPECT_EQ(fast_exp(-1e6), 0.0);
+  EXPECT_EQ(fast_exp(-std::numeric_limits<double>::infinity()), 0.0);
+  EXPECT_EQ(fast_exp(1e6), fast_exp(709.0));
+  EXPECT_TRUE(std::isfinite(fast_exp(std::numeric_limits<double>::infinity())));
 }
 
 TEST(FastMath, LogIsWithinFourUlpsOfTheStandardOneInAbsoluteTerms) {
@@ -53,30 +58,30 @@ TEST(FastMath, LogIsWithinFourUlpsOfTheStandardOneInAbsoluteTerms) {
                          : 1.0 + rng.uniform_symmetric(0.3);
     const double exact = std::log(x);
     const double scale = std::max(1.0, std::abs(exact));
-    worst = std::max(worst, std::abs(fast::log(x) - exact) / (scale * 0x1p-52));
+    worst = std::max(worst, std::abs(fast_log(x) - exact) / (scale * 0x1p-52));
   }
   EXPECT_LE(worst, 4.0);
-  EXPECT_EQ(fast::log(1.0), 0.0);
-  EXPECT_EQ(fast::log(2.0), std::log(2.0));
+  EXPECT_EQ(fast_log(1.0), 0.0);
+  EXPECT_EQ(fast_log(2.0), std::log(2.0));
   for (double x : {std::sqrt(2.0), std::nextafter(std::sqrt(2.0), 0.0),
                    std::nextafter(std::sqrt(2.0), 2.0), std::sqrt(0.5), 1e-9, 0.12, 1e300,
                    std::numeric_limits<double>::min(), std::numeric_limits<double>::max()})
-    EXPECT_LE(std::abs(fast::log(x) - std::log(x)),
+    EXPECT_LE(std::abs(fast_log(x) - std::log(x)),
               4 * std::max(1.0, std::abs(std::log(x))) * 0x1p-52)
         << x;
   // Zero and subnormals are taken as the smallest normal number: finite, never NaN.
-  EXPECT_EQ(fast::log(0.0), std::log(std::numeric_limits<double>::min()));
-  EXPECT_EQ(fast::log(5e-324), std::log(std::numeric_limits<double>::min()));
+  EXPECT_EQ(fast_log(0.0), std::log(std::numeric_limits<double>::min()));
+  EXPECT_EQ(fast_log(5e-324), std::log(std::numeric_limits<double>::min()));
 }
 
 TEST(FastMath, SoftplusFollowsLog1pOfExpWithoutOverflow) {
   for (double z = -800.0; z <= 800.0; z += 0.37) {
     const double exact = z > 30.0 ? z + std::log1p(std::exp(-z)) : std::log1p(std::exp(z));
-    EXPECT_LE(std::abs(fast::log1p_exp(z) - exact), 8 * std::max(1.0, std::abs(exact)) * 0x1p-52)
+    EXPECT_LE(std::abs(fast_log1p_exp(z) - exact), 8 * std::max(1.0, std::abs(exact)) * 0x1p-52)
         << z;
   }
-  EXPECT_EQ(fast::log1p_exp(1e6), 1e6);
-  EXPECT_EQ(fast::log1p_exp(-1e6), 0.0);
+  EXPECT_EQ(fast_log1p_exp(1e6), 1e6);
+  EXPECT_EQ(fast_log1p_exp(-1e6), 0.0);
 }
 
 TEST(FastMath, TwoLanesHaveTheBitsOfEachLaneAlone) {
@@ -88,9 +93,9 @@ TEST(FastMath, TwoLanesHaveTheBitsOfEachLaneAlone) {
     const Lanes<2> e = fast::exp(Lanes<2>::of(x)), l = fast::log(Lanes<2>::of(y));
     const Lanes<2> s = fast::log1p_exp(Lanes<2>::of(x));
     for (int r = 0; r < 2; ++r) {
-      EXPECT_EQ(test::double_bits(e[r]), test::double_bits(fast::exp(x[r])));
-      EXPECT_EQ(test::double_bits(l[r]), test::double_bits(fast::log(y[r])));
-      EXPECT_EQ(test::double_bits(s[r]), test::double_bits(fast::log1p_exp(x[r])));
+      EXPECT_EQ(test::double_bits(e[r]), test::double_bits(fast_exp(x[r])));
+      EXPECT_EQ(test::double_bits(l[r]), test::double_bits(fast_log(y[r])));
+      EXPECT_EQ(test::double_bits(s[r]), test::double_bits(fast_log1p_exp(x[r])));
     }
   }
 }

@@ -92,12 +92,13 @@ struct IrRayModel {
   double reflectance_of(const std::string& surface) const;
 };
 
-/// The directions and weights of one sensor's rays for a given ray count, and the logarithm of
-/// its knee: computed once per scene, not per step.
+/// The directions and weights of one sensor's rays for a given ray count, and the constants of
+/// its signal that are not parameters themselves: computed once per scene, not per step.
 struct RayFan {
-  std::vector<double> angle_rad;  ///< phi_j + delta_i: relative to the nominal heading
-  std::vector<double> weight;     ///< w_j, summing to 1
-  double log_knee_m = 0.0;        ///< log c of the sensor it was made for
+  std::vector<double> angle_rad;     ///< phi_j + delta_i: relative to the nominal heading
+  std::vector<double> weight;        ///< w_j, summing to 1
+  double log_knee_m = 0.0;           ///< log c of the sensor it was made for
+  double exponent_over_shape = 0.0;  ///< p / n of that sensor
 };
 
 /// The fan of sensor parameters `p` with `rays` rays (>= 1).
