@@ -81,6 +81,23 @@ struct Lanes {
   friend Mask operator<=(Lanes a, Lanes b) {
     return compare(a, b, [](double x, double y) { return x <= y; });
   }
+  friend Mask operator>=(Lanes a, Lanes b) {
+    return compare(a, b, [](double x, double y) { return x >= y; });
+  }
+  /// a < b ? a : b and a > b ? a : b, lane by lane (b where they are equal or either is NaN:
+  /// SSE2's minpd and maxpd).
+  friend Lanes minimum(Lanes a, Lanes b) {
+    return each(a, b, [](double x, double y) { return x < y ? x : y; });
+  }
+  friend Lanes maximum(Lanes a, Lanes b) {
+    return each(a, b, [](double x, double y) { return x > y ? x : y; });
+  }
+  /// Each lane rounded towards zero to a whole number, for |x| < 2^31 (through int32, as a cast
+  /// does: -0.5 gives +0).
+  friend Lanes truncate(Lanes a) {
+    for (double& x : a.v) x = static_cast<double>(static_cast<int>(x));
+    return a;
+  }
   /// Not a < b: true where either is NaN.
   friend Mask not_less(Lanes a, Lanes b) {
     return compare(a, b, [](double x, double y) { return !(x < y); });
@@ -99,6 +116,14 @@ struct Lanes {
   friend Lanes root_minus_where_negative(Lanes c, Lanes q, Lanes p) {
     for (int r = 0; r < N; ++r) c.v[r] = c.v[r] < 0.0 ? std::sqrt(q.v[r]) - p.v[r] : 0.0;
     return c;
+  }
+  /// Row k of a table of rows of four doubles in each lane, for whole numbers 0 <= k < 2^29:
+  /// column[j] holds table[4 k + j].
+  friend void table_row4(const double* table, Lanes k, Lanes (&column)[4]) {
+    for (int r = 0; r < N; ++r) {
+      const double* row = table + 4 * static_cast<int>(k.v[r]);
+      for (int j = 0; j < 4; ++j) column[j].v[r] = row[j];
+    }
   }
 };
 
@@ -126,7 +151,11 @@ struct Lanes<2> {
   friend Mask operator<(Lanes a, Lanes b) { return {_mm_cmplt_pd(a.v, b.v)}; }
   friend Mask operator>(Lanes a, Lanes b) { return {_mm_cmpgt_pd(a.v, b.v)}; }
   friend Mask operator<=(Lanes a, Lanes b) { return {_mm_cmple_pd(a.v, b.v)}; }
+  friend Mask operator>=(Lanes a, Lanes b) { return {_mm_cmpge_pd(a.v, b.v)}; }
   friend Mask not_less(Lanes a, Lanes b) { return {_mm_cmpnlt_pd(a.v, b.v)}; }
+  friend Lanes minimum(Lanes a, Lanes b) { return Lanes(_mm_min_pd(a.v, b.v)); }
+  friend Lanes maximum(Lanes a, Lanes b) { return Lanes(_mm_max_pd(a.v, b.v)); }
+  friend Lanes truncate(Lanes a) { return Lanes(_mm_cvtepi32_pd(_mm_cvttpd_epi32(a.v))); }
   friend int bits(Mask m) { return _mm_movemask_pd(m.m); }
   friend Lanes select(Mask m, Lanes a, Lanes b) {
     return Lanes(_mm_or_pd(_mm_and_pd(m.m, a.v), _mm_andnot_pd(m.m, b.v)));
@@ -136,6 +165,18 @@ struct Lanes<2> {
   friend Lanes root_minus_where_negative(Lanes c, Lanes q, Lanes p) {
     const __m128d negative = _mm_cmplt_pd(c.v, _mm_setzero_pd());
     return Lanes(_mm_and_pd(negative, _mm_sub_pd(_mm_sqrt_pd(q.v), p.v)));
+  }
+  /// Each lane's row as two pairs, transposed.
+  friend void table_row4(const double* table, Lanes k, Lanes (&column)[4]) {
+    const __m128i i = _mm_cvttpd_epi32(k.v);
+    const double* row0 = table + 4 * _mm_cvtsi128_si32(i);
+    const double* row1 = table + 4 * _mm_cvtsi128_si32(_mm_srli_si128(i, 4));
+    const __m128d a0 = _mm_loadu_pd(row0), b0 = _mm_loadu_pd(row0 + 2);
+    const __m128d a1 = _mm_loadu_pd(row1), b1 = _mm_loadu_pd(row1 + 2);
+    column[0] = Lanes(_mm_unpacklo_pd(a0, a1));
+    column[1] = Lanes(_mm_unpackhi_pd(a0, a1));
+    column[2] = Lanes(_mm_unpacklo_pd(b0, b1));
+    column[3] = Lanes(_mm_unpackhi_pd(b0, b1));
   }
 };
 #endif
@@ -176,8 +217,16 @@ struct Lanes<4> {
   FORESIGHT_AVX2 friend Mask operator<=(Lanes a, Lanes b) {
     return {_mm256_cmp_pd(a.v, b.v, _CMP_LE_OQ)};
   }
+  FORESIGHT_AVX2 friend Mask operator>=(Lanes a, Lanes b) {
+    return {_mm256_cmp_pd(a.v, b.v, _CMP_GE_OQ)};
+  }
   FORESIGHT_AVX2 friend Mask not_less(Lanes a, Lanes b) {
     return {_mm256_cmp_pd(a.v, b.v, _CMP_NLT_UQ)};
+  }
+  FORESIGHT_AVX2 friend Lanes minimum(Lanes a, Lanes b) { return Lanes(_mm256_min_pd(a.v, b.v)); }
+  FORESIGHT_AVX2 friend Lanes maximum(Lanes a, Lanes b) { return Lanes(_mm256_max_pd(a.v, b.v)); }
+  FORESIGHT_AVX2 friend Lanes truncate(Lanes a) {
+    return Lanes(_mm256_cvtepi32_pd(_mm256_cvttpd_epi32(a.v)));
   }
   FORESIGHT_AVX2 friend int bits(Mask m) { return _mm256_movemask_pd(m.m); }
   FORESIGHT_AVX2 friend Lanes select(Mask m, Lanes a, Lanes b) {
@@ -188,7 +237,23 @@ struct Lanes<4> {
     const __m256d negative = _mm256_cmp_pd(c.v, _mm256_setzero_pd(), _CMP_LT_OQ);
     return Lanes(_mm256_and_pd(negative, _mm256_sub_pd(_mm256_sqrt_pd(q.v), p.v)));
   }
+  /// Each lane's row in one load, the four transposed (cheaper than four gathers).
+  FORESIGHT_AVX2 friend void table_row4(const double* table, Lanes k, Lanes (&column)[4]) {
+    const __m128i i = _mm256_cvttpd_epi32(k.v);
+    const __m256d r0 = _mm256_loadu_pd(table + 4 * _mm_cvtsi128_si32(i)),
+                  r1 = _mm256_loadu_pd(table + 4 * _mm_extract_epi32(i, 1)),
+                  r2 = _mm256_loadu_pd(table + 4 * _mm_extract_epi32(i, 2)),
+                  r3 = _mm256_loadu_pd(table + 4 * _mm_extract_epi32(i, 3));
+    // (r0[0], r1[0], r0[2], r1[2]), (r0[1], r1[1], r0[3], r1[3]), and the same of r2 and r3.
+    const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1),
+                  t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+    column[0] = Lanes(_mm256_permute2f128_pd(t0, t2, 0x20));
+    column[1] = Lanes(_mm256_permute2f128_pd(t1, t3, 0x20));
+    column[2] = Lanes(_mm256_permute2f128_pd(t0, t2, 0x31));
+    column[3] = Lanes(_mm256_permute2f128_pd(t1, t3, 0x31));
+  }
 };
+
 #endif
 
 }  // namespace foresight

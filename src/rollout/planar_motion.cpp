@@ -9,13 +9,11 @@ WheelGeometry effective_wheels(const RobotModel& robot, const Calibration& calib
   return {robot.wheel_radius_m, robot.wheel_radius_m, robot.wheel_separation_m};
 }
 
-MotorResponse::MotorResponse(const MotorCalibration& motor, bool noise, double step_s)
-    : rad_per_step_(2.0 * M_PI / motor.steps_per_revolution),
-      rad_per_step_left_(rad_per_step_),
-      rad_per_step_right_(rad_per_step_),
-      max_speed_steps_s_(motor.max_speed_steps_s),
-      noise_steps_s_(noise ? motor.wheel_speed_noise_steps_s : 0.0),
-      lag_factor_(motor.lag_time_constant_s > 0.0 ? -std::expm1(-step_s / motor.lag_time_constant_s)
-                                                  : 1.0) {}
+MotorSettings::MotorSettings(const MotorCalibration& motor, bool noise, double step_s)
+    : rad_per_step(2.0 * M_PI / motor.steps_per_revolution),
+      max_speed_steps_s(motor.max_speed_steps_s),
+      noise_steps_s(noise ? motor.wheel_speed_noise_steps_s : 0.0),
+      lag_factor(motor.lag_time_constant_s > 0.0 ? -std::expm1(-step_s / motor.lag_time_constant_s)
+                                                 : 1.0) {}
 
 }  // namespace foresight

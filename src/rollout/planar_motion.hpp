@@ -38,67 +38,102 @@ struct WheelGeometry {
 /// The calibrated effective geometry when `calibration.wheels.present`, else the URDF's.
 WheelGeometry effective_wheels(const RobotModel& robot, const Calibration& calibration);
 
-/// The motor response of both wheels: command to wheel speed, with noise, limit and lag.
-class MotorResponse {
- public:
+/// What both wheels' motor response takes from the calibration (constant through a rollout).
+struct MotorSettings {
   /// `noise` false disables the wheel-speed noise (the fidelity's wheel_noise axis); `step_s`
   /// is the length of the steps that advance() is called for.
-  MotorResponse(const MotorCalibration& motor, bool noise, double step_s);
+  MotorSettings(const MotorCalibration& motor, bool noise, double step_s);
+  double rad_per_step;       // 2 pi / steps per revolution
+  double max_speed_steps_s;  // the motor limit
+  double noise_steps_s;      // the half-width a of the speed noise; 0 without noise
+  double lag_factor;         // 1 - exp(-h / tau); 1 without lag
+};
 
-  /// Draws this control step's targets (rad/s) for `command` from `rng`: one 64-bit draw for
-  /// both wheels' uniform noise (32 bits each: a resolution of 2^-31 of the amplitude), whether
-  /// or not the noise is on (so that streams do not depend on it).
-  void set_command(const WheelCommand& command, Rng& rng) {
-    const double lim = max_speed_steps_s_;
-    double u_left, u_right;
-    rng.symmetric_pair(u_left, u_right);
-    const double left = command.left_steps_s + noise_steps_s_ * u_left;
-    const double right = command.right_steps_s + noise_steps_s_ * u_right;
-    target_left_ = std::clamp(left, -lim, lim) * rad_per_step_left_;
-    target_right_ = std::clamp(right, -lim, lim) * rad_per_step_right_;
+/// The motor response of both wheels of N rollouts side by side (core/lanes.hpp): command to
+/// wheel speed, with noise, limit and lag; each lane's arithmetic is what it would be alone.
+template <int N>
+class MotorLanes {
+ public:
+  using L = Lanes<N>;
+  explicit MotorLanes(const MotorSettings& settings)
+      : settings_(settings),
+        rad_per_step_left_(settings.rad_per_step),
+        rad_per_step_right_(settings.rad_per_step) {}
+
+  /// This control step's targets (rad/s) for the commands (steps/s, whole numbers) and the
+  /// wheels' uniform noise u in [-1, 1).
+  void set_targets(const L& left_steps_s, const L& right_steps_s, const L& u_left,
+                   const L& u_right) {
+    const L lim(settings_.max_speed_steps_s), noise(settings_.noise_steps_s);
+    const L left = left_steps_s + noise * u_left, right = right_steps_s + noise * u_right;
+    target_left_ =
+        minimum(maximum(left, L(-settings_.max_speed_steps_s)), lim) * rad_per_step_left_;
+    target_right_ =
+        minimum(maximum(right, L(-settings_.max_speed_steps_s)), lim) * rad_per_step_right_;
   }
-
-  /// Scales each wheel's speed by its gain (1: as commanded), e.g. a rollout's drawn gains.
-  void set_gains(double left_gain, double right_gain) {
-    rad_per_step_left_ = rad_per_step_ * left_gain;
-    rad_per_step_right_ = rad_per_step_ * right_gain;
+  /// Scales each wheel's speed by its gain (1: as commanded), e.g. the rollouts' drawn gains.
+  void set_gains(const L& left_gain, const L& right_gain) {
+    rad_per_step_left_ = L(settings_.rad_per_step) * left_gain;
+    rad_per_step_right_ = L(settings_.rad_per_step) * right_gain;
   }
-
-  /// Stops the stuck wheels (a fault): their targets and speeds are 0 until the next
-  /// set_command, which the caller follows with stop() again while they stay stuck.
+  /// Stops the stuck wheels of every lane (a fault): their targets and speeds are 0 until the
+  /// next set_targets, which the caller follows with stop() again while they stay stuck.
   void stop(bool left, bool right) {
-    if (left) target_left_ = left_ = 0.0;
-    if (right) target_right_ = right_ = 0.0;
+    if (left) target_left_ = left_ = L(0.0);
+    if (right) target_right_ = right_ = L(0.0);
   }
-
   /// Puts the wheel speeds at the targets: wheels that have been driving at them for long.
   void settle() {
     left_ = target_left_;
     right_ = target_right_;
   }
-
   /// Moves the wheel speeds one step towards the targets (at once when there is no lag).
   void advance() {
-    if (lag_factor_ >= 1.0) {
-      left_ = target_left_;
-      right_ = target_right_;
+    if (settings_.lag_factor >= 1.0) {
+      settle();
     } else {
-      left_ += (target_left_ - left_) * lag_factor_;
-      right_ += (target_right_ - right_) * lag_factor_;
+      const L lag(settings_.lag_factor);
+      left_ = left_ + (target_left_ - left_) * lag;
+      right_ = right_ + (target_right_ - right_) * lag;
     }
   }
-
-  double left_rad_s() const { return left_; }
-  double right_rad_s() const { return right_; }
+  const L& left_rad_s() const { return left_; }
+  const L& right_rad_s() const { return right_; }
 
  private:
-  double rad_per_step_;
-  double rad_per_step_left_, rad_per_step_right_;  // with the wheels' gains
-  double max_speed_steps_s_;
-  double noise_steps_s_;
-  double lag_factor_;  // 1 - exp(-h / tau); 1 without lag
-  double target_left_ = 0.0, target_right_ = 0.0;
-  double left_ = 0.0, right_ = 0.0;
+  MotorSettings settings_;
+  L rad_per_step_left_, rad_per_step_right_;  // with the wheels' gains
+  L target_left_{0.0}, target_right_{0.0};
+  L left_{0.0}, right_{0.0};
+};
+
+/// One rollout's motor response (MotorLanes of one lane), driven by wheel commands.
+class MotorResponse {
+ public:
+  MotorResponse(const MotorCalibration& motor, bool noise, double step_s)
+      : lanes_(MotorSettings(motor, noise, step_s)) {}
+
+  /// Draws this control step's targets (rad/s) for `command` from `rng`: one 64-bit draw for
+  /// both wheels' uniform noise (32 bits each: a resolution of 2^-31 of the amplitude), whether
+  /// or not the noise is on (so that streams do not depend on it).
+  void set_command(const WheelCommand& command, Rng& rng) {
+    double u_left, u_right;
+    rng.symmetric_pair(u_left, u_right);
+    lanes_.set_targets(Lanes<1>(double(command.left_steps_s)),
+                       Lanes<1>(double(command.right_steps_s)), Lanes<1>(u_left),
+                       Lanes<1>(u_right));
+  }
+  void set_gains(double left_gain, double right_gain) {
+    lanes_.set_gains(Lanes<1>(left_gain), Lanes<1>(right_gain));
+  }
+  void stop(bool left, bool right) { lanes_.stop(left, right); }
+  void settle() { lanes_.settle(); }
+  void advance() { lanes_.advance(); }
+  double left_rad_s() const { return lanes_.left_rad_s()[0]; }
+  double right_rad_s() const { return lanes_.right_rad_s()[0]; }
+
+ private:
+  MotorLanes<1> lanes_;
 };
 
 /// Body velocities (m/s, rad/s) from wheel speeds (rad/s) as four products:
@@ -109,9 +144,11 @@ struct BodyVelocityFactors {
         kv_r(g.right_radius_m / 2.0),
         kw_l(g.left_radius_m / g.separation_m),
         kw_r(g.right_radius_m / g.separation_m) {}
-  void apply(double left_rad_s, double right_rad_s, double& v, double& w) const {
-    v = kv_l * left_rad_s + kv_r * right_rad_s;
-    w = kw_r * right_rad_s - kw_l * left_rad_s;
+  /// For T = double, or Lanes<N> of N rollouts.
+  template <class T>
+  void apply(const T& left_rad_s, const T& right_rad_s, T& v, T& w) const {
+    v = T(kv_l) * left_rad_s + T(kv_r) * right_rad_s;
+    w = T(kw_r) * right_rad_s - T(kw_l) * left_rad_s;
   }
   double kv_l, kv_r, kw_l, kw_r;
 };

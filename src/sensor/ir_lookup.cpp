@@ -44,6 +44,13 @@ IrLookupTable::IrLookupTable(std::vector<double> distance_m, std::vector<double>
   }
 }
 
+IrLookupTable::EvenSegments IrLookupTable::even_segments() const {
+  static_assert(sizeof(Segment) == 4 * sizeof(double), "a segment is four doubles, unpadded");
+  if (!(uniform_step_m_ > 0.0)) return {};
+  return {&segments_.front().reading, distance_m_.front(), inverse_step_per_m_, last_index_,
+          last_segment_};
+}
+
 void IrLookupTable::sample_between(double d_m, double& reading, double& noise_amplitude) const {
   const std::size_t k =
       static_cast<std::size_t>(std::upper_bound(distance_m_.begin(), distance_m_.end(), d_m) -

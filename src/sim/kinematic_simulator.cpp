@@ -5,15 +5,14 @@
 #include <cmath>
 #include <sstream>
 #include <utility>
-#if defined(__SSE2__) && defined(__x86_64__)
-#include <emmintrin.h>
-#endif
 
+#include "control/braitenberg_lanes.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/core/rng.hpp"
 #include "foresight/rollout/rollout_draw.hpp"
 #include "rollout/ir_sensors.hpp"
 #include "rollout/planar_scenery.hpp"
+#include "sensor/ir_lookup_lanes.hpp"
 
 namespace foresight {
 
@@ -24,6 +23,7 @@ KinematicSimulator::KinematicSimulator(std::shared_ptr<const Scene> shared_scene
     : scene_(std::move(shared_scene)),
       wheels_(effective_wheels(scene_->robot, scene_->calibration)),
       velocity_(wheels_),
+      motor_(scene_->calibration.motor, scene_->fidelity.wheel_noise, scene_->fidelity.dt_s),
       braitenberg_(dynamic_cast<const ObstacleAvoidanceController*>(scene_->controller.get())),
       faults_(scene_->faults),
       healthy_(faults_.healthy()),
@@ -57,6 +57,7 @@ KinematicSimulator::KinematicSimulator(std::shared_ptr<const Scene> shared_scene
     l.m_dot_e_m = Splat(m.x_m * cos_h + m.y_m * sin_h);
     l.m2_m2 = Splat(m.x_m * m.x_m + m.y_m * m.y_m);
     l.table = &scene.calibration.ir_lookup.sensors[i];
+    l.even = l.table->even_segments();
     const double reach_m = l.table->max_distance_m();
     l.table->sample(reach_m, reach_.far_reading[i], reach_.far_noise[i]);
     const double end_x_m = m.x_m + reach_m * cos_h, end_y_m = m.y_m + reach_m * sin_h;
@@ -75,7 +76,7 @@ KinematicSimulator::KinematicSimulator(std::shared_ptr<const Scene> shared_scene
   if (inner_m > 0.0) reach_.all_beyond_radius2_m2 = inner_m * inner_m;
   steps_per_control_ = steps_per_control_period(f);
 #if FORESIGHT_HAS_AVX2_LANES
-  four_lanes_ = cpu_has_avx2();
+  avx2_ = cpu_has_avx2();
 #endif
   if (f.sensor == SensorModel::ray) {
     obstacles_ = obstacle_footprints(scene.arena, scene.robot.body_height_m, f.name);
@@ -112,38 +113,29 @@ void KinematicSimulator::check_start(const Pose2& pose) const {
 }
 
 namespace {
-/// out = round(clamp(reading + amplitude noise, 0, 4095)), rounded half away from zero (the
-/// value is >= 0). With SSE2 two sensors at a time: maxpd and minpd are the clamp for any value
-/// that is not NaN (readings never are), and cvttpd2dq truncates as the cast does (the same
-/// bits).
-void round_readings(const std::array<double, kIrSensorCount>& reading,
-                    const std::array<double, kIrSensorCount>& amplitude,
-                    const std::array<double, kIrSensorCount>& noise, ProximityReadings& out) {
-#if defined(__SSE2__) && defined(__x86_64__)
-  static_assert(kIrSensorCount % 2 == 0, "readings are rounded in pairs");
-  const __m128d zero = _mm_setzero_pd(), top = _mm_set1_pd(double(kIrMaxReading)),
-                half = _mm_set1_pd(0.5);
-  for (int i = 0; i < kIrSensorCount; i += 2) {
-    const __m128d v = _mm_add_pd(_mm_loadu_pd(&reading[i]),
-                                 _mm_mul_pd(_mm_loadu_pd(&amplitude[i]), _mm_loadu_pd(&noise[i])));
-    const __m128d clamped = _mm_min_pd(_mm_max_pd(v, zero), top);
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(&out[i]),
-                     _mm_cvttpd_epi32(_mm_add_pd(clamped, half)));
-  }
-#else
-  for (int i = 0; i < kIrSensorCount; ++i) {
-    const double v = std::clamp(reading[i] + amplitude[i] * noise[i], 0.0, double(kIrMaxReading));
-    out[i] = static_cast<int>(v + 0.5);
-  }
-#endif
+/// Lane r of readings `p`, and the lanes of N rollouts' readings.
+template <int N>
+ProximityReadings lane_readings(const std::array<Lanes<N>, kIrSensorCount>& p, int r) {
+  ProximityReadings out;
+  for (int i = 0; i < kIrSensorCount; ++i) out[i] = static_cast<int>(p[i][r]);
+  return out;
 }
-
+template <int N>
+std::array<Lanes<N>, kIrSensorCount> reading_lanes(const std::array<ProximityReadings, N>& p) {
+  std::array<Lanes<N>, kIrSensorCount> out;
+  for (int i = 0; i < kIrSensorCount; ++i) {
+    double x[N];
+    for (int r = 0; r < N; ++r) x[r] = double(p[r][i]);
+    out[i] = Lanes<N>::of(x);
+  }
+  return out;
+}
 }  // namespace
 
 template <int N>
-void KinematicSimulator::read_lookup_sensors(const PlanarLanes<N>& poses, std::array<Rng, N>& rngs,
-                                             std::array<ProximityReadings, N>& out,
-                                             const std::array<RolloutDraw, N>* draws) const {
+void KinematicSimulator::read_lookup_sensors(const PlanarLanes<N>& poses, RngLanes<N>& rng,
+                                             SensorLanes<N>& out,
+                                             const SensorLanes<N>* gains) const {
   constexpr int kSensors = kIrSensorCount;
   using L = Lanes<N>;
   const L &px = poses.x_m, &py = poses.y_m, &hc = poses.c, &hs = poses.s;
@@ -154,19 +146,13 @@ void KinematicSimulator::read_lookup_sensors(const PlanarLanes<N>& poses, std::a
   // One 64-bit draw gives the noise of two sensors (U(-1, 1) with 32 bits each), drawn whether
   // or not the noise is on, so that the streams do not depend on it.
   static_assert(kSensors % 2 == 0, "sensor noise is drawn in pairs");
-  // The generators are copied in and out so that their states stay in registers across the
-  // draws (through a reference they go to memory and back at every draw).
-  std::array<double, kSensors> noise[N];
-  std::array<Rng, N> rng = rngs;
-  for (int i = 0; i < kSensors; i += 2)
-    for (int r = 0; r < N; ++r) rng[r].symmetric_pair(noise[r][i], noise[r][i + 1]);
-  rngs = rng;
-  if (!scene_->fidelity.reading_noise)
-    for (int r = 0; r < N; ++r) noise[r].fill(0.0);
-  std::array<double, kSensors> reading[N], amplitude[N];
-  for (int r = 0; r < N; ++r) {
-    reading[r] = reach_.far_reading;
-    amplitude[r] = reach_.far_noise;
+  SensorLanes<N> noise;
+  for (int i = 0; i < kSensors; i += 2) rng.symmetric_pair(noise[i], noise[i + 1]);
+  if (!scene_->fidelity.reading_noise) noise.fill(L(0.0));
+  SensorLanes<N> reading, amplitude;
+  for (int i = 0; i < kSensors; ++i) {
+    reading[i] = L(reach_.far_reading[i]);
+    amplitude[i] = L(reach_.far_noise[i]);
   }
   const L two(2.0), zero(0.0), radius2(scene_->arena.radius_m * scene_->arena.radius_m);
   const bool none_in_reach = bits(rho2 < L(reach_.all_beyond_radius2_m2)) == (1 << N) - 1;
@@ -177,7 +163,8 @@ void KinematicSimulator::read_lookup_sensors(const PlanarLanes<N>& poses, std::a
     // R^2 >= 0. Beyond its reach a sensor reads the table's last entry.
     const LookupSensor& l = lookup_[i];
     const L beyond = rho2 + two * (a * L(l.end_x_m) + b * L(l.end_y_m)) + L(l.end2_minus_wall2_m2);
-    const int in_reach = bits(not_less(beyond, zero));
+    const typename L::Mask reaches = not_less(beyond, zero);
+    const int in_reach = bits(reaches);
     if (in_reach == 0) continue;
     // The sensor at p = x + R m looking along u = R e, in arena coordinates:
     //   p.u = (a, b).e + m.e,   |p|^2 = |x|^2 + 2 (a, b).m + |m|^2,
@@ -188,18 +175,34 @@ void KinematicSimulator::read_lookup_sensors(const PlanarLanes<N>& poses, std::a
     // about 1e-16 |p.u| <= 1e-16 m, nothing beside the table's millimetres, and spares a
     // division on this chain of dependent operations.
     const L d = root_minus_where_negative(cw, pu * pu - cw, pu);
-    for (int r = 0; r < N; ++r)
-      if (in_reach & (1 << r)) l.table->sample(d[r], reading[r][i], amplitude[r][i]);
-  }
-  if (draws != nullptr && ir_gains_) {
-    for (int r = 0; r < N; ++r) {
-      for (int i = 0; i < kSensors; ++i) {
-        reading[r][i] = reach_.far_reading[i] +
-                        (*draws)[r].ir_gain[i] * (reading[r][i] - reach_.far_reading[i]);
+    if (l.even.segments != nullptr) {
+      L mean, half_width;
+      sample_lanes(l.even, d, mean, half_width);
+      reading[i] = select(reaches, mean, reading[i]);
+      amplitude[i] = select(reaches, half_width, amplitude[i]);
+    } else {
+      double mean[N], half_width[N];
+      for (int r = 0; r < N; ++r) {
+        mean[r] = reach_.far_reading[i];
+        half_width[r] = reach_.far_noise[i];
+        if (in_reach & (1 << r)) l.table->sample(d[r], mean[r], half_width[r]);
       }
+      reading[i] = L::of(mean);
+      amplitude[i] = L::of(half_width);
     }
   }
-  for (int r = 0; r < N; ++r) round_readings(reading[r], amplitude[r], noise[r], out[r]);
+  // out = round(clamp(reading + amplitude noise, 0, 4095)), rounded half away from zero (the
+  // value is >= 0), as truncate(value + 1/2).
+  const L top(static_cast<double>(kIrMaxReading)), half(0.5);
+  for (int i = 0; i < kSensors; ++i) {
+    L mean = reading[i];
+    if (gains != nullptr) {
+      const L far(reach_.far_reading[i]);
+      mean = far + (*gains)[i] * (mean - far);
+    }
+    const L value = mean + amplitude[i] * noise[i];
+    out[i] = truncate(minimum(maximum(value, zero), top) + half);
+  }
 }
 
 void KinematicSimulator::read_sensors(const Pose2& pose, Rng& rng, ProximityReadings& out) const {
@@ -207,11 +210,11 @@ void KinematicSimulator::read_sensors(const Pose2& pose, Rng& rng, ProximityRead
     rays_->read(RigidTransform::planar(pose), rng, out);
     return;
   }
-  std::array<Rng, 1> lane_rng{rng};
-  std::array<ProximityReadings, 1> lane_out;
-  read_lookup_sensors<1>(PlanarLanes<1>(pose), lane_rng, lane_out, nullptr);
-  rng = lane_rng[0];
-  out = lane_out[0];
+  RngLanes<1> lane_rng({rng});
+  SensorLanes<1> readings;
+  read_lookup_sensors<1>(PlanarLanes<1>(pose), lane_rng, readings, nullptr);
+  rng = lane_rng.lane(0);
+  out = lane_readings(readings, 0);
 }
 
 template <int N>
@@ -254,11 +257,6 @@ std::array<Rng, sizeof...(R)> lane_rngs(std::uint64_t seed, std::uint64_t first_
                                         std::index_sequence<R...>) {
   return {Rng(seed, first_stream + R)...};
 }
-template <std::size_t... R>
-std::array<MotorResponse, sizeof...(R)> lane_motors(const MotorResponse& motor,
-                                                    std::index_sequence<R...>) {
-  return {(static_cast<void>(R), motor)...};
-}
 
 template <int N>
 std::array<RolloutDraw, N> lane_draws(const StartPose& start, const ProcessNoise& noise,
@@ -273,6 +271,25 @@ PlanarLanes<N> lane_starts(const std::array<RolloutDraw, N>& draws) {
   for (int r = 0; r < N; ++r) starts[r] = draws[r].start;
   return PlanarLanes<N>(starts);
 }
+/// Each lane's drawn wheel gains.
+template <int N>
+void lane_wheel_gains(const std::array<RolloutDraw, N>& draws, Lanes<N>& left, Lanes<N>& right) {
+  double l[N], r[N];
+  for (int i = 0; i < N; ++i) l[i] = draws[i].left_gain, r[i] = draws[i].right_gain;
+  left = Lanes<N>::of(l);
+  right = Lanes<N>::of(r);
+}
+/// Each lane's drawn sensor gains.
+template <int N>
+std::array<Lanes<N>, kIrSensorCount> lane_ir_gains(const std::array<RolloutDraw, N>& draws) {
+  std::array<Lanes<N>, kIrSensorCount> out;
+  for (int i = 0; i < kIrSensorCount; ++i) {
+    double g[N];
+    for (int r = 0; r < N; ++r) g[r] = draws[r].ir_gain[i];
+    out[i] = Lanes<N>::of(g);
+  }
+  return out;
+}
 }  // namespace
 
 template <int N>
@@ -281,18 +298,16 @@ struct KinematicSimulator::Rollouts {
   Rollouts(const KinematicSimulator& sim, const StartPose& start, std::uint64_t seed,
            std::uint64_t first_stream)
       : rng(lane_rngs(seed, first_stream, std::make_index_sequence<N>())),
-        motor(
-            lane_motors(MotorResponse(sim.scene_->calibration.motor,
-                                      sim.scene_->fidelity.wheel_noise, sim.scene_->fidelity.dt_s),
-                        std::make_index_sequence<N>())),
+        motor(sim.motor_),
         draw(lane_draws<N>(start, sim.noise_, seed, first_stream)),
+        ir_gain(lane_ir_gains<N>(draw)),
         pose(lane_starts<N>(draw)),
         fault_rng(
             lane_rngs(seed, first_stream + kFaultStreamOffset, std::make_index_sequence<N>())),
         faults(sim.faults_, start.t0_s),
         moving(start.moving) {
+    set_wheel_gains();
     for (int r = 0; r < N; ++r) {
-      motor[r].set_gains(draw[r].left_gain, draw[r].right_gain);
       drift[r] = WheelGainDrift(draw[r], sim.noise_, seed, first_stream + r);
       // Each rollout its own controller run (the paper's controller, called inline, has none).
       if (sim.braitenberg_ == nullptr) controller[r] = sim.scene_->controller->start();
@@ -301,12 +316,20 @@ struct KinematicSimulator::Rollouts {
     if (start.position_sd_m > 0.0) sim.keep_inside(pose);
   }
 
-  std::array<Rng, N> rng;
-  std::array<MotorResponse, N> motor;
+  /// The motors take each lane's wheel gains as drawn (or as drifted since).
+  void set_wheel_gains() {
+    Lanes<N> left, right;
+    lane_wheel_gains<N>(draw, left, right);
+    motor.set_gains(left, right);
+  }
+
+  RngLanes<N> rng;
+  MotorLanes<N> motor;
   std::array<RolloutDraw, N> draw;
+  SensorLanes<N> ir_gain;  // each lane's drawn sensor gains
   std::array<WheelGainDrift, N> drift{};
   PlanarLanes<N> pose;
-  std::array<ProximityReadings, N> ir{};
+  SensorLanes<N> ir{};  // the latest readings (whole counts)
   std::array<std::unique_ptr<ControllerRun>, N> controller;
   std::array<Rng, N> fault_rng;    // the fault stream of each lane (IR noise faults)
   FaultTimeline faults;            // every lane starts at the same run time
@@ -321,53 +344,79 @@ inline void KinematicSimulator::sense(Rollouts<N>& lanes, std::int64_t k) const 
   if (refresh == lanes.last_refresh) return;
   const FaultEffect* effect = healthy_ ? nullptr : &lanes.faults.at(k);
   const bool faulty_readings = effect != nullptr && effect->changes_readings;
-  std::array<ProximityReadings, N> before;
+  SensorLanes<N> before;
   if (faulty_readings) before = lanes.ir;
   if (rays_) {
+    std::array<ProximityReadings, N> readings;
     for (int r = 0; r < N; ++r) {
-      rays_->read(RigidTransform::planar(lanes.pose.pose(r)), lanes.rng[r], lanes.ir[r],
+      Rng rng = lanes.rng.lane(r);
+      rays_->read(RigidTransform::planar(lanes.pose.pose(r)), rng, readings[r],
                   ir_gains_ ? &lanes.draw[r].ir_gain : nullptr);
+      lanes.rng.set_lane(r, rng);
     }
+    lanes.ir = reading_lanes<N>(readings);
   } else {
-    read_lookup_sensors<N>(lanes.pose, lanes.rng, lanes.ir, &lanes.draw);
+    read_lookup_sensors<N>(lanes.pose, lanes.rng, lanes.ir, ir_gains_ ? &lanes.ir_gain : nullptr);
   }
   if (faulty_readings) {
-    for (int r = 0; r < N; ++r)
-      effect->apply_to_readings(lanes.ir[r], before[r], lanes.last_refresh >= 0,
+    std::array<ProximityReadings, N> readings;
+    for (int r = 0; r < N; ++r) {
+      readings[r] = lane_readings(lanes.ir, r);
+      effect->apply_to_readings(readings[r], lane_readings(before, r), lanes.last_refresh >= 0,
                                 lanes.fault_rng[r]);
+    }
+    lanes.ir = reading_lanes<N>(readings);
   }
   lanes.last_refresh = refresh;
 }
 
 template <int N>
 inline void KinematicSimulator::act(Rollouts<N>& lanes, std::int64_t k,
-                                    WheelCommand (&commands)[N]) const {
+                                    WheelCommand* commands) const {
+  using L = Lanes<N>;
   if (gains_drift_) {
-    for (int r = 0; r < N; ++r) {
-      if (lanes.drift[r].advance(k, lanes.draw[r].left_gain, lanes.draw[r].right_gain))
-        lanes.motor[r].set_gains(lanes.draw[r].left_gain, lanes.draw[r].right_gain);
-    }
+    bool changed = false;
+    for (int r = 0; r < N; ++r)
+      changed |= lanes.drift[r].advance(k, lanes.draw[r].left_gain, lanes.draw[r].right_gain);
+    if (changed) lanes.set_wheel_gains();
   }
   const FaultEffect* effect = healthy_ ? nullptr : &lanes.faults.at(k);
-  for (int r = 0; r < N; ++r) {
-    // The paper's controller called directly (inlined), any other through its rollout's run.
-    const WheelCommand law =
-        braitenberg_ ? braitenberg_->ObstacleAvoidanceController::step(lanes.ir[r])
-                     : lanes.controller[r]->step(lanes.ir[r], double(k) * kControlPeriodS);
-    commands[r] = effect == nullptr ? law : effect->command(law);
-    lanes.motor[r].set_command(commands[r], lanes.rng[r]);
-    if (effect != nullptr && effect->stops_a_wheel)
-      lanes.motor[r].stop(effect->wheel_stuck[kLeftWheel], effect->wheel_stuck[kRightWheel]);
-    if (k == 0 && lanes.moving) lanes.motor[r].settle();
+  // The paper's controller in every lane at once, any other through each rollout's run.
+  L left, right;
+  if (braitenberg_ != nullptr) {
+    obstacle_avoidance_commands(lanes.ir, left, right);
+  } else {
+    double l[N], r[N];
+    for (int i = 0; i < N; ++i) {
+      const WheelCommand law =
+          lanes.controller[i]->step(lane_readings(lanes.ir, i), double(k) * kControlPeriodS);
+      l[i] = law.left_steps_s, r[i] = law.right_steps_s;
+    }
+    left = L::of(l), right = L::of(r);
   }
+  if (effect != nullptr || commands != nullptr) {
+    double l[N], r[N];
+    for (int i = 0; i < N; ++i) {
+      WheelCommand command{static_cast<int>(left[i]), static_cast<int>(right[i])};
+      if (effect != nullptr) command = effect->command(command);
+      if (commands != nullptr) commands[i] = command;
+      l[i] = command.left_steps_s, r[i] = command.right_steps_s;
+    }
+    left = L::of(l), right = L::of(r);
+  }
+  // One 64-bit draw a lane for both wheels' noise (MotorResponse::set_command).
+  L u_left, u_right;
+  lanes.rng.symmetric_pair(u_left, u_right);
+  lanes.motor.set_targets(left, right, u_left, u_right);
+  if (effect != nullptr && effect->stops_a_wheel)
+    lanes.motor.stop(effect->wheel_stuck[kLeftWheel], effect->wheel_stuck[kRightWheel]);
+  if (k == 0 && lanes.moving) lanes.motor.settle();
   const double dt = scene_->fidelity.dt_s;
   for (int j = 0; j < steps_per_control_; ++j) {
-    double v[N], w[N];
-    for (int r = 0; r < N; ++r) {
-      lanes.motor[r].advance();
-      velocity_.apply(lanes.motor[r].left_rad_s(), lanes.motor[r].right_rad_s(), v[r], w[r]);
-    }
-    advance_arcs(lanes.pose, Lanes<N>::of(v), Lanes<N>::of(w), dt);
+    lanes.motor.advance();
+    L v, w;
+    velocity_.apply(lanes.motor.left_rad_s(), lanes.motor.right_rad_s(), v, w);
+    advance_arcs(lanes.pose, v, w, dt);
     keep_inside(lanes.pose);
   }
 }
@@ -375,17 +424,24 @@ inline void KinematicSimulator::act(Rollouts<N>& lanes, std::int64_t k,
 #if FORESIGHT_HAS_AVX2_LANES
 // Compiled for AVX2 with everything it calls inlined into it (flatten), so that the four lanes'
 // operations are AVX instructions; the functions it inlines keep their default-target copies
-// for the other paths.
-__attribute__((target("avx2"), flatten)) void KinematicSimulator::rollouts4(
+// for the other paths. A step of four lanes is a long chain of dependent operations (the pose,
+// the readings, the commands, the wheels, the pose again), so the core mostly waits on it: the
+// two groups' steps alternate, and each runs while the other waits (28 against 32 ns a
+// robot-step for one group alone, measured for `minimal`).
+__attribute__((target("avx2"), flatten)) void KinematicSimulator::rollouts8(
     const StartPose& start, std::int64_t control_steps, std::uint64_t seed,
     std::uint64_t first_stream, Pose2* out) const {
-  Rollouts<4> lanes(*this, start, seed, first_stream);
-  WheelCommand commands[4];
+  Rollouts<4> low(*this, start, seed, first_stream), high(*this, start, seed, first_stream + 4);
   for (std::int64_t k = 0; k < control_steps; ++k) {
-    sense(lanes, k);
-    act(lanes, k, commands);
+    sense(low, k);
+    sense(high, k);
+    act(low, k, nullptr);
+    act(high, k, nullptr);
   }
-  for (int r = 0; r < 4; ++r) out[r] = lanes.pose.pose(r);
+  for (int r = 0; r < 4; ++r) {
+    out[r] = low.pose.pose(r);
+    out[r + 4] = high.pose.pose(r);
+  }
 }
 #endif
 
@@ -396,8 +452,9 @@ Pose2 KinematicSimulator::rollout(const StartPose& start, std::int64_t control_s
   WheelCommand command[1];
   for (std::int64_t k = 0; k < control_steps; ++k) {
     sense(lane, k);
-    act(lane, k, command);
-    if (trace != nullptr) trace->push_back({k + 1, lane.pose.pose(0), lane.ir[0], command[0]});
+    act(lane, k, trace != nullptr ? command : nullptr);
+    if (trace != nullptr)
+      trace->push_back({k + 1, lane.pose.pose(0), lane_readings(lane.ir, 0), command[0]});
   }
   return lane.pose.pose(0);
 }
@@ -405,23 +462,22 @@ Pose2 KinematicSimulator::rollout(const StartPose& start, std::int64_t control_s
 void KinematicSimulator::rollouts(const StartPose& start, std::int64_t control_steps,
                                   std::uint64_t seed, std::uint64_t first_stream, int count,
                                   Pose2* out) const {
-  // Four rollouts at a time as four AVX2 lanes where the CPU has them, then two at a time as
-  // two SSE2 lanes, an odd one alone. Sharing SSE2 instructions, a pair measured 42 against 50
-  // ns per robot-step where it had only interleaved the two rollouts' scalar operations (and
-  // those 53 against 60 ns one rollout at a time).
+  // Eight rollouts at a time as two groups of four AVX2 lanes where the CPU has them, then two
+  // at a time as two SSE2 lanes, an odd one alone. Sharing SSE2 instructions, a pair measured
+  // 42 against 50 ns per robot-step where it had only interleaved the two rollouts' scalar
+  // operations (and those 53 against 60 ns one rollout at a time).
   int first = 0;
 #if FORESIGHT_HAS_AVX2_LANES
-  if (four_lanes_) {
-    for (; first + 4 <= count; first += 4)
-      rollouts4(start, control_steps, seed, first_stream + std::uint64_t(first), out + first);
+  if (avx2_) {
+    for (; first + 8 <= count; first += 8)
+      rollouts8(start, control_steps, seed, first_stream + std::uint64_t(first), out + first);
   }
 #endif
   for (; first + 2 <= count; first += 2) {
     Rollouts<2> lanes(*this, start, seed, first_stream + std::uint64_t(first));
-    WheelCommand commands[2];
     for (std::int64_t k = 0; k < control_steps; ++k) {
       sense(lanes, k);
-      act(lanes, k, commands);
+      act(lanes, k, nullptr);
     }
     out[first] = lanes.pose.pose(0);
     out[first + 1] = lanes.pose.pose(1);

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/lanes.hpp"
+#include "core/rng_lanes.hpp"
 #include "foresight/control/fault.hpp"
 #include "foresight/core/rng.hpp"
 #include "foresight/rollout/rollout_draw.hpp"
@@ -49,43 +50,46 @@ class KinematicSimulator final : public Simulator {
   /// Noisy readings of all sensors at `pose` (draws 8 numbers from `rng` when noise is on).
   void read_sensors(const Pose2& pose, Rng& rng, ProximityReadings& out) const;
 
-  /// How many rollouts rollouts() runs side by side: 4 where the CPU has AVX2, else 2. Which
-  /// never changes a result's bits.
-  int lanes() const { return four_lanes_ ? 4 : 2; }
+  /// How many rollouts rollouts() runs side by side: 8 where the CPU has AVX2 (two groups of
+  /// four lanes), else 2. Which never changes a result's bits.
+  int lanes() const { return avx2_ ? 8 : 2; }
 
  private:
+  /// Eight values of N lanes: sensor i's in element i (readings, gains).
+  template <int N>
+  using SensorLanes = std::array<Lanes<N>, kIrSensorCount>;
   /// Everything N rollouts that run side by side (the lanes) change as they run.
   template <int N>
   struct Rollouts;
   /// Control step k of N lanes, in two phases: the readings (when the sensors refresh at k),
-  /// then the commands and the motion, with commands[r] the command lane r gave; the scene's
-  /// faults act on both. Each lane does
-  /// exactly what it would do alone; with N = 2 their arithmetic shares instructions
-  /// (sim/lanes.hpp) and their chains of dependent operations overlap.
+  /// then the commands and the motion, with commands[r] (when not null) the command lane r
+  /// gave; the scene's faults act on both. Each lane does exactly what it would do alone; with
+  /// N > 1 their arithmetic shares instructions (core/lanes.hpp) and their chains of dependent
+  /// operations overlap.
   template <int N>
   void sense(Rollouts<N>& lanes, std::int64_t k) const;
   template <int N>
-  void act(Rollouts<N>& lanes, std::int64_t k, WheelCommand (&commands)[N]) const;
-  /// The lookup model's readings `out` of N lanes at `poses`, drawing from `rng`.
-  /// With `draws`, each lane's readings carry its drawn sensor gains.
+  void act(Rollouts<N>& lanes, std::int64_t k, WheelCommand* commands) const;
+  /// The lookup model's readings `out` (whole counts) of N lanes at `poses`, drawing from
+  /// `rng`. With `gains`, each lane's readings carry its drawn sensor gains.
   template <int N>
-  void read_lookup_sensors(const PlanarLanes<N>& poses, std::array<Rng, N>& rng,
-                           std::array<ProximityReadings, N>& out,
-                           const std::array<RolloutDraw, N>* draws) const;
+  void read_lookup_sensors(const PlanarLanes<N>& poses, RngLanes<N>& rng, SensorLanes<N>& out,
+                           const SensorLanes<N>* gains) const;
   /// Puts each body back inside the wall circle (and out of obstacles).
   template <int N>
   void keep_inside(PlanarLanes<N>& poses) const;
   void keep_inside_slow(Pose2& pose) const;
 #if FORESIGHT_HAS_AVX2_LANES
-  /// Four rollouts side by side in AVX2 registers (where four_lanes_), their endpoints into
-  /// out[0..3].
-  void rollouts4(const StartPose& start, std::int64_t control_steps, std::uint64_t seed,
+  /// Eight rollouts side by side, two groups of four AVX2 lanes (where avx2_), their endpoints
+  /// into out[0..7].
+  void rollouts8(const StartPose& start, std::int64_t control_steps, std::uint64_t seed,
                  std::uint64_t first_stream, Pose2* out) const;
 #endif
 
   /// What the lookup model needs of one sensor: its mount m (robot frame), axis e = (cos, sin)
   /// of its heading, m.e, |m|^2, the end of its reach w = m + reach e and |w|^2 - R^2 (R: the
-  /// wall), each splat for the lanes; and its table.
+  /// wall), each splat for the lanes; and its table (its segments, read in every lane at
+  /// once, when the table is evenly spaced).
   struct LookupSensor {
     Splat cos_h{1.0}, sin_h{0.0};
     Splat x_m, y_m;
@@ -93,6 +97,7 @@ class KinematicSimulator final : public Simulator {
     Splat m2_m2;
     Splat end_x_m, end_y_m, end2_minus_wall2_m2;
     const IrLookupTable* table = nullptr;
+    IrLookupTable::EvenSegments even;  // its segments, when evenly spaced
   };
   /// The reading and noise half-width of each sensor beyond its reach (counts).
   struct LookupReach {
@@ -104,6 +109,7 @@ class KinematicSimulator final : public Simulator {
   std::shared_ptr<const Scene> scene_;  // everything the rollouts read; they own it together
   WheelGeometry wheels_;
   BodyVelocityFactors velocity_;
+  MotorSettings motor_;
   const ObstacleAvoidanceController* braitenberg_;  // the scene's controller when it is that one
   FaultSchedule faults_;                            // the scene's faults, by run time
   bool healthy_;                                    // the scene has no fault
@@ -117,7 +123,7 @@ class KinematicSimulator final : public Simulator {
   int steps_per_control_;
   std::vector<ObstacleFootprint> obstacles_;
   std::unique_ptr<const IrSensors> rays_;  // the ray model's sensors; null for the lookup model
-  bool four_lanes_ = false;  // the CPU has AVX2: rollouts run four side by side, else two
+  bool avx2_ = false;  // the CPU has AVX2: rollouts run eight side by side, else two
 };
 
 }  // namespace foresight

@@ -1,5 +1,6 @@
-// Rollout lanes (sim/lanes.hpp) and the two-lane arc (rollout/planar_motion.hpp): a lane's bits must
-// not depend on whether it runs alone or beside another, whichever instructions compute them.
+// Rollout lanes (core/lanes.hpp) and the two-lane arc (rollout/planar_motion.hpp): a lane's bits
+// must not depend on whether it runs alone or beside others, whichever instructions compute
+// them (SSE2 for two lanes, AVX2 for four).
 #include "core/lanes.hpp"
 
 #include <gtest/gtest.h>
@@ -16,34 +17,123 @@ namespace {
 
 using test::double_bits;
 
-TEST(Lanes, TwoLanesHaveTheBitsOfEachLaneAlone) {
-  Rng rng(7, 0);
+/// Every operation of N lanes on lanes x and y: results[j][r] is operation j's lane r, and
+/// masks[j] the bits of comparison j.
+constexpr int kOperations = 12, kComparisons = 5;
+template <int N>
+void operations(const double* x, const double* y, double (*results)[N], int* masks) {
+  using L = Lanes<N>;
+  double xs[N], ys[N];
+  for (int r = 0; r < N; ++r) xs[r] = x[r], ys[r] = y[r];
+  const L a = L::of(xs), b = L::of(ys);
+  const L out[kOperations] = {a + b, a - b, a * b, select(a < b, a, b), select(a > b, a, b),
+                              select(a <= b, b, a), select(a >= b, b, a), minimum(a, b),
+                              maximum(a, b),
+                              // maximum and minimum take a NaN to a bound: truncate's
+                              // argument must be a number
+                              truncate(minimum(maximum(a, L(-10.0)), L(10.0)) * L(1e6)),
+                              root_minus_where_negative(a, b * b, a), select(not_less(a, b), a, b)};
+  for (int j = 0; j < kOperations; ++j)
+    for (int r = 0; r < N; ++r) results[j][r] = out[j][r];
+  const int m[kComparisons] = {bits(a < b), bits(a > b), bits(a <= b), bits(a >= b),
+                               bits(not_less(a, b))};
+  for (int j = 0; j < kComparisons; ++j) masks[j] = m[j];
+}
+#if FORESIGHT_HAS_AVX2_LANES
+__attribute__((target("avx2"), flatten)) void four_lane_operations(const double* x, const double* y,
+                                                                   double (*results)[4],
+                                                                   int* masks) {
+  operations<4>(x, y, results, masks);
+}
+#endif
+
+/// N lanes of draws (NaNs, ties, signed zeros among them) against each lane alone.
+template <int N, class Run>
+void expect_lanes_have_the_bits_of_each_alone(Run run) {
+  Rng rng(7, N);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (int k = 0; k < 20000; ++k) {
-    double x[2], y[2];
-    for (int r = 0; r < 2; ++r) {
+    double x[N], y[N];
+    for (int r = 0; r < N; ++r) {
       x[r] = rng.uniform_symmetric(10.0);
-      y[r] = k % 7 == 0 ? x[r] : rng.uniform_symmetric(10.0);  // ties for the comparisons
+      y[r] = k % 7 == r ? x[r] : rng.uniform_symmetric(10.0);  // ties for the comparisons
     }
-    if (k % 97 == 0) x[k % 2] = nan;
+    if (k % 97 == 0) x[k % N] = nan;
     if (k % 89 == 0) y[0] = -0.0;
-    const Lanes<2> a = Lanes<2>::of(x), b = Lanes<2>::of(y);
-    for (int r = 0; r < 2; ++r) {
-      const Lanes<1> p(x[r]), q(y[r]);
-      const auto same = [&](Lanes<2> two, Lanes<1> one, const char* what) {
-        ASSERT_EQ(double_bits(two[r]), double_bits(one[0]))
-            << what << ", draw " << k << ", lane " << r;
-      };
-      same(a + b, p + q, "+");
-      same(a - b, p - q, "-");
-      same(a * b, p * q, "*");
-      same(select(a < b, a, b), select(p < q, p, q), "select <");
-      same(select(a > b, a, b), select(p > q, p, q), "select >");
-      same(select(a <= b, b, a), select(p <= q, q, p), "select <=");
-      same(root_minus_where_negative(a, b * b, a), root_minus_where_negative(p, q * q, p), "root");
-      EXPECT_EQ((bits(not_less(a, b)) >> r) & 1, bits(not_less(p, q)));
-      EXPECT_EQ((bits(a < b) >> r) & 1, bits(p < q));
+    if (k % 83 == 0) x[N - 1] = 0.0;
+    double together[kOperations][N];
+    int masks[kComparisons];
+    run(x, y, together, masks);
+    for (int r = 0; r < N; ++r) {
+      double alone[kOperations][1];
+      int alone_masks[kComparisons];
+      operations<1>(x + r, y + r, alone, alone_masks);
+      for (int j = 0; j < kOperations; ++j) {
+        ASSERT_EQ(double_bits(together[j][r]), double_bits(alone[j][0]))
+            << N << " lanes, operation " << j << ", draw " << k << ", lane " << r;
+      }
+      for (int j = 0; j < kComparisons; ++j)
+        ASSERT_EQ((masks[j] >> r) & 1, alone_masks[j]) << N << " lanes, comparison " << j;
     }
+  }
+}
+
+TEST(Lanes, TwoLanesHaveTheBitsOfEachLaneAlone) {
+  expect_lanes_have_the_bits_of_each_alone<2>([](const double* x, const double* y, double(*out)[2],
+                                                 int* masks) { operations<2>(x, y, out, masks); });
+}
+
+TEST(Lanes, FourAvx2LanesHaveTheBitsOfEachLaneAlone) {
+#if FORESIGHT_HAS_AVX2_LANES
+  if (!cpu_has_avx2()) GTEST_SKIP() << "this CPU has no AVX2";
+  expect_lanes_have_the_bits_of_each_alone<4>(four_lane_operations);
+#else
+  GTEST_SKIP() << "no AVX2 lanes in this build";
+#endif
+}
+
+/// Rows k of a table of rows of four, lane by lane.
+template <int N>
+void table_rows(const double* table, const double* k, double (*column)[N]) {
+  double ks[N];
+  for (int r = 0; r < N; ++r) ks[r] = k[r];
+  Lanes<N> out[4];
+  table_row4(table, Lanes<N>::of(ks), out);
+  for (int j = 0; j < 4; ++j)
+    for (int r = 0; r < N; ++r) column[j][r] = out[j][r];
+}
+#if FORESIGHT_HAS_AVX2_LANES
+__attribute__((target("avx2"), flatten)) void four_table_rows(const double* table, const double* k,
+                                                              double (*column)[4]) {
+  table_rows<4>(table, k, column);
+}
+#endif
+
+TEST(Lanes, TableRowsAreEachLanesRow) {
+  constexpr int kRows = 13;
+  double table[4 * kRows];
+  for (int i = 0; i < 4 * kRows; ++i) table[i] = 0.5 * i - 3.0;
+  Rng rng(2, 0);
+  for (int draw = 0; draw < 500; ++draw) {
+    double k[4];
+    for (double& x : k) x = double(int(rng.uniform01() * kRows));
+    const auto expect_rows = [&](auto column, int lanes, const char* what) {
+      for (int j = 0; j < 4; ++j)
+        for (int r = 0; r < lanes; ++r)
+          ASSERT_EQ(column[j][r], table[4 * int(k[r]) + j]) << what << ", draw " << draw;
+    };
+    double one[4][1], two[4][2];
+    table_rows<1>(table, k, one);
+    expect_rows(one, 1, "one lane");
+    table_rows<2>(table, k, two);
+    expect_rows(two, 2, "two lanes");
+#if FORESIGHT_HAS_AVX2_LANES
+    if (cpu_has_avx2()) {
+      double four[4][4];
+      four_table_rows(table, k, four);
+      expect_rows(four, 4, "four lanes");
+    }
+#endif
   }
 }
 

@@ -209,9 +209,15 @@ TEST(KinematicSimulator, AMovingStartDrivesAtItsFirstCommandFromTheFirstStep) {
 
 /// rollouts() runs rollouts side by side; each must have exactly the bits rollout() gives for its
 /// stream, for odd and even counts, in open space and at the wall, with a fault, a sensor refresh
-/// rate and obstacles (every path of a step).
+/// rate, obstacles and lookup tables that are not evenly spaced (every path of a step).
 TEST(KinematicSimulator, RolloutsSideBySideHaveTheBitsOfSingleRollouts) {
-  std::vector<Scene> scenes(6, load_scene(SceneFiles{}));
+  std::vector<Scene> scenes(7, load_scene(SceneFiles{}));
+  for (IrLookupTable& table : scenes[6].calibration.ir_lookup.sensors) {
+    std::vector<double> d = table.distance_m();
+    d[1] = 0.5 * (d[1] + d[2]);  // the table read by search, one lane at a time
+    table = IrLookupTable(d, table.reading(), table.noise_amplitude(), "uneven");
+    ASSERT_EQ(table.even_segments().segments, nullptr);
+  }
   scenes[1].faults = parse_faults("left=0.4");
   scenes[2].fidelity.sensor_refresh_hz = 64.0;
   scenes[3] = load_scene({"", "", "", "raycast"});  // ray-cast sensors, and obstacles but the prism
@@ -226,9 +232,10 @@ TEST(KinematicSimulator, RolloutsSideBySideHaveTheBitsOfSingleRollouts) {
   scenes[5].faults = parse_faults(every_fault);
   for (std::size_t s = 0; s < scenes.size(); ++s) {
     const KinematicSimulator sim(scenes[s]);
-    // Four lanes (AVX2) for 4, 5, 7 and 8 where the CPU has them, then pairs (SSE2), then one
-    // alone; the scalar path has no fused multiply-add, so one fused in a lane path would show.
-    for (int count : {1, 2, 3, 4, 5, 7, 8}) {
+    // Eight lanes (two groups of four AVX2 lanes) for 8, 9 and 11 where the CPU has them, then
+    // pairs (SSE2), then one alone; the scalar path has no fused multiply-add, so one fused in
+    // a lane path would show.
+    for (int count : {1, 2, 3, 5, 8, 9, 11}) {
       std::vector<Pose2> together(static_cast<std::size_t>(count));
       const Pose2 start{0.2, -0.2, 0.8};
       sim.rollouts(start, 1000, 7, 3, count, together.data());  // 10 s: it meets the wall
@@ -273,10 +280,10 @@ TEST(KinematicSimulator, FaultyRolloutsSideBySideFromARunTimeHaveTheBitsOfSingle
   EXPECT_NE(std::memcmp(&a, &together[0], sizeof(Pose2)), 0);
 }
 
-TEST(KinematicSimulator, RunsFourLanesWhereTheCpuHasAvx2) {
+TEST(KinematicSimulator, RunsEightLanesWhereTheCpuHasAvx2) {
   const KinematicSimulator sim(load_scene(SceneFiles{}));
 #if FORESIGHT_HAS_AVX2_LANES
-  EXPECT_EQ(sim.lanes(), cpu_has_avx2() ? 4 : 2);
+  EXPECT_EQ(sim.lanes(), cpu_has_avx2() ? 8 : 2);
 #else
   EXPECT_EQ(sim.lanes(), 2);
 #endif

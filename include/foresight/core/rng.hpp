@@ -68,6 +68,8 @@ class Rng {
   double uniform_symmetric(double half_width) { return half_width * (2.0 * uniform01() - 1.0); }
 
  private:
+  template <int N>
+  friend class RngLanes;  // N generators side by side (src/core/rng_lanes.hpp), the same draws
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   static std::uint64_t splitmix64(std::uint64_t& x) {
     std::uint64_t z = (x += 0x9E3779B97F4A7C15ULL);

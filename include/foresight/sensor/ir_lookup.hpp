@@ -57,6 +57,17 @@ class IrLookupTable {
       sample_between(d_m, reading, noise_amplitude);
     }
   }
+  /// The evenly spaced table as sample() reads it, for a simulator that looks up several
+  /// distances at once: x = clamp((d - first_m) inverse_step_per_m, 0, last_index), segment
+  /// k = min(trunc(x), last_segment), f = x - k, and four doubles a segment at segments + 4 k:
+  /// the reading at entry k, its increment to entry k + 1, the noise half-width and its
+  /// increment. `segments` is null when the distances are not evenly spaced.
+  struct EvenSegments {
+    const double* segments = nullptr;
+    double first_m = 0.0, inverse_step_per_m = 0.0, last_index = 0.0;
+    int last_segment = 0;
+  };
+  EvenSegments even_segments() const;
   /// Distance beyond which the reading is constant (the last table entry).
   double max_distance_m() const { return distance_m_.back(); }
 
