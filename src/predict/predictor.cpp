@@ -80,8 +80,10 @@ Prediction predict(const Simulator& simulator, const PredictionRequest& request)
   out.endpoints.resize(static_cast<std::size_t>(request.samples));
   out.threads_used = resolve_threads(request.threads, request.samples);
 
-  // Chunks of four: the kinematic simulator runs four side by side (two without AVX2).
-  run_in_chunks(request.samples, 4, out.threads_used, [&](int, int begin, int end) {
+  // Chunks of eight: the kinematic simulator runs eight side by side (two without AVX2); in
+  // chunks of four its threads ran pairs, which took longer on two threads than eight
+  // side by side on one.
+  run_in_chunks(request.samples, 8, out.threads_used, [&](int, int begin, int end) {
     simulator.rollouts(request.start_pose(), out.control_steps, request.seed,
                        static_cast<std::uint64_t>(begin), end - begin,
                        out.endpoints.data() + begin);

@@ -426,8 +426,8 @@ inline void KinematicSimulator::act(Rollouts<N>& lanes, std::int64_t k,
 // operations are AVX instructions; the functions it inlines keep their default-target copies
 // for the other paths. A step of four lanes is a long chain of dependent operations (the pose,
 // the readings, the commands, the wheels, the pose again), so the core mostly waits on it: the
-// two groups' steps alternate, and each runs while the other waits (28 against 32 ns a
-// robot-step for one group alone, measured for `minimal`).
+// two groups' steps alternate, and each runs while the other waits (for `minimal`, measured
+// when the table rows were still gathered: 28 against 32 ns a robot-step for one group alone).
 __attribute__((target("avx2"), flatten)) void KinematicSimulator::rollouts8(
     const StartPose& start, std::int64_t control_steps, std::uint64_t seed,
     std::uint64_t first_stream, Pose2* out) const {
