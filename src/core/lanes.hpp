@@ -254,6 +254,58 @@ struct Lanes<4> {
   }
 };
 
+/// Eight lanes as two groups of four (FORESIGHT_AVX2 code only): each operation is the two
+/// groups' instructions side by side, which the core runs in parallel while it would wait on
+/// one group's chain of dependent operations.
+template <>
+struct Lanes<8> {
+  using Half = Lanes<4>;
+  struct Mask {
+    Half::Mask lo, hi;
+  };
+  Half lo, hi;  // lanes 0-3 and 4-7
+
+  Lanes() = default;
+  FORESIGHT_AVX2 explicit Lanes(double all) : lo(all), hi(lo) {}
+  FORESIGHT_AVX2 explicit Lanes(const Splat& all) : lo(all), hi(lo) {}
+  FORESIGHT_AVX2 Lanes(Half low, Half high) : lo(low), hi(high) {}
+  FORESIGHT_AVX2 static Lanes of(const double (&x)[8]) {
+    return {Half(_mm256_loadu_pd(x)), Half(_mm256_loadu_pd(x + 4))};
+  }
+  FORESIGHT_AVX2 double operator[](int r) const { return r < 4 ? lo[r] : hi[r - 4]; }
+
+  FORESIGHT_AVX2 friend Lanes operator+(Lanes a, Lanes b) { return {a.lo + b.lo, a.hi + b.hi}; }
+  FORESIGHT_AVX2 friend Lanes operator-(Lanes a, Lanes b) { return {a.lo - b.lo, a.hi - b.hi}; }
+  FORESIGHT_AVX2 friend Lanes operator*(Lanes a, Lanes b) { return {a.lo * b.lo, a.hi * b.hi}; }
+  FORESIGHT_AVX2 friend Mask operator<(Lanes a, Lanes b) { return {a.lo < b.lo, a.hi < b.hi}; }
+  FORESIGHT_AVX2 friend Mask operator>(Lanes a, Lanes b) { return {a.lo > b.lo, a.hi > b.hi}; }
+  FORESIGHT_AVX2 friend Mask operator<=(Lanes a, Lanes b) { return {a.lo <= b.lo, a.hi <= b.hi}; }
+  FORESIGHT_AVX2 friend Mask operator>=(Lanes a, Lanes b) { return {a.lo >= b.lo, a.hi >= b.hi}; }
+  FORESIGHT_AVX2 friend Mask not_less(Lanes a, Lanes b) {
+    return {not_less(a.lo, b.lo), not_less(a.hi, b.hi)};
+  }
+  FORESIGHT_AVX2 friend int bits(Mask m) { return bits(m.lo) | bits(m.hi) << 4; }
+  FORESIGHT_AVX2 friend Lanes select(Mask m, Lanes a, Lanes b) {
+    return {select(m.lo, a.lo, b.lo), select(m.hi, a.hi, b.hi)};
+  }
+  FORESIGHT_AVX2 friend Lanes minimum(Lanes a, Lanes b) {
+    return {minimum(a.lo, b.lo), minimum(a.hi, b.hi)};
+  }
+  FORESIGHT_AVX2 friend Lanes maximum(Lanes a, Lanes b) {
+    return {maximum(a.lo, b.lo), maximum(a.hi, b.hi)};
+  }
+  FORESIGHT_AVX2 friend Lanes truncate(Lanes a) { return {truncate(a.lo), truncate(a.hi)}; }
+  FORESIGHT_AVX2 friend Lanes root_minus_where_negative(Lanes c, Lanes q, Lanes p) {
+    return {root_minus_where_negative(c.lo, q.lo, p.lo),
+            root_minus_where_negative(c.hi, q.hi, p.hi)};
+  }
+  FORESIGHT_AVX2 friend void table_row4(const double* table, Lanes k, Lanes (&column)[4]) {
+    Half low[4], high[4];
+    table_row4(table, k.lo, low);
+    table_row4(table, k.hi, high);
+    for (int j = 0; j < 4; ++j) column[j] = {low[j], high[j]};
+  }
+};
 #endif
 
 }  // namespace foresight

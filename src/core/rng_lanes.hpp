@@ -150,6 +150,31 @@ class RngLanes<4> {
   __m256i s_[4];
 };
 
+/// Eight generators as two groups of four (for Lanes<8>), for FORESIGHT_AVX2 code only.
+template <>
+class RngLanes<8> {
+ public:
+  FORESIGHT_AVX2 explicit RngLanes(const std::array<Rng, 8>& lanes)
+      : lo_(half(lanes, 0)), hi_(half(lanes, 4)) {}
+  FORESIGHT_AVX2 Rng lane(int r) const { return r < 4 ? lo_.lane(r) : hi_.lane(r - 4); }
+  FORESIGHT_AVX2 void set_lane(int r, const Rng& rng) {
+    if (r < 4) {
+      lo_.set_lane(r, rng);
+    } else {
+      hi_.set_lane(r - 4, rng);
+    }
+  }
+  FORESIGHT_AVX2 void symmetric_pair(Lanes<8>& a, Lanes<8>& b) {
+    lo_.symmetric_pair(a.lo, b.lo);
+    hi_.symmetric_pair(a.hi, b.hi);
+  }
+
+ private:
+  static std::array<Rng, 4> half(const std::array<Rng, 8>& lanes, int first) {
+    return {lanes[first], lanes[first + 1], lanes[first + 2], lanes[first + 3]};
+  }
+  RngLanes<4> lo_, hi_;
+};
 #endif
 
 }  // namespace foresight

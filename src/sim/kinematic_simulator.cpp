@@ -422,26 +422,23 @@ inline void KinematicSimulator::act(Rollouts<N>& lanes, std::int64_t k,
 }
 
 #if FORESIGHT_HAS_AVX2_LANES
-// Compiled for AVX2 with everything it calls inlined into it (flatten), so that the four lanes'
+// Compiled for AVX2 with everything it calls inlined into it (flatten), so that the lanes'
 // operations are AVX instructions; the functions it inlines keep their default-target copies
-// for the other paths. A step of four lanes is a long chain of dependent operations (the pose,
-// the readings, the commands, the wheels, the pose again), so the core mostly waits on it: the
-// two groups' steps alternate, and each runs while the other waits (for `minimal`, measured
-// when the table rows were still gathered: 28 against 32 ns a robot-step for one group alone).
+// for the other paths. A step is a long chain of dependent operations (the pose, the readings,
+// the commands, the wheels, the pose again) on which a core mostly waits with one register of
+// four lanes; Lanes<8> puts two registers' instructions side by side, so each runs while the
+// other waits. For `minimal` (predict, 1 000 rollouts, best of 7 interleaved): 21 ns a
+// robot-step, against 25 ns for two Rollouts<4> stepped in turn (and, when the table rows were
+// still gathered, 28 ns for those against 32 ns for one Rollouts<4>).
 __attribute__((target("avx2"), flatten)) void KinematicSimulator::rollouts8(
     const StartPose& start, std::int64_t control_steps, std::uint64_t seed,
     std::uint64_t first_stream, Pose2* out) const {
-  Rollouts<4> low(*this, start, seed, first_stream), high(*this, start, seed, first_stream + 4);
+  Rollouts<8> lanes(*this, start, seed, first_stream);
   for (std::int64_t k = 0; k < control_steps; ++k) {
-    sense(low, k);
-    sense(high, k);
-    act(low, k, nullptr);
-    act(high, k, nullptr);
+    sense(lanes, k);
+    act(lanes, k, nullptr);
   }
-  for (int r = 0; r < 4; ++r) {
-    out[r] = low.pose.pose(r);
-    out[r + 4] = high.pose.pose(r);
-  }
+  for (int r = 0; r < 8; ++r) out[r] = lanes.pose.pose(r);
 }
 #endif
 
@@ -462,7 +459,7 @@ Pose2 KinematicSimulator::rollout(const StartPose& start, std::int64_t control_s
 void KinematicSimulator::rollouts(const StartPose& start, std::int64_t control_steps,
                                   std::uint64_t seed, std::uint64_t first_stream, int count,
                                   Pose2* out) const {
-  // Eight rollouts at a time as two groups of four AVX2 lanes where the CPU has them, then two
+  // Eight rollouts at a time as eight AVX2 lanes (two registers) where the CPU has them, then two
   // at a time as two SSE2 lanes, an odd one alone. Sharing SSE2 instructions, a pair measured
   // 42 against 50 ns per robot-step where it had only interleaved the two rollouts' scalar
   // operations (and those 53 against 60 ns one rollout at a time).

@@ -50,8 +50,8 @@ class KinematicSimulator final : public Simulator {
   /// Noisy readings of all sensors at `pose` (draws 8 numbers from `rng` when noise is on).
   void read_sensors(const Pose2& pose, Rng& rng, ProximityReadings& out) const;
 
-  /// How many rollouts rollouts() runs side by side: 8 where the CPU has AVX2 (two groups of
-  /// four lanes), else 2. Which never changes a result's bits.
+  /// How many rollouts rollouts() runs side by side: 8 where the CPU has AVX2 (Lanes<8>: two
+  /// registers of four), else 2. Which never changes a result's bits.
   int lanes() const { return avx2_ ? 8 : 2; }
 
  private:
@@ -80,7 +80,7 @@ class KinematicSimulator final : public Simulator {
   void keep_inside(PlanarLanes<N>& poses) const;
   void keep_inside_slow(Pose2& pose) const;
 #if FORESIGHT_HAS_AVX2_LANES
-  /// Eight rollouts side by side, two groups of four AVX2 lanes (where avx2_), their endpoints
+  /// Eight rollouts side by side in AVX2 registers (where avx2_), their endpoints
   /// into out[0..7].
   void rollouts8(const StartPose& start, std::int64_t control_steps, std::uint64_t seed,
                  std::uint64_t first_stream, Pose2* out) const;

@@ -1,6 +1,6 @@
 // The obstacle-avoidance controller in lanes (control/braitenberg_lanes.hpp): each lane's
-// commands are exactly ObstacleAvoidanceController::step's for its readings, in one, two and
-// four (AVX2) lanes, through the threshold, the clamp and the rounding's ties.
+// commands are exactly ObstacleAvoidanceController::step's for its readings, in one, two, four
+// and eight (AVX2) lanes, through the threshold, the clamp and the rounding's ties.
 #include "control/braitenberg_lanes.hpp"
 
 #include <gtest/gtest.h>
@@ -28,6 +28,10 @@ __attribute__((target("avx2"), flatten)) void four_lane_commands(const Proximity
                                                                  double* left, double* right) {
   lane_commands<4>(p, left, right);
 }
+__attribute__((target("avx2"), flatten)) void eight_lane_commands(const ProximityReadings* p,
+                                                                  double* left, double* right) {
+  lane_commands<8>(p, left, right);
+}
 #endif
 
 TEST(BraitenbergLanes, EachLaneCommandsWhatTheControllerDoes) {
@@ -35,7 +39,7 @@ TEST(BraitenbergLanes, EachLaneCommandsWhatTheControllerDoes) {
   Rng rng(9, 0);
   int ties = 0, clamped = 0;
   for (int draw = 0; draw < 20000; ++draw) {
-    ProximityReadings p[4];
+    ProximityReadings p[8];
     for (ProximityReadings& lane : p) {
       for (int& x : lane) {
         // Around the threshold, anywhere, and at the top (the sums reach the clamp).
@@ -45,7 +49,7 @@ TEST(BraitenbergLanes, EachLaneCommandsWhatTheControllerDoes) {
                       : 4095;
       }
     }
-    double left[4], right[4];
+    double left[8], right[8];
     const auto expect = [&](int lanes, const char* what) {
       for (int r = 0; r < lanes; ++r) {
         const WheelCommand c = controller.step(p[r]);
@@ -61,6 +65,8 @@ TEST(BraitenbergLanes, EachLaneCommandsWhatTheControllerDoes) {
     if (cpu_has_avx2()) {
       four_lane_commands(p, left, right);
       expect(4, "four lanes");
+      eight_lane_commands(p, left, right);
+      expect(8, "eight lanes");
     }
 #endif
     const WheelCommand c = controller.step(p[0]);

@@ -1,6 +1,6 @@
 // Rollout lanes (core/lanes.hpp) and the two-lane arc (rollout/planar_motion.hpp): a lane's bits
 // must not depend on whether it runs alone or beside others, whichever instructions compute
-// them (SSE2 for two lanes, AVX2 for four).
+// them (SSE2 for two lanes, AVX2 for four and eight).
 #include "core/lanes.hpp"
 
 #include <gtest/gtest.h>
@@ -45,6 +45,12 @@ __attribute__((target("avx2"), flatten)) void four_lane_operations(const double*
                                                                    int* masks) {
   operations<4>(x, y, results, masks);
 }
+__attribute__((target("avx2"), flatten)) void eight_lane_operations(const double* x,
+                                                                    const double* y,
+                                                                    double (*results)[8],
+                                                                    int* masks) {
+  operations<8>(x, y, results, masks);
+}
 #endif
 
 /// N lanes of draws (NaNs, ties, signed zeros among them) against each lane alone.
@@ -83,10 +89,11 @@ TEST(Lanes, TwoLanesHaveTheBitsOfEachLaneAlone) {
                                                  int* masks) { operations<2>(x, y, out, masks); });
 }
 
-TEST(Lanes, FourAvx2LanesHaveTheBitsOfEachLaneAlone) {
+TEST(Lanes, FourAndEightAvx2LanesHaveTheBitsOfEachLaneAlone) {
 #if FORESIGHT_HAS_AVX2_LANES
   if (!cpu_has_avx2()) GTEST_SKIP() << "this CPU has no AVX2";
   expect_lanes_have_the_bits_of_each_alone<4>(four_lane_operations);
+  expect_lanes_have_the_bits_of_each_alone<8>(eight_lane_operations);
 #else
   GTEST_SKIP() << "no AVX2 lanes in this build";
 #endif
@@ -107,6 +114,10 @@ __attribute__((target("avx2"), flatten)) void four_table_rows(const double* tabl
                                                               double (*column)[4]) {
   table_rows<4>(table, k, column);
 }
+__attribute__((target("avx2"), flatten)) void eight_table_rows(const double* table, const double* k,
+                                                               double (*column)[8]) {
+  table_rows<8>(table, k, column);
+}
 #endif
 
 TEST(Lanes, TableRowsAreEachLanesRow) {
@@ -115,7 +126,7 @@ TEST(Lanes, TableRowsAreEachLanesRow) {
   for (int i = 0; i < 4 * kRows; ++i) table[i] = 0.5 * i - 3.0;
   Rng rng(2, 0);
   for (int draw = 0; draw < 500; ++draw) {
-    double k[4];
+    double k[8];
     for (double& x : k) x = double(int(rng.uniform01() * kRows));
     const auto expect_rows = [&](auto column, int lanes, const char* what) {
       for (int j = 0; j < 4; ++j)
@@ -132,6 +143,9 @@ TEST(Lanes, TableRowsAreEachLanesRow) {
       double four[4][4];
       four_table_rows(table, k, four);
       expect_rows(four, 4, "four lanes");
+      double eight[4][8];
+      eight_table_rows(table, k, eight);
+      expect_rows(eight, 8, "eight lanes");
     }
 #endif
   }

@@ -1,6 +1,6 @@
 // The lookup table's sample in lanes (sensor/ir_lookup_lanes.hpp): each lane's reading and noise
-// half-width are IrLookupTable::sample's for its distance, bit for bit, in one, two and four
-// (AVX2) lanes, before the table, inside it, at its entries and beyond it; and only an evenly
+// half-width are IrLookupTable::sample's for its distance, bit for bit, in one, two, four and
+// eight (AVX2) lanes, before the table, inside it, at its entries and beyond it; and only an evenly
 // spaced table offers its segments.
 #include "sensor/ir_lookup_lanes.hpp"
 
@@ -41,6 +41,10 @@ __attribute__((target("avx2"), flatten)) void four_lane_samples(
     const IrLookupTable::EvenSegments& table, const double* d, double* reading, double* noise) {
   lane_samples<4>(table, d, reading, noise);
 }
+__attribute__((target("avx2"), flatten)) void eight_lane_samples(
+    const IrLookupTable::EvenSegments& table, const double* d, double* reading, double* noise) {
+  lane_samples<8>(table, d, reading, noise);
+}
 #endif
 
 TEST(IrLookupLanes, EachLaneSamplesWhatTheTableDoes) {
@@ -49,14 +53,14 @@ TEST(IrLookupLanes, EachLaneSamplesWhatTheTableDoes) {
   ASSERT_NE(even.segments, nullptr);
   Rng rng(5, 0);
   for (int draw = 0; draw < 20000; ++draw) {
-    double d[4];
-    for (int r = 0; r < 4; ++r) {
+    double d[8];
+    for (int r = 0; r < 8; ++r) {
       const double u = rng.uniform01();
       // Anywhere from before the first entry to beyond the last, or exactly on an entry.
       d[r] = u < 0.2 ? 0.005 * double(int(rng.uniform01() * 27)) : rng.uniform01() * 0.15 - 0.01;
     }
-    if (draw % 101 == 0) d[draw % 4] = std::numeric_limits<double>::quiet_NaN();
-    double reading[4], noise[4];
+    if (draw % 101 == 0) d[draw % 8] = std::numeric_limits<double>::quiet_NaN();
+    double reading[8], noise[8];
     const auto expect = [&](int lanes, const char* what) {
       for (int r = 0; r < lanes; ++r) {
         double want_reading, want_noise;
@@ -74,6 +78,8 @@ TEST(IrLookupLanes, EachLaneSamplesWhatTheTableDoes) {
     if (cpu_has_avx2()) {
       four_lane_samples(even, d, reading, noise);
       expect(4, "four lanes");
+      eight_lane_samples(even, d, reading, noise);
+      expect(8, "eight lanes");
     }
 #endif
   }

@@ -232,7 +232,7 @@ TEST(KinematicSimulator, RolloutsSideBySideHaveTheBitsOfSingleRollouts) {
   scenes[5].faults = parse_faults(every_fault);
   for (std::size_t s = 0; s < scenes.size(); ++s) {
     const KinematicSimulator sim(scenes[s]);
-    // Eight lanes (two groups of four AVX2 lanes) for 8, 9 and 11 where the CPU has them, then
+    // Eight lanes (two AVX2 registers of four) for 8, 9 and 11 where the CPU has them, then
     // pairs (SSE2), then one alone; the scalar path has no fused multiply-add, so one fused in
     // a lane path would show.
     for (int count : {1, 2, 3, 5, 8, 9, 11}) {
