@@ -308,4 +308,12 @@ struct Lanes<8> {
 };
 #endif
 
+/// The lanes whose lane r is value(r): N values of N rollouts, e.g. one per rollout's record.
+template <int N, class Value>
+inline Lanes<N> lanes_of(Value value) {
+  double x[N];
+  for (int r = 0; r < N; ++r) x[r] = value(r);
+  return Lanes<N>::of(x);
+}
+
 }  // namespace foresight

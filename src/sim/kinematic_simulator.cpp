@@ -123,11 +123,7 @@ ProximityReadings lane_readings(const std::array<Lanes<N>, kIrSensorCount>& p, i
 template <int N>
 std::array<Lanes<N>, kIrSensorCount> reading_lanes(const std::array<ProximityReadings, N>& p) {
   std::array<Lanes<N>, kIrSensorCount> out;
-  for (int i = 0; i < kIrSensorCount; ++i) {
-    double x[N];
-    for (int r = 0; r < N; ++r) x[r] = double(p[r][i]);
-    out[i] = Lanes<N>::of(x);
-  }
+  for (int i = 0; i < kIrSensorCount; ++i) out[i] = lanes_of<N>([&](int r) { return p[r][i]; });
   return out;
 }
 }  // namespace
@@ -271,23 +267,12 @@ PlanarLanes<N> lane_starts(const std::array<RolloutDraw, N>& draws) {
   for (int r = 0; r < N; ++r) starts[r] = draws[r].start;
   return PlanarLanes<N>(starts);
 }
-/// Each lane's drawn wheel gains.
-template <int N>
-void lane_wheel_gains(const std::array<RolloutDraw, N>& draws, Lanes<N>& left, Lanes<N>& right) {
-  double l[N], r[N];
-  for (int i = 0; i < N; ++i) l[i] = draws[i].left_gain, r[i] = draws[i].right_gain;
-  left = Lanes<N>::of(l);
-  right = Lanes<N>::of(r);
-}
 /// Each lane's drawn sensor gains.
 template <int N>
 std::array<Lanes<N>, kIrSensorCount> lane_ir_gains(const std::array<RolloutDraw, N>& draws) {
   std::array<Lanes<N>, kIrSensorCount> out;
-  for (int i = 0; i < kIrSensorCount; ++i) {
-    double g[N];
-    for (int r = 0; r < N; ++r) g[r] = draws[r].ir_gain[i];
-    out[i] = Lanes<N>::of(g);
-  }
+  for (int i = 0; i < kIrSensorCount; ++i)
+    out[i] = lanes_of<N>([&](int r) { return draws[r].ir_gain[i]; });
   return out;
 }
 }  // namespace
@@ -318,9 +303,8 @@ struct KinematicSimulator::Rollouts {
 
   /// The motors take each lane's wheel gains as drawn (or as drifted since).
   void set_wheel_gains() {
-    Lanes<N> left, right;
-    lane_wheel_gains<N>(draw, left, right);
-    motor.set_gains(left, right);
+    motor.set_gains(lanes_of<N>([&](int r) { return draw[r].left_gain; }),
+                    lanes_of<N>([&](int r) { return draw[r].right_gain; }));
   }
 
   RngLanes<N> rng;
@@ -383,26 +367,26 @@ inline void KinematicSimulator::act(Rollouts<N>& lanes, std::int64_t k,
   const FaultEffect* effect = healthy_ ? nullptr : &lanes.faults.at(k);
   // The paper's controller in every lane at once, any other through each rollout's run.
   L left, right;
+  WheelCommand lane_commands[N];
+  const auto from_lane_commands = [&] {
+    left = lanes_of<N>([&](int r) { return lane_commands[r].left_steps_s; });
+    right = lanes_of<N>([&](int r) { return lane_commands[r].right_steps_s; });
+  };
   if (braitenberg_ != nullptr) {
     obstacle_avoidance_commands(lanes.ir, left, right);
   } else {
-    double l[N], r[N];
-    for (int i = 0; i < N; ++i) {
-      const WheelCommand law =
-          lanes.controller[i]->step(lane_readings(lanes.ir, i), double(k) * kControlPeriodS);
-      l[i] = law.left_steps_s, r[i] = law.right_steps_s;
-    }
-    left = L::of(l), right = L::of(r);
+    for (int r = 0; r < N; ++r)
+      lane_commands[r] =
+          lanes.controller[r]->step(lane_readings(lanes.ir, r), double(k) * kControlPeriodS);
+    from_lane_commands();
   }
   if (effect != nullptr || commands != nullptr) {
-    double l[N], r[N];
-    for (int i = 0; i < N; ++i) {
-      WheelCommand command{static_cast<int>(left[i]), static_cast<int>(right[i])};
-      if (effect != nullptr) command = effect->command(command);
-      if (commands != nullptr) commands[i] = command;
-      l[i] = command.left_steps_s, r[i] = command.right_steps_s;
+    for (int r = 0; r < N; ++r) {
+      WheelCommand command{static_cast<int>(left[r]), static_cast<int>(right[r])};
+      lane_commands[r] = effect != nullptr ? effect->command(command) : command;
+      if (commands != nullptr) commands[r] = lane_commands[r];
     }
-    left = L::of(l), right = L::of(r);
+    from_lane_commands();
   }
   // One 64-bit draw a lane for both wheels' noise (MotorResponse::set_command).
   L u_left, u_right;
