@@ -27,7 +27,7 @@ inline void obstacle_avoidance_commands(const std::array<Lanes<N>, kIrSensorCoun
   using L = Lanes<N>;
   using C = ObstacleAvoidanceController;
   L left(C::kBaseSteps), right(C::kBaseSteps);
-  const L threshold(double(C::kThreshold));
+  const L threshold(static_cast<double>(C::kThreshold));
   for (int i = 0; i < kIrSensorCount; ++i) {
     // Where a reading is not above the threshold its lane keeps its sums as they are.
     const typename L::Mask seen = p[i] > threshold;

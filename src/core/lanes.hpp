@@ -5,6 +5,7 @@
 // four, in code compiled for it (FORESIGHT_AVX2 functions, chosen at run time where the CPU has
 // it: cpu_has_avx2()).
 #include <cmath>
+#include <cstddef>
 #if defined(__SSE2__) && defined(__x86_64__)
 #include <emmintrin.h>
 #endif
@@ -117,11 +118,11 @@ struct Lanes {
     for (int r = 0; r < N; ++r) c.v[r] = c.v[r] < 0.0 ? std::sqrt(q.v[r]) - p.v[r] : 0.0;
     return c;
   }
-  /// Row k of a table of rows of four doubles in each lane, for whole numbers 0 <= k < 2^29:
+  /// Row k of a table of rows of four doubles in each lane, for whole numbers 0 <= k < 2^31:
   /// column[j] holds table[4 k + j].
   friend void table_row4(const double* table, Lanes k, Lanes (&column)[4]) {
     for (int r = 0; r < N; ++r) {
-      const double* row = table + 4 * static_cast<int>(k.v[r]);
+      const double* row = table + std::ptrdiff_t{4} * static_cast<int>(k.v[r]);
       for (int j = 0; j < 4; ++j) column[j].v[r] = row[j];
     }
   }
@@ -169,8 +170,8 @@ struct Lanes<2> {
   /// Each lane's row as two pairs, transposed.
   friend void table_row4(const double* table, Lanes k, Lanes (&column)[4]) {
     const __m128i i = _mm_cvttpd_epi32(k.v);
-    const double* row0 = table + 4 * _mm_cvtsi128_si32(i);
-    const double* row1 = table + 4 * _mm_cvtsi128_si32(_mm_srli_si128(i, 4));
+    const double* row0 = table + std::ptrdiff_t{4} * _mm_cvtsi128_si32(i);
+    const double* row1 = table + std::ptrdiff_t{4} * _mm_cvtsi128_si32(_mm_srli_si128(i, 4));
     const __m128d a0 = _mm_loadu_pd(row0), b0 = _mm_loadu_pd(row0 + 2);
     const __m128d a1 = _mm_loadu_pd(row1), b1 = _mm_loadu_pd(row1 + 2);
     column[0] = Lanes(_mm_unpacklo_pd(a0, a1));
@@ -240,10 +241,10 @@ struct Lanes<4> {
   /// Each lane's row in one load, the four transposed (cheaper than four gathers).
   FORESIGHT_AVX2 friend void table_row4(const double* table, Lanes k, Lanes (&column)[4]) {
     const __m128i i = _mm256_cvttpd_epi32(k.v);
-    const __m256d r0 = _mm256_loadu_pd(table + 4 * _mm_cvtsi128_si32(i)),
-                  r1 = _mm256_loadu_pd(table + 4 * _mm_extract_epi32(i, 1)),
-                  r2 = _mm256_loadu_pd(table + 4 * _mm_extract_epi32(i, 2)),
-                  r3 = _mm256_loadu_pd(table + 4 * _mm_extract_epi32(i, 3));
+    const __m256d r0 = _mm256_loadu_pd(table + std::ptrdiff_t{4} * _mm_cvtsi128_si32(i)),
+                  r1 = _mm256_loadu_pd(table + std::ptrdiff_t{4} * _mm_extract_epi32(i, 1)),
+                  r2 = _mm256_loadu_pd(table + std::ptrdiff_t{4} * _mm_extract_epi32(i, 2)),
+                  r3 = _mm256_loadu_pd(table + std::ptrdiff_t{4} * _mm_extract_epi32(i, 3));
     // (r0[0], r1[0], r0[2], r1[2]), (r0[1], r1[1], r0[3], r1[3]), and the same of r2 and r3.
     const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1),
                   t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);

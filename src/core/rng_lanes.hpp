@@ -37,9 +37,10 @@ template <>
 class RngLanes<2> {
  public:
   explicit RngLanes(const std::array<Rng, 2>& lanes) {
-    for (int j = 0; j < 4; ++j)
+    for (int j = 0; j < 4; ++j) {
       s_[j] = _mm_set_epi64x(static_cast<long long>(lanes[1].s_[j]),
                              static_cast<long long>(lanes[0].s_[j]));
+    }
   }
   Rng lane(int r) const {
     Rng rng(0, 0);
