@@ -2,8 +2,8 @@
 // N doubles, one per rollout lane, operated on together. Each operation is the IEEE operation on
 // each lane alone (no fused multiply-add, no reassociation), so a lane's bits do not depend on
 // whether it runs alone or beside another. With SSE2 two lanes take one instruction; with AVX2
-// four, in code compiled for it (FORESIGHT_AVX2 functions, chosen at run time where the CPU has
-// it: cpu_has_avx2()).
+// four, and eight take two side by side, in code compiled for it (FORESIGHT_AVX2 functions,
+// chosen at run time where the CPU has it: cpu_has_avx2()).
 #include <cmath>
 #include <cstddef>
 #if defined(__SSE2__) && defined(__x86_64__)
