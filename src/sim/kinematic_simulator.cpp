@@ -179,8 +179,8 @@ void KinematicSimulator::read_lookup_sensors(const PlanarLanes<N>& poses, RngLan
     } else {
       double mean[N], half_width[N];
       for (int r = 0; r < N; ++r) {
-        mean[r] = reach_.far_reading[i];
-        half_width[r] = reach_.far_noise[i];
+        mean[r] = reading[i][r];
+        half_width[r] = amplitude[i][r];
         if (in_reach & (1 << r)) l.table->sample(d[r], mean[r], half_width[r]);
       }
       reading[i] = L::of(mean);
@@ -365,28 +365,23 @@ inline void KinematicSimulator::act(Rollouts<N>& lanes, std::int64_t k,
     if (changed) lanes.set_wheel_gains();
   }
   const FaultEffect* effect = healthy_ ? nullptr : &lanes.faults.at(k);
-  // The paper's controller in every lane at once, any other through each rollout's run.
+  // The paper's controller in every lane at once, any other through each rollout's run; a
+  // lane's WheelCommand only where one is needed (another controller, a fault, the trace).
   L left, right;
-  WheelCommand lane_commands[N];
-  const auto from_lane_commands = [&] {
+  const bool in_lanes = braitenberg_ != nullptr;
+  if (in_lanes) obstacle_avoidance_commands(lanes.ir, left, right);
+  if (!in_lanes || effect != nullptr || commands != nullptr) {
+    WheelCommand lane_commands[N];
+    for (int r = 0; r < N; ++r) {
+      WheelCommand& c = lane_commands[r];
+      c = in_lanes
+              ? WheelCommand{static_cast<int>(left[r]), static_cast<int>(right[r])}
+              : lanes.controller[r]->step(lane_readings(lanes.ir, r), double(k) * kControlPeriodS);
+      if (effect != nullptr) c = effect->command(c);
+      if (commands != nullptr) commands[r] = c;
+    }
     left = lanes_of<N>([&](int r) { return lane_commands[r].left_steps_s; });
     right = lanes_of<N>([&](int r) { return lane_commands[r].right_steps_s; });
-  };
-  if (braitenberg_ != nullptr) {
-    obstacle_avoidance_commands(lanes.ir, left, right);
-  } else {
-    for (int r = 0; r < N; ++r)
-      lane_commands[r] =
-          lanes.controller[r]->step(lane_readings(lanes.ir, r), double(k) * kControlPeriodS);
-    from_lane_commands();
-  }
-  if (effect != nullptr || commands != nullptr) {
-    for (int r = 0; r < N; ++r) {
-      WheelCommand command{static_cast<int>(left[r]), static_cast<int>(right[r])};
-      lane_commands[r] = effect != nullptr ? effect->command(command) : command;
-      if (commands != nullptr) commands[r] = lane_commands[r];
-    }
-    from_lane_commands();
   }
   // One 64-bit draw a lane for both wheels' noise (MotorResponse::set_command).
   L u_left, u_right;
