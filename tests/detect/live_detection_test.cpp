@@ -83,12 +83,14 @@ json batch_windows(const std::string& tracking, const std::string& flags = "") {
   return json::parse(r.out).at("windows");
 }
 
-/// The recorded long runs there are (the sample holds one; ../shared/data/recorded four).
+/// The recorded long runs there are (the sample holds one; ../shared/data/recorded four, which
+/// CI must have).
 std::vector<std::string> long_runs() {
   std::vector<std::string> runs;
   for (const char* name : {"fault_at_60s_a", "fault_at_60s_b", "healthy_a", "healthy_b"}) {
-    const std::string p = test::recorded(std::string("long/") + name + ".tracking.csv");
-    if (!p.empty()) runs.push_back(p);
+    const std::string relative = std::string("long/") + name + ".tracking.csv";
+    const std::string p = test::recorded(relative);
+    if (test::data_present(p, "the recorded " + relative)) runs.push_back(p);
   }
   return runs;
 }

@@ -103,7 +103,7 @@ TEST(Repeats, FlagsSimulatedFaultyRunsAndNotHealthyOnes) {
 
 TEST(Repeats, SeparatesTheRecordedRepeatsAtTenSeconds) {
   const std::string dir = test::shared_path("data/recorded/repeats");
-  if (dir.empty()) GTEST_SKIP() << "../shared/data/recorded is absent";
+  FORESIGHT_REQUIRE_DATA(dir, "../shared/data/recorded/repeats");
   const Scene scene = load_scene(SceneFiles{});
   const auto sim = make_simulator(scene);
   std::vector<RobotTrack> healthy, faulty;

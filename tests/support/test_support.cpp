@@ -33,6 +33,32 @@ std::string recorded(const std::string& relative) {
   return shared_path("data/recorded/" + relative);
 }
 
+bool in_ci() {
+  const char* ci = std::getenv("CI");
+  return ci != nullptr && std::string(ci) == "true";
+}
+
+bool data_present(const std::string& path, const std::string& what) {
+  if (!path.empty()) return true;
+  if (in_ci()) ADD_FAILURE() << what << " is absent: CI runs every test on every data set";
+  return false;
+}
+
+std::array<Prediction, 2> predict_on_one_and_two_threads(const Simulator& simulator,
+                                                         PredictionRequest request) {
+  request.threads = 1;
+  Prediction one = predict(simulator, request);
+  request.threads = 2;
+  return {std::move(one), predict(simulator, request)};
+}
+
+void expect_same_endpoint_bits(const Prediction& a, const Prediction& b, const std::string& what) {
+  ASSERT_EQ(a.endpoints.size(), b.endpoints.size()) << what;
+  EXPECT_EQ(std::memcmp(a.endpoints.data(), b.endpoints.data(), a.endpoints.size() * sizeof(Pose2)),
+            0)
+      << what;
+}
+
 namespace {
 
 /// Appends `seconds` of one rollout of `scene` from the track's last pose (or `start` for an

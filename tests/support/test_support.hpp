@@ -15,6 +15,7 @@
 #include "foresight/control/controller.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/model/scene.hpp"
+#include "foresight/predict/predictor.hpp"
 #include "foresight/track/tracked_pose.hpp"
 
 namespace foresight::test {
@@ -44,11 +45,26 @@ constexpr bool under_sanitizers() {
 
 /// Absolute path of a file in the repository (e.g. "data/sample/ir_sweep.csv").
 std::string repo_path(const std::string& relative);
-/// Absolute path under ../shared, or "" when ../shared is absent (tests then GTEST_SKIP).
+/// Absolute path under ../shared, or "" when it is absent (tests then FORESIGHT_REQUIRE_DATA).
 std::string shared_path(const std::string& relative);
 
 /// A recorded file from data/sample, else from ../shared/data/recorded, else "".
 std::string recorded(const std::string& relative);
+
+/// Whether the suite runs in CI: the environment has CI=true (as .ci/run sets it).
+bool in_ci();
+
+/// Whether `path` (from shared_path or recorded) names a data set that is there. When it is ""
+/// in CI, it adds a failure naming `what` (CI must have every data set); outside CI it says
+/// nothing (the caller skips, or makes do with the data sets there are).
+bool data_present(const std::string& path, const std::string& what);
+
+/// Ends the test (or a fixture's SetUp) when `path` (from shared_path or recorded) is "": in CI
+/// a failure naming `what`, elsewhere a skip saying that `what` is absent.
+#define FORESIGHT_REQUIRE_DATA(path, what)               \
+  if (::foresight::test::data_present((path), (what))) { \
+  } else                                                 \
+    GTEST_SKIP() << (what) << " is absent (outside CI a skip; in CI a failure)"
 
 /// Mean tracked floor position of the e-puck at `t_s` (nearest valid frame) over the sample's
 /// healthy repeats (data/sample/repeats/healthy_*.tracking.csv); `runs` counts them.
@@ -69,6 +85,13 @@ RobotTrack model_run(const Scene& scene, const Pose2& start, double seconds, std
 
 /// The shipped scene, its `minimal` fidelity drawing process noise `noise`.
 Scene minimal_scene_with(const ProcessNoise& noise);
+
+/// `request` predicted on one thread and on two (its `threads` set to each).
+std::array<Prediction, 2> predict_on_one_and_two_threads(const Simulator& simulator,
+                                                         PredictionRequest request);
+
+/// Checks that `a` and `b` have the same endpoints, bit for bit (`what` names the case).
+void expect_same_endpoint_bits(const Prediction& a, const Prediction& b, const std::string& what);
 
 /// The bits of `v`, for tests that compare doubles bit for bit.
 inline std::uint64_t double_bits(double v) {

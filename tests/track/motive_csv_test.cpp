@@ -85,7 +85,7 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 
 TEST(MotiveCsv, ThirdPartyExportHasItsThreeBodies) {
   const std::string path = test::shared_path("data/thirdparty/motive_pathviewr_example.csv");
-  if (path.empty()) GTEST_SKIP() << "../shared/data/thirdparty is absent";
+  FORESIGHT_REQUIRE_DATA(path, "../shared/data/thirdparty/motive_pathviewr_example.csv");
   const MotiveTake take = read_motive_csv(path);
   EXPECT_EQ(take.take_name, "sept-18_mixed-group_16-30");
   EXPECT_DOUBLE_EQ(take.export_frame_rate_hz, 100.0);
@@ -113,7 +113,7 @@ TEST(MotiveCsv, ThirdPartyExportHasItsThreeBodies) {
 
 TEST(MotiveCsv, ThirdPartyUntrackedFrameIsInvalid) {
   const std::string path = test::shared_path("data/thirdparty/motive_pathviewr_example.csv");
-  if (path.empty()) GTEST_SKIP() << "../shared/data/thirdparty is absent";
+  FORESIGHT_REQUIRE_DATA(path, "../shared/data/thirdparty/motive_pathviewr_example.csv");
   const MotiveTake take = read_motive_csv(path);
   const TrackedBody& body = find_body(take, "device02");
   std::vector<std::size_t> untracked;
@@ -128,7 +128,7 @@ TEST(MotiveCsv, ThirdPartyUntrackedFrameIsInvalid) {
 
 TEST(MotiveCsv, RecordedHealthyRunStartsAtTheDocumentedPose) {
   const std::string path = recorded("repeats/healthy_00.tracking.csv");
-  if (path.empty()) GTEST_SKIP() << "no recorded sample";
+  FORESIGHT_REQUIRE_DATA(path, "the recorded repeats/healthy_00.tracking.csv");
   const MotiveTake take = read_motive_csv(path);
   EXPECT_DOUBLE_EQ(take.export_frame_rate_hz, 120.0);
   ASSERT_EQ(take.bodies.size(), 2u);
@@ -151,7 +151,7 @@ TEST(MotiveCsv, RecordedHealthyRunStartsAtTheDocumentedPose) {
 
 TEST(MotiveCsv, RecordedLongRun) {
   const std::string path = recorded("long/fault_at_60s_a.tracking.csv");
-  if (path.empty()) GTEST_SKIP() << "no recorded sample";
+  FORESIGHT_REQUIRE_DATA(path, "the recorded long/fault_at_60s_a.tracking.csv");
   const MotiveTake take = read_motive_csv(path);
   const TrackedBody& epuck = find_body(take, "epuck");
   ASSERT_EQ(epuck.samples.size(), 14401u);
@@ -219,7 +219,7 @@ TEST(MotiveCsv, MillimetresEqualMetresAfterConversion) {
 
 TEST(MotiveCsv, RecordedFileInMillimetresGivesTheSameTrack) {
   const std::string path = recorded("repeats/healthy_00.tracking.csv");
-  if (path.empty()) GTEST_SKIP() << "no recorded sample";
+  FORESIGHT_REQUIRE_DATA(path, "the recorded repeats/healthy_00.tracking.csv");
   std::istringstream in(test::read_file(path));
   std::string line, converted;
   std::vector<std::string> f;
@@ -366,7 +366,7 @@ TEST_F(BrokenMotive, TruncatedInTheLastField) {
 
 TEST_F(BrokenMotive, TruncatedRecordedFile) {
   const std::string path = recorded("repeats/healthy_00.tracking.csv");
-  if (path.empty()) GTEST_SKIP() << "no recorded sample";
+  FORESIGHT_REQUIRE_DATA(path, "the recorded repeats/healthy_00.tracking.csv");
   const std::string text = test::read_file(path);
   const std::string p = write(text.substr(0, text.size() - 40));
   expect_input_error([&] { read_motive_csv(p); }, p, 2408, "fields");
@@ -437,14 +437,6 @@ TEST_F(BrokenMotive, NoRigidBodies) {
   expect_input_error([&] { read_motive_csv(p); }, p, 3, "no 'Rigid Body' columns");
 }
 
-TEST_F(BrokenMotive, EulerRotationsAreRefused) {
-  Synthetic euler;
-  euler.rotation_type = "XYZ";
-  const std::string p = write(euler.text());
-  expect_input_error([&] { read_motive_csv(p); }, p, 1,
-                     "Rotation Type 'XYZ' (Euler angles) is not supported");
-}
-
 TEST_F(BrokenMotive, EulerColumnsWithoutRotationTypeAreRefused) {
   std::string text = replaced(good, "Rotation Type,Quaternion,", "");
   text = replaced(text, "Frame,Time (Seconds),X,Y,Z,W,", "Frame,Time (Seconds),X,Y,Z,,");
@@ -452,18 +444,24 @@ TEST_F(BrokenMotive, EulerColumnsWithoutRotationTypeAreRefused) {
   expect_input_error([&] { read_motive_csv(p); }, p, 7, "Euler rotations are not supported");
 }
 
-TEST_F(BrokenMotive, OtherLengthUnitsAreRefused) {
-  Synthetic inches;
+/// Exports whose settings it cannot read: Euler rotations, other length units, and millimetre
+/// values in a file that says Meters (refused at the first row beyond a plausible coordinate).
+TEST_F(BrokenMotive, EulerRotationsOtherUnitsAndAbsurdCoordinatesAreRefused) {
+  Synthetic euler, inches, mm_as_m;
+  euler.rotation_type = "XYZ";
   inches.units = "Inches";
-  const std::string p = write(inches.text());
-  expect_input_error([&] { read_motive_csv(p); }, p, 1, "Length Units 'Inches' is not supported");
-}
-
-TEST_F(BrokenMotive, AbsurdCoordinates) {
-  Synthetic mm_as_m;  // millimetre values in a file that says Meters
   mm_as_m.scale = 1e4;
-  const std::string p = write(mm_as_m.text());
-  expect_input_error([&] { read_motive_csv(p); }, p, 8, "not a plausible coordinate");
+  const struct {
+    const Synthetic& file;
+    long line;
+    const char* fragment;
+  } cases[] = {{euler, 1, "Rotation Type 'XYZ' (Euler angles) is not supported"},
+               {inches, 1, "Length Units 'Inches' is not supported"},
+               {mm_as_m, 8, "not a plausible coordinate"}};
+  for (const auto& c : cases) {
+    const std::string p = write(c.file.text());
+    expect_input_error([&] { read_motive_csv(p); }, p, c.line, c.fragment);
+  }
 }
 
 TEST_F(BrokenMotive, PartlyTrackedBody) {

@@ -21,7 +21,7 @@ constexpr const char* kRow0 = "0.000,59,72,66,58,68,65,74,61,200,200\n";
 
 TEST(OnboardLog, RecordedHealthyRun) {
   const std::string path = recorded("repeats/healthy_00.onboard.csv");
-  if (path.empty()) GTEST_SKIP() << "no recorded sample";
+  FORESIGHT_REQUIRE_DATA(path, "the recorded repeats/healthy_00.onboard.csv");
   const OnboardLog log = read_onboard_log(path);
   ASSERT_EQ(log.size(), 2000u);  // 20 s at 10 ms
   ASSERT_EQ(log.ir.size(), 2000u);
@@ -46,7 +46,7 @@ TEST(OnboardLog, RecordedHealthyRun) {
 
 TEST(OnboardLog, RecordedLongRun) {
   const std::string path = recorded("long/fault_at_60s_a.onboard.csv");
-  if (path.empty()) GTEST_SKIP() << "no recorded sample";
+  FORESIGHT_REQUIRE_DATA(path, "the recorded long/fault_at_60s_a.onboard.csv");
   const OnboardLog log = read_onboard_log(path);
   ASSERT_EQ(log.size(), 12000u);
   EXPECT_DOUBLE_EQ(log.t_s.back(), 119.99);
@@ -91,51 +91,45 @@ TEST_F(BrokenOnboardLog, HeaderOnly) {
   expect_input_error([&] { read_onboard_log(p); }, p, 1, "no data rows");
 }
 
-TEST_F(BrokenOnboardLog, ShortRow) {
-  const std::string p = with_row("0.010,59,72,66,58,68,65,74,61,200");
-  expect_input_error([&] { read_onboard_log(p); }, p, 3, "row has 10 fields, expected 11");
-}
-
 TEST_F(BrokenOnboardLog, Truncated) {
   const std::string p = write(std::string(kHead) + kRow0 + "0.010,59,72,66,58,68,65,74,61,200,20");
   expect_input_error([&] { read_onboard_log(p); }, p, 3, "truncated");
 }
 
-TEST_F(BrokenOnboardLog, ReadingOutOfRange) {
-  const std::string p = with_row("0.010,59,72,66,4096,68,65,74,61,200,200");
-  expect_input_error([&] { read_onboard_log(p); }, p, 3, "ir3 4096 is outside 0..4095");
+/// A second data row that is refused (at line 3) with a message containing `fragment`.
+struct BrokenRow {
+  const char* name;
+  const char* row;
+  const char* fragment;
+};
+
+class BrokenOnboardLogRow : public BrokenOnboardLog,
+                            public ::testing::WithParamInterface<BrokenRow> {};
+
+TEST_P(BrokenOnboardLogRow, IsRefusedAtItsLine) {
+  const std::string p = with_row(GetParam().row);
+  expect_input_error([&] { read_onboard_log(p); }, p, 3, GetParam().fragment);
 }
 
-TEST_F(BrokenOnboardLog, NegativeReading) {
-  const std::string p = with_row("0.010,-1,72,66,58,68,65,74,61,200,200");
-  expect_input_error([&] { read_onboard_log(p); }, p, 3, "ir0 -1 is outside 0..4095");
-}
-
-TEST_F(BrokenOnboardLog, FractionalReading) {
-  const std::string p = with_row("0.010,59,72.5,66,58,68,65,74,61,200,200");
-  expect_input_error([&] { read_onboard_log(p); }, p, 3, "ir1 is not an integer");
-}
-
-TEST_F(BrokenOnboardLog, CommandOutOfRange) {
-  const std::string p = with_row("0.010,59,72,66,58,68,65,74,61,200,-1001");
-  expect_input_error([&] { read_onboard_log(p); }, p, 3,
-                     "right_steps_s -1001 is outside -1000..1000");
-}
-
-TEST_F(BrokenOnboardLog, NanTime) {
-  const std::string p = with_row("nan,59,72,66,58,68,65,74,61,200,200");
-  expect_input_error([&] { read_onboard_log(p); }, p, 3, "time_s is not a finite number");
-}
-
-TEST_F(BrokenOnboardLog, TimeBackwards) {
-  const std::string p = with_row("-0.010,59,72,66,58,68,65,74,61,200,200");
-  expect_input_error([&] { read_onboard_log(p); }, p, 3, "time_s -0.010 does not increase");
-}
-
-TEST_F(BrokenOnboardLog, TimeRepeats) {
-  const std::string p = with_row("0.000,59,72,66,58,68,65,74,61,200,200");
-  expect_input_error([&] { read_onboard_log(p); }, p, 3, "does not increase");
-}
+INSTANTIATE_TEST_SUITE_P(
+    BrokenOnboardLog, BrokenOnboardLogRow,
+    ::testing::Values(BrokenRow{"ShortRow", "0.010,59,72,66,58,68,65,74,61,200",
+                                "row has 10 fields, expected 11"},
+                      BrokenRow{"ReadingOutOfRange", "0.010,59,72,66,4096,68,65,74,61,200,200",
+                                "ir3 4096 is outside 0..4095"},
+                      BrokenRow{"NegativeReading", "0.010,-1,72,66,58,68,65,74,61,200,200",
+                                "ir0 -1 is outside 0..4095"},
+                      BrokenRow{"FractionalReading", "0.010,59,72.5,66,58,68,65,74,61,200,200",
+                                "ir1 is not an integer"},
+                      BrokenRow{"CommandOutOfRange", "0.010,59,72,66,58,68,65,74,61,200,-1001",
+                                "right_steps_s -1001 is outside -1000..1000"},
+                      BrokenRow{"NanTime", "nan,59,72,66,58,68,65,74,61,200,200",
+                                "time_s is not a finite number"},
+                      BrokenRow{"TimeBackwards", "-0.010,59,72,66,58,68,65,74,61,200,200",
+                                "time_s -0.010 does not increase"},
+                      BrokenRow{"TimeRepeats", "0.000,59,72,66,58,68,65,74,61,200,200",
+                                "does not increase"}),
+    [](const ::testing::TestParamInfo<BrokenRow>& info) { return std::string(info.param.name); });
 
 }  // namespace
 }  // namespace foresight

@@ -57,7 +57,7 @@ TEST(PoseCsv, CrlfAndTrailingBlankLinesAreAccepted) {
 
 TEST(PoseCsv, RecordedTrackRoundTrips) {
   const std::string path = recorded("repeats/healthy_00.tracking.csv");
-  if (path.empty()) GTEST_SKIP() << "no recorded sample";
+  FORESIGHT_REQUIRE_DATA(path, "the recorded repeats/healthy_00.tracking.csv");
   const MotiveTake take = read_motive_csv(path);
   const FloorTrack track = to_floor_track(find_body(take, "epuck"), UpAxis::y);
   test::ScratchDir dir;
@@ -95,35 +95,34 @@ TEST_F(BrokenPoseCsv, WrongHeader) {
   expect_input_error([&] { read_pose_csv(p); }, p, 1, "expected 't_s,x_m,y_m,theta_rad'");
 }
 
-TEST_F(BrokenPoseCsv, ShortRow) {
-  const std::string p = write(std::string(kHead) + "0,0,0,0\n0.1,0,0\n");
-  expect_input_error([&] { read_pose_csv(p); }, p, 3, "row has 3 fields, expected 4");
+/// A file of the header and `rows` that is refused at `line` with a message containing
+/// `fragment`.
+struct BrokenRows {
+  const char* name;
+  const char* rows;
+  long line;
+  const char* fragment;
+};
+
+class BrokenPoseCsvRows : public BrokenPoseCsv, public ::testing::WithParamInterface<BrokenRows> {};
+
+TEST_P(BrokenPoseCsvRows, AreRefusedAtTheirLine) {
+  const BrokenRows& c = GetParam();
+  const std::string p = write(std::string(kHead) + c.rows);
+  expect_input_error([&] { read_pose_csv(p); }, p, c.line, c.fragment);
 }
 
-TEST_F(BrokenPoseCsv, EmptyField) {
-  const std::string p = write(std::string(kHead) + "0,0,,0\n");
-  expect_input_error([&] { read_pose_csv(p); }, p, 2, "y_m is not a finite number");
-}
-
-TEST_F(BrokenPoseCsv, NanText) {
-  const std::string p = write(std::string(kHead) + "0,0,0,0\n0.1,NaN,0,0\n");
-  expect_input_error([&] { read_pose_csv(p); }, p, 3, "x_m is not a finite number");
-}
-
-TEST_F(BrokenPoseCsv, TimeBackwards) {
-  const std::string p = write(std::string(kHead) + "0,0,0,0\n0.2,0,0,0\n0.1,0,0,0\n");
-  expect_input_error([&] { read_pose_csv(p); }, p, 4, "t_s 0.1 does not increase");
-}
-
-TEST_F(BrokenPoseCsv, TimeRepeats) {
-  const std::string p = write(std::string(kHead) + "0,0,0,0\n0,0,0,0\n");
-  expect_input_error([&] { read_pose_csv(p); }, p, 3, "does not increase");
-}
-
-TEST_F(BrokenPoseCsv, AbsurdCoordinate) {
-  const std::string p = write(std::string(kHead) + "0,2000,0,0\n");
-  expect_input_error([&] { read_pose_csv(p); }, p, 2, "beyond 1000 m");
-}
+INSTANTIATE_TEST_SUITE_P(
+    BrokenPoseCsv, BrokenPoseCsvRows,
+    ::testing::Values(
+        BrokenRows{"ShortRow", "0,0,0,0\n0.1,0,0\n", 3, "row has 3 fields, expected 4"},
+        BrokenRows{"EmptyField", "0,0,,0\n", 2, "y_m is not a finite number"},
+        BrokenRows{"NanText", "0,0,0,0\n0.1,NaN,0,0\n", 3, "x_m is not a finite number"},
+        BrokenRows{"TimeBackwards", "0,0,0,0\n0.2,0,0,0\n0.1,0,0,0\n", 4,
+                   "t_s 0.1 does not increase"},
+        BrokenRows{"TimeRepeats", "0,0,0,0\n0,0,0,0\n", 3, "does not increase"},
+        BrokenRows{"AbsurdCoordinate", "0,2000,0,0\n", 2, "beyond 1000 m"}),
+    [](const ::testing::TestParamInfo<BrokenRows>& info) { return std::string(info.param.name); });
 
 }  // namespace
 }  // namespace foresight

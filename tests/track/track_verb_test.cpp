@@ -18,9 +18,22 @@ using test::expect_refused;
 using test::quoted;
 using test::recorded;
 
-TEST(TrackVerb, ListsTheThirdPartyBodiesAsJson) {
+/// The command's tests, each with a scratch directory `dir`; most read the recorded sample.
+class TrackVerb : public testing::Test {
+ protected:
+  /// `foresight track --tracking <the sample>` followed by `args`.
+  test::CommandResult track_sample(const std::string& args) const {
+    return test::run_foresight("track --tracking " + quoted(sample) + args);
+  }
+
+  const std::string sample = recorded(kSample);
+  test::ScratchDir dir;
+  static constexpr const char* kSample = "repeats/healthy_00.tracking.csv";
+};
+
+TEST_F(TrackVerb, ListsTheThirdPartyBodiesAsJson) {
   const std::string path = test::shared_path("data/thirdparty/motive_pathviewr_example.csv");
-  if (path.empty()) GTEST_SKIP() << "../shared/data/thirdparty is absent";
+  FORESIGHT_REQUIRE_DATA(path, "../shared/data/thirdparty/motive_pathviewr_example.csv");
   const auto r = test::run_foresight("track --tracking " + quoted(path) + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
@@ -37,10 +50,9 @@ TEST(TrackVerb, ListsTheThirdPartyBodiesAsJson) {
   }
 }
 
-TEST(TrackVerb, PrintsATableWithoutJson) {
-  const std::string path = recorded("repeats/healthy_00.tracking.csv");
-  if (path.empty()) GTEST_SKIP() << "no recorded sample";
-  const auto r = test::run_foresight("track --tracking " + quoted(path));
+TEST_F(TrackVerb, PrintsATableWithoutJson) {
+  FORESIGHT_REQUIRE_DATA(sample, std::string("the recorded ") + kSample);
+  const auto r = track_sample("");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("arena"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("epuck"), std::string::npos) << r.out;
@@ -48,13 +60,10 @@ TEST(TrackVerb, PrintsATableWithoutJson) {
   EXPECT_NE(r.out.find("120 Hz"), std::string::npos) << r.out;
 }
 
-TEST(TrackVerb, WritesTheFloorPosesOfABody) {
-  const std::string path = recorded("repeats/healthy_00.tracking.csv");
-  if (path.empty()) GTEST_SKIP() << "no recorded sample";
-  test::ScratchDir dir;
+TEST_F(TrackVerb, WritesTheFloorPosesOfABody) {
+  FORESIGHT_REQUIRE_DATA(sample, std::string("the recorded ") + kSample);
   const std::string out = dir.file("epuck.csv");
-  const auto r = test::run_foresight("track --tracking " + quoted(path) + " --body epuck --out " +
-                                     quoted(out) + " --json");
+  const auto r = track_sample(" --body epuck --out " + quoted(out) + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["rows"], 2394);
@@ -71,13 +80,10 @@ TEST(TrackVerb, WritesTheFloorPosesOfABody) {
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 1);  // no temp
 }
 
-TEST(TrackVerb, UpZUsesYAsTheFloorY) {
-  const std::string path = recorded("repeats/healthy_00.tracking.csv");
-  if (path.empty()) GTEST_SKIP() << "no recorded sample";
-  test::ScratchDir dir;
+TEST_F(TrackVerb, UpZUsesYAsTheFloorY) {
+  FORESIGHT_REQUIRE_DATA(sample, std::string("the recorded ") + kSample);
   const std::string out = dir.file("z.csv");
-  const auto r = test::run_foresight("track --tracking " + quoted(path) +
-                                     " --body epuck --up z --out " + quoted(out));
+  const auto r = track_sample(" --body epuck --up z --out " + quoted(out));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<TimedPose> poses = read_pose_csv(out);
   ASSERT_FALSE(poses.empty());
@@ -85,23 +91,18 @@ TEST(TrackVerb, UpZUsesYAsTheFloorY) {
   EXPECT_NEAR(poses[0].pose.y_m, 0.0452, 0.001);  // Motive Y: the marker height
 }
 
-TEST(TrackVerb, UnknownBodyIsRefusedAndWritesNothing) {
-  const std::string path = recorded("repeats/healthy_00.tracking.csv");
-  if (path.empty()) GTEST_SKIP() << "no recorded sample";
-  test::ScratchDir dir;
+TEST_F(TrackVerb, UnknownBodyIsRefusedAndWritesNothing) {
+  FORESIGHT_REQUIRE_DATA(sample, std::string("the recorded ") + kSample);
   const std::string out = dir.file("robot.csv");
-  const auto r = test::run_foresight("track --tracking " + quoted(path) + " --body robot --out " +
-                                     quoted(out) + " --json");
-  expect_refused(r, path + ":4: no rigid body named 'robot' (bodies: arena, epuck)");
+  const auto r = track_sample(" --body robot --out " + quoted(out) + " --json");
+  expect_refused(r, sample + ":4: no rigid body named 'robot' (bodies: arena, epuck)");
   EXPECT_FALSE(std::filesystem::exists(out));
   EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }
 
-TEST(TrackVerb, BrokenFileIsRefusedAndLeavesAnOldOutputAlone) {
-  const std::string path = recorded("repeats/healthy_00.tracking.csv");
-  if (path.empty()) GTEST_SKIP() << "no recorded sample";
-  test::ScratchDir dir;
-  const std::string text = test::read_file(path);
+TEST_F(TrackVerb, BrokenFileIsRefusedAndLeavesAnOldOutputAlone) {
+  FORESIGHT_REQUIRE_DATA(sample, std::string("the recorded ") + kSample);
+  const std::string text = test::read_file(sample);
   const std::string cut = dir.write("cut.tracking.csv", text.substr(0, text.size() / 2));
   const std::string out = dir.write("epuck.csv", "old\n");
   const auto r =
@@ -111,14 +112,12 @@ TEST(TrackVerb, BrokenFileIsRefusedAndLeavesAnOldOutputAlone) {
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 2);
 }
 
-TEST(TrackVerb, MissingFileIsRefused) {
-  test::ScratchDir dir;
+TEST_F(TrackVerb, MissingFileIsRefused) {
   const std::string absent = dir.file("absent.csv");
   expect_refused(test::run_foresight("track --tracking " + quoted(absent)), absent);
 }
 
-TEST(TrackVerb, UnwritableOutputIsRefusedBeforeReading) {
-  test::ScratchDir dir;
+TEST_F(TrackVerb, UnwritableOutputIsRefusedBeforeReading) {
   const std::string out = dir.file("no/such/dir/out.csv");
   // The input does not exist either: the output is checked first, so the message names it.
   expect_refused(test::run_foresight("track --tracking " + quoted(dir.file("absent.csv")) +
@@ -126,18 +125,17 @@ TEST(TrackVerb, UnwritableOutputIsRefusedBeforeReading) {
                  out);
 }
 
-TEST(TrackVerb, OutWithoutBodyIsRefused) {
-  test::ScratchDir dir;
+TEST_F(TrackVerb, OutWithoutBodyIsRefused) {
   const std::string out = dir.file("out.csv");
   expect_refused(test::run_foresight("track --tracking x.csv --out " + quoted(out)), "--body");
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
-TEST(TrackVerb, BadUpAxisIsRefused) {
+TEST_F(TrackVerb, BadUpAxisIsRefused) {
   expect_refused(test::run_foresight("track --tracking x.csv --up x"), "--up");
 }
 
-TEST(TrackVerb, TrackingIsRequired) {
+TEST_F(TrackVerb, TrackingIsRequired) {
   expect_refused(test::run_foresight("track --json"), "--tracking");
 }
 
