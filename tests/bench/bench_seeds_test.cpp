@@ -13,6 +13,7 @@
 #include "foresight/track/floor_track.hpp"
 #include "suite/bench_intervals.hpp"
 #include "suite/bench_suite.hpp"
+#include "support/bench_support.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {
@@ -21,11 +22,7 @@ namespace bench_seeds_test {
 
 /// Small settings for the sample data: a short speed measurement, two times, one period.
 BenchSettings quick_settings(int seeds) {
-  BenchSettings s;
-  s.speed_samples = 2;
-  s.speed_horizon_s = 0.1;
-  s.speed_threads = {1};
-  s.min_timing_s = 0.0;
+  BenchSettings s = test::quick_speed_settings();
   s.accuracy_samples = 10;
   s.endpoint_times_s = {5.0, 10.0};
   s.detection_samples = 4;

@@ -13,6 +13,7 @@
 #include "foresight/model/scene.hpp"
 #include "foresight/sim/make_simulator.hpp"
 #include "foresight/track/floor_track.hpp"
+#include "support/bench_support.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {
@@ -53,11 +54,7 @@ TEST(BenchSuite, MeasuresEveryLevelAndSaysWhyOneIsUnavailable) {
   BenchData data;
   data.directory = "synthetic";
   data.repeats = {observed_run(-0.002, 0.103), observed_run(0.002, 0.105)};
-  BenchSettings s;
-  s.speed_samples = 2;
-  s.speed_horizon_s = 0.1;
-  s.speed_threads = {1};
-  s.min_timing_s = 0.0;
+  BenchSettings s = test::quick_speed_settings();
   s.accuracy_samples = 4;
   s.endpoint_times_s = {5.0};
   s.measure_detection = false;

@@ -42,15 +42,21 @@ class SyntheticRuns : public ::testing::Test {
     dir_ = nullptr;
   }
   static std::string run(const std::string& name) { return dir_->file(name); }
+  /// What `foresight VERB --tracking <run NAME's tracking> ARGS --json` prints, parsed (null,
+  /// and a failure, when it does not exit 0).
+  static nlohmann::json json_on(const std::string& verb, const std::string& name,
+                                const std::string& args = "") {
+    const auto r = run_foresight(verb + " --tracking " + quoted(run(name) + ".tracking.csv") +
+                                 args + " --json");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.exit_code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json();
+  }
   static test::ScratchDir* dir_;
 };
 test::ScratchDir* SyntheticRuns::dir_ = nullptr;
 
 TEST_F(SyntheticRuns, TrackListsTheirBodiesAndConvertsTheRobot) {
-  const auto r =
-      run_foresight("track --tracking " + quoted(run("faulty") + ".tracking.csv") + " --json");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  const auto j = json_on("track", "faulty");
   ASSERT_EQ(j["bodies"].size(), 2u);
   EXPECT_EQ(j["bodies"][0]["name"], "arena");
   EXPECT_EQ(j["bodies"][1]["name"], "epuck");
@@ -67,10 +73,7 @@ TEST_F(SyntheticRuns, TrackListsTheirBodiesAndConvertsTheRobot) {
 }
 
 TEST_F(SyntheticRuns, DetectFlagsTheFaultyRunOnlyAfterItsOnset) {
-  const auto r = run_foresight("detect --tracking " + quoted(run("faulty") + ".tracking.csv") +
-                               " --onset 60 --json");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  const auto j = json_on("detect", "faulty", " --onset 60");
   ASSERT_EQ(j["windows"].size(), 12u);
   int flagged_after = 0;
   for (const auto& w : j["windows"]) {
@@ -85,10 +88,7 @@ TEST_F(SyntheticRuns, DetectFlagsTheFaultyRunOnlyAfterItsOnset) {
 }
 
 TEST_F(SyntheticRuns, DetectRaisesNoAlarmOnTheHealthyRun) {
-  const auto r =
-      run_foresight("detect --tracking " + quoted(run("healthy") + ".tracking.csv") + " --json");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  const auto j = json_on("detect", "healthy");
   ASSERT_EQ(j["windows"].size(), 12u);
   for (const auto& w : j["windows"]) EXPECT_FALSE(w["fault"].get<bool>()) << w.dump();
 }

@@ -81,10 +81,7 @@ std::array<Prediction, 2> on_one_and_two_threads(const Simulator& sim, const Pos
   r.start = start;
   r.horizon_s = horizon_s;
   r.samples = samples;
-  r.threads = 1;
-  const Prediction one = predict(sim, r);
-  r.threads = 2;
-  return {one, predict(sim, r)};
+  return test::predict_on_one_and_two_threads(sim, r);
 }
 
 TEST(StatefulController, RolloutsDoNotShareStateAndThreadsDoNotChangeBits) {

@@ -12,12 +12,30 @@
 
 #include "foresight/predict/predictor.hpp"
 #include "foresight/sim/make_simulator.hpp"
+#include "sim/kinematic_simulator.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {
 namespace {
 
-const char* const kPresets[] = {"minimal", "raycast", "dynamic"};
+/// One golden: `preset` predicted with `samples` rollouts, pinned under `name`.
+struct GoldenCase {
+  const char* name;
+  const char* preset;
+  int samples;
+};
+
+/// Six rollouts of each preset; and 19 of each kinematic preset (the simulator with lanes),
+/// which on one thread run as two groups of eight AVX2 lanes, a pair of SSE2 lanes and one
+/// alone, and on two threads (10 and 9) as eight and a pair, and eight and one: every width,
+/// and each rollout in another width on one thread than on two. Without AVX2 the same 19 run
+/// in pairs and one alone, to the same bits.
+constexpr int kEveryWidthSamples = 19;
+const GoldenCase kCases[] = {{"minimal", "minimal", 6},
+                             {"raycast", "raycast", 6},
+                             {"dynamic", "dynamic", 6},
+                             {"minimal_19", "minimal", kEveryWidthSamples},
+                             {"raycast_19", "raycast", kEveryWidthSamples}};
 
 std::string golden_path() { return test::repo_path("tests/golden/predict.txt"); }
 
@@ -30,18 +48,19 @@ std::uint64_t hash_endpoints(const std::vector<Pose2>& endpoints) {
   return h;
 }
 
-Prediction run(const std::string& preset, int threads) {
-  SceneFiles files;
-  files.fidelity = preset;
-  const Scene scene = load_scene(files);
-  const auto sim = make_simulator(scene);
+PredictionRequest request(int samples) {
   PredictionRequest r;
   r.start = {0.2, -0.2, M_PI / 4};
   r.horizon_s = 12.0;  // past the first encounter with the wall
-  r.samples = 6;
+  r.samples = samples;
   r.seed = 20261212;
-  r.threads = threads;
-  return predict(*sim, r);
+  return r;
+}
+
+Scene scene_of(const std::string& preset) {
+  SceneFiles files;
+  files.fidelity = preset;
+  return load_scene(files);
 }
 
 std::map<std::string, std::string> read_goldens() {
@@ -62,23 +81,28 @@ TEST(Golden, PredictBitsArePinnedForEveryPresetAndIndependentOfThreads) {
   const bool update = std::getenv("FORESIGHT_UPDATE_GOLDENS") != nullptr;
   const auto goldens = read_goldens();
   std::ostringstream fresh;
-  for (const char* preset : kPresets) {
-    const Prediction one = run(preset, 1), two = run(preset, 2);
-    ASSERT_EQ(one.endpoints.size(), two.endpoints.size());
-    EXPECT_EQ(std::memcmp(one.endpoints.data(), two.endpoints.data(),
-                          one.endpoints.size() * sizeof(Pose2)),
-              0)
-        << preset << ": 1 and 2 threads differ";
+  for (const GoldenCase& c : kCases) {
+    const auto sim = make_simulator(scene_of(c.preset));
+    const auto [one, two] = test::predict_on_one_and_two_threads(*sim, request(c.samples));
+    test::expect_same_endpoint_bits(one, two, std::string(c.name) + ": 1 and 2 threads");
     const std::string h = hex(hash_endpoints(one.endpoints));
-    fresh << preset << " " << h << "\n";
+    fresh << c.name << " " << h << "\n";
     if (!update) {
-      ASSERT_TRUE(goldens.count(preset)) << "no golden for " << preset << " in " << golden_path();
-      EXPECT_EQ(goldens.at(preset), h)
-          << preset << ": results changed; if that is on purpose, rerun with "
+      ASSERT_TRUE(goldens.count(c.name)) << "no golden for " << c.name << " in " << golden_path();
+      EXPECT_EQ(goldens.at(c.name), h)
+          << c.name << ": results changed; if that is on purpose, rerun with "
           << "FORESIGHT_UPDATE_GOLDENS=1 and commit " << golden_path();
     }
   }
   if (update) std::ofstream(golden_path()) << fresh.str();
+}
+
+/// The 19 rollouts cover the kinematic simulator's widest lanes twice over (so that one thread
+/// and two split them differently), a pair and one alone, on this machine.
+TEST(Golden, TheEveryWidthGoldenCoversEveryLaneWidth) {
+  const KinematicSimulator sim(scene_of("minimal"));
+  EXPECT_GE(kEveryWidthSamples, 2 * sim.lanes() + 2 + 1);
+  EXPECT_EQ(kEveryWidthSamples % sim.lanes() % 2, 1);  // a pair and one alone after the lanes
 }
 
 }  // namespace

@@ -158,14 +158,8 @@ TEST_P(EveryFidelity, FaultyPredictionsHaveTheSameBitsWhateverTheThreads) {
   r.samples = dynamic ? 3 : 11;
   r.start_position_sd_m = 0.002;
   r.t0_s = 0.5;
-  r.threads = 1;
-  const Prediction one = predict(*sim, r);
-  r.threads = 2;
-  const Prediction two = predict(*sim, r);
-  ASSERT_EQ(one.endpoints.size(), two.endpoints.size());
-  EXPECT_EQ(
-      std::memcmp(one.endpoints.data(), two.endpoints.data(), one.endpoints.size() * sizeof(Pose2)),
-      0);
+  const auto [one, two] = test::predict_on_one_and_two_threads(*sim, r);
+  test::expect_same_endpoint_bits(one, two, GetParam());
   const Prediction healthy = predict(*make_simulator(scene_with(GetParam(), "")), r);
   EXPECT_NE(healthy.endpoints[0].x_m, one.endpoints[0].x_m);
 }

@@ -280,14 +280,5 @@ TEST(KinematicSimulator, FaultyRolloutsSideBySideFromARunTimeHaveTheBitsOfSingle
   EXPECT_NE(std::memcmp(&a, &together[0], sizeof(Pose2)), 0);
 }
 
-TEST(KinematicSimulator, RunsEightLanesWhereTheCpuHasAvx2) {
-  const KinematicSimulator sim(load_scene(SceneFiles{}));
-#if FORESIGHT_HAS_AVX2_LANES
-  EXPECT_EQ(sim.lanes(), cpu_has_avx2() ? 8 : 2);
-#else
-  EXPECT_EQ(sim.lanes(), 2);
-#endif
-}
-
 }  // namespace
 }  // namespace foresight

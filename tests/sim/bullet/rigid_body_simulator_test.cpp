@@ -212,15 +212,6 @@ TEST(RigidBody, SimulatesAWallOfAnyShape) {
   EXPECT_THROW(KinematicSimulator sim(kinematic), InputError);
 }
 
-void expect_same_bits(const Prediction& a, const Prediction& b) {
-  ASSERT_EQ(a.endpoints.size(), b.endpoints.size());
-  for (std::size_t i = 0; i < a.endpoints.size(); ++i) {
-    EXPECT_EQ(a.endpoints[i].x_m, b.endpoints[i].x_m) << i;
-    EXPECT_EQ(a.endpoints[i].y_m, b.endpoints[i].y_m) << i;
-    EXPECT_EQ(a.endpoints[i].theta_rad, b.endpoints[i].theta_rad) << i;
-  }
-}
-
 // The solver's iterations reach Bullet (3 give other bits than the preset's 10), and both stay
 // near the path of a solver iterated to convergence (50) through a meeting with the wall: on
 // this path, measured, 10 iterations end 0.4 mm and 3 end 1.1 mm from it after 10 s.
@@ -251,13 +242,10 @@ TEST(RigidBody, OneAndTwoThreadsGiveTheSameBits) {
     request.horizon_s = 9.0;  // it meets the wall at about 8 s
     request.samples = 6;
     request.seed = 11;
-    request.threads = 1;
-    const Prediction one = predict(*sim, request);
+    const auto [one, two] = test::predict_on_one_and_two_threads(*sim, request);
+    test::expect_same_endpoint_bits(one, two, preset);
     request.threads = 2;
-    const Prediction two = predict(*sim, request);
-    expect_same_bits(one, two);
-    const Prediction again = predict(*sim, request);
-    expect_same_bits(two, again);
+    test::expect_same_endpoint_bits(two, predict(*sim, request), preset);
     // The noise is real: the rollouts differ from one another.
     EXPECT_NE(one.endpoints[0].x_m, one.endpoints[1].x_m) << preset;
   }
