@@ -5,7 +5,11 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
+#include <string>
+#include <tuple>
+#include <utility>
 
 #include "foresight/calibrate/sweep_geometry.hpp"
 #include "foresight/core/error.hpp"
@@ -93,8 +97,8 @@ struct CellMeanResidual {
       if (!(cos_incidence > T(0.0))) continue;
       const T t = normal_distance_m / cos_incidence;
       if (t > T(max_range_m)) continue;
-      sum += fan->weight[j] * ir_ray::signal(t, cos_incidence, x[kKnee], x[kFalloff],
-                                             x[kShape], x[kAngle], x[kKneeAngle]);
+      sum += fan->weight[j] * ir_ray::signal(t, cos_incidence, x[kKnee], x[kFalloff], x[kShape],
+                                             x[kAngle], x[kKneeAngle]);
     }
     const T signal = exp(x[kGain]) * rho * sum;
     const T r = x[kOffset] + signal;
@@ -243,18 +247,20 @@ std::vector<std::vector<double>> block_standard_errors(
   return out;
 }
 
-}  // namespace
+// What the alternating fit holds between its steps: each sensor's mean parameters (as mean_of
+// orders them) and noise parameters (floor, fraction), and every surface's reflectance (the
+// reference's stays 1).
+struct RayFitState {
+  std::array<std::array<double, kMeanParams>, kIrSensorCount> x;
+  std::array<std::array<double, 2>, kIrSensorCount> q;
+  std::map<std::string, double> rho;
+};
 
-double expected_sweep_reading(const IrRayModel& model, int rays, const SweepCell& cell) {
-  return mu_of(model.sensors[cell.sensor], rays, model.reflectance_of(cell.surface),
-               model.max_range_m, cell);
-}
-
-IrRayFit fit_ray_model(const std::vector<SweepReading>& sweep, const IrRayFitOptions& o,
-                       const std::string& origin) {
-  const std::vector<SweepCell> cells = sweep_cells(sweep);
-  std::array<SensorCells, kIrSensorCount> by_sensor;
-  std::map<std::string, double> rho;  // every surface of the sweep; the reference stays 1
+// The cells of each sensor, and every surface of the sweep in `rho` at 1. Throws InputError
+// naming `origin` when the reference surface has no readings or a sensor has too few cells.
+void group_cells(const std::vector<SweepCell>& cells, const IrRayFitOptions& o,
+                 const std::string& origin, std::array<SensorCells, kIrSensorCount>& by_sensor,
+                 std::map<std::string, double>& rho) {
   for (const SweepCell& c : cells) {
     by_sensor[c.sensor].cells.push_back(&c);
     by_sensor[c.sensor].has_reference |= c.surface == o.reference_surface;
@@ -271,156 +277,145 @@ IrRayFit fit_ray_model(const std::vector<SweepReading>& sweep, const IrRayFitOpt
                       std::to_string(by_sensor[i].cells.size()) + " cells, at least " +
                       std::to_string(need) + " needed, some on '" + o.reference_surface + "'");
   }
-  check_sensors_respond(sweep, origin);
+}
 
-  IrRayFit fit;
-  fit.model.max_range_m = o.max_range_m;
-  std::array<std::array<double, kMeanParams>, kIrSensorCount> x;
-  std::array<std::array<double, 2>, kIrSensorCount> q;
+// Step 1's problem: every cell's mean residual (weighted by the noise model `s.q`) on the
+// sensor's mean block and, off the reference surface, the surface's reflectance; and the
+// blocks' bounds.
+void add_mean_residuals(ceres::Problem& problem,
+                        const std::array<SensorCells, kIrSensorCount>& by_sensor,
+                        const IrRayModel& model, const FanShape& fan, const IrRayFitOptions& o,
+                        RayFitState& s) {
   for (int i = 0; i < kIrSensorCount; ++i) {
-    initial_guess(by_sensor[i], o.reference_surface, fit.model.sensors[i]);
-    x[i] = mean_of(fit.model.sensors[i]);
-    q[i] = {fit.model.sensors[i].noise_floor_counts, fit.model.sensors[i].noise_fraction};
+    IrRayParameters base = model.sensors[i];
+    base.noise_floor_counts = s.q[i][0];
+    base.noise_fraction = s.q[i][1];
+    for (const SweepCell* c : by_sensor[i].cells) {
+      const double y = c->mean();
+      const double sigma = std::max(1.0, ray_reading_sd(base, y));
+      const CellMeanResidual f{&fan,
+                               c->distance_m,
+                               c->angle_rad,
+                               o.max_range_m,
+                               s.q[i][0],
+                               s.q[i][1],
+                               y,
+                               std::sqrt(double(c->readings.size())) / sigma};
+      auto* loss = new ceres::HuberLoss(o.robust_scale);
+      if (c->surface == o.reference_surface) {
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<CellMeanResidual, 1, kMeanParams>(
+                                     new CellMeanResidual(f)),
+                                 loss, s.x[i].data());
+      } else {
+        problem.AddResidualBlock(
+            new ceres::AutoDiffCostFunction<CellMeanResidual, 1, kMeanParams, 1>(
+                new CellMeanResidual(f)),
+            loss, s.x[i].data(), &s.rho[c->surface]);
+      }
+    }
+    set_mean_bounds(problem, s.x[i].data());
   }
-  for (auto& kv : rho) kv.second = 1.0;
-  fit.converged = true;
-  const FanShape fan = fan_shape(o.rays_per_sensor);
-  const int passes = std::max(1, o.passes);
-  std::vector<std::vector<double>> mean_se;
-  std::vector<std::pair<double*, int>> mean_blocks;
-  std::vector<std::string> surface_order;
+  for (auto& kv : s.rho)
+    if (kv.first != o.reference_surface) {
+      problem.SetParameterLowerBound(&kv.second, 0, 1e-3);
+      problem.SetParameterUpperBound(&kv.second, 0, 10.0);
+    }
+}
+
+// The plain chi^2 of the mean fit (no robust loss) and its degrees of freedom, for the reduced
+// chi^2 and the error scale.
+std::pair<double, long> mean_chi2(const std::array<SensorCells, kIrSensorCount>& by_sensor,
+                                  const IrRayModel& model, const IrRayFitOptions& o,
+                                  RayFitState& s) {
   double chi2 = 0.0;
-  long dof = 0;
-  for (int pass = 0; pass < passes; ++pass) {
-    // 1. Mean parameters with the noise model fixed.
-    ceres::Problem::Options po;
-    ceres::Problem problem(po);
-    std::vector<double*> rho_block;
-    chi2 = 0.0;
-    for (int i = 0; i < kIrSensorCount; ++i) {
-      IrRayParameters base = fit.model.sensors[i];
-      base.noise_floor_counts = q[i][0];
-      base.noise_fraction = q[i][1];
-      for (const SweepCell* c : by_sensor[i].cells) {
-        const double y = c->mean();
-        const double sigma = std::max(1.0, ray_reading_sd(base, y));
-        const CellMeanResidual f{&fan,
-                                 c->distance_m,
-                                 c->angle_rad,
-                                 o.max_range_m,
-                                 q[i][0],
-                                 q[i][1],
-                                 y,
-                                 std::sqrt(double(c->readings.size())) / sigma};
-        auto* loss = new ceres::HuberLoss(o.robust_scale);
-        if (c->surface == o.reference_surface) {
-          problem.AddResidualBlock(
-              new ceres::AutoDiffCostFunction<CellMeanResidual, 1, kMeanParams>(
-                  new CellMeanResidual(f)),
-              loss, x[i].data());
-        } else {
-          problem.AddResidualBlock(
-              new ceres::AutoDiffCostFunction<CellMeanResidual, 1, kMeanParams, 1>(
-                  new CellMeanResidual(f)),
-              loss, x[i].data(), &rho[c->surface]);
-        }
-      }
-      set_mean_bounds(problem, x[i].data());
-    }
-    for (auto& kv : rho)
-      if (kv.first != o.reference_surface) {
-        problem.SetParameterLowerBound(&kv.second, 0, 1e-3);
-        problem.SetParameterUpperBound(&kv.second, 0, 10.0);
-      }
-    ceres::Solver::Summary summary;
-    ceres::Solve(solver_options(o.max_iterations), &problem, &summary);
-    if (!solved(summary))
-      throw InputError::in_file(origin, "the ray model fit failed: " + summary.message);
-    fit.converged &= summary.termination_type == ceres::CONVERGENCE;
-
-    // Plain chi^2 of the mean fit, for the reduced chi^2 and the error scale.
-    dof = -long(kIrSensorCount * kMeanParams) - long(rho.size() - 1);
-    for (int i = 0; i < kIrSensorCount; ++i) {
-      IrRayParameters p = with_mean(fit.model.sensors[i], x[i].data());
-      p.noise_floor_counts = q[i][0];
-      p.noise_fraction = q[i][1];
-      for (const SweepCell* c : by_sensor[i].cells) {
-        const double y = c->mean();
-        const double e = (y - mu_of(p, o.rays_per_sensor, rho[c->surface], o.max_range_m, *c)) *
-                         std::sqrt(double(c->readings.size())) /
-                         std::max(1.0, ray_reading_sd(p, y));
-        chi2 += e * e;
-        ++dof;
-      }
-    }
-    if (pass == passes - 1) {
-      mean_blocks.clear();
-      surface_order.clear();
-      for (int i = 0; i < kIrSensorCount; ++i) mean_blocks.emplace_back(x[i].data(), kMeanParams);
-      for (auto& kv : rho)
-        if (kv.first != o.reference_surface) {
-          mean_blocks.emplace_back(&kv.second, 1);
-          surface_order.push_back(kv.first);
-        }
-      const double scale = std::max(1.0, dof > 0 ? chi2 / double(dof) : 1.0);
-      mean_se = block_standard_errors(problem, mean_blocks, scale);
-    }
-
-    // 2. Noise model of each sensor from the within-cell spread; the residual scales follow
-    //    the estimate over a few rounds.
-    for (int i = 0; i < kIrSensorCount; ++i) {
-      for (int round = 0; round < 3; ++round) {
-        const std::array<double, 2> previous = q[i];
-        ceres::Problem noise;
-        int used = 0;
-        for (const SweepCell* c : by_sensor[i].cells) {
-          if (c->readings.size() < 3 || c->clamped_count() > 0) continue;
-          const double signal = std::max(0.0, c->mean() - x[i][kOffset]);
-          const double sigma = std::max(0.5, previous[0] + previous[1] * signal);
-          const double n = double(c->readings.size());
-          const CellNoiseResidual f{signal, c->sd(), c4(c->readings.size()),
-                                    std::sqrt(2.0 * (n - 1.0)) / sigma};
-          noise.AddResidualBlock(
-              new ceres::AutoDiffCostFunction<CellNoiseResidual, 1, 2>(new CellNoiseResidual(f)),
-              new ceres::HuberLoss(o.robust_scale), q[i].data());
-          ++used;
-        }
-        if (used < 4)
-          throw InputError::in_file(origin, "too few points to fit the noise of sensor " +
-                                                std::to_string(i) + ": " + std::to_string(used) +
-                                                " unsaturated cells of 3 or more readings");
-        noise.SetParameterLowerBound(q[i].data(), 0, 1e-3);
-        noise.SetParameterUpperBound(q[i].data(), 0, 1000.0);
-        noise.SetParameterLowerBound(q[i].data(), 1, 0.0);
-        noise.SetParameterUpperBound(q[i].data(), 1, 1.0);
-        ceres::Solver::Summary ns;
-        ceres::Solve(solver_options(o.max_iterations), &noise, &ns);
-        if (!solved(ns))
-          throw InputError::in_file(origin, "the noise model fit failed: " + ns.message);
-        if (pass == passes - 1 && round == 2) {
-          const auto se = block_standard_errors(noise, {{q[i].data(), 2}}, 1.0);
-          fit.standard_error[i].noise_floor_counts = se[0][0];
-          fit.standard_error[i].noise_fraction = se[0][1];
-        }
-      }
-    }
-    for (int i = 0; i < kIrSensorCount; ++i) {
-      fit.model.sensors[i] = with_mean(fit.model.sensors[i], x[i].data());
-      fit.model.sensors[i].noise_floor_counts = q[i][0];
-      fit.model.sensors[i].noise_fraction = q[i][1];
-    }
-  }
-
+  long dof = -long(kIrSensorCount * kMeanParams) - long(s.rho.size() - 1);
   for (int i = 0; i < kIrSensorCount; ++i) {
-    set_standard_errors(fit.standard_error[i], fit.model.sensors[i], mean_se[std::size_t(i)]);
+    IrRayParameters p = with_mean(model.sensors[i], s.x[i].data());
+    p.noise_floor_counts = s.q[i][0];
+    p.noise_fraction = s.q[i][1];
+    for (const SweepCell* c : by_sensor[i].cells) {
+      const double y = c->mean();
+      const double e = (y - mu_of(p, o.rays_per_sensor, s.rho[c->surface], o.max_range_m, *c)) *
+                       std::sqrt(double(c->readings.size())) / std::max(1.0, ray_reading_sd(p, y));
+      chi2 += e * e;
+      ++dof;
+    }
   }
-  fit.model.reflectance = rho;
-  fit.reflectance_standard_error[o.reference_surface] = 0.0;
-  for (std::size_t k = 0; k < surface_order.size(); ++k)
-    fit.reflectance_standard_error[surface_order[k]] = mean_se[kIrSensorCount + k][0];
-  fit.model.validate(origin);
+  return {chi2, dof};
+}
 
-  // Residuals of every reading about the fitted expected reading.
+// The standard errors of step 1's blocks (each sensor's mean block, then the reflectances off
+// the reference surface, whose names go to `surface_order`), scaled by the reduced chi^2 when
+// it is above 1.
+std::vector<std::vector<double>> mean_standard_errors(ceres::Problem& problem,
+                                                      const IrRayFitOptions& o, double chi2,
+                                                      long dof, RayFitState& s,
+                                                      std::vector<std::string>& surface_order) {
+  std::vector<std::pair<double*, int>> mean_blocks;
+  surface_order.clear();
+  for (int i = 0; i < kIrSensorCount; ++i) mean_blocks.emplace_back(s.x[i].data(), kMeanParams);
+  for (auto& kv : s.rho)
+    if (kv.first != o.reference_surface) {
+      mean_blocks.emplace_back(&kv.second, 1);
+      surface_order.push_back(kv.first);
+    }
+  const double scale = std::max(1.0, dof > 0 ? chi2 / double(dof) : 1.0);
+  return block_standard_errors(problem, mean_blocks, scale);
+}
+
+// Step 2 for sensor `sensor`: its noise model `q` (floor, fraction) from the within-cell spread
+// about the offset `offset_counts`, over three rounds in which the residual scales follow the
+// estimate; on the last pass (`standard_error` not null) the two standard errors.
+void fit_noise(const SensorCells& cells, int sensor, double offset_counts, const IrRayFitOptions& o,
+               const std::string& origin, std::array<double, 2>& q,
+               IrRayParameters* standard_error) {
+  for (int round = 0; round < 3; ++round) {
+    const std::array<double, 2> previous = q;
+    ceres::Problem noise;
+    int used = 0;
+    for (const SweepCell* c : cells.cells) {
+      if (c->readings.size() < 3 || c->clamped_count() > 0) continue;
+      const double signal = std::max(0.0, c->mean() - offset_counts);
+      const double sigma = std::max(0.5, previous[0] + previous[1] * signal);
+      const double n = double(c->readings.size());
+      const CellNoiseResidual f{signal, c->sd(), c4(c->readings.size()),
+                                std::sqrt(2.0 * (n - 1.0)) / sigma};
+      noise.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<CellNoiseResidual, 1, 2>(new CellNoiseResidual(f)),
+          new ceres::HuberLoss(o.robust_scale), q.data());
+      ++used;
+    }
+    if (used < 4)
+      throw InputError::in_file(origin, "too few points to fit the noise of sensor " +
+                                            std::to_string(sensor) + ": " + std::to_string(used) +
+                                            " unsaturated cells of 3 or more readings");
+    noise.SetParameterLowerBound(q.data(), 0, 1e-3);
+    noise.SetParameterUpperBound(q.data(), 0, 1000.0);
+    noise.SetParameterLowerBound(q.data(), 1, 0.0);
+    noise.SetParameterUpperBound(q.data(), 1, 1.0);
+    ceres::Solver::Summary ns;
+    ceres::Solve(solver_options(o.max_iterations), &noise, &ns);
+    if (!solved(ns)) throw InputError::in_file(origin, "the noise model fit failed: " + ns.message);
+    if (standard_error != nullptr && round == 2) {
+      const auto se = block_standard_errors(noise, {{q.data(), 2}}, 1.0);
+      standard_error->noise_floor_counts = se[0][0];
+      standard_error->noise_fraction = se[0][1];
+    }
+  }
+}
+
+}  // namespace
+
+double expected_sweep_reading(const IrRayModel& model, int rays, const SweepCell& cell) {
+  return mu_of(model.sensors[cell.sensor], rays, model.reflectance_of(cell.surface),
+               model.max_range_m, cell);
+}
+
+namespace {
+
+// The residuals of every reading about the fitted model's expected reading: per sensor, overall,
+// and the counts of cells and readings.
+void set_residuals(const std::vector<SweepCell>& cells, const IrRayFitOptions& o, IrRayFit& fit) {
   std::array<double, kIrSensorCount> sum_sq{};
   std::array<long, kIrSensorCount> n{};
   for (const SweepCell& c : cells) {
@@ -437,6 +432,64 @@ IrRayFit fit_ray_model(const std::vector<SweepReading>& sweep, const IrRayFitOpt
   fit.residual_rms_counts = std::sqrt(total / double(fit.readings));
   fit.noise_floor_counts = sweep_noise_floor(cells);
   fit.cells = int(cells.size());
+}
+
+}  // namespace
+
+// Passes of two steps: 1. the mean parameters and reflectances with the noise model fixed;
+// 2. each sensor's noise model with the mean fixed. The last pass's errors are reported.
+IrRayFit fit_ray_model(const std::vector<SweepReading>& sweep, const IrRayFitOptions& o,
+                       const std::string& origin) {
+  const std::vector<SweepCell> cells = sweep_cells(sweep);
+  std::array<SensorCells, kIrSensorCount> by_sensor;
+  RayFitState s;
+  group_cells(cells, o, origin, by_sensor, s.rho);
+  check_sensors_respond(sweep, origin);
+
+  IrRayFit fit;
+  fit.model.max_range_m = o.max_range_m;
+  for (int i = 0; i < kIrSensorCount; ++i) {
+    initial_guess(by_sensor[i], o.reference_surface, fit.model.sensors[i]);
+    s.x[i] = mean_of(fit.model.sensors[i]);
+    s.q[i] = {fit.model.sensors[i].noise_floor_counts, fit.model.sensors[i].noise_fraction};
+  }
+  fit.converged = true;
+  const FanShape fan = fan_shape(o.rays_per_sensor);
+  const int passes = std::max(1, o.passes);
+  std::vector<std::vector<double>> mean_se;
+  std::vector<std::string> surface_order;
+  double chi2 = 0.0;
+  long dof = 0;
+  for (int pass = 0; pass < passes; ++pass) {
+    const bool last = pass == passes - 1;
+    ceres::Problem::Options po;
+    ceres::Problem problem(po);
+    add_mean_residuals(problem, by_sensor, fit.model, fan, o, s);
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver_options(o.max_iterations), &problem, &summary);
+    if (!solved(summary))
+      throw InputError::in_file(origin, "the ray model fit failed: " + summary.message);
+    fit.converged &= summary.termination_type == ceres::CONVERGENCE;
+    std::tie(chi2, dof) = mean_chi2(by_sensor, fit.model, o, s);
+    if (last) mean_se = mean_standard_errors(problem, o, chi2, dof, s, surface_order);
+    for (int i = 0; i < kIrSensorCount; ++i)
+      fit_noise(by_sensor[i], i, s.x[i][kOffset], o, origin, s.q[i],
+                last ? &fit.standard_error[i] : nullptr);
+    for (int i = 0; i < kIrSensorCount; ++i) {
+      fit.model.sensors[i] = with_mean(fit.model.sensors[i], s.x[i].data());
+      fit.model.sensors[i].noise_floor_counts = s.q[i][0];
+      fit.model.sensors[i].noise_fraction = s.q[i][1];
+    }
+  }
+
+  for (int i = 0; i < kIrSensorCount; ++i)
+    set_standard_errors(fit.standard_error[i], fit.model.sensors[i], mean_se[std::size_t(i)]);
+  fit.model.reflectance = s.rho;
+  fit.reflectance_standard_error[o.reference_surface] = 0.0;
+  for (std::size_t k = 0; k < surface_order.size(); ++k)
+    fit.reflectance_standard_error[surface_order[k]] = mean_se[kIrSensorCount + k][0];
+  fit.model.validate(origin);
+  set_residuals(cells, o, fit);
   fit.reduced_chi2 = dof > 0 ? chi2 / double(dof) : 0.0;
   return fit;
 }

@@ -172,6 +172,46 @@ struct NoiseEstimate {
   int windows = 0;
 };
 
+// The heading changes over windows of `m` control steps of constant, equal (straight) commands
+// held since `settle` steps before, with the robot inside the free radius less the margin at
+// both ends, less the change the wheels' geometry x predicts for the commands (k_step: radians
+// a step).
+std::vector<double> straight_heading_errors(const std::vector<MotionRun>& runs, const double* x,
+                                            double k_step, int settle, int m, double free_radius_m,
+                                            const MotionFitOptions& o) {
+  std::vector<double> e;
+  for (const MotionRun& run : runs) {
+    const OnboardLog& log = run.log;
+    std::size_t k = 0;
+    while (k + std::size_t(settle + m) < log.size()) {
+      // Constant, equal commands from k over the settling time and the window.
+      const std::size_t end = k + std::size_t(settle + m);
+      bool constant = log.left_steps_s[k] == log.right_steps_s[k] && log.left_steps_s[k] != 0;
+      std::size_t j = k;
+      for (; constant && j < end; ++j)
+        constant = log.left_steps_s[j] == log.left_steps_s[k] &&
+                   log.right_steps_s[j] == log.right_steps_s[k];
+      if (!constant || !steady_logging(log, k, end)) {
+        k = std::max(j, k + 1);
+        continue;
+      }
+      const std::size_t a = k + std::size_t(settle);
+      const PoseAtTime p0 = pose_at(run.pivot_track, log.t_s[a], o.max_gap_s);
+      const PoseAtTime p1 = pose_at(run.pivot_track, log.t_s[end], o.max_gap_s);
+      const double limit = free_radius_m - o.wall_margin_m;
+      if (p0.available && p1.available && std::hypot(p0.pose.x_m, p0.pose.y_m) < limit &&
+          std::hypot(p1.pose.x_m, p1.pose.y_m) < limit) {
+        const double c = log.left_steps_s[k] * k_step;
+        const double predicted =
+            (x[kRightRadius] - x[kLeftRadius]) * c / x[kSeparation] * m * kControlPeriodS;
+        e.push_back(wrap_angle(p1.pose.theta_rad - p0.pose.theta_rad) - predicted);
+      }
+      k = end;  // windows do not overlap
+    }
+  }
+  return e;
+}
+
 NoiseEstimate estimate_noise(const std::vector<MotionRun>& runs, const double* x,
                              const MotorCalibration& motor, double free_radius_m,
                              const MotionFitOptions& o, const std::string& origin) {
@@ -183,36 +223,8 @@ NoiseEstimate estimate_noise(const std::vector<MotionRun>& runs, const double* x
   int total = 0;
   for (double window_s : o.noise_windows_s) {
     const int m = std::max(1, int(std::lround(window_s / kControlPeriodS)));
-    std::vector<double> e;
-    for (const MotionRun& run : runs) {
-      const OnboardLog& log = run.log;
-      std::size_t k = 0;
-      while (k + std::size_t(settle + m) < log.size()) {
-        // Constant, equal commands from k over the settling time and the window.
-        const std::size_t end = k + std::size_t(settle + m);
-        bool constant = log.left_steps_s[k] == log.right_steps_s[k] && log.left_steps_s[k] != 0;
-        std::size_t j = k;
-        for (; constant && j < end; ++j)
-          constant = log.left_steps_s[j] == log.left_steps_s[k] &&
-                     log.right_steps_s[j] == log.right_steps_s[k];
-        if (!constant || !steady_logging(log, k, end)) {
-          k = std::max(j, k + 1);
-          continue;
-        }
-        const std::size_t a = k + std::size_t(settle);
-        const PoseAtTime p0 = pose_at(run.pivot_track, log.t_s[a], o.max_gap_s);
-        const PoseAtTime p1 = pose_at(run.pivot_track, log.t_s[end], o.max_gap_s);
-        const double limit = free_radius_m - o.wall_margin_m;
-        if (p0.available && p1.available && std::hypot(p0.pose.x_m, p0.pose.y_m) < limit &&
-            std::hypot(p1.pose.x_m, p1.pose.y_m) < limit) {
-          const double c = log.left_steps_s[k] * k_step;
-          const double predicted =
-              (x[kRightRadius] - x[kLeftRadius]) * c / x[kSeparation] * m * kControlPeriodS;
-          e.push_back(wrap_angle(p1.pose.theta_rad - p0.pose.theta_rad) - predicted);
-        }
-        k = end;  // windows do not overlap
-      }
-    }
+    const std::vector<double> e =
+        straight_heading_errors(runs, x, k_step, settle, m, free_radius_m, o);
     if (e.size() < 10)
       throw InputError::in_file(
           origin, "too few stretches of straight driving to measure the wheel noise: " +
@@ -253,6 +265,92 @@ NoiseEstimate estimate_noise(const std::vector<MotionRun>& runs, const double* x
   return n;
 }
 
+// The box of the fit's parameters: the geometry within 0.2 to 5 times the URDF's, the lag
+// within 0 to 1 s, the pivot within 50 mm of the axle's middle.
+struct MotionBounds {
+  double lo[kParams];
+  double hi[kParams];
+};
+
+MotionBounds motion_bounds(const RobotModel& nominal) {
+  return {{0.2 * nominal.wheel_radius_m, 0.2 * nominal.wheel_radius_m,
+           0.2 * nominal.wheel_separation_m, 0.0, -0.05, -0.05},
+          {5.0 * nominal.wheel_radius_m, 5.0 * nominal.wheel_radius_m,
+           5.0 * nominal.wheel_separation_m, 1.0, 0.05, 0.05}};
+}
+
+// A geometry or pivot at the edge of its box is not a fit: the tracking does not follow the
+// log at all (a static rigid body gave wheels of 0.2 times their size, 5 times apart and the
+// pivot 50 mm off). The lag may rest at 0. Throws InputError naming `origin`.
+void check_off_the_bounds(const double* x, const MotionBounds& b, const std::string& origin) {
+  const char* const kBoundedNames[] = {
+      "left wheel radius", "right wheel radius", "wheel separation", "", "pivot x", "pivot y"};
+  for (int k : {kLeftRadius, kRightRadius, kSeparation, kPivotX, kPivotY}) {
+    const double margin = 1e-6 * (b.hi[k] - b.lo[k]);
+    if (x[k] <= b.lo[k] + margin || x[k] >= b.hi[k] - margin) {
+      std::ostringstream s;
+      s << "the motion fit ran into the end of the range of the " << kBoundedNames[k] << " ("
+        << x[k] << " m, range " << b.lo[k] << " to " << b.hi[k]
+        << " m): the tracked body does not move as the logs command (the wrong --body, "
+           "another run's log, or its wheels swapped?)";
+      throw InputError::in_file(origin, s.str());
+    }
+  }
+}
+
+// The plain residuals (no robust loss) of the fitted parameters at every checkpoint: for the
+// RMS figures and the error scale, and each run's heading residuals.
+struct PlainResiduals {
+  double sum_pos = 0.0, sum_head = 0.0, chi2 = 0.0;
+  long n = 0;
+  std::vector<double> run_sum_head;
+  std::vector<long> run_n;
+};
+
+PlainResiduals plain_residuals(const std::vector<Segment>& segments, std::size_t runs,
+                               const double* x, const MotorCalibration& motor,
+                               const MotionFitOptions& o) {
+  PlainResiduals p;
+  p.run_sum_head.assign(runs, 0.0);
+  p.run_n.assign(runs, 0);
+  std::vector<Pose2> predicted;
+  for (const Segment& seg : segments) {
+    simulate(seg, x, motor, predicted);
+    for (std::size_t j = 0; j < predicted.size(); ++j) {
+      const double dx = predicted[j].x_m - seg.checkpoint_pivot[j].x_m;
+      const double dy = predicted[j].y_m - seg.checkpoint_pivot[j].y_m;
+      const double dh = wrap_angle(predicted[j].theta_rad - seg.checkpoint_pivot[j].theta_rad);
+      p.sum_pos += dx * dx + dy * dy;
+      p.sum_head += dh * dh;
+      p.run_sum_head[seg.run] += dh * dh;
+      ++p.run_n[seg.run];
+      p.chi2 += (dx * dx + dy * dy) / (o.position_sd_m * o.position_sd_m) +
+                dh * dh / (o.heading_sd_rad * o.heading_sd_rad);
+      ++p.n;
+    }
+  }
+  return p;
+}
+
+// Throws InputError naming a run's log when its commands explain the run's tracked heading
+// worse than o.max_run_heading_rms_rad: the log is not that run's.
+void check_each_log_drives_its_run(const std::vector<MotionRun>& runs, const PlainResiduals& p,
+                                   const MotionFitOptions& o) {
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    if (p.run_n[r] == 0) continue;
+    const double rms = std::sqrt(p.run_sum_head[r] / double(p.run_n[r]));
+    if (rms > o.max_run_heading_rms_rad) {
+      std::ostringstream s;
+      s.precision(2);
+      s << "does not drive " << runs[r].pivot_track.source
+        << " (another run's log, or mirrored?): its commands explain the tracked heading only to "
+        << rms << " rad RMS, against at most " << o.max_run_heading_rms_rad
+        << " rad for a log of the same run";
+      throw InputError::in_file(runs[r].log.source_file, s.str());
+    }
+  }
+}
+
 }  // namespace
 
 void check_matching_logs(const RobotTrack& track, const OnboardLog& log) {
@@ -287,87 +385,28 @@ MotionFit fit_motion(const std::vector<MotionRun>& runs, const RobotModel& nomin
                                            kParams>(
             new SegmentResidual{&seg, motor, o.position_sd_m, o.heading_sd_rad}),
         new ceres::HuberLoss(o.robust_scale), x);
-  const double lo[kParams] = {0.2 * nominal.wheel_radius_m,
-                              0.2 * nominal.wheel_radius_m,
-                              0.2 * nominal.wheel_separation_m,
-                              0.0,
-                              -0.05,
-                              -0.05};
-  const double hi[kParams] = {5.0 * nominal.wheel_radius_m,
-                              5.0 * nominal.wheel_radius_m,
-                              5.0 * nominal.wheel_separation_m,
-                              1.0,
-                              0.05,
-                              0.05};
+  const MotionBounds bounds = motion_bounds(nominal);
   for (int k = 0; k < kParams; ++k) {
-    problem.SetParameterLowerBound(x, k, lo[k]);
-    problem.SetParameterUpperBound(x, k, hi[k]);
+    problem.SetParameterLowerBound(x, k, bounds.lo[k]);
+    problem.SetParameterUpperBound(x, k, bounds.hi[k]);
   }
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options(), &problem, &summary);
   if (summary.termination_type != ceres::CONVERGENCE &&
       summary.termination_type != ceres::NO_CONVERGENCE)
     throw InputError::in_file(origin, "the motion fit failed: " + summary.message);
-
-  // A geometry or pivot at the edge of its box is not a fit: the tracking does not follow the
-  // log at all (a static rigid body gave wheels of 0.2 times their size, 5 times apart and the
-  // pivot 50 mm off). The lag may rest at 0.
-  const char* const kBoundedNames[] = {
-      "left wheel radius", "right wheel radius", "wheel separation", "", "pivot x", "pivot y"};
-  for (int k : {kLeftRadius, kRightRadius, kSeparation, kPivotX, kPivotY}) {
-    const double margin = 1e-6 * (hi[k] - lo[k]);
-    if (x[k] <= lo[k] + margin || x[k] >= hi[k] - margin) {
-      std::ostringstream s;
-      s << "the motion fit ran into the end of the range of the " << kBoundedNames[k] << " ("
-        << x[k] << " m, range " << lo[k] << " to " << hi[k]
-        << " m): the tracked body does not move as the logs command (the wrong --body, "
-           "another run's log, or its wheels swapped?)";
-      throw InputError::in_file(origin, s.str());
-    }
-  }
+  check_off_the_bounds(x, bounds, origin);
 
   MotionFit fit;
   fit.converged = summary.termination_type == ceres::CONVERGENCE;
   fit.segments = int(segments.size());
-  // Plain residuals, for the RMS figures and the error scale, and each run's heading residuals.
-  double sum_pos = 0.0, sum_head = 0.0, chi2 = 0.0;
-  long n = 0;
-  std::vector<double> run_sum_head(runs.size(), 0.0);
-  std::vector<long> run_n(runs.size(), 0);
-  std::vector<Pose2> predicted;
-  for (const Segment& seg : segments) {
-    simulate(seg, x, motor, predicted);
-    for (std::size_t j = 0; j < predicted.size(); ++j) {
-      const double dx = predicted[j].x_m - seg.checkpoint_pivot[j].x_m;
-      const double dy = predicted[j].y_m - seg.checkpoint_pivot[j].y_m;
-      const double dh = wrap_angle(predicted[j].theta_rad - seg.checkpoint_pivot[j].theta_rad);
-      sum_pos += dx * dx + dy * dy;
-      sum_head += dh * dh;
-      run_sum_head[seg.run] += dh * dh;
-      ++run_n[seg.run];
-      chi2 += (dx * dx + dy * dy) / (o.position_sd_m * o.position_sd_m) +
-              dh * dh / (o.heading_sd_rad * o.heading_sd_rad);
-      ++n;
-    }
-  }
-  for (std::size_t r = 0; r < runs.size(); ++r) {
-    if (run_n[r] == 0) continue;
-    const double rms = std::sqrt(run_sum_head[r] / double(run_n[r]));
-    if (rms > o.max_run_heading_rms_rad) {
-      std::ostringstream s;
-      s.precision(2);
-      s << "does not drive " << runs[r].pivot_track.source
-        << " (another run's log, or mirrored?): its commands explain the tracked heading only to "
-        << rms << " rad RMS, against at most " << o.max_run_heading_rms_rad
-        << " rad for a log of the same run";
-      throw InputError::in_file(runs[r].log.source_file, s.str());
-    }
-  }
-  fit.residual_rms_position_m = std::sqrt(sum_pos / double(n));
-  fit.residual_rms_heading_rad = std::sqrt(sum_head / double(n));
-  const double dof = double(3 * n - kParams);
+  const PlainResiduals plain = plain_residuals(segments, runs.size(), x, motor, o);
+  check_each_log_drives_its_run(runs, plain, o);
+  fit.residual_rms_position_m = std::sqrt(plain.sum_pos / double(plain.n));
+  fit.residual_rms_heading_rad = std::sqrt(plain.sum_head / double(plain.n));
+  const double dof = double(3 * plain.n - kParams);
   // The residual scales are nominal: the errors are scaled by the residual variance found.
-  const std::vector<double> se = standard_errors(problem, x, kParams, chi2 / dof);
+  const std::vector<double> se = standard_errors(problem, x, kParams, plain.chi2 / dof);
 
   fit.wheels = {true, x[kLeftRadius], x[kRightRadius], x[kSeparation]};
   fit.wheels_se = {true, se[kLeftRadius], se[kRightRadius], se[kSeparation]};
