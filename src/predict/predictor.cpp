@@ -80,11 +80,10 @@ Prediction predict(const Simulator& simulator, const PredictionRequest& request)
   out.endpoints.resize(static_cast<std::size_t>(request.samples));
   out.threads_used = resolve_threads(request.threads, request.samples);
 
-  // Chunks of eight, the kinematic simulator's lanes (two without AVX2; in chunks of four its
-  // threads ran pairs, and two threads took longer than one), while each thread gets at least
-  // 16 of them; fewer rollouts are shared out evenly, so that no thread waits long on another's
-  // last chunk and each runs its own tail of fewer than eight (100 rollouts on 2 threads: 1.77
-  // times one thread's speed in chunks of eight).
+  // Chunks of eight, the kinematic simulator's widest lanes (smaller chunks would leave its
+  // threads running pairs), while each thread gets at least 16 of them; fewer rollouts are shared
+  // out evenly, so that no thread waits long on another's last chunk and each runs its own tail
+  // of fewer than eight (bench/results/README.md, "Measured choices in the code").
   const int per_thread = (request.samples + out.threads_used - 1) / out.threads_used;
   const int chunk = per_thread >= 16 * 8 ? 8 : per_thread;
   run_in_chunks(request.samples, chunk, out.threads_used, [&](int, int begin, int end) {

@@ -406,9 +406,8 @@ inline void KinematicSimulator::act(Rollouts<N>& lanes, std::int64_t k,
 // for the other paths. A step is a long chain of dependent operations (the pose, the readings,
 // the commands, the wheels, the pose again) on which a core mostly waits with one register of
 // four lanes; Lanes<8> puts two registers' instructions side by side, so each runs while the
-// other waits. For `minimal` (predict, 1 000 rollouts, best of 7 interleaved): 21 ns a
-// robot-step, against 25 ns for two Rollouts<4> stepped in turn (and, when the table rows were
-// still gathered, 28 ns for those against 32 ns for one Rollouts<4>).
+// other waits: faster than two Rollouts<4> stepped in turn or one alone (the measurements:
+// bench/results/README.md, "Measured choices in the code").
 __attribute__((target("avx2"), flatten)) void KinematicSimulator::rollouts8(
     const StartPose& start, std::int64_t control_steps, std::uint64_t seed,
     std::uint64_t first_stream, Pose2* out) const {
@@ -439,9 +438,9 @@ void KinematicSimulator::rollouts(const StartPose& start, std::int64_t control_s
                                   std::uint64_t seed, std::uint64_t first_stream, int count,
                                   Pose2* out) const {
   // Eight rollouts at a time as eight AVX2 lanes (two registers) where the CPU has them, then two
-  // at a time as two SSE2 lanes, an odd one alone. Sharing SSE2 instructions, a pair measured
-  // 42 against 50 ns per robot-step where it had only interleaved the two rollouts' scalar
-  // operations (and those 53 against 60 ns one rollout at a time).
+  // at a time as two SSE2 lanes, an odd one alone: a pair sharing SSE2 instructions is faster
+  // than two rollouts whose scalar operations are interleaved, and those than one at a time
+  // (bench/results/README.md, "Measured choices in the code").
   int first = 0;
 #if FORESIGHT_HAS_AVX2_LANES
   if (avx2_) {
