@@ -338,24 +338,16 @@ Pose2 MujocoPeer::rollout(const StartPose& from, std::int64_t control_steps, std
   MotorResponse motor(scene_.calibration.motor, scene_.fidelity.wheel_noise,
                       md.geometry.physics_step_s);
   ProximityReadings ir{};
-  std::int64_t last_refresh = -1;
+  SensorRefresh refresh(scene_.fidelity.sensor_refresh_hz);
   const FaultSchedule schedule(scene_.faults);  // the faults as foresight's simulators apply them
   FaultTimeline faults(schedule, from.t0_s);
   Rng fault_rng(seed, stream + kFaultStreamOffset);
   for (std::int64_t k = 0; k < control_steps; ++k) {
     const FaultEffect& effect = faults.at(k);
-    const std::int64_t refresh = sensor_refresh_index(k, scene_.fidelity.sensor_refresh_hz);
-    if (refresh != last_refresh) {
-      const ProximityReadings before = ir;
-      world.read_sensors(rng, ir);
-      if (effect.changes_readings)
-        effect.apply_to_readings(ir, before, last_refresh >= 0, fault_rng);
-      last_refresh = refresh;
-    }
-    const WheelCommand cmd = effect.command(controller->step(ir, double(k) * kControlPeriodS));
-    motor.set_command(cmd, rng);
-    if (effect.stops_a_wheel)
-      motor.stop(effect.wheel_stuck[kLeftWheel], effect.wheel_stuck[kRightWheel]);
+    refresh.at_step(k, effect, fault_rng, ir,
+                    [&](ProximityReadings& out) { world.read_sensors(rng, out); });
+    const WheelCommand cmd =
+        motor.set_faulty_command(effect, controller->step(ir, double(k) * kControlPeriodS), rng);
     if (k == 0 && from.moving) {
       motor.settle();
       world.set_motion(motor.left_rad_s(), motor.right_rad_s());

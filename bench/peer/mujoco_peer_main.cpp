@@ -15,6 +15,7 @@
 #include "foresight/track/floor_track.hpp"
 #include "peer/mujoco_peer.hpp"
 #include "suite/bench_report.hpp"
+#include "suite/bench_suite.hpp"
 
 namespace {
 
@@ -53,15 +54,8 @@ void run(PeerOptions& o) {
       load_bench_data(o.data_dir, o.body, parse_up_axis(o.up), scene.calibration.tracking, o.runs);
 
   const auto t0 = std::chrono::steady_clock::now();
-  BenchReport report;
-  report.data_directory = o.data_dir;
-  report.long_runs_manifest = data.manifest;
-  for (const BenchRun& run : data.long_runs)
-    report.long_runs.push_back({run.track.source, run.onset_s});
+  BenchReport report = begin_bench_report(data, st);
   report.command_line = "foresight_mujoco_peer";
-  report.settings = st;
-  report.speed_start = data.repeats.empty() ? Pose2{} : repeats_start(data, st.max_gap_s);
-  report.machine_before = machine_info();
   const std::string source =
       "foresight_mujoco_peer (MuJoCo " + bench::MujocoPeer::mujoco_version() + ")";
 
@@ -104,42 +98,30 @@ int main(int argc, char** argv) {
   CLI::App app(
       "The MuJoCo peer's rows of the speed-versus-accuracy table (foresight bench --peer)");
   PeerOptions o;
+  app.option_defaults()->always_capture_default();  // --help shows each option's default
   app.add_option("--data", o.data_dir, "data directory laid out like shared/data/recorded")
       ->required();
   app.add_option("--runs", o.runs,
                  "manifest of the long runs (file,fault_onset_s[,fault]) instead of DIR/long/");
   app.add_option("--out", o.out_json, "bench JSON to write")->required();
   app.add_option("--calibration", o.calibration_yaml, "calibration YAML with an ir_ray section");
-  app.add_option("--rays", o.rays, "rays per sensor of both")
-      ->check(CLI::Range(1, 64))
-      ->capture_default_str();
-  app.add_option("--wall-segments", o.wall_segments, "boxes of the peer's wall")
-      ->capture_default_str();
-  app.add_option("--body", o.body, "rigid body of the robot in Motive exports")
-      ->capture_default_str();
-  app.add_option("--up", o.up, "Motive's up axis: y or z")->capture_default_str();
-  app.add_option("--seed", o.settings.seed, "first seed (speed: this one)")->capture_default_str();
-  app.add_option("--seeds", o.settings.seeds, "seeds of the accuracy and detection measurements")
-      ->capture_default_str();
-  app.add_option("--speed-samples", o.settings.speed_samples, "rollouts of each speed measurement")
-      ->capture_default_str();
+  app.add_option("--rays", o.rays, "rays per sensor of both")->check(CLI::Range(1, 64));
+  app.add_option("--wall-segments", o.wall_segments, "boxes of the peer's wall");
+  app.add_option("--body", o.body, "rigid body of the robot in Motive exports");
+  app.add_option("--up", o.up, "Motive's up axis: y or z");
+  app.add_option("--seed", o.settings.seed, "first seed (speed: this one)");
+  app.add_option("--seeds", o.settings.seeds, "seeds of the accuracy and detection measurements");
+  app.add_option("--speed-samples", o.settings.speed_samples, "rollouts of each speed measurement");
   app.add_option("--speed-horizon", o.settings.speed_horizon_s,
-                 "horizon of each speed measurement (s)")
-      ->capture_default_str();
-  app.add_option("--threads-list", o.speed_threads, "thread counts")
-      ->delimiter(',')
-      ->capture_default_str();
+                 "horizon of each speed measurement (s)");
+  app.add_option("--threads-list", o.speed_threads, "thread counts")->delimiter(',');
   app.add_option("--min-timing", o.settings.min_timing_s,
-                 "each speed measurement repeats this long (s)")
-      ->capture_default_str();
-  app.add_option("--samples", o.settings.accuracy_samples, "rollouts of the repeats' predictions")
-      ->capture_default_str();
+                 "each speed measurement repeats this long (s)");
+  app.add_option("--samples", o.settings.accuracy_samples, "rollouts of the repeats' predictions");
   app.add_option("--detection-samples", o.settings.detection_samples,
-                 "rollouts per detector window")
-      ->capture_default_str();
+                 "rollouts per detector window");
   app.add_option("--preset-budget", o.settings.preset_budget_s,
-                 "CPU seconds each of the two rows may spend (0: no limit)")
-      ->capture_default_str();
+                 "CPU seconds each of the two rows may spend (0: no limit)");
   app.add_flag("--no-detection", o.no_detection, "skip the detection columns");
   CLI11_PARSE(app, argc, argv);
   try {

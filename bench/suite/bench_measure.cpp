@@ -250,28 +250,33 @@ const DetectionAccuracy* SeedAccuracy::detection_at(double period_s) const {
   return nullptr;
 }
 
-double SeedAccuracy::endpoint_error_m() const {
+namespace {
+
+/// The mean of `get` over the endpoints (NaN when there are none).
+template <typename Get>
+double mean_over(const std::vector<EndpointAccuracy>& endpoints, Get get) {
   std::vector<double> v;
-  for (const EndpointAccuracy& e : endpoints) v.push_back(e.error_m);
+  for (const EndpointAccuracy& e : endpoints) v.push_back(get(e));
   return mean_of(v);
+}
+
+}  // namespace
+
+double SeedAccuracy::endpoint_error_m() const {
+  return mean_over(endpoints, [](const EndpointAccuracy& e) { return e.error_m; });
 }
 
 double SeedAccuracy::log_likelihood() const {
-  std::vector<double> v;
-  for (const EndpointAccuracy& e : endpoints) v.push_back(e.log_likelihood);
-  return mean_of(v);
+  return mean_over(endpoints, [](const EndpointAccuracy& e) { return e.log_likelihood; });
 }
 
 double SeedAccuracy::coverage(int level) const {
-  std::vector<double> v;
-  for (const EndpointAccuracy& e : endpoints) v.push_back(e.coverage.at(std::size_t(level)));
-  return mean_of(v);
+  return mean_over(
+      endpoints, [level](const EndpointAccuracy& e) { return e.coverage.at(std::size_t(level)); });
 }
 
 double SeedAccuracy::energy_score_m() const {
-  std::vector<double> v;
-  for (const EndpointAccuracy& e : endpoints) v.push_back(e.energy_score_m);
-  return mean_of(v);
+  return mean_over(endpoints, [](const EndpointAccuracy& e) { return e.energy_score_m; });
 }
 
 double SeedAccuracy::auc() const {

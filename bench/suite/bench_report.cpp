@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include "foresight/core/error.hpp"
 #include "suite/bench_intervals.hpp"
@@ -43,32 +44,33 @@ Fidelity fidelity_from(const json& j) {
   return f;
 }
 
+// SpeedResult's fields under their names in the report's "speed" objects: the counts, and the
+// measurements (null in a report where undefined); beside them each object holds horizon_s and
+// cores_obtained (derived from two measurements, written only).
+constexpr std::pair<const char*, int SpeedResult::*> kSpeedCounts[] = {
+    {"threads", &SpeedResult::threads},
+    {"samples", &SpeedResult::samples},
+    {"repeats", &SpeedResult::repeats}};
+constexpr std::pair<const char*, double SpeedResult::*> kSpeedMeasurements[] = {
+    {"wall_s", &SpeedResult::wall_s},
+    {"cpu_s", &SpeedResult::cpu_s},
+    {"rollouts_per_s", &SpeedResult::rollouts_per_s},
+    {"realtime_factor", &SpeedResult::realtime_factor},
+    {"ns_per_robot_step", &SpeedResult::ns_per_robot_step},
+    {"cpu_ns_per_robot_step", &SpeedResult::cpu_ns_per_robot_step}};
+
 json speed_json(const SpeedResult& s) {
-  return {{"threads", s.threads},
-          {"samples", s.samples},
-          {"horizon_s", s.horizon_s},
-          {"repeats", s.repeats},
-          {"wall_s", s.wall_s},
-          {"cpu_s", s.cpu_s},
-          {"rollouts_per_s", s.rollouts_per_s},
-          {"realtime_factor", s.realtime_factor},
-          {"ns_per_robot_step", s.ns_per_robot_step},
-          {"cpu_ns_per_robot_step", s.cpu_ns_per_robot_step},
-          {"cores_obtained", s.cpu_s / s.wall_s}};
+  json j = {{"horizon_s", s.horizon_s}, {"cores_obtained", s.cpu_s / s.wall_s}};
+  for (const auto& [key, member] : kSpeedCounts) j[key] = s.*member;
+  for (const auto& [key, member] : kSpeedMeasurements) j[key] = s.*member;
+  return j;
 }
 
 SpeedResult speed_from(const json& j) {
   SpeedResult s;
-  s.threads = j.at("threads").get<int>();
-  s.samples = j.at("samples").get<int>();
   s.horizon_s = j.at("horizon_s").get<double>();
-  s.repeats = j.at("repeats").get<int>();
-  s.wall_s = number_of(j.at("wall_s"));
-  s.cpu_s = number_of(j.at("cpu_s"));
-  s.rollouts_per_s = number_of(j.at("rollouts_per_s"));
-  s.realtime_factor = number_of(j.at("realtime_factor"));
-  s.ns_per_robot_step = number_of(j.at("ns_per_robot_step"));
-  s.cpu_ns_per_robot_step = number_of(j.at("cpu_ns_per_robot_step"));
+  for (const auto& [key, member] : kSpeedCounts) s.*member = j.at(key).get<int>();
+  for (const auto& [key, member] : kSpeedMeasurements) s.*member = number_of(j.at(key));
   return s;
 }
 

@@ -9,12 +9,8 @@
 
 namespace foresight {
 
-BenchReport run_bench_suite(const Scene& base, const std::vector<BenchLevel>& levels,
-                            const BenchData& data, const BenchSettings& settings,
-                            const std::string& scaling_level,
-                            const std::function<void(const LevelResult&)>& on_level) {
+BenchReport begin_bench_report(const BenchData& data, const BenchSettings& settings) {
   validate(settings);
-  const auto t0 = std::chrono::steady_clock::now();
   BenchReport report;
   report.data_directory = data.directory;
   report.long_runs_manifest = data.manifest;
@@ -23,6 +19,15 @@ BenchReport run_bench_suite(const Scene& base, const std::vector<BenchLevel>& le
   report.settings = settings;
   report.speed_start = data.repeats.empty() ? Pose2{} : repeats_start(data, settings.max_gap_s);
   report.machine_before = machine_info();
+  return report;
+}
+
+BenchReport run_bench_suite(const Scene& base, const std::vector<BenchLevel>& levels,
+                            const BenchData& data, const BenchSettings& settings,
+                            const std::string& scaling_level,
+                            const std::function<void(const LevelResult&)>& on_level) {
+  const auto t0 = std::chrono::steady_clock::now();
+  BenchReport report = begin_bench_report(data, settings);
   for (const BenchLevel& level : levels) {
     Scene scene = base;
     scene.fidelity = level.fidelity;

@@ -10,6 +10,11 @@
 
 namespace foresight {
 
+/// A report of `data` and `settings` before its levels: the data directory, the long runs and
+/// their manifest, the settings, the start of the speed measurements and the machine now.
+/// Throws FieldError for bad settings.
+BenchReport begin_bench_report(const BenchData& data, const BenchSettings& settings);
+
 /// Measures every level of `levels`: each with `base` (robot, arena, calibration) and the
 /// level's fidelity; a level whose simulator cannot be built is reported unavailable with why.
 /// The scaling is measured on the level named `scaling_level` ("" or an unknown name: none).

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstddef>
 #include <cstdlib>
+#include <iterator>
 #include <sstream>
 
 #include "foresight/core/error.hpp"
@@ -154,21 +156,12 @@ void validate(const Faults& faults) {
 }
 
 const char* fault_kind_name(FaultKind kind) {
-  switch (kind) {
-    case FaultKind::wheel_scale:
-      return "wheel_scale";
-    case FaultKind::wheel_stuck:
-      return "wheel_stuck";
-    case FaultKind::wheel_bias:
-      return "wheel_bias";
-    case FaultKind::ir_dead:
-      return "ir_dead";
-    case FaultKind::ir_stuck:
-      return "ir_stuck";
-    case FaultKind::ir_noisy:
-      return "ir_noisy";
-  }
-  return "?";
+  // The enumerators' names, in their order.
+  static constexpr const char* kNames[] = {"wheel_scale", "wheel_stuck", "wheel_bias",
+                                           "ir_dead",     "ir_stuck",    "ir_noisy"};
+  static_assert(std::size(kNames) == std::size_t(FaultKind::ir_noisy) + 1);
+  const auto k = static_cast<std::size_t>(kind);
+  return k < std::size(kNames) ? kNames[k] : "?";
 }
 
 std::string fault_target_name(const Fault& f) {

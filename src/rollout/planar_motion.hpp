@@ -21,6 +21,7 @@
 
 #include "core/lanes.hpp"
 #include "foresight/control/controller.hpp"
+#include "foresight/control/fault.hpp"
 #include "foresight/core/pose.hpp"
 #include "foresight/core/rng.hpp"
 #include "foresight/model/calibration.hpp"
@@ -30,9 +31,7 @@ namespace foresight {
 
 /// The wheels as the motion model sees them.
 struct WheelGeometry {
-  double left_radius_m = 0.0;
-  double right_radius_m = 0.0;
-  double separation_m = 0.0;
+  double left_radius_m = 0.0, right_radius_m = 0.0, separation_m = 0.0;
 };
 
 /// The calibrated effective geometry when `calibration.wheels.present`, else the URDF's.
@@ -122,6 +121,14 @@ class MotorResponse {
     lanes_.set_targets(Lanes<1>(double(command.left_steps_s)),
                        Lanes<1>(double(command.right_steps_s)), Lanes<1>(u_left),
                        Lanes<1>(u_right));
+  }
+  /// The command the faults' `effect` makes of the control law's `law`, set as above, with the
+  /// wheels the effect holds stuck stopped; returns that command.
+  WheelCommand set_faulty_command(const FaultEffect& effect, const WheelCommand& law, Rng& rng) {
+    const WheelCommand command = effect.command(law);
+    set_command(command, rng);
+    if (effect.stops_a_wheel) stop(effect.wheel_stuck[kLeftWheel], effect.wheel_stuck[kRightWheel]);
+    return command;
   }
   void set_gains(double left_gain, double right_gain) {
     lanes_.set_gains(Lanes<1>(left_gain), Lanes<1>(right_gain));
@@ -250,5 +257,31 @@ inline std::int64_t sensor_refresh_index(std::int64_t k, double refresh_hz) {
                                 std::floor(double(k) * kControlPeriodS * refresh_hz + 1e-9))
                           : k;
 }
+
+/// The sensor refreshes of one rollout, with its faults: at each control step, when the refresh
+/// index changes, `read` takes the healthy readings into `ir` and the step's fault effect turns
+/// them into the faulty ones (from the readings the controller saw until then; noise drawn from
+/// `fault_rng`). The simulators that step one rollout at a time share it.
+class SensorRefresh {
+ public:
+  explicit SensorRefresh(double refresh_hz) : refresh_hz_(refresh_hz) {}
+
+  /// Control step `k`: `read(ir)` and the faults when the sensors refresh at k, else nothing.
+  template <typename Read>
+  void at_step(std::int64_t k, const FaultEffect& effect, Rng& fault_rng, ProximityReadings& ir,
+               Read&& read) {
+    const std::int64_t refresh = sensor_refresh_index(k, refresh_hz_);
+    if (refresh == last_refresh_) return;
+    const ProximityReadings before = ir;
+    read(ir);
+    if (effect.changes_readings)
+      effect.apply_to_readings(ir, before, last_refresh_ >= 0, fault_rng);
+    last_refresh_ = refresh;
+  }
+
+ private:
+  double refresh_hz_;
+  std::int64_t last_refresh_ = -1;  // none yet
+};
 
 }  // namespace foresight

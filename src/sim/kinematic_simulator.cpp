@@ -16,9 +16,6 @@
 
 namespace foresight {
 
-KinematicSimulator::KinematicSimulator(const Scene& scene)
-    : KinematicSimulator(std::make_shared<const Scene>(scene)) {}
-
 KinematicSimulator::KinematicSimulator(std::shared_ptr<const Scene> shared_scene)
     : scene_(std::move(shared_scene)),
       wheels_(effective_wheels(scene_->robot, scene_->calibration)),

@@ -38,7 +38,8 @@ class KinematicSimulator final : public Simulator {
   /// it can represent (see above); the ray model also needs a calibration with `ir_ray`.
   explicit KinematicSimulator(std::shared_ptr<const Scene> scene);
   /// The same for a copy of `scene`.
-  explicit KinematicSimulator(const Scene& scene);
+  explicit KinematicSimulator(const Scene& scene)
+      : KinematicSimulator(std::make_shared<const Scene>(scene)) {}
   ~KinematicSimulator() override;
 
   Pose2 rollout(const StartPose& start, std::int64_t control_steps, std::uint64_t seed,

@@ -32,9 +32,6 @@ TimedPose read_row(const io::CsvReader& in, const std::vector<std::string>& fiel
 
 namespace track {
 
-PoseCsvFrameReader::PoseCsvFrameReader(const std::string& path)
-    : PoseCsvFrameReader(io::CsvReader(path)) {}
-
 PoseCsvFrameReader::PoseCsvFrameReader(io::CsvReader&& in, bool live)
     : in_(std::move(in)), live_(live) {
   const std::string& path = in_.path();

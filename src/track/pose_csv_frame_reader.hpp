@@ -13,7 +13,7 @@ namespace foresight::track {
 /// documents; the header is read and checked by the constructor.
 class PoseCsvFrameReader {
  public:
-  explicit PoseCsvFrameReader(const std::string& path);
+  explicit PoseCsvFrameReader(const std::string& path) : PoseCsvFrameReader(io::CsvReader(path)) {}
   /// Reads from an open reader (whose first bytes may have been peeked at).
   /// `live`: as MotiveFrameReader's (rows out of order are given, left to the caller).
   explicit PoseCsvFrameReader(io::CsvReader&& in, bool live = false);

@@ -139,6 +139,23 @@ void expect_input_error_message(F read, const std::string& message) {
   }
 }
 
+/// A broken input and the one-line refusal it must get: the parameter of the readers'
+/// table-driven tests. `name` names the case; `input` is what the test writes, or, when
+/// `replacement` is set, what it replaces by `replacement` in a good file; `line` and
+/// `fragment` are what expect_input_error checks.
+struct BrokenInput {
+  const char* name;
+  const char* input;
+  long line;
+  const char* fragment;
+  const char* replacement = nullptr;
+};
+
+/// The case's name, for INSTANTIATE_TEST_SUITE_P.
+inline std::string broken_input_name(const ::testing::TestParamInfo<BrokenInput>& info) {
+  return info.param.name;
+}
+
 /// The message of the InputError `f` throws, or "" when it throws none (a test then fails on
 /// the fragment it looks for in the message).
 std::string error_of(const std::function<void()>& f);

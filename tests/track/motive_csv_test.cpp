@@ -372,54 +372,9 @@ TEST_F(BrokenMotive, TruncatedRecordedFile) {
   expect_input_error([&] { read_motive_csv(p); }, p, 2408, "fields");
 }
 
-TEST_F(BrokenMotive, ShortRow) {
-  const std::string p = write(replaced(good, ",1,3,4,5\n501,", ",1\n501,"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 8, "row has 22 fields, the header 25");
-}
-
-TEST_F(BrokenMotive, NanText) {
-  const std::string p = write(replaced(good, "501,4.25,0,", "501,4.25,nan,"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 9, "epuck Rotation X is not a finite number");
-}
-
-TEST_F(BrokenMotive, GarbageInAPosition) {
-  const std::string p = write(replaced(good, ",0.11,", ",0.11abc,"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 9, "epuck Position X");
-}
-
-TEST_F(BrokenMotive, GarbageInTheMeanMarkerError) {
-  const std::string p = write(replaced(good, ",0.0001,", ",oops,"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 8, "epuck Mean Marker Error");
-}
-
-TEST_F(BrokenMotive, TimeGoesBackwards) {
-  const std::string p = write(replaced(good, "502,4.3,", "502,4.1,"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 10, "time 4.1 s does not increase");
-}
-
-TEST_F(BrokenMotive, TimeRepeats) {
-  const std::string p = write(replaced(good, "502,4.3,", "502,4.25,"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 10, "does not increase");
-}
-
-TEST_F(BrokenMotive, FrameNumberRepeats) {
-  const std::string p = write(replaced(good, "502,4.3,", "501,4.3,"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 10, "frame number 501 does not increase");
-}
-
-TEST_F(BrokenMotive, MissingFrameRow) {
-  const std::string p = write(replaced(good, "Frame,Time (Seconds)", ",Time (Seconds)"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 10, "no 'Frame' header row");
-}
-
 TEST_F(BrokenMotive, HeaderOnly) {
   const std::string p = write(Synthetic{}.header());
   expect_input_error([&] { read_motive_csv(p); }, p, 7, "no data rows");
-}
-
-TEST_F(BrokenMotive, MissingNameRow) {
-  const std::string p = write(replaced(good, ",Name,", ",Label,"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 7, "no 'Name' header row");
 }
 
 TEST_F(BrokenMotive, MissingBodyListsTheBodies) {
@@ -464,21 +419,6 @@ TEST_F(BrokenMotive, EulerRotationsOtherUnitsAndAbsurdCoordinatesAreRefused) {
   }
 }
 
-TEST_F(BrokenMotive, PartlyTrackedBody) {
-  const std::string p = write(replaced(good, "501,4.25,0,", "501,4.25,,"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 9, "only partly tracked");
-}
-
-TEST_F(BrokenMotive, NonUnitQuaternion) {
-  const std::string p = write(replaced(good, "501,4.25,0,", "501,4.25,0.5,"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 9, "quaternion has length");
-}
-
-TEST_F(BrokenMotive, ExtraNonEmptyFieldBeyondTheHeader) {
-  const std::string p = write(replaced(good, ",1,3,4,5\n501,", ",1,3,4,5,7\n501,"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 8, "beyond the header");
-}
-
 TEST_F(BrokenMotive, UntrackedFrameIsNotAnError) {
   // All of epuck's cells empty (its Mean Marker Error too): valid = false, not an error.
   const std::string row = Synthetic{}.row(501, 4.25, 0.11, -0.21, 31 * kDeg);
@@ -490,6 +430,42 @@ TEST_F(BrokenMotive, UntrackedFrameIsNotAnError) {
   EXPECT_FALSE(find_body(take, "epuck").samples[1].valid);
   EXPECT_EQ(find_body(take, "arena").valid_count(), 3u);
 }
+
+/// Edits of the good synthetic export (its first BrokenInput::input replaced) that are refused.
+class BrokenMotiveEdit : public BrokenMotive,
+                         public ::testing::WithParamInterface<test::BrokenInput> {};
+
+TEST_P(BrokenMotiveEdit, IsRefusedAtItsLine) {
+  const test::BrokenInput& e = GetParam();
+  const std::string p = write(replaced(good, e.input, e.replacement));
+  expect_input_error([&] { read_motive_csv(p); }, p, e.line, e.fragment);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BrokenMotive, BrokenMotiveEdit,
+    ::testing::Values(
+        test::BrokenInput{"ShortRow", ",1,3,4,5\n501,", 8, "row has 22 fields, the header 25",
+                          ",1\n501,"},
+        test::BrokenInput{"NanText", "501,4.25,0,", 9, "epuck Rotation X is not a finite number",
+                          "501,4.25,nan,"},
+        test::BrokenInput{"GarbageInAPosition", ",0.11,", 9, "epuck Position X", ",0.11abc,"},
+        test::BrokenInput{"GarbageInTheMeanMarkerError", ",0.0001,", 8, "epuck Mean Marker Error",
+                          ",oops,"},
+        test::BrokenInput{"TimeGoesBackwards", "502,4.3,", 10, "time 4.1 s does not increase",
+                          "502,4.1,"},
+        test::BrokenInput{"TimeRepeats", "502,4.3,", 10, "does not increase", "502,4.25,"},
+        test::BrokenInput{"FrameNumberRepeats", "502,4.3,", 10,
+                          "frame number 501 does not increase", "501,4.3,"},
+        test::BrokenInput{"MissingFrameRow", "Frame,Time (Seconds)", 10, "no 'Frame' header row",
+                          ",Time (Seconds)"},
+        test::BrokenInput{"MissingNameRow", ",Name,", 7, "no 'Name' header row", ",Label,"},
+        test::BrokenInput{"PartlyTrackedBody", "501,4.25,0,", 9, "only partly tracked",
+                          "501,4.25,,"},
+        test::BrokenInput{"NonUnitQuaternion", "501,4.25,0,", 9, "quaternion has length",
+                          "501,4.25,0.5,"},
+        test::BrokenInput{"ExtraNonEmptyFieldBeyondTheHeader", ",1,3,4,5\n501,", 8,
+                          "beyond the header", ",1,3,4,5,7\n501,"}),
+    test::broken_input_name);
 
 }  // namespace
 }  // namespace foresight

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <sstream>
 #include <string>
 
 #include "foresight/core/error.hpp"
@@ -66,6 +67,20 @@ class BrokenOnboardLog : public ::testing::Test {
   std::string with_row(const std::string& row) {
     return write(std::string(kHead) + kRow0 + row + "\n");
   }
+  /// The file with a second row like the first, 10 ms later, but for `assignment`
+  /// ("field=value").
+  std::string with_field(const std::string& assignment) {
+    const std::size_t eq = assignment.find('=');
+    std::istringstream names(kHead);
+    std::istringstream values("0.010,59,72,66,58,68,65,74,61,200,200");
+    std::string name, value, row;
+    while (std::getline(names, name, ',') && std::getline(values, value, ',')) {
+      if (!name.empty() && name.back() == '\n') name.pop_back();
+      row += (row.empty() ? "" : ",") +
+             (name == assignment.substr(0, eq) ? assignment.substr(eq + 1) : value);
+    }
+    return with_row(row);
+  }
 };
 
 TEST_F(BrokenOnboardLog, Empty) {
@@ -96,40 +111,33 @@ TEST_F(BrokenOnboardLog, Truncated) {
   expect_input_error([&] { read_onboard_log(p); }, p, 3, "truncated");
 }
 
-/// A second data row that is refused (at line 3) with a message containing `fragment`.
-struct BrokenRow {
-  const char* name;
-  const char* row;
-  const char* fragment;
-};
-
-class BrokenOnboardLogRow : public BrokenOnboardLog,
-                            public ::testing::WithParamInterface<BrokenRow> {};
-
-TEST_P(BrokenOnboardLogRow, IsRefusedAtItsLine) {
-  const std::string p = with_row(GetParam().row);
-  expect_input_error([&] { read_onboard_log(p); }, p, 3, GetParam().fragment);
+TEST_F(BrokenOnboardLog, ShortRow) {
+  const std::string p = with_row("0.010,59,72,66,58,68,65,74,61,200");
+  expect_input_error([&] { read_onboard_log(p); }, p, 3, "row has 10 fields, expected 11");
 }
 
+/// A second data row with one field out of its range (BrokenInput::input: "field=value").
+class BrokenOnboardLogField : public BrokenOnboardLog,
+                              public ::testing::WithParamInterface<test::BrokenInput> {};
+
+TEST_P(BrokenOnboardLogField, IsRefusedAtItsLine) {
+  const test::BrokenInput& c = GetParam();
+  const std::string p = with_field(c.input);
+  expect_input_error([&] { read_onboard_log(p); }, p, c.line, c.fragment);
+}
+
+using test::BrokenInput;
 INSTANTIATE_TEST_SUITE_P(
-    BrokenOnboardLog, BrokenOnboardLogRow,
-    ::testing::Values(BrokenRow{"ShortRow", "0.010,59,72,66,58,68,65,74,61,200",
-                                "row has 10 fields, expected 11"},
-                      BrokenRow{"ReadingOutOfRange", "0.010,59,72,66,4096,68,65,74,61,200,200",
-                                "ir3 4096 is outside 0..4095"},
-                      BrokenRow{"NegativeReading", "0.010,-1,72,66,58,68,65,74,61,200,200",
-                                "ir0 -1 is outside 0..4095"},
-                      BrokenRow{"FractionalReading", "0.010,59,72.5,66,58,68,65,74,61,200,200",
-                                "ir1 is not an integer"},
-                      BrokenRow{"CommandOutOfRange", "0.010,59,72,66,58,68,65,74,61,200,-1001",
-                                "right_steps_s -1001 is outside -1000..1000"},
-                      BrokenRow{"NanTime", "nan,59,72,66,58,68,65,74,61,200,200",
-                                "time_s is not a finite number"},
-                      BrokenRow{"TimeBackwards", "-0.010,59,72,66,58,68,65,74,61,200,200",
-                                "time_s -0.010 does not increase"},
-                      BrokenRow{"TimeRepeats", "0.000,59,72,66,58,68,65,74,61,200,200",
-                                "does not increase"}),
-    [](const ::testing::TestParamInfo<BrokenRow>& info) { return std::string(info.param.name); });
+    BrokenOnboardLog, BrokenOnboardLogField,
+    ::testing::Values(
+        BrokenInput{"ReadingOutOfRange", "ir3=4096", 3, "ir3 4096 is outside 0..4095"},
+        BrokenInput{"NegativeReading", "ir0=-1", 3, "ir0 -1 is outside 0..4095"},
+        BrokenInput{"FractionalReading", "ir1=72.5", 3, "ir1 is not an integer"},
+        BrokenInput{"CommandOutOfRange", "right_steps_s=-1001", 3, "-1001 is outside -1000..1000"},
+        BrokenInput{"NanTime", "time_s=nan", 3, "time_s is not a finite number"},
+        BrokenInput{"TimeBackwards", "time_s=-0.010", 3, "time_s -0.010 does not increase"},
+        BrokenInput{"TimeRepeats", "time_s=0.000", 3, "does not increase"}),
+    test::broken_input_name);
 
 }  // namespace
 }  // namespace foresight

@@ -95,34 +95,27 @@ TEST_F(BrokenPoseCsv, WrongHeader) {
   expect_input_error([&] { read_pose_csv(p); }, p, 1, "expected 't_s,x_m,y_m,theta_rad'");
 }
 
-/// A file of the header and `rows` that is refused at `line` with a message containing
-/// `fragment`.
-struct BrokenRows {
-  const char* name;
-  const char* rows;
-  long line;
-  const char* fragment;
-};
-
-class BrokenPoseCsvRows : public BrokenPoseCsv, public ::testing::WithParamInterface<BrokenRows> {};
+/// Rows after the header (BrokenInput::input) that are refused.
+class BrokenPoseCsvRows : public BrokenPoseCsv,
+                          public ::testing::WithParamInterface<test::BrokenInput> {};
 
 TEST_P(BrokenPoseCsvRows, AreRefusedAtTheirLine) {
-  const BrokenRows& c = GetParam();
-  const std::string p = write(std::string(kHead) + c.rows);
+  const test::BrokenInput& c = GetParam();
+  const std::string p = write(std::string(kHead) + c.input);
   expect_input_error([&] { read_pose_csv(p); }, p, c.line, c.fragment);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     BrokenPoseCsv, BrokenPoseCsvRows,
     ::testing::Values(
-        BrokenRows{"ShortRow", "0,0,0,0\n0.1,0,0\n", 3, "row has 3 fields, expected 4"},
-        BrokenRows{"EmptyField", "0,0,,0\n", 2, "y_m is not a finite number"},
-        BrokenRows{"NanText", "0,0,0,0\n0.1,NaN,0,0\n", 3, "x_m is not a finite number"},
-        BrokenRows{"TimeBackwards", "0,0,0,0\n0.2,0,0,0\n0.1,0,0,0\n", 4,
-                   "t_s 0.1 does not increase"},
-        BrokenRows{"TimeRepeats", "0,0,0,0\n0,0,0,0\n", 3, "does not increase"},
-        BrokenRows{"AbsurdCoordinate", "0,2000,0,0\n", 2, "beyond 1000 m"}),
-    [](const ::testing::TestParamInfo<BrokenRows>& info) { return std::string(info.param.name); });
+        test::BrokenInput{"ShortRow", "0,0,0,0\n0.1,0,0\n", 3, "row has 3 fields, expected 4"},
+        test::BrokenInput{"EmptyField", "0,0,,0\n", 2, "y_m is not a finite number"},
+        test::BrokenInput{"NanText", "0,0,0,0\n0.1,NaN,0,0\n", 3, "x_m is not a finite number"},
+        test::BrokenInput{"TimeBackwards", "0,0,0,0\n0.2,0,0,0\n0.1,0,0,0\n", 4,
+                          "t_s 0.1 does not increase"},
+        test::BrokenInput{"TimeRepeats", "0,0,0,0\n0,0,0,0\n", 3, "does not increase"},
+        test::BrokenInput{"AbsurdCoordinate", "0,2000,0,0\n", 2, "beyond 1000 m"}),
+    test::broken_input_name);
 
 }  // namespace
 }  // namespace foresight

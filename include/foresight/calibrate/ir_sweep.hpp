@@ -9,17 +9,6 @@
 
 namespace foresight {
 
-/// One reading of a sweep: sensor `sensor` faced a flat sheet of `surface` at `distance_m`
-/// along its nominal axis, the sheet's normal turned `angle_rad` from the axis.
-struct SweepReading {
-  int sensor = 0;
-  double distance_m = 0.0;
-  double angle_rad = 0.0;
-  std::string surface;
-  int reading = 0;
-  long line = 0;  ///< its line in the sweep file (1-based; 0 when not read from one)
-};
-
 /// Most distinct surface names a sweep may hold: a real sweep names a handful (the recorded one
 /// two), and the ray fit solves for one reflectance per surface, so thousands of names would
 /// keep `calibrate ir` busy for minutes.
@@ -33,6 +22,17 @@ inline constexpr int kMaxSweepSurfaces = 64;
 /// not pass for a response either.
 inline constexpr double kSweepMinSpanCounts = 100.0;
 inline constexpr double kSweepMinSpanToNoise = 10.0;
+
+/// One reading of a sweep: sensor `sensor` faced a flat sheet of `surface` at `distance_m`
+/// along its nominal axis, the sheet's normal turned `angle_rad` from the axis.
+struct SweepReading {
+  int sensor = 0;
+  double distance_m = 0.0;
+  double angle_rad = 0.0;
+  std::string surface;
+  int reading = 0;
+  long line = 0;  ///< its line in the sweep file (1-based; 0 when not read from one)
+};
 
 /// Reads a sweep CSV. Throws InputError `file:line: what` for a missing or wrong header, a short
 /// row, a non-numeric or negative distance, an angle outside [-90, 90] deg, a sensor index

@@ -511,25 +511,18 @@ Pose2 RigidBodySimulator::rollout(const StartPose& from, std::int64_t control_st
                      body_pose(start, m.lift_m, m.rest_pitch_rad, m.axle_height_m));
   const int physics_steps = m.steps_per_control * m.substeps;
   ProximityReadings ir{};
-  std::int64_t last_refresh = -1;
+  SensorRefresh refresh(refresh_hz);
   Pose2 pose = start;
   FaultTimeline faults(faults_, from.t0_s);
   Rng fault_rng(seed, stream + kFaultStreamOffset);
   for (std::int64_t k = 0; k < control_steps; ++k) {
     const FaultEffect& effect = faults.at(k);
-    const std::int64_t refresh = sensor_refresh_index(k, refresh_hz);
-    if (refresh != last_refresh) {
-      const ProximityReadings before = ir;
-      sensors_->read(to_rigid(world.body_pose()), rng, ir, ir_gains);
-      if (effect.changes_readings)
-        effect.apply_to_readings(ir, before, last_refresh >= 0, fault_rng);
-      last_refresh = refresh;
-    }
+    refresh.at_step(k, effect, fault_rng, ir, [&](ProximityReadings& out) {
+      sensors_->read(to_rigid(world.body_pose()), rng, out, ir_gains);
+    });
     if (drift.advance(k, left_gain, right_gain)) motor.set_gains(left_gain, right_gain);
-    const WheelCommand cmd = effect.command(controller->step(ir, double(k) * kControlPeriodS));
-    motor.set_command(cmd, rng);
-    if (effect.stops_a_wheel)
-      motor.stop(effect.wheel_stuck[kLeftWheel], effect.wheel_stuck[kRightWheel]);
+    const WheelCommand cmd =
+        motor.set_faulty_command(effect, controller->step(ir, double(k) * kControlPeriodS), rng);
     if (k == 0 && from.moving) {
       motor.settle();
       const WheelGeometry g = effective_wheels(scene_->robot, scene_->calibration);

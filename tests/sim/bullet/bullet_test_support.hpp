@@ -2,10 +2,17 @@
 // Scenes for the Bullet-backed fidelities' tests. Until the shipped calibration has an `ir_ray`
 // section, the ray model's parameters are IrRayModel's defaults (plus a reflectance for the
 // grey panel): a stand-in, good for testing the machinery, not a calibrated robot.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <initializer_list>
+#include <iterator>
 #include <string>
+#include <utility>
 
 #include "foresight/model/calibration.hpp"
 #include "foresight/model/scene.hpp"
+#include "foresight/sensor/ir_ray_model.hpp"
 
 namespace foresight::test {
 
@@ -14,6 +21,22 @@ inline IrRayModel stand_in_ray_model() {
   IrRayModel m;
   m.reflectance["grey_panel"] = 0.5;
   return m;
+}
+
+/// `p` with the parameters named as in calibration files (kIrRayFields' keys) set to the values
+/// given; an unknown key is a test failure.
+inline IrRayParameters with_ray_fields(
+    IrRayParameters p, std::initializer_list<std::pair<std::string, double>> values) {
+  for (const auto& [key, value] : values) {
+    const auto field = std::find_if(std::begin(kIrRayFields), std::end(kIrRayFields),
+                                    [&](const IrRayField& f) { return key == f.key; });
+    if (field == std::end(kIrRayFields)) {
+      ADD_FAILURE() << "no ray model parameter '" << key << "'";
+      continue;
+    }
+    p.*(field->member) = value;
+  }
+  return p;
 }
 
 /// The shipped scene with fidelity `fidelity` (a preset or a .yaml file), with a ray model.

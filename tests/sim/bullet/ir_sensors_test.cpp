@@ -1,7 +1,6 @@
 // The ray-cast IR sensors (src/rollout/ir_sensors.hpp, scenery.hpp): geometry against
 // analytic values, reflectance, obstacles, agreement with the lookup model, refresh.
 #include "rollout/ir_sensors.hpp"
-#include "sim/bullet/scenery.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,6 +9,7 @@
 #include "foresight/core/rng.hpp"
 #include "foresight/sim/make_simulator.hpp"
 #include "sim/bullet/bullet_test_support.hpp"
+#include "sim/bullet/scenery.hpp"
 #include "sim/kinematic_simulator.hpp"
 #include "support/test_support.hpp"
 
@@ -38,13 +38,13 @@ struct FlatWall {
     scene.fidelity.reading_noise = false;
     scene.calibration.ir_ray = test::stand_in_ray_model();
     IrRayParameters& p = scene.calibration.ir_ray.sensors[kSensor];
-    p.gain_counts = 3000.0;
-    p.offset_counts = 40.0;
-    p.falloff_distance_m = 0.012;
-    p.falloff_exponent = 2.5;
-    p.angle_exponent = 1.4;
-    p.beam_sd_rad = 0.15;
-    p.mounting_error_rad = 0.03;
+    p = test::with_ray_fields(p, {{"gain_counts", 3000.0},
+                                  {"offset_counts", 40.0},
+                                  {"falloff_distance_m", 0.012},
+                                  {"falloff_exponent", 2.5},
+                                  {"angle_exponent", 1.4},
+                                  {"beam_sd_rad", 0.15},
+                                  {"mounting_error_rad", 0.03}});
     scene.calibration.ir_ray.reflectance["test_board"] = reflectance;
     scene.arena.obstacles.push_back(
         test::box_obstacle("board", "test_board", {0.02, 0.4, 0.05}, face_x_m + 0.01, 0.0, 0.0));
