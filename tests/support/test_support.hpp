@@ -140,9 +140,9 @@ void expect_input_error_message(F read, const std::string& message) {
 }
 
 /// A broken input and the one-line refusal it must get: the parameter of the readers'
-/// table-driven tests. `name` names the case; `input` is what the test writes, or, when
-/// `replacement` is set, what it replaces by `replacement` in a good file; `line` and
-/// `fragment` are what expect_input_error checks.
+/// table-driven tests. `name` names the case; `input` is what the test writes or edits (each
+/// table says how; `replacement`, when set, is what replaces `input` in a good file); `line`
+/// and `fragment` are what expect_input_error checks.
 struct BrokenInput {
   const char* name;
   const char* input;
