@@ -1,5 +1,4 @@
 #include <algorithm>
-#include <charconv>
 #include <cstdint>
 #include <cstdio>
 #include <iostream>
@@ -17,37 +16,6 @@
 #include "io/csv_reader.hpp"
 
 namespace foresight::cli {
-
-namespace {
-
-// The magnitude of `text`'s digits, if it is one or more decimal digits and fits in 64 bits.
-std::optional<std::uint64_t> decimal_digits(const std::string& text, std::size_t from) {
-  if (from >= text.size()) return std::nullopt;
-  for (std::size_t k = from; k < text.size(); ++k)
-    if (text[k] < '0' || text[k] > '9') return std::nullopt;
-  std::uint64_t v = 0;
-  const auto [end, ec] = std::from_chars(text.data() + from, text.data() + text.size(), v);
-  if (ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
-  return v;
-}
-
-}  // namespace
-
-bool parse_decimal_integer(const std::string& text, std::int64_t lo, std::uint64_t hi,
-                           std::int64_t& value) {
-  const bool negative = !text.empty() && text[0] == '-';
-  const std::optional<std::uint64_t> magnitude = decimal_digits(text, negative ? 1 : 0);
-  if (!magnitude) return false;
-  if (negative) {
-    // -magnitude >= lo, computed without overflow: lo < 0 and magnitude <= -lo.
-    if (lo >= 0 || *magnitude > std::uint64_t(-(lo + 1)) + 1u) return false;
-    value = *magnitude == 0 ? 0 : -std::int64_t(*magnitude - 1u) - 1;
-    return true;
-  }
-  if (*magnitude > hi || (lo > 0 && *magnitude < std::uint64_t(lo))) return false;
-  value = std::int64_t(*magnitude);  // callers with hi beyond INT64_MAX use the magnitude
-  return true;
-}
 
 CLI::Validator decimal_integer(std::int64_t lo, std::uint64_t hi) {
   const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
@@ -393,13 +361,19 @@ std::string flag_message(const FieldError& error, const std::string& verb) {
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << "\n"; }
 
 void note_flag_inputs(const CLI::App& cmd) {
+  std::vector<OutputPath> outputs;
   for (const CLI::Option* option : cmd.get_options()) {
     const std::string name = option->get_name();
-    if (name == "--out" || name == "--figures" || name == "--tracking-out" ||
-        name == "--onboard-out")
-      continue;
-    for (const std::string& value : option->results()) note_input(value, name);
+    const bool output = name == "--out" || name == "--figures" || name == "--tracking-out" ||
+                        name == "--onboard-out";
+    for (const std::string& value : option->results()) {
+      if (output)
+        outputs.push_back({value, name});
+      else
+        note_input(value, name);
+    }
   }
+  require_distinct_outputs(outputs);
 }
 
 nlohmann::json optional_json(const std::optional<double>& v) {

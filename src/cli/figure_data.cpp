@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "foresight/core/error.hpp"
+#include "io/input_file.hpp"
 
 namespace foresight::cli {
 namespace {
@@ -332,23 +333,7 @@ void check_roc(const Check& c, const json& d) {
 /// The file's bytes; refused when it is no regular file, or beyond kMaxFigureDataBytes (read at
 /// most one byte past it, as the file may grow while it is read).
 std::string read_bounded(const std::string& path) {
-  // A FIFO would block the open for ever, a device never end.
-  std::error_code ec;
-  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
-    throw InputError::in_file(path, "not a regular file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError::in_file(path, "cannot open file");
-  std::string text;
-  char chunk[1 << 16];
-  while (text.size() <= kMaxFigureDataBytes && in.read(chunk, sizeof chunk).gcount() > 0)
-    text.append(chunk, static_cast<std::size_t>(in.gcount()));
-  if (in.bad()) throw InputError::in_file(path, "cannot read file");
-  if (text.size() > kMaxFigureDataBytes) {
-    throw InputError::in_file(path, "file is larger than " +
-                                        std::to_string(kMaxFigureDataBytes >> 20) +
-                                        " MiB (the most a figures data file may hold)");
-  }
-  return text;
+  return io::read_whole_file(path, kMaxFigureDataBytes, "the most a figures data file may hold");
 }
 
 struct TooDeep {};

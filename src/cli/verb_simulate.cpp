@@ -55,14 +55,9 @@ std::string trace_csv(const Pose2& start, const std::vector<TraceRow>& trace) {
 }
 
 void run(const SimulateOptions& o) {
-  const std::string* outs[] = {&o.out_csv, &o.tracking_out, &o.onboard_out};
-  for (const std::string* out : outs) {
-    if (out->empty()) continue;
-    require_writable(*out);
-    for (const std::string* other : outs)
-      if (other != out && *other == *out)
-        throw InputError(*out + ": named by two outputs (--out, --tracking-out, --onboard-out)");
-  }
+  // Distinct from each other and the inputs: require_distinct_outputs (note_flag_inputs).
+  for (const std::string* out : {&o.out_csv, &o.tracking_out, &o.onboard_out})
+    if (!out->empty()) require_writable(*out);
   PredictionRequest request;  // one rollout: the same validation as a prediction of one sample
   request.start = parse_pose(o.pose, "--pose");
   request.horizon_s = o.duration_s;

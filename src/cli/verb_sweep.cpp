@@ -6,6 +6,7 @@
 #include "cli/detect_shared.hpp"
 #include "cli/verbs.hpp"
 #include "foresight/io/atomic_file.hpp"
+#include "foresight/io/interrupt_cleanup.hpp"
 #include "foresight/study/sweep_merge.hpp"
 #include "foresight/study/sweep_plan.hpp"
 #include "foresight/study/sweep_run.hpp"
@@ -98,6 +99,7 @@ void run_run(const RunOptions& o) {
   SweepRunner runner(o.threads);
   std::vector<int> ran, done;
   for (const SweepJob& job : jobs) {
+    resume_interrupts();  // a signal between jobs (or during one) ends the run as elsewhere
     const JobOutcome outcome = runner.run_into(job, job_count, o.results);
     (outcome == JobOutcome::ran ? ran : done).push_back(job.index);
   }

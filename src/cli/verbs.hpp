@@ -16,6 +16,7 @@
 #include "foresight/model/scene.hpp"
 #include "foresight/predict/forecast_score.hpp"
 #include "foresight/track/tracked_pose.hpp"
+#include "io/decimal_integer.hpp"
 
 namespace foresight::cli {
 
@@ -31,11 +32,7 @@ struct CommonOptions {
   bool json = false;
 };
 
-/// Whether `text` is a decimal integer in [lo, hi] and nothing else: digits, with a leading '-'
-/// only for a negative value; no '+', spaces, hexadecimal or octal prefix, exponent or
-/// fraction. Sets `value` (for hi beyond INT64_MAX only the check is meaningful).
-bool parse_decimal_integer(const std::string& text, std::int64_t lo, std::uint64_t hi,
-                           std::int64_t& value);
+using io::parse_decimal_integer;  // the flags' integers (io/decimal_integer.hpp)
 
 /// A CLI11 transform for an integer flag: parse_decimal_integer in [lo, hi], else the message
 /// `expected a decimal integer in [lo, hi], got 'TEXT'` (CLI11 puts the flag before it); it
@@ -159,7 +156,9 @@ void print_json(const nlohmann::json& j);
 nlohmann::json optional_json(const std::optional<double>& v);
 
 /// Records the files that `cmd`'s flags name, other than its outputs (--out, --figures), as
-/// inputs of the run (note_input), so that an output onto one of them is refused before any work.
+/// inputs of the run (note_input), and checks the outputs against them and each other
+/// (require_distinct_outputs), so that an output onto an input or another output is refused
+/// before any work.
 void note_flag_inputs(const CLI::App& cmd);
 
 /// A verb's subcommand and the options its flags fill in.

@@ -1,7 +1,9 @@
 // The run manifest (see foresight/detect/run_manifest.hpp).
 #include "foresight/detect/run_manifest.hpp"
 
+#include <algorithm>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -37,6 +39,10 @@ ManifestRun manifest_row(const io::CsvReader& in, const std::vector<std::string>
   }
   run.fault = labelled ? io::trimmed(fields[2]) : "";
   if (run.fault.empty()) run.fault = run.onset_s ? "unlabelled" : "none";
+  if (std::any_of(run.fault.begin(), run.fault.end(),
+                  [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
+    throw InputError::at_line(in.path(), in.line(),
+                              "the fault label holds a line break or another control character");
   if (!run.onset_s && run.fault != "none")
     throw InputError::at_line(in.path(), in.line(), "a fault without an onset");
   return run;
@@ -58,9 +64,19 @@ std::vector<ManifestRun> read_run_manifest(const std::string& path) {
   }
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   std::vector<ManifestRun> runs;
+  std::map<std::string, long> listed;  // each run's file, and the line that lists it
   while (in.next(fields)) {
     if (io::is_blank_line(fields)) continue;
     runs.push_back(manifest_row(in, fields, dir, labelled));
+    // A run listed twice would count twice: refused, its file by what it is, not its spelling.
+    std::error_code ec;
+    const std::filesystem::path canonical = std::filesystem::weakly_canonical(runs.back().file, ec);
+    const std::string key = ec ? runs.back().file : canonical.string();
+    if (const auto [at, fresh] = listed.emplace(key, in.line()); !fresh) {
+      throw InputError::at_line(in.path(), in.line(),
+                                "the run " + runs.back().file + " is listed twice (line " +
+                                    std::to_string(at->second) + ")");
+    }
   }
   in.require_final_line_break();
   if (runs.empty()) throw InputError::in_file(in.path(), "the manifest lists no runs");

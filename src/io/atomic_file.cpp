@@ -92,7 +92,77 @@ fs::path existing_ancestor(const fs::path& dir) {
   return p;
 }
 
+/// What a path names, whatever its spelling: the device and inode of its nearest existing
+/// folder (or of itself when it exists) and the names below that, which do not exist yet.
+struct FileIdentity {
+  dev_t device = 0;
+  ino_t inode = 0;
+  std::string rest;
+  bool operator==(const FileIdentity& o) const {
+    return device == o.device && inode == o.inode && rest == o.rest;
+  }
+};
+
+FileIdentity identity_of(const std::string& path) {
+  std::error_code ec;
+  fs::path p = fs::absolute(fs::path(path), ec).lexically_normal();
+  if (!p.empty() && !p.has_filename()) p = p.parent_path();  // "a/" names a
+  fs::path rest;
+  for (;;) {
+    struct stat st {};
+    if (::stat(p.c_str(), &st) == 0) return {st.st_dev, st.st_ino, rest.string()};
+    if (p == p.root_path() || p.empty()) return {0, 0, (p / rest).string()};
+    rest = rest.empty() ? p.filename() : p.filename() / rest;
+    p = p.parent_path();
+  }
+}
+
+/// The identities of `path`'s folders, nearest first.
+std::vector<FileIdentity> folders_of(const std::string& path) {
+  std::vector<FileIdentity> out;
+  std::error_code ec;
+  fs::path p = fs::absolute(fs::path(path), ec).lexically_normal();
+  if (!p.empty() && !p.has_filename()) p = p.parent_path();
+  while (p != p.root_path() && !p.empty()) {
+    p = p.parent_path();
+    out.push_back(identity_of(p.string()));
+  }
+  return out;
+}
+
 }  // namespace
+
+void require_distinct_outputs(const std::vector<OutputPath>& outputs) {
+  struct Seen {
+    const OutputPath* output;
+    FileIdentity id;
+    std::vector<FileIdentity> folders;
+  };
+  std::vector<Seen> seen;
+  const auto contains = [](const std::vector<FileIdentity>& v, const FileIdentity& id) {
+    return std::find(v.begin(), v.end(), id) != v.end();
+  };
+  for (const OutputPath& out : outputs) {
+    if (out.path.empty()) continue;
+    const auto refuse = [&](const std::string& why) {
+      return InputError((out.flag.empty() ? "" : out.flag + ": ") + out.path +
+                        ": cannot write: " + why);
+    };
+    struct stat st {};
+    if (std::string flag; ::stat(out.path.c_str(), &st) == 0 && is_input(st, flag))
+      throw refuse("it is an input of this run" + (flag.empty() ? "" : " (" + flag + ")"));
+    Seen now{&out, identity_of(out.path), folders_of(out.path)};
+    for (const Seen& other : seen) {
+      const OutputPath& o = *other.output;
+      const std::string name = o.flag.empty() ? o.path : o.flag + " " + o.path;
+      if (now.id == other.id) throw refuse("it is the same file as " + name);
+      if (contains(now.folders, other.id))
+        throw refuse("it is inside " + name + ", another output");
+      if (contains(other.folders, now.id)) throw refuse(name + ", another output, is inside it");
+    }
+    seen.push_back(std::move(now));
+  }
+}
 
 void note_input(const std::string& path, const std::string& what) {
   struct stat st {};

@@ -14,6 +14,7 @@
 #include <mutex>
 #include <set>
 #include <thread>
+#include <utility>
 
 extern char** environ;
 
@@ -25,6 +26,7 @@ struct Registry {
   std::set<std::string> temporaries;
   std::set<pid_t> children;
   bool finishing = false;  // outputs are in place: interrupts no longer end the process
+  int pending = 0;         // the signal that came while finishing (resume_interrupts)
 };
 
 /// The flag stop_on_interrupt registered, or nullptr.
@@ -82,6 +84,7 @@ void wait_for_signals() {
     if (stop != nullptr && !stop->exchange(true)) continue;  // a live run ends its input
     registry().mutex.lock();  // held until the end: nothing new is created meanwhile
     if (!registry().finishing) break;
+    registry().pending = sig;
     registry().mutex.unlock();  // the outputs are in place: the run ends normally
   }
   Registry& r = registry();
@@ -123,6 +126,19 @@ void place_outputs(const std::vector<std::string>& targets, const std::function<
   }
   place();
   if (user_folders) r.finishing = true;
+}
+
+void resume_interrupts() {
+  Registry& r = registry();
+  int pending = 0;
+  {
+    const std::lock_guard<std::recursive_mutex> lock(r.mutex);
+    r.finishing = false;
+    pending = std::exchange(r.pending, 0);
+  }
+  if (pending == 0) return;
+  ::kill(::getpid(), pending);  // to the thread that waits for it: it ends the process
+  for (;;) ::pause();           // (this thread blocks the signal)
 }
 
 int create_temporary_file(std::string& pattern) {

@@ -1,6 +1,5 @@
 #include "io/text_input.hpp"
 
-#include <fcntl.h>
 #include <poll.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -15,6 +14,7 @@
 
 #include "foresight/core/error.hpp"
 #include "foresight/io/atomic_file.hpp"
+#include "io/input_file.hpp"
 
 namespace foresight::io {
 namespace {
@@ -42,39 +42,23 @@ std::string input_name(const std::string& path) { return path == "-" ? "stdin" :
 TextInput::TextInput(const std::string& path, std::optional<FollowInput> follow)
     : name_(input_name(path)), timeout_s_(read_timeout_s()), follow_(follow) {
   if (path.empty()) throw InputError("input path is empty");
-  if (path == "-") {
-    fd_ = STDIN_FILENO;
-  } else {
-    // Non-blocking, so that opening a FIFO nobody writes to does not wait for a writer.
-    fd_ = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-    if (fd_ < 0) throw InputError::in_file(name_, "cannot open file");
-    owns_fd_ = true;
-  }
-  struct stat st {};
-  if (::fstat(fd_, &st) != 0) {
-    const std::string why = std::strerror(errno);
-    if (owns_fd_) ::close(fd_);
-    throw InputError::in_file(name_, "cannot read: " + why);
-  }
-  if (S_ISDIR(st.st_mode)) {
-    if (owns_fd_) ::close(fd_);
-    throw InputError::in_file(name_, "is a directory, not a file");
-  }
-  regular_ = S_ISREG(st.st_mode);
+  InputFile file = path == "-" ? InputFile::borrowed(STDIN_FILENO, name_)
+                               : InputFile(path, Accept::file_or_stream);
+  file_ = std::make_unique<InputFile>(std::move(file));
+  fd_ = file_->fd();
+  regular_ = file_->regular();
   if (regular_) {
-    size_bytes_ = static_cast<std::uint64_t>(st.st_size);
+    size_bytes_ = file_->size_bytes();
     note_input_descriptor(fd_);  // also standard input redirected from a file
   }
 }
 
-TextInput::~TextInput() {
-  if (owns_fd_ && fd_ >= 0) ::close(fd_);
-}
+TextInput::~TextInput() = default;
 
 TextInput::TextInput(TextInput&& o) noexcept
     : name_(std::move(o.name_)),
+      file_(std::move(o.file_)),
       fd_(o.fd_),
-      owns_fd_(o.owns_fd_),
       regular_(o.regular_),
       end_(o.end_),
       size_bytes_(o.size_bytes_),
@@ -89,7 +73,6 @@ TextInput::TextInput(TextInput&& o) noexcept
       follow_(o.follow_),
       dropped_bytes_(o.dropped_bytes_) {
   o.fd_ = -1;
-  o.owns_fd_ = false;
 }
 
 bool TextInput::fill() {

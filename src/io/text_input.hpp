@@ -7,6 +7,7 @@
 // read as it grows, and a last line without its line break is not given out (it may be half
 // written). Internal to the library.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -14,6 +15,8 @@
 #include "foresight/io/follow.hpp"
 
 namespace foresight::io {
+
+class InputFile;
 
 /// Longest line accepted, in bytes (a Motive export with a hundred bodies has lines of ~10 kB).
 inline constexpr std::size_t kMaxLineBytes = std::size_t{1} << 20;
@@ -28,8 +31,8 @@ std::string input_name(const std::string& path);
 
 class TextInput {
  public:
-  /// Opens `path` ("-": standard input). Throws InputError naming it when it cannot be opened
-  /// or is a directory.
+  /// Opens `path` ("-": standard input) as InputFile does (a regular file or a stream). Throws
+  /// InputError naming it when it cannot be opened, is a directory or a block device.
   explicit TextInput(const std::string& path, std::optional<FollowInput> follow = std::nullopt);
   ~TextInput();
   TextInput(const TextInput&) = delete;
@@ -64,8 +67,8 @@ class TextInput {
   void drop_byte_order_mark();  // once, before the first line or peek
 
   std::string name_;
+  std::unique_ptr<InputFile> file_;  // what fd_ is (io/input_file.hpp)
   int fd_ = -1;
-  bool owns_fd_ = false;
   bool regular_ = false;
   bool end_ = false;
   std::uint64_t size_bytes_ = 0;

@@ -13,6 +13,7 @@
 
 #include "foresight/core/error.hpp"
 #include "io/csv_reader.hpp"
+#include "io/input_file.hpp"
 
 namespace foresight::io {
 
@@ -135,12 +136,7 @@ class YamlEventCheck final : public YAML::EventHandler {
 }  // namespace
 
 YAML::Node load_yaml_file(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw InputError::in_file(path, "file not found");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError::in_file(path, "cannot be opened");
-  const std::string content{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const std::string content = read_whole_file(path, kMaxYamlBytes, "the most a YAML file may hold");
   try {
     // yaml-cpp first, so that malformed YAML gets its message; then what it lets through.
     YAML::Node root = YAML::Load(content);

@@ -3,6 +3,7 @@
 // problem reported as `file:line: what`. Internal; the only header that shows yaml-cpp types.
 #include <yaml-cpp/yaml.h>
 
+#include <cstdint>
 #include <set>
 #include <string>
 #include <vector>
@@ -12,6 +13,8 @@ namespace foresight::io {
 /// Most nodes a settings file may stand for with its aliases expanded (a shipped calibration
 /// holds about 2 000; a "billion laughs" file a few lines long stands for billions).
 inline constexpr long kMaxYamlExpandedNodes = 1000000;
+/// Largest YAML file read, in bytes (a calibration or a sweep spec is a few kB).
+inline constexpr std::uint64_t kMaxYamlBytes = std::uint64_t{16} << 20;
 
 /// Parses a whole YAML file (a UTF-8 byte-order mark and CRLF line ends are fine). Throws
 /// InputError `file:line: what` for a missing file, malformed YAML, nesting deeper than

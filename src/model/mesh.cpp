@@ -4,7 +4,6 @@
 #include <assimp/DefaultIOSystem.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
-#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -25,6 +24,7 @@
 
 #include "foresight/core/error.hpp"
 #include "io/file_checks.hpp"
+#include "io/input_file.hpp"
 #include "model/mesh_cache.hpp"
 #include "model/xml_scan.hpp"
 
@@ -35,7 +35,7 @@ namespace {
 /// or see the file grow.
 class BytesStream final : public Assimp::IOStream {
  public:
-  explicit BytesStream(std::shared_ptr<const std::vector<char>> bytes) : bytes_(std::move(bytes)) {}
+  explicit BytesStream(std::shared_ptr<const std::string> bytes) : bytes_(std::move(bytes)) {}
   size_t Read(void* buffer, size_t size, size_t count) override {
     if (size == 0) return 0;
     const size_t n = std::min(count, (bytes_->size() - at_) / size);
@@ -65,32 +65,23 @@ class BytesStream final : public Assimp::IOStream {
   void Flush() override {}
 
  private:
-  std::shared_ptr<const std::vector<char>> bytes_;
+  std::shared_ptr<const std::string> bytes_;
   size_t at_ = 0;
 };
 
 /// Reads the regular file `file` whole into `bytes`, refusing anything else (a FIFO is opened
 /// without blocking and refused) and more than `budget` bytes; "" or what is wrong with it.
-std::string read_regular_file(const char* file, std::uintmax_t budget, std::vector<char>& bytes) {
-  const int fd = ::open(file, O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
-  if (fd < 0) return std::string("cannot be opened: ") + std::strerror(errno);
+std::string read_regular_file(const char* file, std::uintmax_t budget, std::string& bytes) {
   std::string problem;
-  struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    problem = "is not a regular file";
-  } else {
-    // Read at most one byte past the budget: the file may grow while it is read.
-    char chunk[1 << 16];
-    ssize_t n = 0;
-    while (bytes.size() <= budget && (n = ::read(fd, chunk, sizeof chunk)) > 0)
-      bytes.insert(bytes.end(), chunk, chunk + n);
-    if (n < 0) problem = std::string("cannot be read: ") + std::strerror(errno);
-    if (bytes.size() > budget) {
-      problem = "takes the mesh past " + std::to_string(kMaxMeshBytes >> 20) +
-                " MiB read in all (the most a mesh may read)";
-    }
+  std::optional<io::InputFile> in =
+      io::InputFile::try_open(file, io::Accept::regular_file, &problem);
+  if (!in) return problem;
+  // Read at most one byte past the budget: the file may grow while it is read.
+  if (in->size_bytes() <= budget) problem = in->read_to_end(bytes, budget);
+  if (problem.empty() && (in->size_bytes() > budget || bytes.size() > budget)) {
+    problem = "takes the mesh past " + std::to_string(kMaxMeshBytes >> 20) +
+              " MiB read in all (the most a mesh may read)";
   }
-  ::close(fd);
   return problem;
 }
 
@@ -120,7 +111,7 @@ class BoundedFiles final : public Assimp::DefaultIOSystem {
       return refuse(file, "is one file too many (a mesh may read at most " +
                               std::to_string(kMaxMeshFiles) + ")");
     }
-    auto bytes = std::make_shared<std::vector<char>>();
+    auto bytes = std::make_shared<std::string>();
     const std::string problem = read_regular_file(file, kMaxMeshBytes - bytes_read_, *bytes);
     if (!problem.empty()) return refuse(file, problem);
     bytes_read_ += bytes->size();
@@ -139,7 +130,7 @@ class BoundedFiles final : public Assimp::DefaultIOSystem {
   }
 
   std::string refusal_;
-  std::map<std::string, std::shared_ptr<const std::vector<char>>> read_;
+  std::map<std::string, std::shared_ptr<const std::string>> read_;
   int opens_ = 0;
   std::uintmax_t bytes_read_ = 0;
 };
@@ -247,7 +238,7 @@ TriangleMesh load_mesh(const std::string& path, const std::array<double, 3>& sca
                                         std::to_string(kMaxMeshBytes >> 20) +
                                         " MiB (the most a mesh may hold)");
   }
-  std::vector<char> bytes;
+  std::string bytes;
   const std::string problem = read_regular_file(path.c_str(), kMaxMeshBytes, bytes);
   if (!problem.empty()) throw InputError::in_file(path, "cannot read mesh: it " + problem);
   const std::string cache = mesh_cache::folder();

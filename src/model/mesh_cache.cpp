@@ -9,18 +9,20 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <vector>
 
 #include "foresight/core/hash.hpp"
 #include "foresight/io/interrupt_cleanup.hpp"
+#include "io/input_file.hpp"
 
 namespace foresight::mesh_cache {
 namespace {
 
 /// The first bytes of an entry: the format, and its version (a new layout is a new name).
-constexpr char kMagic[8] = {'F', 'S', 'M', 'E', 'S', 'H', '1', '\n'};
+constexpr char kMagic[8] = {'F', 'S', 'M', 'E', 'S', 'H', '2', '\n'};
+/// An entry: kMagic, the vertex and triangle counts and the checksum (three 64-bit words), then
+/// the body: the vertices' coordinates (doubles) and the triangles' indices (32-bit).
+constexpr std::size_t kHeaderBytes = sizeof kMagic + 3 * sizeof(std::uint64_t);
 
 std::string entry_path(const std::string& dir, const std::string& key) {
   return dir + "/mesh-" + key + ".bin";
@@ -66,20 +68,36 @@ std::string key(std::string_view bytes, const std::array<double, 3>& scale) {
   return text;
 }
 
+std::uint64_t entry_checksum(const std::string& key, std::string_view body) {
+  return fnv1a(body, fnv1a(key));
+}
+
 std::optional<TriangleMesh> find(const std::string& dir, const std::string& key,
                                  const std::string& path) {
   if (dir.empty()) return std::nullopt;
-  std::ifstream in(entry_path(dir, key), std::ios::binary);
-  if (!in) return std::nullopt;
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
+  // Only a regular file is read (a FIFO, a device or a folder is a miss), and only when its size
+  // is the one its header gives: nothing is read beyond the mesh limits' largest entry.
+  std::optional<io::InputFile> in =
+      io::InputFile::try_open(entry_path(dir, key), io::Accept::regular_file);
+  if (!in || in->size_bytes() < kHeaderBytes) return std::nullopt;
+  std::string bytes;
+  if (!in->read_to_end(bytes, kHeaderBytes).empty() || bytes.size() < kHeaderBytes ||
+      std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
     return std::nullopt;
   std::size_t at = sizeof kMagic;
-  std::uint64_t vertices = 0, triangles = 0;
-  if (!get(bytes, at, vertices) || !get(bytes, at, triangles)) return std::nullopt;
-  if (vertices > kMaxMeshVertices || triangles > kMaxMeshTriangles || triangles == 0 ||
-      bytes.size() - at != vertices * 3 * sizeof(double) + triangles * 3 * sizeof(std::int32_t))
+  std::uint64_t vertices = 0, triangles = 0, sum = 0;
+  if (!get(bytes, at, vertices) || !get(bytes, at, triangles) || !get(bytes, at, sum))
     return std::nullopt;
+  if (vertices > kMaxMeshVertices || triangles > kMaxMeshTriangles || triangles == 0)
+    return std::nullopt;
+  const std::uint64_t size =
+      kHeaderBytes + vertices * 3 * sizeof(double) + triangles * 3 * sizeof(std::int32_t);
+  if (in->size_bytes() != size) return std::nullopt;
+  // The header's read took up to a chunk of the body: the rest now, bounded by `size`.
+  if (bytes.size() > size || !in->read_to_end(bytes, size - bytes.size()).empty() ||
+      bytes.size() != size)
+    return std::nullopt;
+  if (entry_checksum(key, std::string_view(bytes).substr(kHeaderBytes)) != sum) return std::nullopt;
   TriangleMesh mesh;
   mesh.source = path;
   mesh.vertices_m.resize(vertices);
@@ -104,13 +122,16 @@ void store(const std::string& dir, const std::string& key, const TriangleMesh& m
   if (dir.empty()) return;
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
+  std::string body;
+  for (const auto& v : mesh.vertices_m)
+    for (const double c : v) put(body, c);
+  for (const auto& t : mesh.triangles)
+    for (const int i : t) put(body, std::int32_t(i));
   std::string out(kMagic, sizeof kMagic);
   put(out, std::uint64_t(mesh.vertices_m.size()));
   put(out, std::uint64_t(mesh.triangles.size()));
-  for (const auto& v : mesh.vertices_m)
-    for (const double c : v) put(out, c);
-  for (const auto& t : mesh.triangles)
-    for (const int i : t) put(out, std::int32_t(i));
+  put(out, entry_checksum(key, body));
+  out += body;
   const std::string final_path = entry_path(dir, key);
   std::string temporary = final_path + ".tmp.XXXXXX";  // removed on an interrupt too
   const int fd = create_temporary_file(temporary);

@@ -15,6 +15,7 @@
 #include "foresight/detect/alarms.hpp"
 #include "foresight/detect/roc.hpp"
 #include "foresight/study/sweep_plan.hpp"
+#include "io/input_file.hpp"
 
 namespace foresight {
 namespace {
@@ -35,12 +36,11 @@ struct JobSummary {
   std::optional<double> latency_s;
 };
 
+/// Largest result file read, in bytes (a job of a day of 1 s windows writes some 20 MB).
+constexpr std::uint64_t kMaxResultBytes = std::uint64_t{256} << 20;
+
 std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError::in_file(path, "cannot be read");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return io::read_whole_file(path, kMaxResultBytes, "the most a sweep result may hold");
 }
 
 JobSummary summarise(const json& r) {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -15,8 +17,13 @@
 #include "foresight/detect/detector.hpp"
 #include "foresight/detect/run_manifest.hpp"
 #include "foresight/io/atomic_file.hpp"
+#include "foresight/io/shipped_files.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/model/fidelity.hpp"
+#include "foresight/model/scene.hpp"
+#include "foresight/rollout/simulator.hpp"
+#include "foresight/sim/make_simulator.hpp"
+#include "foresight/track/tracked_pose.hpp"
 #include "io/text_input.hpp"
 #include "io/yaml_map.hpp"
 
@@ -60,6 +67,14 @@ void require_file(const std::string& path, const std::string& where) {
   if (!fs::is_regular_file(path, ec)) throw InputError(where + ": " + path + ": no such file");
 }
 
+/// Throws InputError (at `where`) if `text`, which the tables or a path will show, holds a line
+/// break or another control character (it would break sweep.md's rows).
+void require_printable(const std::string& text, const std::string& where, const std::string& what) {
+  if (std::any_of(text.begin(), text.end(),
+                  [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
+    throw InputError(where + ": " + what + " holds a line break or another control character");
+}
+
 /// The scalar text of an axis value; refuses anything else.
 std::string scalar_text(const YAML::Node& n, const io::YamlMap& spec, const std::string& axis) {
   if (!n.IsScalar() || n.Scalar().empty()) {
@@ -68,6 +83,7 @@ std::string scalar_text(const YAML::Node& n, const io::YamlMap& spec, const std:
                       : n.IsSequence() ? "a sequence"
                                        : "nothing"));
   }
+  require_printable(n.Scalar(), spec.where(n), "axis " + axis + ": the value");
   return n.Scalar();
 }
 
@@ -104,6 +120,34 @@ std::optional<double> onset_of(const std::string& fault_text) {
   return first;
 }
 
+/// Throws InputError (at `where`) unless `file` reads as a recorded run, as a job reads it (the
+/// robot's body "epuck"): a run that a job would refuse is refused when the sweep is planned.
+void check_recorded_run(const std::string& file, const std::string& where) {
+  try {
+    load_robot_track(file, "epuck", UpAxis::y, TrackingCalibration{});
+  } catch (const InputError& e) {
+    throw InputError(where + ": run: " + e.what());
+  }
+}
+
+/// Throws InputError (at `where`) unless a job can make the synthetic runs `runs`: their faults
+/// fit the robot and each start is one the robot can start from, as the job checks them.
+void check_synthetic_runs(const std::vector<SweepRun>& runs, const std::string& where) {
+  const SyntheticRunSpec& s = *runs.front().synthetic;
+  SceneFiles files;
+  files.fidelity = s.fidelity;
+  try {
+    Scene robot = load_scene(files);
+    robot.faults = parse_faults(s.faults);
+    const std::unique_ptr<Simulator> simulator =
+        make_simulator(std::make_shared<const Scene>(std::move(robot)));
+    for (const SweepRun& r : runs)
+      simulator->check_start(Pose2{r.synthetic->x_m, r.synthetic->y_m, r.synthetic->heading_rad});
+  } catch (const InputError& e) {  // FieldError too (a fault the robot has no part for)
+    throw InputError(where + ": synthetic run: " + e.what());
+  }
+}
+
 /// The runs of one item of the run axis: a file, {file, fault_onset_s, fault}, {manifest} or
 /// {synthetic: {...}}.
 std::vector<SweepRun> runs_of(const YAML::Node& item, const io::YamlMap& spec,
@@ -112,6 +156,7 @@ std::vector<SweepRun> runs_of(const YAML::Node& item, const io::YamlMap& spec,
     SweepRun r;
     r.file = spec_path_of(scalar_text(item, spec, "run"), dir);
     require_file(r.file, spec.where(item));
+    check_recorded_run(r.file, spec.where(item));
     return {r};
   }
   io::YamlMap m(item, spec.file(), "a run");
@@ -123,14 +168,20 @@ std::vector<SweepRun> runs_of(const YAML::Node& item, const io::YamlMap& spec,
       r.file = mr.file;
       r.onset_s = mr.onset_s;
       r.fault = mr.fault;
+      check_recorded_run(r.file, manifest + ":" + std::to_string(mr.line));
       runs.push_back(r);
     }
   } else if (m.has("file")) {
     SweepRun r;
     r.file = spec_path_of(m.text("file", ""), dir);
     require_file(r.file, spec.where(item));
+    check_recorded_run(r.file, spec.where(item));
     if (m.has("fault_onset_s")) r.onset_s = m.number("fault_onset_s", 0.0, 1e9);
     r.fault = m.text("fault", r.onset_s ? "unlabelled" : "none");
+    require_printable(r.fault, spec.where(item), "the fault label");
+    // As the manifest refuses it: a labelled fault without its onset would count as healthy.
+    if (!r.onset_s && r.fault != "none")
+      throw InputError(spec.where(item) + ": a fault without an onset (fault_onset_s)");
     runs.push_back(r);
   } else if (m.has("synthetic")) {
     io::YamlMap g = m.map("synthetic");
@@ -142,6 +193,7 @@ std::vector<SweepRun> runs_of(const YAML::Node& item, const io::YamlMap& spec,
       throw InputError(spec.where(item) + ": synthetic fidelity: " + e.what());
     }
     std::string fault = g.text("fault", "none");
+    require_printable(fault, spec.where(item), "the synthetic fault");
     if (fault != "none") {
       try {
         parse_faults(fault);
@@ -176,6 +228,7 @@ std::vector<SweepRun> runs_of(const YAML::Node& item, const io::YamlMap& spec,
       r.fault = s.faults.empty() ? "none" : fault;
       runs.push_back(r);
     }
+    check_synthetic_runs(runs, spec.where(item));
   } else {
     throw InputError(spec.where(item) + ": a run is a file, or a mapping with file, manifest or " +
                      "synthetic");
@@ -286,13 +339,36 @@ AxisValues axis_values(const std::string& axis, const YAML::Node& node, const io
       a.set.push_back([v](SweepJob& j) { j.seed = v; });
     }
   }
+  // Values written differently that set the job alike (5 and 5.0, a path and ./path) are one
+  // value listed twice.
+  std::map<std::string, std::size_t> seen;
+  for (std::size_t k = 0; k < a.set.size(); ++k) {
+    SweepJob alone;
+    a.set[k](alone);
+    const auto [at, fresh] = seen.emplace(content_json(alone).dump(), k);
+    if (!fresh) {
+      throw InputError(spec.where(node) + ": axis " + axis + ": '" + a.texts[k] + "' is '" +
+                       a.texts[at->second] +
+                       "' again (two jobs are the same): list each value once");
+    }
+  }
   return a;
 }
 
-/// Throws InputError (at `where`) unless the detector accepts the job's settings.
-void check_settings(const SweepJob& j, const std::string& where) {
+/// Throws InputError (at `where`) unless the detector accepts the job's settings with the job's
+/// calibration (its tracking noise sets the detector's), as the job gives them to it.
+/// `calibrations` keeps those loaded, by path.
+void check_settings(const SweepJob& j, const std::string& where,
+                    std::map<std::string, Calibration>& calibrations) {
+  auto it = calibrations.find(j.calibration);
+  if (it == calibrations.end()) {
+    it = calibrations
+             .emplace(j.calibration,
+                      load_calibration(or_shipped(j.calibration, default_calibration_yaml)))
+             .first;
+  }
   try {
-    detector_settings(detector_choices(j), SpreadCalibration{});
+    detector_settings(detector_choices(j), it->second.spread);
   } catch (const FieldError& e) {
     throw InputError(where + ": " + e.what());
   }
@@ -345,6 +421,7 @@ SweepPlan plan_sweep(const std::string& spec_path) {
     }
   }
   plan.jobs.reserve(static_cast<std::size_t>(count));
+  std::map<std::string, Calibration> calibrations;
   std::vector<std::size_t> at(values.size(), 0);  // odometer, the last axis fastest
   for (long k = 0; k < count; ++k) {
     SweepJob j;
@@ -354,7 +431,7 @@ SweepPlan plan_sweep(const std::string& spec_path) {
       if (values[a].axis != "seed" && values[a].axis != "run")
         j.group.emplace_back(values[a].axis, values[a].texts[at[a]]);
     }
-    check_settings(j, spec.where(root["axes"]));
+    check_settings(j, spec.where(root["axes"]), calibrations);
     j.id = job_id(j);
     plan.jobs.push_back(std::move(j));
     for (std::size_t a = values.size(); a-- > 0;) {

@@ -6,7 +6,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -20,6 +20,8 @@
 #include "foresight/sim/make_simulator.hpp"
 #include "foresight/sim/synthetic_run.hpp"
 #include "foresight/track/tracked_pose.hpp"
+#include "io/decimal_integer.hpp"
+#include "io/input_file.hpp"
 
 namespace foresight {
 namespace {
@@ -30,14 +32,19 @@ constexpr const char* kMarkerName = "sweep.json";
 
 json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
-/// The JSON a file holds; none when it cannot be read or is not JSON.
+/// Largest marker or result read back, in bytes (io/input_file.hpp).
+constexpr std::uint64_t kMaxJsonBytes = std::uint64_t{256} << 20;
+
+/// The JSON a file holds; none when it cannot be read (not a regular file: a FIFO is not waited
+/// on), is larger than kMaxJsonBytes or is not JSON.
 std::optional<json> json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  std::stringstream text;
-  text << in.rdbuf();
+  std::optional<io::InputFile> in = io::InputFile::try_open(path, io::Accept::regular_file);
+  std::string text;
+  if (!in || in->size_bytes() > kMaxJsonBytes || !in->read_to_end(text, kMaxJsonBytes).empty() ||
+      text.size() > kMaxJsonBytes)
+    return std::nullopt;
   try {
-    return json::parse(text.str());
+    return json::parse(text);
   } catch (const json::exception&) {
     return std::nullopt;
   }
@@ -227,6 +234,7 @@ JobOutcome SweepRunner::run_into(const SweepJob& job, std::size_t job_count,
   check_results_dir(results_dir, job);
   const std::string path = job_result_path(results_dir, job);
   if (finished(path, job)) return JobOutcome::already_done;
+  if (fs::is_directory(results_dir)) require_writable(path);  // a FIFO there: refused now
   std::string result;
   try {
     result = run(job);
@@ -243,14 +251,10 @@ std::vector<int> parse_job_indices(const std::string& text, std::size_t job_coun
     return FieldError("job", "'" + text + "': " + why);
   };
   const auto index_of = [&](const std::string& t) {
-    std::size_t used = 0;
-    long v = -1;
-    try {
-      v = std::stol(t, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (t.empty() || used != t.size() || v < 0) throw bad("not a job index (0, 1, ...)");
+    // Strictly decimal, as the integer flags are: no sign, space or other base.
+    std::int64_t v = -1;
+    if (!io::parse_decimal_integer(t, 0, std::numeric_limits<std::int64_t>::max(), v))
+      throw bad("not a job index (0, 1, ...)");
     if (static_cast<std::size_t>(v) >= job_count) {
       throw bad("out of range: the sweep has " + std::to_string(job_count) + " jobs (0 to " +
                 std::to_string(job_count - 1) + ")");

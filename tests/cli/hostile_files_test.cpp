@@ -6,8 +6,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 
@@ -169,6 +171,120 @@ TEST(HostileFiles, OutputsOntoALinkAFifoOrADirectoryAreRefusedAndLeftAsTheyWere)
   EXPECT_TRUE(fs::is_symlink(link));
   EXPECT_TRUE(fs::is_fifo(fifo));
   EXPECT_EQ(test::tree_listing(dir.path()), before);
+}
+
+TEST(HostileFiles, TwoOutputsThatAreOneFileSpelledDifferentlyAreRefusedAndNothingWritten) {
+  const test::ScratchDir dir;
+  fs::create_directory(dir.file("a"));
+  const std::string before = test::tree_listing(dir.path());
+  const std::string in_dir = "cd " + quoted(dir.path()) + " && true";  // fed: runs in `dir`
+  const std::string simulate = "simulate --pose 0.2,-0.2,45 --duration 1 ";
+  for (const std::string& other : {std::string("./a/k.csv"), dir.path() + "/a/k.csv",
+                                   std::string("a//k.csv"), std::string("a/../a/k.csv")}) {
+    const auto r =
+        test::run_foresight_fed(in_dir, simulate + "--out a/k.csv --tracking-out " + quoted(other));
+    test::expect_refused(r, "it is the same file as --out a/k.csv");
+  }
+  // An existing file under two names (a hard link is one file too).
+  const std::string k = dir.write("a/k.csv", "keep\n");
+  ASSERT_EQ(::link(k.c_str(), dir.file("hard.csv").c_str()), 0);
+  test::expect_refused(test::run_foresight(simulate + "--out " + quoted(k) + " --onboard-out " +
+                                           quoted(dir.file("hard.csv"))),
+                       "it is the same file as");
+  // --out naming a file of the --figures folder, either way round.
+  test::expect_refused(
+      test::run_foresight("detect --tracking " + quoted(test::repo_path(kLong)) +
+                          " --period 10 --samples 4 --figures " + quoted(dir.file("a")) +
+                          " --out " + quoted(dir.file("a/detect.png"))),
+      "another output, is inside it");
+  EXPECT_EQ(test::read_file(k), "keep\n");
+  fs::remove(dir.file("hard.csv"));
+  fs::remove(k);
+  EXPECT_EQ(test::tree_listing(dir.path()), before);
+}
+
+TEST(HostileFiles, SweepPlanOutNamingAFileItsSpecListsIsRefusedAndTheFileKept) {
+  const test::ScratchDir dir;
+  const std::string run = dir.write("run.csv", test::read_file(test::repo_path(kLong)));
+  const std::string calibration =
+      dir.write("c.yaml", test::read_file(test::repo_path("calibration/epuck.yaml")));
+  const std::string fidelity = dir.write("f.yaml", "preset: minimal\n");
+  const std::string listed = dir.write("listed.csv", test::read_file(test::repo_path(kLong)));
+  const std::string manifest = dir.write("runs.csv", "file,fault_onset_s\nlisted.csv,60\n");
+  const std::string spec =
+      dir.write("s.yaml",
+                "sweep: t\naxes:\n  calibration: [c.yaml]\n  fidelity: [./f.yaml]\n"
+                "  run:\n    - {file: run.csv, fault_onset_s: 60}\n    - {manifest: runs.csv}\n");
+  for (const std::string& victim : {run, calibration, fidelity, listed, manifest, spec}) {
+    const std::string before = test::read_file(victim);
+    for (const std::string& spelling :
+         {victim, dir.path() + "/./" + fs::path(victim).filename().string()}) {
+      test::expect_refused(
+          test::run_foresight("sweep plan " + quoted(spec) + " --out " + quoted(spelling)),
+          "it is an input of this run");
+    }
+    EXPECT_EQ(test::read_file(victim), before) << victim;
+  }
+  const auto ok = test::run_foresight("sweep plan " + quoted(spec) + " --out " +
+                                      quoted(dir.file("jobs.jsonl")));
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+}
+
+TEST(HostileFiles, AFifoWhereASweepResultOrItsMarkerGoesIsRefusedWithoutBlocking) {
+  const test::ScratchDir dir;
+  const std::string spec = dir.write(
+      "s.yaml", "sweep: t\naxes:\n  samples: [5]\n  run:\n    - {file: " + test::repo_path(kLong) +
+                    ", fault_onset_s: 60}\n");
+  const std::string jobs = dir.file("jobs.jsonl");
+  ASSERT_EQ(test::run_foresight("sweep plan " + quoted(spec) + " --out " + quoted(jobs)).exit_code,
+            0);
+  const std::string id = nlohmann::json::parse(test::read_file(jobs)).at("id");
+  for (const std::string& name : {std::string("sweep.json"), id + ".json"}) {
+    const std::string results = dir.file("results-" + name);
+    fs::create_directory(results);
+    ASSERT_EQ(::mkfifo((results + "/" + name).c_str(), 0600), 0);
+    // Nobody writes to the FIFO: a read of it would wait for ever (the test's time-out).
+    test::expect_refused(test::run_foresight("sweep run " + quoted(jobs) + " --results " +
+                                             quoted(results) + " --job 0"),
+                         results + "/");
+    EXPECT_TRUE(fs::is_fifo(results + "/" + name));
+  }
+}
+
+TEST(HostileFiles, APredictionHasTheSameBitsWithADamagedMeshCache) {
+  const test::ScratchDir dir;
+  const std::string args =
+      "predict --pose 0.2,-0.2,45 --samples 8 --horizon 2 --fidelity raycast --json";
+  const char* const was = std::getenv("FORESIGHT_CACHE_DIR");
+  const std::string previous = was == nullptr ? "" : was;
+  const auto cache = [&](const std::string& value) {
+    ::setenv("FORESIGHT_CACHE_DIR", value.c_str(), 1);
+    return test::run_foresight(args);
+  };
+  const auto off = cache("off");
+  ASSERT_EQ(off.exit_code, 0) << off.err;
+  ASSERT_EQ(cache(dir.path()).exit_code, 0);  // fills the cache
+  int damaged = 0;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir.path())) {
+    std::string bytes = test::read_file(e.path().string());
+    ASSERT_GT(bytes.size(), 40u);
+    // The top mantissa bit of the first coordinates: still finite, far from the sound values.
+    for (std::size_t at = 32 + 6; at < 32 + 8 * 30 && at < bytes.size(); at += 8)
+      bytes[at] = static_cast<char>(bytes[at] ^ 0x08);
+    std::ofstream(e.path(), std::ios::binary | std::ios::trunc) << bytes;
+    ++damaged;
+  }
+  ASSERT_GT(damaged, 0);
+  const auto again = cache(dir.path());
+  ::setenv("FORESIGHT_CACHE_DIR", previous.c_str(), 1);
+  if (was == nullptr) ::unsetenv("FORESIGHT_CACHE_DIR");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const auto prediction = [](const std::string& out) {  // all but the wall time
+    nlohmann::json j = nlohmann::json::parse(out);
+    j.erase("wall_time_s");
+    return j.dump();
+  };
+  EXPECT_EQ(prediction(again.out), prediction(off.out));
 }
 
 TEST(StagedOutputs, NothingAppearsUnlessEveryOutputIsWritten) {

@@ -121,6 +121,41 @@ TEST(Interrupts, LeaveTheDirectoryAsItWasAndNoChildRunning) {
   EXPECT_GE(interrupted, test::under_sanitizers() ? 3 : 6);  // most were caught mid-run
 }
 
+TEST(Interrupts, ASweepRunOfManyJobsEndsByTheSignalBetweenJobs) {
+  const test::ScratchDir dir;
+  std::string seeds = "[1";
+  for (int k = 2; k <= 40; ++k) seeds += ", " + std::to_string(k);
+  const std::string spec = dir.write(
+      "s.yaml", "sweep: t\naxes:\n  samples: [5]\n  seed: " + seeds + "]\n  run:\n    - {file: " +
+                    test::repo_path("data/sample/long/fault_at_60s_a.tracking.csv") +
+                    ", fault_onset_s: 60}\n");
+  const std::string jobs = dir.file("jobs.jsonl"), results = dir.file("results");
+  ASSERT_EQ(test::run_foresight("sweep plan " + quoted(spec) + " --out " + quoted(jobs)).exit_code,
+            0);
+  const auto results_in = [&] {
+    std::size_t n = 0;
+    std::error_code ec;
+    for (const fs::directory_entry& e : fs::directory_iterator(results, ec))
+      n += e.path().filename() != "sweep.json" ? 1 : 0;
+    return n;
+  };
+  for (const int sig : {SIGTERM, SIGINT, SIGHUP}) {
+    fs::remove_all(results);
+    const pid_t pid =
+        start("sweep run " + quoted(jobs) + " --results " + quoted(results) + " --all");
+    // Signalled once its first job is done (so its result is in place), mid-sweep.
+    while (results_in() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    ::kill(pid, sig);
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFSIGNALED(status)) << "ran to its end after the signal " << sig;
+    EXPECT_EQ(WTERMSIG(status), sig);
+    EXPECT_LT(results_in(), 40u);
+    EXPECT_EQ(test::tree_listing(results).find(".tmp"), std::string::npos);
+    EXPECT_EQ(test::tree_listing(results).find("XXXXXX"), std::string::npos);
+  }
+}
+
 TEST(Interrupts, AnOutputOverTheFileSizeLimitFailsAsAnErrorAndLeavesNothing) {
   // SIGXFSZ is ignored, so the write that crosses `ulimit -f` fails (EFBIG) and the run ends
   // like any failed write: exit 2, one line, its temporary removed.

@@ -203,7 +203,7 @@ INSTANTIATE_TEST_SUITE_P(
                       "--tracking-rate"},
         test::BadCase{"simulate --pose 0,0,0 --tracking-out DIR/r.tracking.csv --onboard-out "
                       "DIR/r.tracking.csv",
-                      "two outputs"},
+                      "it is the same file as --tracking-out"},
         test::BadCase{"simulate --pose 0.5,0,0 --tracking-out DIR/r.tracking.csv --onboard-out "
                       "DIR/r.onboard.csv",
                       "outside the arena"}));

@@ -63,5 +63,20 @@ TEST(RunManifest, RefusesBadManifests) {
   refused("binary.csv", std::string("file,fault_onset_s\n\0\1\2,3\n", 25), ":2:");
 }
 
+TEST(RunManifest, RefusesARunListedTwiceAndALabelThatWouldBreakATable) {
+  test::ScratchDir dir;
+  const auto message = [&](const std::string& name, const std::string& text) {
+    const std::string path = dir.write(name, text);
+    return test::error_of([&] { read_run_manifest(path); });
+  };
+  // The same run under two spellings would count twice.
+  const std::string twice =
+      message("twice.csv", "file,fault_onset_s\na.csv,60\nb.csv,\n./a.csv,60\n");
+  EXPECT_NE(twice.find(dir.path() + "/twice.csv:4: the run"), std::string::npos) << twice;
+  EXPECT_NE(twice.find("listed twice (line 2)"), std::string::npos) << twice;
+  const std::string control = message("control.csv", "file,fault_onset_s,fault\na.csv,60,l\x01\n");
+  EXPECT_NE(control.find("control.csv:2: the fault label holds"), std::string::npos) << control;
+}
+
 }  // namespace
 }  // namespace foresight

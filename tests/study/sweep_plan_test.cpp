@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <set>
 
 #include "support/test_support.hpp"
@@ -119,6 +120,82 @@ TEST(SweepPlan, BadSpecsAreRefusedNamingFileAndLine) {
               plan_sweep(dir.write("r.yaml", "axes:\n  seed: [1]\n"));
             }).find("no run axis"),
             std::string::npos);
+}
+
+TEST(SweepPlan, ValuesWrittenDifferentlyAreOneValueListedTwice) {
+  const ScratchDir dir;
+  const std::string run = test::repo_path("data/sample/long/fault_at_60s_a.tracking.csv");
+  std::filesystem::create_directory(dir.file("r"));
+  const std::string copy = dir.write("r/run.csv", test::read_file(run));
+  const std::vector<std::string> twice = {
+      "  period_s: [5, 5.0]\n" + kRun,
+      "  samples: [20, 2e1]\n" + kRun,
+      "  seed: [7, 7.0]\n" + kRun,
+      "  threshold: [0.5, 5e-1]\n" + kRun,
+      "  run:\n    - " + copy + "\n    - r/./run.csv\n",
+      "  fidelity: [minimal.yaml, ./minimal.yaml]\n" + kRun,
+  };
+  dir.write("minimal.yaml", "preset: minimal\n");
+  for (const std::string& axes : twice) {
+    const std::string m = test::error_of([&] { plan_sweep(spec_file(dir, axes)); });
+    EXPECT_NE(m.find("two jobs are the same"), std::string::npos) << axes << " -> " << m;
+  }
+}
+
+TEST(SweepPlan, ARecordedRunLabelledFaultyWithoutAnOnsetIsRefused) {
+  const ScratchDir dir;
+  const std::string path = spec_file(dir, "  run:\n    - {file: RUN, fault: left=0.85}\n");
+  const std::string m = test::error_of([&] { plan_sweep(path); });
+  EXPECT_EQ(m.rfind(path + ":4:", 0), 0u) << m;
+  EXPECT_NE(m.find("a fault without an onset"), std::string::npos) << m;
+}
+
+TEST(SweepPlan, AControlCharacterInALabelOrValueIsRefused) {
+  const ScratchDir dir;
+  for (const std::string& axes : std::vector<std::string>{
+           "  run:\n    - {file: RUN, fault_onset_s: 60, fault: \"left\\nright\"}\n",
+           "  score: [\"surprise\\t\"]\n" + kRun,
+           "  run:\n    - synthetic: {fault: \"left=0.9\\n@30\"}\n"}) {
+    const std::string m = test::error_of([&] { plan_sweep(spec_file(dir, axes)); });
+    EXPECT_NE(m.find("control character"), std::string::npos) << axes << " -> " << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  }
+  // In a manifest's label column too.
+  const std::string manifest =
+      dir.write("runs.csv", "file,fault_onset_s,fault\n" +
+                                test::repo_path("data/sample/long/fault_at_60s_a.tracking.csv") +
+                                ",60,left\x1b[31m\n");
+  const std::string m = test::error_of(
+      [&] { plan_sweep(spec_file(dir, "  run:\n    - manifest: " + manifest + "\n")); });
+  EXPECT_NE(m.find("control character"), std::string::npos) << m;
+}
+
+TEST(SweepPlan, WhatAJobWouldRefuseIsRefusedWhenPlanned) {
+  const ScratchDir dir;
+  const std::string not_a_run = dir.write("notes.csv", "a,b\n1,2\n");
+  struct Case {
+    std::string axes, what;
+  };
+  const std::vector<Case> cases = {
+      // A start outside the arena (a job's check_start), and a disc of starts that reach past it.
+      {"  run:\n    - synthetic: {x_m: 50, fault: left=0.9@30}\n", "synthetic run"},
+      {"  run:\n    - synthetic: {start_disc_radius_m: 5, count: 20}\n", "synthetic run"},
+      // A fault the robot has no part for.
+      {"  run:\n    - synthetic: {fault: ir9=dead@30}\n", "synthetic"},
+      // A recorded run that is no tracking file, directly and in a manifest.
+      {"  run:\n    - " + not_a_run + "\n", "notes.csv"},
+      {"  run:\n    - {file: " + not_a_run + ", fault_onset_s: 3}\n", "notes.csv"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = spec_file(dir, c.axes);
+    const std::string m = test::error_of([&] { plan_sweep(path); });
+    EXPECT_EQ(m.rfind(path + ":", 0), 0u) << c.axes << " -> " << m;
+    EXPECT_NE(m.find(c.what), std::string::npos) << c.axes << " -> " << m;
+  }
+  const std::string manifest = dir.write("runs.csv", "file,fault_onset_s\nnotes.csv,5\n");
+  const std::string m = test::error_of(
+      [&] { plan_sweep(spec_file(dir, "  run:\n    - manifest: " + manifest + "\n")); });
+  EXPECT_NE(m.find(manifest + ":2: run: " + not_a_run), std::string::npos) << m;
 }
 
 TEST(SweepPlan, AProductBeyondTheMaximumIsRefusedBeforeExpanding) {

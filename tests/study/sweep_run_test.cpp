@@ -90,10 +90,14 @@ TEST(SweepRun, ASyntheticJobMakesItsRunAndGivesTheSameBytesAgain) {
 
 TEST(SweepRun, AJobThatFailsLeavesNoResultsFolder) {
   const ScratchDir dir;
-  const std::string bad_run = dir.write("bad.tracking.csv", "not,a,tracking,export\n1,2,3,4\n");
+  // A run that was sound when the sweep was planned (a bad one is refused then), spoilt since.
+  const std::string bad_run =
+      dir.write("bad.tracking.csv",
+                test::read_file(test::repo_path("data/sample/long/fault_at_60s_a.tracking.csv")));
   const std::string spec =
       dir.write("spec.yaml", "axes:\n  samples: [5]\n  run:\n    - " + bad_run + "\n");
   const SweepPlan plan = plan_sweep(spec);
+  dir.write("bad.tracking.csv", "not,a,tracking,export\n1,2,3,4\n");
   SweepRunner runner(1);
   const std::string results = dir.file("results");
   const std::string message =
@@ -105,7 +109,9 @@ TEST(SweepRun, AJobThatFailsLeavesNoResultsFolder) {
 TEST(SweepRun, JobIndicesTakeRangesAndListsAndRefuseTheRest) {
   EXPECT_EQ(parse_job_indices("3", 5), std::vector<int>{3});
   EXPECT_EQ(parse_job_indices("0-2,4", 5), (std::vector<int>{0, 1, 2, 4}));
-  for (const char* bad : {"5", "-1", "2-1", "x", "", "1,,2", "3-9", "1.5"}) {
+  // Strictly decimal, as the integer flags: no spaces on either side, sign or other base.
+  for (const char* bad : {"5", "-1", "2-1", "x", "", "1,,2", "3-9", "1.5", " 3", "3 ", "+3", "0x3",
+                          "1- 2", "99999999999999999999"}) {
     const std::string m = test::error_of([&] { parse_job_indices(bad, 5); });
     EXPECT_NE(m.find("job"), std::string::npos) << bad << " -> " << m;
   }

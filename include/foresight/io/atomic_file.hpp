@@ -18,6 +18,21 @@ void note_input_descriptor(int fd);
 /// directory, and not a file this run reads (note_input). Called before long work starts.
 void require_writable(const std::string& path);
 
+/// One output of a run: its path (a file or a folder) and the flag that names it (for messages).
+struct OutputPath {
+  std::string path;
+  std::string flag;
+};
+
+/// Throws InputError `FLAG: PATH: ...` unless the outputs are distinct files: none is a file this
+/// run reads (note_input), none is another, and none lies inside another (a file in a folder
+/// output, as --out naming one of the --figures files). Files are told apart by identity, not
+/// spelling: an existing path by its device and inode, a new one by its nearest existing folder's
+/// and the names below it, so `a/k.csv`, `./a/k.csv` and its absolute path are one. Empty paths
+/// (outputs not asked for) are left out. The one check of a run's outputs against each other and
+/// its inputs; require_writable checks each (and again when it is written).
+void require_distinct_outputs(const std::vector<OutputPath>& outputs);
+
 /// Throws InputError naming `dir` unless an output directory can be made or filled there: an
 /// existing directory (not a symbolic link) or a new name whose nearest existing ancestor is a
 /// writable directory.

@@ -28,6 +28,11 @@ void stop_on_interrupt(std::atomic<bool>* flag);
 /// leaves the folders as they were or ends normally with its result.
 void place_outputs(const std::vector<std::string>& targets, const std::function<void()>& place);
 
+/// After place_outputs, for a run that goes on to more work (the next job of a sweep): an
+/// interrupt ends the process again (the outputs placed so far stay), and one that came since
+/// they were placed ends it now.
+void resume_interrupts();
+
 /// Creates a temporary file from `pattern` (mkstemp: ends in XXXXXX, replaced in place) and
 /// registers it; returns its descriptor, or -1 with errno set.
 int create_temporary_file(std::string& pattern);
