@@ -251,7 +251,7 @@ TEST(HostileFiles, AFifoWhereASweepResultOrItsMarkerGoesIsRefusedWithoutBlocking
   }
 }
 
-TEST(HostileFiles, APredictionHasTheSameBitsWithADamagedMeshCache) {
+TEST(HostileFiles, APredictionHasTheSameBitsWithADamagedOrSpecialMeshCache) {
   const test::ScratchDir dir;
   const std::string args =
       "predict --pose 0.2,-0.2,45 --samples 8 --horizon 2 --fidelity raycast --json";
@@ -276,8 +276,6 @@ TEST(HostileFiles, APredictionHasTheSameBitsWithADamagedMeshCache) {
   }
   ASSERT_GT(damaged, 0);
   const auto again = cache(dir.path());
-  ::setenv("FORESIGHT_CACHE_DIR", previous.c_str(), 1);
-  if (was == nullptr) ::unsetenv("FORESIGHT_CACHE_DIR");
   ASSERT_EQ(again.exit_code, 0) << again.err;
   const auto prediction = [](const std::string& out) {  // all but the wall time
     nlohmann::json j = nlohmann::json::parse(out);
@@ -285,6 +283,21 @@ TEST(HostileFiles, APredictionHasTheSameBitsWithADamagedMeshCache) {
     return j.dump();
   };
   EXPECT_EQ(prediction(again.out), prediction(off.out));
+  // Entries that are a FIFO, a link to a device or a folder: misses, which end at once.
+  std::vector<fs::path> entries;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir.path()))
+    entries.push_back(e.path());
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    fs::remove(entries[k]);
+    if (k % 3 == 0) ASSERT_EQ(::mkfifo(entries[k].c_str(), 0600), 0);
+    if (k % 3 == 1) ASSERT_EQ(::symlink("/dev/zero", entries[k].c_str()), 0);
+    if (k % 3 == 2) fs::create_directory(entries[k]);
+  }
+  const auto special = cache(dir.path());
+  ::setenv("FORESIGHT_CACHE_DIR", previous.c_str(), 1);
+  if (was == nullptr) ::unsetenv("FORESIGHT_CACHE_DIR");
+  ASSERT_EQ(special.exit_code, 0) << special.err;
+  EXPECT_EQ(prediction(special.out), prediction(off.out));
 }
 
 TEST(StagedOutputs, NothingAppearsUnlessEveryOutputIsWritten) {
