@@ -120,11 +120,17 @@ std::optional<double> onset_of(const std::string& fault_text) {
   return first;
 }
 
+/// The time each recorded run is tracked over (first to last frame), in s, by file.
+using RunSpans = std::map<std::string, double>;
+
 /// Throws InputError (at `where`) unless `file` reads as a recorded run, as a job reads it (the
 /// robot's body "epuck"): a run that a job would refuse is refused when the sweep is planned.
-void check_recorded_run(const std::string& file, const std::string& where) {
+/// Records its span in `spans`.
+void check_recorded_run(const std::string& file, const std::string& where, RunSpans& spans) {
+  if (spans.count(file) != 0) return;
   try {
-    load_robot_track(file, "epuck", UpAxis::y, TrackingCalibration{});
+    const RobotTrack track = load_robot_track(file, "epuck", UpAxis::y, TrackingCalibration{});
+    spans[file] = track.t_s.back() - track.t_s.front();
   } catch (const InputError& e) {
     throw InputError(where + ": run: " + e.what());
   }
@@ -150,13 +156,13 @@ void check_synthetic_runs(const std::vector<SweepRun>& runs, const std::string& 
 
 /// The runs of one item of the run axis: a file, {file, fault_onset_s, fault}, {manifest} or
 /// {synthetic: {...}}.
-std::vector<SweepRun> runs_of(const YAML::Node& item, const io::YamlMap& spec,
-                              const fs::path& dir) {
+std::vector<SweepRun> runs_of(const YAML::Node& item, const io::YamlMap& spec, const fs::path& dir,
+                              RunSpans& spans) {
   if (item.IsScalar()) {
     SweepRun r;
     r.file = spec_path_of(scalar_text(item, spec, "run"), dir);
     require_file(r.file, spec.where(item));
-    check_recorded_run(r.file, spec.where(item));
+    check_recorded_run(r.file, spec.where(item), spans);
     return {r};
   }
   io::YamlMap m(item, spec.file(), "a run");
@@ -168,14 +174,14 @@ std::vector<SweepRun> runs_of(const YAML::Node& item, const io::YamlMap& spec,
       r.file = mr.file;
       r.onset_s = mr.onset_s;
       r.fault = mr.fault;
-      check_recorded_run(r.file, manifest + ":" + std::to_string(mr.line));
+      check_recorded_run(r.file, manifest + ":" + std::to_string(mr.line), spans);
       runs.push_back(r);
     }
   } else if (m.has("file")) {
     SweepRun r;
     r.file = spec_path_of(m.text("file", ""), dir);
     require_file(r.file, spec.where(item));
-    check_recorded_run(r.file, spec.where(item));
+    check_recorded_run(r.file, spec.where(item), spans);
     if (m.has("fault_onset_s")) r.onset_s = m.number("fault_onset_s", 0.0, 1e9);
     r.fault = m.text("fault", r.onset_s ? "unlabelled" : "none");
     require_printable(r.fault, spec.where(item), "the fault label");
@@ -281,7 +287,7 @@ struct AxisValues {
 };
 
 AxisValues axis_values(const std::string& axis, const YAML::Node& node, const io::YamlMap& spec,
-                       const fs::path& dir) {
+                       const fs::path& dir, RunSpans& spans) {
   AxisValues a{axis, {}, {}};
   std::vector<YAML::Node> items;
   if (node.IsSequence()) {
@@ -292,7 +298,7 @@ AxisValues axis_values(const std::string& axis, const YAML::Node& node, const io
   if (items.empty()) throw InputError(spec.where(node) + ": axis " + axis + " is empty");
   for (const YAML::Node& n : items) {
     if (axis == "run") {
-      for (const SweepRun& r : runs_of(n, spec, dir)) {
+      for (const SweepRun& r : runs_of(n, spec, dir, spans)) {
         a.texts.push_back(r.file.empty() ? "synthetic" : r.file);
         a.set.push_back([r](SweepJob& j) { j.run = r; });
       }
@@ -374,6 +380,18 @@ void check_settings(const SweepJob& j, const std::string& where,
   }
 }
 
+/// Throws InputError (at `where`) when the job's run is shorter than one period (a job finds no
+/// window in it): a recorded run by the span of its frames, a synthetic one by its duration.
+void check_length(const SweepJob& j, const RunSpans& spans, const std::string& where) {
+  const double span_s = j.run.synthetic ? j.run.synthetic->duration_s : spans.at(j.run.file);
+  // A window needs a frame at its start and at its end (up to rounding of the frame times).
+  if (span_s + 1e-6 >= j.period_s) return;
+  throw InputError(where + ": job " + std::to_string(j.index) + ": the run " +
+                   (j.run.synthetic ? std::string("(synthetic)") : j.run.file) + " lasts " +
+                   number_text(span_s) + " s, shorter than one " + number_text(j.period_s) +
+                   " s period");
+}
+
 }  // namespace
 
 DetectorChoices detector_choices(const SweepJob& job) {
@@ -397,6 +415,7 @@ SweepPlan plan_sweep(const std::string& spec_path) {
   plan.name = spec.text("sweep", fs::path(spec_path).stem().string());
   spec.choice("task", {"detect"}, "detect");
   std::vector<AxisValues> values;
+  RunSpans spans;
   for (const std::string& axis : spec.keys_of("axes")) {
     const YAML::Node node = root["axes"][axis];
     if (std::find(kAxes.begin(), kAxes.end(), axis) == kAxes.end()) {
@@ -404,7 +423,7 @@ SweepPlan plan_sweep(const std::string& spec_path) {
       for (const std::string& k : kAxes) known += (known.empty() ? "" : ", ") + k;
       throw InputError(spec.where(node) + ": unknown axis '" + axis + "' (known: " + known + ")");
     }
-    values.push_back(axis_values(axis, node, spec, dir));
+    values.push_back(axis_values(axis, node, spec, dir, spans));
   }
   spec.finish();
   if (values.empty()) throw InputError(spec.where(root) + ": the spec has no axes");
@@ -432,6 +451,7 @@ SweepPlan plan_sweep(const std::string& spec_path) {
         j.group.emplace_back(values[a].axis, values[a].texts[at[a]]);
     }
     check_settings(j, spec.where(root["axes"]), calibrations);
+    check_length(j, spans, spec.where(root["axes"]));
     j.id = job_id(j);
     plan.jobs.push_back(std::move(j));
     for (std::size_t a = values.size(); a-- > 0;) {

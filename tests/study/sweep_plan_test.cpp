@@ -173,6 +173,10 @@ TEST(SweepPlan, AControlCharacterInALabelOrValueIsRefused) {
 TEST(SweepPlan, WhatAJobWouldRefuseIsRefusedWhenPlanned) {
   const ScratchDir dir;
   const std::string not_a_run = dir.write("notes.csv", "a,b\n1,2\n");
+  const std::string short_run =
+      dir.write("short.csv",
+                "t_s,x_m,y_m,theta_rad\n0,0.2,-0.2,0.78\n1,0.21,-0.2,0.78\n"
+                "2,0.22,-0.2,0.78\n");
   struct Case {
     std::string axes, what;
   };
@@ -185,6 +189,10 @@ TEST(SweepPlan, WhatAJobWouldRefuseIsRefusedWhenPlanned) {
       // A recorded run that is no tracking file, directly and in a manifest.
       {"  run:\n    - " + not_a_run + "\n", "notes.csv"},
       {"  run:\n    - {file: " + not_a_run + ", fault_onset_s: 3}\n", "notes.csv"},
+      // Runs shorter than one period: no window to detect in.
+      {"  period_s: [10]\n  run:\n    - synthetic: {duration_s: 5}\n", "shorter than one 10 s"},
+      {"  period_s: [1, 10]\n  run:\n    - " + short_run + "\n",
+       "lasts 2 s, shorter than one 10 s"},
   };
   for (const Case& c : cases) {
     const std::string path = spec_file(dir, c.axes);
