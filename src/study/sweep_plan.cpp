@@ -286,6 +286,22 @@ struct AxisValues {
   std::vector<Setter> set;
 };
 
+/// Throws InputError (at `where`) when two values of the axis set the job alike: values written
+/// differently (5 and 5.0, a path and ./path) are one value listed twice.
+void require_distinct_values(const AxisValues& a, const std::string& where) {
+  std::map<std::string, std::size_t> seen;
+  for (std::size_t k = 0; k < a.set.size(); ++k) {
+    SweepJob alone;
+    a.set[k](alone);
+    const auto [at, fresh] = seen.emplace(content_json(alone).dump(), k);
+    if (!fresh) {
+      throw InputError(where + ": axis " + a.axis + ": '" + a.texts[k] + "' is '" +
+                       a.texts[at->second] +
+                       "' again (two jobs are the same): list each value once");
+    }
+  }
+}
+
 AxisValues axis_values(const std::string& axis, const YAML::Node& node, const io::YamlMap& spec,
                        const fs::path& dir, RunSpans& spans) {
   AxisValues a{axis, {}, {}};
@@ -345,19 +361,7 @@ AxisValues axis_values(const std::string& axis, const YAML::Node& node, const io
       a.set.push_back([v](SweepJob& j) { j.seed = v; });
     }
   }
-  // Values written differently that set the job alike (5 and 5.0, a path and ./path) are one
-  // value listed twice.
-  std::map<std::string, std::size_t> seen;
-  for (std::size_t k = 0; k < a.set.size(); ++k) {
-    SweepJob alone;
-    a.set[k](alone);
-    const auto [at, fresh] = seen.emplace(content_json(alone).dump(), k);
-    if (!fresh) {
-      throw InputError(spec.where(node) + ": axis " + axis + ": '" + a.texts[k] + "' is '" +
-                       a.texts[at->second] +
-                       "' again (two jobs are the same): list each value once");
-    }
-  }
+  require_distinct_values(a, spec.where(node));
   return a;
 }
 
