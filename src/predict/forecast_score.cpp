@@ -44,6 +44,26 @@ Moments moments(const std::vector<double>& x, const std::vector<double>& y) {
 
 }  // namespace
 
+double mean_pairwise_distance_m(const std::vector<double>& x, const std::vector<double>& y) {
+  const std::size_t n = x.size();
+  double sum = 0.0;
+  if (n <= kExactEnergyScoreSamples) {  // every pair, in this order (the bits of every run so far)
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j) sum += std::hypot(x[i] - x[j], y[i] - y[j]);
+    return sum / (double(n) * (double(n) - 1.0) / 2.0);
+  }
+  // Each point with the next `lags` ones around the circle: n * lags distinct pairs (lags < n / 2),
+  // about as many as the exact sum takes at kExactEnergyScoreSamples, whatever n.
+  const std::size_t lags = (kEnergyScorePairs + n - 1) / n;
+  for (std::size_t k = 1; k <= lags; ++k) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t j = i + k < n ? i + k : i + k - n;
+      sum += std::hypot(x[i] - x[j], y[i] - y[j]);
+    }
+  }
+  return sum / (double(n) * double(lags));
+}
+
 double tail_p_value(std::vector<double>& q, double q_observed) {
   const std::size_t n = q.size();
   const std::size_t k = std::min(n, std::max<std::size_t>(5, n / 10));
@@ -101,12 +121,9 @@ ForecastScore score_forecast(const std::vector<Pose2>& endpoints, const Vec2& o,
   }
   s.p_value = tail_p_value(q, m.quadratic(o[0] - m.mean[0], o[1] - m.mean[1], 0.0));
 
-  double to_o = 0.0, between = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    to_o += std::hypot(x[i] - o[0], y[i] - o[1]);
-    for (std::size_t j = i + 1; j < n; ++j) between += std::hypot(x[i] - x[j], y[i] - y[j]);
-  }
-  s.energy_score_m = to_o / nn - between / (nn * (nn - 1.0));
+  double to_o = 0.0;
+  for (std::size_t i = 0; i < n; ++i) to_o += std::hypot(x[i] - o[0], y[i] - o[1]);
+  s.energy_score_m = to_o / nn - 0.5 * mean_pairwise_distance_m(x, y);
   return s;
 }
 

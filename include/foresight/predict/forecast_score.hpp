@@ -10,7 +10,8 @@
 ///   error_m        |o - m|
 ///   mahalanobis    sqrt((o - m)^T S_obs^-1 (o - m))
 ///   log_score      log N(o; m, S_obs)                       (nats; higher is better)
-///   energy_score_m mean_i |X_i - o| - mean_{i != j} |X_i - X_j| / 2   (metres; lower is better)
+///   energy_score_m mean_i |X_i - o| - mean_{i != j} |X_i - X_j| / 2   (metres; lower is better;
+///                  the pairwise mean estimated beyond 4096 samples: mean_pairwise_distance_m)
 ///   p_value        P(a predicted observation is at least as far out as o): the rank of
 ///                  q_o = (o - mx)^T Sx^-1 (o - mx) among q_i, each X_i's squared Mahalanobis
 ///                  distance from the other N - 1 (mx, Sx the mean and covariance of the X_i), so
@@ -23,6 +24,7 @@
 ///                  that p reaches below 1 / (N + 1) in proportion to how far out o is.
 /// The central 100 a % predicted region covers o when p_value >= 1 - a.
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -44,6 +46,21 @@ struct ForecastScore {
 ForecastScore score_forecast(const std::vector<Pose2>& endpoints,
                              const std::array<double, 2>& observed_m, double observation_sd_m,
                              std::uint64_t seed);
+
+/// Up to this many predicted observations the energy score's pairwise term is exact: the mean
+/// over all N (N - 1) / 2 pairs, O(N^2) (4096: 8.4 million distances).
+inline constexpr std::size_t kExactEnergyScoreSamples = 4096;
+/// Beyond, the pairs the term is estimated from: about as many as the exact sum at
+/// kExactEnergyScoreSamples, so a window's scoring time stops growing with N squared.
+inline constexpr std::size_t kEnergyScorePairs =
+    kExactEnergyScoreSamples * (kExactEnergyScoreSamples - 1) / 2;
+
+/// mean_{i < j} |X_i - X_j| of the points (x_i, y_i) (metres; at least two). Exact up to
+/// kExactEnergyScoreSamples points; beyond, the mean over the n L pairs (i, i + k mod n),
+/// k = 1..L, L = ceil(kEnergyScorePairs / n) (< n / 2): every pair of independent draws has the
+/// same expected distance, so this is an unbiased estimate of the same mean from n L of its
+/// terms, O(kEnergyScorePairs + n) whatever n (a million rollouts: 8 lags).
+double mean_pairwise_distance_m(const std::vector<double>& x, const std::vector<double>& y);
 
 /// The p-value of squared distance `q_observed` among the `q` of N predicted observations, by
 /// the rule above (q is reordered).
