@@ -80,11 +80,38 @@ double LiveDetector::t0_of(int index) const {
   return *start_s_ + double(index) * settings_.period_s;
 }
 
+std::size_t LiveDetector::max_windows(std::size_t frames) {
+  return kWindowAllowance + kWindowsPerFrame * frames;
+}
+
+double LiveDetector::windows_up_to(double t_s) const {
+  const double start = start_s_ ? *start_s_ : t_s;
+  return std::max(0.0, (t_s - start) / settings_.period_s);
+}
+
+std::optional<std::string> LiveDetector::refusal(double t_s) const {
+  if (frames_ == 0) return std::nullopt;
+  const double windows = windows_up_to(t_s);
+  const std::size_t most = max_windows(frames_ + 1);
+  if (windows <= double(most)) return std::nullopt;
+  return "frame at t = " + number_text(t_s) + " s is " + number_text(std::floor(windows)) +
+         " windows after the start (t = " + number_text(*start_s_) + " s): a run of " +
+         std::to_string(frames_ + 1) + " frames has at most " + std::to_string(most) +
+         " (its last frame before it at t = " + number_text(buffer_.t_s.back()) + " s)";
+}
+
 void LiveDetector::add_frame(double t_s, const Pose2& pose, std::vector<DetectionWindow>& closed) {
   if (!buffer_.t_s.empty() && !(t_s > buffer_.t_s.back())) {
     throw InputError::in_file(
         source_, "frame at t = " + number_text(t_s) + " s is not after the previous one");
   }
+  if (frames_ == 0 && windows_up_to(t_s) > double(max_windows(1))) {
+    throw FieldError("start_s", "is " + number_text(std::floor(windows_up_to(t_s))) +
+                                    " windows before the first frame (t = " + number_text(t_s) +
+                                    " s), more than the " + std::to_string(max_windows(1)) +
+                                    " a run may start with");
+  }
+  if (const std::optional<std::string> why = refusal(t_s)) throw InputError::in_file(source_, *why);
   buffer_.t_s.push_back(t_s);
   buffer_.pose.push_back(pose);
   noise_.add(t_s, pose);
@@ -134,6 +161,7 @@ void LiveDetector::try_start(bool ended) {
   request.start_position_sd_m = settings_.start_position_sd_m;
   request.start_heading_sd_rad = settings_.start_heading_sd_rad;
   request.start_moving = true;  // tracked during a run: already driving
+  request.cancel = settings_.cancel;
   const Simulator& simulator = simulator_;
   prediction_ =
       std::async(std::launch::async, [&simulator, request] { return predict(simulator, request); });

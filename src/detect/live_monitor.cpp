@@ -1,6 +1,9 @@
 // Live detection of every body in a stream (see foresight/detect/live_monitor.hpp).
 #include "foresight/detect/live_monitor.hpp"
 
+#include <optional>
+#include <string>
+
 #include "foresight/core/checks.hpp"
 
 namespace foresight {
@@ -39,6 +42,10 @@ void LiveMonitor::run(BodyStream& stream, const std::function<void(const LiveEve
     e.stream_s = stream.clock_s();
     for (const BodyFrame& f : frames) {
       Body& b = body(f.body, stream.bodies()[f.body]);
+      if (const std::optional<std::string> why = b.detector->refusal(f.t_s)) {
+        stream.drop_frame(f, *why);  // a frame far beyond the rest: as a bad line, skipped
+        continue;
+      }
       if (b.lost) {
         b.lost = false;
         e.kind = LiveEvent::Kind::found;
@@ -50,6 +57,7 @@ void LiveMonitor::run(BodyStream& stream, const std::function<void(const LiveEve
       b.detector->add_frame(f.t_s, f.pose, closed);
       report_windows(f.body);
     }
+    e.stream_s = stream.clock_s();  // without the frames dropped
     for (std::size_t i = 0; i < bodies_.size(); ++i) {
       Body& b = bodies_[i];
       if (!b.detector || b.lost || b.detector->frames() == 0) continue;

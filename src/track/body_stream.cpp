@@ -29,6 +29,8 @@ constexpr std::size_t kMaxBodyNameBytes = 256;
 void require_distinct(const std::vector<std::string>& bodies) {
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     if (bodies[i].empty()) throw InputError("--body: a body name is empty");
+    if (has_control_character(bodies[i]))
+      throw InputError("--body: '" + bodies[i] + "' holds a control character");
     for (std::size_t j = 0; j < i; ++j)
       if (bodies[j] == bodies[i]) throw InputError("--body: '" + bodies[i] + "' is named twice");
   }
@@ -39,6 +41,23 @@ class StreamOfBodies final : public BodyStream {
   StreamOfBodies(io::CsvReader&& in, const BodyStreamOptions& options)
       : options_(options), source_(in.path()) {
     require_distinct(options_.bodies);
+    try {
+      open(std::move(in));
+    } catch (const InputError&) {
+      // Stopped (a signal) before the format or its header was read: an ended stream of the
+      // bodies asked for, not a bad one (the input ended because it was told to).
+      if (!stopped()) throw;
+      format_ = "none";
+      ended_ = true;
+      names_.clear();
+      last_t_s_.clear();
+      for (const std::string& b : options_.bodies) add_body(b);
+    }
+  }
+
+ private:
+  /// Tells the format of `in` and reads its header.
+  void open(io::CsvReader&& in) {
     const TrackFormat format = track_format(in.peek(kTrackFormatBytes));
     if (format == TrackFormat::frames) {
       format_ = "frames";
@@ -75,6 +94,7 @@ class StreamOfBodies final : public BodyStream {
     }
   }
 
+ public:
   bool next(std::vector<BodyFrame>& frames) override {
     frames_ = &frames;
     frames.clear();
@@ -100,6 +120,12 @@ class StreamOfBodies final : public BodyStream {
 
   const io::CsvReader& input() const {
     return lines_ ? *lines_ : poses_ ? poses_->input() : motive_->input();
+  }
+
+  /// Whether the followed input was told to stop.
+  bool stopped() const {
+    return options_.follow && options_.follow->stop != nullptr &&
+           options_.follow->stop->load(std::memory_order_relaxed);
   }
 
   void report(const std::string& message) const {
@@ -130,9 +156,12 @@ class StreamOfBodies final : public BodyStream {
   }
 
   bool read_one_row() {
+    clock_before_row_ = clock_s_;
+    clocked_before_row_ = clocked_;
+    row_previous_t_s_.clear();
     if (motive_) {
       if (!motive_->next(samples_)) return false;
-      if (!samples_.empty()) clock_s_ = std::max(clock_s_, samples_.front().t_s);
+      if (!samples_.empty()) advance_clock(samples_.front().t_s);
       for (const auto& [h, b] : motive_bodies_) {
         Pose2 tracked;
         if (floor_pose(samples_[h], options_.up, tracked)) add_frame(samples_[h].t_s, b, tracked);
@@ -142,7 +171,7 @@ class StreamOfBodies final : public BodyStream {
     if (poses_) {
       TimedPose p;
       if (!poses_->next(p)) return false;
-      clock_s_ = std::max(clock_s_, p.t_s);
+      advance_clock(p.t_s);
       p.pose.theta_rad = wrap_angle(p.pose.theta_rad);
       add_frame(p.t_s, 0, p.pose);
       return true;
@@ -160,8 +189,12 @@ class StreamOfBodies final : public BodyStream {
                   lines_->number(fields_[4], "heading_rad")};
     if (name.empty() || name.size() > kMaxBodyNameBytes)
       throw InputError::at_line(source_, lines_->line(), "body name empty or over 256 bytes");
+    if (has_control_character(name)) {
+      throw InputError::at_line(source_, lines_->line(),
+                                "body name '" + name + "' holds a control character");
+    }
     io::require_floor_position(*lines_, tracked.x_m, tracked.y_m);
-    clock_s_ = std::max(clock_s_, t_s);
+    advance_clock(t_s);
     const auto known = std::find(names_.begin(), names_.end(), name);
     if (known == names_.end() && !options_.bodies.empty()) {
       ++problems_.skipped_bodies;
@@ -179,6 +212,12 @@ class StreamOfBodies final : public BodyStream {
     return true;
   }
 
+  /// The clock starts at the first row's time (which may be before 0) and never goes back.
+  void advance_clock(double t_s) {
+    clock_s_ = clocked_ ? std::max(clock_s_, t_s) : t_s;
+    clocked_ = true;
+  }
+
   /// A tracked pivot pose of body `b`: moved to the robot centre and kept, unless it is not
   /// after the body's previous frame.
   void add_frame(double t_s, std::size_t b, const Pose2& tracked) {
@@ -187,15 +226,34 @@ class StreamOfBodies final : public BodyStream {
           source_ + ":" + std::to_string(input().line()) + ": body '" + names_[b] +
           "': frame at t = " + number_text(t_s) +
           " s is not after its previous one (t = " + number_text(last_t_s_[b]) + " s)";
-      if (!options_.live) throw InputError(message);
-      ++problems_.dropped_frames;
-      report(message + ": dropped");
+      drop(message);
       return;
     }
+    row_previous_t_s_.emplace_back(b, last_t_s_[b]);
     last_t_s_[b] = t_s;
     frames_->push_back({t_s, b, robot_pose_from_pivot(tracked, options_.pivot)});
   }
 
+  /// A frame refused (`message` says which and why): live, counted and reported as dropped;
+  /// else thrown.
+  void drop(const std::string& message) {
+    if (!options_.live) throw InputError(message);
+    ++problems_.dropped_frames;
+    report(message + ": dropped");
+  }
+
+ public:
+  void drop_frame(const BodyFrame& frame, const std::string& why) override {
+    // A refused frame moves neither the clock nor its body's time.
+    clock_s_ = clock_before_row_;
+    clocked_ = clocked_before_row_;
+    for (const auto& [b, t_s] : row_previous_t_s_)
+      if (b == frame.body) last_t_s_[b] = t_s;
+    drop(source_ + ":" + std::to_string(input().line()) + ": body '" + names_[frame.body] +
+         "': " + why);
+  }
+
+ private:
   /// The end of the input: live, an unfinished last line is reported; else the checks of a
   /// file's end.
   void finish() {
@@ -226,6 +284,10 @@ class StreamOfBodies final : public BodyStream {
   std::vector<double> last_t_s_;
   std::vector<BodyFrame>* frames_ = nullptr;  // where the row being read puts its frames
   double clock_s_ = 0.0;
+  bool clocked_ = false;           // a row has set clock_s_
+  double clock_before_row_ = 0.0;  // clock_s_ and clocked_ before the row read last
+  bool clocked_before_row_ = false;
+  std::vector<std::pair<std::size_t, double>> row_previous_t_s_;  // body, time before the row
   long bad_in_a_row_ = 0;
   bool ended_ = false;
   BodyStreamProblems problems_;

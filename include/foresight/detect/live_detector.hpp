@@ -28,9 +28,25 @@ class LiveDetector {
   LiveDetector(const LiveDetector&) = delete;
   LiveDetector& operator=(const LiveDetector&) = delete;
 
+  /// Windows a run may have without the frames that bound them: kWindowAllowance +
+  /// kWindowsPerFrame a frame. A run's windows are bounded by its frames, not by its clock's
+  /// extremes: one frame far beyond the rest (or a start far before them) would otherwise make
+  /// every window up to it, each skipped, without bound in time and memory.
+  static constexpr std::size_t kWindowAllowance = 10000;
+  static constexpr std::size_t kWindowsPerFrame = 2;
+  /// kWindowAllowance + kWindowsPerFrame * frames.
+  static std::size_t max_windows(std::size_t frames);
+  /// Why a frame at `t_s` (after the last one) would be refused: the windows up to it would
+  /// outnumber max_windows of the frames with it (the message, without the source); nothing
+  /// when it is taken. The first frame is never refused here (see add_frame).
+  std::optional<std::string> refusal(double t_s) const;
+
   /// Adds the next tracked frame (its time after the previous frame's; robot centre pose).
   /// The windows it closes are appended to `closed`, in order, with every score, the smoothed
-  /// distance, the chosen score and the fault flag set as rescore() sets them.
+  /// distance, the chosen score and the fault flag set as rescore() sets them. Throws
+  /// InputError (the source, the refusal()) for a frame refusal() refuses, and FieldError
+  /// (start_s) when the settings' start lies more than max_windows(1) periods before the first
+  /// frame; either leaves the detector as it was.
   void add_frame(double t_s, const Pose2& pose, std::vector<DetectionWindow>& closed);
   /// The input has ended: closes the windows its last frames allow, as detect() does, and
   /// forgets the one that runs past the end.
@@ -62,6 +78,8 @@ class LiveDetector {
   /// the last frame); returns whether it did.
   bool try_close(bool ended, std::vector<DetectionWindow>& closed);
   double t0_of(int index) const;
+  /// The windows from the start to `t_s` (0 before it): (t_s - start) / period.
+  double windows_up_to(double t_s) const;
 
   const Simulator& simulator_;
   DetectorSettings settings_;

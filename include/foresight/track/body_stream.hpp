@@ -60,7 +60,7 @@ struct BodyStreamOptions {
 /// Counts of what a live stream skipped.
 struct BodyStreamProblems {
   long bad_lines = 0;       ///< lines that could not be read, and unfinished last lines
-  long dropped_frames = 0;  ///< frames not after their body's previous frame
+  long dropped_frames = 0;  ///< frames not after their body's previous frame, or drop_frame()d
   long skipped_bodies = 0;  ///< frames of bodies not asked for (frame lines only)
 };
 
@@ -76,11 +76,17 @@ class BodyStream {
   /// one body, a frame-lines stream's as they first appear. Indices never change.
   virtual const std::vector<std::string>& bodies() const = 0;
   /// The time of the latest data row read (any body, tracked or not): the stream's clock, by
-  /// which a body that sends nothing is found lost. 0 before the first row.
+  /// which a body that sends nothing is found lost. 0 before the first row; the first row's
+  /// time (before 0 too) once it is read, and never less after.
   virtual double clock_s() const = 0;
+  /// Refuses `frame`, of the row next() gave last, for reason `why` (`frame at t = ... s is
+  /// ...`): live, it counts as a dropped frame and is reported (`file:line: body 'NAME': why:
+  /// dropped`); not live, throws InputError with that message.
+  virtual void drop_frame(const BodyFrame& frame, const std::string& why) = 0;
   /// "stdin" or the path.
   virtual const std::string& source() const = 0;
-  /// "motive", "poses" or "frames".
+  /// "motive", "poses" or "frames"; "none" for a followed input stopped before its format and
+  /// header were read (it then gives no frames and only the bodies asked for).
   virtual const std::string& format() const = 0;
   virtual const BodyStreamProblems& problems() const = 0;
 };
