@@ -181,15 +181,28 @@ std::string_view TextInput::peek(std::size_t n) {
   return std::string_view(buffer_).substr(start_, std::min(n, buffer_.size() - start_));
 }
 
+void TextInput::skip_line() {
+  for (;;) {
+    const std::size_t nl = buffer_.find('\n', start_);
+    const std::size_t end = nl == std::string::npos ? buffer_.size() : nl + 1;
+    consumed_ += end - start_;
+    start_ = end;
+    if (nl != std::string::npos || !fill()) break;
+  }
+  ++line_;
+}
+
 bool TextInput::read_line(std::string& line) {
   drop_byte_order_mark();
   std::size_t searched = start_;
   for (;;) {
     const std::size_t nl = buffer_.find('\n', searched);
-    if ((nl == std::string::npos ? buffer_.size() : nl) - start_ > kMaxLineBytes)
+    if ((nl == std::string::npos ? buffer_.size() : nl) - start_ > kMaxLineBytes) {
+      skip_line();  // so that a reader that goes on (a live stream) reads the next line
       throw InputError::at_line(
-          name_, line_ + 1,
+          name_, line_,
           "line longer than " + std::to_string(kMaxLineBytes >> 20) + " MiB: not a text export");
+    }
     if (nl != std::string::npos) {
       line.assign(buffer_, start_, nl - start_);
       consumed_ += nl + 1 - start_;

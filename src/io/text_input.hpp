@@ -38,7 +38,8 @@ class TextInput {
   TextInput& operator=(TextInput&&) = delete;
 
   /// Reads the next line (without its line break) into `line`. False at the end. Throws
-  /// InputError `name:line: ...` for a line over kMaxLineBytes, a read error, a stream over
+  /// InputError `name:line: ...` for a line over kMaxLineBytes (which is skipped: the next call
+  /// reads the line after it), a read error, a stream over
   /// kMaxStreamBytes or one silent for longer than the read timeout.
   bool read_line(std::string& line);
   /// Up to `n` bytes ahead of what read_line() gave, without consuming them.
@@ -61,6 +62,7 @@ class TextInput {
  private:
   bool fill();                  // reads more into buffer_; false at the end
   bool wait_for_growth();       // followed regular file at its end: false once quiet
+  void skip_line();             // drops the bytes up to and with the next line break
   void drop_byte_order_mark();  // once, before the first line or peek
 
   std::string name_;
