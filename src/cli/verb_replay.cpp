@@ -1,6 +1,7 @@
 // `foresight replay`: writes a recorded tracking file to standard output in real time (or
 // faster), as a tracking system would stream it, so that `detect --follow` can be tried and
 // tested without one.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,8 +19,23 @@ namespace foresight::cli {
 namespace {
 namespace replay_verb {
 
-/// Fastest replay accepted, as a factor of real time.
+/// Fastest and slowest replay accepted, as a factor of real time.
 constexpr double kMaxRate = 1e6;
+constexpr double kMinRate = 1e-6;
+/// Longest single sleep: a row due later is waited for in slices, its time kept in seconds (a
+/// time point so far ahead would overflow the clock's nanoseconds and be due at once).
+constexpr double kSleepSliceS = 1.0;
+
+/// Waits until `due_s` seconds after `start` (any finite or infinite due_s).
+void wait_until(std::chrono::steady_clock::time_point start, double due_s) {
+  for (;;) {
+    const double now_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!(now_s < due_s)) return;
+    std::this_thread::sleep_for(
+        std::chrono::duration<double>(std::min(due_s - now_s, kSleepSliceS)));
+  }
+}
 
 struct ReplayOptions {
   std::string tracking;
@@ -33,8 +49,8 @@ void write_line(const std::string& line) {
 }
 
 void run_replay(const ReplayOptions& o) {
-  if (!std::isfinite(o.rate) || !(o.rate > 0.0) || o.rate > kMaxRate)
-    throw InputError("--rate: must be a positive factor of real time, at most 1e6");
+  if (!std::isfinite(o.rate) || !(o.rate >= kMinRate) || o.rate > kMaxRate)
+    throw InputError("--rate: must be a positive factor of real time, in [1e-6, 1e6]");
   if (o.common.json) throw InputError("--json: replay writes the tracking stream itself");
   io::TextInput in(o.tracking);
   std::string line;
@@ -71,11 +87,10 @@ void run_replay(const ReplayOptions& o) {
         first_t_s = t_s;
         start = std::chrono::steady_clock::now();
       }
-      const auto due = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                   std::chrono::duration<double>((t_s - first_t_s) / o.rate));
-      if (due > std::chrono::steady_clock::now()) {
+      const double due_s = (t_s - first_t_s) / o.rate;
+      if (due_s > std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()) {
         std::fflush(stdout);
-        std::this_thread::sleep_until(due);
+        wait_until(start, due_s);
       }
     }
     write_line(line);
