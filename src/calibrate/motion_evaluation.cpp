@@ -6,6 +6,7 @@
 #include "foresight/core/checks.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/predict/predictor.hpp"
+#include "foresight/track/tracked_pose.hpp"
 
 namespace foresight {
 namespace {
@@ -36,7 +37,7 @@ MotionEvaluation evaluate_motion(const Simulator& simulator,
                                  const TrackingCalibration& pivot,
                                  const MotionEvaluationSettings& settings) {
   if (settings.horizons_s.empty()) throw FieldError("horizons_s", "must name at least one horizon");
-  require_non_negative("max_gap_s", settings.max_gap_s, " of seconds");
+  require_max_gap(settings.max_gap_s);
   require_in_open_closed("observation_sd_m", settings.observation_sd_m, 0.0, 1.0, "m");
   if (settings.samples < 3) throw FieldError("samples", "must be at least 3 to give a spread");
   MotionEvaluation out;

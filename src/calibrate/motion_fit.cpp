@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "foresight/core/error.hpp"
+#include "foresight/track/tracked_pose.hpp"
 #include "rollout/planar_motion.hpp"
 
 namespace foresight {
@@ -90,6 +91,7 @@ struct SegmentResidual {
 
 std::vector<Segment> make_segments(const std::vector<MotionRun>& runs, double free_radius_m,
                                    const MotionFitOptions& o) {
+  require_max_gap(o.max_gap_s);
   const int steps = std::max(1, int(std::lround(o.segment_s / kControlPeriodS)));
   const int stride = std::max(1, int(std::lround(o.segment_step_s / kControlPeriodS)));
   const int warmup = std::max(0, int(std::lround(o.warmup_s / kControlPeriodS)));

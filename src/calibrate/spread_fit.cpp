@@ -10,6 +10,7 @@
 #include "foresight/core/rng.hpp"
 #include "foresight/predict/predictor.hpp"
 #include "foresight/sim/make_simulator.hpp"
+#include "foresight/track/tracked_pose.hpp"
 
 namespace foresight {
 namespace {
@@ -27,6 +28,7 @@ constexpr int kRounds = 2;
 
 std::vector<SpreadWindow> healthy_windows(const std::vector<LabelledTrack>& runs,
                                           const std::vector<double>& periods_s, double max_gap_s) {
+  require_max_gap(max_gap_s);
   std::vector<SpreadWindow> out;
   for (const double period : periods_s) {
     require_whole_steps("periods_s", period, 3600.0);

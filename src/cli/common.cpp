@@ -205,6 +205,7 @@ std::vector<LabelledTrack> load_spread_runs(const SpreadDataOptions& o,
                                             const TrackingCalibration& pivot) {
   if (o.runs.empty() && o.repeats.empty())
     throw InputError("--runs or --repeats: give the recorded runs");
+  require_max_gap(o.max_gap_s);  // before any gap is bridged (as detect checks it)
   const UpAxis up = parse_up_axis(o.up);
   std::vector<LabelledTrack> runs;
   if (!o.runs.empty()) {

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <string>
 
+#include "foresight/core/checks.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/track/floor_track.hpp"
 #include "foresight/track/track_stream.hpp"
@@ -119,6 +120,10 @@ PoseAtTime pose_at(const RobotTrack& track, double t_s, double max_gap_s) {
   out.pose.y_m = pa.y_m + u * (pb.y_m - pa.y_m);
   out.pose.theta_rad = wrap_angle(pa.theta_rad + u * wrap_angle(pb.theta_rad - pa.theta_rad));
   return out;
+}
+
+void require_max_gap(double max_gap_s) {
+  require_non_negative("max_gap_s", max_gap_s, " of seconds");
 }
 
 }  // namespace foresight

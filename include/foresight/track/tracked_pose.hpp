@@ -74,4 +74,9 @@ struct PoseAtTime {
 /// frame (exports round times to the microsecond).
 PoseAtTime pose_at(const RobotTrack& track, double t_s, double max_gap_s);
 
+/// The one check of a longest gap bridged (pose_at's max_gap_s), for every setting that takes
+/// one (detect, repeats, the spread and motion fits and evaluations): throws FieldError
+/// (max_gap_s) unless it is a finite number >= 0 of seconds.
+void require_max_gap(double max_gap_s);
+
 }  // namespace foresight
