@@ -8,12 +8,14 @@
 #include <string>
 
 #include "foresight/control/controller.hpp"
+#include "foresight/core/cancel.hpp"
 #include "foresight/core/checks.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/core/rng.hpp"
 #include "foresight/detect/live_detector.hpp"
 #include "foresight/predict/forecast_score.hpp"
 #include "foresight/predict/predictor.hpp"
+#include "foresight/track/tracked_pose.hpp"
 
 namespace foresight {
 
@@ -71,7 +73,7 @@ bool fixed_threshold(DetectionScore score) { return score != DetectionScore::sur
 void require_common_scoring(double threshold, double max_gap_s, double position_noise_m,
                             int threads) {
   require_non_negative("threshold", threshold, "");
-  require_non_negative("max_gap_s", max_gap_s, " of seconds");
+  require_max_gap(max_gap_s);
   require_in_open_closed("position_noise_m", position_noise_m, 0.0, 1.0, "m");
   require_threads("threads", threads);
 }
@@ -185,6 +187,7 @@ DetectionRun detect(const Simulator& simulator, TrackStream& stream,
   DetectionRun run;
   run.source = stream.source();
   run.settings = settings;
+  run.settings.cancel = nullptr;  // the caller's flag, not part of the result
   run.horizon_s = live.horizon_s();
   std::vector<DetectionWindow> closed;
   const auto keep = [&] {
@@ -197,6 +200,7 @@ DetectionRun detect(const Simulator& simulator, TrackStream& stream,
   double t_s = 0.0;
   Pose2 pose;
   while (stream.next(t_s, pose)) {
+    throw_if_cancelled(settings.cancel);
     if (observer.on_frame) observer.on_frame(t_s, pose);
     live.add_frame(t_s, pose, closed);
     keep();

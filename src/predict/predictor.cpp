@@ -91,7 +91,7 @@ Prediction predict(const Simulator& simulator, const PredictionRequest& request)
     simulator.rollouts(request.start_pose(), out.control_steps, request.seed,
                        static_cast<std::uint64_t>(begin), end - begin,
                        out.endpoints.data() + begin);
-  });
+  }, request.cancel);
 
   position_statistics(out.endpoints, out.mean_m, out.cov_m2);
   double s = 0.0, c = 0.0;

@@ -8,11 +8,16 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <future>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -52,9 +57,47 @@ std::string argument_of(const std::string& field) {
 
 using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
+/// How often a long call looks for Ctrl-C (and other signals Python handles).
+constexpr std::chrono::milliseconds kSignalPoll{50};
+
+/// Runs `work(cancel)` (which must not touch Python objects) on a thread of its own while this
+/// one, the GIL released, looks every kSignalPoll for a signal Python handles: a Ctrl-C sets
+/// `cancel` (which the rollouts poll), waits for the work to stop and raises the handler's
+/// exception (KeyboardInterrupt). Called with the GIL held, from any Python thread (only the main
+/// thread's calls see signals, as in Python itself).
+template <class Work>
+auto interruptible(const Work& work) {
+  std::atomic<bool> cancel{false};
+  auto result = std::async(std::launch::async, [&work, &cancel] { return work(&cancel); });
+  for (;;) {
+    {
+      py::gil_scoped_release release;
+      if (result.wait_for(kSignalPoll) == std::future_status::ready) break;
+    }
+    if (PyErr_CheckSignals() != 0) {
+      cancel.store(true);
+      {
+        py::gil_scoped_release release;
+        result.wait();
+      }
+      try {
+        result.get();
+      } catch (...) {  // Cancelled, or whatever it ended with: the interrupt is the answer
+      }
+      throw py::error_already_set();
+    }
+  }
+  return result.get();
+}
+
 /// `value` as a C-contiguous array of doubles; ValueError naming `argument` when it is not a
-/// number array (or a sequence of numbers) or holds a value that is not finite.
+/// number array (or a sequence of numbers), holds complex numbers (whose imaginary part the
+/// conversion to double would drop) or holds a value that is not finite.
 DoubleArray finite_array(const py::handle& value, const std::string& argument) {
+  // As NumPy reads it, before any cast: its kind tells real numbers from complex ones.
+  const py::array as_read = py::array::ensure(value);
+  if (as_read && as_read.dtype().kind() == 'c')
+    bad_argument(argument, "expected real numbers, got complex ones");
   DoubleArray a;
   try {
     a = py::cast<DoubleArray>(value);
@@ -68,6 +111,38 @@ DoubleArray finite_array(const py::handle& value, const std::string& argument) {
   for (py::ssize_t i = 0; i < a.size(); ++i)
     if (!std::isfinite(p[i])) bad_argument(argument, "every value must be finite");
   return a;
+}
+
+/// An integer argument (an int, or a NumPy integer: anything with __index__ but a bool):
+/// TypeError naming `argument` otherwise. Beyond the range of `Int` it raises ValueError naming
+/// it, as the library does for a value out of its own range (pybind11's conversion raised
+/// TypeError, as if it were no integer); within, the library checks its range.
+template <class Int>
+Int integer_argument(const py::handle& value, const std::string& argument) {
+  if (py::isinstance<py::bool_>(value) || !PyIndex_Check(value.ptr()))
+    throw py::type_error(argument + ": expected an integer");
+  const py::int_ n = py::reinterpret_steal<py::int_>(PyNumber_Index(value.ptr()));
+  if (!n) throw py::error_already_set();
+  const auto refuse = [&] {
+    bad_argument(argument, "must be in [" + std::to_string(std::numeric_limits<Int>::min()) + ", " +
+                               std::to_string(std::numeric_limits<Int>::max()) + "]");
+  };
+  if constexpr (std::is_signed_v<Int>) {
+    int overflow = 0;
+    const long long v = PyLong_AsLongLongAndOverflow(n.ptr(), &overflow);
+    if (overflow != 0 || v < std::numeric_limits<Int>::min() || v > std::numeric_limits<Int>::max())
+      refuse();
+    return static_cast<Int>(v);
+  } else {
+    if (PyObject_RichCompareBool(n.ptr(), py::int_(0).ptr(), Py_LT) == 1) refuse();
+    const unsigned long long v = PyLong_AsUnsignedLongLong(n.ptr());
+    if (v == static_cast<unsigned long long>(-1) && PyErr_Occurred()) {
+      PyErr_Clear();
+      refuse();
+    }
+    if (v > std::numeric_limits<Int>::max()) refuse();
+    return static_cast<Int>(v);
+  }
 }
 
 std::string shape_text(const DoubleArray& a) {
@@ -249,10 +324,12 @@ class PyScene {
     return d;
   }
 
-  py::dict predict(const py::handle& pose, double horizon_s, int samples, std::uint64_t seed,
-                   int threads, const py::handle& start_sigma, const py::handle& fault,
-                   double t0_s) const {
-    PredictionRequest request{pose_argument(pose, "pose"), horizon_s, samples, seed, threads};
+  py::dict predict(const py::handle& pose, double horizon_s, const py::handle& samples,
+                   const py::handle& seed, const py::handle& threads, const py::handle& start_sigma,
+                   const py::handle& fault, double t0_s) const {
+    PredictionRequest request{
+        pose_argument(pose, "pose"), horizon_s, integer_argument<int>(samples, "samples"),
+        integer_argument<std::uint64_t>(seed, "seed"), integer_argument<int>(threads, "threads")};
     request.t0_s = t0_s;
     request.start_position_sd_m = scene_->calibration.spread.placed_start_position_sd_m;
     request.start_heading_sd_rad = scene_->calibration.spread.placed_start_heading_sd_rad;
@@ -267,12 +344,12 @@ class PyScene {
     }
     validate(request);
     const Faults faults = faults_argument(fault);
-    Prediction p;
-    {
-      py::gil_scoped_release release;
+    const Prediction p = interruptible([&](const std::atomic<bool>* cancel) {
+      PredictionRequest r = request;
+      r.cancel = cancel;
       const auto faulty = simulator_with(faults);
-      p = foresight::predict(faulty ? *faulty : *healthy_, request);
-    }
+      return foresight::predict(faulty ? *faulty : *healthy_, r);
+    });
     py::dict out;
     out["endpoints"] = poses_array(p.endpoints);
     out["mean_m"] = vector_array({p.mean_m[0], p.mean_m[1]});
@@ -283,8 +360,9 @@ class PyScene {
     return out;
   }
 
-  py::dict simulate(const py::handle& pose, double duration_s, std::uint64_t seed,
+  py::dict simulate(const py::handle& pose, double duration_s, const py::handle& seed_value,
                     const py::handle& fault) const {
+    const auto seed = integer_argument<std::uint64_t>(seed_value, "seed");
     PredictionRequest request;  // one rollout: the checks of a prediction of one sample
     request.start = pose_argument(pose, "pose");
     request.horizon_s = duration_s;
@@ -338,22 +416,23 @@ class PyScene {
   }
 
   py::dict detect(const py::handle& tracking, const py::handle& t_s, const py::handle& poses,
-                  double period_s, int samples, int smooth_windows, const std::string& score,
-                  std::optional<double> threshold, std::optional<double> false_alarm_rate_per_h,
-                  double max_gap_s, std::optional<double> position_noise_m,
-                  std::optional<double> start_s, std::uint64_t seed, int threads,
-                  const std::string& body, const std::string& up, bool endpoints) const {
+                  double period_s, const py::handle& samples, const py::handle& smooth_windows,
+                  const std::string& score, std::optional<double> threshold,
+                  std::optional<double> false_alarm_rate_per_h, double max_gap_s,
+                  std::optional<double> position_noise_m, std::optional<double> start_s,
+                  const py::handle& seed, const py::handle& threads, const std::string& body,
+                  const std::string& up, bool endpoints) const {
     DetectorChoices c;
     c.period_s = period_s;
-    c.samples = samples;
-    c.smooth_windows = smooth_windows;
+    c.samples = integer_argument<int>(samples, "samples");
+    c.smooth_windows = integer_argument<int>(smooth_windows, "smooth_windows");
     c.score = parse_detection_score(score);
     c.threshold = threshold;
     c.false_alarm_rate_per_h = false_alarm_rate_per_h;
     c.max_gap_s = max_gap_s;
     c.position_noise_m = position_noise_m;
-    c.seed = seed;
-    c.threads = threads;
+    c.seed = integer_argument<std::uint64_t>(seed, "seed");
+    c.threads = integer_argument<int>(threads, "threads");
     DetectorSettings s = detector_settings(c, scene_->calibration.spread);
     s.start_s = start_s;
     s.keep_endpoints = endpoints;
@@ -365,14 +444,20 @@ class PyScene {
     if (from_file) {
       const std::string path = path_argument(tracking, "tracking");
       const UpAxis axis = parse_up_axis(up);
-      py::gil_scoped_release release;
-      const std::unique_ptr<TrackStream> stream =
-          open_track_stream(path, body, axis, scene_->calibration.tracking);
-      run = foresight::detect(*healthy_, *stream, s);
+      run = interruptible([&](const std::atomic<bool>* cancel) {
+        DetectorSettings settings = s;
+        settings.cancel = cancel;
+        const std::unique_ptr<TrackStream> stream =
+            open_track_stream(path, body, axis, scene_->calibration.tracking);
+        return foresight::detect(*healthy_, *stream, settings);
+      });
     } else {
       const RobotTrack track = track_argument(t_s, poses);
-      py::gil_scoped_release release;
-      run = foresight::detect(*healthy_, track, s);
+      run = interruptible([&](const std::atomic<bool>* cancel) {
+        DetectorSettings settings = s;
+        settings.cancel = cancel;
+        return foresight::detect(*healthy_, track, settings);
+      });
     }
     return windows_dict(run, endpoints);
   }
@@ -520,7 +605,7 @@ std::string produced_by(const Calibration& base, const std::string& call) {
 }
 
 py::dict calibrate_ir(const py::handle& sweep, const std::string& surface, bool pooled,
-                      const std::string& model, int rays_per_sensor,
+                      const std::string& model, const py::handle& rays_per_sensor,
                       const py::handle& calibration) {
   const std::string sweep_file = path_argument(sweep, "sweep");
   if (sweep_file.empty()) bad_argument("sweep", "expected a file name");
@@ -528,7 +613,7 @@ py::dict calibrate_ir(const py::handle& sweep, const std::string& surface, bool 
   options.surface = surface;
   options.pooled = pooled;
   options.models = parse_ir_models(model);
-  options.rays_per_sensor = rays_per_sensor;
+  options.rays_per_sensor = integer_argument<int>(rays_per_sensor, "rays_per_sensor");
   Calibration base = base_calibration(calibration);
   IrRefit refit;
   {
@@ -644,9 +729,10 @@ PYBIND11_MODULE(foresight, m) {
   // The contract's module-level calls: the shipped robot, arena and calibration, or those given.
   m.def(
       "predict",
-      [](const py::handle& pose, double horizon_s, int samples, std::uint64_t seed, int threads,
-         const py::handle& start_sigma, const py::handle& fault, double t0_s,
-         const py::handle& fidelity, const py::handle& calibration) {
+      [](const py::handle& pose, double horizon_s, const py::handle& samples,
+         const py::handle& seed, const py::handle& threads, const py::handle& start_sigma,
+         const py::handle& fault, double t0_s, const py::handle& fidelity,
+         const py::handle& calibration) {
         const PyScene scene(fidelity, py::none(), py::none(), calibration, "braitenberg");
         return scene.predict(pose, horizon_s, samples, seed, threads, start_sigma, fault, t0_s);
       },
@@ -656,7 +742,7 @@ PYBIND11_MODULE(foresight, m) {
       "Scene(fidelity, calibration=calibration).predict(...): the shipped robot and arena.");
   m.def(
       "simulate",
-      [](const py::handle& pose, double duration_s, std::uint64_t seed, const py::handle& fault,
+      [](const py::handle& pose, double duration_s, const py::handle& seed, const py::handle& fault,
          const py::handle& fidelity, const py::handle& calibration) {
         const PyScene scene(fidelity, py::none(), py::none(), calibration, "braitenberg");
         return scene.simulate(pose, duration_s, seed, fault);

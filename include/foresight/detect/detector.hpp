@@ -24,6 +24,7 @@
 /// The rollouts start from the tracked pose with the tracking's uncertainty (position and
 /// heading standard deviations), each drawing its own start.
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <deque>
@@ -115,6 +116,9 @@ struct DetectorSettings {
   /// Keep each window's N predicted endpoints (DetectionWindow::endpoints); off, a long run's
   /// result stays small whatever N.
   bool keep_endpoints = true;
+  /// When set, polled between frames and by each window's prediction (PredictionRequest::
+  /// cancel): once it is true, detect() throws Cancelled. Not a setting of the result.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 /// Throws FieldError unless threshold is finite and >= 0, max_gap_s finite and >= 0,

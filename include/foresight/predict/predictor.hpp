@@ -1,6 +1,7 @@
 #pragma once
 /// \file Prediction: N noisy rollouts from one pose over a horizon, and their distribution.
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -25,6 +26,9 @@ struct PredictionRequest {
   /// The run time at which the rollouts start (s, StartPose::t0_s): the scene's faults have
   /// onsets in run time.
   double t0_s = 0.0;
+  /// When set, polled between chunks of rollouts: once it is true, predict() stops and throws
+  /// Cancelled (core/cancel.hpp). The flag must outlive the call.
+  const std::atomic<bool>* cancel = nullptr;
 
   /// The start as the simulators take it.
   StartPose start_pose() const {
