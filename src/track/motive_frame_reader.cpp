@@ -203,6 +203,11 @@ std::vector<BodyColumns> locate_bodies(const Header& h, std::size_t width,
       throw InputError::at_line(path, h.name.line,
                                 "column " + std::to_string(c + 1) + ": rigid body without a name");
     }
+    if (has_control_character(name)) {
+      throw InputError::at_line(path, h.name.line,
+                                "column " + std::to_string(c + 1) + ": rigid body name '" + name +
+                                    "' holds a control character");
+    }
     BodyColumns& body = body_named(bodies, name);
     if (h.id.line != 0 && body.id.empty()) body.id = cell(h.id.fields, c);
     const std::string group = cell(h.group.fields, c);

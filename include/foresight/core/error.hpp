@@ -9,12 +9,21 @@ namespace foresight {
 /// `v` as a message shows it: the shortest of the default stream format ("0.1", "1e-06").
 std::string number_text(double v);
 
+/// `text` with each control character (bytes below 0x20, and 0x7f) written as `\xHH`: what a
+/// message may quote of an input and still be one line that a terminal shows as it reads (an
+/// escape sequence in a name or a field is shown, not obeyed).
+std::string printable_text(const std::string& text);
+
+/// Whether `text` holds a control character (what printable_text escapes).
+bool has_control_character(const std::string& text);
+
 /// Bad input: a file, a setting or a value that cannot be used. The message is one line,
-/// `file:line: what is wrong` (or `file: ...` when there is no line). Loading and validation
-/// throw it; the hot path never does.
+/// `file:line: what is wrong` (or `file: ...` when there is no line), its control characters
+/// escaped (printable_text), whatever of the input it quotes. Loading and validation throw it;
+/// the hot path never does.
 class InputError : public std::runtime_error {
  public:
-  explicit InputError(const std::string& message) : std::runtime_error(message) {}
+  explicit InputError(const std::string& message) : std::runtime_error(printable_text(message)) {}
 
   /// `file: what` — for a problem with a whole file.
   static InputError in_file(const std::string& file, const std::string& what) {
@@ -32,7 +41,9 @@ class InputError : public std::runtime_error {
 class FieldError : public InputError {
  public:
   FieldError(std::string field, std::string problem)
-      : InputError(field + " " + problem), field_(std::move(field)), problem_(std::move(problem)) {}
+      : InputError(field + " " + problem),
+        field_(printable_text(field)),
+        problem_(printable_text(problem)) {}
 
   /// The field, e.g. "horizon_s".
   const std::string& field() const { return field_; }
