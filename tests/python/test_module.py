@@ -362,3 +362,73 @@ def test_paths_may_be_pathlib_paths(tmp_path):
                 lambda: foresight.calibrate_motion(5, 6)]:
         with pytest.raises(ValueError):
             bad()
+
+
+def test_ctrl_c_interrupts_a_long_prediction_and_detection():
+    """A Ctrl-C raises KeyboardInterrupt within a short time (the rollouts poll a flag the
+    module sets from Python's signal handling), not after the call (hours here)."""
+    child = r'''
+import sys, foresight
+scene = foresight.Scene()
+for name, call in [
+        ("predict", lambda: scene.predict((0.2, -0.2, 0.7), horizon_s=3600.0, samples=1000000,
+                                          threads=1)),
+        ("detect", lambda: scene.detect(sys.argv[1], samples=1000000, threads=1))]:
+    print("started " + name, flush=True)
+    try:
+        call()
+        print("finished " + name, flush=True)
+    except KeyboardInterrupt:
+        print("interrupted " + name, flush=True)
+'''
+    p = subprocess.Popen([sys.executable, "-c", child, LONG_RUN], stdout=subprocess.PIPE,
+                         text=True)
+    watchdog = threading.Timer(60.0, p.kill)  # a call that ignores Ctrl-C fails, not hangs
+    watchdog.start()
+    try:
+        for name in ["predict", "detect"]:
+            assert p.stdout.readline().strip() == "started " + name
+            threading.Event().wait(0.5)  # inside the call
+            p.send_signal(2)  # SIGINT
+            assert p.stdout.readline().strip() == "interrupted " + name
+        assert p.wait(timeout=60) == 0
+    finally:
+        watchdog.cancel()
+        p.kill()
+        p.wait()
+
+
+def test_a_frame_far_beyond_the_rest_is_refused_not_allocated_for(minimal):
+    t = np.arange(0.0, 30.0, 0.01)
+    poses = np.stack([0.1 * np.cos(t / 10), 0.1 * np.sin(t / 10), t / 10 + 1.5708], axis=1)
+    t[-1] = 1e12
+    with pytest.raises(ValueError, match="frame at t = 1e\\+12 s is 1e\\+11 windows after"):
+        minimal.detect(t_s=t, poses=poses, samples=10)
+    with pytest.raises(ValueError, match="^start_s: is 1e\\+299 windows before the first frame"):
+        minimal.detect(t_s=t[:-1], poses=poses[:-1], samples=10, start_s=-1e300)
+
+
+def test_integers_out_of_range_raise_value_error_and_complex_poses_are_refused(minimal):
+    for kwargs, name in [({"samples": 2 ** 40}, "samples"), ({"samples": -2 ** 70}, "samples"),
+                         ({"seed": -1}, "seed"), ({"seed": 2 ** 64}, "seed"),
+                         ({"threads": 2 ** 31}, "threads")]:
+        with pytest.raises(ValueError, match="^" + name + ": must be in"):
+            minimal.predict(START, **kwargs)
+    with pytest.raises(ValueError, match="^seed"):
+        foresight.simulate(START, seed=-5)
+    with pytest.raises(ValueError, match="^smooth_windows"):
+        minimal.detect(LONG_RUN, smooth_windows=2 ** 63)
+    with pytest.raises(TypeError, match="^samples: expected an integer"):
+        minimal.predict(START, samples=2.5)
+    # NumPy's integers are integers; the largest seed is a seed.
+    assert_predictions_equal = lambda a, b: np.testing.assert_array_equal(a["endpoints"],
+                                                                          b["endpoints"])
+    assert_predictions_equal(minimal.predict(START, samples=np.int64(7), seed=np.uint64(2 ** 64 - 1)),
+                             minimal.predict(START, samples=7, seed=2 ** 64 - 1))
+    for pose in [np.array([0.2, -0.2, 0.7 + 1j]), [0.2, -0.2j, 0.7],
+                 np.array([0.2, -0.2, 0.7], dtype=np.complex128)]:
+        with pytest.raises(ValueError, match="^pose: expected real numbers, got complex ones"):
+            minimal.predict(pose)
+    t = np.arange(0.0, 30.0, 0.01)
+    with pytest.raises(ValueError, match="^poses: expected real numbers"):
+        minimal.detect(t_s=t, poses=np.zeros((len(t), 3), dtype=np.complex64))
