@@ -198,9 +198,10 @@ bool TextInput::read_line(std::string& line) {
   for (;;) {
     const std::size_t nl = buffer_.find('\n', searched);
     if ((nl == std::string::npos ? buffer_.size() : nl) - start_ > kMaxLineBytes) {
-      skip_line();  // so that a reader that goes on (a live stream) reads the next line
+      const long overlong = line_ + 1;
+      if (follow_) skip_line();  // a live stream reads on after it: it reads the next line
       throw InputError::at_line(
-          name_, line_,
+          name_, overlong,
           "line longer than " + std::to_string(kMaxLineBytes >> 20) + " MiB: not a text export");
     }
     if (nl != std::string::npos) {

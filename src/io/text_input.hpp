@@ -38,8 +38,8 @@ class TextInput {
   TextInput& operator=(TextInput&&) = delete;
 
   /// Reads the next line (without its line break) into `line`. False at the end. Throws
-  /// InputError `name:line: ...` for a line over kMaxLineBytes (which is skipped: the next call
-  /// reads the line after it), a read error, a stream over
+  /// InputError `name:line: ...` for a line over kMaxLineBytes (which, followed, is skipped: the
+  /// next call reads the line after it), a read error, a stream over
   /// kMaxStreamBytes or one silent for longer than the read timeout.
   bool read_line(std::string& line);
   /// Up to `n` bytes ahead of what read_line() gave, without consuming them.

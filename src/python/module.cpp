@@ -210,7 +210,7 @@ Fidelity fidelity_argument(const py::handle& value) {
     const bool is_number = is_int || py::isinstance<py::float_>(v);
     const auto integer = [&](long long lo, long long hi) {
       if (!is_int) bad_argument(where, "expected an integer");
-      const long long n = v.cast<long long>();
+      const long long n = integer_argument<long long>(v, where);
       if (n < lo || n > hi)
         bad_argument(where, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
       return int(n);

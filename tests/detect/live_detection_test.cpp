@@ -293,6 +293,17 @@ bool wait_for_lines(const std::string& file, std::size_t n) {
   return false;
 }
 
+/// Sends SIGINT to `pid` (a run its writer `fd` feeds), waits for it, closes `fd`, and expects
+/// it to have ended by itself with exit status 0 (`err`: its stderr file).
+void interrupt_expecting_exit_zero(pid_t pid, int fd, const std::string& err) {
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ::close(fd);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 0) << test::read_file(err);
+}
+
 TEST(LiveDetection, SigintEndsTheRunWithItsSummaryAndExitZero) {
   const test::ScratchDir dir;
   const std::string fifo = dir.file("stream");
@@ -308,17 +319,35 @@ TEST(LiveDetection, SigintEndsTheRunWithItsSummaryAndExitZero) {
   const std::string part = whole.substr(0, whole.find("\n4200,") + 1);
   ASSERT_EQ(::write(fd, part.data(), part.size()), ssize_t(part.size()));
   ASSERT_TRUE(wait_for_lines(dir.file("out"), 3)) << test::read_file(dir.file("err"));
-  ::kill(pid, SIGINT);
-  int status = 0;
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-  ::close(fd);
-  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
-  EXPECT_EQ(WEXITSTATUS(status), 0) << test::read_file(dir.file("err"));
+  interrupt_expecting_exit_zero(pid, fd, dir.file("err"));
   const std::vector<json> recs = records(test::read_file(dir.file("out")));
   const json& s = summary_of(recs);
   EXPECT_EQ(s.at("ended_by"), "signal");
   EXPECT_EQ(windows_of(recs, "epuck").size(), 3u);  // 0-10, 10-20, 20-30 s
   EXPECT_EQ(summary_body(s, "epuck").at("windows"), 3);
+}
+
+// Issue 29: a signal before the stream's first line gave "not a stream of tracked frames".
+TEST(LiveDetection, ASignalBeforeTheFirstLineGivesTheSummary) {
+  const test::ScratchDir dir;
+  const std::string fifo = dir.file("stream");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const pid_t pid = start(quoted(FORESIGHT_CLI_PATH) + " detect --follow --tracking " +
+                              quoted(fifo) + " --body epuck" + kFlags,
+                          dir.file("out"), dir.file("err"));
+  // The writer's open returns once the command has opened the FIFO (its handlers are set by
+  // then); it writes nothing.
+  const int fd = ::open(fifo.c_str(), O_WRONLY);
+  ASSERT_GE(fd, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  interrupt_expecting_exit_zero(pid, fd, dir.file("err"));
+  EXPECT_EQ(test::read_file(dir.file("err")).find("not a stream"), std::string::npos);
+  const std::vector<json> recs = records(test::read_file(dir.file("out")));
+  ASSERT_EQ(recs.size(), 1u);
+  const json& s = summary_of(recs);
+  EXPECT_EQ(s.at("ended_by"), "signal");
+  EXPECT_EQ(s.at("format"), "none");
+  EXPECT_EQ(summary_body(s, "epuck").at("frames"), 0);
 }
 
 TEST(LiveDetection, AFileStillBeingWrittenIsFollowedUntilItGoesQuiet) {

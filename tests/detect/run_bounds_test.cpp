@@ -3,15 +3,9 @@
 // stream, and a --max-gap the spread verbs took that detect refuses. Each case asserts the
 // promise: refused in one line with exit 2 under a memory and time limit, or skipped once with
 // the same windows, bit for bit, as the run without the bad line.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/stat.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -19,15 +13,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "foresight/detect/live_detector.hpp"
 #include "foresight/predict/forecast_score.hpp"
 #include "foresight/track/body_stream.hpp"
 #include "support/test_support.hpp"
-
-extern char** environ;
 
 namespace foresight::run_bounds_test {
 namespace {
@@ -230,37 +221,6 @@ TEST(RunBounds, AStreamWhoseClockStartsBeforeZeroDoesNotLoseItsBody) {
       records(bounded("detect --follow --tracking -" + kFlags, dir.file("quiet.csv")).out);
   EXPECT_EQ(events(q, "lost"), 1u);
   EXPECT_EQ(events(q, "found"), 1u);
-}
-
-TEST(RunBounds, ASignalBeforeAStreamsFirstLineGivesTheSummary) {
-  const test::ScratchDir dir;
-  const std::string fifo = dir.file("stream");
-  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  const std::string sh = "exec " + quoted(FORESIGHT_CLI_PATH) + " detect --follow --tracking " +
-                         quoted(fifo) + " --body epuck" + kFlags + " >" + quoted(dir.file("out")) +
-                         " 2>" + quoted(dir.file("err"));
-  const char* argv[] = {"/bin/sh", "-c", sh.c_str(), nullptr};
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ), 0);
-  // The writer's open returns once the command has opened the FIFO (its handlers are set by
-  // then); it writes nothing.
-  const int fd = ::open(fifo.c_str(), O_WRONLY);
-  ASSERT_GE(fd, 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  ::kill(pid, SIGINT);
-  int status = 0;
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-  ::close(fd);
-  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
-  EXPECT_EQ(WEXITSTATUS(status), 0) << test::read_file(dir.file("err"));
-  EXPECT_EQ(test::read_file(dir.file("err")).find("not a stream"), std::string::npos);
-  const std::vector<json> recs = records(test::read_file(dir.file("out")));
-  ASSERT_EQ(recs.size(), 1u);
-  EXPECT_EQ(recs[0].at("event"), "summary");
-  EXPECT_EQ(recs[0].at("ended_by"), "signal");
-  EXPECT_EQ(recs[0].at("format"), "none");
-  ASSERT_EQ(recs[0].at("bodies").size(), 1u);
-  EXPECT_EQ(recs[0].at("bodies")[0].at("frames"), 0);
 }
 
 TEST(RunBounds, ControlCharactersInBodyNamesAreRefusedAndShownEscaped) {

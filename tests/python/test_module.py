@@ -416,6 +416,8 @@ def test_integers_out_of_range_raise_value_error_and_complex_poses_are_refused(m
             minimal.predict(START, **kwargs)
     with pytest.raises(ValueError, match="^seed"):
         foresight.simulate(START, seed=-5)
+    with pytest.raises(ValueError, match="^fidelity\\['substeps'\\]: must be in"):
+        foresight.Scene(fidelity={"substeps": 2 ** 70})
     with pytest.raises(ValueError, match="^smooth_windows"):
         minimal.detect(LONG_RUN, smooth_windows=2 ** 63)
     with pytest.raises(TypeError, match="^samples: expected an integer"):

@@ -11,7 +11,7 @@
 ///   mahalanobis    sqrt((o - m)^T S_obs^-1 (o - m))
 ///   log_score      log N(o; m, S_obs)                       (nats; higher is better)
 ///   energy_score_m mean_i |X_i - o| - mean_{i != j} |X_i - X_j| / 2   (metres; lower is better;
-///                  the pairwise mean estimated beyond 4096 samples: mean_pairwise_distance_m)
+///                  the pairwise mean estimated beyond 2048 samples: mean_pairwise_distance_m)
 ///   p_value        P(a predicted observation is at least as far out as o): the rank of
 ///                  q_o = (o - mx)^T Sx^-1 (o - mx) among q_i, each X_i's squared Mahalanobis
 ///                  distance from the other N - 1 (mx, Sx the mean and covariance of the X_i), so
@@ -48,8 +48,9 @@ ForecastScore score_forecast(const std::vector<Pose2>& endpoints,
                              std::uint64_t seed);
 
 /// Up to this many predicted observations the energy score's pairwise term is exact: the mean
-/// over all N (N - 1) / 2 pairs, O(N^2) (4096: 8.4 million distances).
-inline constexpr std::size_t kExactEnergyScoreSamples = 4096;
+/// over all N (N - 1) / 2 pairs, O(N^2) (2048: 2.1 million distances; the goldens, tests and
+/// benches use at most 1000 samples, the default is 100).
+inline constexpr std::size_t kExactEnergyScoreSamples = 2048;
 /// Beyond, the pairs the term is estimated from: about as many as the exact sum at
 /// kExactEnergyScoreSamples, so a window's scoring time stops growing with N squared.
 inline constexpr std::size_t kEnergyScorePairs =
@@ -59,7 +60,7 @@ inline constexpr std::size_t kEnergyScorePairs =
 /// kExactEnergyScoreSamples points; beyond, the mean over the n L pairs (i, i + k mod n),
 /// k = 1..L, L = ceil(kEnergyScorePairs / n) (< n / 2): every pair of independent draws has the
 /// same expected distance, so this is an unbiased estimate of the same mean from n L of its
-/// terms, O(kEnergyScorePairs + n) whatever n (a million rollouts: 8 lags).
+/// terms, O(kEnergyScorePairs + n) whatever n (a million rollouts: 3 lags).
 double mean_pairwise_distance_m(const std::vector<double>& x, const std::vector<double>& y);
 
 /// The p-value of squared distance `q_observed` among the `q` of N predicted observations, by
