@@ -87,11 +87,14 @@ Prediction predict(const Simulator& simulator, const PredictionRequest& request)
   // times one thread's speed in chunks of eight).
   const int per_thread = (request.samples + out.threads_used - 1) / out.threads_used;
   const int chunk = per_thread >= 16 * 8 ? 8 : per_thread;
-  run_in_chunks(request.samples, chunk, out.threads_used, [&](int, int begin, int end) {
-    simulator.rollouts(request.start_pose(), out.control_steps, request.seed,
-                       static_cast<std::uint64_t>(begin), end - begin,
-                       out.endpoints.data() + begin);
-  }, request.cancel);
+  run_in_chunks(
+      request.samples, chunk, out.threads_used,
+      [&](int, int begin, int end) {
+        simulator.rollouts(request.start_pose(), out.control_steps, request.seed,
+                           static_cast<std::uint64_t>(begin), end - begin,
+                           out.endpoints.data() + begin);
+      },
+      request.cancel);
 
   position_statistics(out.endpoints, out.mean_m, out.cov_m2);
   double s = 0.0, c = 0.0;

@@ -77,5 +77,35 @@ TEST(RunInChunks, RethrowsTheErrorOfTheFirstFailingChunk) {
   }
 }
 
+// Issue 29: a set cancel flag stops the chunks (on one thread too, which then runs them in
+// chunks too) and throws Cancelled; an unset one changes nothing.
+TEST(RunInChunks, ACancelFlagStopsTheChunksAndThrowsCancelled) {
+  for (int threads : {1, 2, 3}) {
+    std::atomic<bool> cancel{false};
+    std::atomic<int> rollouts{0};
+    run_in_chunks(
+        1000, 8, threads, [&](int, int begin, int end) { rollouts += end - begin; }, &cancel);
+    EXPECT_EQ(rollouts, 1000) << threads;
+    rollouts = 0;
+    // Set inside the first chunk: it ends, no other starts after the flag is seen.
+    EXPECT_THROW(run_in_chunks(
+                     1000000, 8, threads,
+                     [&](int, int begin, int end) {
+                       rollouts += end - begin;
+                       cancel = true;
+                     },
+                     &cancel),
+                 Cancelled)
+        << threads;
+    EXPECT_LE(rollouts, threads * kCancelChunk) << threads;
+    rollouts = 0;
+    EXPECT_THROW(
+        run_in_chunks(
+            10, 8, threads, [&](int, int begin, int end) { rollouts += end - begin; }, &cancel),
+        Cancelled);
+    EXPECT_EQ(rollouts, 0);
+  }
+}
+
 }  // namespace
 }  // namespace foresight
