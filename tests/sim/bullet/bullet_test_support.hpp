@@ -27,14 +27,15 @@ inline IrRayModel stand_in_ray_model() {
 /// given; an unknown key is a test failure.
 inline IrRayParameters with_ray_fields(
     IrRayParameters p, std::initializer_list<std::pair<std::string, double>> values) {
-  for (const auto& [key, value] : values) {
+  for (const auto& entry : values) {
+    const std::string& key = entry.first;  // a structured binding: clang's C++17 cannot capture it
     const auto field = std::find_if(std::begin(kIrRayFields), std::end(kIrRayFields),
                                     [&](const IrRayField& f) { return key == f.key; });
     if (field == std::end(kIrRayFields)) {
       ADD_FAILURE() << "no ray model parameter '" << key << "'";
       continue;
     }
-    p.*(field->member) = value;
+    p.*(field->member) = entry.second;
   }
   return p;
 }
