@@ -13,6 +13,21 @@
 #include "suite/bench_intervals.hpp"
 
 namespace foresight {
+
+// The settings as a report's "settings" object records them, each under its member's name
+// (nlohmann's field list, at namespace scope for its lookup), the score by its name. The spreads
+// (apply_spread's, from the calibration) are not among them.
+inline void to_json(nlohmann::json& j, DetectionScore score) { j = to_string(score); }
+inline void from_json(const nlohmann::json& j, DetectionScore& score) {
+  score = parse_detection_score(j.get<std::string>());
+}
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(BenchSettings, speed_samples, speed_horizon_s, speed_threads,
+                                   min_timing_s, accuracy_samples, endpoint_times_s,
+                                   detection_periods_s, detection_samples, smooth_windows,
+                                   detection_score, max_gap_s, position_noise_m, seed, seeds,
+                                   accuracy_threads, measure_detection, level_budget_s,
+                                   preset_budget_s)
+
 namespace {
 
 using nlohmann::json;
@@ -492,25 +507,7 @@ std::string bench_json(const BenchReport& report) {
   const BenchSettings& st = report.settings;
   json j = {{"data_directory", report.data_directory},
             {"command_line", report.command_line},
-            {"settings",
-             {{"speed_samples", st.speed_samples},
-              {"speed_horizon_s", st.speed_horizon_s},
-              {"speed_threads", st.speed_threads},
-              {"min_timing_s", st.min_timing_s},
-              {"accuracy_samples", st.accuracy_samples},
-              {"endpoint_times_s", st.endpoint_times_s},
-              {"detection_periods_s", st.detection_periods_s},
-              {"detection_samples", st.detection_samples},
-              {"smooth_windows", st.smooth_windows},
-              {"detection_score", to_string(st.detection_score)},
-              {"max_gap_s", st.max_gap_s},
-              {"position_noise_m", st.position_noise_m},
-              {"seed", st.seed},
-              {"seeds", st.seeds},
-              {"accuracy_threads", st.accuracy_threads},
-              {"measure_detection", st.measure_detection},
-              {"level_budget_s", st.level_budget_s},
-              {"preset_budget_s", st.preset_budget_s}}},
+            {"settings", st},
             {"speed_start",
              {report.speed_start.x_m, report.speed_start.y_m, report.speed_start.theta_rad}},
             {"machine_before", machine_json(report.machine_before)},
