@@ -220,13 +220,9 @@ std::vector<DetectionAccuracy> measure_detection(const Simulator& simulator, con
     const PeriodRoc roc = roc_for_period(simulator, runs, ds, period);
     DetectionAccuracy a;
     a.period_s = period;
-    const RocCurve& curve = roc.curves[static_cast<int>(settings.detection_score)];
-    a.positives = curve.positives;
-    a.negatives = curve.negatives;
     a.available = roc.available;
     a.reason = roc.reason;
-    a.auc = curve.auc;
-    a.tpr_at_zero_fpr = curve.tpr_at_zero_fpr;
+    a.curve = roc.curves[static_cast<int>(settings.detection_score)];
     out.push_back(a);
   }
   return out;
@@ -282,7 +278,7 @@ double SeedAccuracy::energy_score_m() const {
 double SeedAccuracy::auc() const {
   std::vector<double> v;
   for (const DetectionAccuracy& d : detection)
-    if (d.available) v.push_back(d.auc);
+    if (d.available) v.push_back(d.curve.auc);
   return mean_of(v);
 }
 

@@ -40,6 +40,7 @@
 
 #include "foresight/core/pose.hpp"
 #include "foresight/detect/detector.hpp"
+#include "foresight/detect/roc.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/model/fidelity.hpp"
 #include "foresight/rollout/simulator.hpp"
@@ -140,10 +141,9 @@ struct DetectionAccuracy {
   double period_s = 0.0;
   bool available = false;  ///< false: no faulty or no healthy window to build a ROC from
   std::string reason;      ///< when !available: why
-  double auc = 0.0;
-  double tpr_at_zero_fpr = 0.0;
-  int positives = 0;  ///< faulty windows
-  int negatives = 0;  ///< healthy windows
+  /// When available, the ROC of the settings' score: its area, its TPR at zero FPR and its
+  /// window counts (from a report, those alone: no points).
+  RocCurve curve;
 };
 
 /// The detector over every long run for each of settings.detection_periods_s, and its ROC.

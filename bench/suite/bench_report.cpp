@@ -135,10 +135,11 @@ SeedInterval energy_at(const LevelResult& r, double t) {
       r, t, [](const EndpointAccuracy& e) { return e.energy_score_m; }, kNonNegative);
 }
 SeedInterval auc_at(const LevelResult& r, double p) {
-  return detection_interval(r, p, [](const DetectionAccuracy& d) { return d.auc; });
+  return detection_interval(r, p, [](const DetectionAccuracy& d) { return d.curve.auc; });
 }
 SeedInterval tpr_at(const LevelResult& r, double p) {
-  return detection_interval(r, p, [](const DetectionAccuracy& d) { return d.tpr_at_zero_fpr; });
+  return detection_interval(r, p,
+                            [](const DetectionAccuracy& d) { return d.curve.tpr_at_zero_fpr; });
 }
 
 json endpoint_json(const EndpointAccuracy& e) {
@@ -158,10 +159,10 @@ json endpoint_json(const EndpointAccuracy& e) {
 json detection_json(const DetectionAccuracy& d) {
   json dj = {{"period_s", d.period_s},
              {"available", d.available},
-             {"auc", d.available ? number(d.auc) : json(nullptr)},
-             {"tpr_at_zero_fpr", d.available ? number(d.tpr_at_zero_fpr) : json(nullptr)},
-             {"positives", d.positives},
-             {"negatives", d.negatives}};
+             {"auc", d.available ? number(d.curve.auc) : json(nullptr)},
+             {"tpr_at_zero_fpr", d.available ? number(d.curve.tpr_at_zero_fpr) : json(nullptr)},
+             {"positives", d.curve.positives},
+             {"negatives", d.curve.negatives}};
   if (!d.available) dj["reason"] = d.reason;
   return dj;
 }
@@ -282,10 +283,10 @@ DetectionAccuracy detection_from(const json& d) {
   a.period_s = d.at("period_s").get<double>();
   a.available = d.at("available").get<bool>();
   a.reason = d.value("reason", "");
-  a.auc = number_of(d.at("auc"));
-  a.tpr_at_zero_fpr = number_of(d.at("tpr_at_zero_fpr"));
-  a.positives = d.at("positives").get<int>();
-  a.negatives = d.at("negatives").get<int>();
+  a.curve.auc = number_of(d.at("auc"));
+  a.curve.tpr_at_zero_fpr = number_of(d.at("tpr_at_zero_fpr"));
+  a.curve.positives = d.at("positives").get<int>();
+  a.curve.negatives = d.at("negatives").get<int>();
   return a;
 }
 

@@ -45,7 +45,8 @@ std::vector<std::uint64_t> seed_bits(const SeedAccuracy& a) {
                      e.energy_score_m, e.predicted_mean_m[0], e.predicted_mean_m[1]})
       bits.push_back(test::double_bits(v));
   for (const DetectionAccuracy& d : a.detection)
-    for (double v : {d.auc, d.tpr_at_zero_fpr, double(d.positives), double(d.negatives)})
+    for (double v : {d.curve.auc, d.curve.tpr_at_zero_fpr, double(d.curve.positives),
+                     double(d.curve.negatives)})
       bits.push_back(test::double_bits(v));
   return bits;
 }
@@ -269,16 +270,17 @@ TEST(BenchManifest, TheManifestSaysWhichRunsAreFaulty) {
   // The same run at its own onset, then relabelled: faulty from 30 s, and healthy.
   const DetectionAccuracy at_60 = detect(
       dir.write("m60.csv", "file,fault_onset_s\ndata/long/fault_at_60s_a.tracking.csv,60\n"));
-  EXPECT_EQ(at_60.positives, by_name.positives);
-  EXPECT_EQ(at_60.auc, by_name.auc);
+  EXPECT_EQ(at_60.curve.positives, by_name.curve.positives);
+  EXPECT_EQ(at_60.curve.auc, by_name.curve.auc);
   const DetectionAccuracy at_30 = detect(dir.write(
       "m30.csv", "file,fault_onset_s,fault\ndata/long/fault_at_60s_a.tracking.csv,30,left=0.85\n"));
-  EXPECT_GT(at_30.positives, at_60.positives);
-  EXPECT_EQ(at_30.positives + at_30.negatives, at_60.positives + at_60.negatives);
+  EXPECT_GT(at_30.curve.positives, at_60.curve.positives);
+  EXPECT_EQ(at_30.curve.positives + at_30.curve.negatives,
+            at_60.curve.positives + at_60.curve.negatives);
   const DetectionAccuracy healthy =
       detect(dir.write("mh.csv", "file,fault_onset_s\ndata/long/fault_at_60s_a.tracking.csv,\n"));
   EXPECT_FALSE(healthy.available);
-  EXPECT_EQ(healthy.positives, 0);
+  EXPECT_EQ(healthy.curve.positives, 0);
 
   // A run whose name says healthy is faulty when the manifest says so.
   const test::ScratchDir renamed;
@@ -290,7 +292,7 @@ TEST(BenchManifest, TheManifestSaysWhichRunsAreFaulty) {
       renamed_dir, "epuck", UpAxis::y, scene.calibration.tracking,
       renamed.write("m.csv", "file,fault_onset_s\ndata/long/healthy_a.tracking.csv,60\n"));
   EXPECT_EQ(listed.long_runs.at(0).onset_s, 60.0);
-  EXPECT_EQ(measure_detection(*sim, listed, s).at(0).positives, at_60.positives);
+  EXPECT_EQ(measure_detection(*sim, listed, s).at(0).curve.positives, at_60.curve.positives);
 }
 
 TEST(BenchManifest, TheCommandTakesAManifestAndRefusesABadOne) {

@@ -179,8 +179,8 @@ TEST(BenchSuite, MeasuresTheSampleDataAndReadsItsJsonBack) {
   EXPECT_LT(r.endpoint_error_m().mean, 0.05);
   ASSERT_EQ(first.detection.size(), 1u);
   ASSERT_TRUE(first.detection[0].available) << first.detection[0].reason;
-  EXPECT_GT(first.detection[0].positives, 0);
-  EXPECT_GT(first.detection[0].negatives, 0);
+  EXPECT_GT(first.detection[0].curve.positives, 0);
+  EXPECT_GT(first.detection[0].curve.negatives, 0);
   EXPECT_GE(r.auc().mean, 0.0);
   EXPECT_LE(r.auc().mean, 1.0);
 
