@@ -435,6 +435,18 @@ TEST_F(BrokenMotive, UntrackedFrameIsNotAnError) {
 class BrokenMotiveEdit : public BrokenMotive,
                          public ::testing::WithParamInterface<test::BrokenInput> {};
 
+/// An edit of the row of frame 501 (line 9) from its time to its epuck Rotation X ("0").
+constexpr test::BrokenInput frame_501_rotation(const char* name, const char* replacement,
+                                               const char* fragment) {
+  return {name, "501,4.25,0,", 9, fragment, replacement};
+}
+
+/// An edit of the row of frame 502 (line 10) at its frame number and time.
+constexpr test::BrokenInput frame_502_start(const char* name, const char* replacement,
+                                            const char* fragment) {
+  return {name, "502,4.3,", 10, fragment, replacement};
+}
+
 TEST_P(BrokenMotiveEdit, IsRefusedAtItsLine) {
   const test::BrokenInput& e = GetParam();
   const std::string p = write(replaced(good, e.input, e.replacement));
@@ -446,23 +458,18 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         test::BrokenInput{"ShortRow", ",1,3,4,5\n501,", 8, "row has 22 fields, the header 25",
                           ",1\n501,"},
-        test::BrokenInput{"NanText", "501,4.25,0,", 9, "epuck Rotation X is not a finite number",
-                          "501,4.25,nan,"},
+        frame_501_rotation("NanText", "501,4.25,nan,", "epuck Rotation X is not a finite number"),
         test::BrokenInput{"GarbageInAPosition", ",0.11,", 9, "epuck Position X", ",0.11abc,"},
         test::BrokenInput{"GarbageInTheMeanMarkerError", ",0.0001,", 8, "epuck Mean Marker Error",
                           ",oops,"},
-        test::BrokenInput{"TimeGoesBackwards", "502,4.3,", 10, "time 4.1 s does not increase",
-                          "502,4.1,"},
-        test::BrokenInput{"TimeRepeats", "502,4.3,", 10, "does not increase", "502,4.25,"},
-        test::BrokenInput{"FrameNumberRepeats", "502,4.3,", 10,
-                          "frame number 501 does not increase", "501,4.3,"},
+        frame_502_start("TimeGoesBackwards", "502,4.1,", "time 4.1 s does not increase"),
+        frame_502_start("TimeRepeats", "502,4.25,", "does not increase"),
+        frame_502_start("FrameNumberRepeats", "501,4.3,", "frame number 501 does not increase"),
         test::BrokenInput{"MissingFrameRow", "Frame,Time (Seconds)", 10, "no 'Frame' header row",
                           ",Time (Seconds)"},
         test::BrokenInput{"MissingNameRow", ",Name,", 7, "no 'Name' header row", ",Label,"},
-        test::BrokenInput{"PartlyTrackedBody", "501,4.25,0,", 9, "only partly tracked",
-                          "501,4.25,,"},
-        test::BrokenInput{"NonUnitQuaternion", "501,4.25,0,", 9, "quaternion has length",
-                          "501,4.25,0.5,"},
+        frame_501_rotation("PartlyTrackedBody", "501,4.25,,", "only partly tracked"),
+        frame_501_rotation("NonUnitQuaternion", "501,4.25,0.5,", "quaternion has length"),
         test::BrokenInput{"ExtraNonEmptyFieldBeyondTheHeader", ",1,3,4,5\n501,", 8,
                           "beyond the header", ",1,3,4,5,7\n501,"}),
     test::broken_input_name);
