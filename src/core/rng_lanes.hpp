@@ -137,8 +137,10 @@ class RngLanes<4> {
     return _mm256_or_si256(_mm256_slli_epi64(x, K), _mm256_srli_epi64(x, 64 - K));
   }
   /// Rng::next in the four lanes: the two-lane step above in AVX2 instructions. It stays a copy
-  /// of that step: one template for both would have to carry the AVX2 target attribute, which
-  /// the SSE2 path (for CPUs without AVX2) cannot.
+  /// of that step: a template over these intrinsics would have to carry the AVX2 target
+  /// attribute, which the SSE2 path (for CPUs without AVX2) cannot, and one step for every
+  /// width over the compiler's vectors of words, which needs none, gives the same bits but
+  /// more instructions a step (bench/results/README.md, "Measured choices in the code").
   FORESIGHT_AVX2 __m256i next() {
     const __m256i result = _mm256_add_epi64(rotl<23>(_mm256_add_epi64(s_[0], s_[3])), s_[0]);
     const __m256i t = _mm256_slli_epi64(s_[1], 17);
