@@ -34,6 +34,12 @@ using nlohmann::json;
 
 constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
 
+/// The names of the shares of runs in the 50, 90 and 99 % predicted regions (coverage level 0, 1,
+/// 2: EndpointAccuracy::coverage, SeedAccuracy::coverage, LevelResult::coverage).
+constexpr int kCoverageLevels = 3;
+constexpr const char* kCoverageKeys[kCoverageLevels] = {"coverage_50", "coverage_90",
+                                                        "coverage_99"};
+
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 double number_of(const json& j) { return j.is_number() ? j.get<double>() : kNoValue; }
 
@@ -142,18 +148,24 @@ SeedInterval tpr_at(const LevelResult& r, double p) {
                             [](const DetectionAccuracy& d) { return d.curve.tpr_at_zero_fpr; });
 }
 
+// EndpointAccuracy's time, error and means under their names in the report's "endpoints"
+// objects, for the writer and the reader; beside them the runs, the covariance and the scores.
+constexpr std::pair<const char*, double EndpointAccuracy::*> kEndpointValues[] = {
+    {"time_s", &EndpointAccuracy::time_s}, {"error_m", &EndpointAccuracy::error_m}};
+constexpr std::pair<const char*, std::array<double, 2> EndpointAccuracy::*> kEndpointMeans[] = {
+    {"observed_mean_m", &EndpointAccuracy::observed_mean_m},
+    {"predicted_mean_m", &EndpointAccuracy::predicted_mean_m}};
+
 json endpoint_json(const EndpointAccuracy& e) {
-  return {{"time_s", e.time_s},
-          {"observed_runs", e.observed_runs},
-          {"observed_mean_m", e.observed_mean_m},
-          {"predicted_mean_m", e.predicted_mean_m},
-          {"predicted_cov_m2", e.predicted_cov_m2},
-          {"error_m", e.error_m},
-          {"log_likelihood", number(e.log_likelihood)},
-          {"coverage_50", number(e.coverage[0])},
-          {"coverage_90", number(e.coverage[1])},
-          {"coverage_99", number(e.coverage[2])},
-          {"energy_score_m", number(e.energy_score_m)}};
+  json j = {{"observed_runs", e.observed_runs},
+            {"predicted_cov_m2", e.predicted_cov_m2},
+            {"log_likelihood", number(e.log_likelihood)},
+            {"energy_score_m", number(e.energy_score_m)}};
+  for (const auto& [key, member] : kEndpointValues) j[key] = e.*member;
+  for (const auto& [key, member] : kEndpointMeans) j[key] = e.*member;
+  for (int level = 0; level < kCoverageLevels; ++level)
+    j[kCoverageKeys[level]] = number(e.coverage[std::size_t(level)]);
+  return j;
 }
 
 json detection_json(const DetectionAccuracy& d) {
@@ -172,11 +184,10 @@ json seed_json(const SeedAccuracy& a) {
   json j = {{"seed", a.seed},
             {"endpoint_error_m", number(a.endpoint_error_m())},
             {"log_likelihood", number(a.log_likelihood())},
-            {"coverage_50", number(a.coverage(0))},
-            {"coverage_90", number(a.coverage(1))},
-            {"coverage_99", number(a.coverage(2))},
             {"energy_score_m", number(a.energy_score_m())},
             {"auc", number(a.auc())}};
+  for (int level = 0; level < kCoverageLevels; ++level)
+    j[kCoverageKeys[level]] = number(a.coverage(level));
   j["endpoints"] = json::array();
   for (const EndpointAccuracy& e : a.endpoints) j["endpoints"].push_back(endpoint_json(e));
   j["detection"] = json::array();
@@ -219,9 +230,8 @@ json level_json(const LevelResult& r) {
               {"detection_note", r.work.detection_note}}}};
   put_interval(j, "endpoint_error_m", r.endpoint_error_m());
   put_interval(j, "log_likelihood", r.log_likelihood());
-  put_interval(j, "coverage_50", r.coverage(0));
-  put_interval(j, "coverage_90", r.coverage(1));
-  put_interval(j, "coverage_99", r.coverage(2));
+  for (int level = 0; level < kCoverageLevels; ++level)
+    put_interval(j, kCoverageKeys[level], r.coverage(level));
   put_interval(j, "energy_score_m", r.energy_score_m());
   put_interval(j, "auc", r.auc());
   if (!r.available) j["unavailable_reason"] = r.unavailable_reason;
@@ -239,9 +249,8 @@ json level_json(const LevelResult& r) {
               {"observed_mean_m", first->observed_mean_m}};
     put_interval(e, "error_m", error_at(r, t));
     put_interval(e, "log_likelihood", log_likelihood_at(r, t));
-    put_interval(e, "coverage_50", coverage_at(r, t, 0));
-    put_interval(e, "coverage_90", coverage_at(r, t, 1));
-    put_interval(e, "coverage_99", coverage_at(r, t, 2));
+    for (int level = 0; level < kCoverageLevels; ++level)
+      put_interval(e, kCoverageKeys[level], coverage_at(r, t, level));
     put_interval(e, "energy_score_m", energy_at(r, t));
     j["endpoints"].push_back(e);
   }
@@ -263,17 +272,15 @@ json level_json(const LevelResult& r) {
 
 EndpointAccuracy endpoint_from(const json& e) {
   EndpointAccuracy a;
-  a.time_s = e.at("time_s").get<double>();
+  for (const auto& [key, member] : kEndpointValues) a.*member = e.at(key).get<double>();
+  for (const auto& [key, member] : kEndpointMeans)
+    a.*member = e.at(key).get<std::array<double, 2>>();
   a.observed_runs = e.at("observed_runs").get<int>();
-  a.observed_mean_m = e.at("observed_mean_m").get<std::array<double, 2>>();
-  a.predicted_mean_m = e.at("predicted_mean_m").get<std::array<double, 2>>();
   a.predicted_cov_m2 = e.at("predicted_cov_m2").get<std::array<std::array<double, 2>, 2>>();
-  a.error_m = e.at("error_m").get<double>();
   a.log_likelihood = number_of(e.at("log_likelihood"));
   // Reports written before the spread was measured lack these.
-  a.coverage = {number_of(e.value("coverage_50", json())),
-                number_of(e.value("coverage_90", json())),
-                number_of(e.value("coverage_99", json()))};
+  for (int level = 0; level < kCoverageLevels; ++level)
+    a.coverage[std::size_t(level)] = number_of(e.value(kCoverageKeys[level], json()));
   a.energy_score_m = number_of(e.value("energy_score_m", json()));
   return a;
 }
