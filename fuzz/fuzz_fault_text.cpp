@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "control/fault_runtime.hpp"
 #include "foresight/control/fault.hpp"
 #include "fuzz_support.hpp"
 

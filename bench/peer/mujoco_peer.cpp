@@ -9,6 +9,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "control/fault_runtime.hpp"
 #include "foresight/control/fault.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/core/rng.hpp"

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cli/verbs.hpp"
+#include "control/fault_runtime.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/detect/run_manifest.hpp"
 #include "foresight/io/atomic_file.hpp"

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "control/fault_runtime.hpp"
 #include "foresight/core/error.hpp"
 
 namespace foresight {

@@ -18,6 +18,7 @@
 #include <memory>
 #include <vector>
 
+#include "control/fault_runtime.hpp"
 #include "core/lanes.hpp"
 #include "core/rng_lanes.hpp"
 #include "foresight/control/fault.hpp"

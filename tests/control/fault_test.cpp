@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "control/fault_runtime.hpp"
 #include "foresight/core/error.hpp"
 
 namespace foresight {

@@ -43,6 +43,7 @@
 // bodies the double build's cost is small.
 #include <memory>
 
+#include "control/fault_runtime.hpp"
 #include "foresight/control/fault.hpp"
 #include "foresight/rollout/simulator.hpp"
 
