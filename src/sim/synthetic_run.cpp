@@ -14,10 +14,6 @@ namespace foresight {
 
 namespace {
 
-/// The recording's noise: this stream of the seed (the rollout is stream 0, its side streams
-/// 2^62 and 2^63 above it).
-constexpr std::uint64_t kRecordingStream = 1ULL << 61;
-
 bool writable_name(const std::string& name) {
   return !name.empty() && name.find_first_of(",\"\r\n") == std::string::npos;
 }

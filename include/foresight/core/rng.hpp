@@ -80,4 +80,18 @@ class Rng {
   std::uint64_t s_[4];
 };
 
+/// The streams of a seed. Rollout stream s (rollout i of a prediction is s = i) draws its
+/// step-by-step noise from stream s itself and every other kind of draw from a stream offset
+/// from s by one of these constants, so that no kind of draw moves another's stream: a rollout
+/// without start uncertainty, process noise or faults draws the numbers it draws with them.
+/// What a rollout draws before its first step, and its wheel gains' drift (rollout_draw.hpp).
+inline constexpr std::uint64_t kSideStreamOffset = std::uint64_t(1) << 63;
+/// The noise of IR noise faults (control/fault_runtime.hpp).
+inline constexpr std::uint64_t kFaultStreamOffset = std::uint64_t(1) << 62;
+/// Student-t gains' Gamma draws, which take as many numbers as they need (rollout_draw.hpp).
+inline constexpr std::uint64_t kTailStreamOffset = kSideStreamOffset + kFaultStreamOffset;
+/// A synthetic recording's tracking noise (sim/synthetic_run.cpp): this stream itself, below
+/// its one rollout's (stream 0) offset streams.
+inline constexpr std::uint64_t kRecordingStream = std::uint64_t(1) << 61;
+
 }  // namespace foresight

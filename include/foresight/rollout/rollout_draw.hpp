@@ -56,12 +56,6 @@ class WheelGainDrift {
   Rng rng_{0, 0};  // the side stream, past draw_rollout's draws
 };
 
-/// The side stream of rollout `stream`.
-inline constexpr std::uint64_t kSideStreamOffset = std::uint64_t(1) << 63;
-/// The tail stream of rollout `stream` (stream + 3 2^62, apart from the side stream and the
-/// fault stream, stream + 2^62).
-inline constexpr std::uint64_t kTailStreamOffset = kSideStreamOffset + (std::uint64_t(1) << 62);
-
 /// A Gamma(shape, 1) variate for 0 < shape < 1 from `rng`: Gamma(shape + 1) by Marsaglia and
 /// Tsang's method times U^(1 / shape).
 double gamma_below_one(double shape, Rng& rng);
