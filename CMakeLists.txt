@@ -61,44 +61,63 @@ set(FORESIGHT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-
 file(GLOB_RECURSE FORESIGHT_LIB_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(FILTER FORESIGHT_LIB_SOURCES EXCLUDE REGEX "/src/(cli|python)/")
-# A shared library: its public headers show only the standard library, so a program linking it
-# needs none of its dependencies' headers or libraries; and it finds the shipped files relative
-# to itself (src/io/shipped_files.cpp), in the build tree as once installed.
-add_library(foresight SHARED ${FORESIGHT_LIB_SOURCES})
+# Compiled once, into an object library that makes two libraries:
+# - foresight, shared and installed: what a program of the public API links. Its public headers
+#   (include/foresight/) show only the standard library, so such a program needs none of its
+#   dependencies' headers or libraries; and it finds the shipped files relative to itself
+#   (src/io/shipped_files.cpp), in the build tree as once installed.
+# - foresight_internal, static and not installed: the same objects, with src/ and the
+#   dependencies as usage requirements, for what reaches into the internals: the command, the
+#   Python module, the tests, the bench and the fuzzers.
+add_library(foresight_objects OBJECT ${FORESIGHT_LIB_SOURCES})
+set_target_properties(foresight_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_features(foresight_objects PUBLIC cxx_std_17)
+target_include_directories(foresight_objects PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include
+  ${CMAKE_CURRENT_SOURCE_DIR}/src ${urdfdom_INCLUDE_DIRS})
+target_include_directories(foresight_objects SYSTEM PRIVATE ${FORESIGHT_BULLET_INCLUDE_DIR})
+target_compile_definitions(foresight_objects PRIVATE BT_USE_DOUBLE_PRECISION)
+# No errno from math functions (nothing reads it) and no floating-point traps (none are enabled):
+# sqrt becomes one instruction on the hot paths. Neither option changes a result's bits. Calls
+# inside the library go straight to their functions, not through the PLT (no interposition).
+target_compile_options(foresight_objects PRIVATE ${FORESIGHT_WARNINGS} -fno-math-errno
+  -fno-trapping-math -fno-semantic-interposition)
+# The libraries it uses inside: what the internal library passes on, and the shared one hides.
+set(FORESIGHT_INTERNAL_DEPENDENCIES Eigen3::Eigen ${urdfdom_LIBRARIES} assimp::assimp yaml-cpp
+  Ceres::ceres ${FORESIGHT_BULLET_LIBRARIES} nlohmann_json::nlohmann_json)
+target_link_libraries(foresight_objects PRIVATE Threads::Threads ${FORESIGHT_INTERNAL_DEPENDENCIES})
+
+add_library(foresight SHARED $<TARGET_OBJECTS:foresight_objects>)
 add_library(foresight::foresight ALIAS foresight)
+set_target_properties(foresight PROPERTIES LINKER_LANGUAGE CXX)
 target_compile_features(foresight PUBLIC cxx_std_17)
 set_target_properties(foresight PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
 target_include_directories(foresight
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${urdfdom_INCLUDE_DIRS})
-target_include_directories(foresight SYSTEM PRIVATE ${FORESIGHT_BULLET_INCLUDE_DIR})
-target_compile_definitions(foresight PRIVATE BT_USE_DOUBLE_PRECISION)
-# No errno from math functions (nothing reads it) and no floating-point traps (none are enabled):
-# sqrt becomes one instruction on the hot paths. Neither option changes a result's bits. Calls
-# inside the library go straight to their functions, not through the PLT (no interposition).
-target_compile_options(foresight PRIVATE ${FORESIGHT_WARNINGS} -fno-math-errno -fno-trapping-math
-  -fno-semantic-interposition)
-# The libraries it uses inside; the tests, micro-benchmarks and fuzzers, which reach into src/,
-# link them too (FORESIGHT_INTERNAL_DEPENDENCIES), a program of the public API does not.
-set(FORESIGHT_INTERNAL_DEPENDENCIES Eigen3::Eigen ${urdfdom_LIBRARIES} assimp::assimp yaml-cpp
-  Ceres::ceres ${FORESIGHT_BULLET_LIBRARIES} nlohmann_json::nlohmann_json)
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(foresight
   PUBLIC Threads::Threads
   PRIVATE ${CMAKE_DL_LIBS} ${FORESIGHT_INTERNAL_DEPENDENCIES})
+
+add_library(foresight_internal STATIC $<TARGET_OBJECTS:foresight_objects>)
+set_target_properties(foresight_internal PROPERTIES LINKER_LANGUAGE CXX)
+target_compile_features(foresight_internal PUBLIC cxx_std_17)
+target_include_directories(foresight_internal
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(foresight_internal
+  PUBLIC Threads::Threads ${CMAKE_DL_LIBS} ${FORESIGHT_INTERNAL_DEPENDENCIES})
 # g++ warns (-Wsubobject-linkage) when a class of this file holds file-local types and the
 # file is compiled as part of a unity batch, so it is compiled alone.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/sim/bullet/rigid_body_simulator.cpp
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-# Where the shipped files (models, calibration, scripts, sample data) are, relative to the
-# library: DATADIR/foresight. The build tree mirrors the installed layout with links to the
-# source folders, so the same relative path serves both.
-file(RELATIVE_PATH FORESIGHT_LIB_TO_DATA
-  ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR} ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/foresight)
+# Where the shipped files (models, calibration, scripts, sample data) are: DATADIR/foresight in
+# the nearest folder above the library or program that holds the library's code (PREFIX for
+# PREFIX/lib/libforesight.so, PREFIX/bin/foresight and the installed Python module alike). The
+# build tree mirrors the installed layout with links to the source folders, so the same
+# relative path serves both.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/io/shipped_files.cpp PROPERTIES
-  COMPILE_DEFINITIONS FORESIGHT_LIB_TO_DATA="${FORESIGHT_LIB_TO_DATA}")
+  COMPILE_DEFINITIONS FORESIGHT_DATA_DIR="${CMAKE_INSTALL_DATADIR}/foresight")
 set(FORESIGHT_SHIPPED_FOLDERS models calibration scripts data)
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/foresight)
 foreach(folder ${FORESIGHT_SHIPPED_FOLDERS})
@@ -112,8 +131,7 @@ file(GLOB FORESIGHT_SUITE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 add_library(foresight_bench_suite ${FORESIGHT_SUITE_SOURCES})
 target_include_directories(foresight_bench_suite PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bench)
 target_compile_options(foresight_bench_suite PRIVATE ${FORESIGHT_WARNINGS})
-target_link_libraries(foresight_bench_suite PUBLIC foresight::foresight
-  PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(foresight_bench_suite PUBLIC foresight_internal)
 
 # The command.
 file(GLOB FORESIGHT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
@@ -121,15 +139,9 @@ add_executable(foresight_cli ${FORESIGHT_CLI_SOURCES})
 # All its files in one unity batch: each includes CLI11, whose inline code a batch compiles once
 # (a fresh build: 34 s of compiling instead of 79 s in Release, 50 s instead of 88 s sanitized).
 set_target_properties(foresight_cli PROPERTIES OUTPUT_NAME foresight UNITY_BUILD_BATCH_SIZE 32)
-file(RELATIVE_PATH FORESIGHT_BIN_TO_LIB
-  ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR} ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
 target_include_directories(foresight_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(foresight_cli PRIVATE ${FORESIGHT_WARNINGS})
-target_link_libraries(foresight_cli PRIVATE foresight::foresight foresight_bench_suite CLI11::CLI11
-  nlohmann_json::nlohmann_json)
-
-set_target_properties(foresight_cli PROPERTIES
-  INSTALL_RPATH "$ORIGIN/${FORESIGHT_BIN_TO_LIB}")
+target_link_libraries(foresight_cli PRIVATE foresight_internal foresight_bench_suite CLI11::CLI11)
 
 # The Python module (src/python/module.cpp): built whenever pybind11 and Python's development
 # files are found (Debian: pybind11-dev, python3-dev; at run time python3-numpy and python3-yaml)
@@ -151,10 +163,11 @@ if(FORESIGHT_BUILD_PYTHON AND NOT FORESIGHT_SANITIZE)
     set(FORESIGHT_PYTHON_MODULE ON)
     pybind11_add_module(foresight_python MODULE NO_EXTRAS src/python/module.cpp)
     set_target_properties(foresight_python PROPERTIES OUTPUT_NAME foresight
-      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python
-      INSTALL_RPATH "$ORIGIN/../..")
+      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
     target_compile_options(foresight_python PRIVATE ${FORESIGHT_WARNINGS})
-    target_link_libraries(foresight_python PRIVATE foresight::foresight)
+    # The library inside the module, which exports only its PyInit_ function.
+    target_link_libraries(foresight_python PRIVATE foresight_internal)
+    target_link_options(foresight_python PRIVATE -Wl,--exclude-libs,ALL)
     install(TARGETS foresight_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
   else()
     message(STATUS "foresight: no pybind11 (Debian pybind11-dev): the Python module is not built")

@@ -27,8 +27,7 @@ list(FILTER FORESIGHT_BENCH_SOURCES EXCLUDE REGEX "/mujoco_[^/]*$")
 add_executable(foresight_bench ${FORESIGHT_BENCH_SOURCES})
 target_include_directories(foresight_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(foresight_bench PRIVATE ${FORESIGHT_BENCH_WARNINGS})
-target_link_libraries(foresight_bench PRIVATE foresight::foresight benchmark::benchmark_main
-  ${FORESIGHT_INTERNAL_DEPENDENCIES})
+target_link_libraries(foresight_bench PRIVATE foresight_internal benchmark::benchmark_main)
 
 if(mujoco_FOUND)
   message(STATUS "MuJoCo found: building the MuJoCo peer benchmarks")
@@ -38,8 +37,7 @@ if(mujoco_FOUND)
     PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
   target_include_directories(foresight_mujoco_peer_lib PUBLIC ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(foresight_mujoco_peer_lib PRIVATE ${FORESIGHT_BENCH_WARNINGS})
-  target_link_libraries(foresight_mujoco_peer_lib PUBLIC foresight::foresight foresight_mujoco
-    ${FORESIGHT_INTERNAL_DEPENDENCIES})
+  target_link_libraries(foresight_mujoco_peer_lib PUBLIC foresight_internal foresight_mujoco)
   target_sources(foresight_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/micro/mujoco_bench.cpp)
   target_link_libraries(foresight_bench PRIVATE foresight_mujoco_peer_lib)
   # The peer's row of the speed-versus-accuracy table: the peer and foresight's `dynamic` preset

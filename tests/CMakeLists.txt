@@ -18,8 +18,7 @@ function(foresight_test_program name)
   target_compile_options(${name} PRIVATE -O1)
   # Batches of 32 files: each batch parses GoogleTest and the library's headers once.
   set_target_properties(${name} PROPERTIES UNITY_BUILD_BATCH_SIZE 32)
-  target_link_libraries(${name} PRIVATE foresight::foresight foresight_bench_suite GTest::gtest_main
-    ${FORESIGHT_INTERNAL_DEPENDENCIES})
+  target_link_libraries(${name} PRIVATE foresight_internal foresight_bench_suite GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     FORESIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FORESIGHT_CLI_PATH="$<TARGET_FILE:foresight_cli>"

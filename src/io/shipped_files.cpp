@@ -1,6 +1,7 @@
 #include "foresight/io/shipped_files.hpp"
 
 #include <dlfcn.h>
+#include <link.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -9,19 +10,35 @@
 namespace foresight {
 namespace {
 
-/// DATADIR/foresight beside the library this function is in: LIBDIR/FORESIGHT_LIB_TO_DATA, the
-/// same in the build tree (which links the source folders there) and once installed, wherever
-/// the installed tree was put.
+/// The file that holds this code: the shared library, or the program or Python module that the
+/// internal library is linked into (the main program's link map has no name: /proc/self/exe).
+std::filesystem::path binary_of_this_code() {
+  Dl_info info{};
+  link_map* map = nullptr;
+  if (::dladdr1(reinterpret_cast<void*>(&binary_of_this_code), &info,
+                reinterpret_cast<void**>(&map), RTLD_DL_LINKMAP) == 0 ||
+      map == nullptr)
+    return {};
+  if (map->l_name != nullptr && *map->l_name != '\0') return map->l_name;
+  std::error_code ec;
+  return std::filesystem::read_symlink("/proc/self/exe", ec);
+}
+
+/// FORESIGHT_DATA_DIR (DATADIR/foresight) in the nearest folder above the file that holds this
+/// code: PREFIX/share/foresight for PREFIX/lib/libforesight.so, PREFIX/bin/foresight and
+/// PREFIX/lib/python3/dist-packages/foresight.*.so alike; build/share/foresight (which links
+/// the source folders) for the build tree's library, command, module and tests. Found once.
 std::string data_beside_library() {
   static const std::string root = [] {
-    Dl_info info{};
-    if (::dladdr(reinterpret_cast<void*>(&data_beside_library), &info) == 0 ||
-        info.dli_fname == nullptr)
-      return std::string(".");
-    const std::string library = info.dli_fname;
-    const std::string::size_type slash = library.rfind('/');
-    const std::string dir = slash == std::string::npos ? "." : library.substr(0, slash);
-    return dir + "/" + FORESIGHT_LIB_TO_DATA;
+    const std::filesystem::path binary = binary_of_this_code();
+    std::filesystem::path dir = binary.empty() ? std::filesystem::path(".") : binary.parent_path();
+    for (std::filesystem::path up = dir; !up.empty(); up = up.parent_path()) {
+      std::error_code ec;
+      if (std::filesystem::is_directory(up / FORESIGHT_DATA_DIR, ec))
+        return (up / FORESIGHT_DATA_DIR).string();
+      if (up == up.parent_path()) break;
+    }
+    return (dir / ".." / FORESIGHT_DATA_DIR).string();  // where it would be: for messages
   }();
   return root;
 }

@@ -6,9 +6,10 @@
 namespace foresight {
 
 /// Path of a file shipped with foresight (models/, calibration/, scripts/, data/), e.g.
-/// shipped_path("models/epuck/epuck.urdf"): under DATADIR/foresight beside the library (in the
-/// build tree, build/share/foresight links the source folders; installed, PREFIX/share/foresight,
-/// wherever the tree was moved). The environment variable FORESIGHT_HOME, when set, replaces it.
+/// shipped_path("models/epuck/epuck.urdf"): under DATADIR/foresight in the nearest folder above
+/// the library or program holding foresight's code (in the build tree, build/share/foresight
+/// links the source folders; installed, PREFIX/share/foresight, wherever the tree was moved).
+/// The environment variable FORESIGHT_HOME, when set, replaces it.
 std::string shipped_path(const std::string& relative);
 
 /// The shipped e-puck URDF, the shipped 800 mm arena URDF and the shipped calibration.
