@@ -1,5 +1,5 @@
 // Fuzz target: the ROC run manifest (file,fault_onset_s).
-#include "foresight/detect/run_manifest.hpp"
+#include "detect/run_manifest.hpp"
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

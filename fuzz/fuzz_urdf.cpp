@@ -2,11 +2,11 @@
 // meshes are copied beside it so that well-formed inputs reach the geometry checks.
 #include <filesystem>
 
-#include "foresight/io/shipped_files.hpp"
 #include "foresight/model/arena.hpp"
 #include "foresight/model/robot_model.hpp"
 #include "foresight/model/scene.hpp"
 #include "fuzz_support.hpp"
+#include "io/shipped_files.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const bool meshes_copied = [] {

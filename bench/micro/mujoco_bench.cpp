@@ -6,8 +6,8 @@
 #include <map>
 #include <memory>
 
+#include "core/rng.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/core/rng.hpp"
 #include "micro/bench_scenes.hpp"
 #include "peer/mujoco_peer.hpp"
 

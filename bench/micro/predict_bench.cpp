@@ -2,8 +2,8 @@
 // prediction (100 rollouts x 10 s). Run: build/bench/foresight_bench
 #include <benchmark/benchmark.h>
 
+#include "core/rng.hpp"
 #include "foresight/control/controller.hpp"
-#include "foresight/core/rng.hpp"
 #include "foresight/model/scene.hpp"
 #include "foresight/predict/predictor.hpp"
 #include "foresight/sim/make_simulator.hpp"

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <memory>
 
+#include "core/rng.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/core/rng.hpp"
 #include "foresight/predict/predictor.hpp"
 #include "foresight/rollout/simulator.hpp"
 #include "foresight/sim/make_simulator.hpp"

@@ -10,13 +10,13 @@
 #include <sstream>
 
 #include "control/fault_runtime.hpp"
+#include "core/rng.hpp"
 #include "foresight/control/fault.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/core/rng.hpp"
-#include "foresight/rollout/rollout_draw.hpp"
 #include "foresight/sensor/ir_ray_model.hpp"
 #include "rollout/arena_geometry.hpp"
 #include "rollout/planar_motion.hpp"
+#include "rollout/rollout_draw.hpp"
 #include "sim/bullet/rigid_body_simulator.hpp"
 
 namespace foresight::bench {

@@ -9,10 +9,10 @@
 #include <iostream>
 
 #include "foresight/core/error.hpp"
-#include "foresight/io/atomic_file.hpp"
 #include "foresight/model/scene.hpp"
 #include "foresight/sim/make_simulator.hpp"
 #include "foresight/track/floor_track.hpp"
+#include "io/atomic_file.hpp"
 #include "peer/mujoco_peer.hpp"
 #include "suite/bench_report.hpp"
 

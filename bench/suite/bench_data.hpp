@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "foresight/detect/roc.hpp"
-#include "foresight/detect/run_manifest.hpp"
+#include "detect/roc.hpp"
+#include "detect/run_manifest.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/track/floor_track.hpp"
 #include "foresight/track/tracked_pose.hpp"

@@ -11,13 +11,13 @@
 #include <numeric>
 #include <thread>
 
-#include "foresight/core/checks.hpp"
+#include "core/checks.hpp"
+#include "core/rng.hpp"
+#include "detect/roc.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/core/rng.hpp"
-#include "foresight/detect/roc.hpp"
 #include "foresight/predict/forecast_score.hpp"
-#include "foresight/predict/prediction_over_time.hpp"
 #include "foresight/predict/predictor.hpp"
+#include "predict/prediction_over_time.hpp"
 
 namespace foresight {
 namespace {

@@ -1,5 +1,5 @@
-// Cross-validation of the ray IR model (see foresight/calibrate/ir_cross_validation.hpp).
-#include "foresight/calibrate/ir_cross_validation.hpp"
+// Cross-validation of the ray IR model (see calibrate/ir_cross_validation.hpp).
+#include "calibrate/ir_cross_validation.hpp"
 
 #include "foresight/calibrate/ir_evaluation.hpp"
 

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <memory>
 
-#include "foresight/calibrate/sweep_geometry.hpp"
+#include "calibrate/sweep_geometry.hpp"
 #include "foresight/core/error.hpp"
 #include "sensor/ir_ray_equation.hpp"
 

@@ -1,9 +1,9 @@
-// Evaluating the motion model on tracked runs (see foresight/calibrate/motion_evaluation.hpp).
-#include "foresight/calibrate/motion_evaluation.hpp"
+// Evaluating the motion model on tracked runs (see calibrate/motion_evaluation.hpp).
+#include "calibrate/motion_evaluation.hpp"
 
 #include <cmath>
 
-#include "foresight/core/checks.hpp"
+#include "core/checks.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/predict/predictor.hpp"
 

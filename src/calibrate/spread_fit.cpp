@@ -5,9 +5,9 @@
 #include <cmath>
 #include <functional>
 
-#include "foresight/core/checks.hpp"
+#include "core/checks.hpp"
+#include "core/rng.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/core/rng.hpp"
 #include "foresight/predict/predictor.hpp"
 #include "foresight/sim/make_simulator.hpp"
 

@@ -1,4 +1,4 @@
-#include "foresight/calibrate/sweep_geometry.hpp"
+#include "calibrate/sweep_geometry.hpp"
 
 #include <cmath>
 

@@ -11,10 +11,10 @@
 
 #include "cli/verbs.hpp"
 #include "control/fault_runtime.hpp"
+#include "detect/run_manifest.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/detect/run_manifest.hpp"
-#include "foresight/io/atomic_file.hpp"
 #include "foresight/track/tracked_pose.hpp"
+#include "io/atomic_file.hpp"
 #include "io/csv_reader.hpp"
 
 namespace foresight::cli {

@@ -8,13 +8,13 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "foresight/core/checks.hpp"
+#include "core/checks.hpp"
+#include "detect/live_monitor.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/detect/live_monitor.hpp"
-#include "foresight/io/interrupt_cleanup.hpp"
 #include "foresight/sim/make_simulator.hpp"
-#include "foresight/track/body_stream.hpp"
 #include "foresight/track/floor_track.hpp"
+#include "io/interrupt_cleanup.hpp"
+#include "track/body_stream.hpp"
 
 namespace foresight::cli {
 namespace {

@@ -15,10 +15,10 @@
 #include "cli/plotting.hpp"
 #include "cli/verbs.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/io/atomic_file.hpp"
-#include "foresight/io/shipped_files.hpp"
 #include "foresight/model/scene.hpp"
 #include "foresight/track/floor_track.hpp"
+#include "io/atomic_file.hpp"
+#include "io/shipped_files.hpp"
 
 namespace foresight::cli {
 namespace {

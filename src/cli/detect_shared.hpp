@@ -8,9 +8,9 @@
 #include <string>
 
 #include "foresight/detect/detector.hpp"
-#include "foresight/io/atomic_file.hpp"
 #include "foresight/track/motive_csv.hpp"
 #include "foresight/track/tracked_pose.hpp"
+#include "io/atomic_file.hpp"
 
 namespace foresight::cli {
 

@@ -6,7 +6,7 @@
 
 #include "cli/verbs.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/io/interrupt_cleanup.hpp"
+#include "io/interrupt_cleanup.hpp"
 
 int main(int argc, char** argv) {
   // First, before any thread: an interrupted run leaves no temporary and no child behind.

@@ -3,7 +3,7 @@
 #include <cstdlib>
 
 #include "foresight/core/error.hpp"
-#include "foresight/io/interrupt_cleanup.hpp"
+#include "io/interrupt_cleanup.hpp"
 
 namespace foresight::cli {
 

@@ -10,11 +10,11 @@
 #include "cli/plotting.hpp"
 #include "cli/verbs.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/io/atomic_file.hpp"
-#include "foresight/io/shipped_files.hpp"
 #include "foresight/rollout/simulator.hpp"
 #include "foresight/sim/make_simulator.hpp"
 #include "foresight/track/floor_track.hpp"
+#include "io/atomic_file.hpp"
+#include "io/shipped_files.hpp"
 #include "suite/bench_suite.hpp"
 
 namespace foresight::cli {

@@ -8,8 +8,9 @@
 #include <optional>
 #include <system_error>
 
+#include "calibrate/ir_cross_validation.hpp"
 #include "cli/verbs.hpp"
-#include "foresight/calibrate/ir_cross_validation.hpp"
+#include "detect/run_manifest.hpp"
 #include "foresight/calibrate/ir_evaluation.hpp"
 #include "foresight/calibrate/ir_ray_fit.hpp"
 #include "foresight/calibrate/ir_sweep.hpp"
@@ -17,9 +18,6 @@
 #include "foresight/calibrate/refit.hpp"
 #include "foresight/calibrate/spread_fit.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/detect/run_manifest.hpp"
-#include "foresight/io/atomic_file.hpp"
-#include "foresight/io/shipped_files.hpp"
 #include "foresight/model/arena.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/model/fidelity.hpp"
@@ -28,6 +26,8 @@
 #include "foresight/track/onboard_log.hpp"
 #include "foresight/track/tracked_pose.hpp"
 #include "foresight/track/tracking_noise.hpp"
+#include "io/atomic_file.hpp"
+#include "io/shipped_files.hpp"
 
 namespace foresight::cli {
 namespace {

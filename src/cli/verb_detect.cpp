@@ -16,11 +16,11 @@
 #include "foresight/core/error.hpp"
 #include "foresight/detect/alarms.hpp"
 #include "foresight/detect/detector.hpp"
-#include "foresight/io/atomic_file.hpp"
-#include "foresight/predict/prediction_over_time.hpp"
 #include "foresight/sim/make_simulator.hpp"
 #include "foresight/track/floor_track.hpp"
 #include "foresight/track/track_stream.hpp"
+#include "io/atomic_file.hpp"
+#include "predict/prediction_over_time.hpp"
 
 namespace foresight::cli {
 namespace {

@@ -5,20 +5,20 @@
 #include <memory>
 #include <sstream>
 
+#include "calibrate/motion_evaluation.hpp"
 #include "cli/verbs.hpp"
+#include "detect/run_manifest.hpp"
 #include "foresight/calibrate/ir_evaluation.hpp"
 #include "foresight/calibrate/ir_sweep.hpp"
-#include "foresight/calibrate/motion_evaluation.hpp"
 #include "foresight/calibrate/spread_fit.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/detect/run_manifest.hpp"
-#include "foresight/io/shipped_files.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/model/fidelity.hpp"
 #include "foresight/predict/predictor.hpp"
 #include "foresight/sim/make_simulator.hpp"
 #include "foresight/track/floor_track.hpp"
 #include "foresight/track/tracked_pose.hpp"
+#include "io/shipped_files.hpp"
 
 namespace foresight::cli {
 namespace {

@@ -5,9 +5,9 @@
 #include <sstream>
 
 #include "cli/verbs.hpp"
-#include "foresight/io/atomic_file.hpp"
 #include "foresight/predict/predictor.hpp"
 #include "foresight/sim/make_simulator.hpp"
+#include "io/atomic_file.hpp"
 
 namespace foresight::cli {
 namespace {

@@ -10,11 +10,11 @@
 
 #include "cli/detect_shared.hpp"
 #include "cli/verbs.hpp"
+#include "detect/repeats.hpp"
+#include "detect/roc.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/detect/repeats.hpp"
-#include "foresight/detect/roc.hpp"
-#include "foresight/io/atomic_file.hpp"
 #include "foresight/sim/make_simulator.hpp"
+#include "io/atomic_file.hpp"
 
 namespace foresight::cli {
 namespace {

@@ -10,9 +10,9 @@
 
 #include "cli/verbs.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/track/track_format.hpp"
 #include "io/csv_reader.hpp"
 #include "io/text_input.hpp"
+#include "track/track_format.hpp"
 
 namespace foresight::cli {
 namespace {

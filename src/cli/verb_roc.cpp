@@ -1,5 +1,5 @@
 // `foresight roc`: ROC curves, AUC, latency and false alarms of the detector over a manifest of
-// runs with known fault onsets, for one or more periods (see foresight/detect/roc.hpp).
+// runs with known fault onsets, for one or more periods (see detect/roc.hpp).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,10 +10,10 @@
 
 #include "cli/detect_shared.hpp"
 #include "cli/verbs.hpp"
+#include "detect/roc.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/detect/roc.hpp"
-#include "foresight/io/atomic_file.hpp"
 #include "foresight/sim/make_simulator.hpp"
+#include "io/atomic_file.hpp"
 
 namespace foresight::cli {
 namespace {

@@ -5,10 +5,10 @@
 
 #include "cli/verbs.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/io/atomic_file.hpp"
 #include "foresight/predict/predictor.hpp"
 #include "foresight/sim/make_simulator.hpp"
-#include "foresight/sim/synthetic_run.hpp"
+#include "io/atomic_file.hpp"
+#include "sim/synthetic_run.hpp"
 
 namespace foresight::cli {
 namespace {

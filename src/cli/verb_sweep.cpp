@@ -5,10 +5,10 @@
 
 #include "cli/detect_shared.hpp"
 #include "cli/verbs.hpp"
-#include "foresight/io/atomic_file.hpp"
-#include "foresight/study/sweep_merge.hpp"
 #include "foresight/study/sweep_plan.hpp"
 #include "foresight/study/sweep_run.hpp"
+#include "io/atomic_file.hpp"
+#include "study/sweep_merge.hpp"
 
 namespace foresight::cli {
 namespace {

@@ -9,9 +9,9 @@
 
 #include "cli/verbs.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/io/atomic_file.hpp"
 #include "foresight/track/floor_track.hpp"
 #include "foresight/track/pose_csv.hpp"
+#include "io/atomic_file.hpp"
 
 namespace foresight::cli {
 namespace {

@@ -1,7 +1,7 @@
-// The controllers by name (see foresight/control/controllers.hpp).
-#include "foresight/control/controllers.hpp"
+// The controllers by name (see control/controllers.hpp).
+#include "control/controllers.hpp"
 
-#include "foresight/control/wall_follower.hpp"
+#include "control/wall_follower.hpp"
 #include "foresight/core/error.hpp"
 
 namespace foresight {

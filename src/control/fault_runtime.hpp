@@ -9,9 +9,9 @@
 #include <limits>
 #include <vector>
 
+#include "core/rng.hpp"
 #include "foresight/control/controller.hpp"
 #include "foresight/control/fault.hpp"
-#include "foresight/core/rng.hpp"
 #include "foresight/core/robot_io.hpp"
 
 namespace foresight {

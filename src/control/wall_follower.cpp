@@ -1,5 +1,5 @@
-// The right-hand wall follower (see foresight/control/wall_follower.hpp).
-#include "foresight/control/wall_follower.hpp"
+// The right-hand wall follower (see control/wall_follower.hpp).
+#include "control/wall_follower.hpp"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "foresight/core/checks.hpp"
+#include "core/checks.hpp"
 
 #include <cmath>
 #include <sstream>

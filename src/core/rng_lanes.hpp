@@ -7,7 +7,7 @@
 #include <cstdint>
 
 #include "core/lanes.hpp"
-#include "foresight/core/rng.hpp"
+#include "core/rng.hpp"
 
 namespace foresight {
 

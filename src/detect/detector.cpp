@@ -7,11 +7,11 @@
 #include <sstream>
 #include <string>
 
+#include "core/checks.hpp"
+#include "core/rng.hpp"
+#include "detect/live_detector.hpp"
 #include "foresight/control/controller.hpp"
-#include "foresight/core/checks.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/core/rng.hpp"
-#include "foresight/detect/live_detector.hpp"
 #include "foresight/predict/forecast_score.hpp"
 #include "foresight/predict/predictor.hpp"
 

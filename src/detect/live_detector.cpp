@@ -1,5 +1,5 @@
-// The detector fed frame by frame (see foresight/detect/live_detector.hpp).
-#include "foresight/detect/live_detector.hpp"
+// The detector fed frame by frame (see detect/live_detector.hpp).
+#include "detect/live_detector.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
-// Live detection of every body in a stream (see foresight/detect/live_monitor.hpp).
-#include "foresight/detect/live_monitor.hpp"
+// Live detection of every body in a stream (see detect/live_monitor.hpp).
+#include "detect/live_monitor.hpp"
 
-#include "foresight/core/checks.hpp"
+#include "core/checks.hpp"
 
 namespace foresight {
 

@@ -1,13 +1,13 @@
-// The repeated-runs analysis (see foresight/detect/repeats.hpp).
-#include "foresight/detect/repeats.hpp"
+// The repeated-runs analysis (see detect/repeats.hpp).
+#include "detect/repeats.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "foresight/core/checks.hpp"
+#include "core/checks.hpp"
+#include "core/rng.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/core/rng.hpp"
 
 namespace foresight {
 namespace {

@@ -1,5 +1,5 @@
-// ROC analysis of the detector (see foresight/detect/roc.hpp).
-#include "foresight/detect/roc.hpp"
+// ROC analysis of the detector (see detect/roc.hpp).
+#include "detect/roc.hpp"
 
 #include <algorithm>
 #include <cmath>

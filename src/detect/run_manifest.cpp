@@ -1,5 +1,5 @@
-// The run manifest (see foresight/detect/run_manifest.hpp).
-#include "foresight/detect/run_manifest.hpp"
+// The run manifest (see detect/run_manifest.hpp).
+#include "detect/run_manifest.hpp"
 
 #include <filesystem>
 #include <string>

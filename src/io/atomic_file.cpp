@@ -1,4 +1,4 @@
-#include "foresight/io/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -13,7 +13,7 @@
 #include <utility>
 
 #include "foresight/core/error.hpp"
-#include "foresight/io/interrupt_cleanup.hpp"
+#include "io/interrupt_cleanup.hpp"
 
 namespace foresight {
 namespace fs = std::filesystem;

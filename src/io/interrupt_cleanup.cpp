@@ -1,4 +1,4 @@
-#include "foresight/io/interrupt_cleanup.hpp"
+#include "io/interrupt_cleanup.hpp"
 
 #include <fcntl.h>
 #include <pthread.h>

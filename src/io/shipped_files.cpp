@@ -1,4 +1,4 @@
-#include "foresight/io/shipped_files.hpp"
+#include "io/shipped_files.hpp"
 
 #include <dlfcn.h>
 #include <link.h>

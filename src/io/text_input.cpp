@@ -14,7 +14,7 @@
 #include <thread>
 
 #include "foresight/core/error.hpp"
-#include "foresight/io/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 
 namespace foresight::io {
 namespace {

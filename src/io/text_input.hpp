@@ -11,7 +11,7 @@
 #include <string>
 #include <string_view>
 
-#include "foresight/io/follow.hpp"
+#include "io/follow.hpp"
 
 namespace foresight::io {
 

@@ -13,8 +13,8 @@
 #include <iterator>
 #include <vector>
 
-#include "foresight/core/hash.hpp"
-#include "foresight/io/interrupt_cleanup.hpp"
+#include "core/hash.hpp"
+#include "io/interrupt_cleanup.hpp"
 
 namespace foresight::mesh_cache {
 namespace {

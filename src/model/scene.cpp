@@ -1,7 +1,7 @@
 #include "foresight/model/scene.hpp"
 
-#include "foresight/control/controllers.hpp"
-#include "foresight/io/shipped_files.hpp"
+#include "control/controllers.hpp"
+#include "io/shipped_files.hpp"
 
 namespace foresight {
 

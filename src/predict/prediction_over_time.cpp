@@ -1,12 +1,12 @@
-// Predicted distributions over a horizon (see foresight/predict/prediction_over_time.hpp).
-#include "foresight/predict/prediction_over_time.hpp"
+// Predicted distributions over a horizon (see predict/prediction_over_time.hpp).
+#include "predict/prediction_over_time.hpp"
 
 #include <cmath>
 
 #include "foresight/control/controller.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/rollout/rollout_draw.hpp"
 #include "predict/parallel_chunks.hpp"
+#include "rollout/rollout_draw.hpp"
 
 namespace foresight {
 namespace {

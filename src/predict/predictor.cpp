@@ -4,8 +4,8 @@
 #include <cmath>
 #include <thread>
 
+#include "core/checks.hpp"
 #include "foresight/control/controller.hpp"
-#include "foresight/core/checks.hpp"
 #include "foresight/core/error.hpp"
 #include "predict/parallel_chunks.hpp"
 

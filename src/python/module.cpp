@@ -16,13 +16,12 @@
 #include <utility>
 #include <vector>
 
+#include "control/controllers.hpp"
 #include "foresight/calibrate/ir_sweep.hpp"
 #include "foresight/calibrate/refit.hpp"
-#include "foresight/control/controllers.hpp"
 #include "foresight/control/fault.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/detect/detector.hpp"
-#include "foresight/io/shipped_files.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/model/fidelity.hpp"
 #include "foresight/model/scene.hpp"
@@ -32,6 +31,7 @@
 #include "foresight/track/pose_csv.hpp"
 #include "foresight/track/track_stream.hpp"
 #include "foresight/track/tracked_pose.hpp"
+#include "io/shipped_files.hpp"
 
 namespace py = pybind11;
 

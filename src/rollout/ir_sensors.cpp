@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/rng.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/core/rng.hpp"
 
 namespace foresight {
 

@@ -20,9 +20,9 @@
 #include <cstdint>
 
 #include "core/lanes.hpp"
+#include "core/rng.hpp"
 #include "foresight/control/controller.hpp"
 #include "foresight/core/pose.hpp"
-#include "foresight/core/rng.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/model/robot_model.hpp"
 

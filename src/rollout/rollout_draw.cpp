@@ -1,10 +1,10 @@
-// What a rollout draws before its first step (see foresight/rollout/rollout_draw.hpp).
-#include "foresight/rollout/rollout_draw.hpp"
+// What a rollout draws before its first step (see rollout/rollout_draw.hpp).
+#include "rollout/rollout_draw.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "foresight/core/rng.hpp"
+#include "core/rng.hpp"
 
 namespace foresight {
 namespace {

@@ -7,11 +7,11 @@
 #include <utility>
 
 #include "control/braitenberg_lanes.hpp"
+#include "core/rng.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/core/rng.hpp"
-#include "foresight/rollout/rollout_draw.hpp"
 #include "rollout/ir_sensors.hpp"
 #include "rollout/planar_scenery.hpp"
+#include "rollout/rollout_draw.hpp"
 #include "sensor/ir_lookup_lanes.hpp"
 
 namespace foresight {

@@ -20,14 +20,14 @@
 
 #include "control/fault_runtime.hpp"
 #include "core/lanes.hpp"
+#include "core/rng.hpp"
 #include "core/rng_lanes.hpp"
 #include "foresight/control/fault.hpp"
-#include "foresight/core/rng.hpp"
-#include "foresight/rollout/rollout_draw.hpp"
 #include "foresight/rollout/simulator.hpp"
 #include "foresight/sensor/ir_lookup.hpp"
 #include "rollout/arena_geometry.hpp"
 #include "rollout/planar_motion.hpp"
+#include "rollout/rollout_draw.hpp"
 
 namespace foresight {
 

@@ -1,13 +1,13 @@
-// Synthetic labelled runs (see foresight/sim/synthetic_run.hpp).
-#include "foresight/sim/synthetic_run.hpp"
+// Synthetic labelled runs (see sim/synthetic_run.hpp).
+#include "sim/synthetic_run.hpp"
 
 #include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "core/rng.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/core/rng.hpp"
 #include "foresight/sim/make_simulator.hpp"
 
 namespace foresight {

@@ -1,5 +1,5 @@
-// Merging a sweep's results (see foresight/study/sweep_merge.hpp).
-#include "foresight/study/sweep_merge.hpp"
+// Merging a sweep's results (see study/sweep_merge.hpp).
+#include "study/sweep_merge.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -9,11 +9,11 @@
 #include <optional>
 #include <sstream>
 
+#include "core/hash.hpp"
+#include "core/rng.hpp"
+#include "detect/roc.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/core/hash.hpp"
-#include "foresight/core/rng.hpp"
 #include "foresight/detect/alarms.hpp"
-#include "foresight/detect/roc.hpp"
 #include "foresight/study/sweep_plan.hpp"
 
 namespace foresight {

@@ -8,15 +8,15 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "core/hash.hpp"
+#include "core/rng.hpp"
+#include "detect/run_manifest.hpp"
 #include "foresight/control/fault.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/core/hash.hpp"
-#include "foresight/core/rng.hpp"
 #include "foresight/detect/detector.hpp"
-#include "foresight/detect/run_manifest.hpp"
-#include "foresight/io/atomic_file.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/model/fidelity.hpp"
+#include "io/atomic_file.hpp"
 #include "io/text_input.hpp"
 #include "io/yaml_map.hpp"
 

@@ -13,13 +13,13 @@
 
 #include "foresight/core/error.hpp"
 #include "foresight/detect/detector.hpp"
-#include "foresight/io/atomic_file.hpp"
-#include "foresight/io/interrupt_cleanup.hpp"
 #include "foresight/model/scene.hpp"
 #include "foresight/rollout/simulator.hpp"
 #include "foresight/sim/make_simulator.hpp"
-#include "foresight/sim/synthetic_run.hpp"
 #include "foresight/track/tracked_pose.hpp"
+#include "io/atomic_file.hpp"
+#include "io/interrupt_cleanup.hpp"
+#include "sim/synthetic_run.hpp"
 
 namespace foresight {
 namespace {

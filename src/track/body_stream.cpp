@@ -1,5 +1,5 @@
-// The frames of every rigid body in a stream (see foresight/track/body_stream.hpp).
-#include "foresight/track/body_stream.hpp"
+// The frames of every rigid body in a stream (see track/body_stream.hpp).
+#include "track/body_stream.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,13 +11,13 @@
 #include "foresight/core/error.hpp"
 #include "foresight/track/motive_csv.hpp"
 #include "foresight/track/pose_csv.hpp"
-#include "foresight/track/track_format.hpp"
 #include "foresight/track/tracked_pose.hpp"
 #include "io/csv_reader.hpp"
 #include "io/file_checks.hpp"
 #include "track/motive_frame_reader.hpp"
 #include "track/pose_csv_frame_reader.hpp"
 #include "track/stream_of_bodies.hpp"
+#include "track/track_format.hpp"
 
 namespace foresight {
 namespace {

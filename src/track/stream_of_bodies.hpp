@@ -1,10 +1,10 @@
 #pragma once
-// open_body_stream (foresight/track/body_stream.hpp) on an input already open (whose first
+// open_body_stream (track/body_stream.hpp) on an input already open (whose first
 // bytes may have been peeked at, as open_track_stream does). Internal to the library.
 #include <memory>
 
-#include "foresight/track/body_stream.hpp"
 #include "io/csv_reader.hpp"
+#include "track/body_stream.hpp"
 
 namespace foresight::track {
 

@@ -6,12 +6,12 @@
 #include <vector>
 
 #include "foresight/core/error.hpp"
-#include "foresight/track/body_stream.hpp"
 #include "foresight/track/floor_track.hpp"
-#include "foresight/track/track_format.hpp"
+#include "track/body_stream.hpp"
 #include "track/motive_frame_reader.hpp"
 #include "track/pose_csv_frame_reader.hpp"
 #include "track/stream_of_bodies.hpp"
+#include "track/track_format.hpp"
 
 namespace foresight {
 namespace {

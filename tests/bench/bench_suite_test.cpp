@@ -9,10 +9,10 @@
 #include <set>
 
 #include "foresight/core/error.hpp"
-#include "foresight/io/atomic_file.hpp"
 #include "foresight/model/scene.hpp"
 #include "foresight/sim/make_simulator.hpp"
 #include "foresight/track/floor_track.hpp"
+#include "io/atomic_file.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {

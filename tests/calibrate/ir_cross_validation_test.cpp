@@ -1,5 +1,5 @@
 // Cross-validation of the ray IR model on the recorded sweep.
-#include "foresight/calibrate/ir_cross_validation.hpp"
+#include "calibrate/ir_cross_validation.hpp"
 
 #include <gtest/gtest.h>
 

@@ -4,10 +4,10 @@
 
 #include <cmath>
 
+#include "calibrate/sweep_geometry.hpp"
+#include "core/rng.hpp"
 #include "foresight/calibrate/ir_evaluation.hpp"
-#include "foresight/calibrate/sweep_geometry.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/core/rng.hpp"
 #include "foresight/model/fidelity.hpp"
 #include "support/test_support.hpp"
 

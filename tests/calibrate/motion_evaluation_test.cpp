@@ -1,6 +1,6 @@
 // Evaluating the motion model on tracked runs: from each run's own start, through the tracked
 // pivot, per horizon.
-#include "foresight/calibrate/motion_evaluation.hpp"
+#include "calibrate/motion_evaluation.hpp"
 
 #include <gtest/gtest.h>
 

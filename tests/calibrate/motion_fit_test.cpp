@@ -4,8 +4,8 @@
 
 #include <cmath>
 
+#include "core/rng.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/core/rng.hpp"
 #include "rollout/planar_motion.hpp"
 #include "support/test_support.hpp"
 

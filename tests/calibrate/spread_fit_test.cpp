@@ -10,8 +10,8 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
+#include "core/rng.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/core/rng.hpp"
 #include "foresight/model/calibration.hpp"
 #include "support/test_support.hpp"
 

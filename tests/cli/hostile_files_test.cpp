@@ -12,7 +12,7 @@
 #include <thread>
 
 #include "foresight/core/error.hpp"
-#include "foresight/io/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 #include "io/csv_reader.hpp"
 #include "support/test_support.hpp"
 

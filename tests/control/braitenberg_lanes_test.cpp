@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "foresight/core/rng.hpp"
+#include "core/rng.hpp"
 
 namespace foresight {
 namespace {

@@ -5,8 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "foresight/control/controllers.hpp"
-#include "foresight/control/wall_follower.hpp"
+#include "control/controllers.hpp"
+#include "control/wall_follower.hpp"
 #include "foresight/predict/predictor.hpp"
 #include "foresight/sim/make_simulator.hpp"
 #include "support/test_support.hpp"

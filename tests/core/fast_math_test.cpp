@@ -8,7 +8,7 @@
 #include <cmath>
 #include <limits>
 
-#include "foresight/core/rng.hpp"
+#include "core/rng.hpp"
 #include "sensor/ir_ray_equation.hpp"
 #include "support/test_support.hpp"
 

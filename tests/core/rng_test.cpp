@@ -1,6 +1,6 @@
-// The rollouts' random number generator (foresight/core/rng.hpp): its uniform pairs are exactly the
+// The rollouts' random number generator (core/rng.hpp): its uniform pairs are exactly the
 // documented 2 u - 1 of each 32-bit half, whichever instruction set converts them.
-#include "foresight/core/rng.hpp"
+#include "core/rng.hpp"
 
 #include <gtest/gtest.h>
 

@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <vector>
 
-#include "foresight/detect/roc.hpp"
+#include "detect/roc.hpp"
 
 namespace foresight {
 namespace {

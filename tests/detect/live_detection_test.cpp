@@ -21,12 +21,12 @@
 #include <thread>
 #include <vector>
 
-#include "foresight/detect/live_detector.hpp"
+#include "detect/live_detector.hpp"
 #include "foresight/sim/make_simulator.hpp"
-#include "foresight/track/body_stream.hpp"
 #include "foresight/track/floor_track.hpp"
 #include "foresight/track/motive_csv.hpp"
 #include "support/test_support.hpp"
+#include "track/body_stream.hpp"
 
 extern char** environ;
 

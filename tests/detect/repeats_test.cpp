@@ -1,6 +1,6 @@
 // The predicted distribution over time and the repeated-runs analysis, on runs simulated by the
 // model (healthy and faulty) and, when ../shared is present, on the recorded repeats.
-#include "foresight/detect/repeats.hpp"
+#include "detect/repeats.hpp"
 
 #include <gtest/gtest.h>
 

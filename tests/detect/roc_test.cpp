@@ -1,5 +1,5 @@
 // ROC analysis: curves as scikit-learn computes them, and the detector's ROC at one period.
-#include "foresight/detect/roc.hpp"
+#include "detect/roc.hpp"
 
 #include <gtest/gtest.h>
 

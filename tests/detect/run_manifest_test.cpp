@@ -1,5 +1,5 @@
 // The run manifest: `file,fault_onset_s[,fault]`, relative paths from the manifest's folder.
-#include "foresight/detect/run_manifest.hpp"
+#include "detect/run_manifest.hpp"
 
 #include <gtest/gtest.h>
 

@@ -7,9 +7,9 @@
 #include <string>
 
 #include "foresight/core/error.hpp"
-#include "foresight/io/shipped_files.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/model/fidelity.hpp"
+#include "io/shipped_files.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {

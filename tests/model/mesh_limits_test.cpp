@@ -14,9 +14,9 @@
 #include <thread>
 
 #include "foresight/core/error.hpp"
-#include "foresight/io/shipped_files.hpp"
 #include "foresight/model/mesh.hpp"
 #include "foresight/model/robot_model.hpp"
+#include "io/shipped_files.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {

@@ -7,9 +7,9 @@
 #include <regex>
 
 #include "foresight/core/error.hpp"
-#include "foresight/io/shipped_files.hpp"
 #include "foresight/model/arena.hpp"
 #include "foresight/model/scene.hpp"
+#include "io/shipped_files.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {

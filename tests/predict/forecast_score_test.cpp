@@ -9,7 +9,7 @@
 #include <cmath>
 #include <vector>
 
-#include "foresight/core/rng.hpp"
+#include "core/rng.hpp"
 #include "foresight/model/scene.hpp"
 #include "foresight/predict/predictor.hpp"
 #include "foresight/sim/make_simulator.hpp"

@@ -8,9 +8,9 @@
 #include <filesystem>
 #include <regex>
 
-#include "foresight/io/shipped_files.hpp"
 #include "foresight/model/arena.hpp"
 #include "foresight/model/scene.hpp"
+#include "io/shipped_files.hpp"
 #include "sim/kinematic_simulator.hpp"
 #include "support/test_support.hpp"
 

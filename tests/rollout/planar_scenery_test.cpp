@@ -10,7 +10,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "foresight/core/rng.hpp"
+#include "core/rng.hpp"
 #include "rollout/ir_sensors.hpp"
 #include "sim/bullet/bullet_test_support.hpp"
 #include "sim/bullet/scenery.hpp"

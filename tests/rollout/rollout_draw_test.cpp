@@ -1,6 +1,6 @@
 // What a rollout draws before its first step (rollout_draw.hpp): Student-t gains of any real
 // degrees of freedom follow that distribution, and a fractional part moves no other draw.
-#include "foresight/rollout/rollout_draw.hpp"
+#include "rollout/rollout_draw.hpp"
 
 #include <gtest/gtest.h>
 

@@ -9,7 +9,7 @@
 #include <limits>
 #include <vector>
 
-#include "foresight/core/rng.hpp"
+#include "core/rng.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {

@@ -6,10 +6,10 @@
 #include <cstring>
 #include <vector>
 
+#include "core/rng.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/core/rng.hpp"
-#include "foresight/io/shipped_files.hpp"
 #include "foresight/model/arena.hpp"
+#include "io/shipped_files.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {

@@ -1,6 +1,6 @@
-// Synthetic labelled runs (foresight/sim/synthetic_run.hpp): written in the recorded runs'
+// Synthetic labelled runs (sim/synthetic_run.hpp): written in the recorded runs'
 // formats, they read back to the simulated run within the tracking's noise.
-#include "foresight/sim/synthetic_run.hpp"
+#include "sim/synthetic_run.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,12 +1,12 @@
-// Merging sweep results (foresight/study/sweep_merge.hpp): the statistics on hand-made results
+// Merging sweep results (study/sweep_merge.hpp): the statistics on hand-made results
 // whose answers are known, the intervals, and the refusals.
-#include "foresight/study/sweep_merge.hpp"
+#include "study/sweep_merge.hpp"
 
 #include <gtest/gtest.h>
 
 #include <sstream>
 
-#include "foresight/detect/roc.hpp"
+#include "detect/roc.hpp"
 #include "support/test_support.hpp"
 
 namespace foresight {

@@ -12,7 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "foresight/core/rng.hpp"
+#include "core/rng.hpp"
 #include "foresight/sim/make_simulator.hpp"
 #include "foresight/track/floor_track.hpp"
 

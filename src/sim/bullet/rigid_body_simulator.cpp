@@ -9,12 +9,12 @@
 #include <mutex>
 #include <sstream>
 
+#include "core/rng.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/core/rng.hpp"
-#include "foresight/rollout/rollout_draw.hpp"
 #include "rollout/arena_geometry.hpp"
 #include "rollout/ir_sensors.hpp"
 #include "rollout/planar_motion.hpp"
+#include "rollout/rollout_draw.hpp"
 #include "sim/bullet/scenery_impl.hpp"
 
 namespace foresight {

@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
-#include "foresight/io/shipped_files.hpp"
 #include "foresight/track/motive_csv.hpp"
+#include "io/shipped_files.hpp"
 #include "sim/bullet/bullet_test_support.hpp"
 #include "support/test_support.hpp"
 

@@ -1,15 +1,15 @@
 // The ray-cast IR sensors (src/rollout/ir_sensors.hpp, scenery.hpp): geometry against
 // analytic values, reflectance, obstacles, agreement with the lookup model, refresh.
 #include "rollout/ir_sensors.hpp"
-#include "sim/bullet/scenery.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "foresight/core/rng.hpp"
+#include "core/rng.hpp"
 #include "foresight/sim/make_simulator.hpp"
 #include "sim/bullet/bullet_test_support.hpp"
+#include "sim/bullet/scenery.hpp"
 #include "sim/kinematic_simulator.hpp"
 #include "support/test_support.hpp"
 

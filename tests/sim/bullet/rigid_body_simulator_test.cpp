@@ -7,9 +7,9 @@
 #include <cmath>
 
 #include "foresight/core/error.hpp"
-#include "foresight/io/shipped_files.hpp"
 #include "foresight/predict/predictor.hpp"
 #include "foresight/sim/make_simulator.hpp"
+#include "io/shipped_files.hpp"
 #include "rollout/arena_geometry.hpp"
 #include "sim/bullet/bullet_test_support.hpp"
 #include "sim/kinematic_simulator.hpp"

@@ -9,9 +9,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "foresight/core/rng.hpp"
-#include "sim/bullet/bullet_test_support.hpp"
+#include "core/rng.hpp"
 #include "rollout/ir_sensors.hpp"
+#include "sim/bullet/bullet_test_support.hpp"
 
 namespace foresight {
 namespace {

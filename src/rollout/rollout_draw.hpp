@@ -7,8 +7,8 @@
 #include <array>
 #include <cstdint>
 
+#include "core/rng.hpp"
 #include "foresight/core/pose.hpp"
-#include "foresight/core/rng.hpp"
 #include "foresight/core/robot_io.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/rollout/simulator.hpp"

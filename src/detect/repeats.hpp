@@ -15,9 +15,9 @@
 
 #include "foresight/detect/detector.hpp"
 #include "foresight/predict/forecast_score.hpp"
-#include "foresight/predict/prediction_over_time.hpp"
 #include "foresight/rollout/simulator.hpp"
 #include "foresight/track/tracked_pose.hpp"
+#include "predict/prediction_over_time.hpp"
 
 namespace foresight {
 

@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
+#include "detect/live_detector.hpp"
 #include "foresight/detect/detector.hpp"
-#include "foresight/detect/live_detector.hpp"
 #include "foresight/rollout/simulator.hpp"
-#include "foresight/track/body_stream.hpp"
+#include "track/body_stream.hpp"
 
 namespace foresight {
 

@@ -20,9 +20,9 @@
 #include <vector>
 
 #include "foresight/core/pose.hpp"
-#include "foresight/io/follow.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/track/floor_track.hpp"
+#include "io/follow.hpp"
 
 namespace foresight {
 

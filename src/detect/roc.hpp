@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "detect/run_manifest.hpp"
 #include "foresight/detect/alarms.hpp"
 #include "foresight/detect/detector.hpp"
-#include "foresight/detect/run_manifest.hpp"
 #include "foresight/rollout/simulator.hpp"
 #include "foresight/track/tracked_pose.hpp"
 
