@@ -64,16 +64,23 @@ list(FILTER FORESIGHT_LIB_SOURCES EXCLUDE REGEX "/src/(cli|python)/")
 # Compiled once, into an object library that makes two libraries:
 # - foresight, shared and installed: what a program of the public API links. Its public headers
 #   (include/foresight/) show only the standard library, so such a program needs none of its
-#   dependencies' headers or libraries; and it finds the shipped files relative to itself
+#   dependencies' headers or libraries; it exports only what they declare FORESIGHT_API (symbols
+#   are hidden by default), and it finds the shipped files relative to itself
 #   (src/io/shipped_files.cpp), in the build tree as once installed.
 # - foresight_internal, static and not installed: the same objects, with src/ and the
 #   dependencies as usage requirements, for what reaches into the internals: the command, the
 #   Python module, the tests, the bench and the fuzzers.
 add_library(foresight_objects OBJECT ${FORESIGHT_LIB_SOURCES})
-set_target_properties(foresight_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(foresight_objects PROPERTIES POSITION_INDEPENDENT_CODE ON
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+# FORESIGHT_API (build/include/foresight/export.hpp, installed beside the public headers): what
+# the public headers declare with it is exported, everything else is hidden.
+include(GenerateExportHeader)
+generate_export_header(foresight_objects BASE_NAME foresight EXPORT_MACRO_NAME FORESIGHT_API
+  EXPORT_FILE_NAME ${CMAKE_BINARY_DIR}/include/foresight/export.hpp)
 target_compile_features(foresight_objects PUBLIC cxx_std_17)
 target_include_directories(foresight_objects PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include
-  ${CMAKE_CURRENT_SOURCE_DIR}/src ${urdfdom_INCLUDE_DIRS})
+  ${CMAKE_BINARY_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src ${urdfdom_INCLUDE_DIRS})
 target_include_directories(foresight_objects SYSTEM PRIVATE ${FORESIGHT_BULLET_INCLUDE_DIR})
 target_compile_definitions(foresight_objects PRIVATE BT_USE_DOUBLE_PRECISION)
 # No errno from math functions (nothing reads it) and no floating-point traps (none are enabled):
@@ -95,16 +102,21 @@ set_target_properties(foresight PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
 target_include_directories(foresight
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(foresight
   PUBLIC Threads::Threads
   PRIVATE ${CMAKE_DL_LIBS} ${FORESIGHT_INTERNAL_DEPENDENCIES})
+target_link_options(foresight PRIVATE
+  -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/cmake/foresight.map)
+set_property(TARGET foresight APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/foresight.map)
 
 add_library(foresight_internal STATIC $<TARGET_OBJECTS:foresight_objects>)
 set_target_properties(foresight_internal PROPERTIES LINKER_LANGUAGE CXX)
 target_compile_features(foresight_internal PUBLIC cxx_std_17)
 target_include_directories(foresight_internal
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_BINARY_DIR}/include
+         ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(foresight_internal
   PUBLIC Threads::Threads ${CMAKE_DL_LIBS} ${FORESIGHT_INTERNAL_DEPENDENCIES})
 # g++ warns (-Wsubobject-linkage) when a class of this file holds file-local types and the
@@ -181,7 +193,9 @@ install(TARGETS foresight EXPORT foresightTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS foresight_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/foresight DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The public headers only (the internal ones are in src/), and the generated export macro.
+install(DIRECTORY include/foresight ${CMAKE_BINARY_DIR}/include/foresight
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY models calibration DESTINATION ${CMAKE_INSTALL_DATADIR}/foresight)
 install(DIRECTORY data/sample DESTINATION ${CMAKE_INSTALL_DATADIR}/foresight/data)
 install(FILES scripts/plot_figures.py scripts/plot_bench.py

@@ -18,6 +18,15 @@ for f in bin/foresight include/foresight/predict/predictor.hpp share/foresight/m
   share/foresight/calibration/epuck.yaml share/foresight/scripts/plot_figures.py; do
   [ -e "$prefix/$f" ] || fail "$f is not installed"
 done
+# Only the public API is installed: no process plumbing (io/), no simulator internals; and each
+# header compiles alone against the installed tree (it includes only public headers and std).
+[ ! -e "$prefix/include/foresight/io" ] && [ ! -e "$prefix/include/foresight/core/rng.hpp" ] ||
+  fail "internal headers are installed"
+[ -e "$prefix/include/foresight/export.hpp" ] || fail "foresight/export.hpp is not installed"
+for h in $(cd "$prefix/include" && find foresight -name '*.hpp'); do
+  echo "#include \"$h\"" | g++ -std=c++17 -fsyntax-only -x c++ -I"$prefix/include" - ||
+    fail "$h does not compile alone against the installed headers"
+done
 config=$(find "$prefix" -name foresightConfig.cmake | head -n 1)
 version=$(find "$prefix" -name foresightConfigVersion.cmake | head -n 1)
 pc=$(find "$prefix" -name foresight.pc | head -n 1)

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "foresight/calibrate/ir_sweep.hpp"
+#include "foresight/export.hpp"
 #include "foresight/sensor/ir_lookup.hpp"
 #include "foresight/sensor/ir_ray_model.hpp"
 
@@ -28,14 +29,14 @@ struct IrEvaluation {
 /// The ray model (with `rays` rays per sensor) on `sweep`: each reading against
 /// expected_sweep_reading of its cell. Throws InputError `sweep_file:line: ...` at the first
 /// reading on a surface the model has no reflectance for.
-IrEvaluation evaluate_ray_model(const IrRayModel& model, int rays,
-                                const std::vector<SweepReading>& sweep,
-                                const std::string& sweep_file);
+FORESIGHT_API IrEvaluation evaluate_ray_model(const IrRayModel& model, int rays,
+                                              const std::vector<SweepReading>& sweep,
+                                              const std::string& sweep_file);
 
 /// The minimal model's lookup tables on `sweep`: its single ray along the nominal axis meets the
 /// sheet at the sweep distance whatever the angle, and the tables ignore the surface, so each
 /// reading is compared with clamp(table_i(d), 0, 4095).
-IrEvaluation evaluate_lookup_model(const IrLookupModel& model,
-                                   const std::vector<SweepReading>& sweep);
+FORESIGHT_API IrEvaluation evaluate_lookup_model(const IrLookupModel& model,
+                                                 const std::vector<SweepReading>& sweep);
 
 }  // namespace foresight

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "foresight/calibrate/ir_sweep.hpp"
+#include "foresight/export.hpp"
 #include "foresight/sensor/ir_ray_model.hpp"
 
 namespace foresight {
@@ -60,12 +61,13 @@ struct IrRayFit {
 /// Fits the ray model to `sweep`. Throws InputError (naming `origin`) when a sensor has fewer
 /// cells than twice its 9 parameters, has no cell on the reference surface, when the reference
 /// surface is absent, or when a solve fails.
-IrRayFit fit_ray_model(const std::vector<SweepReading>& sweep, const IrRayFitOptions& options,
-                       const std::string& origin);
+FORESIGHT_API IrRayFit fit_ray_model(const std::vector<SweepReading>& sweep,
+                                     const IrRayFitOptions& options, const std::string& origin);
 
 /// The model's expected reading mu (counts) for one cell of a sweep: the fan of `rays` rays of
 /// sensor `cell.sensor` facing the cell's sheet (see the equation above). Throws InputError when
 /// the model has no reflectance for the cell's surface.
-double expected_sweep_reading(const IrRayModel& model, int rays, const SweepCell& cell);
+FORESIGHT_API double expected_sweep_reading(const IrRayModel& model, int rays,
+                                            const SweepCell& cell);
 
 }  // namespace foresight

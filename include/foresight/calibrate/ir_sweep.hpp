@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "foresight/export.hpp"
 #include "foresight/sensor/ir_lookup.hpp"
 
 namespace foresight {
@@ -38,29 +39,31 @@ inline constexpr double kSweepMinSpanToNoise = 10.0;
 /// row, a non-numeric or negative distance, an angle outside [-90, 90] deg, a sensor index
 /// outside 0..7 or a reading outside 0..4095, for more than kMaxSweepSurfaces distinct surfaces
 /// (at the line of the first beyond them), and for a file with no rows.
-std::vector<SweepReading> read_sweep(const std::string& path);
+FORESIGHT_API std::vector<SweepReading> read_sweep(const std::string& path);
 
 /// Fits the minimal model's tables from the face-on (angle 0) readings on `surface`: at each
 /// measured distance the mean reading, and the half-width of uniform noise with the same
 /// variance as the readings (sqrt(3) times their standard deviation). `pooled` fits one table
 /// to all sensors. Throws InputError (naming `origin`) when a sensor lacks at least two distances
 /// or the sensors were not measured at the same distances, and as check_sensors_respond.
-IrLookupModel fit_lookup_model(const std::vector<SweepReading>& sweep, const std::string& surface,
-                               bool pooled, const std::string& origin);
+FORESIGHT_API IrLookupModel fit_lookup_model(const std::vector<SweepReading>& sweep,
+                                             const std::string& surface, bool pooled,
+                                             const std::string& origin);
 
 /// Throws InputError naming `origin`, the sensor and the surface when a sensor's readings on a
 /// surface do not respond to the sheet: the mean readings of its cells (every distance and angle
 /// on that surface) span less than kSweepMinSpanCounts, or less than kSweepMinSpanToNoise times
 /// the spread of its repeated readings (a blind, saturated or disconnected sensor, which a fit
 /// would otherwise "explain" with a flat curve and report as converged).
-void check_sensors_respond(const std::vector<SweepReading>& sweep, const std::string& origin);
+FORESIGHT_API void check_sensors_respond(const std::vector<SweepReading>& sweep,
+                                         const std::string& origin);
 
 /// The face-on readings (angle 0) of `sweep` on `surface`: those fit_lookup_model fits.
-std::vector<SweepReading> face_on_readings(const std::vector<SweepReading>& sweep,
-                                           const std::string& surface);
+FORESIGHT_API std::vector<SweepReading> face_on_readings(const std::vector<SweepReading>& sweep,
+                                                         const std::string& surface);
 
 /// One cell of a sweep: every repeated reading of one sensor at one distance, angle and surface.
-struct SweepCell {
+struct FORESIGHT_API SweepCell {
   int sensor = 0;
   double distance_m = 0.0;
   double angle_rad = 0.0;
@@ -77,12 +80,12 @@ struct SweepCell {
 };
 
 /// Groups a sweep into cells, ordered by sensor, surface, distance and angle.
-std::vector<SweepCell> sweep_cells(const std::vector<SweepReading>& sweep);
+FORESIGHT_API std::vector<SweepCell> sweep_cells(const std::vector<SweepReading>& sweep);
 
 /// The noise floor of a set of cells: the RMS spread of repeated readings within a cell,
 /// sqrt(sum of squared deviations from the cell means / sum of (n - 1)) (counts); 0 when no cell
 /// has two readings. Restricted to `sensor` when it is in 0..7.
-double sweep_noise_floor(const std::vector<SweepCell>& cells, int sensor = -1);
+FORESIGHT_API double sweep_noise_floor(const std::vector<SweepCell>& cells, int sensor = -1);
 
 /// How a sweep is split in two for cross-validation.
 enum class SweepSplit {
@@ -92,7 +95,7 @@ enum class SweepSplit {
 };
 
 /// Half `half` (0 or 1) of `sweep` split as `split`.
-std::vector<SweepReading> split_sweep(const std::vector<SweepReading>& sweep, SweepSplit split,
-                                      int half);
+FORESIGHT_API std::vector<SweepReading> split_sweep(const std::vector<SweepReading>& sweep,
+                                                    SweepSplit split, int half);
 
 }  // namespace foresight

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "foresight/export.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/model/robot_model.hpp"
 #include "foresight/track/onboard_log.hpp"
@@ -42,7 +43,7 @@ struct MotionRun {
 
 /// Throws InputError naming both files unless `log` belongs to `track`: their time spans must
 /// overlap by at least 90% of the longer one and start within 1 s of each other.
-void check_matching_logs(const RobotTrack& track, const OnboardLog& log);
+FORESIGHT_API void check_matching_logs(const RobotTrack& track, const OnboardLog& log);
 
 /// Settings of the fit.
 struct MotionFitOptions {
@@ -98,8 +99,8 @@ struct MotionFit {
 /// (0.2 to 5 times nominal, +-50 mm); and (naming the run's log and tracking) when a run's heading
 /// residual exceeds `max_run_heading_rms_rad`: its log does not drive its tracking (another run's
 /// log, wheels mirrored, the wrong rigid body or up axis).
-MotionFit fit_motion(const std::vector<MotionRun>& runs, const RobotModel& nominal,
-                     const MotorCalibration& motor, double free_radius_m,
-                     const MotionFitOptions& options, const std::string& origin);
+FORESIGHT_API MotionFit fit_motion(const std::vector<MotionRun>& runs, const RobotModel& nominal,
+                                   const MotorCalibration& motor, double free_radius_m,
+                                   const MotionFitOptions& options, const std::string& origin);
 
 }  // namespace foresight

@@ -10,6 +10,7 @@
 #include "foresight/calibrate/ir_ray_fit.hpp"
 #include "foresight/calibrate/ir_sweep.hpp"
 #include "foresight/calibrate/motion_fit.hpp"
+#include "foresight/export.hpp"
 #include "foresight/model/arena.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/model/robot_model.hpp"
@@ -20,7 +21,7 @@ namespace foresight {
 enum class IrModels { lookup, ray, both };
 
 /// "lookup", "ray" or "both"; throws FieldError (model) otherwise.
-IrModels parse_ir_models(const std::string& text);
+FORESIGHT_API IrModels parse_ir_models(const std::string& text);
 
 /// How the IR models are fitted.
 struct IrRefitOptions {
@@ -42,15 +43,16 @@ struct IrRefit {
 /// Fits the IR models `options` asks for to `sweep` (read from `origin`) and puts them into
 /// `base`; the ray model keeps the base's range when it has a ray model. Throws FieldError
 /// (rays_per_sensor) outside [0, 64], InputError (naming `origin`) where a fit fails.
-IrRefit refit_ir(const std::vector<SweepReading>& sweep, const IrRefitOptions& options,
-                 Calibration base, const std::string& origin);
+FORESIGHT_API IrRefit refit_ir(const std::vector<SweepReading>& sweep,
+                               const IrRefitOptions& options, Calibration base,
+                               const std::string& origin);
 
 /// Reads the motion fit's runs: tracking[i] (its pivot: a zero pivot) with its on-board log
 /// onboard[i], checked to belong together (check_matching_logs). Throws FieldError (tracking)
 /// for no run, (onboard) unless the two lists are as long, and InputError for a bad file.
-std::vector<MotionRun> load_motion_runs(const std::vector<std::string>& tracking,
-                                        const std::vector<std::string>& onboard,
-                                        const std::string& body, UpAxis up);
+FORESIGHT_API std::vector<MotionRun> load_motion_runs(const std::vector<std::string>& tracking,
+                                                      const std::vector<std::string>& onboard,
+                                                      const std::string& body, UpAxis up);
 
 /// What a motion refit found.
 struct MotionRefit {
@@ -60,7 +62,8 @@ struct MotionRefit {
 
 /// Fits the motion model to `runs` (fit_motion, default options; `nominal` and `arena` give the
 /// starting geometry and the free radius) and puts it into `base`.
-MotionRefit refit_motion(const std::vector<MotionRun>& runs, const RobotModel& nominal,
-                         const Arena& arena, Calibration base, const std::string& origin);
+FORESIGHT_API MotionRefit refit_motion(const std::vector<MotionRun>& runs,
+                                       const RobotModel& nominal, const Arena& arena,
+                                       Calibration base, const std::string& origin);
 
 }  // namespace foresight

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "foresight/export.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/model/scene.hpp"
 #include "foresight/predict/forecast_score.hpp"
@@ -38,8 +39,9 @@ struct SpreadWindow {
 
 /// The healthy windows of `runs` for each of `periods_s`, skipping those without a tracked pose
 /// (gaps up to `max_gap_s` bridged) at either end. Periods must be whole control steps.
-std::vector<SpreadWindow> healthy_windows(const std::vector<LabelledTrack>& runs,
-                                          const std::vector<double>& periods_s, double max_gap_s);
+FORESIGHT_API std::vector<SpreadWindow> healthy_windows(const std::vector<LabelledTrack>& runs,
+                                                        const std::vector<double>& periods_s,
+                                                        double max_gap_s);
 
 /// How the windows are predicted and scored.
 struct SpreadSettings {
@@ -65,9 +67,9 @@ struct SpreadEvaluation {
 
 /// Predicts every window with `scene` (its fidelity) and process noise `noise` in place of the
 /// calibration's. Throws InputError for a start the simulator refuses.
-SpreadEvaluation evaluate_spread(const Scene& scene, const ProcessNoise& noise,
-                                 const std::vector<SpreadWindow>& windows,
-                                 const SpreadSettings& settings);
+FORESIGHT_API SpreadEvaluation evaluate_spread(const Scene& scene, const ProcessNoise& noise,
+                                               const std::vector<SpreadWindow>& windows,
+                                               const SpreadSettings& settings);
 
 /// The fit.
 struct SpreadFit {
@@ -78,8 +80,8 @@ struct SpreadFit {
 /// Fits the process noise of `scene`'s fidelity to `windows`. Throws FieldError for a
 /// wheel_gain_time_s outside [0, 3600] s or a tail_dof outside [0, 30] (the calibration
 /// file's bounds), and InputError (naming `origin`) when there are fewer than 10 windows.
-SpreadFit fit_spread(const Scene& scene, const std::vector<SpreadWindow>& windows,
-                     const SpreadSettings& settings, const std::string& origin);
+FORESIGHT_API SpreadFit fit_spread(const Scene& scene, const std::vector<SpreadWindow>& windows,
+                                   const SpreadSettings& settings, const std::string& origin);
 
 /// The tails fit_spread_and_tail tries by default: normal gains and Student-t gains of 1 to 5
 /// degrees of freedom, finest where the recorded robot's lie.
@@ -100,17 +102,19 @@ struct SpreadTailFit {
 /// fit_spread with settings.tail_dof set to each of `tail_dofs` in turn, keeping the fit whose
 /// windows' p-values have the smallest Cramer-von Mises distance from uniform (the first of
 /// equals). Throws as fit_spread does, and FieldError for no candidate or one outside [0, 30].
-SpreadTailFit fit_spread_and_tail(const Scene& scene, const std::vector<SpreadWindow>& windows,
-                                  const SpreadSettings& settings,
-                                  const std::vector<double>& tail_dofs, const std::string& origin);
+FORESIGHT_API SpreadTailFit fit_spread_and_tail(const Scene& scene,
+                                                const std::vector<SpreadWindow>& windows,
+                                                const SpreadSettings& settings,
+                                                const std::vector<double>& tail_dofs,
+                                                const std::string& origin);
 
 /// The spread of hand-placed starts: for the poses `starts` of runs meant to start at one pose,
 /// the standard deviation of their positions (per coordinate, pooled) and headings about their
 /// mean, less the tracking's own noise (`tracking`), which each tracked start also carries.
 /// Throws InputError (naming `origin`) for fewer than 3 starts.
-std::array<double, 2> placed_start_spread(const std::vector<Pose2>& starts,
-                                          double tracking_position_sd_m,
-                                          double tracking_heading_sd_rad,
-                                          const std::string& origin);
+FORESIGHT_API std::array<double, 2> placed_start_spread(const std::vector<Pose2>& starts,
+                                                        double tracking_position_sd_m,
+                                                        double tracking_heading_sd_rad,
+                                                        const std::string& origin);
 
 }  // namespace foresight

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "foresight/core/robot_io.hpp"
+#include "foresight/export.hpp"
 
 namespace foresight {
 
@@ -14,7 +15,7 @@ namespace foresight {
 /// a control step with that step's readings and time; it may remember what it saw (a state
 /// machine, a timer). It belongs to its rollout alone, so it needs no locking, and rollouts
 /// never share state, whatever the thread count.
-class ControllerRun {
+class FORESIGHT_API ControllerRun {
  public:
   virtual ~ControllerRun() = default;
   /// The commands for readings `p` at time `t_s` (seconds since the rollout's start: the
@@ -23,7 +24,7 @@ class ControllerRun {
 };
 
 /// A controller: immutable and shared by all rollouts, each of which steps its own run.
-class Controller {
+class FORESIGHT_API Controller {
  public:
   virtual ~Controller() = default;
   /// A fresh run, for one rollout (called once a rollout, before its first step).
@@ -33,7 +34,7 @@ class Controller {
 };
 
 /// A controller without memory: the commands are a function of the step's readings alone.
-class StatelessController : public Controller {
+class FORESIGHT_API StatelessController : public Controller {
  public:
   /// The commands for readings `p` (thread-safe; the hot path: no allocation).
   virtual WheelCommand step(const ProximityReadings& p) const = 0;
@@ -54,7 +55,7 @@ inline int round_half_away_from_zero(double value) {
 ///   left  = base + sum_{i: p[i] > threshold} WL[i] p[i],  right likewise with WR[i] = WL[7-i],
 ///   each clamped to [-1000, 1000] and rounded half away from zero;
 /// threshold 300 counts, base 200 steps/s, WL = [-2.2, -1.4, -0.3, 0, 0, 0.1, 0.7, 1.1].
-class ObstacleAvoidanceController final : public StatelessController {
+class FORESIGHT_API ObstacleAvoidanceController final : public StatelessController {
  public:
   std::string name() const override { return "braitenberg"; }
   /// Inline, so that a simulator that knows the controller can call it without the interface.

@@ -38,6 +38,8 @@
 #include <string>
 #include <vector>
 
+#include "foresight/export.hpp"
+
 namespace foresight {
 
 /// What a dead e-puck proximity sensor reads. The e-puck reports each sensor as the difference
@@ -83,22 +85,22 @@ struct Faults {
 /// Parses the text form above. Throws FieldError("fault", ...) naming the bad item: an unknown
 /// target or kind, a number that is not one or is out of range, a bad onset, more than
 /// kMaxFaults faults.
-Faults parse_faults(const std::string& text);
+FORESIGHT_API Faults parse_faults(const std::string& text);
 /// The faults of every text in turn (a repeated `--fault`), as one list.
-Faults parse_faults(const std::vector<std::string>& texts);
+FORESIGHT_API Faults parse_faults(const std::vector<std::string>& texts);
 
 /// Throws FieldError("fault", ...) unless every fault of `faults` is one parse_faults could
 /// give (targets, values and onsets in range, at most kMaxFaults).
-void validate(const Faults& faults);
+FORESIGHT_API void validate(const Faults& faults);
 
 /// The text form of one fault (parse_faults reads it back to an equal value), e.g.
 /// "left=0.85@60"; the onset is left out when it is 0.
-std::string format_fault(const Fault& fault);
+FORESIGHT_API std::string format_fault(const Fault& fault);
 /// The faults' text forms joined by commas; "none" for none.
-std::string format_faults(const Faults& faults);
+FORESIGHT_API std::string format_faults(const Faults& faults);
 /// "wheel_scale", "wheel_stuck", ... (the enumerator's name).
-const char* fault_kind_name(FaultKind kind);
+FORESIGHT_API const char* fault_kind_name(FaultKind kind);
 /// "left", "right", or "ir0".."ir7": what the fault hits.
-std::string fault_target_name(const Fault& fault);
+FORESIGHT_API std::string fault_target_name(const Fault& fault);
 
 }  // namespace foresight

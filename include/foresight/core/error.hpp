@@ -4,15 +4,17 @@
 #include <string>
 #include <utility>
 
+#include "foresight/export.hpp"
+
 namespace foresight {
 
 /// `v` as a message shows it: the shortest of the default stream format ("0.1", "1e-06").
-std::string number_text(double v);
+FORESIGHT_API std::string number_text(double v);
 
 /// Bad input: a file, a setting or a value that cannot be used. The message is one line,
 /// `file:line: what is wrong` (or `file: ...` when there is no line). Loading and validation
 /// throw it; the hot path never does.
-class InputError : public std::runtime_error {
+class FORESIGHT_API InputError : public std::runtime_error {
  public:
   explicit InputError(const std::string& message) : std::runtime_error(message) {}
 
@@ -29,7 +31,7 @@ class InputError : public std::runtime_error {
 /// A bad value of a named field of a settings value (the field's name carries its unit):
 /// `horizon_s must be in (0, 3600] s`. A front end that sets the field from something the user
 /// typed (a command-line flag, a Python argument) can name that instead, with problem().
-class FieldError : public InputError {
+class FORESIGHT_API FieldError : public InputError {
  public:
   FieldError(std::string field, std::string problem)
       : InputError(field + " " + problem), field_(std::move(field)), problem_(std::move(problem)) {}

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "foresight/detect/detector.hpp"
+#include "foresight/export.hpp"
 
 namespace foresight {
 
@@ -19,7 +20,8 @@ namespace foresight {
 enum class WindowLabel { healthy, faulty, excluded };
 
 /// The label of window [t0_s, t1_s] of a run with fault onset `onset_s` (see the file comment).
-WindowLabel label_window(double t0_s, double t1_s, const std::optional<double>& onset_s);
+FORESIGHT_API WindowLabel label_window(double t0_s, double t1_s,
+                                       const std::optional<double>& onset_s);
 
 /// The alarms of one run.
 struct RunAlarms {
@@ -31,7 +33,7 @@ struct RunAlarms {
 };
 
 /// The alarms of `run` (as scored) for a fault with onset `onset_s` (unset: a healthy run).
-RunAlarms run_alarms(const DetectionRun& run, const std::optional<double>& onset_s);
+FORESIGHT_API RunAlarms run_alarms(const DetectionRun& run, const std::optional<double>& onset_s);
 
 /// A detection run with the onset of its fault.
 struct LabelledRun {
@@ -58,7 +60,7 @@ struct AlarmSummary {
 
 /// Scores every run's windows with (score, threshold), `smooth_windows` for the moving average,
 /// and counts alarms, false alarms and latencies. The runs are rescored in place.
-AlarmSummary summarise_alarms(std::vector<LabelledRun>& runs, int smooth_windows,
-                              DetectionScore score, double threshold);
+FORESIGHT_API AlarmSummary summarise_alarms(std::vector<LabelledRun>& runs, int smooth_windows,
+                                            DetectionScore score, double threshold);
 
 }  // namespace foresight

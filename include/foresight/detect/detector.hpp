@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "foresight/core/pose.hpp"
+#include "foresight/export.hpp"
 #include "foresight/rollout/simulator.hpp"
 #include "foresight/track/track_stream.hpp"
 #include "foresight/track/tracked_pose.hpp"
@@ -56,11 +57,11 @@ inline constexpr DetectionScore kDetectionScores[kDetectionScoreCount] = {
     DetectionScore::surprise};
 
 /// "distance", "smoothed", "mahalanobis", "surprise".
-std::string to_string(DetectionScore score);
+FORESIGHT_API std::string to_string(DetectionScore score);
 /// Parses the names of to_string; throws FieldError (score) otherwise.
-DetectionScore parse_detection_score(const std::string& text);
+FORESIGHT_API DetectionScore parse_detection_score(const std::string& text);
 /// Whether a score is a length in metres (distance, smoothed) rather than dimensionless.
-bool score_in_metres(DetectionScore score);
+FORESIGHT_API bool score_in_metres(DetectionScore score);
 
 /// The default thresholds, by the rule of suggested_threshold() (roc.hpp: 1.2 times the largest
 /// healthy score, rounded up to 5 mm or 5) applied to the 36 healthy windows of the recorded
@@ -82,16 +83,16 @@ inline constexpr double kDefaultFalseAlarmRatePerH = 1.0;
 /// The surprise threshold that flags healthy P-second windows at `rate_per_h` false alarms an
 /// hour: -log10(rate_per_h P / 3600). Throws FieldError unless the rate is positive and finite
 /// and at most one alarm a window.
-double surprise_threshold(double rate_per_h, double period_s);
+FORESIGHT_API double surprise_threshold(double rate_per_h, double period_s);
 
 /// The default threshold for `score` at period `period_s`: the fixed ones above, and for the
 /// surprise the threshold of kDefaultFalseAlarmRatePerH.
-double default_threshold(DetectionScore score, double period_s);
+FORESIGHT_API double default_threshold(DetectionScore score, double period_s);
 
 /// Whether `score`'s default threshold depends on the fidelity and the period it was measured
 /// for (the fixed ones: distance, smoothed, mahalanobis), which default_threshold gives for
 /// `minimal` at 10 s.
-bool fixed_threshold(DetectionScore score);
+FORESIGHT_API bool fixed_threshold(DetectionScore score);
 
 /// Everything the detector is told. Plain values with defaults; validate() checks them.
 struct DetectorSettings {
@@ -120,14 +121,14 @@ struct DetectorSettings {
 /// Throws FieldError unless threshold is finite and >= 0, max_gap_s finite and >= 0,
 /// position_noise_m in (0, 1] and threads in [0, 1024]: the checks the detector's and the
 /// repeated-runs analysis' settings share.
-void require_common_scoring(double threshold, double max_gap_s, double position_noise_m,
-                            int threads);
+FORESIGHT_API void require_common_scoring(double threshold, double max_gap_s,
+                                          double position_noise_m, int threads);
 
 /// Throws FieldError (naming the field) unless period_s is in (0, 3600] and a whole number of at
 /// least one 10 ms control step, samples in [3, 1000000], smooth_windows in [1, 1000], the
 /// threshold finite and >= 0, max_gap_s >= 0, position_noise_m in (0, 1], the start
 /// uncertainties in [0, 0.1] m and [0, pi] rad, start_s finite, and threads in [0, 1024].
-void validate(const DetectorSettings& settings);
+FORESIGHT_API void validate(const DetectorSettings& settings);
 
 /// What a user chooses of the detector (a command's flags, a Python call's arguments); the
 /// threshold and the tracking's noise follow from these and the calibration (detector_settings).
@@ -150,7 +151,8 @@ struct DetectorChoices {
 /// position sd > 0) unless position_noise_m is given. Throws FieldError for a period that is
 /// not whole control steps, a rate with another score or with a threshold, a rate out of range,
 /// and whatever validate() refuses.
-DetectorSettings detector_settings(const DetectorChoices& choices, const SpreadCalibration& spread);
+FORESIGHT_API DetectorSettings detector_settings(const DetectorChoices& choices,
+                                                 const SpreadCalibration& spread);
 
 /// One window [t0, t1 = t0 + P] of a run.
 struct DetectionWindow {
@@ -192,13 +194,13 @@ struct DetectionRun {
 
 /// The seed of window `index`'s prediction: the first output of random stream `index` of
 /// `seed`, so every window has its own streams and no result depends on the thread count.
-std::uint64_t window_seed(std::uint64_t seed, int index);
+FORESIGHT_API std::uint64_t window_seed(std::uint64_t seed, int index);
 
 /// sqrt(d^T (cov + sigma^2 I)^-1 d) for the offset d = observed - mean (metres).
-double mahalanobis_distance(const std::array<double, 2>& observed_m,
-                            const std::array<double, 2>& mean_m,
-                            const std::array<std::array<double, 2>, 2>& cov_m2,
-                            double position_noise_m);
+FORESIGHT_API double mahalanobis_distance(const std::array<double, 2>& observed_m,
+                                          const std::array<double, 2>& mean_m,
+                                          const std::array<std::array<double, 2>, 2>& cov_m2,
+                                          double position_noise_m);
 
 /// What a caller may watch while the detector reads a run (both optional).
 struct DetectionObserver {
@@ -222,17 +224,17 @@ DetectionRun detect(const Simulator& simulator, TrackStream& stream,
                     const DetectorSettings& settings, const DetectionObserver& observer = {});
 
 /// The same over a track in memory.
-DetectionRun detect(const Simulator& simulator, const RobotTrack& track,
-                    const DetectorSettings& settings);
+FORESIGHT_API DetectionRun detect(const Simulator& simulator, const RobotTrack& track,
+                                  const DetectorSettings& settings);
 
 /// The value of `score` for a scored window.
-double window_score(const DetectionWindow& window, DetectionScore score);
+FORESIGHT_API double window_score(const DetectionWindow& window, DetectionScore score);
 
 /// Sets the smoothed distance, the chosen score and the fault flag of a run's windows given one
 /// by one in index order, each as it closes: the mean distance over the scored windows among the
 /// last `smooth_windows` (oldest first), the score, and score >= threshold (a skipped window is
 /// never flagged). rescore() is a loop over it, and a LiveDetector scores each window with it.
-class WindowScorer {
+class FORESIGHT_API WindowScorer {
  public:
   WindowScorer(int smooth_windows, DetectionScore score, double threshold);
   void score(DetectionWindow& w);
@@ -250,6 +252,7 @@ class WindowScorer {
 /// Recomputes the smoothed score of every window for `smooth_windows` windows, then the chosen
 /// score, the fault flags and the first alarm for (`score`, `threshold`); settings records them.
 /// Lets ROC analyses try many thresholds without predicting again.
-void rescore(DetectionRun& run, int smooth_windows, DetectionScore score, double threshold);
+FORESIGHT_API void rescore(DetectionRun& run, int smooth_windows, DetectionScore score,
+                           double threshold);
 
 }  // namespace foresight

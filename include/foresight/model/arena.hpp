@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "foresight/export.hpp"
 #include "foresight/model/mesh.hpp"
 
 namespace foresight {
@@ -25,7 +26,7 @@ enum class ObstacleShape {
 };
 
 /// A static obstacle inside the arena: a box, a cylinder or a mesh with one surface material.
-struct Obstacle {
+struct FORESIGHT_API Obstacle {
   std::string name;     ///< the URDF link it came from
   std::string surface;  ///< the material of its visual, e.g. "arena_wall"
   ObstacleShape shape = ObstacleShape::box;
@@ -47,7 +48,7 @@ struct Obstacle {
 
 /// Immutable description of the arena (frame W: origin at the centre, z up). The floor is the
 /// plane z = 0 of W.
-struct Arena {
+struct FORESIGHT_API Arena {
   std::string source;
   double radius_m = 0.0;       ///< inner radius of the wall
   double wall_height_m = 0.0;  ///< height of the wall's top above the floor
@@ -69,15 +70,15 @@ struct Arena {
 /// a material, an obstacle of another geometry (sphere) or of non-positive size, or no wall;
 /// for a URDF or mesh beyond its bounds (src/model/urdf_limits.hpp, load_mesh), and for more
 /// than kMaxMeshTriangles triangles in all the arena's meshes and obstacle surfaces.
-Arena load_arena(const std::string& urdf_path);
+FORESIGHT_API Arena load_arena(const std::string& urdf_path);
 
 /// The surface of a box of full edge lengths `size_m` centred on its frame, as 12 triangles
 /// with outward winding, in that frame.
-TriangleMesh box_surface(const std::array<double, 3>& size_m);
+FORESIGHT_API TriangleMesh box_surface(const std::array<double, 3>& size_m);
 
 /// The surface of a cylinder (axis along z, centred on its frame) as a prism with closed caps,
 /// with enough sides that every face lies within `tolerance_m` of the true surface (at least
 /// 16 sides), in its frame.
-TriangleMesh cylinder_surface(double radius_m, double length_m, double tolerance_m);
+FORESIGHT_API TriangleMesh cylinder_surface(double radius_m, double length_m, double tolerance_m);
 
 }  // namespace foresight

@@ -3,6 +3,7 @@
 #include <map>
 #include <string>
 
+#include "foresight/export.hpp"
 #include "foresight/sensor/ir_lookup.hpp"
 #include "foresight/sensor/ir_ray_model.hpp"
 
@@ -56,7 +57,7 @@ struct ProcessNoise {
 };
 
 /// How far predictions spread, and how uncertain what they start from is.
-struct SpreadCalibration {
+struct FORESIGHT_API SpreadCalibration {
   bool present = false;  ///< whether the file holds a `spread` section
   /// The tracking's own noise: white jitter of each tracked position coordinate and heading.
   double tracking_position_sd_m = 0.0;
@@ -87,9 +88,9 @@ struct Calibration {
 
 /// Reads a calibration YAML file. Throws InputError `file:line: what` for a missing file,
 /// malformed YAML, an unknown key, a wrong type or an out-of-range value.
-Calibration load_calibration(const std::string& path);
+FORESIGHT_API Calibration load_calibration(const std::string& path);
 
 /// The calibration as YAML text that load_calibration reads back to an equal value.
-std::string format_calibration_yaml(const Calibration& calibration);
+FORESIGHT_API std::string format_calibration_yaml(const Calibration& calibration);
 
 }  // namespace foresight

@@ -3,6 +3,8 @@
 /// every axis can be set on its own, and named presets bundle them.
 #include <string>
 
+#include "foresight/export.hpp"
+
 namespace foresight {
 
 /// How the robot moves.
@@ -43,25 +45,25 @@ struct Fidelity {
 /// - `dynamic`: rigid-body, ray sensors with 7 rays at 64 Hz, dt 10 ms in 2 sub-steps of 5 ms,
 ///   10 solver iterations a sub-step.
 /// All with reading and wheel noise. Throws InputError for an unknown name.
-Fidelity fidelity_preset(const std::string& name);
+FORESIGHT_API Fidelity fidelity_preset(const std::string& name);
 
 /// A preset name, or a YAML file of settings: optional `preset: NAME` (default minimal), then
 /// any of the keys dynamics (kinematic|rigid_body), sensor (lookup|ray), rays_per_sensor, dt_s,
 /// substeps, solver_iterations, sensor_refresh_hz, reading_noise, wheel_noise to override it.
 /// Throws InputError naming the file and line for an unknown key, a wrong type or an
 /// out-of-range value, and naming the file for settings that do not fit together (validate).
-Fidelity load_fidelity(const std::string& name_or_file);
+FORESIGHT_API Fidelity load_fidelity(const std::string& name_or_file);
 
 /// Throws InputError (prefixed with `origin`) unless every axis is in range and the 10 ms
 /// control period is a whole number of steps.
-void validate(const Fidelity& fidelity, const std::string& origin);
+FORESIGHT_API void validate(const Fidelity& fidelity, const std::string& origin);
 
 /// validate(), and throws InputError unless the fidelity's dynamics is `dynamics` (what the
 /// simulator checking it simulates).
-void require_dynamics(const Fidelity& fidelity, Dynamics dynamics);
+FORESIGHT_API void require_dynamics(const Fidelity& fidelity, Dynamics dynamics);
 
 /// Simulation steps per 10 ms control period.
-int steps_per_control_period(const Fidelity& fidelity);
+FORESIGHT_API int steps_per_control_period(const Fidelity& fidelity);
 
 /// Calls visit(key, value) for the name and every axis of `f`, in the order and with the keys of
 /// a fidelity file (dynamics and sensor as their names), so that every writer of a fidelity
@@ -70,8 +72,8 @@ template <class Visit>
 void visit_axes(const Fidelity& f, Visit&& visit);
 
 /// "kinematic"/"rigid_body" and "lookup"/"ray".
-std::string to_string(Dynamics d);
-std::string to_string(SensorModel s);
+FORESIGHT_API std::string to_string(Dynamics d);
+FORESIGHT_API std::string to_string(SensorModel s);
 
 template <class Visit>
 void visit_axes(const Fidelity& f, Visit&& visit) {

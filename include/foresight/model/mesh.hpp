@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "foresight/export.hpp"
+
 namespace foresight {
 
 /// Vertices and triangles of one mesh, already scaled to metres and placed in its link's frame.
@@ -30,8 +32,8 @@ inline constexpr std::size_t kMaxMeshNodes = 100000;
 
 /// Throws InputError `file: owner: mesh scale ... must be finite and positive` (without
 /// `owner: ` when it is empty) unless each of the three factors is finite and positive.
-void require_mesh_scale(const std::string& file, const std::string& owner,
-                        const std::array<double, 3>& scale);
+FORESIGHT_API void require_mesh_scale(const std::string& file, const std::string& owner,
+                                      const std::array<double, 3>& scale);
 
 /// Loads every mesh of a file through assimp and merges them, scaling each vertex by `scale`.
 /// Reads OBJ, STL and COLLADA (.obj, .stl, .dae), and only regular files: a file the mesh
@@ -39,6 +41,6 @@ void require_mesh_scale(const std::string& file, const std::string& owner,
 /// InputError naming `path` when the scale is not finite and positive, when the file is
 /// missing, unreadable, of another format, beyond the maxima above or holds no triangles, and
 /// when a vertex is not finite or farther than 1 km from the origin after scaling.
-TriangleMesh load_mesh(const std::string& path, const std::array<double, 3>& scale);
+FORESIGHT_API TriangleMesh load_mesh(const std::string& path, const std::array<double, 3>& scale);
 
 }  // namespace foresight

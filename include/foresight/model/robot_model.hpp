@@ -4,6 +4,7 @@
 #include <string>
 
 #include "foresight/core/robot_io.hpp"
+#include "foresight/export.hpp"
 #include "foresight/model/mesh.hpp"
 
 namespace foresight {
@@ -52,6 +53,6 @@ struct RobotModel {
 /// missing wheels or sensors, or implausible dimensions, and (`file:line: what`) for a URDF
 /// beyond its bounds: larger than 16 MiB, nested deeper than 64 levels, more than 2000 links or
 /// joints (src/model/urdf_limits.hpp); and for a mesh beyond those of load_mesh.
-RobotModel load_robot(const std::string& urdf_path);
+FORESIGHT_API RobotModel load_robot(const std::string& urdf_path);
 
 }  // namespace foresight

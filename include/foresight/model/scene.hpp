@@ -6,6 +6,7 @@
 
 #include "foresight/control/controller.hpp"
 #include "foresight/control/fault.hpp"
+#include "foresight/export.hpp"
 #include "foresight/model/arena.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/model/fidelity.hpp"
@@ -34,6 +35,6 @@ struct SceneFiles {
 
 /// Loads robot, arena, calibration and fidelity, and makes the controller. Throws InputError for
 /// any bad file, FieldError (controller) for an unknown controller.
-Scene load_scene(const SceneFiles& files);
+FORESIGHT_API Scene load_scene(const SceneFiles& files);
 
 }  // namespace foresight

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "foresight/core/pose.hpp"
+#include "foresight/export.hpp"
 
 namespace foresight {
 
@@ -41,13 +42,13 @@ struct ForecastScore {
 
 /// Scores `observed_m` against `endpoints` (at least 3) with tracking noise `observation_sd_m`
 /// (> 0), the noise drawn from `seed`. Deterministic; no allocation beyond O(N).
-ForecastScore score_forecast(const std::vector<Pose2>& endpoints,
-                             const std::array<double, 2>& observed_m, double observation_sd_m,
-                             std::uint64_t seed);
+FORESIGHT_API ForecastScore score_forecast(const std::vector<Pose2>& endpoints,
+                                           const std::array<double, 2>& observed_m,
+                                           double observation_sd_m, std::uint64_t seed);
 
 /// The p-value of squared distance `q_observed` among the `q` of N predicted observations, by
 /// the rule above (q is reordered).
-double tail_p_value(std::vector<double>& q, double q_observed);
+FORESIGHT_API double tail_p_value(std::vector<double>& q, double q_observed);
 
 /// Summaries over many scored observations.
 struct ForecastSummary {
@@ -71,6 +72,6 @@ struct ForecastSummary {
 inline constexpr std::array<double, 3> kCoverageLevels{0.5, 0.9, 0.99};
 
 /// The summary of `scores` (zeros when empty).
-ForecastSummary summarise_forecasts(const std::vector<ForecastScore>& scores);
+FORESIGHT_API ForecastSummary summarise_forecasts(const std::vector<ForecastScore>& scores);
 
 }  // namespace foresight

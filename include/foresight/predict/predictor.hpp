@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "foresight/core/pose.hpp"
+#include "foresight/export.hpp"
 #include "foresight/rollout/simulator.hpp"
 
 namespace foresight {
@@ -49,23 +50,24 @@ struct Prediction {
 /// Throws FieldError unless the request is usable: finite start, horizon in (0, 3600] s,
 /// samples in [1, 1000000], threads in [0, 1024], start uncertainties finite, position sd in
 /// [0, 0.1] m and heading sd in [0, pi] rad, t0_s in [0, 1e9] s.
-void validate(const PredictionRequest& request);
+FORESIGHT_API void validate(const PredictionRequest& request);
 
 /// Runs request.samples rollouts of `simulator`; rollout i uses random stream i of the seed and
 /// the work is split over threads so that the result is bit-identical for any thread count.
 /// Throws InputError for a bad request or a start pose the simulator refuses.
-Prediction predict(const Simulator& simulator, const PredictionRequest& request);
+FORESIGHT_API Prediction predict(const Simulator& simulator, const PredictionRequest& request);
 
 /// Mean and sample covariance of the positions of `poses` (n - 1 denominator), summed in index
 /// order; the covariance is zero for fewer than two poses.
-void position_statistics(const std::vector<Pose2>& poses, std::array<double, 2>& mean_m,
-                         std::array<std::array<double, 2>, 2>& cov_m2);
+FORESIGHT_API void position_statistics(const std::vector<Pose2>& poses,
+                                       std::array<double, 2>& mean_m,
+                                       std::array<std::array<double, 2>, 2>& cov_m2);
 
 /// The median of the positions of `poses`, per coordinate (the mean of the middle two for an
 /// even count); zeros for none.
-std::array<double, 2> median_position(const std::vector<Pose2>& poses);
+FORESIGHT_API std::array<double, 2> median_position(const std::vector<Pose2>& poses);
 
 /// The number of threads a request with `threads` (0: all cores) uses for `samples` rollouts.
-int resolve_threads(int threads, int samples);
+FORESIGHT_API int resolve_threads(int threads, int samples);
 
 }  // namespace foresight

@@ -5,6 +5,7 @@
 
 #include "foresight/core/pose.hpp"
 #include "foresight/core/robot_io.hpp"
+#include "foresight/export.hpp"
 #include "foresight/model/scene.hpp"
 
 namespace foresight {
@@ -40,7 +41,7 @@ struct StartPose {
 
 /// Runs rollouts of one scene. Implementations hold only const data and are safe to call from
 /// many threads at once; each call owns its mutable state.
-class Simulator {
+class FORESIGHT_API Simulator {
  public:
   virtual ~Simulator() = default;
 

@@ -15,11 +15,12 @@
 #include <vector>
 
 #include "foresight/core/robot_io.hpp"
+#include "foresight/export.hpp"
 
 namespace foresight {
 
 /// One sensor's table. Values, not behaviour: built by calibration, validated on load.
-class IrLookupTable {
+class FORESIGHT_API IrLookupTable {
  public:
   IrLookupTable() = default;
   /// Builds a table; throws InputError (naming `origin`) unless the distances are finite,

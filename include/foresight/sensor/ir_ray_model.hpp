@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "foresight/core/robot_io.hpp"
+#include "foresight/export.hpp"
 
 namespace foresight {
 
@@ -81,7 +82,7 @@ struct RayHit {
 };
 
 /// The ray model of all sensors, with the reflectance of every known surface.
-struct IrRayModel {
+struct FORESIGHT_API IrRayModel {
   std::array<IrRayParameters, kIrSensorCount> sensors{};
   std::map<std::string, double> reflectance{{"arena_wall", 1.0}};
   double max_range_m = 0.12;  ///< rays are cast this far; beyond it a ray sees nothing
@@ -102,12 +103,13 @@ struct RayFan {
 };
 
 /// The fan of sensor parameters `p` with `rays` rays (>= 1).
-RayFan make_ray_fan(const IrRayParameters& p, int rays);
+FORESIGHT_API RayFan make_ray_fan(const IrRayParameters& p, int rays);
 
 /// Mean reading R (counts, not clamped) for the hits of one fan; no allocation. The simulators'
 /// evaluation of the signal: with the fast logarithm and exponential (core/fast_math.hpp),
 /// within 1e-12 (relative) of the standard library's that the calibration fits with.
-double mean_ray_reading(const IrRayParameters& p, const RayFan& fan, const RayHit* hits);
+FORESIGHT_API double mean_ray_reading(const IrRayParameters& p, const RayFan& fan,
+                                      const RayHit* hits);
 
 /// The noisy integer reading for mean `mean_counts`: adds Gaussian noise (when `noise`),
 /// rounds and clamps to [0, 4095].
@@ -115,10 +117,10 @@ int noisy_ray_reading(const IrRayParameters& p, double mean_counts, bool noise, 
 
 /// Noise standard deviation (counts) of a reading whose mean is `mean_counts`:
 /// noise_floor + noise_fraction * max(0, mean - offset).
-double ray_reading_sd(const IrRayParameters& p, double mean_counts);
+FORESIGHT_API double ray_reading_sd(const IrRayParameters& p, double mean_counts);
 
 /// Expected value (counts) of noisy_ray_reading(p, mean_counts, true, .): the mean of the
 /// clamped Gaussian reading (see the equation above); equals clamp(mean, 0, 4095) without noise.
-double expected_ray_reading(const IrRayParameters& p, double mean_counts);
+FORESIGHT_API double expected_ray_reading(const IrRayParameters& p, double mean_counts);
 
 }  // namespace foresight

@@ -3,6 +3,7 @@
 /// rigid-body.
 #include <memory>
 
+#include "foresight/export.hpp"
 #include "foresight/model/scene.hpp"
 #include "foresight/rollout/simulator.hpp"
 
@@ -10,9 +11,9 @@ namespace foresight {
 
 /// The simulator for the scene's fidelity; it keeps the scene alive as long as it needs it.
 /// Throws InputError when the fidelity asks for something this build cannot simulate.
-std::unique_ptr<Simulator> make_simulator(std::shared_ptr<const Scene> scene);
+FORESIGHT_API std::unique_ptr<Simulator> make_simulator(std::shared_ptr<const Scene> scene);
 
 /// The same for a copy of `scene` (the caller's scene may then go).
-std::unique_ptr<Simulator> make_simulator(const Scene& scene);
+FORESIGHT_API std::unique_ptr<Simulator> make_simulator(const Scene& scene);
 
 }  // namespace foresight

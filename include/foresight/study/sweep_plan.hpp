@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "foresight/detect/detector.hpp"
+#include "foresight/export.hpp"
 
 namespace foresight {
 
@@ -64,26 +65,26 @@ struct SweepPlan {
 
 /// What the job asks of the detector (its period, samples, smoothing, score, threshold or rate,
 /// seed); the threads are the runner's.
-DetectorChoices detector_choices(const SweepJob& job);
+FORESIGHT_API DetectorChoices detector_choices(const SweepJob& job);
 
 /// Expands the spec at `spec_path` (paths in it relative to its folder). Throws InputError
 /// `file:line: what` for bad YAML, an unknown key or axis, an empty axis, a bad value, a
 /// product of more than kMaxSweepJobs jobs, or a manifest or file that cannot be read.
-SweepPlan plan_sweep(const std::string& spec_path);
+FORESIGHT_API SweepPlan plan_sweep(const std::string& spec_path);
 
 /// The jobs file: one JSON object a line, in index order.
-std::string jobs_jsonl(const SweepPlan& plan);
+FORESIGHT_API std::string jobs_jsonl(const SweepPlan& plan);
 
 /// Reads a jobs file written by jobs_jsonl. Throws InputError `file:line: what` for a line that
 /// is not such a job (or whose id does not match its content), jobs of different specs, indices
 /// out of order, or no jobs.
-std::vector<SweepJob> read_jobs(const std::string& path);
+FORESIGHT_API std::vector<SweepJob> read_jobs(const std::string& path);
 
 /// The jobs `choose` picks of a jobs file: it is given the number of jobs in the file and
 /// returns indices (each in [0, count)), which are parsed and checked as read_jobs checks every
 /// line; the other lines are only counted. Throws what read_jobs throws for the lines parsed,
 /// and what `choose` throws.
-std::vector<SweepJob> read_jobs(const std::string& path,
-                                const std::function<std::vector<int>(std::size_t)>& choose);
+FORESIGHT_API std::vector<SweepJob> read_jobs(
+    const std::string& path, const std::function<std::vector<int>(std::size_t)>& choose);
 
 }  // namespace foresight

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "foresight/export.hpp"
 #include "foresight/study/sweep_plan.hpp"
 
 namespace foresight {
@@ -22,7 +23,7 @@ enum class JobOutcome {
 
 /// Runs jobs, keeping the scenes and simulators it loaded for the next job of the same
 /// fidelity and calibration (a process running many jobs loads each once).
-class SweepRunner {
+class FORESIGHT_API SweepRunner {
  public:
   /// `threads` for each job's predictions (0: all cores); results do not depend on it.
   explicit SweepRunner(int threads);
@@ -51,13 +52,13 @@ class SweepRunner {
 
 /// Whether `dir` is a sweep's results folder (it holds the marker of one), which no other output
 /// may be written into.
-bool is_results_folder(const std::string& dir);
+FORESIGHT_API bool is_results_folder(const std::string& dir);
 
 /// The path of a job's result in `results_dir`.
-std::string job_result_path(const std::string& results_dir, const SweepJob& job);
+FORESIGHT_API std::string job_result_path(const std::string& results_dir, const SweepJob& job);
 
 /// The job indices a `--job` text names: "N", "A-B" (inclusive) or a comma list of these, each
 /// in [0, job_count). Throws FieldError (job) otherwise.
-std::vector<int> parse_job_indices(const std::string& text, std::size_t job_count);
+FORESIGHT_API std::vector<int> parse_job_indices(const std::string& text, std::size_t job_count);
 
 }  // namespace foresight

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "foresight/core/pose.hpp"
+#include "foresight/export.hpp"
 #include "foresight/track/motive_csv.hpp"
 
 namespace foresight {
@@ -17,10 +18,10 @@ enum class UpAxis {
 };
 
 /// Parses `y` or `z` (either case); throws InputError otherwise.
-UpAxis parse_up_axis(const std::string& text);
+FORESIGHT_API UpAxis parse_up_axis(const std::string& text);
 
 /// A rigid body's trajectory on the arena floor: one entry per frame (same length vectors).
-struct FloorTrack {
+struct FORESIGHT_API FloorTrack {
   std::vector<double> t_s;
   std::vector<Pose2> pose;  ///< meaningful only where valid[i]
   std::vector<bool> valid;
@@ -36,10 +37,10 @@ struct FloorTrack {
 /// wrapped to (-pi, pi]; so a rotation by angle a about the up axis gives theta = a. A frame
 /// that was untracked, or whose forward axis points within about 6 degrees of vertical (heading
 /// undefined), is invalid in the result.
-FloorTrack to_floor_track(const TrackedBody& body, UpAxis up);
+FORESIGHT_API FloorTrack to_floor_track(const TrackedBody& body, UpAxis up);
 
 /// The floor pose of one sample by the mapping of to_floor_track; false (and a zero pose) when
 /// the sample is invalid there.
-bool floor_pose(const TrackedSample& sample, UpAxis up, Pose2& pose);
+FORESIGHT_API bool floor_pose(const TrackedSample& sample, UpAxis up, Pose2& pose);
 
 }  // namespace foresight

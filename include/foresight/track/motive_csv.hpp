@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "foresight/export.hpp"
+
 namespace foresight {
 
 /// One exported frame of one rigid body, in Motive's own axes, lengths already in metres.
@@ -26,7 +28,7 @@ struct TrackedSample {
 
 /// One rigid body of a take: one sample per exported frame, in file order (strictly increasing
 /// time).
-struct TrackedBody {
+struct FORESIGHT_API TrackedBody {
   std::string name;  ///< from the `Name` row
   std::string id;    ///< from the `ID` row (often a GUID); "" when the file has no ID row
   std::vector<TrackedSample> samples;
@@ -57,11 +59,11 @@ struct MotiveTake {
 /// NaN text in a numeric cell, a body only partly tracked in a frame, frame numbers or times
 /// that do not strictly increase, coordinates beyond 1000 m, or a quaternion far from unit
 /// length.
-MotiveTake read_motive_csv(const std::string& path);
+FORESIGHT_API MotiveTake read_motive_csv(const std::string& path);
 
 /// The body named `name` in `take`; throws InputError at the take's `Name` row, listing the
 /// bodies the file holds, when there is none.
-const TrackedBody& find_body(const MotiveTake& take, const std::string& name);
+FORESIGHT_API const TrackedBody& find_body(const MotiveTake& take, const std::string& name);
 /// Refused: the result would refer into a temporary take. Keep the take in a variable.
 const TrackedBody& find_body(MotiveTake&& take, const std::string& name) = delete;
 
@@ -74,7 +76,7 @@ const TrackedBody& find_body(MotiveTake&& take, const std::string& name) = delet
 /// times) as the first; throws InputError otherwise, for no body or frame, frames or times (to
 /// the microsecond) that do not increase, a name or ID with a comma, quote or line break, or a
 /// value that is not finite or beyond 1000.
-std::string format_motive_csv(const MotiveTake& take,
-                              const std::string& capture_start_time = "2000-01-01 12.00.00.000 PM");
+FORESIGHT_API std::string format_motive_csv(
+    const MotiveTake& take, const std::string& capture_start_time = "2000-01-01 12.00.00.000 PM");
 
 }  // namespace foresight

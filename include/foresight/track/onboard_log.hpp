@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "foresight/control/controller.hpp"
+#include "foresight/export.hpp"
 #include "foresight/model/robot_model.hpp"
 
 namespace foresight {
@@ -29,12 +30,12 @@ struct OnboardLog {
 /// truncated file (no line break after the last row), a wrong header, no data rows, a row with
 /// another number of fields, non-numeric, NaN or fractional text, a reading outside 0..4095, a
 /// command outside -1000..1000, or time that does not strictly increase.
-OnboardLog read_onboard_log(const std::string& path);
+FORESIGHT_API OnboardLog read_onboard_log(const std::string& path);
 
 /// The text of `log` as a robot writes it, which read_onboard_log reads back to equal values
 /// (times rounded to the millisecond, with three decimals). Throws InputError for what the
 /// reader would refuse: no rows, columns of different lengths, times that are not finite or do not
 /// increase by at least 1 ms, a reading outside 0..4095 or a command outside -1000..1000.
-std::string format_onboard_log(const OnboardLog& log);
+FORESIGHT_API std::string format_onboard_log(const OnboardLog& log);
 
 }  // namespace foresight

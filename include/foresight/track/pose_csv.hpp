@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "foresight/core/pose.hpp"
+#include "foresight/export.hpp"
 #include "foresight/track/floor_track.hpp"
 
 namespace foresight {
@@ -24,14 +25,14 @@ struct TimedPose {
 /// Throws InputError `file:line: what` for an empty or binary file, a wrong header, a row with
 /// another number of fields, non-numeric or NaN text, time that does not strictly increase,
 /// or a coordinate beyond 1000 m.
-std::vector<TimedPose> read_pose_csv(const std::string& path);
+FORESIGHT_API std::vector<TimedPose> read_pose_csv(const std::string& path);
 
 /// The pose CSV text (header and one row per pose, each ending in `\n`) of `poses`. Numbers are
 /// written in the shortest form that reads back to the same double.
-std::string format_pose_csv(const std::vector<TimedPose>& poses);
+FORESIGHT_API std::string format_pose_csv(const std::vector<TimedPose>& poses);
 
 /// The pose CSV text of the valid frames of `track`: invalid (untracked) frames are skipped,
 /// not written as empty fields, so every row of the result is a complete pose.
-std::string format_pose_csv(const FloorTrack& track);
+FORESIGHT_API std::string format_pose_csv(const FloorTrack& track);
 
 }  // namespace foresight

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "foresight/core/pose.hpp"
+#include "foresight/export.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/track/floor_track.hpp"
 #include "foresight/track/tracked_pose.hpp"
@@ -13,7 +14,7 @@
 namespace foresight {
 
 /// The tracked frames of one run, one at a time.
-class TrackStream {
+class FORESIGHT_API TrackStream {
  public:
   virtual ~TrackStream() = default;
   /// The next tracked frame (time strictly after the previous one; robot centre pose, heading in
@@ -32,10 +33,11 @@ class TrackStream {
 /// taken (a missing or unknown body is refused at once, from the header), each
 /// tracked pivot pose is moved to the robot centre. At the end, a run with fewer than two
 /// tracked frames or without a final line break is refused.
-std::unique_ptr<TrackStream> open_track_stream(const std::string& path, const std::string& body,
-                                               UpAxis up, const TrackingCalibration& pivot);
+FORESIGHT_API std::unique_ptr<TrackStream> open_track_stream(const std::string& path,
+                                                             const std::string& body, UpAxis up,
+                                                             const TrackingCalibration& pivot);
 
 /// The frames of a track in memory, as a stream (the track must outlive it).
-std::unique_ptr<TrackStream> stream_of(const RobotTrack& track);
+FORESIGHT_API std::unique_ptr<TrackStream> stream_of(const RobotTrack& track);
 
 }  // namespace foresight

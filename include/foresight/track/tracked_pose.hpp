@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "foresight/core/pose.hpp"
+#include "foresight/export.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/track/floor_track.hpp"
 #include "foresight/track/pose_csv.hpp"
@@ -37,18 +38,19 @@ struct LabelledTrack {
 };
 
 /// The robot centre for a tracked pivot pose (the equation in the file comment).
-Pose2 robot_pose_from_pivot(const Pose2& tracked_pivot, const TrackingCalibration& pivot);
+FORESIGHT_API Pose2 robot_pose_from_pivot(const Pose2& tracked_pivot,
+                                          const TrackingCalibration& pivot);
 
 /// The pose the tracking system sees (its pivot's position, the robot's heading) for a robot
 /// centre pose: the inverse of robot_pose_from_pivot.
-Pose2 pivot_pose_from_robot(const Pose2& robot, const TrackingCalibration& pivot);
+FORESIGHT_API Pose2 pivot_pose_from_robot(const Pose2& robot, const TrackingCalibration& pivot);
 
 /// The robot track of the valid frames of `floor`, each moved from the pivot to the centre.
-RobotTrack robot_track(const FloorTrack& floor, const TrackingCalibration& pivot,
-                       const std::string& source);
+FORESIGHT_API RobotTrack robot_track(const FloorTrack& floor, const TrackingCalibration& pivot,
+                                     const std::string& source);
 /// The robot track of a pose CSV's rows, each moved from the pivot to the centre.
-RobotTrack robot_track(const std::vector<TimedPose>& poses, const TrackingCalibration& pivot,
-                       const std::string& source);
+FORESIGHT_API RobotTrack robot_track(const std::vector<TimedPose>& poses,
+                                     const TrackingCalibration& pivot, const std::string& source);
 
 /// Reads a tracked run. A file whose first line starts with `t_s,` is a pose CSV
 /// (pose_csv.hpp; `body` and `up` are ignored); anything else is read as a Motive CSV export
@@ -56,8 +58,8 @@ RobotTrack robot_track(const std::vector<TimedPose>& poses, const TrackingCalibr
 /// `file[:line]: what` for any bad file (see the readers), for an empty `body` with a Motive file
 /// (the message lists the bodies), for a body that is not in the file, and for a body tracked in
 /// fewer than two frames.
-RobotTrack load_robot_track(const std::string& path, const std::string& body, UpAxis up,
-                            const TrackingCalibration& pivot);
+FORESIGHT_API RobotTrack load_robot_track(const std::string& path, const std::string& body,
+                                          UpAxis up, const TrackingCalibration& pivot);
 
 /// The pose of a track at one time, or why there is none.
 struct PoseAtTime {
@@ -72,6 +74,6 @@ struct PoseAtTime {
 /// max_gap_s (so a gap of up to max_gap_s is bridged). Unavailable before the first frame,
 /// after the last, and inside a longer gap. Times within 1 microsecond of a frame count as the
 /// frame (exports round times to the microsecond).
-PoseAtTime pose_at(const RobotTrack& track, double t_s, double max_gap_s);
+FORESIGHT_API PoseAtTime pose_at(const RobotTrack& track, double t_s, double max_gap_s);
 
 }  // namespace foresight

@@ -9,6 +9,7 @@
 #include <cstddef>
 
 #include "foresight/core/pose.hpp"
+#include "foresight/export.hpp"
 #include "foresight/track/tracked_pose.hpp"
 
 namespace foresight {
@@ -21,7 +22,7 @@ struct TrackingNoise {
 };
 
 /// A running estimate over frames given one by one, in time order (a stream of any length).
-class TrackingNoiseEstimator {
+class FORESIGHT_API TrackingNoiseEstimator {
  public:
   /// Takes the next frame. Triples whose two intervals differ by more than 1 % (a dropped frame
   /// between them) are left out.
@@ -39,6 +40,6 @@ class TrackingNoiseEstimator {
 };
 
 /// The estimate over a whole track.
-TrackingNoise estimate_tracking_noise(const RobotTrack& track);
+FORESIGHT_API TrackingNoise estimate_tracking_noise(const RobotTrack& track);
 
 }  // namespace foresight
