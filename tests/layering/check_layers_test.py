@@ -64,6 +64,11 @@ class CheckLayers(unittest.TestCase):
         self.assert_refused("src/sim/kinematic_simulator.cpp", "#include <btBulletDynamicsCommon.h>",
                             "Bullet (<btBulletDynamicsCommon.h>) in layer sim")
 
+    def test_a_public_function_without_its_export_fails(self):
+        self.assert_refused("include/foresight/predict/predictor.hpp",
+                            "double unexported_rate(int samples);",
+                            "public function unexported_rate without FORESIGHT_API")
+
     def test_a_source_without_its_header_fails(self):
         path = os.path.join(self.dir, "src", "detect", "orphan.cpp")
         open(path, "w").close()

@@ -113,7 +113,8 @@ FORESIGHT_API double mean_ray_reading(const IrRayParameters& p, const RayFan& fa
 
 /// The noisy integer reading for mean `mean_counts`: adds Gaussian noise (when `noise`),
 /// rounds and clamps to [0, 4095].
-int noisy_ray_reading(const IrRayParameters& p, double mean_counts, bool noise, Rng& rng);
+FORESIGHT_API int noisy_ray_reading(const IrRayParameters& p, double mean_counts, bool noise,
+                                    Rng& rng);
 
 /// Noise standard deviation (counts) of a reading whose mean is `mean_counts`:
 /// noise_floor + noise_fraction * max(0, mean - offset).
