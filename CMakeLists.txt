@@ -139,21 +139,31 @@ endforeach()
 
 # The speed-versus-accuracy suite (bench/suite/): its own library, which the `bench` verb and
 # the tests link; it writes its JSON with nlohmann_json (which the library uses only for sweeps).
-file(GLOB FORESIGHT_SUITE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/suite/*.cpp)
-add_library(foresight_bench_suite ${FORESIGHT_SUITE_SOURCES})
-target_include_directories(foresight_bench_suite PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bench)
-target_compile_options(foresight_bench_suite PRIVATE ${FORESIGHT_WARNINGS})
-target_link_libraries(foresight_bench_suite PUBLIC foresight_internal)
+# -DFORESIGHT_BUILD_BENCH=OFF builds no bench code: no suite, and a `bench` verb that says so
+# (src/cli/verb_bench_absent.cpp); the tests of the suite and of the verb are not built.
+if(FORESIGHT_BUILD_BENCH)
+  file(GLOB FORESIGHT_SUITE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/suite/*.cpp)
+  add_library(foresight_bench_suite ${FORESIGHT_SUITE_SOURCES})
+  target_include_directories(foresight_bench_suite PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bench)
+  target_compile_options(foresight_bench_suite PRIVATE ${FORESIGHT_WARNINGS})
+  target_link_libraries(foresight_bench_suite PUBLIC foresight_internal)
+endif()
 
 # The command.
 file(GLOB FORESIGHT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
+if(FORESIGHT_BUILD_BENCH)
+  list(FILTER FORESIGHT_CLI_SOURCES EXCLUDE REGEX "/verb_bench_absent\\.cpp$")
+else()
+  list(FILTER FORESIGHT_CLI_SOURCES EXCLUDE REGEX "/verb_bench\\.cpp$")
+endif()
 add_executable(foresight_cli ${FORESIGHT_CLI_SOURCES})
 # All its files in one unity batch: each includes CLI11, whose inline code a batch compiles once
 # (a fresh build: 34 s of compiling instead of 79 s in Release, 50 s instead of 88 s sanitized).
 set_target_properties(foresight_cli PROPERTIES OUTPUT_NAME foresight UNITY_BUILD_BATCH_SIZE 32)
 target_include_directories(foresight_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(foresight_cli PRIVATE ${FORESIGHT_WARNINGS})
-target_link_libraries(foresight_cli PRIVATE foresight_internal foresight_bench_suite CLI11::CLI11)
+target_link_libraries(foresight_cli PRIVATE foresight_internal CLI11::CLI11
+  $<$<BOOL:${FORESIGHT_BUILD_BENCH}>:foresight_bench_suite>)
 
 # The Python module (src/python/module.cpp): built whenever pybind11 and Python's development
 # files are found (Debian: pybind11-dev, python3-dev; at run time python3-numpy and python3-yaml)

@@ -2,6 +2,10 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 file(GLOB_RECURSE FORESIGHT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+if(NOT FORESIGHT_BUILD_BENCH)
+  # No suite to test: its tests (tests/bench/bench_*_test.cpp) and the bench verb's are not built.
+  list(FILTER FORESIGHT_TEST_SOURCES EXCLUDE REGEX "/bench/bench_[^/]*_test\\.cpp$")
+endif()
 if(FORESIGHT_SANITIZE)
   # It counts allocations by replacing malloc and operator new, which the sanitizers own.
   list(FILTER FORESIGHT_TEST_SOURCES EXCLUDE REGEX "/no_allocation_test\\.cpp$")
@@ -18,11 +22,13 @@ function(foresight_test_program name)
   target_compile_options(${name} PRIVATE -O1)
   # Batches of 32 files: each batch parses GoogleTest and the library's headers once.
   set_target_properties(${name} PROPERTIES UNITY_BUILD_BATCH_SIZE 32)
-  target_link_libraries(${name} PRIVATE foresight_internal foresight_bench_suite GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE foresight_internal GTest::gtest_main
+    $<$<BOOL:${FORESIGHT_BUILD_BENCH}>:foresight_bench_suite>)
   target_compile_definitions(${name} PRIVATE
     FORESIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FORESIGHT_CLI_PATH="$<TARGET_FILE:foresight_cli>"
-    FORESIGHT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+    FORESIGHT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    FORESIGHT_BENCH=$<BOOL:${FORESIGHT_BUILD_BENCH}>)
   # The CLI tests run the command: its link waits for the command (not its compiling, which
   # add_dependencies would hold back until the command is linked).
   set_property(TARGET ${name} APPEND PROPERTY LINK_DEPENDS $<TARGET_FILE:foresight_cli>)

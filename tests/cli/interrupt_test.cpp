@@ -62,21 +62,23 @@ std::vector<WritingVerb> writing_verbs(const test::ScratchDir& inputs) {
   const std::string manifest = inputs.write(
       "runs.csv", "file,fault_onset_s\n" +
                       test::repo_path("data/sample/long/fault_at_60s_a.tracking.csv") + ",60\n");
-  return {
+  std::vector<WritingVerb> verbs = {
       {"roc", "roc --runs " + quoted(manifest) +
                   " --period 10 --samples 20 --figures DIR/figs --out DIR/roc.csv"},
       {"detect",
        "detect --tracking " + run + " --period 5 --samples 30 --figures DIR/figs --out DIR/w.csv"},
       {"repeats", "repeats --healthy" + healthy + " --faulty" + faulty +
                       " --pose 0.2,-0.2,45 --samples 30 --figures DIR/figs --out DIR/r.csv"},
-      {"bench",
-       "bench --data " + quoted(test::repo_path("data/sample")) +
-           " --out DIR/bench --levels minimal --speed-samples 4 --min-timing 0 --samples 10"
-           " --detection-samples 4 --periods 10 --scaling none"},
       {"calibrate",
        "calibrate motion --tracking " + run + " --onboard " + log + " --out DIR/c.yaml"},
       {"track", "track --body epuck --tracking " + run + " --out DIR/t.csv"},
   };
+#if FORESIGHT_BENCH  // the suite is built (-DFORESIGHT_BUILD_BENCH=ON)
+  verbs.push_back({"bench", "bench --data " + quoted(test::repo_path("data/sample")) +
+                                " --out DIR/bench --levels minimal --speed-samples 4 --min-timing 0"
+                                " --samples 10 --detection-samples 4 --periods 10 --scaling none"});
+#endif
+  return verbs;
 }
 
 TEST(Interrupts, LeaveTheDirectoryAsItWasAndNoChildRunning) {

@@ -56,6 +56,7 @@ TEST(StrictIntegerFlags, TakeTheLargestSeedAndReadLeadingZerosAsDecimal) {
   EXPECT_EQ(j["seed"], 10);
 }
 
+#if FORESIGHT_BENCH
 TEST(StrictIntegerFlags, AListOfIntegersIsReadStrictlyToo) {
   test::ScratchDir dir;
   const auto r = run_foresight("bench --data " + test::quoted(dir.path()) + " --out " +
@@ -63,6 +64,16 @@ TEST(StrictIntegerFlags, AListOfIntegersIsReadStrictlyToo) {
   test::expect_refused(r, "--threads-list");
   EXPECT_FALSE(std::filesystem::exists(dir.file("bench")));
 }
+#else
+// A build without the bench (-DFORESIGHT_BUILD_BENCH=OFF): the verb says so and writes nothing.
+TEST(BenchVerb, SaysItIsNotInThisBuild) {
+  test::ScratchDir dir;
+  const std::string out = dir.file("bench");
+  test::expect_refused(run_foresight("bench --levels minimal --out " + test::quoted(out)),
+                       "FORESIGHT_BUILD_BENCH=OFF");
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+#endif
 
 TEST(FlagNames, SpreadPeriodsNameTheFlag) {
   const std::string repeat =
