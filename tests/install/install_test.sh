@@ -20,8 +20,9 @@ for f in bin/foresight include/foresight/predict/predictor.hpp share/foresight/m
 done
 # Only the public API is installed: no process plumbing (io/), no simulator internals; and each
 # header compiles alone against the installed tree (it includes only public headers and std).
-[ ! -e "$prefix/include/foresight/io" ] && [ ! -e "$prefix/include/foresight/core/rng.hpp" ] ||
-  fail "internal headers are installed"
+for internal in io core/rng.hpp control/fault_runtime.hpp; do  # a folder and two headers of src/
+  [ ! -e "$prefix/include/foresight/$internal" ] || fail "the internal $internal is installed"
+done
 [ -e "$prefix/include/foresight/export.hpp" ] || fail "foresight/export.hpp is not installed"
 for h in $(cd "$prefix/include" && find foresight -name '*.hpp'); do
   echo "#include \"$h\"" | g++ -std=c++17 -fsyntax-only -x c++ -I"$prefix/include" - ||
