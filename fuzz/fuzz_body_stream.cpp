@@ -2,11 +2,11 @@
 // reads it, each body's frames through its own live detector: a bad line, a frame far beyond the
 // rest, a clock before 0, an overlong line or a control character in a name is skipped or
 // refused, in time and memory bounded by the stream's frames (LiveDetector::max_windows).
-#include "foresight/detect/live_monitor.hpp"
+#include "detect/live_monitor.hpp"
 #include "foresight/model/scene.hpp"
 #include "foresight/sim/make_simulator.hpp"
-#include "foresight/track/body_stream.hpp"
 #include "fuzz_support.hpp"
+#include "track/body_stream.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const foresight::Scene scene = foresight::load_scene(foresight::SceneFiles{});

@@ -38,9 +38,9 @@
 #include <string>
 #include <vector>
 
+#include "detect/roc.hpp"
 #include "foresight/core/pose.hpp"
 #include "foresight/detect/detector.hpp"
-#include "foresight/detect/roc.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/model/fidelity.hpp"
 #include "foresight/rollout/simulator.hpp"

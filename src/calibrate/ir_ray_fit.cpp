@@ -11,7 +11,7 @@
 #include <tuple>
 #include <utility>
 
-#include "foresight/calibrate/sweep_geometry.hpp"
+#include "calibrate/sweep_geometry.hpp"
 #include "foresight/core/error.hpp"
 #include "sensor/ir_ray_equation.hpp"
 

@@ -10,6 +10,7 @@
 #include <iterator>
 #include <sstream>
 
+#include "control/fault_runtime.hpp"
 #include "foresight/core/error.hpp"
 
 namespace foresight {

@@ -8,7 +8,7 @@
 #include <cstring>
 
 #include "foresight/core/error.hpp"
-#include "foresight/io/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 
 namespace foresight::io {
 

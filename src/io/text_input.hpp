@@ -12,7 +12,7 @@
 #include <string>
 #include <string_view>
 
-#include "foresight/io/follow.hpp"
+#include "io/follow.hpp"
 
 namespace foresight::io {
 

@@ -11,9 +11,9 @@
 #include <filesystem>
 #include <vector>
 
-#include "foresight/core/hash.hpp"
-#include "foresight/io/interrupt_cleanup.hpp"
+#include "core/hash.hpp"
 #include "io/input_file.hpp"
+#include "io/interrupt_cleanup.hpp"
 
 namespace foresight::mesh_cache {
 namespace {

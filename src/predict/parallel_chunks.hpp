@@ -9,7 +9,7 @@
 #include <thread>
 #include <vector>
 
-#include "foresight/core/cancel.hpp"
+#include "core/cancel.hpp"
 
 namespace foresight {
 

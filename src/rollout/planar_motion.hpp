@@ -19,11 +19,11 @@
 #include <cmath>
 #include <cstdint>
 
+#include "control/fault_runtime.hpp"
 #include "core/lanes.hpp"
+#include "core/rng.hpp"
 #include "foresight/control/controller.hpp"
-#include "foresight/control/fault.hpp"
 #include "foresight/core/pose.hpp"
-#include "foresight/core/rng.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/model/robot_model.hpp"
 

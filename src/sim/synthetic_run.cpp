@@ -1,22 +1,18 @@
-// Synthetic labelled runs (see foresight/sim/synthetic_run.hpp).
-#include "foresight/sim/synthetic_run.hpp"
+// Synthetic labelled runs (see sim/synthetic_run.hpp).
+#include "sim/synthetic_run.hpp"
 
 #include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "core/rng.hpp"
 #include "foresight/core/error.hpp"
-#include "foresight/core/rng.hpp"
 #include "foresight/sim/make_simulator.hpp"
 
 namespace foresight {
 
 namespace {
-
-/// The recording's noise: this stream of the seed (the rollout is stream 0, its side streams
-/// 2^62 and 2^63 above it).
-constexpr std::uint64_t kRecordingStream = 1ULL << 61;
 
 bool writable_name(const std::string& name) {
   return !name.empty() && name.find_first_of(",\"\r\n") == std::string::npos;

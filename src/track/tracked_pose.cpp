@@ -6,7 +6,7 @@
 #include <sstream>
 #include <string>
 
-#include "foresight/core/checks.hpp"
+#include "core/checks.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/track/floor_track.hpp"
 #include "foresight/track/track_stream.hpp"

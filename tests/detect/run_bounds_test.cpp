@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "foresight/detect/live_detector.hpp"
+#include "detect/live_detector.hpp"
 #include "foresight/predict/forecast_score.hpp"
-#include "foresight/track/body_stream.hpp"
 #include "support/test_support.hpp"
+#include "track/body_stream.hpp"
 
 namespace foresight::run_bounds_test {
 namespace {

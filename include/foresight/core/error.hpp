@@ -4,24 +4,26 @@
 #include <string>
 #include <utility>
 
+#include "foresight/export.hpp"
+
 namespace foresight {
 
 /// `v` as a message shows it: the shortest of the default stream format ("0.1", "1e-06").
-std::string number_text(double v);
+FORESIGHT_API std::string number_text(double v);
 
 /// `text` with each control character (bytes below 0x20, and 0x7f) written as `\xHH`: what a
 /// message may quote of an input and still be one line that a terminal shows as it reads (an
 /// escape sequence in a name or a field is shown, not obeyed).
-std::string printable_text(const std::string& text);
+FORESIGHT_API std::string printable_text(const std::string& text);
 
 /// Whether `text` holds a control character (what printable_text escapes).
-bool has_control_character(const std::string& text);
+FORESIGHT_API bool has_control_character(const std::string& text);
 
 /// Bad input: a file, a setting or a value that cannot be used. The message is one line,
 /// `file:line: what is wrong` (or `file: ...` when there is no line), its control characters
 /// escaped (printable_text), whatever of the input it quotes. Loading and validation throw it;
 /// the hot path never does.
-class InputError : public std::runtime_error {
+class FORESIGHT_API InputError : public std::runtime_error {
  public:
   explicit InputError(const std::string& message) : std::runtime_error(printable_text(message)) {}
 
@@ -38,7 +40,7 @@ class InputError : public std::runtime_error {
 /// A bad value of a named field of a settings value (the field's name carries its unit):
 /// `horizon_s must be in (0, 3600] s`. A front end that sets the field from something the user
 /// typed (a command-line flag, a Python argument) can name that instead, with problem().
-class FieldError : public InputError {
+class FORESIGHT_API FieldError : public InputError {
  public:
   FieldError(std::string field, std::string problem)
       : InputError(field + " " + problem),

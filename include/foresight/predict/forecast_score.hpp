@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "foresight/core/pose.hpp"
+#include "foresight/export.hpp"
 
 namespace foresight {
 
@@ -43,9 +44,9 @@ struct ForecastScore {
 
 /// Scores `observed_m` against `endpoints` (at least 3) with tracking noise `observation_sd_m`
 /// (> 0), the noise drawn from `seed`. Deterministic; no allocation beyond O(N).
-ForecastScore score_forecast(const std::vector<Pose2>& endpoints,
-                             const std::array<double, 2>& observed_m, double observation_sd_m,
-                             std::uint64_t seed);
+FORESIGHT_API ForecastScore score_forecast(const std::vector<Pose2>& endpoints,
+                                           const std::array<double, 2>& observed_m,
+                                           double observation_sd_m, std::uint64_t seed);
 
 /// Up to this many predicted observations the energy score's pairwise term is exact: the mean
 /// over all N (N - 1) / 2 pairs, O(N^2) (2048: 2.1 million distances; the goldens, tests and
@@ -61,11 +62,12 @@ inline constexpr std::size_t kEnergyScorePairs =
 /// k = 1..L, L = ceil(kEnergyScorePairs / n) (< n / 2): every pair of independent draws has the
 /// same expected distance, so this is an unbiased estimate of the same mean from n L of its
 /// terms, O(kEnergyScorePairs + n) whatever n (a million rollouts: 3 lags).
-double mean_pairwise_distance_m(const std::vector<double>& x, const std::vector<double>& y);
+FORESIGHT_API double mean_pairwise_distance_m(const std::vector<double>& x,
+                                              const std::vector<double>& y);
 
 /// The p-value of squared distance `q_observed` among the `q` of N predicted observations, by
 /// the rule above (q is reordered).
-double tail_p_value(std::vector<double>& q, double q_observed);
+FORESIGHT_API double tail_p_value(std::vector<double>& q, double q_observed);
 
 /// Summaries over many scored observations.
 struct ForecastSummary {
@@ -89,6 +91,6 @@ struct ForecastSummary {
 inline constexpr std::array<double, 3> kCoverageLevels{0.5, 0.9, 0.99};
 
 /// The summary of `scores` (zeros when empty).
-ForecastSummary summarise_forecasts(const std::vector<ForecastScore>& scores);
+FORESIGHT_API ForecastSummary summarise_forecasts(const std::vector<ForecastScore>& scores);
 
 }  // namespace foresight

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "foresight/core/rng.hpp"
+#include "core/rng.hpp"
 #include "foresight/sim/make_simulator.hpp"
 #include "sim/bullet/bullet_test_support.hpp"
 #include "sim/bullet/scenery.hpp"

@@ -7,8 +7,8 @@
 #include <array>
 #include <cstdint>
 
+#include "core/rng.hpp"
 #include "foresight/core/pose.hpp"
-#include "foresight/core/rng.hpp"
 #include "foresight/core/robot_io.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/rollout/simulator.hpp"
@@ -55,12 +55,6 @@ class WheelGainDrift {
   std::int64_t every_ = 0;
   Rng rng_{0, 0};  // the side stream, past draw_rollout's draws
 };
-
-/// The side stream of rollout `stream`.
-inline constexpr std::uint64_t kSideStreamOffset = std::uint64_t(1) << 63;
-/// The tail stream of rollout `stream` (stream + 3 2^62, apart from the side stream and the
-/// fault stream, stream + 2^62).
-inline constexpr std::uint64_t kTailStreamOffset = kSideStreamOffset + (std::uint64_t(1) << 62);
 
 /// A Gamma(shape, 1) variate for 0 < shape < 1 from `rng`: Gamma(shape + 1) by Marsaglia and
 /// Tsang's method times U^(1 / shape).
