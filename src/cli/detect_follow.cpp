@@ -10,6 +10,7 @@
 
 #include "foresight/core/checks.hpp"
 #include "foresight/core/error.hpp"
+#include "foresight/detect/alarms.hpp"
 #include "foresight/detect/live_monitor.hpp"
 #include "foresight/io/interrupt_cleanup.hpp"
 #include "foresight/sim/make_simulator.hpp"
@@ -116,6 +117,8 @@ void run_follow(const FollowRun& r) {
                 "distance_m", "smoothed_m", "mahalanobis", "p_value", "fault");
     std::fflush(stdout);
   }
+  // Each body's alarms, counted as run_alarms counts a recorded run's.
+  std::vector<AlarmTally> alarms;
   monitor.run(*stream, [&](const LiveEvent& e) {
     const std::string& name = stream->bodies()[e.body];
     if (e.kind != LiveEvent::Kind::window) {
@@ -134,6 +137,8 @@ void run_follow(const FollowRun& r) {
       return;
     }
     const DetectionWindow& w = *e.window;
+    while (alarms.size() <= e.body) alarms.emplace_back(r.onset_s);
+    alarms[e.body].add(w.t0_s, w.t1_s, w.skipped, w.fault);
     if (json) {
       nlohmann::json j = window_json(w, false);
       j["event"] = "window";
@@ -175,7 +180,9 @@ void run_follow(const FollowRun& r) {
   s["skipped_body_frames"] = stream->problems().skipped_bodies;
   s["onset_s"] = optional_json(r.onset_s);
   s["bodies"] = nlohmann::json::array();
-  for (const LiveBodySummary& b : monitor.summary(*stream)) {
+  const std::vector<LiveBodySummary> summaries = monitor.summary(*stream);
+  for (std::size_t k = 0; k < summaries.size(); ++k) {
+    const LiveBodySummary& b = summaries[k];
     nlohmann::json j{{"body", b.name},
                      {"frames", b.frames},
                      {"windows", b.windows},
@@ -188,9 +195,8 @@ void run_follow(const FollowRun& r) {
                      {"tracking_noise",
                       {{"position_sd_m", b.tracking_noise.position_sd_m},
                        {"heading_sd_rad", b.tracking_noise.heading_sd_rad}}}};
-    j["latency_s"] = r.onset_s && b.first_alarm_s && *b.first_alarm_s >= *r.onset_s
-                         ? nlohmann::json(*b.first_alarm_s - *r.onset_s)
-                         : nullptr;
+    j["latency_s"] =
+        optional_json(k < alarms.size() ? alarms[k].alarms().latency_s : std::optional<double>());
     s["bodies"].push_back(std::move(j));
   }
   s["wall_time_s"] = wall_s;

@@ -19,6 +19,7 @@
 #include "foresight/io/shipped_files.hpp"
 #include "foresight/model/scene.hpp"
 #include "foresight/track/floor_track.hpp"
+#include "study/window_json.hpp"
 
 namespace foresight::cli {
 namespace {
@@ -145,44 +146,8 @@ void print_outcome(bool json, const nlohmann::json& j, const std::function<void(
 nlohmann::json pose_json(const Pose2& p) { return {p.x_m, p.y_m, p.theta_rad}; }
 
 nlohmann::json window_json(const DetectionWindow& w, bool endpoints) {
-  nlohmann::json j{{"index", w.index},
-                   {"t0_s", w.t0_s},
-                   {"t1_s", w.t1_s},
-                   {"skipped", w.skipped},
-                   {"seed", w.seed},
-                   {"fault", w.fault},
-                   {"start", nullptr},
-                   {"predicted_mean_m", nullptr},
-                   {"predicted_median_m", nullptr},
-                   {"predicted_cov_m2", nullptr},
-                   {"observed_m", nullptr},
-                   {"distance_m", nullptr},
-                   {"smoothed_m", nullptr},
-                   {"mahalanobis", nullptr},
-                   {"p_value", nullptr},
-                   {"surprise", nullptr},
-                   {"log_score", nullptr},
-                   {"energy_score_m", nullptr},
-                   {"score", nullptr}};
-  if (w.skipped) {
-    j["skip_reason"] = w.skip_reason;
-    return j;
-  }
-  j["start"] = pose_json(w.start);
-  j["predicted_mean_m"] = w.predicted_mean_m;
-  j["predicted_median_m"] = w.predicted_median_m;
-  j["predicted_cov_m2"] = w.predicted_cov_m2;
-  j["observed_m"] = {w.observed.x_m, w.observed.y_m};
-  j["observed_theta_rad"] = w.observed.theta_rad;
-  j["distance_m"] = w.distance_m;
-  j["smoothed_m"] = w.smoothed_m;
-  j["mahalanobis"] = w.mahalanobis;
-  j["p_value"] = w.p_value;
-  j["surprise"] = w.surprise;
-  j["log_score"] = w.log_score;
-  j["energy_score_m"] = w.energy_score_m;
-  j["score"] = w.score;
-  if (endpoints) {
+  nlohmann::json j = window_record_json(w);
+  if (endpoints && !w.skipped) {
     nlohmann::json e = nlohmann::json::array();
     for (const Pose2& p : w.endpoints) e.push_back({p.x_m, p.y_m});
     j["endpoints_m"] = std::move(e);

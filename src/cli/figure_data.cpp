@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "foresight/core/error.hpp"
+#include "foresight/detect/window_fields.hpp"
 
 namespace foresight::cli {
 namespace {
@@ -177,6 +178,18 @@ class Check {
   std::string file_;
 };
 
+/// The scalar window field `name` of window `x` (at `w`), checked by its type and range in the
+/// window field table, within what a figure can draw.
+void window_scalar(const Check& c, const json& x, const Where& w, const char* name) {
+  const WindowField& f = window_field(name);
+  if (f.type == WindowFieldType::flag) {
+    c.boolean_at(x, w[f.json_key]);
+    return;
+  }
+  const double drawable = std::string(f.unit) == "s" ? kTimeS : kValue;
+  c.number_at(x, w[f.json_key], std::max(f.low, -drawable), std::min(f.high, drawable));
+}
+
 void check_detect(const Check& c, const json& d) {
   const Where top;
   c.figure_context(d, top);
@@ -198,9 +211,7 @@ void check_detect(const Check& c, const json& d) {
   for (std::size_t k = 0; k < ws.size(); ++k) {
     const Where w = windows[k];
     const json& x = c.object(ws[k], w);
-    c.boolean_at(x, w["skipped"]);
-    c.number_at(x, w["t0_s"], -kTimeS, kTimeS);
-    c.number_at(x, w["t1_s"], -kTimeS, kTimeS);
+    for (const char* name : {"skipped", "t0_s", "t1_s"}) window_scalar(c, x, w, name);
     if (x["skipped"].get<bool>()) {
       if (Check::given(x, "skip_reason")) c.text_at(x, w["skip_reason"]);
       continue;
@@ -219,12 +230,9 @@ void check_detect(const Check& c, const json& d) {
     if (Check::given(x, "predicted_median_m"))
       c.point(x["predicted_median_m"], w["predicted_median_m"]);
     c.covariance(c.field(x, w["predicted_cov_m2"]), w["predicted_cov_m2"]);
-    c.boolean_at(x, w["fault"]);
-    c.number_at(x, w["distance_m"], 0.0, kValue);
-    c.number_at(x, w["smoothed_m"], 0.0, kValue);
-    c.number_at(x, w["mahalanobis"], 0.0, kValue);
-    c.number_at(x, w["p_value"], 0.0, 1.0);
-    c.number_at(x, w["surprise"], 0.0, kValue);
+    for (const char* name :
+         {"fault", "distance_m", "smoothed_m", "mahalanobis", "p_value", "surprise"})
+      window_scalar(c, x, w, name);
   }
 }
 

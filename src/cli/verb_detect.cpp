@@ -16,6 +16,7 @@
 #include "foresight/core/error.hpp"
 #include "foresight/detect/alarms.hpp"
 #include "foresight/detect/detector.hpp"
+#include "foresight/detect/window_fields.hpp"
 #include "foresight/io/atomic_file.hpp"
 #include "foresight/predict/prediction_over_time.hpp"
 #include "foresight/sim/make_simulator.hpp"
@@ -42,28 +43,6 @@ struct DetectOptions {
 constexpr double kFigureStepS = 0.1;
 /// Predicted rollout paths drawn per window, besides the mean path.
 constexpr int kFigurePathsPerWindow = 5;
-
-std::string windows_csv(const DetectionRun& run) {
-  std::ostringstream s;
-  s.precision(17);
-  s << "index,t0_s,t1_s,skipped,start_x_m,start_y_m,start_theta_rad,predicted_x_m,predicted_y_m,"
-       "cov_xx_m2,cov_xy_m2,cov_yy_m2,observed_x_m,observed_y_m,distance_m,smoothed_m,"
-       "mahalanobis,p_value,surprise,log_score,energy_score_m,score,fault\n";
-  for (const DetectionWindow& w : run.windows) {
-    s << w.index << "," << w.t0_s << "," << w.t1_s << "," << (w.skipped ? 1 : 0);
-    if (w.skipped) {
-      s << ",,,,,,,,,,,,,,,,,,,\n";
-      continue;
-    }
-    s << "," << w.start.x_m << "," << w.start.y_m << "," << w.start.theta_rad << ","
-      << w.predicted_mean_m[0] << "," << w.predicted_mean_m[1] << "," << w.predicted_cov_m2[0][0]
-      << "," << w.predicted_cov_m2[0][1] << "," << w.predicted_cov_m2[1][1] << "," << w.observed.x_m
-      << "," << w.observed.y_m << "," << w.distance_m << "," << w.smoothed_m << "," << w.mahalanobis
-      << "," << w.p_value << "," << w.surprise << "," << w.log_score << "," << w.energy_score_m
-      << "," << w.score << "," << (w.fault ? 1 : 0) << "\n";
-  }
-  return s.str();
-}
 
 nlohmann::json result_json(const DetectOptions& o, const Scene& scene, const DetectionRun& run,
                            bool endpoints) {
@@ -273,7 +252,7 @@ void run_detect(DetectOptions o) {
     return data;
   };
   const std::vector<std::string> figures = write_outputs(
-      "detect", o.figures_dir, figure_data, o.out_csv, [&] { return windows_csv(run); }, j);
+      "detect", o.figures_dir, figure_data, o.out_csv, [&] { return windows_csv(run.windows); }, j);
   print_outcome(
       o.common.json, j, [&] { print_text(run, j, scene, wall_s); }, figures);
 }

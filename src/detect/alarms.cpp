@@ -16,23 +16,25 @@ WindowLabel label_window(double t0_s, double t1_s, const std::optional<double>& 
   return WindowLabel::excluded;
 }
 
-RunAlarms run_alarms(const DetectionRun& run, const std::optional<double>& onset_s) {
-  RunAlarms a;
-  bool in_episode = false;
-  for (const DetectionWindow& w : run.windows) {
-    if (w.skipped) continue;
-    if (onset_s && !a.latency_s && w.fault && w.t1_s > *onset_s) a.latency_s = w.t1_s - *onset_s;
-    const bool healthy = label_window(w.t0_s, w.t1_s, onset_s) == WindowLabel::healthy;
-    if (healthy) {
-      a.healthy_windows += 1;
-      a.healthy_s += w.t1_s - w.t0_s;
-    }
-    const bool false_alarm = healthy && w.fault;
-    a.false_alarm_windows += false_alarm ? 1 : 0;
-    a.false_alarm_episodes += false_alarm && !in_episode ? 1 : 0;
-    in_episode = false_alarm;
+void AlarmTally::add(double t0_s, double t1_s, bool skipped, bool flagged) {
+  if (skipped) return;
+  RunAlarms& a = alarms_;
+  if (onset_s_ && !a.latency_s && flagged && t1_s > *onset_s_) a.latency_s = t1_s - *onset_s_;
+  const bool healthy = label_window(t0_s, t1_s, onset_s_) == WindowLabel::healthy;
+  if (healthy) {
+    a.healthy_windows += 1;
+    a.healthy_s += t1_s - t0_s;
   }
-  return a;
+  const bool false_alarm = healthy && flagged;
+  a.false_alarm_windows += false_alarm ? 1 : 0;
+  a.false_alarm_episodes += false_alarm && !in_episode_ ? 1 : 0;
+  in_episode_ = false_alarm;
+}
+
+RunAlarms run_alarms(const DetectionRun& run, const std::optional<double>& onset_s) {
+  AlarmTally tally(onset_s);
+  for (const DetectionWindow& w : run.windows) tally.add(w.t0_s, w.t1_s, w.skipped, w.fault);
+  return tally.alarms();
 }
 
 AlarmSummary summarise_alarms(std::vector<LabelledRun>& runs, int smooth_windows,

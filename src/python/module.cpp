@@ -22,6 +22,7 @@
 #include "foresight/control/fault.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/detect/detector.hpp"
+#include "foresight/detect/window_fields.hpp"
 #include "foresight/io/shipped_files.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/model/fidelity.hpp"
@@ -424,53 +425,43 @@ class PyScene {
     return robot_track(tracked, scene_->calibration.tracking, "poses");
   }
 
-  /// The window fields returned as float arrays, as `foresight detect --out` names them.
-  static constexpr const char* kColumns[] = {
-      "t0_s",          "t1_s",          "start_x_m",  "start_y_m",      "start_theta_rad",
-      "predicted_x_m", "predicted_y_m", "cov_xx_m2",  "cov_xy_m2",      "cov_yy_m2",
-      "observed_x_m",  "observed_y_m",  "distance_m", "smoothed_m",     "mahalanobis",
-      "p_value",       "surprise",      "log_score",  "energy_score_m", "score"};
+  /// The fields of window_fields() that the module returns (kWindowPython), an array each
+  /// (a list for a text): float arrays NaN where a skipped window has no value, int64 for an
+  /// integer, uint64 for the seed, bool for a flag.
+  static py::object window_column(const WindowField& f, const std::vector<DetectionWindow>& ws) {
+    const auto n = static_cast<py::ssize_t>(ws.size());
+    const auto fill = [&](auto array, auto get) {
+      auto* p = array.mutable_data();
+      for (py::ssize_t i = 0; i < n; ++i) p[i] = get(ws[static_cast<std::size_t>(i)]);
+      return py::object(std::move(array));
+    };
+    switch (f.type) {
+      case WindowFieldType::integer:
+        return fill(py::array_t<std::int64_t>(n), [&](const DetectionWindow& w) {
+          return static_cast<std::int64_t>(f.value(w));
+        });
+      case WindowFieldType::unsigned_integer:
+        return fill(py::array_t<std::uint64_t>(n),
+                    [&](const DetectionWindow& w) { return unsigned_value(f, w); });
+      case WindowFieldType::flag:
+        return fill(py::array_t<bool>(n),
+                    [&](const DetectionWindow& w) { return f.value(w) != 0.0; });
+      case WindowFieldType::number:
+        return fill(py::array_t<double>(n), [&](const DetectionWindow& w) {
+          const bool blank = w.skipped && f.defined == WindowFieldDefined::scored;
+          return blank ? std::nan("") : f.value(w);
+        });
+      case WindowFieldType::text:
+        break;
+    }
+    py::list texts;
+    for (const DetectionWindow& w : ws) texts.append(text_value(f, w));
+    return std::move(texts);
+  }
 
   static py::dict windows_dict(const DetectionRun& run, bool endpoints) {
     const auto n = static_cast<py::ssize_t>(run.windows.size());
     const double nan = std::nan("");
-    std::vector<py::array_t<double>> columns;
-    constexpr std::size_t kColumnCount = sizeof kColumns / sizeof kColumns[0];
-    for (std::size_t c = 0; c < kColumnCount; ++c) columns.emplace_back(n);
-    py::array_t<std::int64_t> index(n);
-    py::array_t<std::uint64_t> seeds(n);
-    py::array_t<bool> skipped(n), fault(n);
-    py::list reasons;
-    for (py::ssize_t i = 0; i < n; ++i) {
-      const DetectionWindow& w = run.windows[static_cast<std::size_t>(i)];
-      const double values[kColumnCount] = {w.t0_s,
-                                           w.t1_s,
-                                           w.start.x_m,
-                                           w.start.y_m,
-                                           w.start.theta_rad,
-                                           w.predicted_mean_m[0],
-                                           w.predicted_mean_m[1],
-                                           w.predicted_cov_m2[0][0],
-                                           w.predicted_cov_m2[0][1],
-                                           w.predicted_cov_m2[1][1],
-                                           w.observed.x_m,
-                                           w.observed.y_m,
-                                           w.distance_m,
-                                           w.smoothed_m,
-                                           w.mahalanobis,
-                                           w.p_value,
-                                           w.surprise,
-                                           w.log_score,
-                                           w.energy_score_m,
-                                           w.score};
-      for (std::size_t c = 0; c < kColumnCount; ++c)
-        columns[c].mutable_data()[i] = w.skipped && c >= 2 ? nan : values[c];
-      index.mutable_data()[i] = w.index;
-      seeds.mutable_data()[i] = w.seed;
-      skipped.mutable_data()[i] = w.skipped;
-      fault.mutable_data()[i] = w.fault;
-      reasons.append(w.skip_reason);
-    }
     py::dict out;
     out["source"] = run.source;
     out["period_s"] = run.settings.period_s;
@@ -478,12 +469,8 @@ class PyScene {
     out["score_name"] = to_string(run.settings.score);
     out["threshold"] = run.settings.threshold;
     out["first_alarm_s"] = run.first_alarm_s ? py::cast(*run.first_alarm_s) : py::none();
-    out["index"] = index;
-    out["seed"] = seeds;
-    out["skipped"] = skipped;
-    out["skip_reason"] = reasons;
-    for (std::size_t c = 0; c < kColumnCount; ++c) out[kColumns[c]] = columns[c];
-    out["fault"] = fault;
+    for (const WindowField& f : window_fields())
+      if ((f.writers & kWindowPython) != 0) out[f.name] = window_column(f, run.windows);
     if (endpoints) {
       const auto samples = static_cast<py::ssize_t>(run.settings.samples);
       py::array_t<double> e({n, samples, py::ssize_t(3)});

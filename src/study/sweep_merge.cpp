@@ -14,6 +14,7 @@
 #include "foresight/core/rng.hpp"
 #include "foresight/detect/alarms.hpp"
 #include "foresight/detect/roc.hpp"
+#include "foresight/detect/window_fields.hpp"
 #include "foresight/study/sweep_plan.hpp"
 
 namespace foresight {
@@ -51,29 +52,29 @@ JobSummary summarise(const json& r) {
   std::optional<double> onset;
   if (!run.at("onset_s").is_null()) onset = run.at("onset_s").get<double>();
   s.has_onset = onset.has_value();
-  bool previous_flagged = false;
+  AlarmTally tally(onset);
+  const auto at = [](const json& w, const char* field) -> const json& {
+    return w.at(sweep_window_key(field));
+  };
   for (const json& w : r.at("windows")) {
-    if (w.at("skipped").get<bool>()) continue;
-    const double t0 = w.at("t0_s").get<double>(), t1 = w.at("t1_s").get<double>();
-    const double score = w.at("score").get<double>();
-    const bool flag = w.at("flag").get<bool>();
+    if (at(w, "skipped").get<bool>()) continue;
+    const double t0 = at(w, "t0_s").get<double>(), t1 = at(w, "t1_s").get<double>();
+    const double score = at(w, "score").get<double>();
+    tally.add(t0, t1, false, at(w, "fault").get<bool>());
     const WindowLabel label = label_window(t0, t1, onset);
-    if (onset && !s.latency_s && flag && t1 > *onset) s.latency_s = t1 - *onset;
     if (label == WindowLabel::faulty) s.faulty_scores.push_back(score);
-    if (label != WindowLabel::healthy) {
-      previous_flagged = false;
-      continue;
-    }
+    if (label != WindowLabel::healthy) continue;
     s.healthy_scores.push_back(score);
-    ++s.healthy_windows;
-    s.healthy_s += t1 - t0;
-    const double p = w.at("p_value").get<double>();
+    const double p = at(w, "p_value").get<double>();
     s.p_ge_0_1 += p >= 0.1 ? 1 : 0;
     s.p_ge_0_5 += p >= 0.5 ? 1 : 0;
-    s.distance_sum_m += w.at("distance_m").get<double>();
-    if (flag && !previous_flagged) ++s.false_alarm_episodes;
-    previous_flagged = flag;
+    s.distance_sum_m += at(w, "distance_m").get<double>();
   }
+  const RunAlarms& a = tally.alarms();
+  s.healthy_windows = a.healthy_windows;
+  s.healthy_s = a.healthy_s;
+  s.false_alarm_episodes = a.false_alarm_episodes;
+  s.latency_s = a.latency_s;
   return s;
 }
 

@@ -20,6 +20,7 @@
 #include "foresight/sim/make_simulator.hpp"
 #include "foresight/sim/synthetic_run.hpp"
 #include "foresight/track/tracked_pose.hpp"
+#include "study/window_json.hpp"
 
 namespace foresight {
 namespace {
@@ -181,20 +182,7 @@ std::string SweepRunner::run(const SweepJob& job) {
   const DetectionRun run = detect(*model.simulator, track, settings);
 
   json windows = json::array();
-  for (const DetectionWindow& w : run.windows) {
-    if (w.skipped) {
-      windows.push_back({{"t0_s", w.t0_s}, {"t1_s", w.t1_s}, {"skipped", true}});
-      continue;
-    }
-    windows.push_back({{"t0_s", w.t0_s},
-                       {"t1_s", w.t1_s},
-                       {"skipped", false},
-                       {"score", w.score},
-                       {"p_value", w.p_value},
-                       {"distance_m", w.distance_m},
-                       {"mahalanobis", w.mahalanobis},
-                       {"flag", w.fault}});
-  }
+  for (const DetectionWindow& w : run.windows) windows.push_back(sweep_window_json(w));
   json group = json::array();
   for (const auto& [axis, value] : job.group) group.push_back({axis, value});
   const json result = {{"id", job.id},

@@ -164,8 +164,8 @@ DETECT_COLUMNS = ["t0_s", "t1_s", "start_x_m", "start_y_m", "start_theta_rad", "
                   "surprise", "log_score", "energy_score_m", "score"]
 
 
-def assert_windows_equal(a, b):
-    for name in DETECT_COLUMNS:
+def assert_windows_equal(a, b, columns=DETECT_COLUMNS):
+    for name in columns:
         assert np.array_equal(a[name], b[name], equal_nan=True), name
     assert np.array_equal(a["fault"], b["fault"])
     assert np.array_equal(a["skipped"], b["skipped"])
@@ -180,7 +180,11 @@ def test_detect_is_the_commands_windows(tmp_path, minimal):
     csv = read_csv(out)
     csv["fault"] = csv["fault"] == 1
     csv["skipped"] = csv["skipped"] == 1
-    assert_windows_equal(w, csv)
+    # Every column of the command's CSV is an array of the module's, with its values (both are
+    # made from the library's one table of a window's fields).
+    columns = list(csv.keys())
+    assert set(DETECT_COLUMNS) < set(columns)
+    assert_windows_equal(w, csv, columns)
     assert w["first_alarm_s"] == cli["first_alarm_s"]
     assert w["threshold"] == cli["threshold"]
     assert w["fault"].any()  # the run's fault (60 s) is found

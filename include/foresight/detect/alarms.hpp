@@ -30,6 +30,22 @@ struct RunAlarms {
   double healthy_s = 0.0;           ///< the length of the windows labelled healthy
 };
 
+/// Counts a run's alarms window by window, in index order, by the rule of the file comment: the
+/// one place batch detection (run_alarms), live detection (detect --follow) and a sweep's merge
+/// decide a run's latency and false alarms.
+class AlarmTally {
+ public:
+  explicit AlarmTally(std::optional<double> onset_s) : onset_s_(onset_s) {}
+  /// Window [t0_s, t1_s], flagged or not; a skipped window counts for nothing.
+  void add(double t0_s, double t1_s, bool skipped, bool flagged);
+  const RunAlarms& alarms() const { return alarms_; }
+
+ private:
+  std::optional<double> onset_s_;
+  RunAlarms alarms_;
+  bool in_episode_ = false;
+};
+
 /// The alarms of `run` (as scored) for a fault with onset `onset_s` (unset: a healthy run).
 RunAlarms run_alarms(const DetectionRun& run, const std::optional<double>& onset_s);
 

@@ -1,0 +1,166 @@
+// The fields of a detection window (see foresight/detect/window_fields.hpp).
+#include "foresight/detect/window_fields.hpp"
+
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace foresight {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr unsigned kAll = kWindowCsv | kWindowJson | kWindowPython;
+constexpr unsigned kJsonPython = kWindowJson | kWindowPython;
+using T = WindowFieldType;
+using D = WindowFieldDefined;
+using W = DetectionWindow;
+
+/// A scored number of every writer, a scalar of JSON under its own name.
+WindowField scored(const char* name, const char* unit, double low, double high,
+                   double (*value)(const W&)) {
+  return {name, unit, T::number, D::scored, kAll, name, -1, -1, low, high, value};
+}
+
+std::vector<WindowField> make_fields() {
+  // clang-format off
+  return {
+      {"index", "", T::integer, D::always, kAll, "index", -1, -1, 0, kInf,
+       [](const W& w) { return double(w.index); }},
+      {"seed", "", T::unsigned_integer, D::always, kJsonPython, "seed", -1, -1, 0, kInf,
+       [](const W& w) { return double(w.seed); }},
+      {"t0_s", "s", T::number, D::always, kAll, "t0_s", -1, -1, -kInf, kInf,
+       [](const W& w) { return w.t0_s; }},
+      {"t1_s", "s", T::number, D::always, kAll, "t1_s", -1, -1, -kInf, kInf,
+       [](const W& w) { return w.t1_s; }},
+      {"skipped", "", T::flag, D::always, kAll, "skipped", -1, -1, 0, 1,
+       [](const W& w) { return w.skipped ? 1.0 : 0.0; }},
+      {"skip_reason", "", T::text, D::skipped, kJsonPython, "skip_reason", -1, -1, 0, 0, nullptr},
+      {"start_x_m", "m", T::number, D::scored, kAll, "start", -1, 0, -kInf, kInf,
+       [](const W& w) { return w.start.x_m; }},
+      {"start_y_m", "m", T::number, D::scored, kAll, "start", -1, 1, -kInf, kInf,
+       [](const W& w) { return w.start.y_m; }},
+      {"start_theta_rad", "rad", T::number, D::scored, kAll, "start", -1, 2, -kInf, kInf,
+       [](const W& w) { return w.start.theta_rad; }},
+      {"predicted_x_m", "m", T::number, D::scored, kAll, "predicted_mean_m", -1, 0, -kInf, kInf,
+       [](const W& w) { return w.predicted_mean_m[0]; }},
+      {"predicted_y_m", "m", T::number, D::scored, kAll, "predicted_mean_m", -1, 1, -kInf, kInf,
+       [](const W& w) { return w.predicted_mean_m[1]; }},
+      {"predicted_median_x_m", "m", T::number, D::scored, kWindowJson, "predicted_median_m", -1, 0,
+       -kInf, kInf, [](const W& w) { return w.predicted_median_m[0]; }},
+      {"predicted_median_y_m", "m", T::number, D::scored, kWindowJson, "predicted_median_m", -1, 1,
+       -kInf, kInf, [](const W& w) { return w.predicted_median_m[1]; }},
+      {"cov_xx_m2", "m2", T::number, D::scored, kAll, "predicted_cov_m2", 0, 0, 0, kInf,
+       [](const W& w) { return w.predicted_cov_m2[0][0]; }},
+      {"cov_xy_m2", "m2", T::number, D::scored, kAll, "predicted_cov_m2", 0, 1, -kInf, kInf,
+       [](const W& w) { return w.predicted_cov_m2[0][1]; }},
+      {"cov_yx_m2", "m2", T::number, D::scored, kWindowJson, "predicted_cov_m2", 1, 0, -kInf, kInf,
+       [](const W& w) { return w.predicted_cov_m2[1][0]; }},
+      {"cov_yy_m2", "m2", T::number, D::scored, kAll, "predicted_cov_m2", 1, 1, 0, kInf,
+       [](const W& w) { return w.predicted_cov_m2[1][1]; }},
+      {"observed_x_m", "m", T::number, D::scored, kAll, "observed_m", -1, 0, -kInf, kInf,
+       [](const W& w) { return w.observed.x_m; }},
+      {"observed_y_m", "m", T::number, D::scored, kAll, "observed_m", -1, 1, -kInf, kInf,
+       [](const W& w) { return w.observed.y_m; }},
+      {"observed_theta_rad", "rad", T::number, D::scored, kWindowJson, "observed_theta_rad", -1,
+       -1, -kInf, kInf, [](const W& w) { return w.observed.theta_rad; }},
+      scored("distance_m", "m", 0, kInf, [](const W& w) { return w.distance_m; }),
+      scored("smoothed_m", "m", 0, kInf, [](const W& w) { return w.smoothed_m; }),
+      scored("mahalanobis", "1", 0, kInf, [](const W& w) { return w.mahalanobis; }),
+      scored("p_value", "1", 0, 1, [](const W& w) { return w.p_value; }),
+      scored("surprise", "1", 0, kInf, [](const W& w) { return w.surprise; }),
+      scored("log_score", "1", -kInf, kInf, [](const W& w) { return w.log_score; }),
+      scored("energy_score_m", "m", 0, kInf, [](const W& w) { return w.energy_score_m; }),
+      scored("score", "1", 0, kInf, [](const W& w) { return w.score; }),
+      {"fault", "", T::flag, D::scored, kAll, "fault", -1, -1, 0, 1,
+       [](const W& w) { return w.fault ? 1.0 : 0.0; }},
+  };
+  // clang-format on
+}
+
+}  // namespace
+
+const std::vector<WindowField>& window_fields() {
+  static const std::vector<WindowField> fields = make_fields();
+  return fields;
+}
+
+const WindowField& window_field(const std::string& name) {
+  for (const WindowField& f : window_fields())
+    if (name == f.name || (f.json_row < 0 && f.json_col < 0 && name == f.json_key)) return f;
+  throw std::out_of_range("no window field '" + name + "'");
+}
+
+std::uint64_t unsigned_value(const WindowField& field, const DetectionWindow& window) {
+  if (std::string(field.name) == "seed") return window.seed;
+  return static_cast<std::uint64_t>(field.value(window));
+}
+
+const std::string& text_value(const WindowField& /*field*/, const DetectionWindow& window) {
+  return window.skip_reason;  // the one text field
+}
+
+std::vector<std::string> window_columns(unsigned writer) {
+  std::vector<std::string> names;
+  for (const WindowField& f : window_fields())
+    if ((f.writers & writer) != 0) names.emplace_back(f.name);
+  return names;
+}
+
+std::string windows_csv(const std::vector<DetectionWindow>& windows) {
+  std::ostringstream s;
+  s.precision(17);
+  const char* comma = "";
+  for (const std::string& name : window_columns(kWindowCsv)) {
+    s << comma << name;
+    comma = ",";
+  }
+  s << "\n";
+  for (const DetectionWindow& w : windows) {
+    comma = "";
+    for (const WindowField& f : window_fields()) {
+      if ((f.writers & kWindowCsv) == 0) continue;
+      s << comma;
+      comma = ",";
+      if (w.skipped && f.defined == WindowFieldDefined::scored) continue;
+      switch (f.type) {
+        case WindowFieldType::integer:
+          s << static_cast<std::int64_t>(f.value(w));
+          break;
+        case WindowFieldType::unsigned_integer:
+          s << unsigned_value(f, w);
+          break;
+        case WindowFieldType::flag:
+          s << (f.value(w) != 0.0 ? 1 : 0);
+          break;
+        case WindowFieldType::number:
+          s << f.value(w);
+          break;
+        case WindowFieldType::text:
+          s << text_value(f, w);
+          break;
+      }
+    }
+    s << "\n";
+  }
+  return s.str();
+}
+
+const std::vector<SweepWindowField>& sweep_window_fields() {
+  static const std::vector<SweepWindowField> fields = {{"t0_s", "t0_s"},
+                                                       {"t1_s", "t1_s"},
+                                                       {"skipped", "skipped"},
+                                                       {"score", "score"},
+                                                       {"p_value", "p_value"},
+                                                       {"distance_m", "distance_m"},
+                                                       {"mahalanobis", "mahalanobis"},
+                                                       {"flag", "fault"}};
+  return fields;
+}
+
+const char* sweep_window_key(const std::string& window_field) {
+  for (const SweepWindowField& f : sweep_window_fields())
+    if (window_field == f.window) return f.key;
+  throw std::out_of_range("a sweep result holds no window field '" + window_field + "'");
+}
+
+}  // namespace foresight
