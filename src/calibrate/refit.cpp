@@ -1,10 +1,15 @@
 #include "foresight/calibrate/refit.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <iterator>
 #include <utility>
 
 #include "foresight/core/error.hpp"
 #include "foresight/model/fidelity.hpp"
 #include "foresight/track/onboard_log.hpp"
+#include "foresight/track/tracked_pose.hpp"
+#include "foresight/track/tracking_noise.hpp"
 
 namespace foresight {
 
@@ -69,6 +74,64 @@ MotionRefit refit_motion(const std::vector<MotionRun>& runs, const RobotModel& n
   c.motor.wheel_speed_noise_steps_s = out.fit.wheel_speed_noise_steps_s;
   c.tracking = out.fit.pivot;
   return out;
+}
+
+namespace {
+
+/// The tracking's noise, pooled over every run (each weighted by its second differences).
+void pool_tracking_noise(const std::vector<LabelledTrack>& runs, SpreadCalibration& spread) {
+  double position_sum = 0.0, heading_sum = 0.0;
+  long count = 0;
+  for (const LabelledTrack& r : runs) {
+    const TrackingNoise n = estimate_tracking_noise(r.track);
+    position_sum += double(n.second_differences) * n.position_sd_m * n.position_sd_m;
+    heading_sum += double(n.second_differences) * n.heading_sd_rad * n.heading_sd_rad;
+    count += n.second_differences;
+  }
+  if (count == 0) throw FieldError("runs", "no run holds three equally spaced frames");
+  spread.tracking_position_sd_m = std::sqrt(position_sum / double(count));
+  spread.tracking_heading_sd_rad = std::sqrt(heading_sum / double(count));
+}
+
+}  // namespace
+
+SpreadRefit refit_spread(const Scene& scene, const std::vector<LabelledTrack>& runs,
+                         std::size_t repeats, const SpreadRefitOptions& options,
+                         const std::string& origin, const std::string& repeats_origin) {
+  // The repeats' starts (after the other runs) give the placed start's spread.
+  std::vector<Pose2> starts;
+  for (std::size_t i = runs.size() - std::min(repeats, runs.size()); i < runs.size(); ++i) {
+    const PoseAtTime at0 = pose_at(runs[i].track, 0.0, options.max_gap_s);
+    if (at0.available) starts.push_back(at0.pose);
+  }
+  SpreadRefit refit;
+  refit.calibration = scene.calibration;
+  SpreadCalibration& spread = refit.calibration.spread;
+  spread.present = true;
+  pool_tracking_noise(runs, spread);
+  if (starts.size() >= 3) {
+    const auto placed = placed_start_spread(starts, spread.tracking_position_sd_m,
+                                            spread.tracking_heading_sd_rad, repeats_origin);
+    spread.placed_start_position_sd_m = placed[0];
+    spread.placed_start_heading_sd_rad = placed[1];
+  }
+  SpreadSettings settings = spread_settings(spread, options.samples, options.seed, options.threads);
+  settings.wheel_gain_time_s = options.wheel_gain_time_s;
+  const std::vector<SpreadWindow> windows =
+      healthy_windows(runs, options.periods_s, options.max_gap_s);
+  Scene fitted = scene;
+  fitted.calibration = refit.calibration;
+  if (options.tail_dof) {
+    settings.tail_dof = *options.tail_dof;
+    refit.fit.fit = fit_spread(fitted, windows, settings, origin);
+  } else {
+    refit.fit =
+        fit_spread_and_tail(fitted, windows, settings,
+                            {std::begin(kTailDofCandidates), std::end(kTailDofCandidates)}, origin);
+  }
+  spread.process[scene.fidelity.preset] = refit.fit.fit.best.noise;
+  refit.without_process_noise = evaluate_spread(fitted, ProcessNoise{}, windows, settings);
+  return refit;
 }
 
 }  // namespace foresight

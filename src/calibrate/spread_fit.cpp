@@ -148,6 +148,18 @@ SpreadTailFit fit_spread_and_tail(const Scene& scene, const std::vector<SpreadWi
   return out;
 }
 
+SpreadSettings spread_settings(const SpreadCalibration& spread, int samples, std::uint64_t seed,
+                               int threads) {
+  SpreadSettings s;
+  s.samples = samples;
+  s.seed = seed;
+  s.threads = threads;
+  s.start_position_sd_m = spread.tracking_position_sd_m;
+  s.start_heading_sd_rad = spread.tracking_heading_sd_rad;
+  s.observation_sd_m = spread.tracking_position_sd_m;
+  return s;
+}
+
 std::array<double, 2> placed_start_spread(const std::vector<Pose2>& starts,
                                           double tracking_position_sd_m,
                                           double tracking_heading_sd_rad,

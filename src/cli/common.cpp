@@ -205,27 +205,12 @@ std::vector<LabelledTrack> load_spread_runs(const SpreadDataOptions& o,
                                             const TrackingCalibration& pivot) {
   if (o.runs.empty() && o.repeats.empty())
     throw InputError("--runs or --repeats: give the recorded runs");
-  const UpAxis up = parse_up_axis(o.up);
-  std::vector<LabelledTrack> runs;
-  if (!o.runs.empty()) {
-    for (const ManifestRun& m : read_run_manifest(o.runs))
-      runs.push_back({load_robot_track(m.file, o.body, up, pivot), m.onset_s});
-  }
-  for (const std::string& file : o.repeats)
-    runs.push_back({load_robot_track(file, o.body, up, pivot), std::nullopt});
-  return runs;
+  return load_labelled_runs(o.runs, o.repeats, o.body, parse_up_axis(o.up), pivot);
 }
 
 SpreadSettings spread_settings(const SpreadDataOptions& o, const CommonOptions& common,
                                const SpreadCalibration& spread) {
-  SpreadSettings s;
-  s.samples = o.samples;
-  s.seed = common.seed;
-  s.threads = common.threads;
-  s.start_position_sd_m = spread.tracking_position_sd_m;
-  s.start_heading_sd_rad = spread.tracking_heading_sd_rad;
-  s.observation_sd_m = spread.tracking_position_sd_m;
-  return s;
+  return foresight::spread_settings(spread, o.samples, common.seed, common.threads);
 }
 
 nlohmann::json forecast_summary_json(const ForecastSummary& s) {
@@ -367,6 +352,7 @@ const FlagName kFlagNames[] = {
     {"rays_per_sensor", "--rays"},
     {"tracking", "--tracking"},
     {"onboard", "--onboard"},
+    {"runs", "--runs"},
 };
 
 /// Where a verb's flag for a field is not the one above.

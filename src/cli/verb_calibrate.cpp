@@ -228,93 +228,69 @@ std::optional<double> tail_dof_flag(const std::string& text) {
   return v;
 }
 
+nlohmann::json spread_json(const SpreadRefit& refit, const Scene& scene, const std::string& out) {
+  const SpreadFit& fit = refit.fit.fit;
+  const SpreadCalibration& spread = refit.calibration.spread;
+  nlohmann::json trials = nlohmann::json::array();
+  for (const SpreadEvaluation& e : fit.tried) {
+    trials.push_back({{"wheel_gain_sd", e.noise.wheel_gain_sd},
+                      {"ir_gain_sd", e.noise.ir_gain_sd},
+                      {"mean_log_score", e.mean_log_score},
+                      {"mean_energy_score_m", e.summary.mean_energy_score_m},
+                      {"coverage_50", e.summary.coverage[0]},
+                      {"coverage_90", e.summary.coverage[1]}});
+  }
+  nlohmann::json tails = nlohmann::json::array();
+  for (const TailTrial& t : refit.fit.tails) {
+    tails.push_back({{"tail_dof", t.tail_dof},
+                     {"wheel_gain_sd", t.best.noise.wheel_gain_sd},
+                     {"ir_gain_sd", t.best.noise.ir_gain_sd},
+                     {"fitted", forecast_summary_json(t.best.summary)}});
+  }
+  return {{"model", "spread"},
+          {"fidelity", scene.fidelity.name},
+          {"preset", scene.fidelity.preset},
+          {"parameters",
+           {{"tracking_position_sd_m", spread.tracking_position_sd_m},
+            {"tracking_heading_sd_rad", spread.tracking_heading_sd_rad},
+            {"placed_start_position_sd_m", spread.placed_start_position_sd_m},
+            {"placed_start_heading_sd_rad", spread.placed_start_heading_sd_rad},
+            {"wheel_gain_sd", fit.best.noise.wheel_gain_sd},
+            {"ir_gain_sd", fit.best.noise.ir_gain_sd},
+            {"tail_dof", fit.best.noise.tail_dof}}},
+          {"fitted", forecast_summary_json(fit.best.summary)},
+          {"without_process_noise", forecast_summary_json(refit.without_process_noise.summary)},
+          {"residual_rms", fit.best.summary.mean_error_m},
+          {"trials", trials},
+          {"tails", tails},
+          {"out", out}};
+}
+
 void run_spread(const CalibrateSpreadOptions& o) {
-  const std::optional<double> tail_dof = tail_dof_flag(o.tail_dof);
+  SpreadRefitOptions options;
+  options.tail_dof = tail_dof_flag(o.tail_dof);
   require_writable(o.out_yaml);
-  Scene scene = load_scene(o.common);
+  const Scene scene = load_scene(o.common);
   const std::vector<LabelledTrack> runs = load_spread_runs(o.data, scene.calibration.tracking);
-  // The repeats' starts (after the manifest's runs) give the placed start's spread.
-  std::vector<Pose2> starts;
-  for (std::size_t i = runs.size() - o.data.repeats.size(); i < runs.size(); ++i) {
-    const PoseAtTime at0 = pose_at(runs[i].track, 0.0, o.data.max_gap_s);
-    if (at0.available) starts.push_back(at0.pose);
-  }
-  // The tracking's noise, pooled over every run.
-  double position_sum = 0.0, heading_sum = 0.0;
-  long count = 0;
-  for (const LabelledTrack& r : runs) {
-    const TrackingNoise n = estimate_tracking_noise(r.track);
-    position_sum += double(n.second_differences) * n.position_sd_m * n.position_sd_m;
-    heading_sum += double(n.second_differences) * n.heading_sd_rad * n.heading_sd_rad;
-    count += n.second_differences;
-  }
-  if (count == 0) throw InputError("--runs: no run holds three equally spaced frames");
-  SpreadCalibration& spread = scene.calibration.spread;
-  spread.present = true;
-  spread.tracking_position_sd_m = std::sqrt(position_sum / double(count));
-  spread.tracking_heading_sd_rad = std::sqrt(heading_sum / double(count));
-  if (starts.size() >= 3) {
-    const auto placed = placed_start_spread(starts, spread.tracking_position_sd_m,
-                                            spread.tracking_heading_sd_rad, o.data.repeats.front());
-    spread.placed_start_position_sd_m = placed[0];
-    spread.placed_start_heading_sd_rad = placed[1];
-  }
-  SpreadSettings settings = spread_settings(o.data, o.common, spread);
-  settings.wheel_gain_time_s = o.gain_time_s;
-  const std::vector<SpreadWindow> windows =
-      healthy_windows(runs, o.data.periods_s, o.data.max_gap_s);
+  options.periods_s = o.data.periods_s;
+  options.samples = o.data.samples;
+  options.seed = o.common.seed;
+  options.threads = o.common.threads;
+  options.max_gap_s = o.data.max_gap_s;
+  options.wheel_gain_time_s = o.gain_time_s;
   const std::string origin = o.data.runs.empty() ? o.data.repeats.front() : o.data.runs;
-  SpreadTailFit tailed;
-  if (tail_dof) {
-    settings.tail_dof = *tail_dof;
-    tailed.fit = fit_spread(scene, windows, settings, origin);
-  } else {
-    tailed =
-        fit_spread_and_tail(scene, windows, settings,
-                            {std::begin(kTailDofCandidates), std::end(kTailDofCandidates)}, origin);
-  }
-  const SpreadFit& fit = tailed.fit;
-  spread.process[scene.fidelity.preset] = fit.best.noise;
-  Calibration& c = scene.calibration;
+  SpreadRefit refit = refit_spread(scene, runs, o.data.repeats.size(), options, origin,
+                                   o.data.repeats.empty() ? std::string() : o.data.repeats.front());
+  Calibration& c = refit.calibration;
   c.produced_by = produced_by(c);
-  const SpreadEvaluation none = evaluate_spread(scene, ProcessNoise{}, windows, settings);
   write_file_atomically(o.out_yaml, format_calibration_yaml(c));
   if (o.common.json) {
-    nlohmann::json trials = nlohmann::json::array();
-    for (const SpreadEvaluation& e : fit.tried) {
-      trials.push_back({{"wheel_gain_sd", e.noise.wheel_gain_sd},
-                        {"ir_gain_sd", e.noise.ir_gain_sd},
-                        {"mean_log_score", e.mean_log_score},
-                        {"mean_energy_score_m", e.summary.mean_energy_score_m},
-                        {"coverage_50", e.summary.coverage[0]},
-                        {"coverage_90", e.summary.coverage[1]}});
-    }
-    nlohmann::json tails = nlohmann::json::array();
-    for (const TailTrial& t : tailed.tails) {
-      tails.push_back({{"tail_dof", t.tail_dof},
-                       {"wheel_gain_sd", t.best.noise.wheel_gain_sd},
-                       {"ir_gain_sd", t.best.noise.ir_gain_sd},
-                       {"fitted", forecast_summary_json(t.best.summary)}});
-    }
-    print_json({{"model", "spread"},
-                {"fidelity", scene.fidelity.name},
-                {"preset", scene.fidelity.preset},
-                {"parameters",
-                 {{"tracking_position_sd_m", spread.tracking_position_sd_m},
-                  {"tracking_heading_sd_rad", spread.tracking_heading_sd_rad},
-                  {"placed_start_position_sd_m", spread.placed_start_position_sd_m},
-                  {"placed_start_heading_sd_rad", spread.placed_start_heading_sd_rad},
-                  {"wheel_gain_sd", fit.best.noise.wheel_gain_sd},
-                  {"ir_gain_sd", fit.best.noise.ir_gain_sd},
-                  {"tail_dof", fit.best.noise.tail_dof}}},
-                {"fitted", forecast_summary_json(fit.best.summary)},
-                {"without_process_noise", forecast_summary_json(none.summary)},
-                {"residual_rms", fit.best.summary.mean_error_m},
-                {"trials", trials},
-                {"tails", tails},
-                {"out", o.out_yaml}});
+    print_json(spread_json(refit, scene, o.out_yaml));
     return;
   }
+  const SpreadCalibration& spread = c.spread;
+  const SpreadFit& fit = refit.fit.fit;
+  const ForecastSummary& none = refit.without_process_noise.summary;
   std::printf(
       "spread of fidelity %s from %d windows: tracking noise %.3f mm, %.2f mrad; placed start "
       "%.2f mm, %.1f mrad; wheel gain sd %.4f, IR gain sd %.3f, tail dof %g; coverage of "
@@ -323,8 +299,8 @@ void run_spread(const CalibrateSpreadOptions& o) {
       1e3 * spread.tracking_heading_sd_rad, 1e3 * spread.placed_start_position_sd_m,
       1e3 * spread.placed_start_heading_sd_rad, fit.best.noise.wheel_gain_sd,
       fit.best.noise.ir_gain_sd, fit.best.noise.tail_dof, fit.best.summary.coverage[0],
-      fit.best.summary.coverage[1], fit.best.summary.coverage[2], none.summary.coverage[0],
-      none.summary.coverage[1], none.summary.coverage[2], o.out_yaml.c_str());
+      fit.best.summary.coverage[1], fit.best.summary.coverage[2], none.coverage[0],
+      none.coverage[1], none.coverage[2], o.out_yaml.c_str());
 }
 
 const char* const kBaseHelp =

@@ -67,4 +67,18 @@ std::vector<ManifestRun> read_run_manifest(const std::string& path) {
   return runs;
 }
 
+std::vector<LabelledTrack> load_labelled_runs(const std::string& manifest,
+                                              const std::vector<std::string>& repeats,
+                                              const std::string& body, UpAxis up,
+                                              const TrackingCalibration& pivot) {
+  std::vector<LabelledTrack> runs;
+  if (!manifest.empty()) {
+    for (const ManifestRun& m : read_run_manifest(manifest))
+      runs.push_back({load_robot_track(m.file, body, up, pivot), m.onset_s});
+  }
+  for (const std::string& file : repeats)
+    runs.push_back({load_robot_track(file, body, up, pivot), std::nullopt});
+  return runs;
+}
+
 }  // namespace foresight

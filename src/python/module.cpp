@@ -22,6 +22,7 @@
 #include "foresight/control/fault.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/detect/detector.hpp"
+#include "foresight/detect/run_manifest.hpp"
 #include "foresight/detect/window_fields.hpp"
 #include "foresight/io/shipped_files.hpp"
 #include "foresight/model/calibration.hpp"
@@ -550,6 +551,42 @@ py::dict calibrate_motion(const py::handle& tracking_files, const py::handle& on
   return calibration_dict(refit.calibration);
 }
 
+py::dict calibrate_spread(const py::handle& runs, const py::handle& repeats,
+                          const py::handle& fidelity, const std::vector<double>& periods_s,
+                          int samples, std::uint64_t seed, int threads, double max_gap_s,
+                          double gain_time_s, std::optional<double> tail_dof,
+                          const std::string& body, const std::string& up,
+                          const py::handle& calibration) {
+  const std::string manifest = path_argument(runs, "runs");
+  const std::vector<std::string> repeat_files =
+      repeats.is_none() ? std::vector<std::string>{} : paths_argument(repeats, "repeats");
+  if (manifest.empty() && repeat_files.empty())
+    bad_argument("runs", "give a manifest of runs, or repeats, or both");
+  SpreadRefitOptions options;
+  options.periods_s = periods_s;
+  options.samples = samples;
+  options.seed = seed;
+  options.threads = threads;
+  options.max_gap_s = max_gap_s;
+  options.wheel_gain_time_s = gain_time_s;
+  options.tail_dof = tail_dof;
+  const PyScene scene(fidelity, py::none(), py::none(), calibration, "braitenberg");
+  const UpAxis axis = parse_up_axis(up);
+  SpreadRefit refit;
+  {
+    py::gil_scoped_release release;
+    const std::vector<LabelledTrack> tracks =
+        load_labelled_runs(manifest, repeat_files, body, axis, scene.scene().calibration.tracking);
+    refit = refit_spread(scene.scene(), tracks, repeat_files.size(), options,
+                         manifest.empty() ? repeat_files.front() : manifest,
+                         repeat_files.empty() ? std::string() : repeat_files.front());
+  }
+  refit.calibration.produced_by = produced_by(
+      refit.calibration, "calibrate_spread(" + std::to_string(repeat_files.size()) + " repeats" +
+                             (manifest.empty() ? "" : ", '" + manifest + "'") + ")");
+  return calibration_dict(refit.calibration);
+}
+
 }  // namespace
 }  // namespace foresight::python
 
@@ -663,4 +700,14 @@ PYBIND11_MODULE(foresight, m) {
         py::arg("arena") = py::none(), py::arg("calibration") = py::none(),
         "Fits wheel geometry, motor lag, wheel noise and the tracked pivot to tracked runs and "
         "their on-board logs (paired in order); returns the calibration as a dict.");
+  m.def("calibrate_spread", &fp::calibrate_spread, py::arg("runs") = py::none(),
+        py::arg("repeats") = py::none(), py::arg("fidelity") = "minimal",
+        py::arg("periods_s") = std::vector<double>{5.0, 10.0}, py::arg("samples") = 100,
+        py::arg("seed") = 1, py::arg("threads") = 0, py::arg("max_gap_s") = 0.2,
+        py::arg("gain_time_s") = 0.0, py::arg("tail_dof") = py::none(), py::arg("body") = "epuck",
+        py::arg("up") = "y", py::arg("calibration") = py::none(),
+        "Fits the spread section (the tracking's noise, the hand-placed start's spread and the "
+        "fidelity's process noise) to the healthy windows of a run manifest CSV and of repeats "
+        "(healthy runs from one hand-placed start), as `foresight calibrate spread`; tail_dof "
+        "None: chosen among the candidates. Returns the calibration as a dict.");
 }

@@ -229,6 +229,27 @@ def test_calibrate_motion_returns_the_commands_calibration(tmp_path):
     assert foresight.Scene(calibration=str(written)).calibration == str(written)
 
 
+def test_calibrate_spread_returns_the_commands_calibration(tmp_path):
+    out = tmp_path / "spread.yaml"
+    repeats = [r + ".tracking.csv" for r in REPEATS]
+    manifest = tmp_path / "runs.csv"
+    manifest.write_text("file,fault_onset_s\n%s,60\n" % LONG_RUN)
+    repeat_flags = [flag for r in repeats for flag in ("--repeats", r)]
+    run_cli("calibrate", "spread", "--runs", str(manifest), *repeat_flags,
+            "--samples", "3", "--periods", "5,10", "--seed", "2", "--tail-dof", "1.5", "--out",
+            str(out))
+    with open(out) as f:
+        cli = yaml.safe_load(f)
+    got = foresight.calibrate_spread(str(manifest), repeats, samples=3, periods_s=[5, 10], seed=2,
+                                     tail_dof=1.5)
+    got.pop("produced_by"), cli.pop("produced_by")
+    assert got == cli
+    process = got["spread"]["fidelities"]["minimal"]
+    assert process["tail_dof"] == 1.5 and process["wheel_gain_sd"] > 0
+    with pytest.raises(ValueError, match="^runs: "):
+        foresight.calibrate_spread()
+
+
 def test_bad_input_raises_value_error_naming_the_argument(minimal):
     cases = [
         (lambda: minimal.predict((0.1, 0.2)), "pose: expected (x_m, y_m, theta_rad)"),

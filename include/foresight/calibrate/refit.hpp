@@ -1,7 +1,9 @@
 #pragma once
 /// \file Refitting sections of a calibration from recorded data, keeping the others: what
-/// `foresight calibrate ir` and `calibrate motion` write, and what the Python module's
-/// calibrate_ir and calibrate_motion return.
+/// `foresight calibrate ir`, `calibrate motion` and `calibrate spread` write, and what the Python
+/// module's calibrate_ir, calibrate_motion and calibrate_spread return.
+#include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -10,6 +12,7 @@
 #include "foresight/calibrate/ir_ray_fit.hpp"
 #include "foresight/calibrate/ir_sweep.hpp"
 #include "foresight/calibrate/motion_fit.hpp"
+#include "foresight/calibrate/spread_fit.hpp"
 #include "foresight/model/arena.hpp"
 #include "foresight/model/calibration.hpp"
 #include "foresight/model/robot_model.hpp"
@@ -62,5 +65,35 @@ struct MotionRefit {
 /// starting geometry and the free radius) and puts it into `base`.
 MotionRefit refit_motion(const std::vector<MotionRun>& runs, const RobotModel& nominal,
                          const Arena& arena, Calibration base, const std::string& origin);
+
+/// How the spread section is refitted.
+struct SpreadRefitOptions {
+  std::vector<double> periods_s{5.0, 10.0};  ///< the windows' periods (whole control steps)
+  int samples = 100;                         ///< rollouts per window
+  std::uint64_t seed = 1;
+  int threads = 0;
+  double max_gap_s = 0.2;          ///< tracking gaps bridged at a window's ends
+  double wheel_gain_time_s = 0.0;  ///< the wheel gains' drift, held fixed (0: none)
+  /// The tail, held fixed; unset: each of kTailDofCandidates fitted (fit_spread_and_tail).
+  std::optional<double> tail_dof;
+};
+
+/// What a spread refit found.
+struct SpreadRefit {
+  /// The base with its spread section refitted: the tracking's noise pooled over every run, the
+  /// placed start's spread (with at least 3 repeats), and the process noise of the scene's
+  /// fidelity preset.
+  Calibration calibration;
+  SpreadTailFit fit;  ///< the fit (tails: every tail tried, empty for a fixed tail)
+  SpreadEvaluation without_process_noise;  ///< the windows predicted with none
+};
+
+/// Refits the spread of `scene` (its fidelity, its calibration as the base) to `runs`, whose
+/// last `repeats` are healthy runs from one hand-placed start (their starts give its spread).
+/// Throws FieldError (runs) when no run holds three equally spaced frames, and what
+/// placed_start_spread (naming `repeats_origin`) and fit_spread (naming `origin`) throw.
+SpreadRefit refit_spread(const Scene& scene, const std::vector<LabelledTrack>& runs,
+                         std::size_t repeats, const SpreadRefitOptions& options,
+                         const std::string& origin, const std::string& repeats_origin);
 
 }  // namespace foresight

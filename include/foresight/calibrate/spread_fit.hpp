@@ -55,6 +55,11 @@ struct SpreadSettings {
   double tail_dof = 0.0;           ///< ProcessNoise::tail_dof, held fixed
 };
 
+/// The settings of windows predicted with `samples` rollouts from `seed` on `threads`, the
+/// tracking's noise of `spread` as the start's uncertainty and the observation noise.
+SpreadSettings spread_settings(const SpreadCalibration& spread, int samples, std::uint64_t seed,
+                               int threads);
+
 /// The windows predicted with one process noise.
 struct SpreadEvaluation {
   ProcessNoise noise;

@@ -5,6 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "foresight/track/floor_track.hpp"
+#include "foresight/track/tracked_pose.hpp"
+
 namespace foresight {
 
 /// One run of a manifest.
@@ -23,5 +26,13 @@ struct ManifestRun {
 /// file, a wrong header, a row with another number of fields than the header, a bad onset (NaN
 /// text, negative), a fault label on a run without an onset, or no runs.
 std::vector<ManifestRun> read_run_manifest(const std::string& path);
+
+/// The runs of `manifest` (unless empty) with their onsets, then the `repeats` (healthy), each
+/// read as load_robot_track reads it (rigid body `body`, up axis `up`, the tracker's `pivot`).
+/// Throws InputError for a bad manifest or run.
+std::vector<LabelledTrack> load_labelled_runs(const std::string& manifest,
+                                              const std::vector<std::string>& repeats,
+                                              const std::string& body, UpAxis up,
+                                              const TrackingCalibration& pivot);
 
 }  // namespace foresight
