@@ -93,15 +93,9 @@ DetectorSettings detector_settings(const DetectorFlags& f, std::uint64_t seed, i
 
 void warn_about_threshold(const DetectorFlags& f, const DetectorSettings& s,
                           const Fidelity& fidelity) {
-  if (f.threshold || !fixed_threshold(s.score)) return;
-  if (fidelity.preset == "minimal" && std::abs(s.period_s - 10.0) < 1e-9) return;
-  char message[400];
-  std::snprintf(message, sizeof message,
-                "the default %s threshold %g was measured for the minimal fidelity at a 10 s "
-                "period, not for %s at %g s; --score surprise sets its threshold from a "
-                "false-alarm rate for any fidelity and period",
-                to_string(s.score).c_str(), s.threshold, fidelity.name.c_str(), s.period_s);
-  defer_warning(message);
+  const std::string caveat = default_threshold_caveat(s.score, s.threshold, f.threshold.has_value(),
+                                                      s.period_s, fidelity.preset, fidelity.name);
+  if (!caveat.empty()) defer_warning(caveat);
 }
 
 RobotTrack load_track(const std::string& path, const DetectorFlags& f,
@@ -155,11 +149,10 @@ nlohmann::json window_json(const DetectionWindow& w, bool endpoints) {
   return j;
 }
 
-nlohmann::json figure_context(double arena_radius_m, double circle_threshold_m,
-                              double ellipse_threshold) {
+nlohmann::json figure_context(double arena_radius_m, const DecisionRegion& region) {
   return {{"arena_radius_m", arena_radius_m},
-          {"circle_threshold_m", circle_threshold_m},
-          {"ellipse_threshold", ellipse_threshold}};
+          {"circle_threshold_m", region.circle_threshold_m},
+          {"ellipse_threshold", region.ellipse_threshold}};
 }
 
 void require_figures_possible(const std::string& dir) {

@@ -76,10 +76,9 @@ nlohmann::json pose_json(const Pose2& p);
 /// endpoints as `endpoints_m` [[x, y]...].
 nlohmann::json window_json(const DetectionWindow& w, bool endpoints);
 
-/// What every figure needs besides its data: the arena radius, and the thresholds of the
-/// decision circle (a distance, metres) and ellipse (a Mahalanobis distance).
-nlohmann::json figure_context(double arena_radius_m, double circle_threshold_m,
-                              double ellipse_threshold);
+/// What every figure needs besides its data: the arena radius, and the decision region's
+/// circle (a distance, metres) and ellipse (a Mahalanobis distance) thresholds.
+nlohmann::json figure_context(double arena_radius_m, const DecisionRegion& region);
 
 /// Throws InputError unless figures can be drawn into `dir`: the directory exists and is
 /// writable, and python3 with matplotlib runs. Called before long work starts.

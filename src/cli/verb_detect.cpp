@@ -239,16 +239,11 @@ void run_detect(DetectOptions o) {
     nlohmann::json data = result_json(o, scene, run, true);
     data["observed_path"] = observed.take();
     add_paths(data, *simulator, run);
-    // The circle and ellipse at the threshold applied, or at the default of the other kind; for
-    // the surprise, the ellipse a Gaussian prediction's p-value threshold would be: squared
-    // Mahalanobis distance 2 ln(1 / p), p = 10^-threshold.
-    const bool metres = score_in_metres(settings.score);
-    const double ellipse = settings.score == DetectionScore::mahalanobis ? settings.threshold
-                           : settings.score == DetectionScore::surprise
-                               ? std::sqrt(2.0 * std::log(10.0) * settings.threshold)
-                               : kDefaultMahalanobisThreshold;
-    data["figure"] = figure_context(
-        scene.arena.radius_m, metres ? settings.threshold : kDefaultDistanceThresholdM, ellipse);
+    // The circle and ellipse at the threshold applied, or at the default of the other kind.
+    data["figure"] =
+        figure_context(scene.arena.radius_m,
+                       decision_region(settings.score, settings.threshold,
+                                       kDefaultDistanceThresholdM, kDefaultMahalanobisThreshold));
     return data;
   };
   const std::vector<std::string> figures = write_outputs(

@@ -111,12 +111,10 @@ nlohmann::json figure_data(nlohmann::json j, const RepeatsResult& r, double aren
       observed.push_back(p ? nlohmann::json{p->x_m, p->y_m} : nlohmann::json(nullptr));
     j["runs"][i]["observed_m"] = std::move(observed);
   }
-  const DetectionScore score = r.settings.score;
-  j["figure"] = figure_context(
-      arena_radius_m,
-      score == DetectionScore::distance ? r.settings.threshold : kDefaultRepeatsDistanceThresholdM,
-      score == DetectionScore::mahalanobis ? r.settings.threshold
-                                           : kDefaultRepeatsMahalanobisThreshold);
+  j["figure"] =
+      figure_context(arena_radius_m, decision_region(r.settings.score, r.settings.threshold,
+                                                     kDefaultRepeatsDistanceThresholdM,
+                                                     kDefaultRepeatsMahalanobisThreshold));
   return j;
 }
 

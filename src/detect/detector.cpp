@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -67,6 +68,32 @@ double default_threshold(DetectionScore score, double period_s) {
 }
 
 bool fixed_threshold(DetectionScore score) { return score != DetectionScore::surprise; }
+
+std::string default_threshold_caveat(DetectionScore score, double threshold, bool threshold_given,
+                                     double period_s, const std::string& fidelity_preset,
+                                     const std::string& fidelity_name) {
+  if (threshold_given || !fixed_threshold(score)) return "";
+  if (fidelity_preset == "minimal" && std::abs(period_s - kDefaultThresholdPeriodS) < 1e-9)
+    return "";
+  char message[400];
+  std::snprintf(message, sizeof message,
+                "the default %s threshold %g was measured for the minimal fidelity at a 10 s "
+                "period, not for %s at %g s; --score surprise sets its threshold from a "
+                "false-alarm rate for any fidelity and period",
+                to_string(score).c_str(), threshold, fidelity_name.c_str(), period_s);
+  return message;
+}
+
+DecisionRegion decision_region(DetectionScore score, double threshold, double default_circle_m,
+                               double default_ellipse) {
+  DecisionRegion r;
+  r.circle_threshold_m = score_in_metres(score) ? threshold : default_circle_m;
+  r.ellipse_threshold = score == DetectionScore::mahalanobis ? threshold
+                        : score == DetectionScore::surprise
+                            ? std::sqrt(2.0 * std::log(10.0) * threshold)
+                            : default_ellipse;
+  return r;
+}
 
 void require_common_scoring(double threshold, double max_gap_s, double position_noise_m,
                             int threads) {

@@ -93,6 +93,31 @@ double default_threshold(DetectionScore score, double period_s);
 /// `minimal` at 10 s.
 bool fixed_threshold(DetectionScore score);
 
+/// The period the fixed default thresholds were measured at (with the minimal fidelity).
+inline constexpr double kDefaultThresholdPeriodS = 10.0;
+
+/// Why the threshold `threshold` of `score` at `period_s` may not hold for the fidelity
+/// `fidelity_name` (whose preset is `fidelity_preset`): a fixed default (the threshold not given,
+/// `threshold_given` false) applied other than to the minimal fidelity at kDefaultThresholdPeriodS.
+/// Empty when it holds; else a sentence for a warning.
+std::string default_threshold_caveat(DetectionScore score, double threshold, bool threshold_given,
+                                     double period_s, const std::string& fidelity_preset,
+                                     const std::string& fidelity_name);
+
+/// What a figure draws of the decision: a circle about the predicted median (a distance,
+/// metres) and an ellipse about the predicted mean (a Mahalanobis distance).
+struct DecisionRegion {
+  double circle_threshold_m = 0.0;
+  double ellipse_threshold = 0.0;
+};
+
+/// The decision region of `threshold` on `score`: the threshold itself on its own kind (a
+/// distance in metres, or the Mahalanobis distance), for the surprise the ellipse a Gaussian
+/// prediction's p-value threshold p = 10^-threshold gives (squared Mahalanobis distance
+/// 2 ln(1 / p)), and `default_circle_m` or `default_ellipse` for the kind not applied.
+DecisionRegion decision_region(DetectionScore score, double threshold, double default_circle_m,
+                               double default_ellipse);
+
 /// Everything the detector is told. Plain values with defaults; validate() checks them.
 struct DetectorSettings {
   double period_s = 10.0;  ///< P: window length and re-initialisation period
