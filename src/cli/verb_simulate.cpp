@@ -1,7 +1,6 @@
 // `foresight simulate`: one rollout, optionally its whole trace as CSV, and recorded as a
 // synthetic labelled run (a Motive tracking export and an on-board log; sim/synthetic_run.hpp).
 #include <cstdio>
-#include <sstream>
 
 #include "cli/verbs.hpp"
 #include "foresight/core/error.hpp"
@@ -40,20 +39,6 @@ std::string take_name_of(const std::string& path) {
   return name;
 }
 
-std::string trace_csv(const Pose2& start, const std::vector<TraceRow>& trace) {
-  std::ostringstream s;
-  s.precision(10);
-  s << "t_s,x_m,y_m,theta_rad,ir0,ir1,ir2,ir3,ir4,ir5,ir6,ir7,left_steps_s,right_steps_s\n";
-  s << 0.0 << "," << start.x_m << "," << start.y_m << "," << start.theta_rad << ",,,,,,,,,,\n";
-  for (const TraceRow& r : trace) {
-    s << double(r.step) * kControlPeriodS << "," << r.pose.x_m << "," << r.pose.y_m << ","
-      << r.pose.theta_rad;
-    for (int v : r.ir) s << "," << v;
-    s << "," << r.command.left_steps_s << "," << r.command.right_steps_s << "\n";
-  }
-  return s.str();
-}
-
 void run(const SimulateOptions& o) {
   const std::string* outs[] = {&o.out_csv, &o.tracking_out, &o.onboard_out};
   for (const std::string* out : outs) {
@@ -83,11 +68,7 @@ void run(const SimulateOptions& o) {
     if (!o.tracking_out.empty()) r.take_name = take_name_of(o.tracking_out);
     run = synthesize_run(scene, r);
   } else {
-    const auto simulator = make_simulator(scene);
-    simulator->check_start(request.start);
-    const std::int64_t steps = std::llround(o.duration_s / kControlPeriodS);
-    run.trace.reserve(static_cast<std::size_t>(steps));
-    simulator->rollout(request.start, steps, o.common.seed, 0, &run.trace);
+    run.trace = rollout_trace(*make_simulator(scene), request.start, o.duration_s, o.common.seed);
   }
   const std::vector<TraceRow>& trace = run.trace;
   const std::int64_t steps = static_cast<std::int64_t>(trace.size());

@@ -29,6 +29,7 @@
 #include "foresight/model/fidelity.hpp"
 #include "foresight/model/scene.hpp"
 #include "foresight/predict/predictor.hpp"
+#include "foresight/rollout/simulator.hpp"
 #include "foresight/sim/make_simulator.hpp"
 #include "foresight/track/floor_track.hpp"
 #include "foresight/track/pose_csv.hpp"
@@ -297,46 +298,14 @@ class PyScene {
       if (e.field() == "horizon_s") bad_argument("duration_s", e.problem());
       throw;
     }
-    const std::int64_t steps = std::llround(duration_s / kControlPeriodS);
     const Faults faults = faults_argument(fault);
     std::vector<TraceRow> trace;
     {
       py::gil_scoped_release release;
       const auto faulty = simulator_with(faults);
-      const Simulator& simulator = faulty ? *faulty : *healthy_;
-      simulator.check_start(request.start);
-      trace.reserve(static_cast<std::size_t>(steps));
-      simulator.rollout(request.start, steps, seed, 0, &trace);
+      trace = rollout_trace(faulty ? *faulty : *healthy_, request.start, duration_s, seed);
     }
-    const auto n = static_cast<py::ssize_t>(trace.size());
-    py::array_t<double> t({n + 1});
-    py::array_t<double> poses({n + 1, py::ssize_t(3)});
-    py::array_t<int> ir({n, py::ssize_t(kIrSensorCount)});
-    py::array_t<int> commands({n, py::ssize_t(2)});
-    auto tv = t.mutable_unchecked<1>();
-    auto pv = poses.mutable_unchecked<2>();
-    auto iv = ir.mutable_unchecked<2>();
-    auto cv = commands.mutable_unchecked<2>();
-    tv(0) = 0.0;
-    pv(0, 0) = request.start.x_m;
-    pv(0, 1) = request.start.y_m;
-    pv(0, 2) = request.start.theta_rad;
-    for (py::ssize_t k = 0; k < n; ++k) {
-      const TraceRow& r = trace[static_cast<std::size_t>(k)];
-      tv(k + 1) = double(r.step) * kControlPeriodS;
-      pv(k + 1, 0) = r.pose.x_m;
-      pv(k + 1, 1) = r.pose.y_m;
-      pv(k + 1, 2) = r.pose.theta_rad;
-      for (int s = 0; s < kIrSensorCount; ++s) iv(k, s) = r.ir[static_cast<std::size_t>(s)];
-      cv(k, 0) = r.command.left_steps_s;
-      cv(k, 1) = r.command.right_steps_s;
-    }
-    py::dict out;
-    out["t_s"] = t;
-    out["pose"] = poses;
-    out["ir"] = ir;
-    out["command_steps_s"] = commands;
-    return out;
+    return trace_dict(request.start, trace);
   }
 
   py::dict detect(const py::handle& tracking, const py::handle& t_s, const py::handle& poses,
@@ -424,6 +393,39 @@ class PyScene {
       tracked.push_back({t.data()[i], {q[0], q[1], q[2]}});
     }
     return robot_track(tracked, scene_->calibration.tracking, "poses");
+  }
+
+  /// A trace as arrays, one per TraceField::array (trace_fields()): t_s and pose with the
+  /// start as row 0 (n + 1 rows), the integer ones (ir, command_steps_s) n rows.
+  static py::dict trace_dict(const Pose2& start, const std::vector<TraceRow>& trace) {
+    const auto n = static_cast<py::ssize_t>(trace.size());
+    std::vector<std::string> arrays;
+    for (const TraceField& f : trace_fields())
+      if (arrays.empty() || arrays.back() != f.array) arrays.emplace_back(f.array);
+    py::dict out;
+    for (const std::string& name : arrays) {
+      std::vector<const TraceField*> columns;
+      for (const TraceField& f : trace_fields())
+        if (name == f.array) columns.push_back(&f);
+      const bool at_start = columns.front()->at_start, integer = columns.front()->integer;
+      const py::ssize_t rows = n + (at_start ? 1 : 0);
+      std::vector<py::ssize_t> shape{rows};
+      if (columns.front()->column >= 0) shape.push_back(static_cast<py::ssize_t>(columns.size()));
+      TraceRow first;
+      first.pose = start;
+      const auto fill = [&](auto array) {
+        auto* p = array.mutable_data();
+        for (py::ssize_t k = 0; k < rows; ++k) {
+          const TraceRow& r =
+              at_start ? (k == 0 ? first : trace[std::size_t(k - 1)]) : trace[std::size_t(k)];
+          for (const TraceField* f : columns) *p++ = static_cast<decltype(+*p)>(f->value(r));
+        }
+        return py::object(std::move(array));
+      };
+      out[name.c_str()] =
+          integer ? fill(py::array_t<int>(shape)) : fill(py::array_t<double>(shape));
+    }
+    return out;
   }
 
   /// The fields of window_fields() that the module returns (kWindowPython), an array each

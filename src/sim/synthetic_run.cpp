@@ -78,12 +78,9 @@ void validate(const SyntheticRunRequest& r) {
 
 SyntheticRun synthesize_run(const Scene& scene, const SyntheticRunRequest& request) {
   validate(request);
-  const auto simulator = make_simulator(scene);
-  simulator->check_start(request.start);
-  const std::int64_t steps = std::llround(request.duration_s / kControlPeriodS);
   SyntheticRun run;
-  run.trace.reserve(static_cast<std::size_t>(steps));
-  simulator->rollout(request.start, steps, request.seed, 0, &run.trace);
+  run.trace =
+      rollout_trace(*make_simulator(scene), request.start, request.duration_s, request.seed);
 
   // The on-board log: what the controller read and gave at each step.
   OnboardLog& log = run.onboard;
@@ -104,7 +101,7 @@ SyntheticRun synthesize_run(const Scene& scene, const SyntheticRunRequest& reque
   arena.id = "5C1D04E2A7B311E2B1F1AF0B2D3C4E01";
   robot.name = request.body;
   robot.id = "5C1D04E3A7B311E2B1F1AF0B2D3C4E01";
-  const double duration_s = double(steps) * kControlPeriodS;
+  const double duration_s = double(run.trace.size()) * kControlPeriodS;
   const auto frames = static_cast<long>(std::floor(duration_s * request.tracking_rate_hz + 1e-6));
   arena.samples.reserve(std::size_t(frames) + 1);
   robot.samples.reserve(std::size_t(frames) + 1);

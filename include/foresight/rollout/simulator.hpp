@@ -1,6 +1,7 @@
 #pragma once
 /// \file A simulator runs rollouts of a scene: the controller in the loop, from a start pose.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "foresight/core/pose.hpp"
@@ -59,5 +60,30 @@ class Simulator {
   /// Throws InputError unless a robot can start at `pose` (its body inside the arena).
   virtual void check_start(const Pose2& pose) const = 0;
 };
+
+/// The trace of one rollout of `duration_s` (rounded to whole control steps) from `start` at
+/// rest, stream 0 of `seed`: one row per control step. Throws InputError for a start the
+/// simulator refuses (check_start).
+std::vector<TraceRow> rollout_trace(const Simulator& simulator, const Pose2& start,
+                                    double duration_s, std::uint64_t seed);
+
+/// One column of a trace, described once for its writers: the CSV of `simulate --out`
+/// (trace_csv) and the Python module's simulate arrays.
+struct TraceField {
+  const char* name;   ///< the CSV column
+  const char* unit;   ///< "s", "m", "rad", "1" (a raw reading), "steps/s"
+  const char* array;  ///< the Python array holding it: t_s, pose, ir, command_steps_s
+  int column;         ///< its column there (-1: the array is one column)
+  bool integer;       ///< a reading or a command, written as an integer
+  bool at_start;      ///< the trace's first row (the start, t = 0) holds it
+  double (*value)(const TraceRow&);  ///< its value in a row (time: step * 10 ms)
+};
+
+/// The trace's columns, in CSV order: t_s, the pose, the 8 readings, the 2 commands.
+const std::vector<TraceField>& trace_fields();
+
+/// The trace as CSV: the start row (t = 0, `start`, the rest blank), then one row per step;
+/// numbers with 10 significant digits.
+std::string trace_csv(const Pose2& start, const std::vector<TraceRow>& trace);
 
 }  // namespace foresight
