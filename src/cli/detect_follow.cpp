@@ -73,29 +73,24 @@ void add_follow_flags(CLI::App& cmd, FollowFlags& f) {
       ->capture_default_str();
 }
 
-void run_follow(const FollowRun& r) {
-  require_in_open_closed("quiet_s", r.follow.quiet_s, 0.0, kMaxQuietS, "s");
-  if (r.onset_s && !std::isfinite(*r.onset_s)) throw InputError("--onset: must be finite");
-  const std::vector<std::string> bodies = selection(r.bodies);
-  const Scene scene = load_scene(r.common);
-  warn_without_process_noise(scene);
+namespace {
+
+/// The settings of a live run (its windows keep no endpoints), validated, with its warnings.
+DetectorSettings follow_settings(const FollowRun& r, const Scene& scene) {
   DetectorSettings settings =
       detector_settings(r.detector, r.common.seed, r.common.threads, scene.calibration);
   settings.start_s = r.start_s;
   settings.keep_endpoints = false;
   validate(settings);
   warn_about_threshold(r.detector, settings, scene.fidelity);
-  const auto simulator = make_simulator(scene);
-  LiveMonitor monitor(*simulator, settings, r.follow.lost_after_s);
+  return settings;
+}
 
-  // The first SIGINT, SIGTERM or SIGHUP ends the input (and the run, with its summary).
-  std::atomic<bool> stop{false};
-  stop_on_interrupt(&stop);
-  struct Unregister {
-    ~Unregister() { stop_on_interrupt(nullptr); }
-  } unregister;
+/// The stream of `r`, followed; `stop` ends it.
+std::unique_ptr<BodyStream> open_followed(const FollowRun& r, const Scene& scene,
+                                          std::atomic<bool>& stop) {
   BodyStreamOptions options;
-  options.bodies = bodies;
+  options.bodies = selection(r.bodies);
   options.up = parse_up_axis(r.detector.up);
   options.pivot = scene.calibration.tracking;
   options.follow = FollowInput{r.follow.quiet_s, &stop};
@@ -103,43 +98,40 @@ void run_follow(const FollowRun& r) {
   options.on_problem = [](const std::string& m) {
     std::fprintf(stderr, "detect: %s\n", m.c_str());
   };
-  const std::unique_ptr<BodyStream> stream = open_body_stream(r.tracking, options);
+  return open_body_stream(r.tracking, options);
+}
 
-  const bool json = r.common.json;
-  const auto t0 = std::chrono::steady_clock::now();
-  if (!json) {
+/// Reports each event of a live run as it comes (a JSON record or a line of text, and stderr
+/// for bodies lost and found, skipped windows and alarms), counting each body's alarms as
+/// run_alarms counts a recorded run's.
+class FollowReport {
+ public:
+  FollowReport(const BodyStream& stream, const DetectorSettings& settings,
+               std::optional<double> onset_s, bool json)
+      : stream_(stream), settings_(settings), onset_s_(onset_s), json_(json) {}
+
+  void header(const Scene& scene) const {
+    if (json_) return;
     std::printf(
         "%s (%s): windows of %.3g s, %d rollouts each (fidelity %s, seed %llu), %s >= %.4g\n",
-        stream->source().c_str(), stream->format().c_str(), settings.period_s, settings.samples,
-        scene.fidelity.name.c_str(), static_cast<unsigned long long>(settings.seed),
-        to_string(settings.score).c_str(), settings.threshold);
+        stream_.source().c_str(), stream_.format().c_str(), settings_.period_s, settings_.samples,
+        scene.fidelity.name.c_str(), static_cast<unsigned long long>(settings_.seed),
+        to_string(settings_.score).c_str(), settings_.threshold);
     std::printf("%-12s %6s %8s %8s %11s %11s %11s %9s  %s\n", "body", "window", "t0_s", "t1_s",
                 "distance_m", "smoothed_m", "mahalanobis", "p_value", "fault");
     std::fflush(stdout);
   }
-  // Each body's alarms, counted as run_alarms counts a recorded run's.
-  std::vector<AlarmTally> alarms;
-  monitor.run(*stream, [&](const LiveEvent& e) {
-    const std::string& name = stream->bodies()[e.body];
+
+  void event(const LiveEvent& e) {
+    const std::string& name = stream_.bodies()[e.body];
     if (e.kind != LiveEvent::Kind::window) {
-      const bool lost = e.kind == LiveEvent::Kind::lost;
-      std::fprintf(stderr,
-                   "detect: body '%s' %s (its last frame at t = %.3f s; stream at %.3f s)\n",
-                   name.c_str(), lost ? "lost" : "tracked again", e.last_frame_s, e.stream_s);
-      if (json) {
-        write_record(nlohmann::json{{"event", lost ? "lost" : "found"},
-                                    {"body", name},
-                                    {"last_frame_s", e.last_frame_s},
-                                    {"stream_s", e.stream_s},
-                                    {"decided_at_s", unix_time_s()}}
-                         .dump());
-      }
+      body_event(e, name);
       return;
     }
     const DetectionWindow& w = *e.window;
-    while (alarms.size() <= e.body) alarms.emplace_back(r.onset_s);
-    alarms[e.body].add(w.t0_s, w.t1_s, w.skipped, w.fault);
-    if (json) {
+    while (alarms_.size() <= e.body) alarms_.emplace_back(onset_s_);
+    alarms_[e.body].add(w.t0_s, w.t1_s, w.skipped, w.fault);
+    if (json_) {
       nlohmann::json j = window_json(w, false);
       j["event"] = "window";
       j["body"] = name;
@@ -158,52 +150,79 @@ void run_follow(const FollowRun& r) {
     if (w.fault) {
       std::fprintf(stderr,
                    "detect: ALARM: body '%s', window %d (t = %.2f to %.2f s): %s %.4g >= %.4g\n",
-                   name.c_str(), w.index, w.t0_s, w.t1_s, to_string(settings.score).c_str(),
-                   w.score, settings.threshold);
+                   name.c_str(), w.index, w.t0_s, w.t1_s, to_string(settings_.score).c_str(),
+                   w.score, settings_.threshold);
     }
-  });
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
 
+  /// The latency of body `index` (run_alarms' rule); unset without an alarm after the onset.
+  std::optional<double> latency_s(std::size_t index) const {
+    return index < alarms_.size() ? alarms_[index].alarms().latency_s : std::nullopt;
+  }
+
+ private:
+  void body_event(const LiveEvent& e, const std::string& name) const {
+    const bool lost = e.kind == LiveEvent::Kind::lost;
+    std::fprintf(stderr, "detect: body '%s' %s (its last frame at t = %.3f s; stream at %.3f s)\n",
+                 name.c_str(), lost ? "lost" : "tracked again", e.last_frame_s, e.stream_s);
+    if (!json_) return;
+    write_record(nlohmann::json{{"event", lost ? "lost" : "found"},
+                                {"body", name},
+                                {"last_frame_s", e.last_frame_s},
+                                {"stream_s", e.stream_s},
+                                {"decided_at_s", unix_time_s()}}
+                     .dump());
+  }
+
+  const BodyStream& stream_;
+  const DetectorSettings& settings_;
+  std::optional<double> onset_s_;
+  bool json_;
+  std::vector<AlarmTally> alarms_;
+};
+
+/// The summary record of a live run.
+nlohmann::json follow_summary(const FollowRun& r, const Scene& scene,
+                              const DetectorSettings& settings, const BodyStream& stream,
+                              const LiveMonitor& monitor, const FollowReport& report,
+                              bool signalled) {
   nlohmann::json s = settings_json(r.common, scene);
   s["event"] = "summary";
-  s["tracking"] = stream->source();
-  s["format"] = stream->format();
+  s["tracking"] = stream.source();
+  s["format"] = stream.format();
   s["period_s"] = settings.period_s;
   s["samples"] = settings.samples;
   s["smooth_windows"] = settings.smooth_windows;
   add_scoring_json(s, settings.score, settings.threshold, settings.max_gap_s,
                    settings.position_noise_m);
-  s["ended_by"] = stop.load() ? "signal" : "end of input";
-  s["bad_lines"] = stream->problems().bad_lines;
-  s["dropped_frames"] = stream->problems().dropped_frames;
-  s["skipped_body_frames"] = stream->problems().skipped_bodies;
+  s["ended_by"] = signalled ? "signal" : "end of input";
+  s["bad_lines"] = stream.problems().bad_lines;
+  s["dropped_frames"] = stream.problems().dropped_frames;
+  s["skipped_body_frames"] = stream.problems().skipped_bodies;
   s["onset_s"] = optional_json(r.onset_s);
   s["bodies"] = nlohmann::json::array();
-  const std::vector<LiveBodySummary> summaries = monitor.summary(*stream);
+  const std::vector<LiveBodySummary> summaries = monitor.summary(stream);
   for (std::size_t k = 0; k < summaries.size(); ++k) {
     const LiveBodySummary& b = summaries[k];
-    nlohmann::json j{{"body", b.name},
-                     {"frames", b.frames},
-                     {"windows", b.windows},
-                     {"windows_skipped", b.skipped_windows},
-                     {"fault_windows", b.fault_windows},
-                     {"first_alarm_s", optional_json(b.first_alarm_s)},
-                     {"fault", b.first_alarm_s.has_value()},
-                     {"lost", b.lost},
-                     {"last_frame_s", b.frames > 0 ? nlohmann::json(b.last_frame_s) : nullptr},
-                     {"tracking_noise",
-                      {{"position_sd_m", b.tracking_noise.position_sd_m},
-                       {"heading_sd_rad", b.tracking_noise.heading_sd_rad}}}};
-    j["latency_s"] =
-        optional_json(k < alarms.size() ? alarms[k].alarms().latency_s : std::optional<double>());
-    s["bodies"].push_back(std::move(j));
+    s["bodies"].push_back(
+        {{"body", b.name},
+         {"frames", b.frames},
+         {"windows", b.windows},
+         {"windows_skipped", b.skipped_windows},
+         {"fault_windows", b.fault_windows},
+         {"first_alarm_s", optional_json(b.first_alarm_s)},
+         {"fault", b.first_alarm_s.has_value()},
+         {"lost", b.lost},
+         {"last_frame_s", b.frames > 0 ? nlohmann::json(b.last_frame_s) : nullptr},
+         {"tracking_noise",
+          {{"position_sd_m", b.tracking_noise.position_sd_m},
+           {"heading_sd_rad", b.tracking_noise.heading_sd_rad}}},
+         {"latency_s", optional_json(report.latency_s(k))}});
   }
-  s["wall_time_s"] = wall_s;
-  if (json) {
-    write_record(s.dump());
-    return;
-  }
+  return s;
+}
+
+void print_summary_text(const nlohmann::json& s, const BodyStream& stream, double wall_s) {
   for (const nlohmann::json& b : s["bodies"]) {
     std::printf(
         "%s: %d windows (%d skipped), %s%s\n", b["body"].get<std::string>().c_str(),
@@ -215,9 +234,44 @@ void run_follow(const FollowRun& r) {
         b["lost"].get<bool>() ? " (lost at the end)" : "");
   }
   std::printf("stream ended by %s after %.1f s; %ld bad line(s), %ld dropped frame(s)\n",
-              s["ended_by"].get<std::string>().c_str(), wall_s, stream->problems().bad_lines,
-              stream->problems().dropped_frames);
+              s["ended_by"].get<std::string>().c_str(), wall_s, stream.problems().bad_lines,
+              stream.problems().dropped_frames);
   std::fflush(stdout);
+}
+
+}  // namespace
+
+void run_follow(const FollowRun& r) {
+  require_in_open_closed("quiet_s", r.follow.quiet_s, 0.0, kMaxQuietS, "s");
+  if (r.onset_s && !std::isfinite(*r.onset_s)) throw InputError("--onset: must be finite");
+  selection(r.bodies);  // refused before the model loads
+  const Scene scene = load_scene(r.common);
+  warn_without_process_noise(scene);
+  const DetectorSettings settings = follow_settings(r, scene);
+  const auto simulator = make_simulator(scene);
+  LiveMonitor monitor(*simulator, settings, r.follow.lost_after_s);
+
+  // The first SIGINT, SIGTERM or SIGHUP ends the input (and the run, with its summary).
+  std::atomic<bool> stop{false};
+  stop_on_interrupt(&stop);
+  struct Unregister {
+    ~Unregister() { stop_on_interrupt(nullptr); }
+  } unregister;
+  const std::unique_ptr<BodyStream> stream = open_followed(r, scene, stop);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  FollowReport report(*stream, settings, r.onset_s, r.common.json);
+  report.header(scene);
+  monitor.run(*stream, [&](const LiveEvent& e) { report.event(e); });
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  nlohmann::json s = follow_summary(r, scene, settings, *stream, monitor, report, stop.load());
+  s["wall_time_s"] = wall_s;
+  if (r.common.json) {
+    write_record(s.dump());
+    return;
+  }
+  print_summary_text(s, *stream, wall_s);
 }
 
 }  // namespace foresight::cli

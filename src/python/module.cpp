@@ -589,31 +589,8 @@ py::dict calibrate_spread(const py::handle& runs, const py::handle& repeats,
   return calibration_dict(refit.calibration);
 }
 
-}  // namespace
-}  // namespace foresight::python
-
-PYBIND11_MODULE(foresight, m) {
-  using foresight::python::PyScene;
-  namespace fp = foresight::python;
-  m.doc() =
-      "foresight: predict an e-puck by simulation, study the reality gap, detect faults.\n"
-      "SI units throughout: poses are (x_m, y_m, theta_rad). The same seed gives the same bits "
-      "as the foresight command, for any thread count.";
-  m.attr("__version__") = "0.1.0";
-
-  // pybind11's translators take the exception_ptr by value.
-  py::register_exception_translator([](std::exception_ptr p) {  // NOLINT(performance-*)
-    try {
-      if (p) std::rethrow_exception(p);
-    } catch (const foresight::FieldError& e) {
-      PyErr_SetString(PyExc_ValueError, (fp::argument_of(e.field()) + ": " + e.problem()).c_str());
-    } catch (const foresight::InputError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    }
-  });
-
-  m.def("controller_names", &foresight::controller_names, "The controllers a scene can run.");
-
+/// The Scene class: a loaded scene and its calls.
+void add_scene_class(py::module_& m) {
   py::class_<PyScene, std::shared_ptr<PyScene>>(m, "Scene",
                                                 "A robot, arena, calibration, fidelity and "
                                                 "controller, loaded once and shared by calls.")
@@ -666,7 +643,11 @@ PYBIND11_MODULE(foresight, m) {
            "array per field of `foresight detect --out` (NaN where a window is skipped), with "
            "first_alarm_s, threshold and score_name; endpoints=True adds the predicted "
            "endpoints (windows, samples, 3).");
+}
 
+/// The module-level calls of the contract: predict and simulate with the shipped robot and
+/// arena, and the calibrations.
+void add_module_calls(py::module_& m) {
   // The contract's module-level calls: the shipped robot, arena and calibration, or those given.
   m.def(
       "predict",
@@ -691,18 +672,18 @@ PYBIND11_MODULE(foresight, m) {
       py::arg("fidelity") = "minimal", py::arg("calibration") = py::none(),
       "Scene(fidelity, calibration=calibration).simulate(...): the shipped robot and arena.");
 
-  m.def("calibrate_ir", &fp::calibrate_ir, py::arg("sweep"), py::arg("surface") = "arena_wall",
+  m.def("calibrate_ir", &calibrate_ir, py::arg("sweep"), py::arg("surface") = "arena_wall",
         py::arg("pooled") = false, py::arg("model") = "both", py::arg("rays_per_sensor") = 0,
         py::arg("calibration") = py::none(),
         "Fits the IR models (lookup, ray or both) to a sweep CSV, keeping the other sections "
         "of calibration (None: the shipped one; 'none': nothing fitted); returns the "
         "calibration as a dict (the YAML `foresight calibrate ir` writes).");
-  m.def("calibrate_motion", &fp::calibrate_motion, py::arg("tracking"), py::arg("onboard"),
+  m.def("calibrate_motion", &calibrate_motion, py::arg("tracking"), py::arg("onboard"),
         py::arg("body") = "epuck", py::arg("up") = "y", py::arg("robot") = py::none(),
         py::arg("arena") = py::none(), py::arg("calibration") = py::none(),
         "Fits wheel geometry, motor lag, wheel noise and the tracked pivot to tracked runs and "
         "their on-board logs (paired in order); returns the calibration as a dict.");
-  m.def("calibrate_spread", &fp::calibrate_spread, py::arg("runs") = py::none(),
+  m.def("calibrate_spread", &calibrate_spread, py::arg("runs") = py::none(),
         py::arg("repeats") = py::none(), py::arg("fidelity") = "minimal",
         py::arg("periods_s") = std::vector<double>{5.0, 10.0}, py::arg("samples") = 100,
         py::arg("seed") = 1, py::arg("threads") = 0, py::arg("max_gap_s") = 0.2,
@@ -712,4 +693,32 @@ PYBIND11_MODULE(foresight, m) {
         "fidelity's process noise) to the healthy windows of a run manifest CSV and of repeats "
         "(healthy runs from one hand-placed start), as `foresight calibrate spread`; tail_dof "
         "None: chosen among the candidates. Returns the calibration as a dict.");
+}
+
+}  // namespace
+}  // namespace foresight::python
+
+PYBIND11_MODULE(foresight, m) {
+  namespace fp = foresight::python;
+  m.doc() =
+      "foresight: predict an e-puck by simulation, study the reality gap, detect faults.\n"
+      "SI units throughout: poses are (x_m, y_m, theta_rad). The same seed gives the same bits "
+      "as the foresight command, for any thread count.";
+  m.attr("__version__") = "0.1.0";
+
+  // pybind11's translators take the exception_ptr by value.
+  py::register_exception_translator([](std::exception_ptr p) {  // NOLINT(performance-*)
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const foresight::FieldError& e) {
+      PyErr_SetString(PyExc_ValueError, (fp::argument_of(e.field()) + ": " + e.problem()).c_str());
+    } catch (const foresight::InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+
+  m.def("controller_names", &foresight::controller_names, "The controllers a scene can run.");
+
+  foresight::python::add_scene_class(m);
+  foresight::python::add_module_calls(m);
 }

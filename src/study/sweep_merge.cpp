@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
+#include <tuple>
 
 #include "foresight/core/error.hpp"
 #include "foresight/core/hash.hpp"
@@ -188,17 +189,19 @@ std::pair<double, double> percentile_interval(std::vector<double>& values) {
   return {at(0.025), at(0.975)};
 }
 
-SweepTables merge_sweep(const std::string& results_dir, int resamples) {
+namespace {
+
+/// The sweep's spec hash and job count, from the marker `results_dir/sweep.json`.
+std::pair<std::string, std::size_t> read_marker(const std::string& results_dir) {
   const std::string marker = results_dir + "/sweep.json";
   if (!fs::is_directory(results_dir)) throw InputError::in_file(results_dir, "no such folder");
   if (!fs::is_regular_file(marker))
     throw InputError::in_file(results_dir, "not a sweep's results folder (no sweep.json)");
-  SweepTables t;
-  t.resamples = resamples;
+  std::string hash;
   std::size_t expected = 0;
   try {
     const json m = json::parse(read_all(marker));
-    t.spec_hash = m.at("spec_hash").get<std::string>();
+    hash = m.at("spec_hash").get<std::string>();
     expected = m.at("jobs").get<std::size_t>();
   } catch (const json::exception&) {
     throw InputError::in_file(marker, "not a sweep's results marker");
@@ -206,6 +209,35 @@ SweepTables merge_sweep(const std::string& results_dir, int resamples) {
   if (expected < 1 || expected > static_cast<std::size_t>(kMaxSweepJobs))
     throw InputError::in_file(marker, "a sweep of " + std::to_string(expected) + " jobs (1 to " +
                                           std::to_string(kMaxSweepJobs) + ")");
+  return {hash, expected};
+}
+
+/// The summary of result file `f` of the sweep of `spec_hash`, with `expected` jobs.
+JobSummary read_result(const std::string& f, const std::string& spec_hash, std::size_t expected) {
+  try {
+    const json r = json::parse(read_all(f));
+    if (r.at("spec_hash").get<std::string>() != spec_hash) {
+      throw InputError::in_file(f, "a result of another sweep (spec hash " +
+                                       r.at("spec_hash").get<std::string>() + ", the folder's " +
+                                       spec_hash + ")");
+    }
+    const int index = r.at("index").get<int>();
+    if (index < 0 || static_cast<std::size_t>(index) >= expected)
+      throw InputError::in_file(f, "job index " + std::to_string(index) + " out of range");
+    JobSummary s = summarise(r);
+    for (const json& g : r.at("group")) {
+      s.group.emplace_back(g.at(0).get<std::string>(), g.at(1).get<std::string>());
+      s.group_key += s.group.back().first + "=" + s.group.back().second + "\n";
+    }
+    return s;
+  } catch (const json::exception& e) {
+    throw InputError::in_file(f, std::string("not a sweep result (") + e.what() + ")");
+  }
+}
+
+/// Every job's summary, by index; throws when one is missing or given twice.
+std::vector<JobSummary> read_results(const std::string& results_dir, const std::string& spec_hash,
+                                     std::size_t expected) {
   std::vector<std::string> files;
   for (const auto& e : fs::directory_iterator(results_dir)) {
     const std::string name = e.path().filename().string();
@@ -215,30 +247,11 @@ SweepTables merge_sweep(const std::string& results_dir, int resamples) {
   }
   std::vector<std::optional<JobSummary>> by_index(expected);
   for (const std::string& f : files) {
-    json r;
-    try {
-      r = json::parse(read_all(f));
-      if (r.at("spec_hash").get<std::string>() != t.spec_hash) {
-        throw InputError::in_file(f, "a result of another sweep (spec hash " +
-                                         r.at("spec_hash").get<std::string>() + ", the folder's " +
-                                         t.spec_hash + ")");
-      }
-      const int index = r.at("index").get<int>();
-      if (index < 0 || static_cast<std::size_t>(index) >= expected)
-        throw InputError::in_file(f, "job index " + std::to_string(index) + " out of range");
-      JobSummary s = summarise(r);
-      std::string key;
-      for (const json& g : r.at("group")) {
-        s.group.emplace_back(g.at(0).get<std::string>(), g.at(1).get<std::string>());
-        key += s.group.back().first + "=" + s.group.back().second + "\n";
-      }
-      s.group_key = key;
-      if (by_index[static_cast<std::size_t>(index)])
-        throw InputError::in_file(f, "a second result of job " + std::to_string(index));
-      by_index[static_cast<std::size_t>(index)] = std::move(s);
-    } catch (const json::exception& e) {
-      throw InputError::in_file(f, std::string("not a sweep result (") + e.what() + ")");
-    }
+    JobSummary s = read_result(f, spec_hash, expected);
+    const auto index = static_cast<std::size_t>(s.index);
+    if (by_index[index])
+      throw InputError::in_file(f, "a second result of job " + std::to_string(index));
+    by_index[index] = std::move(s);
   }
   std::size_t missing = 0, first_missing = 0;
   for (std::size_t k = by_index.size(); k-- > 0;) {
@@ -253,79 +266,91 @@ SweepTables merge_sweep(const std::string& results_dir, int resamples) {
                                                " jobs have no result (the first: job " +
                                                std::to_string(first_missing) + ")");
   }
-  t.jobs = static_cast<int>(expected);
+  std::vector<JobSummary> jobs;
+  for (auto& s : by_index) jobs.push_back(std::move(*s));
+  return jobs;
+}
 
+/// The rows of one group of jobs: its healthy row, then one per fault label (first-seen order),
+/// with bootstrap intervals from `resamples` resamples seeded by the group's `key`.
+void add_group_rows(const std::string& key, const std::vector<const JobSummary*>& jobs,
+                    int resamples, std::vector<SweepRow>& rows) {
+  std::vector<std::string> faults;  // the labels with an onset, first-seen order
+  std::map<std::string, std::vector<const JobSummary*>> strata;
+  for (const JobSummary* j : jobs) {
+    if (j->fault != "none" && std::find(faults.begin(), faults.end(), j->fault) == faults.end())
+      faults.push_back(j->fault);
+    strata[j->fault].push_back(j);
+  }
+  const Statistics original = statistics(jobs, faults);
+  std::vector<Statistics> boot;
+  boot.reserve(static_cast<std::size_t>(resamples));
+  Rng rng(fnv1a(key), 0);
+  std::vector<const JobSummary*> draw;
+  for (int b = 0; b < resamples; ++b) {
+    draw.clear();
+    for (const auto& [label, members] : strata) {
+      for (std::size_t k = 0; k < members.size(); ++k)
+        draw.push_back(members[static_cast<std::size_t>(rng.next() % members.size())]);
+    }
+    boot.push_back(statistics(draw, faults));
+  }
+  const auto interval = [&](double estimate, auto get) {
+    std::vector<double> v;
+    v.reserve(boot.size());
+    for (const Statistics& s : boot) v.push_back(get(s));
+    return interval_of(estimate, std::move(v));
+  };
+  SweepRow healthy;
+  healthy.group = jobs.front()->group;
+  healthy.fault = "none";
+  healthy.jobs = static_cast<int>(jobs.size());
+  for (const JobSummary* j : jobs) healthy.windows += j->healthy_windows;
+  healthy.false_alarms_per_h = interval(original.false_alarms_per_h,
+                                        [](const Statistics& s) { return s.false_alarms_per_h; });
+  healthy.share_p_ge_0_1 =
+      interval(original.share_p_ge_0_1, [](const Statistics& s) { return s.share_p_ge_0_1; });
+  healthy.share_p_ge_0_5 =
+      interval(original.share_p_ge_0_5, [](const Statistics& s) { return s.share_p_ge_0_5; });
+  healthy.distance_m =
+      interval(original.distance_m, [](const Statistics& s) { return s.distance_m; });
+  rows.push_back(healthy);
+  for (const std::string& f : faults) {
+    SweepRow row;
+    row.group = healthy.group;
+    row.fault = f;
+    for (const JobSummary* j : strata[f]) {
+      ++row.jobs;
+      row.windows += static_cast<int>(j->faulty_scores.size());
+    }
+    row.auc = interval(original.auc.at(f), [&](const Statistics& s) { return s.auc.at(f); });
+    row.detected_share = interval(original.detected_share.at(f),
+                                  [&](const Statistics& s) { return s.detected_share.at(f); });
+    row.latency_s =
+        interval(original.latency_s.at(f), [&](const Statistics& s) { return s.latency_s.at(f); });
+    rows.push_back(row);
+  }
+}
+
+}  // namespace
+
+SweepTables merge_sweep(const std::string& results_dir, int resamples) {
+  SweepTables t;
+  t.resamples = resamples;
+  std::size_t expected = 0;
+  std::tie(t.spec_hash, expected) = read_marker(results_dir);
+  const std::vector<JobSummary> jobs = read_results(results_dir, t.spec_hash, expected);
+  t.jobs = static_cast<int>(expected);
   // Groups in the order their first job comes.
   std::vector<std::string> order;
   std::map<std::string, std::vector<const JobSummary*>> groups;
-  for (const auto& s : by_index) {
-    if (!groups.count(s->group_key)) order.push_back(s->group_key);
-    groups[s->group_key].push_back(&*s);
+  for (const JobSummary& s : jobs) {
+    if (!groups.count(s.group_key)) order.push_back(s.group_key);
+    groups[s.group_key].push_back(&s);
   }
   if (!order.empty())
     for (const auto& [axis, value] : groups[order.front()].front()->group) t.axes.push_back(axis);
-
-  for (const std::string& key : order) {
-    const std::vector<const JobSummary*>& jobs = groups[key];
-    std::vector<std::string> faults;  // the labels with an onset, first-seen order
-    std::map<std::string, std::vector<const JobSummary*>> strata;
-    for (const JobSummary* j : jobs) {
-      if (j->fault != "none" && std::find(faults.begin(), faults.end(), j->fault) == faults.end())
-        faults.push_back(j->fault);
-      strata[j->fault].push_back(j);
-    }
-    const Statistics original = statistics(jobs, faults);
-    std::vector<Statistics> boot;
-    boot.reserve(static_cast<std::size_t>(resamples));
-    Rng rng(fnv1a(key), 0);
-    std::vector<const JobSummary*> draw;
-    for (int b = 0; b < resamples; ++b) {
-      draw.clear();
-      for (const auto& [label, members] : strata) {
-        for (std::size_t k = 0; k < members.size(); ++k)
-          draw.push_back(members[static_cast<std::size_t>(rng.next() % members.size())]);
-      }
-      boot.push_back(statistics(draw, faults));
-    }
-    const auto collect = [&](auto get) {
-      std::vector<double> v;
-      v.reserve(boot.size());
-      for (const Statistics& s : boot) v.push_back(get(s));
-      return v;
-    };
-    SweepRow healthy;
-    healthy.group = jobs.front()->group;
-    healthy.fault = "none";
-    healthy.jobs = static_cast<int>(jobs.size());
-    for (const JobSummary* j : jobs) healthy.windows += j->healthy_windows;
-    healthy.false_alarms_per_h =
-        interval_of(original.false_alarms_per_h,
-                    collect([](const Statistics& s) { return s.false_alarms_per_h; }));
-    healthy.share_p_ge_0_1 = interval_of(
-        original.share_p_ge_0_1, collect([](const Statistics& s) { return s.share_p_ge_0_1; }));
-    healthy.share_p_ge_0_5 = interval_of(
-        original.share_p_ge_0_5, collect([](const Statistics& s) { return s.share_p_ge_0_5; }));
-    healthy.distance_m =
-        interval_of(original.distance_m, collect([](const Statistics& s) { return s.distance_m; }));
-    t.rows.push_back(healthy);
-    for (const std::string& f : faults) {
-      SweepRow row;
-      row.group = healthy.group;
-      row.fault = f;
-      for (const JobSummary* j : strata[f]) {
-        ++row.jobs;
-        row.windows += static_cast<int>(j->faulty_scores.size());
-      }
-      row.auc = interval_of(original.auc.at(f),
-                            collect([&](const Statistics& s) { return s.auc.at(f); }));
-      row.detected_share =
-          interval_of(original.detected_share.at(f),
-                      collect([&](const Statistics& s) { return s.detected_share.at(f); }));
-      row.latency_s = interval_of(original.latency_s.at(f),
-                                  collect([&](const Statistics& s) { return s.latency_s.at(f); }));
-      t.rows.push_back(row);
-    }
-  }
+  for (const std::string& key : order) add_group_rows(key, groups[key], resamples, t.rows);
   return t;
 }
 
