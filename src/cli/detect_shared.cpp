@@ -49,27 +49,28 @@ void add_tracking_flags(CLI::App& cmd, DetectorFlags& f, std::vector<std::string
   cmd.add_option("--up", f.up, "Motive's up axis: y (Motive default) or z")
       ->check(CLI::IsMember({"y", "z"}))
       ->capture_default_str();
-  cmd.add_option("--max-gap", f.max_gap_s, "longest tracking gap bridged by interpolation (s)")
+  cmd.add_option("--max-gap", f.choices.max_gap_s,
+                 "longest tracking gap bridged by interpolation (s)")
       ->capture_default_str();
-  cmd.add_option("--position-noise", f.position_noise_m,
+  cmd.add_option("--position-noise", f.choices.position_noise_m,
                  "the tracking's position noise sigma, added to every predicted observation "
                  "(m; default: the calibration's)");
-  add_int_option(cmd, "--samples", f.samples, "rollouts per prediction");
+  add_int_option(cmd, "--samples", f.choices.samples, "rollouts per prediction");
 }
 
 void add_window_flags(CLI::App& cmd, DetectorFlags& f) {
-  add_int_option(cmd, "--smooth", f.smooth_windows,
+  add_int_option(cmd, "--smooth", f.choices.smooth_windows,
                  "windows in the moving average of the distance");
   cmd.add_option("--score", f.score, "score the threshold applies to")
       ->check(CLI::IsMember({"distance", "smoothed", "mahalanobis", "surprise"}))
       ->capture_default_str();
-  cmd.add_option("--threshold", f.threshold,
+  cmd.add_option("--threshold", f.choices.threshold,
                  "fault when the score is >= this (metres for distance and smoothed; decades of "
                  "-log10 p for surprise, whose default comes from --false-alarm-rate; default " +
                      number_text(kDefaultDistanceThresholdM) + " m for distance, " +
                      number_text(kDefaultSmoothedThresholdM) + " m for smoothed, " +
                      number_text(kDefaultMahalanobisThreshold) + " for mahalanobis)");
-  cmd.add_option("--false-alarm-rate", f.false_alarm_rate_per_h,
+  cmd.add_option("--false-alarm-rate", f.choices.false_alarm_rate_per_h,
                  "false alarms per hour of healthy run that the surprise threshold allows "
                  "(default " +
                      number_text(kDefaultFalseAlarmRatePerH) + ")");
@@ -77,15 +78,8 @@ void add_window_flags(CLI::App& cmd, DetectorFlags& f) {
 
 DetectorSettings detector_settings(const DetectorFlags& f, std::uint64_t seed, int threads,
                                    const Calibration& calibration) {
-  DetectorChoices c;
-  c.period_s = f.period_s;
-  c.samples = f.samples;
-  c.smooth_windows = f.smooth_windows;
+  DetectorChoices c = f.choices;
   c.score = parse_detection_score(f.score);
-  c.threshold = f.threshold;
-  c.false_alarm_rate_per_h = f.false_alarm_rate_per_h;
-  c.max_gap_s = f.max_gap_s;
-  c.position_noise_m = f.position_noise_m;
   c.seed = seed;
   c.threads = threads;
   return foresight::detector_settings(c, calibration.spread);
@@ -93,8 +87,9 @@ DetectorSettings detector_settings(const DetectorFlags& f, std::uint64_t seed, i
 
 void warn_about_threshold(const DetectorFlags& f, const DetectorSettings& s,
                           const Fidelity& fidelity) {
-  const std::string caveat = default_threshold_caveat(s.score, s.threshold, f.threshold.has_value(),
-                                                      s.period_s, fidelity.preset, fidelity.name);
+  const std::string caveat =
+      default_threshold_caveat(s.score, s.threshold, f.choices.threshold.has_value(), s.period_s,
+                               fidelity.preset, fidelity.name);
   if (!caveat.empty()) defer_warning(caveat);
 }
 

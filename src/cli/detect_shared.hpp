@@ -14,18 +14,14 @@
 
 namespace foresight::cli {
 
-/// The detector's flags as typed on the command line.
+/// The detector's flags as typed on the command line: the choices of the library's
+/// DetectorChoices (its defaults; its score from `score`, its seed and threads from the common
+/// flags), and how the tracking is read.
 struct DetectorFlags {
   std::string body = "epuck";  ///< rigid body of a Motive export (ignored for a pose CSV)
   std::string up = "y";
-  double period_s = DetectorSettings{}.period_s;
-  int samples = DetectorSettings{}.samples;
-  int smooth_windows = DetectorSettings{}.smooth_windows;
-  std::string score = to_string(DetectorSettings{}.score);
-  std::optional<double> threshold;               ///< unset: default_threshold(score) or the rate's
-  std::optional<double> false_alarm_rate_per_h;  ///< unset: kDefaultFalseAlarmRatePerH
-  double max_gap_s = DetectorSettings{}.max_gap_s;
-  std::optional<double> position_noise_m;  ///< unset: the calibration's tracking noise
+  std::string score = to_string(DetectorChoices{}.score);
+  DetectorChoices choices;
 };
 
 /// Adds --body, --up, --max-gap, --position-noise and --samples to `cmd`. With `bodies`,

@@ -267,17 +267,12 @@ nlohmann::json spread_json(const SpreadRefit& refit, const Scene& scene, const s
 }
 
 void run_spread(const CalibrateSpreadOptions& o) {
-  SpreadRefitOptions options;
-  options.tail_dof = tail_dof_flag(o.tail_dof);
+  const SpreadRefitOptions options{o.data.periods_s, o.data.samples, o.common.seed,
+                                   o.common.threads, o.data.max_gap_s, o.gain_time_s,
+                                   tail_dof_flag(o.tail_dof)};
   require_writable(o.out_yaml);
   const Scene scene = load_scene(o.common);
   const std::vector<LabelledTrack> runs = load_spread_runs(o.data, scene.calibration.tracking);
-  options.periods_s = o.data.periods_s;
-  options.samples = o.data.samples;
-  options.seed = o.common.seed;
-  options.threads = o.common.threads;
-  options.max_gap_s = o.data.max_gap_s;
-  options.wheel_gain_time_s = o.gain_time_s;
   const std::string origin = o.data.runs.empty() ? o.data.repeats.front() : o.data.runs;
   SpreadRefit refit = refit_spread(scene, runs, o.data.repeats.size(), options, origin,
                                    o.data.repeats.empty() ? std::string() : o.data.repeats.front());

@@ -261,7 +261,7 @@ void add_detect_verb(CLI::App& app) {
       ->required();
   add_tracking_flags(*cmd, o->detector, &o->bodies);
   add_follow_flags(*cmd, o->follow);
-  cmd->add_option("--period", o->detector.period_s,
+  cmd->add_option("--period", o->detector.choices.period_s,
                   "re-initialisation period and prediction horizon (s)")
       ->capture_default_str();
   add_window_flags(*cmd, o->detector);

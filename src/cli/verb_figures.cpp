@@ -4,9 +4,9 @@
 #include <string>
 
 #include "cli/detect_shared.hpp"
-#include "cli/figure_data.hpp"
 #include "cli/verbs.hpp"
 #include "foresight/core/error.hpp"
+#include "study/figure_data.hpp"
 
 namespace foresight::cli {
 namespace {

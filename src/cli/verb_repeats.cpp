@@ -176,17 +176,19 @@ void run_repeats(const RepeatsOptions& o) {
   s.nominal_start = parse_pose(o.pose, "--pose");
   s.horizon_s = o.horizon_s;
   s.step_s = o.step_s;
-  s.samples = o.detector.samples;
+  s.samples = o.detector.choices.samples;
   s.score = parse_detection_score(o.score);
-  s.threshold = o.detector.threshold ? *o.detector.threshold : default_repeats_threshold(s.score);
-  s.max_gap_s = o.detector.max_gap_s;
+  s.threshold = o.detector.choices.threshold ? *o.detector.choices.threshold
+                                             : default_repeats_threshold(s.score);
+  s.max_gap_s = o.detector.choices.max_gap_s;
   s.seed = o.common.seed;
   s.threads = o.common.threads;
   const Scene scene = load_scene(o.common);
   warn_without_process_noise(scene);
   if (scene.calibration.spread.present && scene.calibration.spread.tracking_position_sd_m > 0.0)
     s.position_noise_m = scene.calibration.spread.tracking_position_sd_m;
-  if (o.detector.position_noise_m) s.position_noise_m = *o.detector.position_noise_m;
+  if (o.detector.choices.position_noise_m)
+    s.position_noise_m = *o.detector.choices.position_noise_m;
   const StartSigma sigma = start_sigma(o.start_sigma, scene.calibration);
   s.start_position_sd_m = sigma.position_sd_m;
   s.start_heading_sd_rad = sigma.heading_sd_rad;
@@ -225,7 +227,7 @@ void add_repeats_verb(CLI::App& app) {
   cmd->add_option("--score", o->score, "score the threshold applies to")
       ->check(CLI::IsMember({"distance", "mahalanobis", "surprise"}))
       ->capture_default_str();
-  cmd->add_option("--threshold", o->detector.threshold,
+  cmd->add_option("--threshold", o->detector.choices.threshold,
                   "flag a run when its score is >= this (metres for distance; default " +
                       number_text(kDefaultRepeatsDistanceThresholdM) + " m, " +
                       number_text(kDefaultRepeatsMahalanobisThreshold) + " for mahalanobis, " +

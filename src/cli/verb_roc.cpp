@@ -160,7 +160,7 @@ void run_roc(const RocOptions& o) {
   std::vector<DetectorSettings> per_period;
   for (const double p : o.periods_s) {
     DetectorFlags flags = o.detector;
-    flags.period_s = p;
+    flags.choices.period_s = p;
     per_period.push_back(
         detector_settings(flags, o.common.seed, o.common.threads, scene.calibration));
     warn_about_threshold(flags, per_period.back(), scene.fidelity);

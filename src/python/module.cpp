@@ -564,14 +564,8 @@ py::dict calibrate_spread(const py::handle& runs, const py::handle& repeats,
       repeats.is_none() ? std::vector<std::string>{} : paths_argument(repeats, "repeats");
   if (manifest.empty() && repeat_files.empty())
     bad_argument("runs", "give a manifest of runs, or repeats, or both");
-  SpreadRefitOptions options;
-  options.periods_s = periods_s;
-  options.samples = samples;
-  options.seed = seed;
-  options.threads = threads;
-  options.max_gap_s = max_gap_s;
-  options.wheel_gain_time_s = gain_time_s;
-  options.tail_dof = tail_dof;
+  const SpreadRefitOptions options{periods_s, samples,     seed,    threads,
+                                   max_gap_s, gain_time_s, tail_dof};
   const PyScene scene(fidelity, py::none(), py::none(), calibration, "braitenberg");
   const UpAxis axis = parse_up_axis(up);
   SpreadRefit refit;

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-namespace foresight::cli {
+namespace foresight {
 
 /// Largest data file read (32 MiB; detect's data over an hour at a 10 s period is ~10 MB).
 inline constexpr std::uintmax_t kMaxFigureDataBytes = std::uintmax_t{32} << 20;
@@ -46,4 +46,4 @@ inline constexpr std::size_t kMaxFigureTextBytes = 4096;
 /// larger than 32 MiB ...`, and `path: 'windows[3].endpoints_m' ...` naming the key at fault.
 nlohmann::json read_figure_data(const std::string& path);
 
-}  // namespace foresight::cli
+}  // namespace foresight

@@ -1,4 +1,4 @@
-#include "cli/figure_data.hpp"
+#include "study/figure_data.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +8,9 @@
 
 #include "foresight/core/error.hpp"
 #include "foresight/detect/window_fields.hpp"
+#include "io/bounded_read.hpp"
 
-namespace foresight::cli {
+namespace foresight {
 namespace {
 namespace figure_data_check {
 
@@ -344,19 +345,9 @@ std::string read_bounded(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
     throw InputError::in_file(path, "not a regular file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError::in_file(path, "cannot open file");
-  std::string text;
-  char chunk[1 << 16];
-  while (text.size() <= kMaxFigureDataBytes && in.read(chunk, sizeof chunk).gcount() > 0)
-    text.append(chunk, static_cast<std::size_t>(in.gcount()));
-  if (in.bad()) throw InputError::in_file(path, "cannot read file");
-  if (text.size() > kMaxFigureDataBytes) {
-    throw InputError::in_file(path, "file is larger than " +
-                                        std::to_string(kMaxFigureDataBytes >> 20) +
-                                        " MiB (the most a figures data file may hold)");
-  }
-  return text;
+  return read_at_most(path, kMaxFigureDataBytes,
+                      "file is larger than " + std::to_string(kMaxFigureDataBytes >> 20) +
+                          " MiB (the most a figures data file may hold)");
 }
 
 struct TooDeep {};
@@ -433,4 +424,4 @@ nlohmann::json read_figure_data(const std::string& path) {
   return j;
 }
 
-}  // namespace foresight::cli
+}  // namespace foresight
