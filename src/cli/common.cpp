@@ -13,6 +13,7 @@
 #include "foresight/core/error.hpp"
 #include "foresight/detect/run_manifest.hpp"
 #include "foresight/io/atomic_file.hpp"
+#include "foresight/predict/predictor.hpp"
 #include "foresight/track/tracked_pose.hpp"
 #include "io/csv_reader.hpp"
 
@@ -143,7 +144,8 @@ StartSigma start_sigma(const std::string& text, const Calibration& calibration) 
   io::split_csv_line(text, parts);
   double v[2];
   if (parts.size() != 2 || !io::parse_finite(parts[0], v[0]) || !io::parse_finite(parts[1], v[1]) ||
-      !(v[0] >= 0.0 && v[0] <= 0.1) || !(v[1] >= 0.0 && v[1] <= 180.0)) {
+      !(v[0] >= 0.0 && v[0] <= kMaxStartPositionSdM) ||
+      !(v[1] >= 0.0 && v[1] <= kMaxStartHeadingSdDeg)) {
     throw InputError(
         "--start-sigma: expected X_M,HEADING_DEG, two numbers >= 0 (at most 0.1 m "
         "and 180 deg), got '" +

@@ -136,10 +136,7 @@ DetectorSettings detector_settings(const DetectorChoices& c, const SpreadCalibra
 void validate(const DetectorSettings& s) {
   require_whole_steps("period_s", s.period_s, 3600.0);
   require_count("samples", s.samples, 3, 1000000);
-  if (!(s.start_position_sd_m >= 0.0 && s.start_position_sd_m <= 0.1))
-    throw FieldError("start_position_sd_m", "must be in [0, 0.1] m");
-  if (!(s.start_heading_sd_rad >= 0.0 && s.start_heading_sd_rad <= M_PI))
-    throw FieldError("start_heading_sd_rad", "must be in [0, pi] rad");
+  require_start_uncertainty(s.start_position_sd_m, s.start_heading_sd_rad);
   if (s.smooth_windows < 1 || s.smooth_windows > 1000)
     throw FieldError("smooth_windows", "must be in [1, 1000] windows");
   if (s.start_s) require_finite("start_s", *s.start_s);

@@ -8,6 +8,7 @@
 #include "foresight/core/checks.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/core/rng.hpp"
+#include "foresight/predict/predictor.hpp"
 
 namespace foresight {
 namespace {
@@ -57,10 +58,7 @@ void validate(const RepeatsSettings& s) {
   if (s.score == DetectionScore::smoothed)
     throw FieldError("score",
                      "must be distance, mahalanobis or surprise (the repeated-runs analysis)");
-  if (!(s.start_position_sd_m >= 0.0 && s.start_position_sd_m <= 0.1))
-    throw FieldError("start_position_sd_m", "must be in [0, 0.1] m");
-  if (!(s.start_heading_sd_rad >= 0.0 && s.start_heading_sd_rad <= M_PI))
-    throw FieldError("start_heading_sd_rad", "must be in [0, pi] rad");
+  require_start_uncertainty(s.start_position_sd_m, s.start_heading_sd_rad);
   require_common_scoring(s.threshold, s.max_gap_s, s.position_noise_m, s.threads);
 }
 

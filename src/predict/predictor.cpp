@@ -11,6 +11,13 @@
 
 namespace foresight {
 
+void require_start_uncertainty(double position_sd_m, double heading_sd_rad) {
+  if (!(position_sd_m >= 0.0 && position_sd_m <= kMaxStartPositionSdM))
+    throw FieldError("start_position_sd_m", "must be in [0, 0.1] m");
+  if (!(heading_sd_rad >= 0.0 && heading_sd_rad <= kMaxStartHeadingSdRad))
+    throw FieldError("start_heading_sd_rad", "must be in [0, pi] rad");
+}
+
 void validate(const PredictionRequest& r) {
   if (!std::isfinite(r.start.x_m) || !std::isfinite(r.start.y_m) ||
       !std::isfinite(r.start.theta_rad))
@@ -20,10 +27,7 @@ void validate(const PredictionRequest& r) {
     throw FieldError("horizon_s", "must be at least one 10 ms control step");
   require_count("samples", r.samples, 1, 1000000);
   require_threads("threads", r.threads);
-  if (!(r.start_position_sd_m >= 0.0 && r.start_position_sd_m <= 0.1))
-    throw FieldError("start_position_sd_m", "must be in [0, 0.1] m");
-  if (!(r.start_heading_sd_rad >= 0.0 && r.start_heading_sd_rad <= M_PI))
-    throw FieldError("start_heading_sd_rad", "must be in [0, pi] rad");
+  require_start_uncertainty(r.start_position_sd_m, r.start_heading_sd_rad);
   if (!(r.t0_s >= 0.0 && r.t0_s <= 1e9)) throw FieldError("t0_s", "must be in [0, 1e9] s");
 }
 

@@ -46,6 +46,17 @@ struct Prediction {
   int threads_used = 1;
 };
 
+/// The largest uncertainty of a start: position sd (m) and heading sd (rad; degrees for a
+/// command-line flag).
+inline constexpr double kMaxStartPositionSdM = 0.1;
+inline constexpr double kMaxStartHeadingSdDeg = 180.0;
+inline constexpr double kMaxStartHeadingSdRad = 3.14159265358979323846;
+
+/// Throws FieldError (start_position_sd_m, start_heading_sd_rad) unless the position sd is in
+/// [0, kMaxStartPositionSdM] m and the heading sd in [0, kMaxStartHeadingSdRad] rad: the one
+/// check of a start's uncertainty, for predictions, the detector and the repeated-runs analysis.
+void require_start_uncertainty(double position_sd_m, double heading_sd_rad);
+
 /// Throws FieldError unless the request is usable: finite start, horizon in (0, 3600] s,
 /// samples in [1, 1000000], threads in [0, 1024], start uncertainties finite, position sd in
 /// [0, 0.1] m and heading sd in [0, pi] rad, t0_s in [0, 1e9] s.
