@@ -134,6 +134,17 @@ class Check {
     return array(field(o, w), w, min, max);
   }
 
+  /// Calls f(element, where) for each element of the array member `w.key` of `o` (min to max of
+  /// them), which must be an object.
+  template <class F>
+  void each_object_at(const json& o, const Where& w, std::size_t min, std::size_t max, F f) const {
+    const json& a = array_at(o, w, min, max);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const Where at = w[i];
+      f(object(a[i], at), at);
+    }
+  }
+
   /// A point [x, y] (and up to `extra` more numbers) in metres.
   void point(const json& v, const Where& w, std::size_t extra = 0) const {
     array(v, w, 2, 2 + extra);
@@ -270,11 +281,7 @@ void check_repeats(const Check& c, const json& d) {
     const std::size_t k = c.index(panels[i], shown[i], n);
     if (at[k].empty()) c.fail(positions[k], "must hold the predicted positions of a panel");
   }
-  const Where runs = top["runs"];
-  const json& rs = c.array_at(d, runs, 0, kMaxFigureRuns);
-  for (std::size_t r = 0; r < rs.size(); ++r) {
-    const Where w = runs[r];
-    const json& run = c.object(rs[r], w);
+  c.each_object_at(d, top["runs"], 0, kMaxFigureRuns, [&](const json& run, const Where& w) {
     c.boolean_at(run, w["faulty"]);
     const Where observed = w["observed_m"];
     const json& o = c.array_at(run, observed, n, n);
@@ -285,18 +292,14 @@ void check_repeats(const Check& c, const json& d) {
       const double hi = std::string(key) == "p_value" ? 1.0 : kValue;
       for (std::size_t k = 0; k < n; ++k) c.number_or_null(v[k], w[key][k], 0.0, hi);
     }
-  }
+  });
 }
 
 void check_roc(const Check& c, const json& d) {
   const Where top;
   c.scoring(d, top);
   c.number_at(d, top["smooth_windows"], 0.0, kValue);
-  const Where curves = top["curves"];
-  const json& cs = c.array_at(d, curves, 1, kMaxFigureCurves);
-  for (std::size_t k = 0; k < cs.size(); ++k) {
-    const Where w = curves[k];
-    const json& curve = c.object(cs[k], w);
+  c.each_object_at(d, top["curves"], 1, kMaxFigureCurves, [&](const json& curve, const Where& w) {
     c.number_at(curve, w["period_s"], 0.0, kTimeS);
     c.number_at(curve, w["negatives"], 0.0, kValue);
     c.number_at(curve, w["positives"], 0.0, kValue);
@@ -309,33 +312,25 @@ void check_roc(const Check& c, const json& d) {
       c.number_at(score, sw["tpr_at_zero_fpr"], 0.0, 1.0);
       c.number_or_null(c.field(score, sw["zero_fpr_threshold"]), sw["zero_fpr_threshold"], 0.0,
                        kValue);
-      const Where pw = sw["points"];
-      const json& points = c.array_at(score, pw, 1, kMaxFigureRocPoints);
-      for (std::size_t i = 0; i < points.size(); ++i) {
-        const json& p = c.object(points[i], pw[i]);
-        c.number_at(p, pw[i]["fpr"], 0.0, 1.0);
-        c.number_at(p, pw[i]["tpr"], 0.0, 1.0);
-      }
+      c.each_object_at(score, sw["points"], 1, kMaxFigureRocPoints,
+                       [&](const json& p, const Where& pw) {
+                         c.number_at(p, pw["fpr"], 0.0, 1.0);
+                         c.number_at(p, pw["tpr"], 0.0, 1.0);
+                       });
     }
-    const Where runs = w["runs"];
-    const json& rs = c.array_at(curve, runs, 0, kMaxFigureRuns);
-    for (std::size_t r = 0; r < rs.size(); ++r) {
-      const Where rw = runs[r];
-      const json& run = c.object(rs[r], rw);
+    c.each_object_at(curve, w["runs"], 0, kMaxFigureRuns, [&](const json& run, const Where& rw) {
       c.text_at(run, rw["tracking"]);
       c.number_or_null(c.field(run, rw["onset_s"]), rw["onset_s"], -kTimeS, kTimeS);
-      const Where ww = rw["windows"];
-      const json& windows = c.array_at(run, ww, 0, kMaxFigureRunWindows);
-      for (std::size_t i = 0; i < windows.size(); ++i) {
-        const json& x = c.object(windows[i], ww[i]);
-        c.boolean_at(x, ww[i]["skipped"]);
-        if (x["skipped"].get<bool>()) continue;
-        c.number_at(x, ww[i]["t1_s"], -kTimeS, kTimeS);
-        c.number_at(x, ww[i]["distance_m"], 0.0, kValue);
-        c.number_at(x, ww[i]["smoothed_m"], 0.0, kValue);
-      }
-    }
-  }
+      c.each_object_at(run, rw["windows"], 0, kMaxFigureRunWindows,
+                       [&](const json& x, const Where& ww) {
+                         c.boolean_at(x, ww["skipped"]);
+                         if (x["skipped"].get<bool>()) return;
+                         c.number_at(x, ww["t1_s"], -kTimeS, kTimeS);
+                         c.number_at(x, ww["distance_m"], 0.0, kValue);
+                         c.number_at(x, ww["smoothed_m"], 0.0, kValue);
+                       });
+    });
+  });
 }
 
 /// The file's bytes; refused when it is no regular file, or beyond kMaxFigureDataBytes (read at

@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "study/window_json.hpp"
@@ -110,10 +111,7 @@ TEST(WindowFields, ASweepResultHoldsItsFieldsOfTheTable) {
   DetectionWindow w;
   w.t0_s = 10.0;
   w.t1_s = 20.0;
-  w.score = 3.5;
-  w.p_value = 0.25;
-  w.distance_m = 0.02;
-  w.mahalanobis = 1.5;
+  std::tie(w.score, w.p_value, w.distance_m, w.mahalanobis) = std::make_tuple(3.5, 0.25, 0.02, 1.5);
   w.fault = true;
   const json scored = sweep_window_json(w);
   std::set<std::string> keys;
