@@ -267,8 +267,8 @@ nlohmann::json spread_json(const SpreadRefit& refit, const Scene& scene, const s
 }
 
 void run_spread(const CalibrateSpreadOptions& o) {
-  const SpreadRefitOptions options{o.data.periods_s, o.data.samples, o.common.seed,
-                                   o.common.threads, o.data.max_gap_s, o.gain_time_s,
+  const SpreadRefitOptions options{o.data.periods_s,         o.data.samples,   o.common.seed,
+                                   o.common.threads,         o.data.max_gap_s, o.gain_time_s,
                                    tail_dof_flag(o.tail_dof)};
   require_writable(o.out_yaml);
   const Scene scene = load_scene(o.common);
