@@ -10,7 +10,6 @@
 #include <sstream>
 
 #include "foresight/core/error.hpp"
-#include "io/bounded_read.hpp"
 #include "io/file_checks.hpp"
 #include "model/urdf_limits.hpp"
 
@@ -55,11 +54,22 @@ std::string read_bounded(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw InputError::in_file(path, "file not found");
-  const std::string too_big = "file is larger than " + std::to_string(kMaxUrdfBytes >> 20) +
-                              " MiB (the most a URDF may hold)";
+  const auto too_big = [&] {
+    return InputError::in_file(path, "file is larger than " + std::to_string(kMaxUrdfBytes >> 20) +
+                                         " MiB (the most a URDF may hold)");
+  };
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (!ec && size > kMaxUrdfBytes) throw InputError::in_file(path, too_big);
-  return read_at_most(path, kMaxUrdfBytes, too_big);
+  if (!ec && size > kMaxUrdfBytes) throw too_big();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError::in_file(path, "cannot open file");
+  // Read in chunks, stopping past the limit: the file may grow while it is read.
+  std::string text;
+  char chunk[1 << 16];
+  while (text.size() <= kMaxUrdfBytes && in.read(chunk, sizeof chunk).gcount() > 0)
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  if (in.bad()) throw InputError::in_file(path, "cannot read file");
+  if (text.size() > kMaxUrdfBytes) throw too_big();
+  return text;
 }
 
 }  // namespace

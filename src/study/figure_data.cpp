@@ -8,7 +8,6 @@
 
 #include "foresight/core/error.hpp"
 #include "foresight/detect/window_fields.hpp"
-#include "io/bounded_read.hpp"
 
 namespace foresight {
 namespace {
@@ -340,9 +339,19 @@ std::string read_bounded(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
     throw InputError::in_file(path, "not a regular file");
-  return read_at_most(path, kMaxFigureDataBytes,
-                      "file is larger than " + std::to_string(kMaxFigureDataBytes >> 20) +
-                          " MiB (the most a figures data file may hold)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError::in_file(path, "cannot open file");
+  std::string text;
+  char chunk[1 << 16];
+  while (text.size() <= kMaxFigureDataBytes && in.read(chunk, sizeof chunk).gcount() > 0)
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  if (in.bad()) throw InputError::in_file(path, "cannot read file");
+  if (text.size() > kMaxFigureDataBytes) {
+    throw InputError::in_file(path, "file is larger than " +
+                                        std::to_string(kMaxFigureDataBytes >> 20) +
+                                        " MiB (the most a figures data file may hold)");
+  }
+  return text;
 }
 
 struct TooDeep {};
