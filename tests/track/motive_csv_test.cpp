@@ -85,7 +85,7 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 
 TEST(MotiveCsv, ThirdPartyExportHasItsThreeBodies) {
   const std::string path = test::shared_path("data/thirdparty/motive_pathviewr_example.csv");
-  if (path.empty()) GTEST_SKIP() << "../shared/data/thirdparty is absent";
+  FORESIGHT_REQUIRE_DATA(path, "../shared/data/thirdparty/motive_pathviewr_example.csv");
   const MotiveTake take = read_motive_csv(path);
   EXPECT_EQ(take.take_name, "sept-18_mixed-group_16-30");
   EXPECT_DOUBLE_EQ(take.export_frame_rate_hz, 100.0);
@@ -113,7 +113,7 @@ TEST(MotiveCsv, ThirdPartyExportHasItsThreeBodies) {
 
 TEST(MotiveCsv, ThirdPartyUntrackedFrameIsInvalid) {
   const std::string path = test::shared_path("data/thirdparty/motive_pathviewr_example.csv");
-  if (path.empty()) GTEST_SKIP() << "../shared/data/thirdparty is absent";
+  FORESIGHT_REQUIRE_DATA(path, "../shared/data/thirdparty/motive_pathviewr_example.csv");
   const MotiveTake take = read_motive_csv(path);
   const TrackedBody& body = find_body(take, "device02");
   std::vector<std::size_t> untracked;
@@ -128,7 +128,7 @@ TEST(MotiveCsv, ThirdPartyUntrackedFrameIsInvalid) {
 
 TEST(MotiveCsv, RecordedHealthyRunStartsAtTheDocumentedPose) {
   const std::string path = recorded("repeats/healthy_00.tracking.csv");
-  if (path.empty()) GTEST_SKIP() << "no recorded sample";
+  FORESIGHT_REQUIRE_DATA(path, "the recorded repeats/healthy_00.tracking.csv");
   const MotiveTake take = read_motive_csv(path);
   EXPECT_DOUBLE_EQ(take.export_frame_rate_hz, 120.0);
   ASSERT_EQ(take.bodies.size(), 2u);
@@ -151,7 +151,7 @@ TEST(MotiveCsv, RecordedHealthyRunStartsAtTheDocumentedPose) {
 
 TEST(MotiveCsv, RecordedLongRun) {
   const std::string path = recorded("long/fault_at_60s_a.tracking.csv");
-  if (path.empty()) GTEST_SKIP() << "no recorded sample";
+  FORESIGHT_REQUIRE_DATA(path, "the recorded long/fault_at_60s_a.tracking.csv");
   const MotiveTake take = read_motive_csv(path);
   const TrackedBody& epuck = find_body(take, "epuck");
   ASSERT_EQ(epuck.samples.size(), 14401u);
@@ -219,7 +219,7 @@ TEST(MotiveCsv, MillimetresEqualMetresAfterConversion) {
 
 TEST(MotiveCsv, RecordedFileInMillimetresGivesTheSameTrack) {
   const std::string path = recorded("repeats/healthy_00.tracking.csv");
-  if (path.empty()) GTEST_SKIP() << "no recorded sample";
+  FORESIGHT_REQUIRE_DATA(path, "the recorded repeats/healthy_00.tracking.csv");
   std::istringstream in(test::read_file(path));
   std::string line, converted;
   std::vector<std::string> f;
@@ -366,60 +366,15 @@ TEST_F(BrokenMotive, TruncatedInTheLastField) {
 
 TEST_F(BrokenMotive, TruncatedRecordedFile) {
   const std::string path = recorded("repeats/healthy_00.tracking.csv");
-  if (path.empty()) GTEST_SKIP() << "no recorded sample";
+  FORESIGHT_REQUIRE_DATA(path, "the recorded repeats/healthy_00.tracking.csv");
   const std::string text = test::read_file(path);
   const std::string p = write(text.substr(0, text.size() - 40));
   expect_input_error([&] { read_motive_csv(p); }, p, 2408, "fields");
 }
 
-TEST_F(BrokenMotive, ShortRow) {
-  const std::string p = write(replaced(good, ",1,3,4,5\n501,", ",1\n501,"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 8, "row has 22 fields, the header 25");
-}
-
-TEST_F(BrokenMotive, NanText) {
-  const std::string p = write(replaced(good, "501,4.25,0,", "501,4.25,nan,"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 9, "epuck Rotation X is not a finite number");
-}
-
-TEST_F(BrokenMotive, GarbageInAPosition) {
-  const std::string p = write(replaced(good, ",0.11,", ",0.11abc,"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 9, "epuck Position X");
-}
-
-TEST_F(BrokenMotive, GarbageInTheMeanMarkerError) {
-  const std::string p = write(replaced(good, ",0.0001,", ",oops,"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 8, "epuck Mean Marker Error");
-}
-
-TEST_F(BrokenMotive, TimeGoesBackwards) {
-  const std::string p = write(replaced(good, "502,4.3,", "502,4.1,"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 10, "time 4.1 s does not increase");
-}
-
-TEST_F(BrokenMotive, TimeRepeats) {
-  const std::string p = write(replaced(good, "502,4.3,", "502,4.25,"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 10, "does not increase");
-}
-
-TEST_F(BrokenMotive, FrameNumberRepeats) {
-  const std::string p = write(replaced(good, "502,4.3,", "501,4.3,"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 10, "frame number 501 does not increase");
-}
-
-TEST_F(BrokenMotive, MissingFrameRow) {
-  const std::string p = write(replaced(good, "Frame,Time (Seconds)", ",Time (Seconds)"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 10, "no 'Frame' header row");
-}
-
 TEST_F(BrokenMotive, HeaderOnly) {
   const std::string p = write(Synthetic{}.header());
   expect_input_error([&] { read_motive_csv(p); }, p, 7, "no data rows");
-}
-
-TEST_F(BrokenMotive, MissingNameRow) {
-  const std::string p = write(replaced(good, ",Name,", ",Label,"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 7, "no 'Name' header row");
 }
 
 TEST_F(BrokenMotive, MissingBodyListsTheBodies) {
@@ -437,14 +392,6 @@ TEST_F(BrokenMotive, NoRigidBodies) {
   expect_input_error([&] { read_motive_csv(p); }, p, 3, "no 'Rigid Body' columns");
 }
 
-TEST_F(BrokenMotive, EulerRotationsAreRefused) {
-  Synthetic euler;
-  euler.rotation_type = "XYZ";
-  const std::string p = write(euler.text());
-  expect_input_error([&] { read_motive_csv(p); }, p, 1,
-                     "Rotation Type 'XYZ' (Euler angles) is not supported");
-}
-
 TEST_F(BrokenMotive, EulerColumnsWithoutRotationTypeAreRefused) {
   std::string text = replaced(good, "Rotation Type,Quaternion,", "");
   text = replaced(text, "Frame,Time (Seconds),X,Y,Z,W,", "Frame,Time (Seconds),X,Y,Z,,");
@@ -452,33 +399,24 @@ TEST_F(BrokenMotive, EulerColumnsWithoutRotationTypeAreRefused) {
   expect_input_error([&] { read_motive_csv(p); }, p, 7, "Euler rotations are not supported");
 }
 
-TEST_F(BrokenMotive, OtherLengthUnitsAreRefused) {
-  Synthetic inches;
+/// Exports whose settings it cannot read: Euler rotations, other length units, and millimetre
+/// values in a file that says Meters (refused at the first row beyond a plausible coordinate).
+TEST_F(BrokenMotive, EulerRotationsOtherUnitsAndAbsurdCoordinatesAreRefused) {
+  Synthetic euler, inches, mm_as_m;
+  euler.rotation_type = "XYZ";
   inches.units = "Inches";
-  const std::string p = write(inches.text());
-  expect_input_error([&] { read_motive_csv(p); }, p, 1, "Length Units 'Inches' is not supported");
-}
-
-TEST_F(BrokenMotive, AbsurdCoordinates) {
-  Synthetic mm_as_m;  // millimetre values in a file that says Meters
   mm_as_m.scale = 1e4;
-  const std::string p = write(mm_as_m.text());
-  expect_input_error([&] { read_motive_csv(p); }, p, 8, "not a plausible coordinate");
-}
-
-TEST_F(BrokenMotive, PartlyTrackedBody) {
-  const std::string p = write(replaced(good, "501,4.25,0,", "501,4.25,,"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 9, "only partly tracked");
-}
-
-TEST_F(BrokenMotive, NonUnitQuaternion) {
-  const std::string p = write(replaced(good, "501,4.25,0,", "501,4.25,0.5,"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 9, "quaternion has length");
-}
-
-TEST_F(BrokenMotive, ExtraNonEmptyFieldBeyondTheHeader) {
-  const std::string p = write(replaced(good, ",1,3,4,5\n501,", ",1,3,4,5,7\n501,"));
-  expect_input_error([&] { read_motive_csv(p); }, p, 8, "beyond the header");
+  const struct {
+    const Synthetic& file;
+    long line;
+    const char* fragment;
+  } cases[] = {{euler, 1, "Rotation Type 'XYZ' (Euler angles) is not supported"},
+               {inches, 1, "Length Units 'Inches' is not supported"},
+               {mm_as_m, 8, "not a plausible coordinate"}};
+  for (const auto& c : cases) {
+    const std::string p = write(c.file.text());
+    expect_input_error([&] { read_motive_csv(p); }, p, c.line, c.fragment);
+  }
 }
 
 TEST_F(BrokenMotive, UntrackedFrameIsNotAnError) {
@@ -492,6 +430,42 @@ TEST_F(BrokenMotive, UntrackedFrameIsNotAnError) {
   EXPECT_FALSE(find_body(take, "epuck").samples[1].valid);
   EXPECT_EQ(find_body(take, "arena").valid_count(), 3u);
 }
+
+/// Edits of the good synthetic export (its first BrokenInput::input replaced) that are refused.
+class BrokenMotiveEdit : public BrokenMotive,
+                         public ::testing::WithParamInterface<test::BrokenInput> {};
+
+TEST_P(BrokenMotiveEdit, IsRefusedAtItsLine) {
+  const test::BrokenInput& e = GetParam();
+  const std::string p = write(replaced(good, e.input, e.replacement));
+  expect_input_error([&] { read_motive_csv(p); }, p, e.line, e.fragment);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BrokenMotive, BrokenMotiveEdit,
+    ::testing::Values(
+        test::BrokenInput{"ShortRow", ",1,3,4,5\n501,", 8, "row has 22 fields, the header 25",
+                          ",1\n501,"},
+        test::BrokenInput{"NanText", "501,4.25,0,", 9, "epuck Rotation X is not a finite number",
+                          "501,4.25,nan,"},
+        test::BrokenInput{"GarbageInAPosition", ",0.11,", 9, "epuck Position X", ",0.11abc,"},
+        test::BrokenInput{"GarbageInTheMeanMarkerError", ",0.0001,", 8, "epuck Mean Marker Error",
+                          ",oops,"},
+        test::BrokenInput{"TimeGoesBackwards", "502,4.3,", 10, "time 4.1 s does not increase",
+                          "502,4.1,"},
+        test::BrokenInput{"TimeRepeats", "502,4.3,", 10, "does not increase", "502,4.25,"},
+        test::BrokenInput{"FrameNumberRepeats", "502,4.3,", 10,
+                          "frame number 501 does not increase", "501,4.3,"},
+        test::BrokenInput{"MissingFrameRow", "Frame,Time (Seconds)", 10, "no 'Frame' header row",
+                          ",Time (Seconds)"},
+        test::BrokenInput{"MissingNameRow", ",Name,", 7, "no 'Name' header row", ",Label,"},
+        test::BrokenInput{"PartlyTrackedBody", "501,4.25,0,", 9, "only partly tracked",
+                          "501,4.25,,"},
+        test::BrokenInput{"NonUnitQuaternion", "501,4.25,0,", 9, "quaternion has length",
+                          "501,4.25,0.5,"},
+        test::BrokenInput{"ExtraNonEmptyFieldBeyondTheHeader", ",1,3,4,5\n501,", 8,
+                          "beyond the header", ",1,3,4,5,7\n501,"}),
+    test::broken_input_name);
 
 }  // namespace
 }  // namespace foresight

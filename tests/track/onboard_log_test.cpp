@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <sstream>
 #include <string>
 
 #include "foresight/core/error.hpp"
@@ -21,7 +22,7 @@ constexpr const char* kRow0 = "0.000,59,72,66,58,68,65,74,61,200,200\n";
 
 TEST(OnboardLog, RecordedHealthyRun) {
   const std::string path = recorded("repeats/healthy_00.onboard.csv");
-  if (path.empty()) GTEST_SKIP() << "no recorded sample";
+  FORESIGHT_REQUIRE_DATA(path, "the recorded repeats/healthy_00.onboard.csv");
   const OnboardLog log = read_onboard_log(path);
   ASSERT_EQ(log.size(), 2000u);  // 20 s at 10 ms
   ASSERT_EQ(log.ir.size(), 2000u);
@@ -46,7 +47,7 @@ TEST(OnboardLog, RecordedHealthyRun) {
 
 TEST(OnboardLog, RecordedLongRun) {
   const std::string path = recorded("long/fault_at_60s_a.onboard.csv");
-  if (path.empty()) GTEST_SKIP() << "no recorded sample";
+  FORESIGHT_REQUIRE_DATA(path, "the recorded long/fault_at_60s_a.onboard.csv");
   const OnboardLog log = read_onboard_log(path);
   ASSERT_EQ(log.size(), 12000u);
   EXPECT_DOUBLE_EQ(log.t_s.back(), 119.99);
@@ -65,6 +66,20 @@ class BrokenOnboardLog : public ::testing::Test {
   std::string write(const std::string& text) { return dir.write("bad.onboard.csv", text); }
   std::string with_row(const std::string& row) {
     return write(std::string(kHead) + kRow0 + row + "\n");
+  }
+  /// The file with a second row like the first, 10 ms later, but for `assignment`
+  /// ("field=value").
+  std::string with_field(const std::string& assignment) {
+    const std::size_t eq = assignment.find('=');
+    std::istringstream names(kHead);
+    std::istringstream values("0.010,59,72,66,58,68,65,74,61,200,200");
+    std::string name, value, row;
+    while (std::getline(names, name, ',') && std::getline(values, value, ',')) {
+      if (!name.empty() && name.back() == '\n') name.pop_back();
+      row += (row.empty() ? "" : ",") +
+             (name == assignment.substr(0, eq) ? assignment.substr(eq + 1) : value);
+    }
+    return with_row(row);
   }
 };
 
@@ -91,51 +106,38 @@ TEST_F(BrokenOnboardLog, HeaderOnly) {
   expect_input_error([&] { read_onboard_log(p); }, p, 1, "no data rows");
 }
 
-TEST_F(BrokenOnboardLog, ShortRow) {
-  const std::string p = with_row("0.010,59,72,66,58,68,65,74,61,200");
-  expect_input_error([&] { read_onboard_log(p); }, p, 3, "row has 10 fields, expected 11");
-}
-
 TEST_F(BrokenOnboardLog, Truncated) {
   const std::string p = write(std::string(kHead) + kRow0 + "0.010,59,72,66,58,68,65,74,61,200,20");
   expect_input_error([&] { read_onboard_log(p); }, p, 3, "truncated");
 }
 
-TEST_F(BrokenOnboardLog, ReadingOutOfRange) {
-  const std::string p = with_row("0.010,59,72,66,4096,68,65,74,61,200,200");
-  expect_input_error([&] { read_onboard_log(p); }, p, 3, "ir3 4096 is outside 0..4095");
+TEST_F(BrokenOnboardLog, ShortRow) {
+  const std::string p = with_row("0.010,59,72,66,58,68,65,74,61,200");
+  expect_input_error([&] { read_onboard_log(p); }, p, 3, "row has 10 fields, expected 11");
 }
 
-TEST_F(BrokenOnboardLog, NegativeReading) {
-  const std::string p = with_row("0.010,-1,72,66,58,68,65,74,61,200,200");
-  expect_input_error([&] { read_onboard_log(p); }, p, 3, "ir0 -1 is outside 0..4095");
+/// A second data row with one field out of its range (BrokenInput::input: "field=value").
+class BrokenOnboardLogField : public BrokenOnboardLog,
+                              public ::testing::WithParamInterface<test::BrokenInput> {};
+
+TEST_P(BrokenOnboardLogField, IsRefusedAtItsLine) {
+  const test::BrokenInput& c = GetParam();
+  const std::string p = with_field(c.input);
+  expect_input_error([&] { read_onboard_log(p); }, p, c.line, c.fragment);
 }
 
-TEST_F(BrokenOnboardLog, FractionalReading) {
-  const std::string p = with_row("0.010,59,72.5,66,58,68,65,74,61,200,200");
-  expect_input_error([&] { read_onboard_log(p); }, p, 3, "ir1 is not an integer");
-}
-
-TEST_F(BrokenOnboardLog, CommandOutOfRange) {
-  const std::string p = with_row("0.010,59,72,66,58,68,65,74,61,200,-1001");
-  expect_input_error([&] { read_onboard_log(p); }, p, 3,
-                     "right_steps_s -1001 is outside -1000..1000");
-}
-
-TEST_F(BrokenOnboardLog, NanTime) {
-  const std::string p = with_row("nan,59,72,66,58,68,65,74,61,200,200");
-  expect_input_error([&] { read_onboard_log(p); }, p, 3, "time_s is not a finite number");
-}
-
-TEST_F(BrokenOnboardLog, TimeBackwards) {
-  const std::string p = with_row("-0.010,59,72,66,58,68,65,74,61,200,200");
-  expect_input_error([&] { read_onboard_log(p); }, p, 3, "time_s -0.010 does not increase");
-}
-
-TEST_F(BrokenOnboardLog, TimeRepeats) {
-  const std::string p = with_row("0.000,59,72,66,58,68,65,74,61,200,200");
-  expect_input_error([&] { read_onboard_log(p); }, p, 3, "does not increase");
-}
+using test::BrokenInput;
+INSTANTIATE_TEST_SUITE_P(
+    BrokenOnboardLog, BrokenOnboardLogField,
+    ::testing::Values(
+        BrokenInput{"ReadingOutOfRange", "ir3=4096", 3, "ir3 4096 is outside 0..4095"},
+        BrokenInput{"NegativeReading", "ir0=-1", 3, "ir0 -1 is outside 0..4095"},
+        BrokenInput{"FractionalReading", "ir1=72.5", 3, "ir1 is not an integer"},
+        BrokenInput{"CommandOutOfRange", "right_steps_s=-1001", 3, "-1001 is outside -1000..1000"},
+        BrokenInput{"NanTime", "time_s=nan", 3, "time_s is not a finite number"},
+        BrokenInput{"TimeBackwards", "time_s=-0.010", 3, "time_s -0.010 does not increase"},
+        BrokenInput{"TimeRepeats", "time_s=0.000", 3, "does not increase"}),
+    test::broken_input_name);
 
 }  // namespace
 }  // namespace foresight

@@ -57,7 +57,7 @@ TEST(PoseCsv, CrlfAndTrailingBlankLinesAreAccepted) {
 
 TEST(PoseCsv, RecordedTrackRoundTrips) {
   const std::string path = recorded("repeats/healthy_00.tracking.csv");
-  if (path.empty()) GTEST_SKIP() << "no recorded sample";
+  FORESIGHT_REQUIRE_DATA(path, "the recorded repeats/healthy_00.tracking.csv");
   const MotiveTake take = read_motive_csv(path);
   const FloorTrack track = to_floor_track(find_body(take, "epuck"), UpAxis::y);
   test::ScratchDir dir;
@@ -95,35 +95,27 @@ TEST_F(BrokenPoseCsv, WrongHeader) {
   expect_input_error([&] { read_pose_csv(p); }, p, 1, "expected 't_s,x_m,y_m,theta_rad'");
 }
 
-TEST_F(BrokenPoseCsv, ShortRow) {
-  const std::string p = write(std::string(kHead) + "0,0,0,0\n0.1,0,0\n");
-  expect_input_error([&] { read_pose_csv(p); }, p, 3, "row has 3 fields, expected 4");
+/// Rows after the header (BrokenInput::input) that are refused.
+class BrokenPoseCsvRows : public BrokenPoseCsv,
+                          public ::testing::WithParamInterface<test::BrokenInput> {};
+
+TEST_P(BrokenPoseCsvRows, AreRefusedAtTheirLine) {
+  const test::BrokenInput& c = GetParam();
+  const std::string p = write(std::string(kHead) + c.input);
+  expect_input_error([&] { read_pose_csv(p); }, p, c.line, c.fragment);
 }
 
-TEST_F(BrokenPoseCsv, EmptyField) {
-  const std::string p = write(std::string(kHead) + "0,0,,0\n");
-  expect_input_error([&] { read_pose_csv(p); }, p, 2, "y_m is not a finite number");
-}
-
-TEST_F(BrokenPoseCsv, NanText) {
-  const std::string p = write(std::string(kHead) + "0,0,0,0\n0.1,NaN,0,0\n");
-  expect_input_error([&] { read_pose_csv(p); }, p, 3, "x_m is not a finite number");
-}
-
-TEST_F(BrokenPoseCsv, TimeBackwards) {
-  const std::string p = write(std::string(kHead) + "0,0,0,0\n0.2,0,0,0\n0.1,0,0,0\n");
-  expect_input_error([&] { read_pose_csv(p); }, p, 4, "t_s 0.1 does not increase");
-}
-
-TEST_F(BrokenPoseCsv, TimeRepeats) {
-  const std::string p = write(std::string(kHead) + "0,0,0,0\n0,0,0,0\n");
-  expect_input_error([&] { read_pose_csv(p); }, p, 3, "does not increase");
-}
-
-TEST_F(BrokenPoseCsv, AbsurdCoordinate) {
-  const std::string p = write(std::string(kHead) + "0,2000,0,0\n");
-  expect_input_error([&] { read_pose_csv(p); }, p, 2, "beyond 1000 m");
-}
+INSTANTIATE_TEST_SUITE_P(
+    BrokenPoseCsv, BrokenPoseCsvRows,
+    ::testing::Values(
+        test::BrokenInput{"ShortRow", "0,0,0,0\n0.1,0,0\n", 3, "row has 3 fields, expected 4"},
+        test::BrokenInput{"EmptyField", "0,0,,0\n", 2, "y_m is not a finite number"},
+        test::BrokenInput{"NanText", "0,0,0,0\n0.1,NaN,0,0\n", 3, "x_m is not a finite number"},
+        test::BrokenInput{"TimeBackwards", "0,0,0,0\n0.2,0,0,0\n0.1,0,0,0\n", 4,
+                          "t_s 0.1 does not increase"},
+        test::BrokenInput{"TimeRepeats", "0,0,0,0\n0,0,0,0\n", 3, "does not increase"},
+        test::BrokenInput{"AbsurdCoordinate", "0,2000,0,0\n", 2, "beyond 1000 m"}),
+    test::broken_input_name);
 
 }  // namespace
 }  // namespace foresight
