@@ -640,17 +640,22 @@ py::dict calibrate_motion(const py::handle& tracking_files, const py::handle& on
 
 py::dict calibrate_spread(const py::handle& runs, const py::handle& repeats,
                           const py::handle& fidelity, const std::vector<double>& periods_s,
-                          int samples, std::uint64_t seed, int threads, double max_gap_s,
-                          double gain_time_s, std::optional<double> tail_dof,
-                          const std::string& body, const std::string& up,
-                          const py::handle& calibration) {
+                          const py::handle& samples, const py::handle& seed,
+                          const py::handle& threads, double max_gap_s, double gain_time_s,
+                          std::optional<double> tail_dof, const std::string& body,
+                          const std::string& up, const py::handle& calibration) {
   const std::string manifest = path_argument(runs, "runs");
   const std::vector<std::string> repeat_files =
       repeats.is_none() ? std::vector<std::string>{} : paths_argument(repeats, "repeats");
   if (manifest.empty() && repeat_files.empty())
     bad_argument("runs", "give a manifest of runs, or repeats, or both");
-  const SpreadRefitOptions options{periods_s, samples,     seed,    threads,
-                                   max_gap_s, gain_time_s, tail_dof};
+  const SpreadRefitOptions options{periods_s,
+                                   integer_argument<int>(samples, "samples"),
+                                   integer_argument<std::uint64_t>(seed, "seed"),
+                                   integer_argument<int>(threads, "threads"),
+                                   max_gap_s,
+                                   gain_time_s,
+                                   tail_dof};
   const PyScene scene(fidelity, py::none(), py::none(), calibration, "braitenberg");
   const UpAxis axis = parse_up_axis(up);
   SpreadRefit refit;
