@@ -12,6 +12,7 @@
 #include "control/fault_runtime.hpp"
 #include "detect/run_manifest.hpp"
 #include "foresight/core/error.hpp"
+#include "foresight/predict/predictor.hpp"
 #include "foresight/track/tracked_pose.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv_reader.hpp"
@@ -112,7 +113,8 @@ StartSigma start_sigma(const std::string& text, const Calibration& calibration) 
   io::split_csv_line(text, parts);
   double v[2];
   if (parts.size() != 2 || !io::parse_finite(parts[0], v[0]) || !io::parse_finite(parts[1], v[1]) ||
-      !(v[0] >= 0.0 && v[0] <= 0.1) || !(v[1] >= 0.0 && v[1] <= 180.0)) {
+      !(v[0] >= 0.0 && v[0] <= kMaxStartPositionSdM) ||
+      !(v[1] >= 0.0 && v[1] <= kMaxStartHeadingSdDeg)) {
     throw InputError(
         "--start-sigma: expected X_M,HEADING_DEG, two numbers >= 0 (at most 0.1 m "
         "and 180 deg), got '" +
@@ -175,27 +177,12 @@ std::vector<LabelledTrack> load_spread_runs(const SpreadDataOptions& o,
   if (o.runs.empty() && o.repeats.empty())
     throw InputError("--runs or --repeats: give the recorded runs");
   require_max_gap(o.max_gap_s);  // before any gap is bridged (as detect checks it)
-  const UpAxis up = parse_up_axis(o.up);
-  std::vector<LabelledTrack> runs;
-  if (!o.runs.empty()) {
-    for (const ManifestRun& m : read_run_manifest(o.runs))
-      runs.push_back({load_robot_track(m.file, o.body, up, pivot), m.onset_s});
-  }
-  for (const std::string& file : o.repeats)
-    runs.push_back({load_robot_track(file, o.body, up, pivot), std::nullopt});
-  return runs;
+  return load_labelled_runs(o.runs, o.repeats, o.body, parse_up_axis(o.up), pivot);
 }
 
 SpreadSettings spread_settings(const SpreadDataOptions& o, const CommonOptions& common,
                                const SpreadCalibration& spread) {
-  SpreadSettings s;
-  s.samples = o.samples;
-  s.seed = common.seed;
-  s.threads = common.threads;
-  s.start_position_sd_m = spread.tracking_position_sd_m;
-  s.start_heading_sd_rad = spread.tracking_heading_sd_rad;
-  s.observation_sd_m = spread.tracking_position_sd_m;
-  return s;
+  return foresight::spread_settings(spread, o.samples, common.seed, common.threads);
 }
 
 nlohmann::json forecast_summary_json(const ForecastSummary& s) {
@@ -337,6 +324,7 @@ const FlagName kFlagNames[] = {
     {"rays_per_sensor", "--rays"},
     {"tracking", "--tracking"},
     {"onboard", "--onboard"},
+    {"runs", "--runs"},
 };
 
 /// Where a verb's flag for a field is not the one above.

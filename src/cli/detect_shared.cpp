@@ -19,6 +19,7 @@
 #include "foresight/track/floor_track.hpp"
 #include "io/atomic_file.hpp"
 #include "io/shipped_files.hpp"
+#include "study/window_json.hpp"
 
 namespace foresight::cli {
 namespace {
@@ -48,27 +49,28 @@ void add_tracking_flags(CLI::App& cmd, DetectorFlags& f, std::vector<std::string
   cmd.add_option("--up", f.up, "Motive's up axis: y (Motive default) or z")
       ->check(CLI::IsMember({"y", "z"}))
       ->capture_default_str();
-  cmd.add_option("--max-gap", f.max_gap_s, "longest tracking gap bridged by interpolation (s)")
+  cmd.add_option("--max-gap", f.choices.max_gap_s,
+                 "longest tracking gap bridged by interpolation (s)")
       ->capture_default_str();
-  cmd.add_option("--position-noise", f.position_noise_m,
+  cmd.add_option("--position-noise", f.choices.position_noise_m,
                  "the tracking's position noise sigma, added to every predicted observation "
                  "(m; default: the calibration's)");
-  add_int_option(cmd, "--samples", f.samples, "rollouts per prediction");
+  add_int_option(cmd, "--samples", f.choices.samples, "rollouts per prediction");
 }
 
 void add_window_flags(CLI::App& cmd, DetectorFlags& f) {
-  add_int_option(cmd, "--smooth", f.smooth_windows,
+  add_int_option(cmd, "--smooth", f.choices.smooth_windows,
                  "windows in the moving average of the distance");
   cmd.add_option("--score", f.score, "score the threshold applies to")
       ->check(CLI::IsMember({"distance", "smoothed", "mahalanobis", "surprise"}))
       ->capture_default_str();
-  cmd.add_option("--threshold", f.threshold,
+  cmd.add_option("--threshold", f.choices.threshold,
                  "fault when the score is >= this (metres for distance and smoothed; decades of "
                  "-log10 p for surprise, whose default comes from --false-alarm-rate; default " +
                      number_text(kDefaultDistanceThresholdM) + " m for distance, " +
                      number_text(kDefaultSmoothedThresholdM) + " m for smoothed, " +
                      number_text(kDefaultMahalanobisThreshold) + " for mahalanobis)");
-  cmd.add_option("--false-alarm-rate", f.false_alarm_rate_per_h,
+  cmd.add_option("--false-alarm-rate", f.choices.false_alarm_rate_per_h,
                  "false alarms per hour of healthy run that the surprise threshold allows "
                  "(default " +
                      number_text(kDefaultFalseAlarmRatePerH) + ")");
@@ -76,15 +78,8 @@ void add_window_flags(CLI::App& cmd, DetectorFlags& f) {
 
 DetectorSettings detector_settings(const DetectorFlags& f, std::uint64_t seed, int threads,
                                    const Calibration& calibration) {
-  DetectorChoices c;
-  c.period_s = f.period_s;
-  c.samples = f.samples;
-  c.smooth_windows = f.smooth_windows;
+  DetectorChoices c = f.choices;
   c.score = parse_detection_score(f.score);
-  c.threshold = f.threshold;
-  c.false_alarm_rate_per_h = f.false_alarm_rate_per_h;
-  c.max_gap_s = f.max_gap_s;
-  c.position_noise_m = f.position_noise_m;
   c.seed = seed;
   c.threads = threads;
   return foresight::detector_settings(c, calibration.spread);
@@ -92,15 +87,10 @@ DetectorSettings detector_settings(const DetectorFlags& f, std::uint64_t seed, i
 
 void warn_about_threshold(const DetectorFlags& f, const DetectorSettings& s,
                           const Fidelity& fidelity) {
-  if (f.threshold || !fixed_threshold(s.score)) return;
-  if (fidelity.preset == "minimal" && std::abs(s.period_s - 10.0) < 1e-9) return;
-  char message[400];
-  std::snprintf(message, sizeof message,
-                "the default %s threshold %g was measured for the minimal fidelity at a 10 s "
-                "period, not for %s at %g s; --score surprise sets its threshold from a "
-                "false-alarm rate for any fidelity and period",
-                to_string(s.score).c_str(), s.threshold, fidelity.name.c_str(), s.period_s);
-  defer_warning(message);
+  const std::string caveat =
+      default_threshold_caveat(s.score, s.threshold, f.choices.threshold.has_value(), s.period_s,
+                               fidelity.preset, fidelity.name);
+  if (!caveat.empty()) defer_warning(caveat);
 }
 
 RobotTrack load_track(const std::string& path, const DetectorFlags& f,
@@ -145,44 +135,8 @@ void print_outcome(bool json, const nlohmann::json& j, const std::function<void(
 nlohmann::json pose_json(const Pose2& p) { return {p.x_m, p.y_m, p.theta_rad}; }
 
 nlohmann::json window_json(const DetectionWindow& w, bool endpoints) {
-  nlohmann::json j{{"index", w.index},
-                   {"t0_s", w.t0_s},
-                   {"t1_s", w.t1_s},
-                   {"skipped", w.skipped},
-                   {"seed", w.seed},
-                   {"fault", w.fault},
-                   {"start", nullptr},
-                   {"predicted_mean_m", nullptr},
-                   {"predicted_median_m", nullptr},
-                   {"predicted_cov_m2", nullptr},
-                   {"observed_m", nullptr},
-                   {"distance_m", nullptr},
-                   {"smoothed_m", nullptr},
-                   {"mahalanobis", nullptr},
-                   {"p_value", nullptr},
-                   {"surprise", nullptr},
-                   {"log_score", nullptr},
-                   {"energy_score_m", nullptr},
-                   {"score", nullptr}};
-  if (w.skipped) {
-    j["skip_reason"] = w.skip_reason;
-    return j;
-  }
-  j["start"] = pose_json(w.start);
-  j["predicted_mean_m"] = w.predicted_mean_m;
-  j["predicted_median_m"] = w.predicted_median_m;
-  j["predicted_cov_m2"] = w.predicted_cov_m2;
-  j["observed_m"] = {w.observed.x_m, w.observed.y_m};
-  j["observed_theta_rad"] = w.observed.theta_rad;
-  j["distance_m"] = w.distance_m;
-  j["smoothed_m"] = w.smoothed_m;
-  j["mahalanobis"] = w.mahalanobis;
-  j["p_value"] = w.p_value;
-  j["surprise"] = w.surprise;
-  j["log_score"] = w.log_score;
-  j["energy_score_m"] = w.energy_score_m;
-  j["score"] = w.score;
-  if (endpoints) {
+  nlohmann::json j = window_record_json(w);
+  if (endpoints && !w.skipped) {
     nlohmann::json e = nlohmann::json::array();
     for (const Pose2& p : w.endpoints) e.push_back({p.x_m, p.y_m});
     j["endpoints_m"] = std::move(e);
@@ -190,11 +144,10 @@ nlohmann::json window_json(const DetectionWindow& w, bool endpoints) {
   return j;
 }
 
-nlohmann::json figure_context(double arena_radius_m, double circle_threshold_m,
-                              double ellipse_threshold) {
+nlohmann::json figure_context(double arena_radius_m, const DecisionRegion& region) {
   return {{"arena_radius_m", arena_radius_m},
-          {"circle_threshold_m", circle_threshold_m},
-          {"ellipse_threshold", ellipse_threshold}};
+          {"circle_threshold_m", region.circle_threshold_m},
+          {"ellipse_threshold", region.ellipse_threshold}};
 }
 
 void require_figures_possible(const std::string& dir) {

@@ -14,18 +14,14 @@
 
 namespace foresight::cli {
 
-/// The detector's flags as typed on the command line.
+/// The detector's flags as typed on the command line: the choices of the library's
+/// DetectorChoices (its defaults; its score from `score`, its seed and threads from the common
+/// flags), and how the tracking is read.
 struct DetectorFlags {
   std::string body = "epuck";  ///< rigid body of a Motive export (ignored for a pose CSV)
   std::string up = "y";
-  double period_s = DetectorSettings{}.period_s;
-  int samples = DetectorSettings{}.samples;
-  int smooth_windows = DetectorSettings{}.smooth_windows;
-  std::string score = to_string(DetectorSettings{}.score);
-  std::optional<double> threshold;               ///< unset: default_threshold(score) or the rate's
-  std::optional<double> false_alarm_rate_per_h;  ///< unset: kDefaultFalseAlarmRatePerH
-  double max_gap_s = DetectorSettings{}.max_gap_s;
-  std::optional<double> position_noise_m;  ///< unset: the calibration's tracking noise
+  std::string score = to_string(DetectorChoices{}.score);
+  DetectorChoices choices;
 };
 
 /// Adds --body, --up, --max-gap, --position-noise and --samples to `cmd`. With `bodies`,
@@ -76,10 +72,9 @@ nlohmann::json pose_json(const Pose2& p);
 /// endpoints as `endpoints_m` [[x, y]...].
 nlohmann::json window_json(const DetectionWindow& w, bool endpoints);
 
-/// What every figure needs besides its data: the arena radius, and the thresholds of the
-/// decision circle (a distance, metres) and ellipse (a Mahalanobis distance).
-nlohmann::json figure_context(double arena_radius_m, double circle_threshold_m,
-                              double ellipse_threshold);
+/// What every figure needs besides its data: the arena radius, and the decision region's
+/// circle (a distance, metres) and ellipse (a Mahalanobis distance) thresholds.
+nlohmann::json figure_context(double arena_radius_m, const DecisionRegion& region);
 
 /// Throws InputError unless figures can be drawn into `dir`: the directory exists and is
 /// writable, and python3 with matplotlib runs. Called before long work starts.

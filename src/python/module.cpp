@@ -22,6 +22,8 @@
 #include <vector>
 
 #include "control/controllers.hpp"
+#include "detect/run_manifest.hpp"
+#include "detect/window_fields.hpp"
 #include "foresight/calibrate/ir_sweep.hpp"
 #include "foresight/calibrate/refit.hpp"
 #include "foresight/control/fault.hpp"
@@ -31,6 +33,7 @@
 #include "foresight/model/fidelity.hpp"
 #include "foresight/model/scene.hpp"
 #include "foresight/predict/predictor.hpp"
+#include "foresight/rollout/simulator.hpp"
 #include "foresight/sim/make_simulator.hpp"
 #include "foresight/track/floor_track.hpp"
 #include "foresight/track/pose_csv.hpp"
@@ -373,46 +376,14 @@ class PyScene {
       if (e.field() == "horizon_s") bad_argument("duration_s", e.problem());
       throw;
     }
-    const std::int64_t steps = std::llround(duration_s / kControlPeriodS);
     const Faults faults = faults_argument(fault);
     std::vector<TraceRow> trace;
     {
       py::gil_scoped_release release;
       const auto faulty = simulator_with(faults);
-      const Simulator& simulator = faulty ? *faulty : *healthy_;
-      simulator.check_start(request.start);
-      trace.reserve(static_cast<std::size_t>(steps));
-      simulator.rollout(request.start, steps, seed, 0, &trace);
+      trace = rollout_trace(faulty ? *faulty : *healthy_, request.start, duration_s, seed);
     }
-    const auto n = static_cast<py::ssize_t>(trace.size());
-    py::array_t<double> t({n + 1});
-    py::array_t<double> poses({n + 1, py::ssize_t(3)});
-    py::array_t<int> ir({n, py::ssize_t(kIrSensorCount)});
-    py::array_t<int> commands({n, py::ssize_t(2)});
-    auto tv = t.mutable_unchecked<1>();
-    auto pv = poses.mutable_unchecked<2>();
-    auto iv = ir.mutable_unchecked<2>();
-    auto cv = commands.mutable_unchecked<2>();
-    tv(0) = 0.0;
-    pv(0, 0) = request.start.x_m;
-    pv(0, 1) = request.start.y_m;
-    pv(0, 2) = request.start.theta_rad;
-    for (py::ssize_t k = 0; k < n; ++k) {
-      const TraceRow& r = trace[static_cast<std::size_t>(k)];
-      tv(k + 1) = double(r.step) * kControlPeriodS;
-      pv(k + 1, 0) = r.pose.x_m;
-      pv(k + 1, 1) = r.pose.y_m;
-      pv(k + 1, 2) = r.pose.theta_rad;
-      for (int s = 0; s < kIrSensorCount; ++s) iv(k, s) = r.ir[static_cast<std::size_t>(s)];
-      cv(k, 0) = r.command.left_steps_s;
-      cv(k, 1) = r.command.right_steps_s;
-    }
-    py::dict out;
-    out["t_s"] = t;
-    out["pose"] = poses;
-    out["ir"] = ir;
-    out["command_steps_s"] = commands;
-    return out;
+    return trace_dict(request.start, trace);
   }
 
   py::dict detect(const py::handle& tracking, const py::handle& t_s, const py::handle& poses,
@@ -509,53 +480,76 @@ class PyScene {
     return robot_track(tracked, scene_->calibration.tracking, "poses");
   }
 
-  /// The window fields returned as float arrays, as `foresight detect --out` names them.
-  static constexpr const char* kColumns[] = {
-      "t0_s",          "t1_s",          "start_x_m",  "start_y_m",      "start_theta_rad",
-      "predicted_x_m", "predicted_y_m", "cov_xx_m2",  "cov_xy_m2",      "cov_yy_m2",
-      "observed_x_m",  "observed_y_m",  "distance_m", "smoothed_m",     "mahalanobis",
-      "p_value",       "surprise",      "log_score",  "energy_score_m", "score"};
+  /// A trace as arrays, one per TraceField::array (trace_fields()): t_s and pose with the
+  /// start as row 0 (n + 1 rows), the integer ones (ir, command_steps_s) n rows.
+  static py::dict trace_dict(const Pose2& start, const std::vector<TraceRow>& trace) {
+    const auto n = static_cast<py::ssize_t>(trace.size());
+    std::vector<std::string> arrays;
+    for (const TraceField& f : trace_fields())
+      if (arrays.empty() || arrays.back() != f.array) arrays.emplace_back(f.array);
+    py::dict out;
+    for (const std::string& name : arrays) {
+      std::vector<const TraceField*> columns;
+      for (const TraceField& f : trace_fields())
+        if (name == f.array) columns.push_back(&f);
+      const bool at_start = columns.front()->at_start, integer = columns.front()->integer;
+      const py::ssize_t rows = n + (at_start ? 1 : 0);
+      std::vector<py::ssize_t> shape{rows};
+      if (columns.front()->column >= 0) shape.push_back(static_cast<py::ssize_t>(columns.size()));
+      TraceRow first;
+      first.pose = start;
+      const auto fill = [&](auto array) {
+        auto* p = array.mutable_data();
+        for (py::ssize_t k = 0; k < rows; ++k) {
+          const TraceRow& r =
+              at_start ? (k == 0 ? first : trace[std::size_t(k - 1)]) : trace[std::size_t(k)];
+          for (const TraceField* f : columns) *p++ = static_cast<decltype(+*p)>(f->value(r));
+        }
+        return py::object(std::move(array));
+      };
+      out[name.c_str()] =
+          integer ? fill(py::array_t<int>(shape)) : fill(py::array_t<double>(shape));
+    }
+    return out;
+  }
+
+  /// The fields of window_fields() that the module returns (kWindowPython), an array each
+  /// (a list for a text): float arrays NaN where a skipped window has no value, int64 for an
+  /// integer, uint64 for the seed, bool for a flag.
+  static py::object window_column(const WindowField& f, const std::vector<DetectionWindow>& ws) {
+    const auto n = static_cast<py::ssize_t>(ws.size());
+    const auto fill = [&](auto array, auto get) {
+      auto* p = array.mutable_data();
+      for (py::ssize_t i = 0; i < n; ++i) p[i] = get(ws[static_cast<std::size_t>(i)]);
+      return py::object(std::move(array));
+    };
+    switch (f.type) {
+      case WindowFieldType::integer:
+        return fill(py::array_t<std::int64_t>(n), [&](const DetectionWindow& w) {
+          return static_cast<std::int64_t>(f.value(w));
+        });
+      case WindowFieldType::unsigned_integer:
+        return fill(py::array_t<std::uint64_t>(n),
+                    [&](const DetectionWindow& w) { return unsigned_value(f, w); });
+      case WindowFieldType::flag:
+        return fill(py::array_t<bool>(n),
+                    [&](const DetectionWindow& w) { return f.value(w) != 0.0; });
+      case WindowFieldType::number:
+        return fill(py::array_t<double>(n), [&](const DetectionWindow& w) {
+          const bool blank = w.skipped && f.defined == WindowFieldDefined::scored;
+          return blank ? std::nan("") : f.value(w);
+        });
+      case WindowFieldType::text:
+        break;
+    }
+    py::list texts;
+    for (const DetectionWindow& w : ws) texts.append(text_value(f, w));
+    return std::move(texts);
+  }
 
   static py::dict windows_dict(const DetectionRun& run, bool endpoints) {
     const auto n = static_cast<py::ssize_t>(run.windows.size());
     const double nan = std::nan("");
-    std::vector<py::array_t<double>> columns;
-    constexpr std::size_t kColumnCount = sizeof kColumns / sizeof kColumns[0];
-    for (std::size_t c = 0; c < kColumnCount; ++c) columns.emplace_back(n);
-    py::array_t<std::int64_t> index(n);
-    py::array_t<std::uint64_t> seeds(n);
-    py::array_t<bool> skipped(n), fault(n);
-    py::list reasons;
-    for (py::ssize_t i = 0; i < n; ++i) {
-      const DetectionWindow& w = run.windows[static_cast<std::size_t>(i)];
-      const double values[kColumnCount] = {w.t0_s,
-                                           w.t1_s,
-                                           w.start.x_m,
-                                           w.start.y_m,
-                                           w.start.theta_rad,
-                                           w.predicted_mean_m[0],
-                                           w.predicted_mean_m[1],
-                                           w.predicted_cov_m2[0][0],
-                                           w.predicted_cov_m2[0][1],
-                                           w.predicted_cov_m2[1][1],
-                                           w.observed.x_m,
-                                           w.observed.y_m,
-                                           w.distance_m,
-                                           w.smoothed_m,
-                                           w.mahalanobis,
-                                           w.p_value,
-                                           w.surprise,
-                                           w.log_score,
-                                           w.energy_score_m,
-                                           w.score};
-      for (std::size_t c = 0; c < kColumnCount; ++c)
-        columns[c].mutable_data()[i] = w.skipped && c >= 2 ? nan : values[c];
-      index.mutable_data()[i] = w.index;
-      seeds.mutable_data()[i] = w.seed;
-      skipped.mutable_data()[i] = w.skipped;
-      fault.mutable_data()[i] = w.fault;
-      reasons.append(w.skip_reason);
-    }
     py::dict out;
     out["source"] = run.source;
     out["period_s"] = run.settings.period_s;
@@ -563,12 +557,8 @@ class PyScene {
     out["score_name"] = to_string(run.settings.score);
     out["threshold"] = run.settings.threshold;
     out["first_alarm_s"] = run.first_alarm_s ? py::cast(*run.first_alarm_s) : py::none();
-    out["index"] = index;
-    out["seed"] = seeds;
-    out["skipped"] = skipped;
-    out["skip_reason"] = reasons;
-    for (std::size_t c = 0; c < kColumnCount; ++c) out[kColumns[c]] = columns[c];
-    out["fault"] = fault;
+    for (const WindowField& f : window_fields())
+      if ((f.writers & kWindowPython) != 0) out[f.name] = window_column(f, run.windows);
     if (endpoints) {
       const auto samples = static_cast<py::ssize_t>(run.settings.samples);
       py::array_t<double> e({n, samples, py::ssize_t(3)});
@@ -648,31 +638,43 @@ py::dict calibrate_motion(const py::handle& tracking_files, const py::handle& on
   return calibration_dict(refit.calibration);
 }
 
-}  // namespace
-}  // namespace foresight::python
+py::dict calibrate_spread(const py::handle& runs, const py::handle& repeats,
+                          const py::handle& fidelity, const std::vector<double>& periods_s,
+                          const py::handle& samples, const py::handle& seed,
+                          const py::handle& threads, double max_gap_s, double gain_time_s,
+                          std::optional<double> tail_dof, const std::string& body,
+                          const std::string& up, const py::handle& calibration) {
+  const std::string manifest = path_argument(runs, "runs");
+  const std::vector<std::string> repeat_files =
+      repeats.is_none() ? std::vector<std::string>{} : paths_argument(repeats, "repeats");
+  if (manifest.empty() && repeat_files.empty())
+    bad_argument("runs", "give a manifest of runs, or repeats, or both");
+  const SpreadRefitOptions options{periods_s,
+                                   integer_argument<int>(samples, "samples"),
+                                   integer_argument<std::uint64_t>(seed, "seed"),
+                                   integer_argument<int>(threads, "threads"),
+                                   max_gap_s,
+                                   gain_time_s,
+                                   tail_dof};
+  const PyScene scene(fidelity, py::none(), py::none(), calibration, "braitenberg");
+  const UpAxis axis = parse_up_axis(up);
+  SpreadRefit refit;
+  {
+    py::gil_scoped_release release;
+    const std::vector<LabelledTrack> tracks =
+        load_labelled_runs(manifest, repeat_files, body, axis, scene.scene().calibration.tracking);
+    refit = refit_spread(scene.scene(), tracks, repeat_files.size(), options,
+                         manifest.empty() ? repeat_files.front() : manifest,
+                         repeat_files.empty() ? std::string() : repeat_files.front());
+  }
+  refit.calibration.produced_by = produced_by(
+      refit.calibration, "calibrate_spread(" + std::to_string(repeat_files.size()) + " repeats" +
+                             (manifest.empty() ? "" : ", '" + manifest + "'") + ")");
+  return calibration_dict(refit.calibration);
+}
 
-PYBIND11_MODULE(foresight, m) {
-  using foresight::python::PyScene;
-  namespace fp = foresight::python;
-  m.doc() =
-      "foresight: predict an e-puck by simulation, study the reality gap, detect faults.\n"
-      "SI units throughout: poses are (x_m, y_m, theta_rad). The same seed gives the same bits "
-      "as the foresight command, for any thread count.";
-  m.attr("__version__") = "0.1.0";
-
-  // pybind11's translators take the exception_ptr by value.
-  py::register_exception_translator([](std::exception_ptr p) {  // NOLINT(performance-*)
-    try {
-      if (p) std::rethrow_exception(p);
-    } catch (const foresight::FieldError& e) {
-      PyErr_SetString(PyExc_ValueError, (fp::argument_of(e.field()) + ": " + e.problem()).c_str());
-    } catch (const foresight::InputError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    }
-  });
-
-  m.def("controller_names", &foresight::controller_names, "The controllers a scene can run.");
-
+/// The Scene class: a loaded scene and its calls.
+void add_scene_class(py::module_& m) {
   py::class_<PyScene, std::shared_ptr<PyScene>>(m, "Scene",
                                                 "A robot, arena, calibration, fidelity and "
                                                 "controller, loaded once and shared by calls.")
@@ -725,7 +727,11 @@ PYBIND11_MODULE(foresight, m) {
            "array per field of `foresight detect --out` (NaN where a window is skipped), with "
            "first_alarm_s, threshold and score_name; endpoints=True adds the predicted "
            "endpoints (windows, samples, 3).");
+}
 
+/// The module-level calls of the contract: predict and simulate with the shipped robot and
+/// arena, and the calibrations.
+void add_module_calls(py::module_& m) {
   // The contract's module-level calls: the shipped robot, arena and calibration, or those given.
   m.def(
       "predict",
@@ -751,15 +757,53 @@ PYBIND11_MODULE(foresight, m) {
       py::arg("fidelity") = "minimal", py::arg("calibration") = py::none(),
       "Scene(fidelity, calibration=calibration).simulate(...): the shipped robot and arena.");
 
-  m.def("calibrate_ir", &fp::calibrate_ir, py::arg("sweep"), py::arg("surface") = "arena_wall",
+  m.def("calibrate_ir", &calibrate_ir, py::arg("sweep"), py::arg("surface") = "arena_wall",
         py::arg("pooled") = false, py::arg("model") = "both", py::arg("rays_per_sensor") = 0,
         py::arg("calibration") = py::none(),
         "Fits the IR models (lookup, ray or both) to a sweep CSV, keeping the other sections "
         "of calibration (None: the shipped one; 'none': nothing fitted); returns the "
         "calibration as a dict (the YAML `foresight calibrate ir` writes).");
-  m.def("calibrate_motion", &fp::calibrate_motion, py::arg("tracking"), py::arg("onboard"),
+  m.def("calibrate_motion", &calibrate_motion, py::arg("tracking"), py::arg("onboard"),
         py::arg("body") = "epuck", py::arg("up") = "y", py::arg("robot") = py::none(),
         py::arg("arena") = py::none(), py::arg("calibration") = py::none(),
         "Fits wheel geometry, motor lag, wheel noise and the tracked pivot to tracked runs and "
         "their on-board logs (paired in order); returns the calibration as a dict.");
+  m.def("calibrate_spread", &calibrate_spread, py::arg("runs") = py::none(),
+        py::arg("repeats") = py::none(), py::arg("fidelity") = "minimal",
+        py::arg("periods_s") = std::vector<double>{5.0, 10.0}, py::arg("samples") = 100,
+        py::arg("seed") = 1, py::arg("threads") = 0, py::arg("max_gap_s") = 0.2,
+        py::arg("gain_time_s") = 0.0, py::arg("tail_dof") = py::none(), py::arg("body") = "epuck",
+        py::arg("up") = "y", py::arg("calibration") = py::none(),
+        "Fits the spread section (the tracking's noise, the hand-placed start's spread and the "
+        "fidelity's process noise) to the healthy windows of a run manifest CSV and of repeats "
+        "(healthy runs from one hand-placed start), as `foresight calibrate spread`; tail_dof "
+        "None: chosen among the candidates. Returns the calibration as a dict.");
+}
+
+}  // namespace
+}  // namespace foresight::python
+
+PYBIND11_MODULE(foresight, m) {
+  namespace fp = foresight::python;
+  m.doc() =
+      "foresight: predict an e-puck by simulation, study the reality gap, detect faults.\n"
+      "SI units throughout: poses are (x_m, y_m, theta_rad). The same seed gives the same bits "
+      "as the foresight command, for any thread count.";
+  m.attr("__version__") = "0.1.0";
+
+  // pybind11's translators take the exception_ptr by value.
+  py::register_exception_translator([](std::exception_ptr p) {  // NOLINT(performance-*)
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const foresight::FieldError& e) {
+      PyErr_SetString(PyExc_ValueError, (fp::argument_of(e.field()) + ": " + e.problem()).c_str());
+    } catch (const foresight::InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+
+  m.def("controller_names", &foresight::controller_names, "The controllers a scene can run.");
+
+  foresight::python::add_scene_class(m);
+  foresight::python::add_module_calls(m);
 }

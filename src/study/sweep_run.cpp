@@ -22,6 +22,7 @@
 #include "io/input_file.hpp"
 #include "io/interrupt_cleanup.hpp"
 #include "sim/synthetic_run.hpp"
+#include "study/window_json.hpp"
 
 namespace foresight {
 namespace {
@@ -188,20 +189,7 @@ std::string SweepRunner::run(const SweepJob& job) {
   const DetectionRun run = detect(*model.simulator, track, settings);
 
   json windows = json::array();
-  for (const DetectionWindow& w : run.windows) {
-    if (w.skipped) {
-      windows.push_back({{"t0_s", w.t0_s}, {"t1_s", w.t1_s}, {"skipped", true}});
-      continue;
-    }
-    windows.push_back({{"t0_s", w.t0_s},
-                       {"t1_s", w.t1_s},
-                       {"skipped", false},
-                       {"score", w.score},
-                       {"p_value", w.p_value},
-                       {"distance_m", w.distance_m},
-                       {"mahalanobis", w.mahalanobis},
-                       {"flag", w.fault}});
-  }
+  for (const DetectionWindow& w : run.windows) windows.push_back(sweep_window_json(w));
   json group = json::array();
   for (const auto& [axis, value] : job.group) group.push_back({axis, value});
   const json result = {{"id", job.id},

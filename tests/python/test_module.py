@@ -164,8 +164,8 @@ DETECT_COLUMNS = ["t0_s", "t1_s", "start_x_m", "start_y_m", "start_theta_rad", "
                   "surprise", "log_score", "energy_score_m", "score"]
 
 
-def assert_windows_equal(a, b):
-    for name in DETECT_COLUMNS:
+def assert_windows_equal(a, b, columns=DETECT_COLUMNS):
+    for name in columns:
         assert np.array_equal(a[name], b[name], equal_nan=True), name
     assert np.array_equal(a["fault"], b["fault"])
     assert np.array_equal(a["skipped"], b["skipped"])
@@ -180,7 +180,11 @@ def test_detect_is_the_commands_windows(tmp_path, minimal):
     csv = read_csv(out)
     csv["fault"] = csv["fault"] == 1
     csv["skipped"] = csv["skipped"] == 1
-    assert_windows_equal(w, csv)
+    # Every column of the command's CSV is an array of the module's, with its values (both are
+    # made from the library's one table of a window's fields).
+    columns = list(csv.keys())
+    assert set(DETECT_COLUMNS) < set(columns)
+    assert_windows_equal(w, csv, columns)
     assert w["first_alarm_s"] == cli["first_alarm_s"]
     assert w["threshold"] == cli["threshold"]
     assert w["fault"].any()  # the run's fault (60 s) is found
@@ -223,6 +227,27 @@ def test_calibrate_motion_returns_the_commands_calibration(tmp_path):
     written = tmp_path / "written.yaml"
     written.write_text(yaml.safe_dump(got))
     assert foresight.Scene(calibration=str(written)).calibration == str(written)
+
+
+def test_calibrate_spread_returns_the_commands_calibration(tmp_path):
+    out = tmp_path / "spread.yaml"
+    repeats = [r + ".tracking.csv" for r in REPEATS]
+    manifest = tmp_path / "runs.csv"
+    manifest.write_text("file,fault_onset_s\n%s,60\n" % LONG_RUN)
+    repeat_flags = [flag for r in repeats for flag in ("--repeats", r)]
+    run_cli("calibrate", "spread", "--runs", str(manifest), *repeat_flags,
+            "--samples", "3", "--periods", "5,10", "--seed", "2", "--tail-dof", "1.5", "--out",
+            str(out))
+    with open(out) as f:
+        cli = yaml.safe_load(f)
+    got = foresight.calibrate_spread(str(manifest), repeats, samples=3, periods_s=[5, 10], seed=2,
+                                     tail_dof=1.5)
+    got.pop("produced_by"), cli.pop("produced_by")
+    assert got == cli
+    process = got["spread"]["fidelities"]["minimal"]
+    assert process["tail_dof"] == 1.5 and process["wheel_gain_sd"] > 0
+    with pytest.raises(ValueError, match="^runs: "):
+        foresight.calibrate_spread()
 
 
 def test_bad_input_raises_value_error_naming_the_argument(minimal):
