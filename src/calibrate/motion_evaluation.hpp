@@ -35,6 +35,10 @@ struct MotionEvaluationSettings {
   double observation_sd_m = 0.25e-3;  ///< the tracking's position noise (> 0)
 };
 
+/// Takes the tracking's noise of `spread`, when it holds a positive one, as the start's
+/// uncertainty (position and heading) and the observation noise of `settings`.
+void use_tracking_noise(MotionEvaluationSettings& settings, const SpreadCalibration& spread);
+
 /// One run at one horizon.
 struct MotionEndpoint {
   double horizon_s = 0.0;

@@ -4,12 +4,10 @@
 #include <iostream>
 #include <limits>
 #include <optional>
-#include <sstream>
 #include <utility>
 #include <vector>
 
 #include "cli/verbs.hpp"
-#include "control/fault_runtime.hpp"
 #include "detect/run_manifest.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/predict/predictor.hpp"
@@ -185,41 +183,6 @@ SpreadSettings spread_settings(const SpreadDataOptions& o, const CommonOptions& 
   return foresight::spread_settings(spread, o.samples, common.seed, common.threads);
 }
 
-nlohmann::json forecast_summary_json(const ForecastSummary& s) {
-  return {{"windows", s.count},
-          {"coverage_50", s.coverage[0]},
-          {"coverage_90", s.coverage[1]},
-          {"coverage_99", s.coverage[2]},
-          {"mean_log_score", s.mean_log_score},
-          {"mean_energy_score_m", s.mean_energy_score_m},
-          {"mean_error_m", s.mean_error_m},
-          {"median_mahalanobis", s.median_mahalanobis},
-          {"max_mahalanobis", s.max_mahalanobis},
-          {"p_value_cramer_von_mises", s.p_value_cramer_von_mises}};
-}
-
-nlohmann::json faults_json(const Faults& faults) {
-  nlohmann::json list = nlohmann::json::array();
-  for (const Fault& f : faults.list) {
-    nlohmann::json item = {{"text", format_fault(f)},
-                           {"kind", fault_kind_name(f.kind)},
-                           {"target", fault_target_name(f)},
-                           {"onset_s", f.onset_s}};
-    if (f.kind == FaultKind::wheel_scale) item["scale"] = f.value;
-    if (f.kind == FaultKind::wheel_bias) item["bias_steps_s"] = f.value;
-    if (f.kind == FaultKind::ir_noisy) item["noise_sd"] = f.value;
-    list.push_back(item);
-  }
-  // The wheels' scales once every fault has begun (1 and 1 for a robot without a scale fault).
-  const FaultSchedule schedule(faults);
-  const FaultEffect& last =
-      schedule.healthy() ? schedule.none() : schedule.effect(schedule.onsets_s().size() - 1);
-  return {{"text", format_faults(faults)},
-          {"faults", list},
-          {"left_scale", last.wheel_scale[kLeftWheel]},
-          {"right_scale", last.wheel_scale[kRightWheel]}};
-}
-
 nlohmann::json settings_json(const CommonOptions& o, const Scene& scene) {
   nlohmann::json fidelity = nlohmann::json::object();
   visit_axes(scene.fidelity,
@@ -364,10 +327,6 @@ void note_flag_inputs(const CLI::App& cmd) {
     }
   }
   require_distinct_outputs(outputs);
-}
-
-nlohmann::json optional_json(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
 
 }  // namespace foresight::cli

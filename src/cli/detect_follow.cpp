@@ -203,21 +203,7 @@ nlohmann::json follow_summary(const FollowRun& r, const Scene& scene,
   s["bodies"] = nlohmann::json::array();
   const std::vector<LiveBodySummary> summaries = monitor.summary(stream);
   for (std::size_t k = 0; k < summaries.size(); ++k) {
-    const LiveBodySummary& b = summaries[k];
-    s["bodies"].push_back(
-        {{"body", b.name},
-         {"frames", b.frames},
-         {"windows", b.windows},
-         {"windows_skipped", b.skipped_windows},
-         {"fault_windows", b.fault_windows},
-         {"first_alarm_s", optional_json(b.first_alarm_s)},
-         {"fault", b.first_alarm_s.has_value()},
-         {"lost", b.lost},
-         {"last_frame_s", b.frames > 0 ? nlohmann::json(b.last_frame_s) : nullptr},
-         {"tracking_noise",
-          {{"position_sd_m", b.tracking_noise.position_sd_m},
-           {"heading_sd_rad", b.tracking_noise.heading_sd_rad}}},
-         {"latency_s", optional_json(report.latency_s(k))}});
+    s["bodies"].push_back(live_body_json(summaries[k], report.latency_s(k)));
   }
   return s;
 }

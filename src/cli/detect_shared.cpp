@@ -1,15 +1,8 @@
 #include "cli/detect_shared.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <filesystem>
-#include <sstream>
 #include <vector>
 
 #include "cli/plotting.hpp"
@@ -19,7 +12,6 @@
 #include "foresight/track/floor_track.hpp"
 #include "io/atomic_file.hpp"
 #include "io/shipped_files.hpp"
-#include "study/window_json.hpp"
 
 namespace foresight::cli {
 namespace {
@@ -98,15 +90,6 @@ RobotTrack load_track(const std::string& path, const DetectorFlags& f,
   return load_robot_track(path, f.body, parse_up_axis(f.up), pivot);
 }
 
-void add_scoring_json(nlohmann::json& j, DetectionScore score, double threshold, double max_gap_s,
-                      double position_noise_m) {
-  j["score_name"] = to_string(score);
-  j["threshold"] = threshold;
-  j["threshold_unit"] = score_in_metres(score) ? "m" : "1";
-  j["max_gap_s"] = max_gap_s;
-  j["position_noise_m"] = position_noise_m;
-}
-
 std::vector<std::string> write_outputs(const std::string& kind, const std::string& figures_dir,
                                        const std::function<nlohmann::json()>& figure_data,
                                        const std::string& out_csv,
@@ -130,24 +113,6 @@ void print_outcome(bool json, const nlohmann::json& j, const std::function<void(
   }
   print_text();
   for (const std::string& f : written) std::printf("wrote %s\n", f.c_str());
-}
-
-nlohmann::json pose_json(const Pose2& p) { return {p.x_m, p.y_m, p.theta_rad}; }
-
-nlohmann::json window_json(const DetectionWindow& w, bool endpoints) {
-  nlohmann::json j = window_record_json(w);
-  if (endpoints && !w.skipped) {
-    nlohmann::json e = nlohmann::json::array();
-    for (const Pose2& p : w.endpoints) e.push_back({p.x_m, p.y_m});
-    j["endpoints_m"] = std::move(e);
-  }
-  return j;
-}
-
-nlohmann::json figure_context(double arena_radius_m, const DecisionRegion& region) {
-  return {{"arena_radius_m", arena_radius_m},
-          {"circle_threshold_m", region.circle_threshold_m},
-          {"ellipse_threshold", region.ellipse_threshold}};
 }
 
 void require_figures_possible(const std::string& dir) {

@@ -1,6 +1,6 @@
 #pragma once
 // What the fault-detection verbs (detect, repeats, roc, figures) share: their detector flags,
-// the JSON of a detection window, and drawing figures with scripts/plot_figures.py.
+// and drawing figures with scripts/plot_figures.py.
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -11,6 +11,7 @@
 #include "foresight/track/motive_csv.hpp"
 #include "foresight/track/tracked_pose.hpp"
 #include "io/atomic_file.hpp"
+#include "study/result_json.hpp"
 
 namespace foresight::cli {
 
@@ -47,11 +48,6 @@ void warn_about_threshold(const DetectorFlags& flags, const DetectorSettings& se
 RobotTrack load_track(const std::string& path, const DetectorFlags& flags,
                       const TrackingCalibration& pivot);
 
-/// Sets the keys every detection result records about its score: score_name, threshold,
-/// threshold_unit ("m" or "1"), max_gap_s and position_noise_m.
-void add_scoring_json(nlohmann::json& j, DetectionScore score, double threshold, double max_gap_s,
-                      double position_noise_m);
-
 /// Writes what a detection verb was asked to write: with `figures_dir`, the figures of `kind`
 /// drawn from `figure_data()` (their paths recorded in `j` under "figures"); with `out_csv`,
 /// `csv()`. Returns the figures written.
@@ -63,18 +59,6 @@ std::vector<std::string> write_outputs(const std::string& kind, const std::strin
 /// With --json, prints `j` alone; else runs `print_text` and names the `written` files.
 void print_outcome(bool json, const nlohmann::json& j, const std::function<void()>& print_text,
                    const std::vector<std::string>& written);
-
-/// [x, y, theta] of a pose.
-nlohmann::json pose_json(const Pose2& p);
-
-/// The JSON of one window (the fields of ../shared/spec/cli.md plus index, seed, skipped and
-/// skip_reason); scores are null for a skipped window. With `endpoints`, also the predicted
-/// endpoints as `endpoints_m` [[x, y]...].
-nlohmann::json window_json(const DetectionWindow& w, bool endpoints);
-
-/// What every figure needs besides its data: the arena radius, and the decision region's
-/// circle (a distance, metres) and ellipse (a Mahalanobis distance) thresholds.
-nlohmann::json figure_context(double arena_radius_m, const DecisionRegion& region);
 
 /// Throws InputError unless figures can be drawn into `dir`: the directory exists and is
 /// writable, and python3 with matplotlib runs. Called before long work starts.

@@ -28,6 +28,7 @@
 #include "foresight/track/tracking_noise.hpp"
 #include "io/atomic_file.hpp"
 #include "io/shipped_files.hpp"
+#include "study/fit_json.hpp"
 
 namespace foresight::cli {
 namespace {
@@ -58,23 +59,6 @@ struct CalibrateIrOptions {
   bool json = false;
 };
 
-nlohmann::json ray_parameters_json(const IrRayParameters& p) {
-  nlohmann::json j = nlohmann::json::object();
-  for (const IrRayField& f : kIrRayFields) j[f.key] = p.*f.member;
-  return j;
-}
-
-/// Fit on one half, evaluate on the other, both ways round: {"repeats": [...], "cells": [...]}.
-nlohmann::json cross_validation_json(const std::vector<IrFold>& folds) {
-  nlohmann::json out = nlohmann::json::object();
-  for (const IrFold& f : folds)
-    out[to_string(f.split)].push_back({{"fit_half", f.fit_half},
-                                       {"rms_counts", f.rms_counts},
-                                       {"noise_floor_counts", f.noise_floor_counts},
-                                       {"ratio_to_noise_floor", f.ratio_to_noise_floor()}});
-  return out;
-}
-
 void run_ir(const CalibrateIrOptions& o) {
   require_writable(o.out_yaml);
   const std::vector<SweepReading> sweep = read_sweep(o.sweep);
@@ -85,42 +69,13 @@ void run_ir(const CalibrateIrOptions& o) {
   options.rays_per_sensor = o.rays;
   IrRefit refit = refit_ir(sweep, options, base_calibration(o.base), o.sweep);
   Calibration& c = refit.calibration;
-  nlohmann::json parameters = nlohmann::json::object();
-  nlohmann::json out;
-  double residual_rms = 0.0;
-  if (refit.lookup) {
-    nlohmann::json tables = nlohmann::json::array();
-    for (const IrLookupTable& t : c.ir_lookup.sensors)
-      tables.push_back({{"distance_m", t.distance_m()},
-                        {"reading", t.reading()},
-                        {"noise_amplitude", t.noise_amplitude()}});
-    parameters["ir_lookup"] = {{"surface", o.surface}, {"pooled", o.pooled}, {"sensors", tables}};
-    out["lookup_residual_rms_counts"] = refit.lookup->rms_counts;
-    residual_rms = refit.lookup->rms_counts;
-  }
+  nlohmann::json out = ir_refit_json(refit, o.surface, o.pooled);
   std::string summary;
   if (refit.ray) {
     const IrRayFit& f = *refit.ray;
-    nlohmann::json sensors = nlohmann::json::array(), errors = nlohmann::json::array();
-    for (int i = 0; i < kIrSensorCount; ++i) {
-      sensors.push_back(ray_parameters_json(f.model.sensors[i]));
-      errors.push_back(ray_parameters_json(f.standard_error[i]));
-    }
-    parameters["ir_ray"] = {{"rays_per_sensor", refit.ray_options.rays_per_sensor},
-                            {"max_range_m", f.model.max_range_m},
-                            {"reflectance", f.model.reflectance},
-                            {"reflectance_standard_error", f.reflectance_standard_error},
-                            {"sensors", sensors},
-                            {"standard_errors", errors}};
-    out["ray_residual_rms_counts"] = f.residual_rms_counts;
-    out["ray_per_sensor_rms_counts"] = f.per_sensor_rms_counts;
-    out["noise_floor_counts"] = f.noise_floor_counts;
-    out["reduced_chi2"] = f.reduced_chi2;
-    out["converged"] = f.converged;
-    residual_rms = f.residual_rms_counts;
     if (o.cross_validate) {
       out["cross_validation"] =
-          cross_validation_json(cross_validate_ray_model(sweep, refit.ray_options, o.sweep));
+          ir_cross_validation_json(cross_validate_ray_model(sweep, refit.ray_options, o.sweep));
     }
     char line[200];
     std::snprintf(line, sizeof line,
@@ -133,8 +88,6 @@ void run_ir(const CalibrateIrOptions& o) {
   if (o.json) {
     out["model"] = o.model;
     out["sweep"] = o.sweep;
-    out["parameters"] = parameters;
-    out["residual_rms"] = residual_rms;
     out["out"] = o.out_yaml;
     print_json(out);
   } else {
@@ -169,33 +122,11 @@ void run_motion(const CalibrateMotionOptions& o) {
   c.produced_by = produced_by(c);
   write_file_atomically(o.out_yaml, format_calibration_yaml(c));
   if (o.json) {
-    // The fitted values and their standard errors, under the same keys.
-    const auto motion_json = [](const WheelGeometryCalibration& wheels, double lag_s,
-                                const TrackingCalibration& pivot, double noise_steps_s) {
-      return nlohmann::json{{"left_wheel_radius_m", wheels.left_wheel_radius_m},
-                            {"right_wheel_radius_m", wheels.right_wheel_radius_m},
-                            {"wheel_separation_m", wheels.wheel_separation_m},
-                            {"lag_time_constant_s", lag_s},
-                            {"pivot_x_m", pivot.pivot_x_m},
-                            {"pivot_y_m", pivot.pivot_y_m},
-                            {"wheel_speed_noise_steps_s", noise_steps_s}};
-    };
-    const nlohmann::json parameters =
-        motion_json(f.wheels, f.lag_time_constant_s, f.pivot, f.wheel_speed_noise_steps_s);
-    const nlohmann::json errors = motion_json(f.wheels_se, f.lag_time_constant_se_s, f.pivot_se,
-                                              f.wheel_speed_noise_se_steps_s);
-    print_json({{"model", "motion"},
-                {"runs", o.tracking.size()},
-                {"parameters", parameters},
-                {"standard_errors", errors},
-                {"residual_rms", f.residual_rms_position_m},
-                {"residual_rms_position_m", f.residual_rms_position_m},
-                {"residual_rms_heading_rad", f.residual_rms_heading_rad},
-                {"tracking_heading_sd_rad", f.tracking_heading_sd_rad},
-                {"segments", f.segments},
-                {"noise_windows", f.noise_windows},
-                {"converged", f.converged},
-                {"out", o.out_yaml}});
+    nlohmann::json j = motion_fit_json(f);
+    j["model"] = "motion";
+    j["runs"] = o.tracking.size();
+    j["out"] = o.out_yaml;
+    print_json(j);
   } else {
     std::printf(
         "motion calibration from %zu runs (%d segments): wheel radii %.5f / %.5f m, "
@@ -228,44 +159,6 @@ std::optional<double> tail_dof_flag(const std::string& text) {
   return v;
 }
 
-nlohmann::json spread_json(const SpreadRefit& refit, const Scene& scene, const std::string& out) {
-  const SpreadFit& fit = refit.fit.fit;
-  const SpreadCalibration& spread = refit.calibration.spread;
-  nlohmann::json trials = nlohmann::json::array();
-  for (const SpreadEvaluation& e : fit.tried) {
-    trials.push_back({{"wheel_gain_sd", e.noise.wheel_gain_sd},
-                      {"ir_gain_sd", e.noise.ir_gain_sd},
-                      {"mean_log_score", e.mean_log_score},
-                      {"mean_energy_score_m", e.summary.mean_energy_score_m},
-                      {"coverage_50", e.summary.coverage[0]},
-                      {"coverage_90", e.summary.coverage[1]}});
-  }
-  nlohmann::json tails = nlohmann::json::array();
-  for (const TailTrial& t : refit.fit.tails) {
-    tails.push_back({{"tail_dof", t.tail_dof},
-                     {"wheel_gain_sd", t.best.noise.wheel_gain_sd},
-                     {"ir_gain_sd", t.best.noise.ir_gain_sd},
-                     {"fitted", forecast_summary_json(t.best.summary)}});
-  }
-  return {{"model", "spread"},
-          {"fidelity", scene.fidelity.name},
-          {"preset", scene.fidelity.preset},
-          {"parameters",
-           {{"tracking_position_sd_m", spread.tracking_position_sd_m},
-            {"tracking_heading_sd_rad", spread.tracking_heading_sd_rad},
-            {"placed_start_position_sd_m", spread.placed_start_position_sd_m},
-            {"placed_start_heading_sd_rad", spread.placed_start_heading_sd_rad},
-            {"wheel_gain_sd", fit.best.noise.wheel_gain_sd},
-            {"ir_gain_sd", fit.best.noise.ir_gain_sd},
-            {"tail_dof", fit.best.noise.tail_dof}}},
-          {"fitted", forecast_summary_json(fit.best.summary)},
-          {"without_process_noise", forecast_summary_json(refit.without_process_noise.summary)},
-          {"residual_rms", fit.best.summary.mean_error_m},
-          {"trials", trials},
-          {"tails", tails},
-          {"out", out}};
-}
-
 void run_spread(const CalibrateSpreadOptions& o) {
   const SpreadRefitOptions options{o.data.periods_s,         o.data.samples,   o.common.seed,
                                    o.common.threads,         o.data.max_gap_s, o.gain_time_s,
@@ -280,7 +173,9 @@ void run_spread(const CalibrateSpreadOptions& o) {
   c.produced_by = produced_by(c);
   write_file_atomically(o.out_yaml, format_calibration_yaml(c));
   if (o.common.json) {
-    print_json(spread_json(refit, scene, o.out_yaml));
+    nlohmann::json j = spread_refit_json(refit, scene.fidelity);
+    j["out"] = o.out_yaml;
+    print_json(j);
     return;
   }
   const SpreadCalibration& spread = c.spread;

@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <string>
 
 #include "cli/detect_follow.hpp"
@@ -21,7 +20,6 @@
 #include "foresight/track/floor_track.hpp"
 #include "foresight/track/track_stream.hpp"
 #include "io/atomic_file.hpp"
-#include "predict/prediction_over_time.hpp"
 
 namespace foresight::cli {
 namespace {
@@ -39,78 +37,15 @@ struct DetectOptions {
   FollowFlags follow;
 };
 
-/// Sampling step of the trajectories drawn in the figures (s).
-constexpr double kFigureStepS = 0.1;
-/// Predicted rollout paths drawn per window, besides the mean path.
-constexpr int kFigurePathsPerWindow = 5;
-
 nlohmann::json result_json(const DetectOptions& o, const Scene& scene, const DetectionRun& run,
                            bool endpoints) {
-  const DetectorSettings& s = run.settings;
   nlohmann::json j = settings_json(o.common, scene);
   j["tracking"] = run.source;
   j["body"] = o.detector.body;
   j["pivot_m"] = {scene.calibration.tracking.pivot_x_m, scene.calibration.tracking.pivot_y_m};
   j["fidelity"] = scene.fidelity.name;
-  j["period_s"] = s.period_s;
-  j["horizon_s"] = run.horizon_s;
-  j["samples"] = s.samples;
-  j["smooth_windows"] = s.smooth_windows;
-  add_scoring_json(j, s.score, s.threshold, s.max_gap_s, s.position_noise_m);
-  j["windows"] = nlohmann::json::array();
-  int skipped = 0;
-  for (const DetectionWindow& w : run.windows) {
-    j["windows"].push_back(window_json(w, endpoints));
-    skipped += w.skipped ? 1 : 0;
-  }
-  j["windows_skipped"] = skipped;
-  j["first_alarm_s"] = run.first_alarm_s ? nlohmann::json(*run.first_alarm_s) : nullptr;
-  j["onset_s"] = o.onset_s ? nlohmann::json(*o.onset_s) : nullptr;
-  j["latency_s"] = nullptr;
-  j["false_alarms_before_onset"] = nullptr;
-  if (o.onset_s) {
-    const RunAlarms alarms = run_alarms(run, o.onset_s);
-    if (alarms.latency_s) j["latency_s"] = *alarms.latency_s;
-    j["false_alarms_before_onset"] = alarms.false_alarm_windows;
-  }
+  add_detection_run_json(j, run, endpoints, o.onset_s);
   return j;
-}
-
-/// The observed trajectory, sampled every kFigureStepS as the frames stream past.
-class ObservedPath {
- public:
-  void add(double t_s, const Pose2& p) {
-    if (!path_.empty() && t_s + 1e-9 < next_t_s_) return;
-    path_.push_back({t_s, p.x_m, p.y_m});
-    next_t_s_ = t_s + kFigureStepS;
-  }
-  nlohmann::json take() { return std::move(path_); }
-
- private:
-  nlohmann::json path_ = nlohmann::json::array();
-  double next_t_s_ = 0.0;
-};
-
-/// Per scored window, the predicted mean path and a few rollout paths, sampled every
-/// kFigureStepS: what the trajectory figure draws besides the observed path.
-void add_paths(nlohmann::json& data, const Simulator& simulator, const DetectionRun& run) {
-  for (std::size_t k = 0; k < run.windows.size(); ++k) {
-    const DetectionWindow& w = run.windows[k];
-    if (w.skipped) continue;
-    const PredictionRequest request{w.start, run.horizon_s, run.settings.samples, w.seed,
-                                    run.settings.threads};
-    const PredictionOverTime p = predict_over_time(simulator, request, kFigureStepS);
-    nlohmann::json mean = nlohmann::json::array(), paths = nlohmann::json::array();
-    const std::size_t shown = std::min<std::size_t>(kFigurePathsPerWindow, p.poses[0].size());
-    for (std::size_t i = 0; i < shown; ++i) paths.push_back(nlohmann::json::array());
-    for (std::size_t t = 0; t < p.times_s.size(); ++t) {
-      mean.push_back(p.mean_m[t]);
-      for (std::size_t i = 0; i < shown; ++i)
-        paths[i].push_back({p.poses[t][i].x_m, p.poses[t][i].y_m});
-    }
-    data["windows"][k]["predicted_path_m"] = std::move(mean);
-    data["windows"][k]["rollout_paths_m"] = std::move(paths);
-  }
 }
 
 std::string seconds(double t) {
@@ -238,7 +173,7 @@ void run_detect(DetectOptions o) {
   const auto figure_data = [&] {
     nlohmann::json data = result_json(o, scene, run, true);
     data["observed_path"] = observed.take();
-    add_paths(data, *simulator, run);
+    add_predicted_paths(data, *simulator, run);
     // The circle and ellipse at the threshold applied, or at the default of the other kind.
     data["figure"] =
         figure_context(scene.arena.radius_m,

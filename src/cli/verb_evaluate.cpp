@@ -19,6 +19,7 @@
 #include "foresight/track/floor_track.hpp"
 #include "foresight/track/tracked_pose.hpp"
 #include "io/shipped_files.hpp"
+#include "study/fit_json.hpp"
 
 namespace foresight::cli {
 namespace {
@@ -95,44 +96,16 @@ void run_motion(const EvaluateMotionOptions& o) {
   settings.max_gap_s = o.max_gap_s;
   settings.seed = o.common.seed;
   settings.threads = o.common.threads;
-  const SpreadCalibration& spread = scene.calibration.spread;
-  if (spread.present && spread.tracking_position_sd_m > 0.0) {
-    settings.start_position_sd_m = spread.tracking_position_sd_m;
-    settings.start_heading_sd_rad = spread.tracking_heading_sd_rad;
-    settings.observation_sd_m = spread.tracking_position_sd_m;
-  }
+  use_tracking_noise(settings, scene.calibration.spread);
   const MotionEvaluation ev =
       evaluate_motion(*simulator, tracks, scene.calibration.tracking, settings);
-  nlohmann::json horizons = nlohmann::json::array();
-  for (const MotionHorizonSummary& h : ev.horizons) {
-    nlohmann::json one = forecast_summary_json(h.forecast);
-    one["horizon_s"] = h.horizon_s;
-    one["endpoint_error_m"] = h.endpoint_error_m;
-    one["endpoint_error_rms_m"] = h.endpoint_error_rms_m;
-    horizons.push_back(one);
-  }
   if (o.common.json) {
-    nlohmann::json runs = nlohmann::json::array();
-    for (const MotionRunEvaluation& r : ev.runs) {
-      nlohmann::json per_h = nlohmann::json::array();
-      for (const MotionEndpoint& e : r.horizons)
-        per_h.push_back({{"horizon_s", e.horizon_s},
-                         {"predicted_mean_m", e.predicted_mean_m},
-                         {"observed_m", e.observed_m},
-                         {"error_m", e.error_m},
-                         {"mahalanobis", e.score.mahalanobis},
-                         {"p_value", e.score.p_value},
-                         {"log_score", e.score.log_score},
-                         {"energy_score_m", e.score.energy_score_m}});
-      runs.push_back({{"tracking", r.tracking},
-                      {"start", {r.start.x_m, r.start.y_m, r.start.theta_rad}},
-                      {"horizons", per_h}});
-    }
     nlohmann::json j = settings_json(o.common, scene);
     j["fidelity"] = scene.fidelity.name;
     j["samples"] = o.samples;
-    j["horizons"] = horizons;
-    j["runs"] = runs;
+    const nlohmann::json evaluation = motion_evaluation_json(ev);
+    j["horizons"] = evaluation["horizons"];
+    j["runs"] = evaluation["runs"];
     print_json(j);
     return;
   }
@@ -166,12 +139,7 @@ void run_spread(const EvaluateSpreadOptions& o) {
   for (const double period : o.data.periods_s) {
     const std::vector<SpreadWindow> windows = healthy_windows(runs, {period}, o.data.max_gap_s);
     const SpreadEvaluation e = evaluate_spread(scene, noise, windows, settings);
-    nlohmann::json p_values = nlohmann::json::array();
-    for (const ForecastScore& f : e.scores) p_values.push_back(f.p_value);
-    nlohmann::json one = forecast_summary_json(e.summary);
-    one["period_s"] = period;
-    one["p_values"] = p_values;
-    periods.push_back(one);
+    periods.push_back(spread_evaluation_json(e, period));
   }
   if (o.common.json) {
     nlohmann::json j = settings_json(o.common, scene);

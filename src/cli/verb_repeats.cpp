@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -34,102 +33,11 @@ struct RepeatsOptions {
   std::string figures_dir;
 };
 
-/// Times drawn as endpoint panels in the figure: a quarter, half and all of the horizon.
-constexpr double kFigureFractions[] = {0.25, 0.5, 1.0};
-
-nlohmann::json numbers_json(const std::vector<double>& v) {
-  nlohmann::json j = nlohmann::json::array();
-  for (const double x : v) j.push_back(std::isnan(x) ? nlohmann::json(nullptr) : nlohmann::json(x));
-  return j;
-}
-
 nlohmann::json result_json(const RepeatsOptions& o, const Scene& scene, const RepeatsResult& r) {
-  const RepeatsSettings& s = r.settings;
   nlohmann::json j = settings_json(o.common, scene);
   j["fidelity"] = scene.fidelity.name;
-  j["nominal_start"] = pose_json(s.nominal_start);
-  j["horizon_s"] = s.horizon_s;
-  j["step_s"] = s.step_s;
-  j["samples"] = s.samples;
-  j["start_sigma"] = {{"position_m", s.start_position_sd_m},
-                      {"heading_rad", s.start_heading_sd_rad}};
-  add_scoring_json(j, s.score, s.threshold, s.max_gap_s, s.position_noise_m);
-  j["times_s"] = r.prediction.times_s;
-  j["healthy_spread"] = nlohmann::json::array();
-  for (const ForecastSummary& f : r.healthy_spread)
-    j["healthy_spread"].push_back(forecast_summary_json(f));
-  j["tpr"] = nlohmann::json::array();
-  j["fpr"] = nlohmann::json::array();
-  for (std::size_t k = 0; k < r.tpr.size(); ++k) {
-    j["tpr"].push_back(optional_json(r.tpr[k]));
-    j["fpr"].push_back(optional_json(r.fpr[k]));
-  }
-  j["healthy_observed"] = r.healthy_observed;
-  j["faulty_observed"] = r.faulty_observed;
-  j["predicted_mean_m"] = r.prediction.mean_m;
-  j["predicted_cov_m2"] = r.prediction.cov_m2;
-  j["healthy_max"] = {{"distance_m", r.healthy_max_distance_m},
-                      {"mahalanobis", r.healthy_max_mahalanobis}};
-  j["suggested_threshold"] = {
-      {"distance_m", suggested_threshold(r.healthy_max_distance_m, true)},
-      {"mahalanobis", suggested_threshold(r.healthy_max_mahalanobis, false)}};
-  j["runs"] = nlohmann::json::array();
-  for (const RepeatsRun& run : r.runs) {
-    j["runs"].push_back({{"tracking", run.source},
-                         {"faulty", run.faulty},
-                         {"start", run.start ? pose_json(*run.start) : nlohmann::json(nullptr)},
-                         {"distance_m", numbers_json(run.distance_m)},
-                         {"mahalanobis", numbers_json(run.mahalanobis)},
-                         {"p_value", numbers_json(run.p_value)},
-                         {"surprise", numbers_json(run.surprise)}});
-  }
+  add_repeats_json(j, r);
   return j;
-}
-
-/// What the figures draw besides the result: observed positions on the grid, the predicted
-/// positions at the panel times.
-nlohmann::json figure_data(nlohmann::json j, const RepeatsResult& r, double arena_radius_m) {
-  const std::size_t last = r.prediction.times_s.size() - 1;
-  nlohmann::json shown = nlohmann::json::array();
-  nlohmann::json positions = nlohmann::json::array();
-  for (std::size_t k = 0; k <= last; ++k) {
-    nlohmann::json at = nlohmann::json::array();
-    bool wanted = false;
-    for (const double f : kFigureFractions)
-      wanted = wanted || k == static_cast<std::size_t>(std::llround(f * double(last)));
-    if (wanted) {
-      shown.push_back(k);
-      for (const Pose2& p : r.prediction.poses[k]) at.push_back({p.x_m, p.y_m});
-    }
-    positions.push_back(std::move(at));
-  }
-  j["figure_times_index"] = std::move(shown);
-  j["predicted_positions_m"] = std::move(positions);
-  for (std::size_t i = 0; i < r.runs.size(); ++i) {
-    nlohmann::json observed = nlohmann::json::array();
-    for (const auto& p : r.runs[i].observed)
-      observed.push_back(p ? nlohmann::json{p->x_m, p->y_m} : nlohmann::json(nullptr));
-    j["runs"][i]["observed_m"] = std::move(observed);
-  }
-  j["figure"] =
-      figure_context(arena_radius_m, decision_region(r.settings.score, r.settings.threshold,
-                                                     kDefaultRepeatsDistanceThresholdM,
-                                                     kDefaultRepeatsMahalanobisThreshold));
-  return j;
-}
-
-std::string rates_csv(const RepeatsResult& r) {
-  std::ostringstream s;
-  s.precision(17);
-  s << "t_s,tpr,fpr,healthy_observed,faulty_observed\n";
-  for (std::size_t k = 0; k < r.tpr.size(); ++k) {
-    s << r.prediction.times_s[k] << ",";
-    if (r.tpr[k]) s << *r.tpr[k];
-    s << ",";
-    if (r.fpr[k]) s << *r.fpr[k];
-    s << "," << r.healthy_observed[k] << "," << r.faulty_observed[k] << "\n";
-  }
-  return s.str();
 }
 
 std::string rate_text(const std::optional<double>& v) {
@@ -205,8 +113,8 @@ void run_repeats(const RepeatsOptions& o) {
   nlohmann::json j = result_json(o, scene, r);
   j["wall_time_s"] = wall_s;
   const std::vector<std::string> figures = write_outputs(
-      "repeats", o.figures_dir, [&] { return figure_data(j, r, scene.arena.radius_m); }, o.out_csv,
-      [&] { return rates_csv(r); }, j);
+      "repeats", o.figures_dir, [&] { return repeats_figure_data(j, r, scene.arena.radius_m); },
+      o.out_csv, [&] { return repeats_rates_csv(r); }, j);
   print_outcome(
       o.common.json, j, [&] { print_text(r, healthy.size(), faulty.size()); }, figures);
   if (!o.common.json) std::printf("%.2f s\n", wall_s);

@@ -1,10 +1,8 @@
 // `foresight roc`: ROC curves, AUC, latency and false alarms of the detector over a manifest of
 // runs with known fault onsets, for one or more periods (see detect/roc.hpp).
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -27,97 +25,6 @@ struct RocOptions {
   std::string out_csv;
   std::string figures_dir;
 };
-
-/// A threshold for JSON: +infinity (the first ROC point) as null, which JSON cannot hold.
-nlohmann::json threshold_json(double t) {
-  return std::isfinite(t) ? nlohmann::json(t) : nlohmann::json(nullptr);
-}
-
-nlohmann::json points_json(const RocCurve& c, const char* threshold_key) {
-  nlohmann::json points = nlohmann::json::array();
-  for (const RocPoint& p : c.points) {
-    points.push_back(
-        {{threshold_key, threshold_json(p.threshold)}, {"tpr", p.tpr}, {"fpr", p.fpr}});
-  }
-  return points;
-}
-
-nlohmann::json alarms_json(const AlarmSummary& a) {
-  nlohmann::json latencies = nlohmann::json::array();
-  for (const auto& l : a.latency_s) latencies.push_back(optional_json(l));
-  return {{"threshold", threshold_json(a.threshold)},
-          {"true_positives", a.true_positives},
-          {"positives", a.positives},
-          {"false_positives", a.false_positives},
-          {"negatives", a.negatives},
-          {"tpr", a.positives ? double(a.true_positives) / a.positives : 0.0},
-          {"fpr", a.negatives ? double(a.false_positives) / a.negatives : 0.0},
-          {"false_alarms_per_hour", a.false_alarms_per_hour},
-          {"false_alarm_episodes", a.false_alarm_episodes},
-          {"healthy_hours", a.healthy_hours},
-          {"latency_s", latencies},
-          {"faulty_runs", a.faulty_runs},
-          {"detected_runs", a.detected_runs},
-          {"mean_latency_s", optional_json(a.mean_latency_s)},
-          {"max_latency_s", optional_json(a.max_latency_s)}};
-}
-
-nlohmann::json period_json(const PeriodRoc& r, bool with_windows) {
-  const RocCurve& raw = r.curves[0];
-  nlohmann::json j{{"period_s", r.period_s},
-                   {"auc", raw.auc},
-                   {"points", points_json(raw, "threshold_m")},
-                   {"positives", raw.positives},
-                   {"negatives", raw.negatives},
-                   {"operating", alarms_json(r.operating)},
-                   {"scores", nlohmann::json::object()}};
-  for (const DetectionScore score : kDetectionScores) {
-    const int k = static_cast<int>(score);
-    const RocCurve& c = r.curves[k];
-    j["scores"][to_string(score)] = {
-        {"auc", c.auc},
-        {"tpr_at_zero_fpr", c.tpr_at_zero_fpr},
-        {"zero_fpr_threshold", threshold_json(c.zero_fpr_threshold)},
-        {"healthy_max", c.healthy_max},
-        {"suggested_threshold", suggested_threshold(c.healthy_max, score_in_metres(score))},
-        {"unit", score_in_metres(score) ? "m" : "1"},
-        {"points", points_json(c, "threshold")},
-        {"at_zero_fpr", alarms_json(r.at_zero_fpr[k])}};
-  }
-  if (with_windows) {
-    j["runs"] = nlohmann::json::array();
-    for (const LabelledRun& lr : r.runs) {
-      nlohmann::json run{{"tracking", lr.run.source},
-                         {"onset_s", optional_json(lr.onset_s)},
-                         {"windows", nlohmann::json::array()}};
-      for (const DetectionWindow& w : lr.run.windows)
-        run["windows"].push_back(window_json(w, false));
-      j["runs"].push_back(std::move(run));
-    }
-  }
-  return j;
-}
-
-/// The curves as CSV with scikit-learn's column names (one row per threshold).
-std::string curves_csv(const std::vector<PeriodRoc>& results) {
-  std::ostringstream s;
-  s.precision(17);
-  s << "period_s,score,thresholds,fpr,tpr\n";
-  for (const PeriodRoc& r : results) {
-    for (const DetectionScore score : kDetectionScores) {
-      for (const RocPoint& p : r.curves[static_cast<int>(score)].points) {
-        s << r.period_s << "," << to_string(score) << ",";
-        if (std::isfinite(p.threshold)) {
-          s << p.threshold;
-        } else {
-          s << "inf";
-        }
-        s << "," << p.fpr << "," << p.tpr << "\n";
-      }
-    }
-  }
-  return s.str();
-}
 
 std::string latency_text(const AlarmSummary& a) {
   char b[96];
@@ -190,17 +97,17 @@ void run_roc(const RocOptions& o) {
   add_scoring_json(j, settings.score, settings.threshold, settings.max_gap_s,
                    settings.position_noise_m);
   j["curves"] = nlohmann::json::array();
-  for (const PeriodRoc& r : results) j["curves"].push_back(period_json(r, false));
+  for (const PeriodRoc& r : results) j["curves"].push_back(period_roc_json(r, false));
   j["wall_time_s"] = wall_s;
   const std::vector<std::string> figures = write_outputs(
       "roc", o.figures_dir,
       [&] {
         nlohmann::json data = j;
         data["curves"] = nlohmann::json::array();
-        for (const PeriodRoc& r : results) data["curves"].push_back(period_json(r, true));
+        for (const PeriodRoc& r : results) data["curves"].push_back(period_roc_json(r, true));
         return data;
       },
-      o.out_csv, [&] { return curves_csv(results); }, j);
+      o.out_csv, [&] { return roc_curves_csv(results); }, j);
   print_outcome(
       o.common.json, j, [&] { print_text(results, settings); }, figures);
   if (!o.common.json) std::printf("%.2f s\n", wall_s);

@@ -17,6 +17,7 @@
 #include "foresight/predict/forecast_score.hpp"
 #include "foresight/track/tracked_pose.hpp"
 #include "io/decimal_integer.hpp"
+#include "study/result_json.hpp"
 
 namespace foresight::cli {
 
@@ -106,9 +107,6 @@ void warn_without_process_noise(const Scene& scene);
 
 /// The effective settings of a run, recorded next to every result: files, fidelity, seed.
 nlohmann::json settings_json(const CommonOptions& options, const Scene& scene);
-/// The faults as settings_json records them (`fault`): their text, each fault's kind, target,
-/// value and onset, and the wheels' scales once every fault has begun (left_scale, right_scale).
-nlohmann::json faults_json(const Faults& faults);
 
 /// The recorded runs `calibrate spread` and `evaluate spread` take, and how their windows are
 /// cut and predicted.
@@ -135,9 +133,6 @@ std::vector<LabelledTrack> load_spread_runs(const SpreadDataOptions& o,
 SpreadSettings spread_settings(const SpreadDataOptions& o, const CommonOptions& common,
                                const SpreadCalibration& spread);
 
-/// A forecast summary's fields (coverage_50/90/99, mean scores, Mahalanobis median and max).
-nlohmann::json forecast_summary_json(const ForecastSummary& summary);
-
 /// Records the command line (main calls it first) and returns it, for files that say how they
 /// were produced.
 void set_command_line(int argc, char** argv);
@@ -151,9 +146,6 @@ std::string flag_message(const FieldError& error, const std::string& verb);
 
 /// Prints `j` on stdout (with --json: one object, nothing else).
 void print_json(const nlohmann::json& j);
-
-/// A value that may be missing, as JSON: the number or null.
-nlohmann::json optional_json(const std::optional<double>& v);
 
 /// Records the files that `cmd`'s flags name, other than its outputs (--out, --figures), as
 /// inputs of the run (note_input), and checks the outputs against them and each other

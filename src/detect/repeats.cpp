@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
+#include <string>
 
 #include "core/checks.hpp"
 #include "core/rng.hpp"
@@ -111,6 +113,20 @@ RepeatsResult analyse_repeats(const Simulator& simulator, const std::vector<Robo
       if (!std::isnan(v)) r.healthy_max_mahalanobis = std::max(r.healthy_max_mahalanobis, v);
   }
   return r;
+}
+
+std::string repeats_rates_csv(const RepeatsResult& r) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "t_s,tpr,fpr,healthy_observed,faulty_observed\n";
+  for (std::size_t k = 0; k < r.tpr.size(); ++k) {
+    s << r.prediction.times_s[k] << ",";
+    if (r.tpr[k]) s << *r.tpr[k];
+    s << ",";
+    if (r.fpr[k]) s << *r.fpr[k];
+    s << "," << r.healthy_observed[k] << "," << r.faulty_observed[k] << "\n";
+  }
+  return s.str();
 }
 
 }  // namespace foresight

@@ -11,6 +11,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "foresight/detect/detector.hpp"
@@ -92,5 +93,9 @@ struct RepeatsResult {
 RepeatsResult analyse_repeats(const Simulator& simulator, const std::vector<RobotTrack>& healthy,
                               const std::vector<RobotTrack>& faulty,
                               const RepeatsSettings& settings);
+
+/// The rates over time as CSV, what `foresight repeats --out` writes: t_s,tpr,fpr,
+/// healthy_observed,faulty_observed, one row per time (a rate with no run observed left empty).
+std::string repeats_rates_csv(const RepeatsResult& r);
 
 }  // namespace foresight

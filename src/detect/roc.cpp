@@ -6,6 +6,7 @@
 #include <limits>
 #include <numeric>
 #include <sstream>
+#include <string>
 
 #include "foresight/core/error.hpp"
 
@@ -99,6 +100,26 @@ PeriodRoc roc_for_period(const Simulator& simulator, const std::vector<LabelledT
   r.operating =
       summarise_alarms(r.runs, settings.smooth_windows, settings.score, settings.threshold);
   return r;
+}
+
+std::string roc_curves_csv(const std::vector<PeriodRoc>& results) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "period_s,score,thresholds,fpr,tpr\n";
+  for (const PeriodRoc& r : results) {
+    for (const DetectionScore score : kDetectionScores) {
+      for (const RocPoint& p : r.curves[static_cast<int>(score)].points) {
+        s << r.period_s << "," << to_string(score) << ",";
+        if (std::isfinite(p.threshold)) {
+          s << p.threshold;
+        } else {
+          s << "inf";
+        }
+        s << "," << p.fpr << "," << p.tpr << "\n";
+      }
+    }
+  }
+  return s.str();
 }
 
 }  // namespace foresight

@@ -73,4 +73,9 @@ struct PeriodRoc {
 PeriodRoc roc_for_period(const Simulator& simulator, const std::vector<LabelledTrack>& tracks,
                          DetectorSettings settings, double period_s);
 
+/// The curves of every period as CSV with scikit-learn's column names, one row per threshold:
+/// period_s,score,thresholds,fpr,tpr (the first threshold, +infinity, as "inf"), what
+/// `foresight roc --out` writes.
+std::string roc_curves_csv(const std::vector<PeriodRoc>& results);
+
 }  // namespace foresight

@@ -280,6 +280,12 @@ std::string job_id(const SweepJob& j) { return hex16(fnv1a(content_json(j).dump(
 
 /// The values of one axis as the job fields they set.
 using Setter = std::function<void(SweepJob&)>;
+
+/// The setter of one job field to `value`.
+template <class Field, class Value>
+Setter set_field(Field SweepJob::*field, Value value) {
+  return [field, value](SweepJob& j) { j.*field = value; };
+}
 struct AxisValues {
   std::string axis;
   std::vector<std::string> texts;  ///< per value, its text for the group
@@ -335,14 +341,12 @@ AxisValues axis_values(const std::string& axis, const YAML::Node& node, const io
       if (!c.empty()) load_calibration(c);  // its own file:line message when it is bad
       a.set.push_back([c](SweepJob& j) { j.calibration = c; });
     } else if (axis == "period_s") {
-      const double v = number_of(n, spec, axis);
-      a.set.push_back([v](SweepJob& j) { j.period_s = v; });
+      a.set.push_back(set_field(&SweepJob::period_s, number_of(n, spec, axis)));
     } else if (axis == "samples") {
-      const int v = static_cast<int>(integer_of(n, spec, axis, 3, 1000000));
-      a.set.push_back([v](SweepJob& j) { j.samples = v; });
+      a.set.push_back(set_field(&SweepJob::samples, int(integer_of(n, spec, axis, 3, 1000000))));
     } else if (axis == "smooth_windows") {
-      const int v = static_cast<int>(integer_of(n, spec, axis, 1, 1000));
-      a.set.push_back([v](SweepJob& j) { j.smooth_windows = v; });
+      a.set.push_back(
+          set_field(&SweepJob::smooth_windows, int(integer_of(n, spec, axis, 1, 1000))));
     } else if (axis == "score") {
       try {
         parse_detection_score(text);
@@ -351,14 +355,12 @@ AxisValues axis_values(const std::string& axis, const YAML::Node& node, const io
       }
       a.set.push_back([text](SweepJob& j) { j.score = text; });
     } else if (axis == "false_alarm_rate_per_h") {
-      const double v = number_of(n, spec, axis);
-      a.set.push_back([v](SweepJob& j) { j.false_alarm_rate_per_h = v; });
+      a.set.push_back(set_field(&SweepJob::false_alarm_rate_per_h, number_of(n, spec, axis)));
     } else if (axis == "threshold") {
-      const double v = number_of(n, spec, axis);
-      a.set.push_back([v](SweepJob& j) { j.threshold = v; });
+      a.set.push_back(set_field(&SweepJob::threshold, number_of(n, spec, axis)));
     } else {  // seed
-      const auto v = static_cast<std::uint64_t>(integer_of(n, spec, axis, 0, 1L << 53));
-      a.set.push_back([v](SweepJob& j) { j.seed = v; });
+      a.set.push_back(
+          set_field(&SweepJob::seed, std::uint64_t(integer_of(n, spec, axis, 0, 1L << 53))));
     }
   }
   require_distinct_values(a, spec.where(node));

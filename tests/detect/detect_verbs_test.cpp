@@ -21,16 +21,10 @@ namespace foresight {
 namespace {
 
 using test::expect_refused;
+using test::lines_of;
 using test::quoted;
 
 const std::string kSample = "data/sample/long/fault_at_60s_a.tracking.csv";
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);) lines.push_back(l);
-  return lines;
-}
 
 /// The first `rows` data rows of the sample (after its 7 header lines), one line break each.
 std::string sample_head(std::size_t rows, std::vector<std::string>* out_lines = nullptr) {
@@ -55,10 +49,9 @@ TEST(DetectVerb, DetectsTheFaultOfTheShippedSample) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["windows"].size(), 12u);
-  for (const char* key :
-       {"t0_s", "t1_s", "start", "predicted_mean_m", "predicted_cov_m2", "observed_m", "distance_m",
-        "smoothed_m", "mahalanobis", "p_value", "surprise", "log_score", "energy_score_m", "score",
-        "fault"})
+  for (const char* key : {"t0_s", "t1_s", "start", "predicted_mean_m", "predicted_cov_m2",
+                          "observed_m", "distance_m", "smoothed_m", "mahalanobis", "p_value",
+                          "surprise", "log_score", "energy_score_m", "score", "fault"})
     EXPECT_TRUE(j["windows"][0].contains(key)) << key;
   EXPECT_EQ(j["windows"][3]["t0_s"], 30.0);
   EXPECT_EQ(j["windows_skipped"], 0);

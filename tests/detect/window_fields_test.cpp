@@ -24,14 +24,6 @@ using test::quoted;
 
 const std::string kFieldsRun = "data/sample/long/fault_at_60s_a.tracking.csv";
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream s(line);
-  for (std::string c; std::getline(s, c, ',');) cells.push_back(c);
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
-
 /// The keys the table gives a window's JSON (a scored window, or a skipped one).
 std::set<std::string> json_keys(bool skipped) {
   std::set<std::string> keys;
@@ -67,13 +59,13 @@ TEST(WindowFields, DetectsCsvAndJsonAreTheTablesColumnsAndValues) {
   std::istringstream lines(test::read_file(csv));
   std::string header;
   std::getline(lines, header);
-  EXPECT_EQ(split(header), window_columns(kWindowCsv));
+  EXPECT_EQ(test::split_fields(header), window_columns(kWindowCsv));
   std::size_t k = 0;
   for (std::string line; std::getline(lines, line); ++k) {
     ASSERT_LT(k, j.at("windows").size());
     const json& w = j.at("windows")[k];
     EXPECT_EQ(keys_of(w), json_keys(w.at("skipped").get<bool>())) << k;
-    const std::vector<std::string> cells = split(line);
+    const std::vector<std::string> cells = test::split_fields(line);
     ASSERT_EQ(cells.size(), window_columns(kWindowCsv).size()) << line;
     std::size_t c = 0;
     for (const WindowField& f : window_fields()) {

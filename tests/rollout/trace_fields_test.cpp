@@ -16,14 +16,6 @@
 namespace foresight {
 namespace {
 
-std::vector<std::string> cells_of(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream s(line);
-  for (std::string c; std::getline(s, c, ',');) cells.push_back(c);
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
-
 TEST(TraceFields, SimulatesCsvIsTheTablesColumnsWithTheTracesValues) {
   const test::ScratchDir dir;
   const std::string csv = dir.file("trace.csv");
@@ -39,16 +31,16 @@ TEST(TraceFields, SimulatesCsvIsTheTablesColumnsWithTheTracesValues) {
   std::getline(lines, line);
   std::vector<std::string> names;
   for (const TraceField& f : trace_fields()) names.emplace_back(f.name);
-  EXPECT_EQ(cells_of(line), names);
+  EXPECT_EQ(test::split_fields(line), names);
   std::getline(lines, line);  // the start: t and the pose only
-  std::vector<std::string> first = cells_of(line);
+  std::vector<std::string> first = test::split_fields(line);
   ASSERT_EQ(first.size(), names.size());
   for (std::size_t c = 0; c < names.size(); ++c)
     EXPECT_EQ(first[c].empty(), !trace_fields()[c].at_start) << names[c];
   std::size_t k = 0;
   for (; std::getline(lines, line); ++k) {
     ASSERT_LT(k, trace.size());
-    const std::vector<std::string> cells = cells_of(line);
+    const std::vector<std::string> cells = test::split_fields(line);
     ASSERT_EQ(cells.size(), names.size());
     for (std::size_t c = 0; c < names.size(); ++c) {
       const double v = trace_fields()[c].value(trace[k]);

@@ -219,6 +219,21 @@ std::string edited_csv(const std::string& path,
   return out;
 }
 
+std::vector<std::string> split_fields(const std::string& text, char sep) {
+  std::vector<std::string> pieces;
+  std::stringstream s(text);
+  for (std::string piece; std::getline(s, piece, sep);) pieces.push_back(piece);
+  if (!text.empty() && text.back() == sep) pieces.emplace_back();
+  return pieces;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines = split_fields(text, '\n');
+  if (!lines.empty() && lines.back().empty() && !text.empty() && text.back() == '\n')
+    lines.pop_back();
+  return lines;
+}
+
 std::string tree_listing(const std::string& dir) {
   std::string names;
   for (const std::filesystem::directory_entry& e :

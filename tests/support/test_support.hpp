@@ -223,6 +223,13 @@ void expect_bad_input_refused(const ScratchDir& dir, std::string args, const std
 std::string edited_csv(const std::string& path,
                        const std::function<void(std::vector<std::string>&)>& edit);
 
+/// The pieces of `text` between the separators `sep`, with an empty last piece when `text` ends
+/// in one (a CSV row "a,b," has three cells).
+std::vector<std::string> split_fields(const std::string& text, char sep = ',');
+
+/// The lines of `text` (no empty last line for its final line break).
+std::vector<std::string> lines_of(const std::string& text);
+
 /// Every path under `dir`, one a line, in the order the directory walk gives them.
 std::string tree_listing(const std::string& dir);
 
