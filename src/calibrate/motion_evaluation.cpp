@@ -33,10 +33,11 @@ constexpr std::uint64_t kObservationSeedMask = 0x6f62736572766564ULL;  // "obser
 }  // namespace
 
 void use_tracking_noise(MotionEvaluationSettings& settings, const SpreadCalibration& spread) {
-  if (!spread.present || !(spread.tracking_position_sd_m > 0.0)) return;
-  settings.start_position_sd_m = spread.tracking_position_sd_m;
-  settings.start_heading_sd_rad = spread.tracking_heading_sd_rad;
-  settings.observation_sd_m = spread.tracking_position_sd_m;
+  if (spread.present && spread.tracking_position_sd_m > 0.0) {
+    settings.start_position_sd_m = spread.tracking_position_sd_m;
+    settings.start_heading_sd_rad = spread.tracking_heading_sd_rad;
+    settings.observation_sd_m = spread.tracking_position_sd_m;
+  }
 }
 
 MotionEvaluation evaluate_motion(const Simulator& simulator,
