@@ -34,8 +34,8 @@ CLI::Validator decimal_integer(std::int64_t lo, std::uint64_t hi) {
       "in " + range);
 }
 
-void add_json_option(CLI::App& cmd, CommonOptions& o) {
-  cmd.add_flag("--json", o.json, "print one JSON object on stdout");
+void add_json_option(CLI::App& cmd, bool& json) {
+  cmd.add_flag("--json", json, "print one JSON object on stdout");
 }
 
 void add_common_options(CLI::App& cmd, CommonOptions& o) {
@@ -50,7 +50,7 @@ void add_common_options(CLI::App& cmd, CommonOptions& o) {
       ->capture_default_str();
   add_seed_option(cmd, o.seed, "random seed; the same seed gives the same result");
   add_threads_option(cmd, o.threads, "worker threads (0: all cores); results do not depend on it");
-  add_json_option(cmd, o);
+  add_json_option(cmd, o.json);
 }
 
 void add_seed_option(CLI::App& cmd, unsigned long long& seed, const std::string& help) {

@@ -166,7 +166,7 @@ void add_bench_verb(CLI::App& app) {
                  "seeds N of the accuracy and detection measurements: each value is their mean "
                  "with its 95 % Student-t interval across the seeds");
   add_threads_option(*cmd, o->common.threads, "threads of the accuracy predictions (0: all cores)");
-  add_json_option(*cmd, o->common);
+  add_json_option(*cmd, o->common.json);
   cmd->add_option("--levels", o->levels, "comma-separated level names, or all")
       ->capture_default_str();
   cmd->add_option("--scaling", o->scaling,

@@ -220,7 +220,7 @@ void add_calibrate_verb(CLI::App& app) {
       "also fit each half of the sweep (by repeats, by cells) and score it on the other");
   ir_cmd->add_option("--calibration", ir->base, kBaseHelp);
   ir_cmd->add_option("--out", ir->out_yaml, "calibration YAML to write")->required();
-  ir_cmd->add_flag("--json", ir->json, "print one JSON object on stdout");
+  add_json_option(*ir_cmd, ir->json);
 
   auto [mo_cmd, mo] = add_verb<CalibrateMotionOptions>(
       *cmd, "motion", "wheel geometry, motor lag and noise, tracked pivot from tracked runs",
@@ -238,7 +238,7 @@ void add_calibrate_verb(CLI::App& app) {
   mo_cmd->add_option("--arena", mo->arena_urdf, "arena URDF (default: the shipped 800 mm arena)");
   mo_cmd->add_option("--calibration", mo->base, kBaseHelp);
   mo_cmd->add_option("--out", mo->out_yaml, "calibration YAML to write")->required();
-  mo_cmd->add_flag("--json", mo->json, "print one JSON object on stdout");
+  add_json_option(*mo_cmd, mo->json);
 
   auto [sp_cmd, sp] = add_model_verb<CalibrateSpreadOptions>(
       *cmd, "spread",

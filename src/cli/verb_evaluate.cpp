@@ -177,7 +177,7 @@ void add_evaluate_verb(CLI::App& app) {
       ->capture_default_str();
   ir_cmd->add_option("--rays", ir->rays, "rays per sensor (default: the raycast preset's)")
       ->transform(decimal_integer(1, 64));
-  ir_cmd->add_flag("--json", ir->json, "print one JSON object on stdout");
+  add_json_option(*ir_cmd, ir->json);
 
   auto [sp_cmd, sp] = add_model_verb<EvaluateSpreadOptions>(
       *cmd, "spread",

@@ -40,7 +40,7 @@ void add_figures_verb(CLI::App& app) {
       run_figures);
   cmd->add_option("--data", o->data, "a KIND_data.json written by --figures")->required();
   cmd->add_option("--out", o->out_dir, "directory for the PNG and SVG files")->required();
-  add_json_option(*cmd, o->common);
+  add_json_option(*cmd, o->common.json);
 }
 
 const bool kRegistered = register_verb(65, add_figures_verb);

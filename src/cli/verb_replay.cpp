@@ -109,7 +109,7 @@ void add_replay_verb(CLI::App& app) {
       ->required();
   cmd->add_option("--rate", o->rate, "speed as a factor of real time (2: twice as fast)")
       ->capture_default_str();
-  add_json_option(*cmd, o->common);
+  add_json_option(*cmd, o->common.json);
 }
 
 const bool kRegistered = register_verb(45, add_replay_verb);

@@ -154,7 +154,7 @@ void add_sweep_verb(CLI::App& app) {
       run_plan);
   plan_cmd->add_option("spec", plan->spec, "the sweep spec (YAML)")->required();
   plan_cmd->add_option("--out", plan->out, "the jobs file to write (JSON Lines)")->required();
-  plan_cmd->add_flag("--json", plan->json, "print one JSON object on stdout");
+  add_json_option(*plan_cmd, plan->json);
 
   auto [run_cmd, run] = add_verb<RunOptions>(
       *cmd, "run",
@@ -174,7 +174,7 @@ void add_sweep_verb(CLI::App& app) {
       ->capture_default_str();
   add_threads_option(*run_cmd, run->threads,
                      "threads per job (default 1: the engines run a job per core)");
-  run_cmd->add_flag("--json", run->json, "print one JSON object on stdout");
+  add_json_option(*run_cmd, run->json);
 
   auto [merge_cmd, merge] = add_verb<MergeOptions>(
       *cmd, "merge",
@@ -185,7 +185,7 @@ void add_sweep_verb(CLI::App& app) {
   merge_cmd->add_option("--resamples", merge->resamples, "bootstrap resamples")
       ->transform(decimal_integer(100, 1000000))
       ->capture_default_str();
-  merge_cmd->add_flag("--json", merge->json, "print one JSON object on stdout");
+  add_json_option(*merge_cmd, merge->json);
 }
 
 const bool kRegistered = register_verb(95, add_sweep_verb);

@@ -110,7 +110,7 @@ void add_track_verb(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--out", options->out,
                   "Write the body's floor poses here as t_s,x_m,y_m,theta_rad (needs --body)");
-  add_json_option(*cmd, options->common);
+  add_json_option(*cmd, options->common.json);
 }
 
 const bool kRegistered = register_verb(30, add_track_verb);

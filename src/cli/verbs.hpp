@@ -53,8 +53,8 @@ CLI::Option* add_int_option(CLI::App& cmd, const std::string& name, int& value,
 
 /// Adds --robot, --arena, --fidelity, --calibration, --seed, --threads, --json to `cmd`.
 void add_common_options(CLI::App& cmd, CommonOptions& options);
-/// Adds only --json (for verbs that do not build a model, such as `track`).
-void add_json_option(CLI::App& cmd, CommonOptions& options);
+/// Adds only --json, setting `json` (for verbs that do not build a model, such as `track`).
+void add_json_option(CLI::App& cmd, bool& json);
 
 /// Adds the required --pose X,Y,DEG (`pose_help` says which pose) and the repeatable --fault
 /// (`fault_help`; each occurrence one text of foresight/control/fault.hpp's grammar).

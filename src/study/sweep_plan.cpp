@@ -286,6 +286,14 @@ template <class Field, class Value>
 Setter set_field(Field SweepJob::*field, Value value) {
   return [field, value](SweepJob& j) { j.*field = value; };
 }
+
+/// The setter of the axis (period_s, false_alarm_rate_per_h or threshold) whose values are
+/// decimal numbers.
+Setter number_axis(const std::string& axis, double value) {
+  if (axis == "period_s") return set_field(&SweepJob::period_s, value);
+  if (axis == "threshold") return set_field(&SweepJob::threshold, value);
+  return set_field(&SweepJob::false_alarm_rate_per_h, value);
+}
 struct AxisValues {
   std::string axis;
   std::vector<std::string> texts;  ///< per value, its text for the group
@@ -340,8 +348,8 @@ AxisValues axis_values(const std::string& axis, const YAML::Node& node, const io
       const std::string c = text == "shipped" ? "" : spec_path_of(text, dir);
       if (!c.empty()) load_calibration(c);  // its own file:line message when it is bad
       a.set.push_back([c](SweepJob& j) { j.calibration = c; });
-    } else if (axis == "period_s") {
-      a.set.push_back(set_field(&SweepJob::period_s, number_of(n, spec, axis)));
+    } else if (axis == "period_s" || axis == "false_alarm_rate_per_h" || axis == "threshold") {
+      a.set.push_back(number_axis(axis, number_of(n, spec, axis)));
     } else if (axis == "samples") {
       a.set.push_back(set_field(&SweepJob::samples, int(integer_of(n, spec, axis, 3, 1000000))));
     } else if (axis == "smooth_windows") {
@@ -354,10 +362,6 @@ AxisValues axis_values(const std::string& axis, const YAML::Node& node, const io
         throw InputError(spec.where(n) + ": axis score: " + e.problem());
       }
       a.set.push_back([text](SweepJob& j) { j.score = text; });
-    } else if (axis == "false_alarm_rate_per_h") {
-      a.set.push_back(set_field(&SweepJob::false_alarm_rate_per_h, number_of(n, spec, axis)));
-    } else if (axis == "threshold") {
-      a.set.push_back(set_field(&SweepJob::threshold, number_of(n, spec, axis)));
     } else {  // seed
       a.set.push_back(
           set_field(&SweepJob::seed, std::uint64_t(integer_of(n, spec, axis, 0, 1L << 53))));
