@@ -55,6 +55,9 @@ void set_standard_errors(IrRayParameters& se, const IrRayParameters& p,
 double mu_of(const IrRayParameters& p, int rays, double rho, double max_range_m,
              const SweepCell& c) {
   const RayFan fan = make_ray_fan(p, rays);
+  if (is_shell_surface(c.surface))
+    return expected_ray_reading(p, shell_mean_reading(p, fan, c.distance_m, c.angle_rad,
+                                                      kEpuckShellRadiusM, rho, max_range_m));
   return expected_ray_reading(
       p, flat_sheet_mean_reading(p, fan, c.distance_m, c.angle_rad, rho, max_range_m));
 }
@@ -404,6 +407,67 @@ void fit_noise(const SensorCells& cells, int sensor, double offset_counts, const
   }
 }
 
+// Step 3's residual of one shell cell's mean: the sensor's parameters fixed, its signal against
+// the shell at reflectance 1 (`unit_signal`, counts above the offset) scaled by the reflectance.
+struct ShellCellResidual {
+  IrRayParameters p;
+  double unit_signal;
+  double mean;
+  double inv_se;  // sqrt(n) / sigma(y)
+
+  double expected(double rho) const {
+    return expected_ray_reading(p, p.offset_counts + rho * unit_signal);
+  }
+  bool operator()(const double* rho, double* r) const {
+    r[0] = (mean - expected(rho[0])) * inv_se;
+    return true;
+  }
+};
+
+// Step 3: the shell's reflectance, its standard error and reduced chi^2 into `fit`.
+void fit_shell(const std::vector<SweepCell>& shell, const IrRayFitOptions& o,
+               const std::string& origin, IrRayFit& fit) {
+  if (shell.size() < 2)
+    throw InputError::in_file(
+        origin, "too few points to fit the reflectance of '" + std::string(kEpuckShellSurface) +
+                    "': " + std::to_string(shell.size()) + " cell, at least 2");
+  std::vector<ShellCellResidual> terms;
+  for (const SweepCell& c : shell) {
+    const IrRayParameters& p = fit.model.sensors[c.sensor];
+    const double y = c.mean();
+    const double unit = shell_mean_reading(p, make_ray_fan(p, o.rays_per_sensor), c.distance_m,
+                                           c.angle_rad, kEpuckShellRadiusM, 1.0, o.max_range_m) -
+                        p.offset_counts;
+    terms.push_back(
+        {p, unit, y, std::sqrt(double(c.readings.size())) / std::max(1.0, ray_reading_sd(p, y))});
+  }
+  double rho = 1.0;
+  ceres::Problem problem;
+  for (const ShellCellResidual& t : terms)
+    problem.AddResidualBlock(
+        new ceres::NumericDiffCostFunction<ShellCellResidual, ceres::CENTRAL, 1, 1>(
+            new ShellCellResidual(t)),
+        new ceres::HuberLoss(o.robust_scale), &rho);
+  problem.SetParameterLowerBound(&rho, 0, 1e-3);
+  problem.SetParameterUpperBound(&rho, 0, 10.0);
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options(o.max_iterations), &problem, &summary);
+  if (!solved(summary))
+    throw InputError::in_file(origin, "the shell reflectance fit failed: " + summary.message);
+  fit.converged &= summary.termination_type == ceres::CONVERGENCE;
+  double chi2 = 0.0;
+  for (const ShellCellResidual& t : terms) {
+    const double e = (t.mean - t.expected(rho)) * t.inv_se;
+    chi2 += e * e;
+  }
+  const long dof = long(terms.size()) - 1;
+  fit.shell_reduced_chi2 = chi2 / double(dof);
+  const auto se =
+      block_standard_errors(problem, {{&rho, 1}}, std::max(1.0, fit.shell_reduced_chi2));
+  fit.model.reflectance[kEpuckShellSurface] = rho;
+  fit.reflectance_standard_error[kEpuckShellSurface] = se[0][0];
+}
+
 }  // namespace
 
 double expected_sweep_reading(const IrRayModel& model, int rays, const SweepCell& cell) {
@@ -414,14 +478,37 @@ double expected_sweep_reading(const IrRayModel& model, int rays, const SweepCell
 namespace {
 
 // The residuals of every reading about the fitted model's expected reading: per sensor, overall,
-// and the counts of cells and readings.
+// per surface, and the counts of cells and readings.
 void set_residuals(const std::vector<SweepCell>& cells, const IrRayFitOptions& o, IrRayFit& fit) {
   std::array<double, kIrSensorCount> sum_sq{};
   std::array<long, kIrSensorCount> n{};
+  std::map<std::string, std::vector<SweepCell>> by_surface;
+  std::map<std::string, std::array<double, kIrSensorCount>> surface_sum_sq;
+  std::map<std::string, std::array<long, kIrSensorCount>> surface_n;
   for (const SweepCell& c : cells) {
     const double mu = expected_sweep_reading(fit.model, o.rays_per_sensor, c);
-    for (int r : c.readings) sum_sq[c.sensor] += (r - mu) * (r - mu);
+    double& surface_sq = surface_sum_sq[c.surface][c.sensor];
+    for (int r : c.readings) {
+      sum_sq[c.sensor] += (r - mu) * (r - mu);
+      surface_sq += (r - mu) * (r - mu);
+    }
     n[c.sensor] += long(c.readings.size());
+    surface_n[c.surface][c.sensor] += long(c.readings.size());
+    by_surface[c.surface].push_back(c);
+  }
+  for (const auto& [surface, its_cells] : by_surface) {
+    IrSurfaceResiduals& s = fit.per_surface[surface];
+    double total = 0.0;
+    for (int i = 0; i < kIrSensorCount; ++i) {
+      const long m = surface_n[surface][i];
+      s.per_sensor_rms_counts[i] = m > 0 ? std::sqrt(surface_sum_sq[surface][i] / double(m)) : 0.0;
+      s.per_sensor_noise_floor_counts[i] = sweep_noise_floor(its_cells, i);
+      total += surface_sum_sq[surface][i];
+      s.readings += m;
+    }
+    s.rms_counts = std::sqrt(total / double(s.readings));
+    s.noise_floor_counts = sweep_noise_floor(its_cells);
+    s.cells = int(its_cells.size());
   }
   double total = 0.0;
   for (int i = 0; i < kIrSensorCount; ++i) {
@@ -441,9 +528,11 @@ void set_residuals(const std::vector<SweepCell>& cells, const IrRayFitOptions& o
 IrRayFit fit_ray_model(const std::vector<SweepReading>& sweep, const IrRayFitOptions& o,
                        const std::string& origin) {
   const std::vector<SweepCell> cells = sweep_cells(sweep);
+  std::vector<SweepCell> sheets, shell;
+  for (const SweepCell& c : cells) (is_shell_surface(c.surface) ? shell : sheets).push_back(c);
   std::array<SensorCells, kIrSensorCount> by_sensor;
   RayFitState s;
-  group_cells(cells, o, origin, by_sensor, s.rho);
+  group_cells(sheets, o, origin, by_sensor, s.rho);
   check_sensors_respond(sweep, origin);
 
   IrRayFit fit;
@@ -488,6 +577,7 @@ IrRayFit fit_ray_model(const std::vector<SweepReading>& sweep, const IrRayFitOpt
   fit.reflectance_standard_error[o.reference_surface] = 0.0;
   for (std::size_t k = 0; k < surface_order.size(); ++k)
     fit.reflectance_standard_error[surface_order[k]] = mean_se[kIrSensorCount + k][0];
+  if (!shell.empty()) fit_shell(shell, o, origin, fit);
   fit.model.validate(origin);
   set_residuals(cells, o, fit);
   fit.reduced_chi2 = dof > 0 ? chi2 / double(dof) : 0.0;

@@ -16,6 +16,7 @@
 #include "foresight/calibrate/motion_fit.hpp"
 #include "foresight/calibrate/refit.hpp"
 #include "foresight/calibrate/spread_fit.hpp"
+#include "foresight/calibrate/sweep_geometry.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/detect/run_manifest.hpp"
 #include "foresight/io/atomic_file.hpp"
@@ -47,7 +48,7 @@ std::string produced_by(const Calibration& base) {
 }
 
 struct CalibrateIrOptions {
-  std::string sweep;
+  std::vector<std::string> sweep;  ///< read in order, their readings fitted together
   std::string surface = "arena_wall";
   bool pooled = false;
   std::string model = "both";  ///< lookup, ray or both
@@ -75,15 +76,33 @@ nlohmann::json cross_validation_json(const std::vector<IrFold>& folds) {
   return out;
 }
 
+/// The residual fields of one surface, as the top-level ones of the ray fit.
+nlohmann::json surface_residuals_json(const IrSurfaceResiduals& s) {
+  return {{"ray_residual_rms_counts", s.rms_counts},
+          {"ray_per_sensor_rms_counts", s.per_sensor_rms_counts},
+          {"noise_floor_counts", s.noise_floor_counts},
+          {"per_sensor_noise_floor_counts", s.per_sensor_noise_floor_counts},
+          {"cells", s.cells},
+          {"readings", s.readings}};
+}
+
 void run_ir(const CalibrateIrOptions& o) {
   require_writable(o.out_yaml);
-  const std::vector<SweepReading> sweep = read_sweep(o.sweep);
+  // Several files (the sheets' sweep and the shell's, say) are one sweep; a fit's refusal names
+  // them all.
+  std::vector<SweepReading> sweep;
+  std::string origin;
+  for (const std::string& file : o.sweep) {
+    const std::vector<SweepReading> part = read_sweep(file);
+    sweep.insert(sweep.end(), part.begin(), part.end());
+    origin += (origin.empty() ? "" : " + ") + file;
+  }
   IrRefitOptions options;
   options.surface = o.surface;
   options.pooled = o.pooled;
   options.models = parse_ir_models(o.model);
   options.rays_per_sensor = o.rays;
-  IrRefit refit = refit_ir(sweep, options, base_calibration(o.base), o.sweep);
+  IrRefit refit = refit_ir(sweep, options, base_calibration(o.base), origin);
   Calibration& c = refit.calibration;
   nlohmann::json parameters = nlohmann::json::object();
   nlohmann::json out;
@@ -117,28 +136,43 @@ void run_ir(const CalibrateIrOptions& o) {
     out["noise_floor_counts"] = f.noise_floor_counts;
     out["reduced_chi2"] = f.reduced_chi2;
     out["converged"] = f.converged;
+    nlohmann::json per_surface = nlohmann::json::object();
+    for (const auto& [surface, residuals] : f.per_surface)
+      per_surface[surface] = surface_residuals_json(residuals);
+    out["per_surface"] = per_surface;
     residual_rms = f.residual_rms_counts;
     if (o.cross_validate) {
       out["cross_validation"] =
-          cross_validation_json(cross_validate_ray_model(sweep, refit.ray_options, o.sweep));
+          cross_validation_json(cross_validate_ray_model(sweep, refit.ray_options, origin));
     }
-    char line[200];
+    char line[300];
     std::snprintf(line, sizeof line,
                   "ray model (%d rays): residual RMS %.2f counts, noise floor %.2f",
                   refit.ray_options.rays_per_sensor, f.residual_rms_counts, f.noise_floor_counts);
     summary = line;
+    const auto shell = f.per_surface.find(kEpuckShellSurface);
+    if (shell != f.per_surface.end()) {
+      out["per_surface"][kEpuckShellSurface]["reduced_chi2"] = f.shell_reduced_chi2;
+      std::snprintf(line, sizeof line,
+                    "; %s reflectance %.4f +- %.4f, residual RMS %.2f counts, noise floor %.2f",
+                    kEpuckShellSurface, f.model.reflectance.at(kEpuckShellSurface),
+                    f.reflectance_standard_error.at(kEpuckShellSurface), shell->second.rms_counts,
+                    shell->second.noise_floor_counts);
+      summary += line;
+    }
   }
   c.produced_by = produced_by(c);
   write_file_atomically(o.out_yaml, format_calibration_yaml(c));
   if (o.json) {
     out["model"] = o.model;
-    out["sweep"] = o.sweep;
+    out["sweep"] = o.sweep.front();
+    out["sweeps"] = o.sweep;
     out["parameters"] = parameters;
     out["residual_rms"] = residual_rms;
     out["out"] = o.out_yaml;
     print_json(out);
   } else {
-    std::printf("IR calibration from %s: %s%s%s; wrote %s\n", o.sweep.c_str(),
+    std::printf("IR calibration from %s: %s%s%s; wrote %s\n", origin.c_str(),
                 o.model != "ray" ? "lookup tables fitted" : "", o.model == "both" ? "; " : "",
                 summary.c_str(), o.out_yaml.c_str());
   }
@@ -337,7 +371,9 @@ void add_calibrate_verb(CLI::App& app) {
   auto [ir_cmd, ir] =
       add_verb<CalibrateIrOptions>(*cmd, "ir", "IR sensor models from a sweep file", run_ir);
   ir_cmd
-      ->add_option("--sweep", ir->sweep, "sweep CSV (sensor,distance_mm,angle_deg,surface,reading)")
+      ->add_option("--sweep", ir->sweep,
+                   "sweep CSV (sensor,distance_mm,angle_deg,surface,reading); repeat it to fit "
+                   "several files as one sweep (surface epuck_shell: another e-puck's shell)")
       ->required();
   ir_cmd->add_option("--surface", ir->surface, "surface the lookup table is measured on")
       ->capture_default_str();

@@ -152,6 +152,81 @@ TEST(IrRayFit, RecoversTheParametersOfDataFromTheModelWithinTheirUncertainty) {
   EXPECT_GE(within_2se, int(0.85 * total)) << within_2se << " of " << total;
 }
 
+// The shell sweep's layout (40 distances, 9 bearings, 10 readings) drawn from `truth`'s sensors
+// cast against the cylinder, with a shell of reflectance `rho`.
+std::vector<SweepReading> synthetic_shell_sweep(const IrRayModel& truth, int rays, double rho,
+                                                std::uint64_t seed) {
+  std::vector<SweepReading> sweep;
+  for (int i = 0; i < kIrSensorCount; ++i) {
+    const IrRayParameters& p = truth.sensors[i];
+    const RayFan fan = make_ray_fan(p, rays);
+    Rng rng(seed, std::uint64_t(100 + i));
+    for (int d_mm = 2; d_mm <= 80; d_mm += 2)
+      for (int a_deg = -60; a_deg <= 60; a_deg += 15) {
+        const double mean = shell_mean_reading(p, fan, d_mm * 1e-3, a_deg * kDeg,
+                                               kEpuckShellRadiusM, rho, truth.max_range_m);
+        for (int k = 0; k < 10; ++k)
+          sweep.push_back({i, d_mm * 1e-3, a_deg * kDeg, kEpuckShellSurface,
+                           noisy_ray_reading(p, mean, true, rng)});
+      }
+  }
+  return sweep;
+}
+
+IrRayModel typical_truth() {
+  IrRayModel truth;
+  truth.reflectance = {{"arena_wall", 1.0}, {"grey_panel", 0.45}};
+  for (int i = 0; i < kIrSensorCount; ++i) {
+    IrRayParameters& p = truth.sensors[i];
+    p.gain_counts = 60000.0 + 8000.0 * i;
+    p.offset_counts = 50.0 + 2.0 * i;
+    p.falloff_distance_m = 0.012 + 0.0005 * i;
+    p.falloff_exponent = 3.6 + 0.05 * i;
+    p.falloff_shape = 0.5;
+    p.angle_exponent = 1.1;
+    p.angle_knee_exponent = 1.0 + 0.02 * i;
+    p.beam_sd_rad = 0.14;
+    p.mounting_error_rad = (i - 3.5) * 0.012;
+    p.noise_floor_counts = 6.0;
+    p.noise_fraction = 0.031;
+  }
+  return truth;
+}
+
+TEST(IrRayFit, RecoversASyntheticShellReflectanceAndKeepsTheSheetsFit) {
+  FORESIGHT_STATISTICAL_TEST();
+  const IrRayModel truth = typical_truth();
+  IrRayFitOptions o;
+  o.rays_per_sensor = preset_rays();
+  const std::vector<SweepReading> sheets = synthetic_sweep(truth, o.rays_per_sensor, 11);
+  std::vector<SweepReading> both = sheets;
+  const std::vector<SweepReading> shell = synthetic_shell_sweep(truth, o.rays_per_sensor, 0.62, 12);
+  both.insert(both.end(), shell.begin(), shell.end());
+  const IrRayFit alone = fit_ray_model(sheets, o, "sheets");
+  const IrRayFit f = fit_ray_model(both, o, "both");
+  EXPECT_TRUE(f.converged);
+  const double rho = f.model.reflectance.at(kEpuckShellSurface);
+  const double se = f.reflectance_standard_error.at(kEpuckShellSurface);
+  EXPECT_GT(se, 0.0);
+  EXPECT_LT(se, 0.02);
+  EXPECT_LE(std::abs(rho - 0.62), 4.0 * se) << rho << " +- " << se;
+  EXPECT_NEAR(f.shell_reduced_chi2, 1.0, 0.25);
+  const IrSurfaceResiduals& r = f.per_surface.at(kEpuckShellSurface);
+  EXPECT_LT(r.rms_counts, 1.1 * r.noise_floor_counts);
+  EXPECT_EQ(r.readings, long(shell.size()));
+  // The sheets' parameters are the same bytes with or without the shell's cells.
+  for (int i = 0; i < kIrSensorCount; ++i)
+    for (const IrRayField& k : kIrRayFields)
+      EXPECT_EQ(f.model.sensors[i].*k.member, alone.model.sensors[i].*k.member) << i << k.key;
+  EXPECT_EQ(f.model.reflectance.at("grey_panel"), alone.model.reflectance.at("grey_panel"));
+  // And a shell of another reflectance is told apart.
+  std::vector<SweepReading> darker = sheets;
+  const auto dark = synthetic_shell_sweep(truth, o.rays_per_sensor, 0.3, 13);
+  darker.insert(darker.end(), dark.begin(), dark.end());
+  EXPECT_NEAR(fit_ray_model(darker, o, "darker").model.reflectance.at(kEpuckShellSurface), 0.3,
+              0.02);
+}
+
 TEST(IrRayFit, RefusesTooFewPoints) {
   const auto sweep = read_sweep(test::repo_path("data/sample/ir_sweep.csv"));
   std::vector<SweepReading> few;

@@ -65,6 +65,37 @@ TEST(SweepSurfaces, RefusesMoreThanTheirMaximumAtTheLineOfTheFirstBeyond) {
   expect_ir_refused(dir, sweep, "surfaces.csv:66: more than 64 distinct surfaces");
 }
 
+// A shell sweep (surface epuck_shell) given as a second --sweep: readings falling with distance,
+// but `blind`'s all alike.
+std::string shell_sweep(int blind) {
+  std::string text = "sensor,distance_mm,angle_deg,surface,reading\n";
+  for (int s = 0; s < 8; ++s)
+    for (int d = 2; d <= 80; d += 6)
+      for (int k = 0; k < 3; ++k)
+        text += std::to_string(s) + "," + std::to_string(d) + ",0,epuck_shell," +
+                std::to_string(s == blind ? 900 : 4000 - 45 * d + k) + "\n";
+  return text;
+}
+
+TEST(SweepShell, RefusesABlindSensorOnTheShellAndASingleShellCell) {
+  test::ScratchDir dir;
+  const std::string sheets = test::quoted(test::repo_path("data/sample/ir_sweep.csv"));
+  const std::string blind = dir.write("shell.csv", shell_sweep(2));
+  test::expect_bad_input_refused(
+      dir, "calibrate ir --sweep " + sheets + " --sweep " + test::quoted(blind),
+      "shell.csv: sensor 2 does not respond on 'epuck_shell'");
+  const std::string one = dir.write("one.csv",
+                                    "sensor,distance_mm,angle_deg,surface,reading\n"
+                                    "0,10,0,epuck_shell,700\n0,10,0,epuck_shell,710\n");
+  test::expect_bad_input_refused(
+      dir, "calibrate ir --model ray --sweep " + sheets + " --sweep " + test::quoted(one),
+      "one.csv: too few points to fit the reflectance of 'epuck_shell': 1 cell");
+  // A bad row of the second file names that file and its line.
+  const std::string bad = dir.write("bad.csv", shell_sweep(-1) + "3,10,0,epuck_shell,-4\n");
+  test::expect_bad_input_refused(dir, "calibrate ir --sweep " + sheets + " " + test::quoted(bad),
+                                 "bad.csv:" + std::to_string(8 * 14 * 3 + 2) + ": reading -4");
+}
+
 TEST(EvaluateIr, NamesTheFileAndLineOfASurfaceTheCalibrationLacks) {
   test::ScratchDir dir;
   std::string text = test::read_file(test::repo_path("data/sample/ir_sweep.csv"));

@@ -1,5 +1,6 @@
 #pragma once
-/// \file The geometry of an IR sweep (see ir_sweep.hpp): a sensor facing a flat sheet.
+/// \file The geometry of an IR sweep (see ir_sweep.hpp): a sensor facing a flat sheet, or
+/// another e-puck's shell (surface kEpuckShellSurface, below).
 ///
 /// In the sensor's frame (origin at the sensor, +x along its NOMINAL axis, CCW angles seen from
 /// above) the sheet passes through the point (d, 0) and its normal is turned by the sheet angle
@@ -9,11 +10,22 @@
 ///     t(theta) = d cos(a) / cos(theta - a)
 /// with incidence angle alpha = theta - a, so cos(alpha) = cos(theta - a). The ray misses when
 /// cos(theta - a) <= 0 (parallel to the sheet or pointing away from it) or t > max_range.
+#include <string>
 #include <vector>
 
 #include "foresight/sensor/ir_ray_model.hpp"
 
 namespace foresight {
+
+/// The surface name of a sweep's cells against another e-puck's shell rather than a flat sheet.
+inline constexpr const char* kEpuckShellSurface = "epuck_shell";
+
+/// Radius (m) of the shell of the shell sweep: a vertical cylinder of 35.5 mm, the set-up that
+/// ../shared/data/recorded/README.md describes (a fact of the measurement, not a fitted value).
+inline constexpr double kEpuckShellRadiusM = 0.0355;
+
+/// Whether cells on `surface` are measured against the shell (the cylinder geometry below).
+inline bool is_shell_surface(const std::string& surface) { return surface == kEpuckShellSurface; }
 
 /// The hits of every ray of `fan` on a flat sheet at `distance_m` (>= 0, along the nominal axis)
 /// whose normal is turned `sheet_angle_rad` (|a| < pi/2) from the nominal axis, made of a
@@ -26,6 +38,21 @@ std::vector<RayHit> flat_sheet_hits(const RayFan& fan, double distance_m, double
 /// only the fan's angles enter the geometry.
 std::vector<RayHit> flat_sheet_hits(const IrRayParameters& p, const RayFan& fan, double distance_m,
                                     double sheet_angle_rad, double reflectance, double max_range_m);
+
+/// The hits of every ray of `fan` on a vertical cylinder of radius `radius_m` (> 0) whose nearest
+/// point lies `distance_m` (>= 0) from the sensor and whose centre lies at bearing `bearing_rad`
+/// off the nominal axis (CCW positive), so at (d + r)(cos b, sin b) in the sensor's frame; made of
+/// a material of `reflectance`. Each ray at fan angle theta meets it as src/sensor/ray_circle.hpp
+/// says, with the centre (d + r) cos(theta - b) ahead of it and -(d + r) sin(theta - b) to its
+/// left; rays that miss it or reach it beyond `max_range_m` see nothing. One RayHit per fan ray.
+std::vector<RayHit> shell_hits(const RayFan& fan, double distance_m, double bearing_rad,
+                               double radius_m, double reflectance, double max_range_m);
+
+/// Mean reading R (counts, not clamped) of sensor parameters `p` with fan `fan` facing the shell
+/// described above: mean_ray_reading over shell_hits.
+double shell_mean_reading(const IrRayParameters& p, const RayFan& fan, double distance_m,
+                          double bearing_rad, double radius_m, double reflectance,
+                          double max_range_m);
 
 /// Mean reading R (counts, not clamped) of sensor parameters `p` with fan `fan` facing the sheet
 /// described above: mean_ray_reading over flat_sheet_hits.
