@@ -45,6 +45,10 @@ IrEvaluation evaluate(const std::string& name, const std::vector<SweepReading>& 
   }
   for (const auto& [deg, acc] : angle) ev.per_angle_rms_counts[deg] = acc.rms();
   for (const auto& [s, acc] : surface) ev.per_surface_rms_counts[s] = acc.rms();
+  std::map<std::string, std::vector<SweepCell>> by_surface;
+  for (const SweepCell& c : cells) by_surface[c.surface].push_back(c);
+  for (const auto& [s, its] : by_surface)
+    ev.per_surface_noise_floor_counts[s] = sweep_noise_floor(its);
   ev.noise_floor_counts = sweep_noise_floor(cells);
   return ev;
 }

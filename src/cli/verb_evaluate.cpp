@@ -59,6 +59,7 @@ void run_ir(const EvaluateIrOptions& o) {
                 {"per_sensor_noise_floor_counts", ev.per_sensor_noise_floor_counts},
                 {"per_angle", per_angle},
                 {"per_surface", ev.per_surface_rms_counts},
+                {"per_surface_noise_floor_counts", ev.per_surface_noise_floor_counts},
                 {"readings", ev.readings}});
     return;
   }
@@ -69,6 +70,9 @@ void run_ir(const EvaluateIrOptions& o) {
                 ev.per_sensor_noise_floor_counts[i]);
   for (const auto& [deg, rms] : ev.per_angle_rms_counts)
     std::printf("  angle %+4ld deg: %.2f\n", deg, rms);
+  for (const auto& [surface, rms] : ev.per_surface_rms_counts)
+    std::printf("  surface %s: %.2f (floor %.2f)\n", surface.c_str(), rms,
+                ev.per_surface_noise_floor_counts.at(surface));
 }
 
 struct EvaluateMotionOptions {

@@ -20,6 +20,7 @@ struct IrEvaluation {
   std::array<double, kIrSensorCount> per_sensor_rms_counts{};
   std::map<long, double> per_angle_rms_counts;  ///< key: sheet angle in whole degrees
   std::map<std::string, double> per_surface_rms_counts;
+  std::map<std::string, double> per_surface_noise_floor_counts;  ///< each surface's own floor
   double noise_floor_counts = 0.0;
   std::array<double, kIrSensorCount> per_sensor_noise_floor_counts{};
   long readings = 0;
