@@ -97,8 +97,8 @@ std::vector<SweepReading> synthetic_sweep(const IrRayModel& truth, int rays, std
   return sweep;
 }
 
-TEST(IrRayFit, RecoversTheParametersOfDataFromTheModelWithinTheirUncertainty) {
-  FORESIGHT_STATISTICAL_TEST();
+// Eight sensors like the recorded ones, and two sheets.
+IrRayModel typical_truth() {
   IrRayModel truth;
   truth.reflectance = {{"arena_wall", 1.0}, {"grey_panel", 0.45}};
   for (int i = 0; i < kIrSensorCount; ++i) {
@@ -115,6 +115,12 @@ TEST(IrRayFit, RecoversTheParametersOfDataFromTheModelWithinTheirUncertainty) {
     p.noise_floor_counts = 6.0;
     p.noise_fraction = 0.031;
   }
+  return truth;
+}
+
+TEST(IrRayFit, RecoversTheParametersOfDataFromTheModelWithinTheirUncertainty) {
+  FORESIGHT_STATISTICAL_TEST();
+  const IrRayModel truth = typical_truth();
   IrRayFitOptions o;
   o.rays_per_sensor = preset_rays();
   const IrRayFit f = fit_ray_model(synthetic_sweep(truth, o.rays_per_sensor, 11), o, "synthetic");
@@ -171,26 +177,6 @@ std::vector<SweepReading> synthetic_shell_sweep(const IrRayModel& truth, int ray
       }
   }
   return sweep;
-}
-
-IrRayModel typical_truth() {
-  IrRayModel truth;
-  truth.reflectance = {{"arena_wall", 1.0}, {"grey_panel", 0.45}};
-  for (int i = 0; i < kIrSensorCount; ++i) {
-    IrRayParameters& p = truth.sensors[i];
-    p.gain_counts = 60000.0 + 8000.0 * i;
-    p.offset_counts = 50.0 + 2.0 * i;
-    p.falloff_distance_m = 0.012 + 0.0005 * i;
-    p.falloff_exponent = 3.6 + 0.05 * i;
-    p.falloff_shape = 0.5;
-    p.angle_exponent = 1.1;
-    p.angle_knee_exponent = 1.0 + 0.02 * i;
-    p.beam_sd_rad = 0.14;
-    p.mounting_error_rad = (i - 3.5) * 0.012;
-    p.noise_floor_counts = 6.0;
-    p.noise_fraction = 0.031;
-  }
-  return truth;
 }
 
 TEST(IrRayFit, RecoversASyntheticShellReflectanceAndKeepsTheSheetsFit) {
