@@ -1,7 +1,9 @@
 #include "foresight/model/fidelity.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "foresight/control/controller.hpp"
 #include "foresight/core/error.hpp"
@@ -40,19 +42,59 @@ int steps_per_control_period(const Fidelity& fidelity) {
   return static_cast<int>(std::lround(kControlPeriodS / fidelity.dt_s));
 }
 
+namespace {
+constexpr bool same_key(const char* a, const char* b) {
+  while (*a != '\0' && *a == *b) ++a, ++b;
+  return *a == *b;
+}
+/// The row keyed `key` (at compile time: there is one).
+constexpr const FidelityField& row(const char* key) {
+  for (const FidelityField& a : kFidelityFields)
+    if (same_key(a.key, key)) return a;
+  throw InputError("no fidelity field " + std::string(key));
+}
+static_assert(row("dt_s").hi == kControlPeriodS, "a step is at most the control period");
+}  // namespace
+
+const FidelityField* find_fidelity_field(const std::string& key) {
+  for (const FidelityField& a : kFidelityFields)
+    if (key == a.key) return &a;
+  return nullptr;
+}
+
+std::string accepted_values(const FidelityField& a) {
+  std::ostringstream s;
+  switch (a.type) {
+    case FidelityFieldType::choice:
+      s << a.choices[0] << " or " << a.choices[1];
+      break;
+    case FidelityFieldType::flag:
+      s << "true or false";
+      break;
+    case FidelityFieldType::integer:
+    case FidelityFieldType::number:
+      if (a.zero_means) s << "0 (" << a.zero_means << ") or ";
+      s << "in [" << a.lo << ", " << a.hi << "]";
+      break;
+  }
+  return s.str();
+}
+
+bool in_range(const FidelityField& a, double value) {
+  return (value >= a.lo && value <= a.hi) || (a.zero_means && value == 0.0);
+}
+
 void validate(const Fidelity& f, const std::string& origin) {
   const auto fail = [&](const std::string& what) { throw InputError(origin + ": " + what); };
-  if (!(f.dt_s >= 1e-4 && f.dt_s <= kControlPeriodS)) fail("dt_s must be in [0.0001, 0.01]");
+  for (const FidelityField& a : kFidelityFields) {
+    const bool integer = a.type == FidelityFieldType::integer;
+    if (!integer && a.type != FidelityFieldType::number) continue;
+    if (!in_range(a, integer ? f.*a.integer : f.*a.number))
+      fail(std::string(a.key) + " must be " + accepted_values(a));
+  }
   const int n = steps_per_control_period(f);
   if (std::abs(n * f.dt_s - kControlPeriodS) > 1e-9)
     fail("dt_s must divide the 10 ms control period into a whole number of steps");
-  if (f.substeps < 1 || f.substeps > 100) fail("substeps must be in [1, 100]");
-  if (f.solver_iterations < 1 || f.solver_iterations > 100)
-    fail("solver_iterations must be in [1, 100]");
-  if (f.rays_per_sensor < 1 || f.rays_per_sensor > 64) fail("rays_per_sensor must be in [1, 64]");
-  if (!(f.sensor_refresh_hz == 0.0 ||
-        (f.sensor_refresh_hz >= 1.0 && f.sensor_refresh_hz <= 1000.0)))
-    fail("sensor_refresh_hz must be 0 (every control step) or in [1, 1000]");
 }
 
 void require_dynamics(const Fidelity& f, Dynamics dynamics) {
@@ -72,27 +114,33 @@ Fidelity load_fidelity(const std::string& name_or_file) {
   io::YamlMap map(io::load_yaml_file(name_or_file), name_or_file, "fidelity settings");
   Fidelity f = fidelity_preset(map.choice("preset", {"minimal", "raycast", "dynamic"}, "minimal"));
   f.name = name_or_file;
-  f.dynamics =
-      map.choice("dynamics", {"kinematic", "rigid_body"}, to_string(f.dynamics)) == "kinematic"
-          ? Dynamics::kinematic
-          : Dynamics::rigid_body;
-  f.sensor = map.choice("sensor", {"lookup", "ray"}, to_string(f.sensor)) == "lookup"
-                 ? SensorModel::lookup
-                 : SensorModel::ray;
-  f.rays_per_sensor = static_cast<int>(map.integer("rays_per_sensor", 1, 64, f.rays_per_sensor));
-  f.dt_s = map.number("dt_s", 1e-4, kControlPeriodS, f.dt_s);
-  f.substeps = static_cast<int>(map.integer("substeps", 1, 100, f.substeps));
-  f.solver_iterations =
-      static_cast<int>(map.integer("solver_iterations", 1, 100, f.solver_iterations));
-  f.sensor_refresh_hz = map.number("sensor_refresh_hz", 0.0, 1000.0, f.sensor_refresh_hz);
-  f.reading_noise = map.boolean("reading_noise", f.reading_noise);
-  f.wheel_noise = map.boolean("wheel_noise", f.wheel_noise);
+  for (const FidelityField& a : kFidelityFields) {
+    switch (a.type) {
+      case FidelityFieldType::choice: {
+        const std::string c =
+            map.choice(a.key, {a.choices[0], a.choices[1]}, a.choices[a.choice_of(f)]);
+        a.set_choice(f, c == a.choices[0] ? 0 : 1);
+        break;
+      }
+      case FidelityFieldType::integer:
+        f.*a.integer = static_cast<int>(
+            map.integer(a.key, static_cast<long>(a.lo), static_cast<long>(a.hi), f.*a.integer));
+        break;
+      case FidelityFieldType::number:  // a 0 that means something is let through to validate()
+        f.*a.number =
+            map.number(a.key, a.zero_means ? std::min(0.0, a.lo) : a.lo, a.hi, f.*a.number);
+        break;
+      case FidelityFieldType::flag:
+        f.*a.flag = map.boolean(a.key, f.*a.flag);
+        break;
+    }
+  }
   map.finish();
   validate(f, name_or_file);
   return f;
 }
 
-std::string to_string(Dynamics d) { return d == Dynamics::kinematic ? "kinematic" : "rigid_body"; }
-std::string to_string(SensorModel s) { return s == SensorModel::lookup ? "lookup" : "ray"; }
+std::string to_string(Dynamics d) { return row("dynamics").choices[static_cast<int>(d)]; }
+std::string to_string(SensorModel s) { return row("sensor").choices[static_cast<int>(s)]; }
 
 }  // namespace foresight

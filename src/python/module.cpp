@@ -187,6 +187,41 @@ std::vector<std::string> paths_argument(const py::handle& value, const std::stri
   return paths;
 }
 
+/// Sets the axis `a` of `f` from the Python value `v` (raising ValueError naming `where` for a
+/// value of the wrong type or out of the axis' range).
+void set_fidelity_field(Fidelity& f, const FidelityField& a, const py::handle& v,
+                        const std::string& where) {
+  const bool is_bool = py::isinstance<py::bool_>(v);
+  const bool is_int = py::isinstance<py::int_>(v) && !is_bool;
+  switch (a.type) {
+    case FidelityFieldType::choice: {
+      const std::string s = py::isinstance<py::str>(v) ? v.cast<std::string>() : "";
+      if (!py::isinstance<py::str>(v)) bad_argument(where, "expected a string");
+      if (s != a.choices[0] && s != a.choices[1])
+        bad_argument(where, "expected " + accepted_values(a) + ", got '" + s + "'");
+      a.set_choice(f, s == a.choices[0] ? 0 : 1);
+      break;
+    }
+    case FidelityFieldType::integer: {
+      if (!is_int) bad_argument(where, "expected an integer");
+      const long long n = integer_argument<long long>(v, where);
+      if (n < static_cast<long long>(a.lo) || n > static_cast<long long>(a.hi))
+        bad_argument(where, "must be " + accepted_values(a));
+      f.*a.integer = static_cast<int>(n);
+      break;
+    }
+    case FidelityFieldType::number:
+      if (!is_int && !py::isinstance<py::float_>(v)) bad_argument(where, "expected a number");
+      f.*a.number = v.cast<double>();
+      if (!in_range(a, f.*a.number)) bad_argument(where, "must be " + accepted_values(a));
+      break;
+    case FidelityFieldType::flag:
+      if (!is_bool) bad_argument(where, "expected True or False");
+      f.*a.flag = v.cast<bool>();
+      break;
+  }
+}
+
 /// The fidelity of a preset name, a fidelity YAML file, or a dict of the keys of a fidelity file
 /// (`preset` first, then any axis); an unknown key, a value of the wrong type or out of range
 /// raises ValueError naming `fidelity`.
@@ -206,61 +241,41 @@ Fidelity fidelity_argument(const py::handle& value) {
   for (const auto& item : d) {
     if (!py::isinstance<py::str>(item.first)) bad_argument("fidelity", "keys must be strings");
     const std::string key = item.first.cast<std::string>();
-    const py::handle v = item.second;
-    const std::string where = "fidelity['" + key + "']";
-    const bool is_bool = py::isinstance<py::bool_>(v);
-    const bool is_int = py::isinstance<py::int_>(v) && !is_bool;
-    const bool is_number = is_int || py::isinstance<py::float_>(v);
-    const auto integer = [&](long long lo, long long hi) {
-      if (!is_int) bad_argument(where, "expected an integer");
-      const long long n = integer_argument<long long>(v, where);
-      if (n < lo || n > hi)
-        bad_argument(where, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-      return int(n);
-    };
-    const auto number = [&]() {
-      if (!is_number) bad_argument(where, "expected a number");
-      return v.cast<double>();
-    };
-    const auto flag = [&]() {
-      if (!is_bool) bad_argument(where, "expected True or False");
-      return v.cast<bool>();
-    };
-    const auto choice = [&](const std::string& a, const std::string& b) {
-      const std::string s = text(key.c_str(), "");
-      if (s != a && s != b) bad_argument(where, "expected " + a + " or " + b + ", got '" + s + "'");
-      return s == a;
-    };
     if (key == "preset") continue;
-    if (key == "dynamics") {
-      f.dynamics = choice("kinematic", "rigid_body") ? Dynamics::kinematic : Dynamics::rigid_body;
-    } else if (key == "sensor") {
-      f.sensor = choice("lookup", "ray") ? SensorModel::lookup : SensorModel::ray;
-    } else if (key == "rays_per_sensor") {
-      f.rays_per_sensor = integer(1, 64);
-    } else if (key == "substeps") {
-      f.substeps = integer(1, 100);
-    } else if (key == "solver_iterations") {
-      f.solver_iterations = integer(1, 100);
-    } else if (key == "dt_s") {
-      f.dt_s = number();
-    } else if (key == "sensor_refresh_hz") {
-      f.sensor_refresh_hz = number();
-    } else if (key == "reading_noise") {
-      f.reading_noise = flag();
-    } else if (key == "wheel_noise") {
-      f.wheel_noise = flag();
-    } else {
-      std::string known;
-      visit_axes(f, [&known](const char* k, const auto&) {
-        if (std::string(k) != "name") known += std::string(known.empty() ? "" : ", ") + k;
-      });
+    const FidelityField* a = find_fidelity_field(key);
+    if (!a) {
+      std::string known = "preset";
+      for (const FidelityField& k : kFidelityFields) known += std::string(", ") + k.key;
       bad_argument("fidelity", "unknown key '" + key + "' (known: " + known + ")");
     }
+    set_fidelity_field(f, *a, item.second, "fidelity['" + key + "']");
   }
   f.name = d.size() == (d.contains("preset") ? 1u : 0u) ? f.preset : f.preset + " (modified)";
   validate(f, "fidelity");
   return f;
+}
+
+/// kFidelityFields as a list of dicts: key, unit, type, meaning, and for the numeric ones lo,
+/// hi and zero_means (None or what a 0 means), for the choices their two names.
+py::list fidelity_fields() {
+  static const char* const kTypes[] = {"choice", "integer", "number", "flag"};
+  py::list rows;
+  for (const FidelityField& a : kFidelityFields) {
+    py::dict row;
+    row["key"] = a.key;
+    row["unit"] = a.unit;
+    row["type"] = kTypes[static_cast<int>(a.type)];
+    row["meaning"] = a.meaning;
+    if (a.type == FidelityFieldType::integer || a.type == FidelityFieldType::number) {
+      row["lo"] = a.lo;
+      row["hi"] = a.hi;
+      row["zero_means"] = a.zero_means ? py::object(py::str(a.zero_means)) : py::none();
+    }
+    if (a.type == FidelityFieldType::choice)
+      row["choices"] = py::make_tuple(a.choices[0], a.choices[1]);
+    rows.append(row);
+  }
+  return rows;
 }
 
 /// A 1-D array of n doubles (copied).
@@ -732,6 +747,9 @@ void add_scene_class(py::module_& m) {
 /// The module-level calls of the contract: predict and simulate with the shipped robot and
 /// arena, and the calibrations.
 void add_module_calls(py::module_& m) {
+  m.def("fidelity_fields", &fidelity_fields,
+        "The axes of a fidelity (the keys of a fidelity dict or file): a list of dicts with key, "
+        "unit, type, meaning, and lo, hi, zero_means or choices.");
   // The contract's module-level calls: the shipped robot, arena and calibration, or those given.
   m.def(
       "predict",

@@ -4,6 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <iterator>
+#include <sstream>
+#include <utility>
+#include <vector>
 
 #include "support/test_support.hpp"
 
@@ -96,6 +100,115 @@ TEST(FidelityFiles, NameTheFileAndLineOfABadSetting) {
   check("- a list\n", "bad.yaml:1: fidelity settings must be a mapping");
   EXPECT_NE(error_of([&] { load_fidelity(dir.file("absent.yaml")); }).find("absent.yaml"),
             std::string::npos);
+}
+
+// Every row of the table is read from a fidelity file under its key, at both ends of its range,
+// and refused just outside it with the file, the line and the range in one line.
+TEST(FidelityFields, EveryFieldIsReadFromAFileAndRefusedOutOfRange) {
+  test::ScratchDir dir;
+  std::ostringstream fmt;
+  const auto text = [&fmt](double v) {
+    fmt.str("");
+    fmt << v;
+    return fmt.str();
+  };
+  for (const FidelityField& a : kFidelityFields) {
+    SCOPED_TRACE(a.key);
+    EXPECT_EQ(find_fidelity_field(a.key), &a);
+    const auto load = [&](const std::string& value) {
+      return load_fidelity(dir.write("f.yaml", std::string(a.key) + ": " + value + "\n"));
+    };
+    const auto refused = [&](const std::string& value, const std::string& range_end) {
+      const std::string m = error_of([&] { load(value); });
+      EXPECT_NE(m.find("f.yaml"), std::string::npos) << m;
+      EXPECT_NE(m.find(a.key), std::string::npos) << m;
+      EXPECT_NE(m.find(range_end), std::string::npos) << m;
+      EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    };
+    switch (a.type) {
+      case FidelityFieldType::choice:
+        for (int i : {0, 1}) EXPECT_EQ(a.choice_of(load(a.choices[i])), i);
+        refused("neither", std::string(a.choices[0]) + ", " + a.choices[1]);
+        break;
+      case FidelityFieldType::flag:
+        EXPECT_FALSE(load("false").*a.flag);
+        EXPECT_TRUE(load("true").*a.flag);
+        refused("2", "true or false");
+        break;
+      case FidelityFieldType::integer:
+        EXPECT_EQ(load(text(a.lo)).*a.integer, a.lo);
+        EXPECT_EQ(load(text(a.hi)).*a.integer, a.hi);
+        refused(text(a.lo - 1), "[" + text(a.lo));
+        refused(text(a.hi + 1), text(a.hi) + "]");
+        break;
+      case FidelityFieldType::number:
+        EXPECT_EQ(load(text(a.lo)).*a.number, a.lo);
+        EXPECT_EQ(load(text(a.hi)).*a.number, a.hi);
+        if (a.zero_means) EXPECT_EQ(load("0").*a.number, 0.0);
+        refused(text(a.lo / 2), "[" + text(a.lo));
+        refused(text(a.hi * 2), text(a.hi) + "]");
+        break;
+    }
+  }
+}
+
+// validate() refuses each numeric field out of its range, naming the field and the range.
+TEST(FidelityFields, ValidateChecksEveryRange) {
+  for (const FidelityField& a : kFidelityFields) {
+    if (a.type != FidelityFieldType::integer && a.type != FidelityFieldType::number) continue;
+    SCOPED_TRACE(a.key);
+    for (const double bad : {a.lo - 1.0, a.hi + 1.0}) {
+      Fidelity f = fidelity_preset("minimal");
+      if (a.type == FidelityFieldType::integer)
+        f.*a.integer = static_cast<int>(bad);
+      else
+        f.*a.number = bad == 0.0 ? a.lo / 2 : bad;
+      const std::string m = error_of([&] { validate(f, "here"); });
+      EXPECT_EQ(m, "here: " + std::string(a.key) + " must be " + accepted_values(a));
+    }
+  }
+}
+
+// visit_axes visits the name, the preset and every row, in the table's order, each from its own
+// member: changing one axis changes only the value visited under its key.
+TEST(FidelityFields, VisitAxesCoversEveryField) {
+  const auto visited = [](const Fidelity& f) {
+    std::vector<std::pair<std::string, std::string>> kv;
+    visit_axes(f, [&kv](const char* key, const auto& v) {
+      std::ostringstream s;
+      s << v;
+      kv.emplace_back(key, s.str());
+    });
+    return kv;
+  };
+  const Fidelity base = fidelity_preset("raycast");
+  const auto before = visited(base);
+  ASSERT_EQ(before.size(), 2 + std::size(kFidelityFields));
+  EXPECT_EQ(before[0].first, "name");
+  EXPECT_EQ(before[1].first, "preset");
+  for (std::size_t i = 0; i < std::size(kFidelityFields); ++i) {
+    const FidelityField& a = kFidelityFields[i];
+    SCOPED_TRACE(a.key);
+    EXPECT_EQ(before[2 + i].first, a.key);
+    Fidelity f = base;
+    switch (a.type) {
+      case FidelityFieldType::choice:
+        a.set_choice(f, 1 - a.choice_of(f));
+        break;
+      case FidelityFieldType::integer:
+        f.*a.integer = f.*a.integer == a.lo ? int(a.hi) : int(a.lo);
+        break;
+      case FidelityFieldType::number:
+        f.*a.number = f.*a.number == a.lo ? a.hi : a.lo;
+        break;
+      case FidelityFieldType::flag:
+        f.*a.flag = !(f.*a.flag);
+        break;
+    }
+    const auto after = visited(f);
+    for (std::size_t j = 0; j < after.size(); ++j)
+      EXPECT_EQ(after[j].second != before[j].second, j == 2 + i) << after[j].first;
+  }
 }
 
 }  // namespace

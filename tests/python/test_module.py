@@ -334,6 +334,45 @@ def test_fidelity_dict_is_the_fidelity_file(tmp_path):
     assert np.array_equal(a["endpoints"], b["endpoints"])
 
 
+def _fidelity_values(field):
+    """Values of a fidelity field: (accepted, refused, the end of the range a refusal names)."""
+    if field["type"] == "choice":
+        return list(field["choices"]), [("neither", field["choices"][1])]
+    if field["type"] == "flag":
+        return [False, True], [(2, None)]
+    lo, hi = field["lo"], field["hi"]
+    cast = int if field["type"] == "integer" else float
+    accepted = [cast(lo), cast(hi)] + ([cast(0)] if field["zero_means"] else [])
+    below = lo - 1 if field["type"] == "integer" else lo / 2
+    above = hi + 1 if field["type"] == "integer" else hi * 2
+    return accepted, [(cast(below), "[%g" % lo), (cast(above), "%g]" % hi)]
+
+
+def test_every_fidelity_field_is_read_alike_from_a_dict_and_a_file(tmp_path):
+    fields = foresight.fidelity_fields()
+    # The keys a scene reports are the table's, after its name and preset.
+    assert list(foresight.Scene().fidelity) == ["name", "preset"] + [f["key"] for f in fields]
+    f = tmp_path / "fidelity.yaml"
+    for field in fields:
+        key = field["key"]
+        accepted, refused = _fidelity_values(field)
+        for value in accepted:
+            f.write_text(yaml.safe_dump({key: value}))
+            from_dict = foresight.Scene(fidelity={key: value}).fidelity
+            assert from_dict[key] == value, key
+            assert foresight.Scene(fidelity=str(f)).fidelity == dict(from_dict, name=str(f))
+        for value, range_end in refused:
+            f.write_text(yaml.safe_dump({key: value}))
+            with pytest.raises(ValueError) as in_dict:
+                foresight.Scene(fidelity={key: value})
+            with pytest.raises(ValueError) as in_file:
+                foresight.Scene(fidelity=str(f))
+            for message in [str(in_dict.value), str(in_file.value)]:
+                assert "\n" not in message and (range_end is None or range_end in message), message
+            assert str(in_dict.value).startswith("fidelity['%s']: " % key), in_dict.value
+            assert str(f) in str(in_file.value) and key in str(in_file.value), in_file.value
+
+
 def test_the_gil_is_released_while_predicting(minimal):
     """Another Python thread runs while a prediction is computed (not only between calls)."""
     counter = [0]
