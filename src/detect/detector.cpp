@@ -107,10 +107,7 @@ void require_common_scoring(double threshold, double max_gap_s, double position_
 
 DetectorSettings detector_settings(const DetectorChoices& c, const SpreadCalibration& spread) {
   DetectorSettings s;
-  s.period_s = c.period_s;
-  s.samples = c.samples;
-  s.smooth_windows = c.smooth_windows;
-  s.score = c.score;
+  static_cast<DetectorCoreSettings&>(s) = c;            // the settings chosen as they are
   require_whole_steps("period_s", s.period_s, 3600.0);  // before a rate is turned into a threshold
   if (c.false_alarm_rate_per_h && s.score != DetectionScore::surprise) {
     throw FieldError("false_alarm_rate_per_h",
@@ -122,15 +119,12 @@ DetectorSettings detector_settings(const DetectorChoices& c, const SpreadCalibra
                 : c.false_alarm_rate_per_h
                     ? surprise_threshold(*c.false_alarm_rate_per_h, s.period_s)
                     : default_threshold(s.score, s.period_s);
-  s.max_gap_s = c.max_gap_s;
   if (spread.present && spread.tracking_position_sd_m > 0.0) {
     s.position_noise_m = spread.tracking_position_sd_m;
     s.start_position_sd_m = spread.tracking_position_sd_m;
     s.start_heading_sd_rad = spread.tracking_heading_sd_rad;
   }
   if (c.position_noise_m) s.position_noise_m = *c.position_noise_m;
-  s.seed = c.seed;
-  s.threads = c.threads;
   validate(s);
   return s;
 }

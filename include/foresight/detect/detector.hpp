@@ -121,15 +121,23 @@ struct DecisionRegion {
 FORESIGHT_API DecisionRegion decision_region(DetectionScore score, double threshold,
                                              double default_circle_m, double default_ellipse);
 
-/// Everything the detector is told. Plain values with defaults; validate() checks them.
-struct DetectorSettings {
+/// The detector's settings a user chooses as they are (a command's flags, a Python call's
+/// arguments), with their defaults: the part DetectorSettings and DetectorChoices share, declared
+/// once.
+struct DetectorCoreSettings {
   double period_s = 10.0;  ///< P: window length and re-initialisation period
   int samples = 100;       ///< N: rollouts per window
   int smooth_windows = 3;  ///< K: windows in the moving average (1: no smoothing)
   DetectionScore score = DetectionScore::surprise;
+  double max_gap_s = 0.2;  ///< longest tracking gap bridged by interpolation
+  std::uint64_t seed = 1;
+  int threads = 0;  ///< 0: all cores; results do not depend on it
+};
+
+/// Everything the detector is told. Plain values with defaults; validate() checks them.
+struct DetectorSettings : DetectorCoreSettings {
   /// On `score`, in its unit; the default is that of kDefaultFalseAlarmRatePerH at 10 s.
   double threshold = -std::log10(kDefaultFalseAlarmRatePerH * 10.0 / 3600.0);
-  double max_gap_s = 0.2;  ///< longest tracking gap bridged by interpolation
   /// sigma, the tracking's position noise (> 0): what it adds to an observed position (the
   /// calibration's spread section holds the one measured on the recorded runs, 0.25 mm).
   double position_noise_m = 0.25e-3;
@@ -138,8 +146,6 @@ struct DetectorSettings {
   double start_heading_sd_rad = 2.6e-3;
   /// Start of the first window; unset: the first tracked frame of the run.
   std::optional<double> start_s;
-  std::uint64_t seed = 1;
-  int threads = 0;  ///< 0: all cores; results do not depend on it
   /// Keep each window's N predicted endpoints (DetectionWindow::endpoints); off, a long run's
   /// result stays small whatever N.
   bool keep_endpoints = true;
@@ -162,17 +168,10 @@ FORESIGHT_API void validate(const DetectorSettings& settings);
 
 /// What a user chooses of the detector (a command's flags, a Python call's arguments); the
 /// threshold and the tracking's noise follow from these and the calibration (detector_settings).
-struct DetectorChoices {
-  double period_s = DetectorSettings{}.period_s;
-  int samples = DetectorSettings{}.samples;
-  int smooth_windows = DetectorSettings{}.smooth_windows;
-  DetectionScore score = DetectorSettings{}.score;
+struct DetectorChoices : DetectorCoreSettings {
   std::optional<double> threshold;  ///< unset: the false-alarm rate's, else default_threshold
   std::optional<double> false_alarm_rate_per_h;  ///< for the surprise only
-  double max_gap_s = DetectorSettings{}.max_gap_s;
-  std::optional<double> position_noise_m;  ///< unset: the calibration's tracking noise
-  std::uint64_t seed = 1;
-  int threads = 0;
+  std::optional<double> position_noise_m;        ///< unset: the calibration's tracking noise
 };
 
 /// The settings of `choices`: the threshold given, or for the surprise that of the false-alarm
