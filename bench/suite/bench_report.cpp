@@ -53,15 +53,24 @@ Fidelity fidelity_from(const json& j) {
   Fidelity f;
   f.name = j.at("name").get<std::string>();
   f.preset = j.value("preset", f.name);
-  f.dynamics = j.at("dynamics").get<std::string>() == "rigid_body" ? Dynamics::rigid_body
-                                                                   : Dynamics::kinematic;
-  f.sensor = j.at("sensor").get<std::string>() == "ray" ? SensorModel::ray : SensorModel::lookup;
-  f.rays_per_sensor = j.at("rays_per_sensor").get<int>();
-  f.dt_s = j.at("dt_s").get<double>();
-  f.substeps = j.at("substeps").get<int>();
-  f.sensor_refresh_hz = j.at("sensor_refresh_hz").get<double>();
-  f.reading_noise = j.at("reading_noise").get<bool>();
-  f.wheel_noise = j.at("wheel_noise").get<bool>();
+  for (const FidelityField& a : kFidelityFields) {
+    if (!j.contains(a.key)) continue;  // a report older than the axis (solver_iterations)
+    const json& v = j.at(a.key);
+    switch (a.type) {
+      case FidelityFieldType::choice:
+        a.set_choice(f, v.get<std::string>() == a.choices[1] ? 1 : 0);
+        break;
+      case FidelityFieldType::integer:
+        f.*a.integer = v.get<int>();
+        break;
+      case FidelityFieldType::number:
+        f.*a.number = v.get<double>();
+        break;
+      case FidelityFieldType::flag:
+        f.*a.flag = v.get<bool>();
+        break;
+    }
+  }
   return f;
 }
 

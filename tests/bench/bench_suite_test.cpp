@@ -7,6 +7,9 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "foresight/core/error.hpp"
 #include "foresight/model/scene.hpp"
@@ -184,9 +187,20 @@ TEST(BenchSuite, MeasuresTheSampleDataAndReadsItsJsonBack) {
   EXPECT_LE(r.auc().mean, 1.0);
 
   const test::ScratchDir dir;
+  report.levels.front().fidelity.solver_iterations = 3;  // every axis is read back, this one too
   write_file_atomically(dir.file("bench.json"), bench_json(report));
   const std::vector<LevelResult> back = read_bench_levels(dir.file("bench.json"));
   ASSERT_EQ(back.size(), 1u);
+  const auto axes = [](const Fidelity& f) {
+    std::vector<std::string> v;
+    visit_axes(f, [&v](const char*, const auto& x) {
+      std::ostringstream s;
+      s << x;
+      v.push_back(s.str());
+    });
+    return v;
+  };
+  EXPECT_EQ(axes(back[0].fidelity), axes(r.fidelity));
   EXPECT_EQ(back[0].name, "minimal");
   EXPECT_EQ(back[0].speed_on(1)->wall_s, r.speed_on(1)->wall_s);
   ASSERT_EQ(back[0].seeds.size(), r.seeds.size());
