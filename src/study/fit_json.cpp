@@ -1,5 +1,6 @@
 #include "study/fit_json.hpp"
 
+#include "calibrate/sweep_geometry.hpp"
 #include "foresight/calibrate/ir_evaluation.hpp"
 #include "foresight/calibrate/ir_ray_fit.hpp"
 #include "study/result_json.hpp"
@@ -23,6 +24,16 @@ nlohmann::json motion_json(const WheelGeometryCalibration& wheels, double lag_s,
                         {"pivot_x_m", pivot.pivot_x_m},
                         {"pivot_y_m", pivot.pivot_y_m},
                         {"wheel_speed_noise_steps_s", noise_steps_s}};
+}
+
+/// The residual fields of one surface, as the top-level ones of the ray fit.
+nlohmann::json surface_residuals_json(const IrSurfaceResiduals& s) {
+  return {{"ray_residual_rms_counts", s.rms_counts},
+          {"ray_per_sensor_rms_counts", s.per_sensor_rms_counts},
+          {"noise_floor_counts", s.noise_floor_counts},
+          {"per_sensor_noise_floor_counts", s.per_sensor_noise_floor_counts},
+          {"cells", s.cells},
+          {"readings", s.readings}};
 }
 
 }  // namespace
@@ -59,6 +70,12 @@ nlohmann::json ir_refit_json(const IrRefit& refit, const std::string& surface, b
     out["noise_floor_counts"] = f.noise_floor_counts;
     out["reduced_chi2"] = f.reduced_chi2;
     out["converged"] = f.converged;
+    nlohmann::json per_surface = nlohmann::json::object();
+    for (const auto& [name, residuals] : f.per_surface)
+      per_surface[name] = surface_residuals_json(residuals);
+    out["per_surface"] = per_surface;
+    if (f.per_surface.count(kEpuckShellSurface) != 0)
+      out["per_surface"][kEpuckShellSurface]["reduced_chi2"] = f.shell_reduced_chi2;
     residual_rms = f.residual_rms_counts;
   }
   out["parameters"] = parameters;
