@@ -54,15 +54,11 @@ void add_common_options(CLI::App& cmd, CommonOptions& o) {
 }
 
 void add_seed_option(CLI::App& cmd, unsigned long long& seed, const std::string& help) {
-  cmd.add_option("--seed", seed, help)
-      ->transform(decimal_integer(0, std::numeric_limits<std::uint64_t>::max()))
-      ->capture_default_str();
+  add_ranged_option(cmd, "--seed", seed, help, 0, std::numeric_limits<std::uint64_t>::max());
 }
 
 void add_threads_option(CLI::App& cmd, int& threads, const std::string& help) {
-  cmd.add_option("--threads", threads, help)
-      ->transform(decimal_integer(0, 1024))
-      ->capture_default_str();
+  add_ranged_option(cmd, "--threads", threads, help, 0, 1024);
 }
 
 CLI::Option* add_int_option(CLI::App& cmd, const std::string& name, int& value,

@@ -166,12 +166,10 @@ void add_sweep_verb(CLI::App& app) {
                       "the job(s) to run: N, A-B or a comma list, counting from 0 (default: "
                       "$SLURM_ARRAY_TASK_ID)");
   run_cmd->add_flag("--all", run->all, "run every job, one after another, in this process");
-  run_cmd
-      ->add_option("--chunk", run->chunk,
-                   "the index names a chunk of K consecutive jobs (one Slurm task or one "
-                   "parallel slot runs K jobs)")
-      ->transform(decimal_integer(1, 1000000))
-      ->capture_default_str();
+  add_ranged_option(*run_cmd, "--chunk", run->chunk,
+                    "the index names a chunk of K consecutive jobs (one Slurm task or one "
+                    "parallel slot runs K jobs)",
+                    1, 1000000);
   add_threads_option(*run_cmd, run->threads,
                      "threads per job (default 1: the engines run a job per core)");
   add_json_option(*run_cmd, run->json);
@@ -182,9 +180,8 @@ void add_sweep_verb(CLI::App& app) {
       run_merge);
   merge_cmd->add_option("results", merge->results, "the results folder")->required();
   merge_cmd->add_option("--out", merge->out, "folder for the tables and figure")->required();
-  merge_cmd->add_option("--resamples", merge->resamples, "bootstrap resamples")
-      ->transform(decimal_integer(100, 1000000))
-      ->capture_default_str();
+  add_ranged_option(*merge_cmd, "--resamples", merge->resamples, "bootstrap resamples", 100,
+                    1000000);
   add_json_option(*merge_cmd, merge->json);
 }
 

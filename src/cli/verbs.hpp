@@ -42,6 +42,16 @@ using io::parse_decimal_integer;  // the flags' integers (io/decimal_integer.hpp
 /// 2^64-1 as 2^64-1 for an unsigned flag, and "010" as 8, "0x10" as 16 for any.
 CLI::Validator decimal_integer(std::int64_t lo, std::uint64_t hi);
 
+/// Adds integer option `name` filling `value`: a decimal integer in [lo, hi] (decimal_integer),
+/// its default shown in --help.
+template <typename T>
+CLI::Option* add_ranged_option(CLI::App& cmd, const std::string& name, T& value,
+                               const std::string& help, std::int64_t lo, std::uint64_t hi) {
+  return cmd.add_option(name, value, help)
+      ->transform(decimal_integer(lo, hi))
+      ->capture_default_str();
+}
+
 /// Adds --seed (a decimal integer in [0, 2^64-1]) filling `seed`.
 void add_seed_option(CLI::App& cmd, unsigned long long& seed, const std::string& help);
 /// Adds --threads (a decimal integer in [0, 1024]) filling `threads`.

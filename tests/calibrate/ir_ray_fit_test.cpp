@@ -118,12 +118,23 @@ IrRayModel typical_truth() {
   return truth;
 }
 
-TEST(IrRayFit, RecoversTheParametersOfDataFromTheModelWithinTheirUncertainty) {
-  FORESIGHT_STATISTICAL_TEST();
+// What the fits of synthetic sweeps share: the typical truth, the raycast preset's rays, and the
+// sheets' sweep drawn from them (seed 11).
+class SyntheticSweepFit : public ::testing::Test {
+ protected:
+  static IrRayFitOptions preset_options() {
+    IrRayFitOptions o;
+    o.rays_per_sensor = preset_rays();
+    return o;
+  }
   const IrRayModel truth = typical_truth();
-  IrRayFitOptions o;
-  o.rays_per_sensor = preset_rays();
-  const IrRayFit f = fit_ray_model(synthetic_sweep(truth, o.rays_per_sensor, 11), o, "synthetic");
+  const IrRayFitOptions o = preset_options();
+  const std::vector<SweepReading> sheets = synthetic_sweep(truth, o.rays_per_sensor, 11);
+};
+
+TEST_F(SyntheticSweepFit, RecoversTheParametersOfDataFromTheModelWithinTheirUncertainty) {
+  FORESIGHT_STATISTICAL_TEST();
+  const IrRayFit f = fit_ray_model(sheets, o, "synthetic");
   EXPECT_TRUE(f.converged);
   EXPECT_NEAR(f.reduced_chi2, 1.0, 0.15);
   int within_2se = 0, total = 0;
@@ -179,12 +190,8 @@ std::vector<SweepReading> synthetic_shell_sweep(const IrRayModel& truth, int ray
   return sweep;
 }
 
-TEST(IrRayFit, RecoversASyntheticShellReflectanceAndKeepsTheSheetsFit) {
+TEST_F(SyntheticSweepFit, RecoversASyntheticShellReflectanceAndKeepsTheSheetsFit) {
   FORESIGHT_STATISTICAL_TEST();
-  const IrRayModel truth = typical_truth();
-  IrRayFitOptions o;
-  o.rays_per_sensor = preset_rays();
-  const std::vector<SweepReading> sheets = synthetic_sweep(truth, o.rays_per_sensor, 11);
   std::vector<SweepReading> both = sheets;
   const std::vector<SweepReading> shell = synthetic_shell_sweep(truth, o.rays_per_sensor, 0.62, 12);
   both.insert(both.end(), shell.begin(), shell.end());
