@@ -44,19 +44,6 @@ std::vector<std::string> selection(const std::vector<std::string>& bodies) {
   return {};
 }
 
-std::string window_line(const std::string& body, const DetectionWindow& w) {
-  char b[256];
-  if (w.skipped) {
-    std::snprintf(b, sizeof b, "%-12s %6d %8.2f %8.2f  skipped: ", body.c_str(), w.index, w.t0_s,
-                  w.t1_s);
-    return b + w.skip_reason;
-  }
-  std::snprintf(b, sizeof b, "%-12s %6d %8.2f %8.2f %11.4f %11.4f %11.2f %9.2g  %s", body.c_str(),
-                w.index, w.t0_s, w.t1_s, w.distance_m, w.smoothed_m, w.mahalanobis, w.p_value,
-                w.fault ? "FAULT" : "-");
-  return b;
-}
-
 }  // namespace
 
 void add_follow_flags(CLI::App& cmd, FollowFlags& f) {
@@ -117,8 +104,8 @@ class FollowReport {
         stream_.source().c_str(), stream_.format().c_str(), settings_.period_s, settings_.samples,
         scene.fidelity.name.c_str(), static_cast<unsigned long long>(settings_.seed),
         to_string(settings_.score).c_str(), settings_.threshold);
-    std::printf("%-12s %6s %8s %8s %11s %11s %11s %9s  %s\n", "body", "window", "t0_s", "t1_s",
-                "distance_m", "smoothed_m", "mahalanobis", "p_value", "fault");
+    const std::string body_column = "body";
+    std::printf("%s\n", window_text_header(&body_column).c_str());
     std::fflush(stdout);
   }
 
@@ -141,7 +128,7 @@ class FollowReport {
           std::chrono::duration<double>(std::chrono::steady_clock::now() - e.read_at).count();
       write_record(j.dump());
     } else {
-      write_record(window_line(name, w));
+      write_record(window_text_row(w, &name));
     }
     if (w.skipped) {  // a gap in the tracking (or a start the model refuses)
       std::fprintf(stderr, "detect: body '%s', window %d (t = %.2f to %.2f s) skipped: %s\n",

@@ -153,4 +153,31 @@ std::vector<std::string> write_figures(const std::string& kind, const nlohmann::
   return written;
 }
 
+namespace {
+// A first column of at least 12 characters and a space (printf's "%-12s ", without its limit).
+std::string padded_column(const std::string& text) {
+  return text + std::string(text.size() < 12 ? 12 - text.size() : 0, ' ') + ' ';
+}
+}  // namespace
+
+std::string window_text_header(const std::string* body_column) {
+  char b[256];
+  std::snprintf(b, sizeof b, "%6s %8s %8s %11s %11s %11s %9s  %s", "window", "t0_s", "t1_s",
+                "distance_m", "smoothed_m", "mahalanobis", "p_value", "fault");
+  return body_column ? padded_column(*body_column) + b : std::string(b);
+}
+
+std::string window_text_row(const DetectionWindow& w, const std::string* body) {
+  const std::string row = body ? padded_column(*body) : std::string();
+  char b[256];
+  if (w.skipped) {
+    std::snprintf(b, sizeof b, "%6d %8.2f %8.2f  skipped: ", w.index, w.t0_s, w.t1_s);
+    return row + b + w.skip_reason;
+  }
+  std::snprintf(b, sizeof b, "%6d %8.2f %8.2f %11.4f %11.4f %11.2f %9.2g  %s", w.index, w.t0_s,
+                w.t1_s, w.distance_m, w.smoothed_m, w.mahalanobis, w.p_value,
+                w.fault ? "FAULT" : "-");
+  return row + b;
+}
+
 }  // namespace foresight::cli

@@ -73,4 +73,10 @@ void require_figures_possible(const std::string& dir);
 std::vector<std::string> write_figures(const std::string& kind, const nlohmann::json& data,
                                        const std::string& dir, StagedOutputs& outputs);
 
+/// The text table of detection windows (detect, detect --follow), one writer for both: its
+/// header line and one window's row (a skipped window says why), each without a line end; with
+/// `body` non-null its first column is the body's name, 12 wide.
+std::string window_text_header(const std::string* body_column);
+std::string window_text_row(const DetectionWindow& w, const std::string* body);
+
 }  // namespace foresight::cli

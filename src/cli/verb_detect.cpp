@@ -70,16 +70,9 @@ void print_text(const DetectionRun& run, const nlohmann::json& j, const Scene& s
   std::printf("fault flag: %s >= %.4g%s", what.c_str(), s.threshold, metres ? " m" : "");
   if (s.score == DetectionScore::surprise)
     std::printf(" (p-value <= %.3g)", std::pow(10.0, -s.threshold));
-  std::printf("\n%6s %8s %8s %11s %11s %11s %9s  %s\n", "window", "t0_s", "t1_s", "distance_m",
-              "smoothed_m", "mahalanobis", "p_value", "fault");
-  for (const DetectionWindow& w : run.windows) {
-    if (w.skipped) {
-      std::printf("%6d %8.2f %8.2f  skipped: %s\n", w.index, w.t0_s, w.t1_s, w.skip_reason.c_str());
-      continue;
-    }
-    std::printf("%6d %8.2f %8.2f %11.4f %11.4f %11.2f %9.2g  %s\n", w.index, w.t0_s, w.t1_s,
-                w.distance_m, w.smoothed_m, w.mahalanobis, w.p_value, w.fault ? "FAULT" : "-");
-  }
+  std::printf("\n%s\n", window_text_header(nullptr).c_str());
+  for (const DetectionWindow& w : run.windows)
+    std::printf("%s\n", window_text_row(w, nullptr).c_str());
   if (run.first_alarm_s) {
     std::printf("fault detected at t = %s", seconds(*run.first_alarm_s).c_str());
     if (!j["onset_s"].is_null()) {
