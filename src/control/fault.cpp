@@ -56,12 +56,27 @@ const char* kGrammar =
     "expected left|right=SCALE, left|right=stuck, bias=left|right:STEPS, irI=dead|stuck|noisy:SD "
     "(I in 0..7), each with an optional @ONSET in seconds";
 
+/// The robot a fault's "epuckK:" prefix names (0-based), taking it off `what`; kEveryRobot
+/// without one.
+int robot_prefix(const std::string& item, std::string& what) {
+  const auto colon = what.find(':');
+  if (what.compare(0, 5, "epuck") != 0 || colon == std::string::npos) return kEveryRobot;
+  const std::string k = what.substr(5, colon - 5);
+  const bool digits = !k.empty() && k.size() <= 6 && k[0] != '0' &&
+                      k.find_first_not_of("0123456789") == std::string::npos;
+  if (!digits || std::stoi(k) > kMaxFaultRobot)
+    refuse(item, "a fault's robot is epuckK: with K a whole number from 1 (the first start)");
+  what.erase(0, colon + 1);
+  return std::stoi(k) - 1;
+}
+
 Fault parse_item(const std::string& item) {
   std::string what = item;
   Fault f;
-  if (const auto at = item.find('@'); at != std::string::npos) {
-    what = item.substr(0, at);
-    std::string onset = item.substr(at + 1);
+  f.robot = robot_prefix(item, what);
+  if (const auto at = what.find('@'); at != std::string::npos) {
+    std::string onset = what.substr(at + 1);
+    what = what.substr(0, at);
     if (!onset.empty() && onset.back() == 's') onset.pop_back();
     if (!parse_number(onset, f.onset_s) || f.onset_s < 0.0)
       refuse(item, "the onset after @ must be a finite number of seconds >= 0");
@@ -148,7 +163,8 @@ void validate(const Faults& faults) {
     if (f.kind == FaultKind::wheel_bias)
       value_ok = std::isfinite(f.value) && std::abs(f.value) <= kMaxBiasStepsS;
     if (f.kind == FaultKind::ir_noisy) value_ok = f.value > 0.0 && f.value <= kIrMaxReading;
-    if (!target_ok || !value_ok || !std::isfinite(f.onset_s) || f.onset_s < 0.0)
+    const bool robot_ok = f.robot == kEveryRobot || (f.robot >= 0 && f.robot < kMaxFaultRobot);
+    if (!target_ok || !value_ok || !robot_ok || !std::isfinite(f.onset_s) || f.onset_s < 0.0)
       throw FieldError("fault", std::string("a ") + fault_kind_name(f.kind) +
                                     " fault with target " + std::to_string(f.target) + ", value " +
                                     exact_text(f.value) + " and onset " + exact_text(f.onset_s) +
@@ -179,24 +195,25 @@ std::string fault_target_name(const Fault& f) {
 std::string format_fault(const Fault& f) {
   const std::string target = fault_target_name(f);
   std::string text;
+  if (f.robot != kEveryRobot) text = "epuck" + std::to_string(f.robot + 1) + ":";
   switch (f.kind) {
     case FaultKind::wheel_scale:
-      text = target + "=" + exact_text(f.value);
+      text += target + "=" + exact_text(f.value);
       break;
     case FaultKind::wheel_stuck:
-      text = target + "=stuck";
+      text += target + "=stuck";
       break;
     case FaultKind::wheel_bias:
-      text = "bias=" + target + ":" + (f.value >= 0.0 ? "+" : "") + exact_text(f.value);
+      text += "bias=" + target + ":" + (f.value >= 0.0 ? "+" : "") + exact_text(f.value);
       break;
     case FaultKind::ir_dead:
-      text = target + "=dead";
+      text += target + "=dead";
       break;
     case FaultKind::ir_stuck:
-      text = target + "=stuck";
+      text += target + "=stuck";
       break;
     case FaultKind::ir_noisy:
-      text = target + "=noisy:" + exact_text(f.value);
+      text += target + "=noisy:" + exact_text(f.value);
       break;
   }
   if (f.onset_s != 0.0) text += "@" + exact_text(f.onset_s);

@@ -18,10 +18,35 @@ void require_start_uncertainty(double position_sd_m, double heading_sd_rad) {
     throw FieldError("start_heading_sd_rad", "must be in [0, pi] rad");
 }
 
+SwarmStart PredictionRequest::swarm_start() const {
+  SwarmStart s;
+  s.robots.push_back(start_pose());
+  for (const Pose2& p : others) s.robots.push_back(start_pose_of(p));
+  s.replayed = replayed;
+  return s;
+}
+
+namespace {
+bool finite(const Pose2& p) {
+  return std::isfinite(p.x_m) && std::isfinite(p.y_m) && std::isfinite(p.theta_rad);
+}
+
+/// Mean, covariance and circular mean heading of `d.endpoints`.
+void summarise(PoseDistribution& d) {
+  position_statistics(d.endpoints, d.mean_m, d.cov_m2);
+  double s = 0.0, c = 0.0;
+  for (const Pose2& p : d.endpoints) {
+    s += std::sin(p.theta_rad);
+    c += std::cos(p.theta_rad);
+  }
+  d.mean_theta_rad = std::atan2(s, c);
+}
+}  // namespace
+
 void validate(const PredictionRequest& r) {
-  if (!std::isfinite(r.start.x_m) || !std::isfinite(r.start.y_m) ||
-      !std::isfinite(r.start.theta_rad))
-    throw FieldError("start", "must be a finite pose");
+  if (!finite(r.start)) throw FieldError("start", "must be a finite pose");
+  for (const Pose2& p : r.others)
+    if (!finite(p)) throw FieldError("others", "must be finite poses");
   require_in_open_closed("horizon_s", r.horizon_s, 0.0, 3600.0, "s");
   if (std::llround(r.horizon_s / kControlPeriodS) < 1)
     throw FieldError("horizon_s", "must be at least one 10 ms control step");
@@ -77,11 +102,16 @@ void position_statistics(const std::vector<Pose2>& poses, std::array<double, 2>&
 
 Prediction predict(const Simulator& simulator, const PredictionRequest& request) {
   validate(request);
-  simulator.check_start(request.start);
+  const bool swarm = request.swarm();
+  const SwarmStart swarm_start = swarm ? request.swarm_start() : SwarmStart{};
+  if (swarm)
+    simulator.check_swarm_start(swarm_start);
+  else
+    simulator.check_start(request.start);
   Prediction out;
   out.control_steps = std::llround(request.horizon_s / kControlPeriodS);
   out.horizon_s = double(out.control_steps) * kControlPeriodS;
-  out.endpoints.resize(static_cast<std::size_t>(request.samples));
+  const auto samples = static_cast<std::size_t>(request.samples);
   out.threads_used = resolve_threads(request.threads, request.samples);
 
   // Chunks of eight, the kinematic simulator's widest lanes (smaller chunks would leave its
@@ -90,6 +120,28 @@ Prediction predict(const Simulator& simulator, const PredictionRequest& request)
   // of fewer than eight (bench/results/README.md, "Measured choices in the code").
   const int per_thread = (request.samples + out.threads_used - 1) / out.threads_used;
   const int chunk = per_thread >= 16 * 8 ? 8 : per_thread;
+  if (swarm) {
+    // Rollout-major (out[i * R + j]: robot j of rollout i), then each robot's endpoints.
+    const std::size_t robots = swarm_start.robots.size();
+    std::vector<Pose2> all(samples * robots);
+    run_in_chunks(
+        request.samples, chunk, out.threads_used,
+        [&](int, int begin, int end) {
+          simulator.swarm_rollouts(swarm_start, out.control_steps, request.seed,
+                                   static_cast<std::uint64_t>(begin), end - begin,
+                                   all.data() + std::size_t(begin) * robots);
+        },
+        request.cancel);
+    out.others.resize(robots - 1);
+    for (std::size_t j = 0; j < robots; ++j) {
+      PoseDistribution& d = j == 0 ? out : out.others[j - 1];
+      d.endpoints.resize(samples);
+      for (std::size_t i = 0; i < samples; ++i) d.endpoints[i] = all[i * robots + j];
+      summarise(d);
+    }
+    return out;
+  }
+  out.endpoints.resize(samples);
   run_in_chunks(
       request.samples, chunk, out.threads_used,
       [&](int, int begin, int end) {
@@ -99,13 +151,7 @@ Prediction predict(const Simulator& simulator, const PredictionRequest& request)
       },
       request.cancel);
 
-  position_statistics(out.endpoints, out.mean_m, out.cov_m2);
-  double s = 0.0, c = 0.0;
-  for (const Pose2& p : out.endpoints) {
-    s += std::sin(p.theta_rad);
-    c += std::cos(p.theta_rad);
-  }
-  out.mean_theta_rad = std::atan2(s, c);
+  summarise(out);
   return out;
 }
 

@@ -3,6 +3,9 @@
 #include <cmath>
 #include <sstream>
 
+#include "foresight/core/error.hpp"
+#include "rollout/swarm_start.hpp"
+
 namespace foresight {
 namespace {
 
@@ -41,6 +44,76 @@ void Simulator::rollouts(const StartPose& start, std::int64_t control_steps, std
                          std::uint64_t first_stream, int count, Pose2* out) const {
   for (int i = 0; i < count; ++i)
     out[i] = rollout(start, control_steps, seed, first_stream + std::uint64_t(i), nullptr);
+}
+
+namespace {
+bool alone(const SwarmStart& start) { return start.robots.size() == 1 && start.replayed.empty(); }
+
+[[noreturn]] void refuse_swarm() {
+  throw InputError("this simulator simulates one robot alone, not a swarm");
+}
+
+std::string robot_name(std::size_t j) { return "robot " + std::to_string(j + 1); }
+}  // namespace
+
+void Simulator::swarm_rollout(const SwarmStart& start, std::int64_t control_steps,
+                              std::uint64_t seed, std::uint64_t stream, Pose2* out,
+                              std::vector<std::vector<TraceRow>>* traces) const {
+  if (!alone(start)) refuse_swarm();
+  if (traces != nullptr) traces->assign(1, {});
+  out[0] = rollout(start.robots[0], control_steps, seed, stream,
+                   traces != nullptr ? &(*traces)[0] : nullptr);
+}
+
+void Simulator::swarm_rollouts(const SwarmStart& start, std::int64_t control_steps,
+                               std::uint64_t seed, std::uint64_t first_stream, int count,
+                               Pose2* out) const {
+  const std::size_t robots = start.robots.size();
+  for (int i = 0; i < count; ++i)
+    swarm_rollout(start, control_steps, seed, first_stream + std::uint64_t(i),
+                  out + std::size_t(i) * robots, nullptr);
+}
+
+void Simulator::check_swarm_start(const SwarmStart& start) const {
+  if (start.robots.empty()) throw InputError("a swarm needs at least one robot");
+  if (!alone(start)) refuse_swarm();
+  check_start(start.robots[0].pose);
+}
+
+void require_swarm_layout(const Simulator& simulator, const SwarmStart& start,
+                          double body_radius_m) {
+  if (start.robots.empty()) throw InputError("a swarm needs at least one robot");
+  std::vector<Pose2> at;  // every robot's first pose: the simulated ones, then the replayed
+  for (std::size_t j = 0; j < start.robots.size(); ++j) {
+    const StartPose& r = start.robots[j];
+    if (r.t0_s != start.robots[0].t0_s || r.moving != start.robots[0].moving)
+      throw InputError(robot_name(j) + " starts at another run time or motion than robot 1");
+    at.push_back(r.pose);
+  }
+  for (const ReplayedRobot& r : start.replayed) {
+    if (r.poses.empty()) throw InputError(robot_name(at.size()) + " has an empty path");
+    for (const Pose2& p : r.poses)
+      if (!std::isfinite(p.x_m) || !std::isfinite(p.y_m) || !std::isfinite(p.theta_rad))
+        throw InputError(robot_name(at.size()) + "'s path has a pose that is not finite");
+    at.push_back(r.poses.front());
+  }
+  for (std::size_t j = 0; j < at.size(); ++j) {
+    try {
+      simulator.check_start(at[j]);
+    } catch (const InputError& e) {
+      throw InputError(robot_name(j) + ": " + e.what());
+    }
+  }
+  const double apart_m = 2.0 * body_radius_m - 1e-9;
+  for (std::size_t j = 0; j < at.size(); ++j)
+    for (std::size_t i = j + 1; i < at.size(); ++i)
+      if (std::hypot(at[i].x_m - at[j].x_m, at[i].y_m - at[j].y_m) < apart_m) {
+        std::ostringstream s;
+        s << robot_name(j) << " at (" << at[j].x_m << ", " << at[j].y_m << ") m and "
+          << robot_name(i) << " at (" << at[i].x_m << ", " << at[i].y_m
+          << ") m overlap: their centres must be at least " << 2.0 * body_radius_m << " m apart";
+        throw InputError(s.str());
+      }
 }
 
 std::vector<TraceRow> rollout_trace(const Simulator& simulator, const Pose2& start,

@@ -5,7 +5,10 @@
 /// The text form, as `--fault` and the Python module's `fault=` take it (items separated by
 /// commas, and `--fault` repeatable; "" or "none" is healthy):
 ///
-///   fault  := what [ "@" ONSET [ "s" ] ]         ONSET: run time in seconds, finite, >= 0
+///   fault  := [ "epuck" K ":" ] what [ "@" ONSET [ "s" ] ]
+///                                                K: the robot of a swarm it hits (1, 2, ... in the
+///                                                order of the starts), without it every robot;
+///                                                ONSET: run time in seconds, finite, >= 0
 ///   what   := WHEEL "=" SCALE                    the wheel's command times SCALE, in [0, 2]
 ///           | WHEEL "=stuck"                     the wheel does not turn, whatever it is told
 ///           | "bias=" WHEEL ":" STEPS            STEPS steps/s (signed, within +-2000) added to
@@ -16,7 +19,7 @@
 ///   WHEEL  := "left" | "right"
 ///
 /// e.g. `left=0.85` (the recorded fault, from t = 0), `left=0.85@60`, `ir3=dead@30`,
-/// `bias=right:-40@10s`, `left=0.9,ir5=noisy:25@20`.
+/// `bias=right:-40@10s`, `left=0.9,ir5=noisy:25@20`, `epuck3:left=0.85@60`.
 ///
 /// What the faults do at a control step, with the faults whose onset has come:
 ///   command = clamp(round((law + bias) * scale), -1000, 1000) per wheel (rounded half away
@@ -64,15 +67,23 @@ enum class FaultKind {
 inline constexpr int kLeftWheel = 0;
 inline constexpr int kRightWheel = 1;
 
+/// A fault's robot when it hits every robot of a swarm (Fault::robot).
+inline constexpr int kEveryRobot = -1;
+/// The most robots a swarm fault may name (epuck1 .. epuck<kMaxFaultRobot>).
+inline constexpr int kMaxFaultRobot = 100000;
+
 /// One fault: kind, target (a wheel: kLeftWheel or kRightWheel; a sensor: its index 0..7),
-/// value (see FaultKind) and onset (run time, s).
+/// value (see FaultKind), onset (run time, s) and robot (0-based index of the robot of a swarm
+/// it hits, or kEveryRobot).
 struct Fault {
   FaultKind kind = FaultKind::wheel_scale;
   int target = kLeftWheel;
   double value = 1.0;
   double onset_s = 0.0;
+  int robot = kEveryRobot;
   bool operator==(const Fault& o) const {
-    return kind == o.kind && target == o.target && value == o.value && onset_s == o.onset_s;
+    return kind == o.kind && target == o.target && value == o.value && onset_s == o.onset_s &&
+           robot == o.robot;
   }
 };
 
@@ -80,6 +91,20 @@ struct Fault {
 struct Faults {
   std::vector<Fault> list;
   bool healthy() const { return list.empty(); }
+  /// The faults that hit robot `robot` (0-based) of a swarm: those naming it and those naming
+  /// none, in order.
+  Faults of_robot(int robot) const {
+    Faults out;
+    for (const Fault& f : list)
+      if (f.robot == kEveryRobot || f.robot == robot) out.list.push_back(f);
+    return out;
+  }
+  /// The highest robot index a fault names (kEveryRobot when none names one).
+  int highest_robot() const {
+    int r = kEveryRobot;
+    for (const Fault& f : list) r = f.robot > r ? f.robot : r;
+    return r;
+  }
 };
 
 /// Parses the text form above. Throws FieldError("fault", ...) naming the bad item: an unknown
@@ -94,7 +119,7 @@ FORESIGHT_API Faults parse_faults(const std::vector<std::string>& texts);
 FORESIGHT_API void validate(const Faults& faults);
 
 /// The text form of one fault (parse_faults reads it back to an equal value), e.g.
-/// "left=0.85@60"; the onset is left out when it is 0.
+/// "left=0.85@60" or "epuck3:left=0.85@60"; the onset is left out when it is 0.
 FORESIGHT_API std::string format_fault(const Fault& fault);
 /// The faults' text forms joined by commas; "none" for none.
 FORESIGHT_API std::string format_faults(const Faults& faults);

@@ -11,7 +11,9 @@
 
 namespace foresight {
 
-/// What to predict.
+/// What to predict: one robot from `start`, or a swarm (rollout/simulator.hpp SwarmStart): robot 0
+/// from `start`, robots 1, 2, ... from `others`, all with the same uncertainty, motion and t0,
+/// among the robots `replayed` moves along their paths.
 struct PredictionRequest {
   Pose2 start;
   double horizon_s = 5.0;  ///< rounded to whole 10 ms control steps
@@ -30,25 +32,43 @@ struct PredictionRequest {
   /// When set, polled between chunks of rollouts: once it is true, predict() stops and throws
   /// Cancelled (core/cancel.hpp). The flag must outlive the call.
   const std::atomic<bool>* cancel = nullptr;
+  std::vector<Pose2> others{};            ///< the other simulated robots of a swarm (robots 1, ...)
+  std::vector<ReplayedRobot> replayed{};  ///< robots that follow given paths
 
-  /// The start as the simulators take it.
-  StartPose start_pose() const {
-    StartPose s{start, start_position_sd_m, start_heading_sd_rad};
+  /// The start of robot 0 as the simulators take it.
+  StartPose start_pose() const { return start_pose_of(start); }
+  /// The start of a robot at `pose` with this request's uncertainty, motion and t0.
+  StartPose start_pose_of(const Pose2& pose) const {
+    StartPose s{pose, start_position_sd_m, start_heading_sd_rad};
     s.moving = start_moving;
     s.t0_s = t0_s;
     return s;
   }
+  /// Whether this is a swarm (others or replayed robots).
+  bool swarm() const { return !others.empty() || !replayed.empty(); }
+  /// The swarm's start: robot 0, then the others; the replayed robots.
+  SwarmStart swarm_start() const;
 };
 
-/// The predicted distribution of the pose at start + horizon.
-struct Prediction {
-  double horizon_s = 0.0;  ///< the horizon actually simulated (whole control steps)
-  std::int64_t control_steps = 0;
+/// The predicted distribution of one robot's pose at start + horizon.
+struct PoseDistribution {
   std::vector<Pose2> endpoints;                   ///< endpoint of rollout i at index i
   std::array<double, 2> mean_m{};                 ///< mean endpoint position (x, y)
   std::array<std::array<double, 2>, 2> cov_m2{};  ///< sample covariance (n - 1); 0 for one sample
   double mean_theta_rad = 0.0;                    ///< circular mean of the endpoint headings
+};
+
+/// The predicted distribution of the pose at start + horizon: robot 0's (its fields), and in a
+/// swarm the other simulated robots' (`others`, robot j at index j - 1).
+struct Prediction : PoseDistribution {
+  double horizon_s = 0.0;  ///< the horizon actually simulated (whole control steps)
+  std::int64_t control_steps = 0;
   int threads_used = 1;
+  std::vector<PoseDistribution> others;
+  /// Robot j's distribution (0: this one's fields).
+  const PoseDistribution& robot(std::size_t j) const { return j == 0 ? *this : others[j - 1]; }
+  /// Simulated robots: 1 + others.
+  std::size_t robots() const { return 1 + others.size(); }
 };
 
 /// The largest uncertainty of a start: position sd (m) and heading sd (rad; degrees for a
@@ -62,14 +82,15 @@ inline constexpr double kMaxStartHeadingSdRad = 3.14159265358979323846;
 /// check of a start's uncertainty, for predictions, the detector and the repeated-runs analysis.
 FORESIGHT_API void require_start_uncertainty(double position_sd_m, double heading_sd_rad);
 
-/// Throws FieldError unless the request is usable: finite start, horizon in (0, 3600] s,
-/// samples in [1, 1000000], threads in [0, 1024], start uncertainties finite, position sd in
-/// [0, 0.1] m and heading sd in [0, pi] rad, t0_s in [0, 1e9] s.
+/// Throws FieldError unless the request is usable: finite starts (others too), horizon in (0, 3600]
+/// s, samples in [1, 1000000], threads in [0, 1024], start uncertainties finite, position sd in [0,
+/// 0.1] m and heading sd in [0, pi] rad, t0_s in [0, 1e9] s.
 FORESIGHT_API void validate(const PredictionRequest& request);
 
-/// Runs request.samples rollouts of `simulator`; rollout i uses random stream i of the seed and
-/// the work is split over threads so that the result is bit-identical for any thread count.
-/// Throws InputError for a bad request or a start pose the simulator refuses.
+/// Runs request.samples rollouts of `simulator` (of the whole swarm for a swarm request:
+/// Simulator::swarm_rollouts); rollout i uses random stream i of the seed and the work is split
+/// over threads so that the result is bit-identical for any thread count. Throws InputError for
+/// a bad request or a start the simulator refuses (check_start, check_swarm_start).
 FORESIGHT_API Prediction predict(const Simulator& simulator, const PredictionRequest& request);
 
 /// Mean and sample covariance of the positions of `poses` (n - 1 denominator), summed in index

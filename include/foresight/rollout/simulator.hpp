@@ -40,6 +40,29 @@ struct StartPose {
   double t0_s = 0.0;
 };
 
+/// The noise streams of robot j of a swarm: rollout stream s gives robot j stream
+/// s + j * kRobotStreamStride of the seed (and that stream's side, tail and fault streams), so
+/// that robot 0 draws what a robot alone draws, and no robot's draws depend on another's.
+inline constexpr std::uint64_t kRobotStreamStride = std::uint64_t(1) << 40;
+
+/// A robot of a swarm that is not simulated but moves along a given path (a tracked neighbour:
+/// `detect --swarm --neighbours replayed`): the simulated robots' sensors see its shell and they
+/// are pushed out of it; it is not pushed, senses nothing and has no noise.
+struct ReplayedRobot {
+  /// poses[k]: its pose at the start of control step k (k = 0: the rollouts' start); past the
+  /// last it holds the last. Not empty.
+  std::vector<Pose2> poses;
+};
+
+/// Where a swarm's rollouts start: robot j (0, 1, ...) starts from robots[j] (each draws its own
+/// start, StartPose), draws from its own streams (kRobotStreamStride) and has the scene's faults
+/// that name it or none (Faults::of_robot); every robot's t0_s and moving are robots[0]'s. The
+/// replayed robots move along their paths. One robot and none replayed is a robot alone.
+struct SwarmStart {
+  std::vector<StartPose> robots;
+  std::vector<ReplayedRobot> replayed;
+};
+
 /// Runs rollouts of one scene. Implementations hold only const data and are safe to call from
 /// many threads at once; each call owns its mutable state.
 class FORESIGHT_API Simulator {
@@ -60,6 +83,32 @@ class FORESIGHT_API Simulator {
 
   /// Throws InputError unless a robot can start at `pose` (its body inside the arena).
   virtual void check_start(const Pose2& pose) const = 0;
+
+  /// Simulates the robots of `start` together for `control_steps` control steps, rollout stream
+  /// `stream` of `seed`: robot j's final pose into out[j] (j < start.robots.size()). Each
+  /// robot's sensors see the walls, the obstacles and every other robot's shell (simulated or
+  /// replayed), and robots that touch push each other (a replayed robot is not pushed); they
+  /// never overlap. When `traces` is not null it is resized to one trace per simulated robot,
+  /// each with one row per control step. One robot and none replayed gives the bits of
+  /// rollout(start.robots[0], ...), and a robot's result does not depend on the order of the
+  /// others. The default simulates a robot alone and refuses a swarm (InputError).
+  virtual void swarm_rollout(const SwarmStart& start, std::int64_t control_steps,
+                             std::uint64_t seed, std::uint64_t stream, Pose2* out,
+                             std::vector<std::vector<TraceRow>>* traces) const;
+
+  /// `count` swarm rollouts, rollout i (stream first_stream + i) into out[i * R + j] for robot j
+  /// of R: the bits of swarm_rollout each. This one runs them one by one.
+  virtual void swarm_rollouts(const SwarmStart& start, std::int64_t control_steps,
+                              std::uint64_t seed, std::uint64_t first_stream, int count,
+                              Pose2* out) const;
+
+  /// Throws InputError unless the swarm can start as `start` says: at least one robot, each
+  /// robot's start accepted by check_start, the same t0_s and moving for all, no replayed path
+  /// empty or with a pose that is not finite, and no two robots (simulated, or replayed at
+  /// their first pose) whose bodies overlap. The message names them as "robot J" (1-based,
+  /// the simulated robots first, then the replayed ones). The default takes a robot alone
+  /// (check_start) and refuses a swarm.
+  virtual void check_swarm_start(const SwarmStart& start) const;
 };
 
 /// The trace of one rollout of `duration_s` (rounded to whole control steps) from `start` at
