@@ -69,13 +69,20 @@ CLI::Option* add_int_option(CLI::App& cmd, const std::string& name, int& value,
       ->capture_default_str();
 }
 
-void add_start_flags(CLI::App& cmd, std::string& pose, const std::string& pose_help,
+void add_start_flags(CLI::App& cmd, std::vector<std::string>& poses, const std::string& pose_help,
                      std::vector<std::string>& faults, const std::string& fault_help) {
-  cmd.add_option("--pose", pose, pose_help + " X,Y,DEG (m, m, deg)")->required();
+  cmd.add_option("--pose", poses,
+                 pose_help +
+                     " X,Y,DEG (m, m, deg); repeat it for a swarm: each --pose is one robot "
+                     "(epuck1, epuck2, ... in order), simulated together")
+      ->required()
+      ->expected(1)
+      ->take_all();
   cmd.add_option("--fault", faults,
                  fault_help +
                      " (repeatable): left|right=SCALE, left|right=stuck, bias=left|right:STEPS, "
-                     "irI=dead|stuck|noisy:SD, each with an optional @ONSET (s)")
+                     "irI=dead|stuck|noisy:SD, each with an optional @ONSET (s); in a swarm "
+                     "epuckK: before it hits robot K only")
       ->expected(1)
       ->take_all();
 }
@@ -96,6 +103,12 @@ Pose2 parse_pose(const std::string& text, const std::string& flag) {
       !io::parse_finite(parts[2], v[2]))
     throw InputError(flag + ": expected X,Y,DEG (metres, metres, degrees), got '" + text + "'");
   return {v[0], v[1], wrap_angle(v[2] * M_PI / 180.0)};
+}
+
+std::vector<Pose2> parse_poses(const std::vector<std::string>& texts, const std::string& flag) {
+  std::vector<Pose2> poses;
+  for (const std::string& text : texts) poses.push_back(parse_pose(text, flag));
+  return poses;
 }
 
 StartSigma start_sigma(const std::string& text, const Calibration& calibration) {
@@ -239,6 +252,7 @@ const FlagName kFlagNames[] = {
     {"quiet_s", "--quiet"},
     {"lost_after_s", "--lost-after"},
     {"start", "--pose"},
+    {"others", "--pose"},
     {"horizon_s", "--horizon"},
     {"samples", "--samples"},
     {"threads", "--threads"},

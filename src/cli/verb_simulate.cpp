@@ -1,8 +1,10 @@
 // `foresight simulate`: one rollout, optionally its whole trace as CSV, and recorded as a
 // synthetic labelled run (a Motive tracking export and an on-board log; sim/synthetic_run.hpp).
 #include <cstdio>
+#include <utility>
 
 #include "cli/verbs.hpp"
+#include "foresight/control/fault.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/predict/predictor.hpp"
 #include "foresight/sim/make_simulator.hpp"
@@ -15,7 +17,7 @@ namespace simulate_verb {
 
 struct SimulateOptions {
   CommonOptions common;
-  std::string pose;
+  std::vector<std::string> poses;
   double duration_s = 10.0;
   std::vector<std::string> faults;
   std::string out_csv;
@@ -39,17 +41,65 @@ std::string take_name_of(const std::string& path) {
   return name;
 }
 
+/// `simulate` of a swarm (several --pose): the robots simulated together, their traces in one
+/// CSV (swarm_trace_csv) and each robot's final pose.
+void run_swarm(const SimulateOptions& o, const PredictionRequest& request,
+               const std::vector<Pose2>& poses, const Scene& scene) {
+  for (const auto& [flag, file] :
+       {std::pair{"--tracking-out", &o.tracking_out}, std::pair{"--onboard-out", &o.onboard_out}})
+    if (!file->empty())
+      throw InputError(std::string(flag) + ": a swarm's run (several --pose) is not recorded; " +
+                       "record one robot (one --pose)");
+  const auto simulator = make_simulator(scene);
+  require_swarm_start(*simulator, request);
+  const std::vector<std::vector<TraceRow>> traces =
+      swarm_rollout_trace(*simulator, poses, o.duration_s, o.common.seed);
+  if (!o.out_csv.empty()) write_file_atomically(o.out_csv, swarm_trace_csv(poses, traces));
+  const auto final_pose = [&](std::size_t j) {
+    return traces[j].empty() ? poses[j] : traces[j].back().pose;
+  };
+  const double duration_s = double(traces.front().size()) * kControlPeriodS;
+  if (o.common.json) {
+    nlohmann::json j = settings_json(o.common, scene);
+    j["start"] = pose_json(poses.front());
+    j["final_pose"] = pose_json(final_pose(0));
+    j["robots"] = nlohmann::json::array();
+    for (std::size_t k = 0; k < poses.size(); ++k)
+      j["robots"].push_back({{"robot", swarm_robot_name(static_cast<int>(k))},
+                             {"start", pose_json(poses[k])},
+                             {"final_pose", pose_json(final_pose(k))}});
+    j["duration_s"] = duration_s;
+    j["fidelity"] = scene.fidelity.name;
+    print_json(j);
+  } else {
+    std::printf("after %.2f s:\n", duration_s);
+    for (std::size_t k = 0; k < poses.size(); ++k) {
+      const Pose2 end = final_pose(k);
+      std::printf("  %s: x = %.4f m, y = %.4f m, heading %.1f deg\n",
+                  swarm_robot_name(static_cast<int>(k)).c_str(), end.x_m, end.y_m,
+                  end.theta_rad * 180.0 / M_PI);
+    }
+  }
+}
+
 void run(const SimulateOptions& o) {
   // Distinct from each other and the inputs: require_distinct_outputs (note_flag_inputs).
   for (const std::string* out : {&o.out_csv, &o.tracking_out, &o.onboard_out})
     if (!out->empty()) require_writable(*out);
+  const std::vector<Pose2> poses = parse_poses(o.poses, "--pose");
   PredictionRequest request;  // one rollout: the same validation as a prediction of one sample
-  request.start = parse_pose(o.pose, "--pose");
+  request.start = poses.front();
+  request.others.assign(poses.begin() + 1, poses.end());
   request.horizon_s = o.duration_s;
   request.samples = 1;
   validate(request);
   Scene scene = load_scene(o.common);
   scene.faults = parse_faults(o.faults);
+  require_fault_robots(scene.faults, static_cast<int>(poses.size()));
+  if (poses.size() > 1) {
+    run_swarm(o, request, poses, scene);
+    return;
+  }
   const bool record = !o.tracking_out.empty() || !o.onboard_out.empty();
   SyntheticRun run;
   if (record) {
@@ -75,8 +125,8 @@ void run(const SimulateOptions& o) {
   outputs.commit();
   if (o.common.json) {
     nlohmann::json j = settings_json(o.common, scene);
-    j["start"] = {request.start.x_m, request.start.y_m, request.start.theta_rad};
-    j["final_pose"] = {end.x_m, end.y_m, end.theta_rad};
+    j["start"] = pose_json(request.start);
+    j["final_pose"] = pose_json(end);
     j["duration_s"] = double(steps) * kControlPeriodS;
     j["fidelity"] = scene.fidelity.name;
     if (!o.tracking_out.empty()) {
@@ -99,10 +149,13 @@ void run(const SimulateOptions& o) {
 
 void add_simulate_verb(CLI::App& app) {
   auto [cmd, o] = add_model_verb<SimulateOptions>(
-      app, "simulate", "one rollout of the controller in the simulated robot", run);
-  add_start_flags(*cmd, o->pose, "start pose", o->faults, "a faulty robot, e.g. left=0.85@60");
+      app, "simulate",
+      "one rollout of the controller in the simulated robot (or robots of a swarm)", run);
+  add_start_flags(*cmd, o->poses, "start pose", o->faults, "a faulty robot, e.g. left=0.85@60");
   cmd->add_option("--duration", o->duration_s, "simulated time (s)")->capture_default_str();
-  add_output_flags(*cmd, o->out_csv, "write the trace (pose, readings, commands) to FILE.csv");
+  add_output_flags(*cmd, o->out_csv,
+                   "write the trace (pose, readings, commands) to FILE.csv; a swarm's with a first "
+                   "column robot (epuck1, ...)");
   cmd->add_option("--tracking-out", o->tracking_out,
                   "record the run as a Motive tracking export RUN.tracking.csv (body epuck; the "
                   "calibration's pivot and tracking noise)");

@@ -66,9 +66,10 @@ void add_common_options(CLI::App& cmd, CommonOptions& options);
 /// Adds only --json, setting `json` (for verbs that do not build a model, such as `track`).
 void add_json_option(CLI::App& cmd, bool& json);
 
-/// Adds the required --pose X,Y,DEG (`pose_help` says which pose) and the repeatable --fault
-/// (`fault_help`; each occurrence one text of foresight/control/fault.hpp's grammar).
-void add_start_flags(CLI::App& cmd, std::string& pose, const std::string& pose_help,
+/// Adds the required, repeatable --pose X,Y,DEG (`pose_help` says which pose; each occurrence
+/// one robot of a swarm, epuck1, epuck2, ... in order) and the repeatable --fault (`fault_help`;
+/// each occurrence one text of foresight/control/fault.hpp's grammar).
+void add_start_flags(CLI::App& cmd, std::vector<std::string>& poses, const std::string& pose_help,
                      std::vector<std::string>& faults, const std::string& fault_help);
 
 /// Adds --out FILE (`out_help` says what it writes) and, with `figures`, --figures DIR
@@ -86,6 +87,9 @@ CLI::Option* add_list_option(CLI::App& cmd, const std::string& name, std::vector
 /// Parses a command-line pose `X,Y,DEG` (metres, metres, degrees) into SI units.
 /// Throws InputError naming `flag` when it is not three finite numbers.
 Pose2 parse_pose(const std::string& text, const std::string& flag);
+
+/// Every --pose of a repeated flag (parse_pose each), in order: robot 0 first.
+std::vector<Pose2> parse_poses(const std::vector<std::string>& texts, const std::string& flag);
 
 /// A start's uncertainty (metres, radians).
 struct StartSigma {

@@ -192,10 +192,22 @@ std::string fault_target_name(const Fault& f) {
   }
 }
 
+std::string swarm_robot_name(int robot) { return "epuck" + std::to_string(robot + 1); }
+
+void require_fault_robots(const Faults& faults, int robots) {
+  for (const Fault& f : faults.list)
+    if (f.robot != kEveryRobot && f.robot >= robots)
+      throw FieldError(
+          "fault", "'" + format_fault(f) + "' names " + swarm_robot_name(f.robot) +
+                       ", but the scene has " + std::to_string(robots) +
+                       (robots == 1 ? " robot (epuck1)"
+                                    : " robots (epuck1 to " + swarm_robot_name(robots - 1) + ")"));
+}
+
 std::string format_fault(const Fault& f) {
   const std::string target = fault_target_name(f);
   std::string text;
-  if (f.robot != kEveryRobot) text = "epuck" + std::to_string(f.robot + 1) + ":";
+  if (f.robot != kEveryRobot) text = swarm_robot_name(f.robot) + ":";
   switch (f.kind) {
     case FaultKind::wheel_scale:
       text += target + "=" + exact_text(f.value);

@@ -100,6 +100,17 @@ void position_statistics(const std::vector<Pose2>& poses, std::array<double, 2>&
   cov_m2[1][0] = cov_m2[0][1];
 }
 
+void require_swarm_start(const Simulator& simulator, const PredictionRequest& request) {
+  if (!request.swarm()) return;
+  try {
+    simulator.check_swarm_start(request.swarm_start());
+  } catch (const FieldError&) {
+    throw;
+  } catch (const InputError& e) {
+    throw FieldError("start", e.what());
+  }
+}
+
 Prediction predict(const Simulator& simulator, const PredictionRequest& request) {
   validate(request);
   const bool swarm = request.swarm();

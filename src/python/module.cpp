@@ -48,7 +48,7 @@ namespace {
 
 /// The Python argument that sets a library field, where its name is not the field's.
 std::string argument_of(const std::string& field) {
-  if (field == "start") return "pose";
+  if (field == "start" || field == "others") return "pose";
   if (field == "start_position_sd_m" || field == "start_heading_sd_rad") return "start_sigma";
   return field;
 }
@@ -161,6 +161,26 @@ Pose2 pose_argument(const py::handle& value, const std::string& argument) {
     bad_argument(argument,
                  "expected (x_m, y_m, theta_rad), shape (3,), got shape " + shape_text(a));
   return {a.data()[0], a.data()[1], wrap_angle(a.data()[2])};
+}
+
+/// The robots of a `pose` argument: one pose (x_m, y_m, theta_rad) of shape (3,), a robot alone
+/// (`swarm` false), or a swarm's poses of shape (R, 3), R >= 1, robot j in row j (`swarm` true).
+std::vector<Pose2> robot_poses_argument(const py::handle& value, const std::string& argument,
+                                        bool& swarm) {
+  const DoubleArray a = finite_array(value, argument);
+  swarm = a.ndim() == 2;
+  if (!swarm) return {pose_argument(value, argument)};
+  if (a.shape(1) != 3 || a.shape(0) < 1)
+    bad_argument(argument,
+                 "expected (x_m, y_m, theta_rad), shape (3,), or a swarm's poses, "
+                 "shape (R, 3), got shape " +
+                     shape_text(a));
+  std::vector<Pose2> poses;
+  for (py::ssize_t j = 0; j < a.shape(0); ++j) {
+    const double* q = a.data() + 3 * j;
+    poses.push_back({q[0], q[1], wrap_angle(q[2])});
+  }
+  return poses;
 }
 
 /// A path argument: None (the shipped file), a string or an os.PathLike (pathlib.Path).
@@ -305,6 +325,37 @@ py::array_t<double> matrix_array(const std::array<std::array<double, 2>, 2>& m) 
   return a;
 }
 
+/// The distributions of a swarm's robots, robot j at index j: endpoints (N, R, 3), mean_m
+/// (R, 2), cov_m2 (R, 2, 2) and mean_theta_rad (R,) into `out`.
+void add_swarm_prediction(py::dict& out, const Prediction& p) {
+  const auto robots = static_cast<py::ssize_t>(p.robots());
+  const auto samples = static_cast<py::ssize_t>(p.endpoints.size());
+  py::array_t<double> endpoints({samples, robots, py::ssize_t(3)});
+  py::array_t<double> mean({robots, py::ssize_t(2)}), theta(robots);
+  py::array_t<double> cov({robots, py::ssize_t(2), py::ssize_t(2)});
+  double* e = endpoints.mutable_data();
+  for (py::ssize_t i = 0; i < samples; ++i)
+    for (py::ssize_t j = 0; j < robots; ++j) {
+      const Pose2& q = p.robot(std::size_t(j)).endpoints[std::size_t(i)];
+      *e++ = q.x_m;
+      *e++ = q.y_m;
+      *e++ = q.theta_rad;
+    }
+  double *m = mean.mutable_data(), *c = cov.mutable_data(), *t = theta.mutable_data();
+  for (py::ssize_t j = 0; j < robots; ++j) {
+    const PoseDistribution& d = p.robot(std::size_t(j));
+    *m++ = d.mean_m[0];
+    *m++ = d.mean_m[1];
+    for (const auto& row : d.cov_m2)
+      for (double v : row) *c++ = v;
+    *t++ = d.mean_theta_rad;
+  }
+  out["endpoints"] = endpoints;
+  out["mean_m"] = mean;
+  out["cov_m2"] = cov;
+  out["mean_theta_rad"] = theta;
+}
+
 /// A calibration as a dict: the YAML that load_calibration reads, parsed by PyYAML.
 py::dict calibration_dict(const Calibration& c) {
   const std::string text = format_calibration_yaml(c);
@@ -345,9 +396,12 @@ class PyScene {
   py::dict predict(const py::handle& pose, double horizon_s, const py::handle& samples,
                    const py::handle& seed, const py::handle& threads, const py::handle& start_sigma,
                    const py::handle& fault, double t0_s) const {
-    PredictionRequest request{
-        pose_argument(pose, "pose"), horizon_s, integer_argument<int>(samples, "samples"),
-        integer_argument<std::uint64_t>(seed, "seed"), integer_argument<int>(threads, "threads")};
+    bool swarm = false;
+    const std::vector<Pose2> poses = robot_poses_argument(pose, "pose", swarm);
+    PredictionRequest request{poses.front(), horizon_s, integer_argument<int>(samples, "samples"),
+                              integer_argument<std::uint64_t>(seed, "seed"),
+                              integer_argument<int>(threads, "threads")};
+    request.others.assign(poses.begin() + 1, poses.end());
     request.t0_s = t0_s;
     request.start_position_sd_m = scene_->calibration.spread.placed_start_position_sd_m;
     request.start_heading_sd_rad = scene_->calibration.spread.placed_start_heading_sd_rad;
@@ -362,27 +416,37 @@ class PyScene {
     }
     validate(request);
     const Faults faults = faults_argument(fault);
+    require_fault_robots(faults, static_cast<int>(poses.size()));
     const Prediction p = interruptible([&](const std::atomic<bool>* cancel) {
       PredictionRequest r = request;
       r.cancel = cancel;
       const auto faulty = simulator_with(faults);
-      return foresight::predict(faulty ? *faulty : *healthy_, r);
+      const Simulator& simulator = faulty ? *faulty : *healthy_;
+      require_swarm_start(simulator, r);
+      return foresight::predict(simulator, r);
     });
     py::dict out;
-    out["endpoints"] = poses_array(p.endpoints);
-    out["mean_m"] = vector_array({p.mean_m[0], p.mean_m[1]});
-    out["cov_m2"] = matrix_array(p.cov_m2);
-    out["mean_theta_rad"] = p.mean_theta_rad;
+    if (swarm) {
+      add_swarm_prediction(out, p);
+    } else {
+      out["endpoints"] = poses_array(p.endpoints);
+      out["mean_m"] = vector_array({p.mean_m[0], p.mean_m[1]});
+      out["cov_m2"] = matrix_array(p.cov_m2);
+      out["mean_theta_rad"] = p.mean_theta_rad;
+    }
     out["horizon_s"] = p.horizon_s;
     out["threads"] = p.threads_used;
     return out;
   }
 
-  py::dict simulate(const py::handle& pose, double duration_s, const py::handle& seed_value,
-                    const py::handle& fault) const {
+  py::object simulate(const py::handle& pose, double duration_s, const py::handle& seed_value,
+                      const py::handle& fault) const {
     const auto seed = integer_argument<std::uint64_t>(seed_value, "seed");
+    bool swarm = false;
+    const std::vector<Pose2> poses = robot_poses_argument(pose, "pose", swarm);
     PredictionRequest request;  // one rollout: the checks of a prediction of one sample
-    request.start = pose_argument(pose, "pose");
+    request.start = poses.front();
+    request.others.assign(poses.begin() + 1, poses.end());
     request.horizon_s = duration_s;
     request.samples = 1;
     try {
@@ -392,13 +456,23 @@ class PyScene {
       throw;
     }
     const Faults faults = faults_argument(fault);
-    std::vector<TraceRow> trace;
+    require_fault_robots(faults, static_cast<int>(poses.size()));
+    std::vector<std::vector<TraceRow>> traces;
     {
       py::gil_scoped_release release;
       const auto faulty = simulator_with(faults);
-      trace = rollout_trace(faulty ? *faulty : *healthy_, request.start, duration_s, seed);
+      const Simulator& simulator = faulty ? *faulty : *healthy_;
+      if (swarm) {
+        require_swarm_start(simulator, request);
+        traces = swarm_rollout_trace(simulator, poses, duration_s, seed);
+      } else {
+        traces.push_back(rollout_trace(simulator, request.start, duration_s, seed));
+      }
     }
-    return trace_dict(request.start, trace);
+    if (!swarm) return trace_dict(request.start, traces.front());
+    py::list out;  // a trace a robot
+    for (std::size_t j = 0; j < traces.size(); ++j) out.append(trace_dict(poses[j], traces[j]));
+    return std::move(out);
   }
 
   py::dict detect(const py::handle& tracking, const py::handle& t_s, const py::handle& poses,
@@ -719,14 +793,19 @@ void add_scene_class(py::module_& m) {
            py::arg("start_sigma") = py::none(), py::arg("fault") = "", py::arg("t0_s") = 0.0,
            "N noisy rollouts from pose (x_m, y_m, theta_rad) over horizon_s: a dict with "
            "endpoints (N, 3), mean_m (2,), cov_m2 (2, 2), mean_theta_rad, horizon_s, threads. "
+           "A swarm: pose an (R, 3) array, one robot a row (epuck1, epuck2, ...), simulated "
+           "together: endpoints (N, R, 3), mean_m (R, 2), cov_m2 (R, 2, 2), mean_theta_rad (R,). "
            "start_sigma (position_sd_m, heading_sd_rad): the start's uncertainty (None: the "
            "calibration's hand-placed start). fault: the command's --fault text, e.g. "
-           "'left=0.85@60' or 'ir3=dead@30', or a list of them; t0_s: the run time at which the "
-           "rollouts start (the faults' onsets are run times).")
+           "'left=0.85@60' or 'ir3=dead@30', or a list of them (in a swarm 'epuck2:left=0.85' "
+           "hits robot 2 only); t0_s: the run time at which the rollouts start (the faults' "
+           "onsets are run times).")
       .def("simulate", &PyScene::simulate, py::arg("pose"), py::arg("duration_s") = 10.0,
            py::arg("seed") = 1, py::arg("fault") = "",
            "One rollout: a dict with t_s (n+1,), pose (n+1, 3), ir (n, 8) readings and "
-           "command_steps_s (n, 2), one row per 10 ms control step (pose row 0: the start).")
+           "command_steps_s (n, 2), one row per 10 ms control step (pose row 0: the start). "
+           "A swarm (pose an (R, 3) array): its robots simulated together, a list of R such "
+           "dicts, robot j's at index j.")
       .def("detect", &PyScene::detect, py::arg("tracking") = py::none(), py::kw_only(),
            py::arg("t_s") = py::none(), py::arg("poses") = py::none(), py::arg("period_s") = 10.0,
            py::arg("samples") = 100, py::arg("smooth_windows") = 3, py::arg("score") = "surprise",

@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
+#include "foresight/control/fault.hpp"
 #include "foresight/core/error.hpp"
 #include "rollout/swarm_start.hpp"
 
@@ -131,11 +133,31 @@ const std::vector<TraceField>& trace_fields() {
   return fields;
 }
 
-std::string trace_csv(const Pose2& start, const std::vector<TraceRow>& trace) {
-  std::ostringstream s;
-  s.precision(10);
+namespace {
+/// Writes trace_fields()' header to `s`, after `before` (a column of its own, or "").
+void trace_header(std::ostream& s, const std::string& before) {
+  const char* comma = "";
+  if (!before.empty()) {
+    s << before;
+    comma = ",";
+  }
+  for (const TraceField& f : trace_fields()) {
+    s << comma << f.name;
+    comma = ",";
+  }
+  s << "\n";
+}
+
+/// Writes the start row (`start`, t = 0, the rest blank) and one row per step of `trace`, each
+/// after `label` (a first cell, or "" for none).
+void trace_rows(std::ostream& s, const std::string& label, const Pose2& start,
+                const std::vector<TraceRow>& trace) {
   const auto row = [&](const TraceRow& r, bool first) {
     const char* comma = "";
+    if (!label.empty()) {
+      s << label;
+      comma = ",";
+    }
     for (const TraceField& f : trace_fields()) {
       s << comma;
       comma = ",";
@@ -147,16 +169,43 @@ std::string trace_csv(const Pose2& start, const std::vector<TraceRow>& trace) {
     }
     s << "\n";
   };
-  const char* comma = "";
-  for (const TraceField& f : trace_fields()) {
-    s << comma << f.name;
-    comma = ",";
-  }
-  s << "\n";
   TraceRow at_start;
   at_start.pose = start;
   row(at_start, true);
   for (const TraceRow& r : trace) row(r, false);
+}
+}  // namespace
+
+std::string trace_csv(const Pose2& start, const std::vector<TraceRow>& trace) {
+  std::ostringstream s;
+  s.precision(10);
+  trace_header(s, "");
+  trace_rows(s, "", start, trace);
+  return s.str();
+}
+
+std::vector<std::vector<TraceRow>> swarm_rollout_trace(const Simulator& simulator,
+                                                       const std::vector<Pose2>& starts,
+                                                       double duration_s, std::uint64_t seed) {
+  SwarmStart start;
+  for (const Pose2& p : starts) start.robots.emplace_back(p);
+  simulator.check_swarm_start(start);
+  const std::int64_t steps = std::llround(duration_s / kControlPeriodS);
+  std::vector<Pose2> end(starts.size());
+  std::vector<std::vector<TraceRow>> traces;
+  simulator.swarm_rollout(start, steps, seed, 0, end.data(), &traces);
+  return traces;
+}
+
+std::string swarm_trace_csv(const std::vector<Pose2>& starts,
+                            const std::vector<std::vector<TraceRow>>& traces) {
+  if (starts.size() != traces.size())
+    throw std::invalid_argument("swarm_trace_csv: one start a trace");
+  std::ostringstream s;
+  s.precision(10);
+  trace_header(s, "robot");
+  for (std::size_t j = 0; j < traces.size(); ++j)
+    trace_rows(s, swarm_robot_name(static_cast<int>(j)), starts[j], traces[j]);
   return s.str();
 }
 

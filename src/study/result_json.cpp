@@ -18,6 +18,10 @@ nlohmann::json optional_json(const std::optional<double>& v) {
 
 nlohmann::json pose_json(const Pose2& p) { return {p.x_m, p.y_m, p.theta_rad}; }
 
+nlohmann::json pose_distribution_json(const PoseDistribution& d) {
+  return {{"mean_m", d.mean_m}, {"cov_m2", d.cov_m2}, {"mean_theta_rad", d.mean_theta_rad}};
+}
+
 nlohmann::json forecast_summary_json(const ForecastSummary& s) {
   return {{"windows", s.count},
           {"coverage_50", s.coverage[0]},
@@ -38,6 +42,7 @@ nlohmann::json faults_json(const Faults& faults) {
                            {"kind", fault_kind_name(f.kind)},
                            {"target", fault_target_name(f)},
                            {"onset_s", f.onset_s}};
+    if (f.robot != kEveryRobot) item["robot"] = swarm_robot_name(f.robot);
     if (f.kind == FaultKind::wheel_scale) item["scale"] = f.value;
     if (f.kind == FaultKind::wheel_bias) item["bias_steps_s"] = f.value;
     if (f.kind == FaultKind::ir_noisy) item["noise_sd"] = f.value;

@@ -16,6 +16,7 @@
 #include "foresight/core/pose.hpp"
 #include "foresight/detect/detector.hpp"
 #include "foresight/predict/forecast_score.hpp"
+#include "foresight/predict/predictor.hpp"
 #include "foresight/rollout/simulator.hpp"
 
 namespace foresight {
@@ -25,6 +26,10 @@ nlohmann::json optional_json(const std::optional<double>& v);
 
 /// [x, y, theta] of a pose (metres, metres, radians).
 nlohmann::json pose_json(const Pose2& p);
+
+/// A predicted pose distribution's summary: mean_m [x, y], cov_m2 [[..], [..]] and
+/// mean_theta_rad (its endpoints are not in it).
+nlohmann::json pose_distribution_json(const PoseDistribution& d);
 
 /// A forecast summary's fields (coverage_50/90/99, mean scores, Mahalanobis median and max).
 nlohmann::json forecast_summary_json(const ForecastSummary& summary);

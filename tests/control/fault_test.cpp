@@ -137,6 +137,26 @@ TEST(Fault, RefusesBadTextsNamingTheField) {
   EXPECT_THROW(validate(out_of_range), FieldError);
 }
 
+TEST(Fault, ASwarmsRobotsAreNamedInOrderAndAFaultBeyondThemIsRefused) {
+  EXPECT_EQ(swarm_robot_name(0), "epuck1");
+  EXPECT_EQ(swarm_robot_name(11), "epuck12");
+  const Faults faults = parse_faults("left=0.9,epuck3:ir2=dead@5");
+  EXPECT_EQ(faults.list[1].robot, 2);
+  EXPECT_EQ(format_fault(faults.list[1]), "epuck3:ir2=dead@5");
+  EXPECT_NO_THROW(require_fault_robots(faults, 3));
+  EXPECT_NO_THROW(require_fault_robots(parse_faults("left=0.9"), 1));  // every robot: any count
+  try {
+    require_fault_robots(faults, 2);
+    FAIL() << "a fault for epuck3 of 2 robots was taken";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field(), "fault");
+    EXPECT_NE(e.problem().find("'epuck3:ir2=dead@5' names epuck3"), std::string::npos)
+        << e.problem();
+    EXPECT_NE(e.problem().find("2 robots"), std::string::npos) << e.problem();
+  }
+  EXPECT_THROW(require_fault_robots(parse_faults("epuck2:left=0.9"), 1), FieldError);
+}
+
 TEST(Fault, TheScheduleComposesTheFaultsThatHaveBegun) {
   const FaultSchedule s(
       parse_faults("left=0.8@60,ir2=noisy:3@10,ir2=noisy:4@20,ir2=stuck@30,"

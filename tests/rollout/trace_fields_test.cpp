@@ -59,5 +59,22 @@ TEST(TraceFields, SimulatesCsvIsTheTablesColumnsWithTheTracesValues) {
   EXPECT_EQ(test::double_bits(run.trace.back().pose.x_m), test::double_bits(trace.back().pose.x_m));
 }
 
+TEST(TraceFields, ASwarmsCsvIsEachRobotsTraceInTurnAfterItsName) {
+  const auto simulator = make_simulator(load_scene(SceneFiles{}));
+  const std::vector<Pose2> starts{{0.1, -0.1, 0.5}, {-0.2, 0.15, -2.0}};
+  const std::vector<std::vector<TraceRow>> traces{rollout_trace(*simulator, starts[0], 0.5, 3),
+                                                  rollout_trace(*simulator, starts[1], 0.3, 4)};
+  const std::vector<std::string> lines = test::lines_of(swarm_trace_csv(starts, traces));
+  std::vector<std::string> expected;
+  for (std::size_t j = 0; j < starts.size(); ++j) {
+    const std::vector<std::string> alone = test::lines_of(trace_csv(starts[j], traces[j]));
+    if (j == 0) expected.push_back("robot," + alone.front());
+    for (std::size_t k = 1; k < alone.size(); ++k)
+      expected.push_back(std::string(j == 0 ? "epuck1," : "epuck2,") + alone[k]);
+  }
+  EXPECT_EQ(lines, expected);
+  EXPECT_EQ(lines.size(), 1u + 51u + 31u);  // the header, then each robot's start and steps
+}
+
 }  // namespace
 }  // namespace foresight

@@ -123,6 +123,11 @@ FORESIGHT_API void validate(const Faults& faults);
 FORESIGHT_API std::string format_fault(const Fault& fault);
 /// The faults' text forms joined by commas; "none" for none.
 FORESIGHT_API std::string format_faults(const Faults& faults);
+/// The name of robot `robot` (0-based) of a swarm, as a fault names it: "epuck1" for robot 0.
+FORESIGHT_API std::string swarm_robot_name(int robot);
+/// Throws FieldError("fault", ...) naming the first fault that names a robot beyond the
+/// scene's `robots` (a fault for epuck3 in a scene of 2 robots).
+FORESIGHT_API void require_fault_robots(const Faults& faults, int robots);
 /// "wheel_scale", "wheel_stuck", ... (the enumerator's name).
 FORESIGHT_API const char* fault_kind_name(FaultKind kind);
 /// "left", "right", or "ir0".."ir7": what the fault hits.

@@ -87,6 +87,13 @@ FORESIGHT_API void require_start_uncertainty(double position_sd_m, double headin
 /// 0.1] m and heading sd in [0, pi] rad, t0_s in [0, 1e9] s.
 FORESIGHT_API void validate(const PredictionRequest& request);
 
+/// Throws FieldError("start", the simulator's reason) unless `simulator` can start the swarm of
+/// `request` (Simulator::check_swarm_start: each robot inside the arena, no two overlapping;
+/// "robot J" is the request's J-th robot, `start` the first, then `others`). A robot alone is
+/// left to predict()'s own check (check_start's InputError).
+FORESIGHT_API void require_swarm_start(const Simulator& simulator,
+                                       const PredictionRequest& request);
+
 /// Runs request.samples rollouts of `simulator` (of the whole swarm for a swarm request:
 /// Simulator::swarm_rollouts); rollout i uses random stream i of the seed and the work is split
 /// over threads so that the result is bit-identical for any thread count. Throws InputError for

@@ -117,6 +117,15 @@ class FORESIGHT_API Simulator {
 FORESIGHT_API std::vector<TraceRow> rollout_trace(const Simulator& simulator, const Pose2& start,
                                                   double duration_s, std::uint64_t seed);
 
+/// The traces of one swarm rollout of `duration_s` (rounded to whole control steps): robot j
+/// starts at rest from starts[j] (no start uncertainty), stream 0 of `seed`
+/// (Simulator::swarm_rollout); trace j holds robot j's rows, one per control step. One start
+/// gives rollout_trace's trace. Throws InputError for starts the simulator refuses
+/// (check_swarm_start, which names the robots "robot J", 1-based).
+FORESIGHT_API std::vector<std::vector<TraceRow>> swarm_rollout_trace(
+    const Simulator& simulator, const std::vector<Pose2>& starts, double duration_s,
+    std::uint64_t seed);
+
 /// One column of a trace, described once for its writers: the CSV of `simulate --out`
 /// (trace_csv) and the Python module's simulate arrays.
 struct TraceField {
@@ -135,5 +144,11 @@ FORESIGHT_API const std::vector<TraceField>& trace_fields();
 /// The trace as CSV: the start row (t = 0, `start`, the rest blank), then one row per step;
 /// numbers with 10 significant digits.
 FORESIGHT_API std::string trace_csv(const Pose2& start, const std::vector<TraceRow>& trace);
+
+/// A swarm's traces as one CSV: a first column `robot` (swarm_robot_name: epuck1, epuck2, ...
+/// for traces[0], traces[1], ...), then trace_csv's columns; robot j's rows (its start row from
+/// starts[j], then its steps) follow robot j - 1's. starts and traces have one entry a robot.
+FORESIGHT_API std::string swarm_trace_csv(const std::vector<Pose2>& starts,
+                                          const std::vector<std::vector<TraceRow>>& traces);
 
 }  // namespace foresight
