@@ -48,8 +48,9 @@ nlohmann::json faults_json(const Faults& faults) {
     if (f.kind == FaultKind::ir_noisy) item["noise_sd"] = f.value;
     list.push_back(item);
   }
-  // The wheels' scales once every fault has begun (1 and 1 for a robot without a scale fault).
-  const FaultSchedule schedule(faults);
+  // The wheels' scales once every fault has begun (1 and 1 for a robot without a scale fault),
+  // of the first robot of a swarm (the faults that name none or it).
+  const FaultSchedule schedule(faults.of_robot(0));
   const FaultEffect& last =
       schedule.healthy() ? schedule.none() : schedule.effect(schedule.onsets_s().size() - 1);
   return {{"text", format_faults(faults)},

@@ -35,7 +35,8 @@ nlohmann::json pose_distribution_json(const PoseDistribution& d);
 nlohmann::json forecast_summary_json(const ForecastSummary& summary);
 
 /// The faults as a run's settings record them (`fault`): their text, each fault's kind, target,
-/// value and onset, and the wheels' scales once every fault has begun (left_scale, right_scale).
+/// value, onset and robot (when it names one), and the wheels' scales once every fault has begun
+/// (left_scale, right_scale; in a swarm the first robot's).
 nlohmann::json faults_json(const Faults& faults);
 
 /// Sets the keys every detection result records about its score: score_name, threshold,

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "support/test_support.hpp"
 
@@ -52,6 +54,37 @@ TEST(SimulateCli, WritesTheTraceAndTheFinalPose) {
   EXPECT_NE(trace.find(",170,200\n"), std::string::npos);                // the faulty left command
 }
 
+TEST(PredictCli, OnePoseGivesTheFieldsOfOneRobotAndNoRobots) {
+  test::ScratchDir dir;
+  const auto r = run_foresight("predict --pose 0.2,-0.2,45 --horizon 1 --samples 3 --json --out " +
+                               dir.file("e.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<std::string> keys;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const auto& item : j.items()) keys.push_back(item.key());
+  const std::vector<std::string> expected{
+      "arena",    "calibration",       "controller", "cov_m2", "fault",
+      "fidelity", "fidelity_settings", "horizon_s",  "mean_m", "mean_theta_rad",
+      "robot",    "samples",           "seed",       "start",  "start_sigma",
+      "t0_s",     "threads",           "wall_time_s"};
+  EXPECT_EQ(keys, expected);
+  EXPECT_EQ(test::lines_of(test::read_file(dir.file("e.csv"))).front(), "sample,x_m,y_m,theta_rad");
+}
+
+TEST(PredictCli, AFaultNamingItsRobotIsRecordedWithItAndActsAsWithoutTheName) {
+  const std::string args = "predict --pose 0.2,-0.2,45 --horizon 2 --samples 4 --json --fault ";
+  const auto named = run_foresight(args + "epuck1:left=0.5@1");
+  const auto plain = run_foresight(args + "left=0.5@1");
+  ASSERT_EQ(named.exit_code, 0) << named.err;
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  const auto jn = nlohmann::json::parse(named.out), jp = nlohmann::json::parse(plain.out);
+  EXPECT_EQ(jn["fault"]["faults"][0]["robot"], "epuck1");
+  EXPECT_FALSE(jp["fault"]["faults"][0].contains("robot"));
+  EXPECT_EQ(jn["fault"]["left_scale"], 0.5);
+  EXPECT_EQ(jn["mean_m"], jp["mean_m"]);
+  EXPECT_EQ(jn["cov_m2"], jp["cov_m2"]);
+}
+
 class BadInput : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(BadInput, ExitsTwoWithOneLineAndNoOutputFile) {
@@ -79,6 +112,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"predict --pose 0,0,0 --start-sigma nan,1", "--start-sigma"},
         BadCase{"predict --pose 0,0,0 --start-sigma 0.001,inf", "--start-sigma"},
         BadCase{"predict --pose 0,0,0 --start-sigma 0.001", "--start-sigma"},
+        BadCase{"predict --pose 0,0,0 --pose 0.2,0,0 --fault epuck3:left=0.85@60",
+                "--fault: 'epuck3:left=0.85@60' names epuck3"},
+        BadCase{"predict --pose 0,0,0 --fault epuck2:left=0.85", "--fault: 'epuck2:left=0.85'"},
+        BadCase{"simulate --pose 0,0,0 --pose 0.2,0,0 --fault epuck3:ir2=dead", "--fault"},
+        BadCase{"simulate --pose 0,0,0 --pose 0.2,0,0 --tracking-out DIR/run.tracking.csv",
+                "--tracking-out: a swarm's run"},
         BadCase{"simulate --pose 0,0,0 --duration 0", "--duration: must be in (0, 3600] s"},
         BadCase{"simulate --pose 0,0,0 --duration 0.001", "--duration: must be at least one"}));
 

@@ -158,6 +158,37 @@ def test_simulate_is_the_commands_rollout(tmp_path, minimal):
     assert np.array_equal(trace["command_steps_s"], commands.astype(int))
 
 
+SWARM_CLI = ["--pose", START_CLI, "--pose", "-0.2,0.2,-135"]
+SWARM = np.array([START, (-0.2, 0.2, -135 * math.pi / 180)])
+
+
+def test_a_pose_array_of_one_row_is_a_swarm_of_one_robot_alone(minimal):
+    alone = minimal.predict(START, horizon_s=2.0, samples=12, seed=3)
+    one = minimal.predict(np.array([START]), horizon_s=2.0, samples=12, seed=3)
+    assert one["endpoints"].shape == (12, 1, 3)
+    assert one["mean_m"].shape == (1, 2) and one["cov_m2"].shape == (1, 2, 2)
+    assert one["mean_theta_rad"].shape == (1,)
+    assert np.array_equal(one["endpoints"][:, 0, :], alone["endpoints"])
+    assert np.array_equal(one["mean_m"][0], alone["mean_m"])
+    assert np.array_equal(one["cov_m2"][0], alone["cov_m2"])
+    traces = minimal.simulate([START], duration_s=1.0, seed=2)
+    trace = minimal.simulate(START, duration_s=1.0, seed=2)
+    assert isinstance(traces, list) and len(traces) == 1
+    for name in ("t_s", "pose", "ir", "command_steps_s"):
+        assert np.array_equal(traces[0][name], trace[name]), name
+
+
+def test_a_swarms_bad_input_names_the_argument(minimal):
+    with pytest.raises(ValueError, match="^fault: 'epuck3:left=0.9' names epuck3"):
+        minimal.predict(SWARM, samples=2, fault="epuck3:left=0.9")
+    with pytest.raises(ValueError, match="^fault: 'epuck2:left=0.9' names epuck2"):
+        minimal.simulate(START, fault="epuck2:left=0.9")
+    with pytest.raises(ValueError, match=r"^pose: .*shape \(R, 3\), got shape \(2, 2\)"):
+        minimal.predict([[0.0, 0.0], [0.2, 0.0]])
+    with pytest.raises(ValueError, match=r"^pose: .*got shape \(0, 3\)"):
+        minimal.simulate(np.zeros((0, 3)))
+
+
 DETECT_COLUMNS = ["t0_s", "t1_s", "start_x_m", "start_y_m", "start_theta_rad", "predicted_x_m",
                   "predicted_y_m", "cov_xx_m2", "cov_xy_m2", "cov_yy_m2", "observed_x_m",
                   "observed_y_m", "distance_m", "smoothed_m", "mahalanobis", "p_value",
