@@ -5,6 +5,7 @@
 
 #include "core/rng.hpp"
 #include "foresight/core/error.hpp"
+#include "sensor/ray_circle.hpp"
 
 namespace foresight {
 
@@ -61,7 +62,31 @@ IrSensors::IrSensors(const Scene& scene, std::shared_ptr<const RayCaster> scener
   }
 }
 
-void IrSensors::cast_rays(const RigidTransform& X_WB, int i, RayHit* hits) const {
+namespace {
+/// Where the rays of a fan from `from` along `directions` meet the shells nearer than what
+/// they hit (hits, changed), within `range_m`.
+void see_shells(const ShellCircles& shells, const Vec3& from, const Vec3* directions, int count,
+                double range_m, RayHit* hits) {
+  // A shell whose centre lies farther than range + radius from the sensor is out of every ray's
+  // reach: one distance test a shell before any ray.
+  const double sees_m = range_m + shells.radius_m;
+  for (int c = 0; c < shells.count; ++c) {
+    const double dx = shells.x_m[c] - from[0], dy = shells.y_m[c] - from[1];
+    if (dx * dx + dy * dy >= sees_m * sees_m) continue;
+    for (int j = 0; j < count; ++j) {
+      const ray_circle::Hit<double> h =
+          ray_circle::hit(from[0], from[1], directions[j][0], directions[j][1], shells.x_m[c],
+                          shells.y_m[c], shells.radius_m);
+      if (!h.hit || h.distance_m > range_m) continue;
+      if (hits[j].hit && !(h.distance_m < hits[j].distance_m)) continue;
+      hits[j] = {true, h.distance_m, h.cos_incidence, shells.reflectance};
+    }
+  }
+}
+}  // namespace
+
+void IrSensors::cast_rays(const RigidTransform& X_WB, int i, RayHit* hits,
+                          const ShellCircles* shells) const {
   const Sensor& s = sensors_[i];
   const double range = lookup_ ? s.table.max_distance_m() : range_m_;
   const Vec3 from = X_WB.apply(s.position_m);
@@ -83,6 +108,7 @@ void IrSensors::cast_rays(const RigidTransform& X_WB, int i, RayHit* hits) const
   } else {
     for (int j = 0; j < n; ++j) hits[j] = scenery_->cast(from, directions[j], range);
   }
+  if (shells != nullptr && planar_) see_shells(*shells, from, directions.data(), n, range, hits);
 }
 
 double IrSensors::mean_reading(const RigidTransform& X_WB, int i) const {
@@ -100,7 +126,8 @@ void IrSensors::mean_readings(const RigidTransform& X_WB,
 }
 
 void IrSensors::read(const RigidTransform& X_WB, Rng& rng, ProximityReadings& out,
-                     const std::array<double, kIrSensorCount>* gains) const {
+                     const std::array<double, kIrSensorCount>* gains,
+                     const ShellCircles* shells) const {
   std::array<RayHit, kMaxRaysPerSensor> hits;
   // The reflected part of a reading, above what the sensor reads with nothing in range, scaled
   // by the sensor's gain (rollout_draw.hpp).
@@ -109,7 +136,7 @@ void IrSensors::read(const RigidTransform& X_WB, Rng& rng, ProximityReadings& ou
   };
   for (int i = 0; i < kIrSensorCount; ++i) {
     const Sensor& s = sensors_[i];
-    cast_rays(X_WB, i, hits.data());
+    cast_rays(X_WB, i, hits.data(), shells);
     if (lookup_) {
       // As the minimal model: the table at the distance, uniform noise of the table's width.
       const double d = hits[0].hit ? hits[0].distance_m : s.table.max_distance_m();

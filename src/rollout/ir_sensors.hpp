@@ -37,6 +37,20 @@ RayOrigins ray_origins(const RobotModel& robot, Dynamics dynamics);
 /// calibration: it must hold an `ir_ray` section (the defaults of IrRayModel are no robot's).
 void require_ray_calibration(const Scene& scene);
 
+/// The surface name of a robot's shell among the calibration's reflectances (ir_ray).
+inline constexpr const char* kShellSurface = "epuck_shell";
+
+/// Other robots' shells that horizontal rays see besides the scenery (a swarm in planar
+/// motion): vertical circles of one radius and reflectance (relative to the white wall) about
+/// the centres (x_m[c], y_m[c]) in the world's floor plane, met as sensor/ray_circle.hpp says.
+struct ShellCircles {
+  const double* x_m = nullptr;
+  const double* y_m = nullptr;
+  int count = 0;
+  double radius_m = 0.0;
+  double reflectance = 1.0;
+};
+
 class IrSensors {
  public:
   /// The sensors of `scene.robot` with the scene fidelity's sensor model and ray count, casting
@@ -47,16 +61,20 @@ class IrSensors {
   /// Readings at body pose X_WB: noise drawn from `rng` as the model says (ray: one normal
   /// number per sensor; lookup: one uniform number per sensor), when the fidelity has reading
   /// noise. With `gains` (a rollout's drawn sensor gains, rollout_draw.hpp), each reading's
-  /// reflected part (above its nothing-in-range value) is scaled by the sensor's gain. The hot
-  /// path: no allocation, no exception.
+  /// reflected part (above its nothing-in-range value) is scaled by the sensor's gain. With
+  /// `shells` (planar motion only), the rays see them too. The hot path: no allocation, no
+  /// exception.
   void read(const RigidTransform& X_WB, Rng& rng, ProximityReadings& out,
-            const std::array<double, kIrSensorCount>* gains = nullptr) const;
+            const std::array<double, kIrSensorCount>* gains = nullptr,
+            const ShellCircles* shells = nullptr) const;
 
   /// Noise-free mean readings (counts, before rounding and clamping) at X_WB.
   void mean_readings(const RigidTransform& X_WB, std::array<double, kIrSensorCount>& out) const;
 
-  /// What the rays of sensor `i` see at X_WB: fills `hits[0 .. rays(i) - 1]`.
-  void cast_rays(const RigidTransform& X_WB, int i, RayHit* hits) const;
+  /// What the rays of sensor `i` see at X_WB: fills `hits[0 .. rays(i) - 1]`; with `shells`
+  /// (planar motion only), the nearest of the scenery and the shells.
+  void cast_rays(const RigidTransform& X_WB, int i, RayHit* hits,
+                 const ShellCircles* shells = nullptr) const;
 
   /// Number of rays of each sensor.
   int rays() const { return rays_; }

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <sstream>
+#include <string>
 #include <utility>
 
 #include "control/braitenberg_lanes.hpp"
@@ -12,6 +14,7 @@
 #include "rollout/ir_sensors.hpp"
 #include "rollout/planar_scenery.hpp"
 #include "rollout/rollout_draw.hpp"
+#include "rollout/swarm_start.hpp"
 #include "sensor/ir_lookup_lanes.hpp"
 
 namespace foresight {
@@ -22,8 +25,8 @@ KinematicSimulator::KinematicSimulator(std::shared_ptr<const Scene> shared_scene
       velocity_(wheels_),
       motor_(scene_->calibration.motor, scene_->fidelity.wheel_noise, scene_->fidelity.dt_s),
       braitenberg_(dynamic_cast<const ObstacleAvoidanceController*>(scene_->controller.get())),
-      faults_(scene_->faults),
-      healthy_(faults_.healthy()),
+      faults_(scene_->faults.of_robot(0)),
+      every_robot_faults_(scene_->faults.of_robot(kEveryRobot)),
       every_step_(!(scene_->fidelity.sensor_refresh_hz > 0.0)),
       noise_(scene_->calibration.spread.process_for(scene_->fidelity.preset)),
       ir_gains_(noise_.ir_gain_sd > 0.0),
@@ -31,6 +34,13 @@ KinematicSimulator::KinematicSimulator(std::shared_ptr<const Scene> shared_scene
   const Scene& scene = *scene_;
   const Fidelity& f = scene.fidelity;
   require_dynamics(f, Dynamics::kinematic);
+  for (const Fault& fault : scene.faults.list) {
+    const bool known = fault.robot == kEveryRobot ||
+                       std::any_of(named_faults_.begin(), named_faults_.end(),
+                                   [&](const auto& named) { return named.first == fault.robot; });
+    if (!known)
+      named_faults_.emplace_back(fault.robot, FaultSchedule(scene.faults.of_robot(fault.robot)));
+  }
   if (f.sensor == SensorModel::lookup && !scene.arena.obstacles.empty())
     throw InputError::in_file(
         scene.arena.source, "fidelity " + f.name + " cannot represent obstacles (this arena has " +
@@ -56,6 +66,7 @@ KinematicSimulator::KinematicSimulator(std::shared_ptr<const Scene> shared_scene
     l.table = &scene.calibration.ir_lookup.sensors[i];
     l.even = l.table->even_segments();
     const double reach_m = l.table->max_distance_m();
+    lookup_reach_m_[i] = reach_m;
     l.table->sample(reach_m, reach_.far_reading[i], reach_.far_noise[i]);
     const double end_x_m = m.x_m + reach_m * cos_h, end_y_m = m.y_m + reach_m * sin_h;
     l.end_x_m = Splat(end_x_m);
@@ -71,6 +82,23 @@ KinematicSimulator::KinematicSimulator(std::shared_ptr<const Scene> shared_scene
     reach_radius_m = std::max(reach_radius_m, std::hypot(l.end_x_m.value(), l.end_y_m.value()));
   const double inner_m = scene.arena.radius_m - reach_radius_m - 1e-6;
   if (inner_m > 0.0) reach_.all_beyond_radius2_m2 = inner_m * inner_m;
+  // A shell is out of sight when no point of any sensor's ray (from its mount to the end of its
+  // reach: within max(|m|, |w|) of the centre, or |m| + the rays' range) comes within its radius.
+  shell_radius_m_ = scene.robot.body_radius_m;
+  double mount_m = 0.0;
+  for (const IrMount& m : scene.robot.ir) mount_m = std::max(mount_m, std::hypot(m.x_m, m.y_m));
+  lookup_sees_m_ = std::max(mount_m, reach_radius_m) + shell_radius_m_ + 1e-6;
+  rays_see_m_ = mount_m + scene.calibration.ir_ray.max_range_m + shell_radius_m_ + 1e-6;
+  const std::map<std::string, double>& reflectance = scene.calibration.ir_ray.reflectance;
+  const auto shell = reflectance.find(kShellSurface);
+  const auto table_surface = reflectance.find(scene.calibration.ir_lookup.surface);
+  has_shell_reflectance_ = scene.calibration.has_ir_ray && shell != reflectance.end() &&
+                           (f.sensor == SensorModel::ray ||
+                            (table_surface != reflectance.end() && table_surface->second > 0.0));
+  if (has_shell_reflectance_) {
+    shell_reflectance_ = shell->second;
+    if (f.sensor == SensorModel::lookup) shell_ratio_ = shell->second / table_surface->second;
+  }
   steps_per_control_ = steps_per_control_period(f);
 #if FORESIGHT_HAS_AVX2_LANES
   avx2_ = cpu_has_avx2();
@@ -125,10 +153,10 @@ std::array<Lanes<N>, kIrSensorCount> reading_lanes(const std::array<ProximityRea
 }
 }  // namespace
 
-template <int N>
+template <int N, bool kShells>
 void KinematicSimulator::read_lookup_sensors(const PlanarLanes<N>& poses, RngLanes<N>& rng,
-                                             SensorLanes<N>& out,
-                                             const SensorLanes<N>* gains) const {
+                                             SensorLanes<N>& out, const SensorLanes<N>* gains,
+                                             const ShellLanes<N>* shells) const {
   constexpr int kSensors = kIrSensorCount;
   using L = Lanes<N>;
   const L &px = poses.x_m, &py = poses.y_m, &hc = poses.c, &hs = poses.s;
@@ -149,6 +177,8 @@ void KinematicSimulator::read_lookup_sensors(const PlanarLanes<N>& poses, RngLan
   }
   const L two(2.0), zero(0.0), radius2(scene_->arena.radius_m * scene_->arena.radius_m);
   const bool none_in_reach = bits(rho2 < L(reach_.all_beyond_radius2_m2)) == (1 << N) - 1;
+  SensorLanes<N> wall_m;  // with shells: each sensor's distance to the wall, +inf beyond reach
+  if constexpr (kShells) wall_m.fill(L(INFINITY));
 #pragma GCC unroll 8
   for (int i = 0; i < kSensors && !none_in_reach; ++i) {
     // The wall is within a sensor's reach only when the end of its reach, q = x + R w, lies on
@@ -168,6 +198,7 @@ void KinematicSimulator::read_lookup_sensors(const PlanarLanes<N>& poses, RngLan
     // about 1e-16 |p.u| <= 1e-16 m, nothing beside the table's millimetres, and spares a
     // division on this chain of dependent operations.
     const L d = root_minus_where_negative(cw, pu * pu - cw, pu);
+    if constexpr (kShells) wall_m[i] = select(reaches, d, L(INFINITY));
     if (l.even.segments != nullptr) {
       L mean, half_width;
       sample_lanes(l.even, d, mean, half_width);
@@ -184,6 +215,7 @@ void KinematicSimulator::read_lookup_sensors(const PlanarLanes<N>& poses, RngLan
       amplitude[i] = L::of(half_width);
     }
   }
+  if constexpr (kShells) see_shells(poses, *shells, wall_m, reading, amplitude);
   // out = round(clamp(reading + amplitude noise, 0, 4095)), rounded half away from zero (the
   // value is >= 0), as truncate(value + 1/2).
   const L top(static_cast<double>(kIrMaxReading)), half(0.5);
@@ -198,16 +230,103 @@ void KinematicSimulator::read_lookup_sensors(const PlanarLanes<N>& poses, RngLan
   }
 }
 
-void KinematicSimulator::read_sensors(const Pose2& pose, Rng& rng, ProximityReadings& out) const {
+template <int N>
+void KinematicSimulator::see_shells(const PlanarLanes<N>& poses, const ShellLanes<N>& shells,
+                                    const SensorLanes<N>& wall_m, SensorLanes<N>& reading,
+                                    SensorLanes<N>& amplitude) const {
+  using L = Lanes<N>;
+  const L zero(0.0), inf(INFINITY), radius2(shell_radius_m_ * shell_radius_m_), rho(shell_ratio_);
+  const L &hc = poses.c, &hs = poses.s;
+  for (int i = 0; i < kIrSensorCount; ++i) {
+    const LookupSensor& l = lookup_[i];
+    // The sensor at p = x + R m looking along u = R e, in arena coordinates.
+    const L px = poses.x_m + (hc * L(l.x_m) - hs * L(l.y_m));
+    const L py = poses.y_m + (hs * L(l.x_m) + hc * L(l.y_m));
+    const L ux = hc * L(l.cos_h) - hs * L(l.sin_h);
+    const L uy = hs * L(l.cos_h) + hc * L(l.sin_h);
+    // sensor/ray_circle.hpp in every lane: t = along - sqrt(r^2 - across^2) where the root is
+    // real and t >= 0 (the negated root minus along, exactly), +inf where the ray misses.
+    L nearest = inf;
+    for (int c = 0; c < shells.count; ++c) {
+      const L dx = shells.x_m[c] - px, dy = shells.y_m[c] - py;
+      const L along = ux * dx + uy * dy, across = ux * dy - uy * dx;
+      const L inside = radius2 - across * across;
+      L t = zero - root_minus_where_negative(zero - inside, inside, along);
+      t = select(inside > zero, t, inf);
+      t = select(t >= zero, t, inf);
+      nearest = minimum(t, nearest);
+    }
+    const typename L::Mask nearer = nearest < minimum(wall_m[i], L(lookup_reach_m_[i]));
+    const int in_view = bits(nearer);
+    if (in_view == 0) continue;
+    L mean, half_width;
+    if (l.even.segments != nullptr) {
+      sample_lanes(l.even, nearest, mean, half_width);
+    } else {
+      double m[N], h[N];
+      for (int r = 0; r < N; ++r) {
+        m[r] = h[r] = 0.0;
+        if (in_view & (1 << r)) l.table->sample(nearest[r], m[r], h[r]);
+      }
+      mean = L::of(m);
+      half_width = L::of(h);
+    }
+    const L far(reach_.far_reading[i]), far_noise(reach_.far_noise[i]);
+    reading[i] = select(nearer, far + rho * (mean - far), reading[i]);
+    amplitude[i] = select(nearer, far_noise + rho * (half_width - far_noise), amplitude[i]);
+  }
+}
+
+void KinematicSimulator::read_sensors(const Pose2& pose, Rng& rng, ProximityReadings& out,
+                                      const std::vector<Pose2>& others) const {
+  if (!others.empty()) require_shell_reflectance();
+  const std::size_t n = others.size();
+  std::vector<double> x(n), y(n);
+  std::vector<Lanes<1>> lane_x(n), lane_y(n);
+  for (std::size_t c = 0; c < n; ++c) {
+    x[c] = others[c].x_m, y[c] = others[c].y_m;
+    lane_x[c] = Lanes<1>(x[c]), lane_y[c] = Lanes<1>(y[c]);
+  }
+  const ShellLanes<1> shells{lane_x.data(), lane_y.data(), static_cast<int>(n), x.data(), y.data()};
   if (rays_) {
-    rays_->read(RigidTransform::planar(pose), rng, out);
+    read_ray_sensors<1>(pose, 0, &shells, rng, out, nullptr);
     return;
   }
   RngLanes<1> lane_rng({rng});
   SensorLanes<1> readings;
-  read_lookup_sensors<1>(PlanarLanes<1>(pose), lane_rng, readings, nullptr);
+  if (n == 0)
+    read_lookup_sensors<1>(PlanarLanes<1>(pose), lane_rng, readings, nullptr);
+  else
+    read_lookup_sensors<1, true>(PlanarLanes<1>(pose), lane_rng, readings, nullptr, &shells);
   rng = lane_rng.lane(0);
   out = lane_readings(readings, 0);
+}
+
+template <int N>
+void KinematicSimulator::read_ray_sensors(const Pose2& pose, int r, const ShellLanes<N>* shells,
+                                          Rng& rng, ProximityReadings& out,
+                                          const std::array<double, kIrSensorCount>* gains) const {
+  const RigidTransform X_WB = RigidTransform::planar(pose);
+  int n = 0;
+  if (shells != nullptr) {
+    // Only the shells within the sensors' reach in this lane.
+    const double see2 = rays_see_m_ * rays_see_m_;
+    for (int c = 0; c < shells->count; ++c) {
+      const double x = shells->x_m[c][r], y = shells->y_m[c][r];
+      const double dx = x - pose.x_m, dy = y - pose.y_m;
+      if (!(dx * dx + dy * dy < see2)) continue;
+      shells->lane_x_m[n] = x;
+      shells->lane_y_m[n] = y;
+      ++n;
+    }
+  }
+  if (n == 0) {
+    rays_->read(X_WB, rng, out, gains);
+    return;
+  }
+  const ShellCircles circles{shells->lane_x_m, shells->lane_y_m, n, shell_radius_m_,
+                             shell_reflectance_};
+  rays_->read(X_WB, rng, out, gains, &circles);
 }
 
 template <int N>
@@ -276,9 +395,10 @@ std::array<Lanes<N>, kIrSensorCount> lane_ir_gains(const std::array<RolloutDraw,
 
 template <int N>
 struct KinematicSimulator::Rollouts {
-  /// Lane r is stream first_stream + r of `seed`, starting where it draws from `start`.
+  /// Lane r is stream first_stream + r of `seed`, starting where it draws from `start`, with
+  /// the faults of `schedule`.
   Rollouts(const KinematicSimulator& sim, const StartPose& start, std::uint64_t seed,
-           std::uint64_t first_stream)
+           std::uint64_t first_stream, const FaultSchedule& schedule)
       : rng(lane_rngs(seed, first_stream, std::make_index_sequence<N>())),
         motor(sim.motor_),
         draw(lane_draws<N>(start, sim.noise_, seed, first_stream)),
@@ -286,7 +406,8 @@ struct KinematicSimulator::Rollouts {
         pose(lane_starts<N>(draw)),
         fault_rng(
             lane_rngs(seed, first_stream + kFaultStreamOffset, std::make_index_sequence<N>())),
-        faults(sim.faults_, start.t0_s),
+        faults(schedule, start.t0_s),
+        healthy(schedule.healthy()),
         moving(start.moving) {
     set_wheel_gains();
     for (int r = 0; r < N; ++r) {
@@ -310,32 +431,37 @@ struct KinematicSimulator::Rollouts {
   SensorLanes<N> ir_gain;  // each lane's drawn sensor gains
   std::array<WheelGainDrift, N> drift{};
   PlanarLanes<N> pose;
-  SensorLanes<N> ir{};  // the latest readings (whole counts)
+  SensorLanes<N> ir{};      // the latest readings (whole counts)
+  SensorLanes<N> before{};  // a faulty refresh's readings before the faults act
   std::array<std::unique_ptr<ControllerRun>, N> controller;
   std::array<Rng, N> fault_rng;    // the fault stream of each lane (IR noise faults)
   FaultTimeline faults;            // every lane starts at the same run time
+  bool healthy;                    // no fault at all
   std::int64_t last_refresh = -1;  // every lane is refreshed at the same steps
   bool moving;                     // the wheels start at their first targets
 };
 
 template <int N>
-inline void KinematicSimulator::sense(Rollouts<N>& lanes, std::int64_t k) const {
+inline void KinematicSimulator::sense(Rollouts<N>& lanes, std::int64_t k,
+                                      const ShellLanes<N>* shells) const {
   const std::int64_t refresh =
       every_step_ ? k : sensor_refresh_index(k, scene_->fidelity.sensor_refresh_hz);
   if (refresh == lanes.last_refresh) return;
-  const FaultEffect* effect = healthy_ ? nullptr : &lanes.faults.at(k);
+  const FaultEffect* effect = lanes.healthy ? nullptr : &lanes.faults.at(k);
   const bool faulty_readings = effect != nullptr && effect->changes_readings;
-  SensorLanes<N> before;
-  if (faulty_readings) before = lanes.ir;
+  if (faulty_readings) lanes.before = lanes.ir;
   if (rays_) {
     std::array<ProximityReadings, N> readings;
     for (int r = 0; r < N; ++r) {
       Rng rng = lanes.rng.lane(r);
-      rays_->read(RigidTransform::planar(lanes.pose.pose(r)), rng, readings[r],
-                  ir_gains_ ? &lanes.draw[r].ir_gain : nullptr);
+      read_ray_sensors(lanes.pose.pose(r), r, shells, rng, readings[r],
+                       ir_gains_ ? &lanes.draw[r].ir_gain : nullptr);
       lanes.rng.set_lane(r, rng);
     }
     lanes.ir = reading_lanes<N>(readings);
+  } else if (shells != nullptr && shells->count > 0) {
+    read_lookup_sensors<N, true>(lanes.pose, lanes.rng, lanes.ir,
+                                 ir_gains_ ? &lanes.ir_gain : nullptr, shells);
   } else {
     read_lookup_sensors<N>(lanes.pose, lanes.rng, lanes.ir, ir_gains_ ? &lanes.ir_gain : nullptr);
   }
@@ -343,8 +469,8 @@ inline void KinematicSimulator::sense(Rollouts<N>& lanes, std::int64_t k) const 
     std::array<ProximityReadings, N> readings;
     for (int r = 0; r < N; ++r) {
       readings[r] = lane_readings(lanes.ir, r);
-      effect->apply_to_readings(readings[r], lane_readings(before, r), lanes.last_refresh >= 0,
-                                lanes.fault_rng[r]);
+      effect->apply_to_readings(readings[r], lane_readings(lanes.before, r),
+                                lanes.last_refresh >= 0, lanes.fault_rng[r]);
     }
     lanes.ir = reading_lanes<N>(readings);
   }
@@ -354,6 +480,13 @@ inline void KinematicSimulator::sense(Rollouts<N>& lanes, std::int64_t k) const 
 template <int N>
 inline void KinematicSimulator::act(Rollouts<N>& lanes, std::int64_t k,
                                     WheelCommand* commands) const {
+  command(lanes, k, commands);
+  for (int j = 0; j < steps_per_control_; ++j) move(lanes);
+}
+
+template <int N>
+inline void KinematicSimulator::command(Rollouts<N>& lanes, std::int64_t k,
+                                        WheelCommand* commands) const {
   using L = Lanes<N>;
   if (gains_drift_) {
     bool changed = false;
@@ -361,7 +494,7 @@ inline void KinematicSimulator::act(Rollouts<N>& lanes, std::int64_t k,
       changed |= lanes.drift[r].advance(k, lanes.draw[r].left_gain, lanes.draw[r].right_gain);
     if (changed) lanes.set_wheel_gains();
   }
-  const FaultEffect* effect = healthy_ ? nullptr : &lanes.faults.at(k);
+  const FaultEffect* effect = lanes.healthy ? nullptr : &lanes.faults.at(k);
   // The paper's controller in every lane at once, any other through each rollout's run; a
   // lane's WheelCommand only where one is needed (another controller, a fault, the trace).
   L left, right;
@@ -387,14 +520,16 @@ inline void KinematicSimulator::act(Rollouts<N>& lanes, std::int64_t k,
   if (effect != nullptr && effect->stops_a_wheel)
     lanes.motor.stop(effect->wheel_stuck[kLeftWheel], effect->wheel_stuck[kRightWheel]);
   if (k == 0 && lanes.moving) lanes.motor.settle();
-  const double dt = scene_->fidelity.dt_s;
-  for (int j = 0; j < steps_per_control_; ++j) {
-    lanes.motor.advance();
-    L v, w;
-    velocity_.apply(lanes.motor.left_rad_s(), lanes.motor.right_rad_s(), v, w);
-    advance_arcs(lanes.pose, v, w, dt);
-    keep_inside(lanes.pose);
-  }
+}
+
+template <int N>
+inline void KinematicSimulator::move(Rollouts<N>& lanes) const {
+  using L = Lanes<N>;
+  lanes.motor.advance();
+  L v, w;
+  velocity_.apply(lanes.motor.left_rad_s(), lanes.motor.right_rad_s(), v, w);
+  advance_arcs(lanes.pose, v, w, scene_->fidelity.dt_s);
+  keep_inside(lanes.pose);
 }
 
 #if FORESIGHT_HAS_AVX2_LANES
@@ -408,7 +543,7 @@ inline void KinematicSimulator::act(Rollouts<N>& lanes, std::int64_t k,
 __attribute__((target("avx2"), flatten)) void KinematicSimulator::rollouts8(
     const StartPose& start, std::int64_t control_steps, std::uint64_t seed,
     std::uint64_t first_stream, Pose2* out) const {
-  Rollouts<8> lanes(*this, start, seed, first_stream);
+  Rollouts<8> lanes(*this, start, seed, first_stream, faults_);
   for (std::int64_t k = 0; k < control_steps; ++k) {
     sense(lanes, k);
     act(lanes, k, nullptr);
@@ -420,7 +555,7 @@ __attribute__((target("avx2"), flatten)) void KinematicSimulator::rollouts8(
 Pose2 KinematicSimulator::rollout(const StartPose& start, std::int64_t control_steps,
                                   std::uint64_t seed, std::uint64_t stream,
                                   std::vector<TraceRow>* trace) const {
-  Rollouts<1> lane(*this, start, seed, stream);
+  Rollouts<1> lane(*this, start, seed, stream, faults_);
   WheelCommand command[1];
   for (std::int64_t k = 0; k < control_steps; ++k) {
     sense(lane, k);
@@ -446,7 +581,7 @@ void KinematicSimulator::rollouts(const StartPose& start, std::int64_t control_s
   }
 #endif
   for (; first + 2 <= count; first += 2) {
-    Rollouts<2> lanes(*this, start, seed, first_stream + std::uint64_t(first));
+    Rollouts<2> lanes(*this, start, seed, first_stream + std::uint64_t(first), faults_);
     for (std::int64_t k = 0; k < control_steps; ++k) {
       sense(lanes, k);
       act(lanes, k, nullptr);
@@ -456,6 +591,287 @@ void KinematicSimulator::rollouts(const StartPose& start, std::int64_t control_s
   }
   if (first < count)
     out[first] = rollout(start, control_steps, seed, first_stream + std::uint64_t(first), nullptr);
+}
+
+// ---- Swarms (the file note of kinematic_simulator.hpp) ----
+
+namespace {
+bool single_robot(const SwarmStart& start) {
+  return start.robots.size() == 1 && start.replayed.empty();
+}
+
+/// A replayed robot's pose at the start of control step k (held past its path's end).
+const Pose2& pose_of_replayed(const ReplayedRobot& robot, std::int64_t k) {
+  const std::size_t last = robot.poses.size() - 1;
+  return robot.poses[k < std::int64_t(last) ? std::size_t(k) : last];
+}
+
+/// Lane r of `l` set to `value`, the other lanes unchanged.
+template <int N>
+void set_one_lane(Lanes<N>& l, int r, double value) {
+  double v[N];
+  for (int q = 0; q < N; ++q) v[q] = l[q];
+  v[r] = value;
+  l = Lanes<N>::of(v);
+}
+}  // namespace
+
+template <int N>
+struct KinematicSimulator::Swarm {
+  /// Robot j's lanes are streams first_stream + j * kRobotStreamStride + r of `seed`.
+  Swarm(const KinematicSimulator& sim, const SwarmStart& start, std::uint64_t seed,
+        std::uint64_t first_stream)
+      : replayed(start.replayed) {
+    for (std::size_t j = 0; j < start.robots.size(); ++j)
+      robots.push_back(std::make_unique<Rollouts<N>>(
+          sim, start.robots[j], seed, first_stream + std::uint64_t(j) * kRobotStreamStride,
+          sim.faults_of(j)));
+    const std::size_t bodies = robots.size() + replayed.size();
+    shell_x.resize(bodies);
+    shell_y.resize(bodies);
+    lane_x.resize(bodies);
+    lane_y.resize(bodies);
+    fixed_x_m.resize(replayed.size());
+    fixed_y_m.resize(replayed.size());
+    for (std::vector<double>* v :
+         {&contact.x, &contact.y, &contact.theta, &contact.push_x, &contact.push_y})
+      v->resize(robots.size());
+    contact.pushed.resize(robots.size());
+  }
+  /// Whether there are bodies to meet: more than one robot, replayed ones counted.
+  bool several() const { return robots.size() + replayed.size() > 1; }
+  /// The replayed robots' centres at the end of sub-step `sub` (1 .. `subs`) of control step k:
+  /// from pose k to pose k + 1 of their paths, linearly.
+  void place_replayed(std::int64_t k, int sub, int subs) {
+    for (std::size_t q = 0; q < replayed.size(); ++q) {
+      const Pose2& a = pose_of_replayed(replayed[q], k);
+      const Pose2& b = pose_of_replayed(replayed[q], k + 1);
+      if (sub == subs) {
+        fixed_x_m[q] = b.x_m, fixed_y_m[q] = b.y_m;
+      } else {
+        const double f = double(sub) / double(subs);
+        fixed_x_m[q] = a.x_m + (b.x_m - a.x_m) * f;
+        fixed_y_m[q] = a.y_m + (b.y_m - a.y_m) * f;
+      }
+    }
+  }
+
+  std::vector<std::unique_ptr<Rollouts<N>>> robots;
+  const std::vector<ReplayedRobot>& replayed;
+  std::vector<Lanes<N>> shell_x, shell_y;    // the shells in view of one robot
+  std::vector<double> lane_x, lane_y;        // those of one lane (the ray model)
+  std::vector<double> fixed_x_m, fixed_y_m;  // the replayed robots' centres now
+  ContactLane contact;                       // one lane's contacts
+};
+
+const FaultSchedule& KinematicSimulator::faults_of(std::size_t j) const {
+  if (j == 0) return faults_;
+  for (const auto& named : named_faults_)
+    if (std::size_t(named.first) == j) return named.second;
+  return every_robot_faults_;
+}
+
+void KinematicSimulator::require_shell_reflectance() const {
+  if (has_shell_reflectance_) return;
+  const Calibration& c = scene_->calibration;
+  throw InputError::in_file(
+      c.source, std::string("a swarm's sensors see the other robots' shells, but this "
+                            "calibration has no ir_ray reflectance for '") +
+                    kShellSurface + "'" +
+                    (scene_->fidelity.sensor == SensorModel::lookup
+                         ? " (and '" + c.ir_lookup.surface + "', the lookup table's surface)"
+                         : std::string()) +
+                    " (fit it with `foresight calibrate ir` on a shell sweep)");
+}
+
+void KinematicSimulator::check_swarm_start(const SwarmStart& start) const {
+  require_swarm_layout(*this, start, scene_->robot.body_radius_m);
+  if (!single_robot(start)) require_shell_reflectance();
+}
+
+template <int N>
+KinematicSimulator::ShellLanes<N> KinematicSimulator::shells_in_reach(Swarm<N>& swarm,
+                                                                      std::size_t j,
+                                                                      std::int64_t k) const {
+  using L = Lanes<N>;
+  const double see_m = rays_ ? rays_see_m_ : lookup_sees_m_;
+  const L see2(see_m * see_m);
+  const PlanarLanes<N>& me = swarm.robots[j]->pose;
+  int n = 0;
+  // A distance test a body: one that no lane's sensors can reach is left out.
+  const auto consider = [&](const L& x, const L& y) {
+    const L dx = x - me.x_m, dy = y - me.y_m;
+    if (bits(dx * dx + dy * dy < see2) == 0) return;
+    swarm.shell_x[std::size_t(n)] = x;
+    swarm.shell_y[std::size_t(n)] = y;
+    ++n;
+  };
+  for (std::size_t i = 0; i < swarm.robots.size(); ++i)
+    if (i != j) consider(swarm.robots[i]->pose.x_m, swarm.robots[i]->pose.y_m);
+  for (const ReplayedRobot& q : swarm.replayed) {
+    const Pose2& p = pose_of_replayed(q, k);
+    consider(L(p.x_m), L(p.y_m));
+  }
+  return {swarm.shell_x.data(), swarm.shell_y.data(), n, swarm.lane_x.data(), swarm.lane_y.data()};
+}
+
+void KinematicSimulator::resolve_lane_contacts(ContactLane& lane,
+                                               const std::vector<double>& fixed_x_m,
+                                               const std::vector<double>& fixed_y_m) const {
+  const double apart_m = 2.0 * shell_radius_m_, apart2 = apart_m * apart_m;
+  const std::size_t robots = lane.x.size();
+  for (int pass = 0; pass < kContactPasses; ++pass) {
+    bool any = false;
+    for (std::size_t i = 0; i < robots; ++i) {
+      // Robot i's pushes from the positions before the pass, summed in the others' order.
+      double px = 0.0, py = 0.0;
+      bool pushed = false;
+      const auto push = [&](double ox, double oy, double share, int side) {
+        const double dx = lane.x[i] - ox, dy = lane.y[i] - oy;
+        const double d2 = dx * dx + dy * dy;
+        if (!(d2 < apart2)) return;
+        const double d = std::sqrt(d2), amount = share * (apart_m - d);
+        // Centres that coincide part along x, the lower index towards -x.
+        px += d > 0.0 ? dx / d * amount : double(side) * amount;
+        py += d > 0.0 ? dy / d * amount : 0.0;
+        pushed = true;
+      };
+      for (std::size_t o = 0; o < robots; ++o)
+        if (o != i) push(lane.x[o], lane.y[o], 0.5, o < i ? 1 : -1);
+      for (std::size_t q = 0; q < fixed_x_m.size(); ++q) push(fixed_x_m[q], fixed_y_m[q], 1.0, 1);
+      lane.push_x[i] = px;
+      lane.push_y[i] = py;
+      lane.pushed[i] = pushed;
+      any |= pushed;
+    }
+    if (!any) return;
+    for (std::size_t i = 0; i < robots; ++i) {
+      if (!lane.pushed[i]) continue;
+      Pose2 pose{lane.x[i] + lane.push_x[i], lane.y[i] + lane.push_y[i], lane.theta[i]};
+      keep_inside_slow(pose);
+      lane.x[i] = pose.x_m;
+      lane.y[i] = pose.y_m;
+    }
+  }
+}
+
+template <int N>
+void KinematicSimulator::resolve_contacts(Swarm<N>& swarm) const {
+  using L = Lanes<N>;
+  const L apart2(4.0 * shell_radius_m_ * shell_radius_m_);
+  const std::size_t robots = swarm.robots.size();
+  // The lanes in which two bodies overlap (the same test as resolve_lane_contacts').
+  int touching = 0;
+  for (std::size_t i = 0; i < robots; ++i) {
+    const PlanarLanes<N>& a = swarm.robots[i]->pose;
+    for (std::size_t o = i + 1; o < robots; ++o) {
+      const PlanarLanes<N>& b = swarm.robots[o]->pose;
+      const L dx = a.x_m - b.x_m, dy = a.y_m - b.y_m;
+      touching |= bits(dx * dx + dy * dy < apart2);
+    }
+    for (std::size_t q = 0; q < swarm.fixed_x_m.size(); ++q) {
+      const L dx = a.x_m - L(swarm.fixed_x_m[q]), dy = a.y_m - L(swarm.fixed_y_m[q]);
+      touching |= bits(dx * dx + dy * dy < apart2);
+    }
+  }
+  for (int r = 0; touching != 0 && r < N; ++r) {
+    if (!(touching & (1 << r))) continue;
+    ContactLane& lane = swarm.contact;
+    for (std::size_t i = 0; i < robots; ++i) {
+      const PlanarLanes<N>& p = swarm.robots[i]->pose;
+      lane.x[i] = p.x_m[r], lane.y[i] = p.y_m[r], lane.theta[i] = p.theta_rad[r];
+    }
+    resolve_lane_contacts(lane, swarm.fixed_x_m, swarm.fixed_y_m);
+    for (std::size_t i = 0; i < robots; ++i) {
+      PlanarLanes<N>& p = swarm.robots[i]->pose;
+      set_one_lane(p.x_m, r, lane.x[i]);
+      set_one_lane(p.y_m, r, lane.y[i]);
+    }
+  }
+}
+
+template <int N>
+inline void KinematicSimulator::swarm_step(Swarm<N>& swarm, std::int64_t k,
+                                           WheelCommand* commands) const {
+  const std::size_t robots = swarm.robots.size();
+  for (std::size_t j = 0; j < robots; ++j) {
+    const ShellLanes<N> shells = shells_in_reach(swarm, j, k);
+    sense(*swarm.robots[j], k, &shells);
+  }
+  for (std::size_t j = 0; j < robots; ++j)
+    command(*swarm.robots[j], k, commands != nullptr ? commands + j * N : nullptr);
+  for (int sub = 1; sub <= steps_per_control_; ++sub) {
+    for (std::size_t j = 0; j < robots; ++j) move(*swarm.robots[j]);
+    if (!swarm.several()) continue;
+    swarm.place_replayed(k, sub, steps_per_control_);
+    resolve_contacts(swarm);
+  }
+}
+
+template <int N>
+void KinematicSimulator::run_swarm(const SwarmStart& start, std::int64_t control_steps,
+                                   std::uint64_t seed, std::uint64_t first_stream, Pose2* out,
+                                   std::vector<std::vector<TraceRow>>* traces) const {
+  Swarm<N> swarm(*this, start, seed, first_stream);
+  const std::size_t robots = swarm.robots.size();
+  if (swarm.several()) {  // drawn starts may overlap
+    swarm.place_replayed(-1, 1, 1);
+    resolve_contacts(swarm);
+  }
+  std::vector<WheelCommand> commands(traces != nullptr ? robots * N : 0);
+  for (std::int64_t k = 0; k < control_steps; ++k) {
+    swarm_step(swarm, k, traces != nullptr ? commands.data() : nullptr);
+    if (traces == nullptr) continue;
+    for (std::size_t j = 0; j < robots; ++j) {
+      const Rollouts<N>& lane = *swarm.robots[j];
+      (*traces)[j].push_back(
+          {k + 1, lane.pose.pose(0), lane_readings(lane.ir, 0), commands[j * N]});
+    }
+  }
+  for (int r = 0; r < N; ++r)
+    for (std::size_t j = 0; j < robots; ++j)
+      out[std::size_t(r) * robots + j] = swarm.robots[j]->pose.pose(r);
+}
+
+#if FORESIGHT_HAS_AVX2_LANES
+// As rollouts8: everything inlined, compiled for AVX2.
+__attribute__((target("avx2"), flatten)) void KinematicSimulator::swarm_rollouts8(
+    const SwarmStart& start, std::int64_t control_steps, std::uint64_t seed,
+    std::uint64_t first_stream, Pose2* out) const {
+  run_swarm<8>(start, control_steps, seed, first_stream, out, nullptr);
+}
+#endif
+
+void KinematicSimulator::swarm_rollout(const SwarmStart& start, std::int64_t control_steps,
+                                       std::uint64_t seed, std::uint64_t stream, Pose2* out,
+                                       std::vector<std::vector<TraceRow>>* traces) const {
+  if (start.robots.empty()) throw InputError("a swarm needs at least one robot");
+  if (!single_robot(start)) require_shell_reflectance();
+  if (traces != nullptr) traces->assign(start.robots.size(), {});
+  run_swarm<1>(start, control_steps, seed, stream, out, traces);
+}
+
+void KinematicSimulator::swarm_rollouts(const SwarmStart& start, std::int64_t control_steps,
+                                        std::uint64_t seed, std::uint64_t first_stream, int count,
+                                        Pose2* out) const {
+  if (start.robots.empty()) throw InputError("a swarm needs at least one robot");
+  if (!single_robot(start)) require_shell_reflectance();
+  const std::size_t robots = start.robots.size();
+  // As rollouts(): eight at a time in AVX2 lanes, then pairs, then one alone.
+  int first = 0;
+#if FORESIGHT_HAS_AVX2_LANES
+  if (avx2_) {
+    for (; first + 8 <= count; first += 8)
+      swarm_rollouts8(start, control_steps, seed, first_stream + std::uint64_t(first),
+                      out + std::size_t(first) * robots);
+  }
+#endif
+  for (; first + 2 <= count; first += 2)
+    run_swarm<2>(start, control_steps, seed, first_stream + std::uint64_t(first),
+                 out + std::size_t(first) * robots, nullptr);
+  if (first < count)
+    run_swarm<1>(start, control_steps, seed, first_stream + std::uint64_t(first),
+                 out + std::size_t(first) * robots, nullptr);
 }
 
 }  // namespace foresight
