@@ -162,6 +162,19 @@ SWARM_CLI = ["--pose", START_CLI, "--pose", "-0.2,0.2,-135"]
 SWARM = np.array([START, (-0.2, 0.2, -135 * math.pi / 180)])
 
 
+def read_robot_csv(path):
+    """A CSV whose first column is `robot` (epuck1, ...): {robot: {column: float array}}."""
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+        assert header[0] == "robot", header
+        rows = {}
+        for line in f:
+            cells = line.strip().split(",")
+            rows.setdefault(cells[0], []).append([float(v) if v else math.nan for v in cells[1:]])
+    return {robot: {name: np.array(table)[:, k] for k, name in enumerate(header[1:])}
+            for robot, table in rows.items()}
+
+
 def test_a_pose_array_of_one_row_is_a_swarm_of_one_robot_alone(minimal):
     alone = minimal.predict(START, horizon_s=2.0, samples=12, seed=3)
     one = minimal.predict(np.array([START]), horizon_s=2.0, samples=12, seed=3)
@@ -178,6 +191,41 @@ def test_a_pose_array_of_one_row_is_a_swarm_of_one_robot_alone(minimal):
         assert np.array_equal(traces[0][name], trace[name]), name
 
 
+def test_a_swarm_is_the_commands_swarm_with_a_robot_axis(tmp_path, minimal):
+    out = tmp_path / "endpoints.csv"
+    _, text, _ = run_cli("predict", *SWARM_CLI, "--horizon", "3", "--samples", "8", "--seed",
+                         "6", "--json", "--out", str(out))
+    cli = json.loads(text)
+    p = minimal.predict(SWARM, horizon_s=3.0, samples=8, seed=6)
+    assert p["endpoints"].shape == (8, 2, 3)
+    assert p["mean_m"].shape == (2, 2) and p["cov_m2"].shape == (2, 2, 2)
+    csv = read_robot_csv(out)
+    for j, robot in enumerate(cli["robots"]):
+        c = csv[robot["robot"]]
+        assert np.array_equal(p["endpoints"][:, j, :],
+                              np.column_stack([c["x_m"], c["y_m"], c["theta_rad"]]))
+        assert p["mean_m"][j].tolist() == robot["mean_m"]
+        assert p["cov_m2"][j].tolist() == robot["cov_m2"]
+        assert p["mean_theta_rad"][j] == robot["mean_theta_rad"]
+    assert p["mean_m"][0].tolist() == cli["mean_m"]
+
+    trace_out = tmp_path / "trace.csv"
+    _, text, _ = run_cli("simulate", *SWARM_CLI, "--duration", "2", "--seed", "5", "--json",
+                         "--fault", "epuck2:left=0.5", "--out", str(trace_out))
+    cli = json.loads(text)
+    traces = minimal.simulate(SWARM, duration_s=2.0, seed=5, fault="epuck2:left=0.5")
+    assert len(traces) == 2
+    csv = read_robot_csv(trace_out)
+    for j, trace in enumerate(traces):
+        assert trace["pose"].shape == (201, 3) and trace["ir"].shape == (200, 8)
+        assert np.array_equal(trace["pose"][0], SWARM[j])
+        assert trace["pose"][-1].tolist() == cli["robots"][j]["final_pose"]
+        c = csv["epuck%d" % (j + 1)]
+        assert np.allclose(trace["pose"][:, 1], c["y_m"], rtol=1e-9, atol=1e-12)
+        commands = np.column_stack([c["left_steps_s"], c["right_steps_s"]])[1:]
+        assert np.array_equal(trace["command_steps_s"], commands.astype(int))
+
+
 def test_a_swarms_bad_input_names_the_argument(minimal):
     with pytest.raises(ValueError, match="^fault: 'epuck3:left=0.9' names epuck3"):
         minimal.predict(SWARM, samples=2, fault="epuck3:left=0.9")
@@ -187,6 +235,13 @@ def test_a_swarms_bad_input_names_the_argument(minimal):
         minimal.predict([[0.0, 0.0], [0.2, 0.0]])
     with pytest.raises(ValueError, match=r"^pose: .*got shape \(0, 3\)"):
         minimal.simulate(np.zeros((0, 3)))
+
+
+def test_a_swarms_start_is_refused_naming_pose_and_the_robot(minimal):
+    with pytest.raises(ValueError, match="^pose: robot 1 at .* overlap"):
+        minimal.predict([START, (0.21, -0.2, 0.0)], samples=2)
+    with pytest.raises(ValueError, match="^pose: robot 2: start pose .* outside the arena"):
+        minimal.simulate([START, (0.5, 0.0, 0.0)])
 
 
 DETECT_COLUMNS = ["t0_s", "t1_s", "start_x_m", "start_y_m", "start_theta_rad", "predicted_x_m",
