@@ -248,7 +248,7 @@ void KinematicSimulator::see_shells(const PlanarLanes<N>& poses, const ShellLane
     // real and t >= 0 (the negated root minus along, exactly), +inf where the ray misses.
     L nearest = inf;
     for (int c = 0; c < shells.count; ++c) {
-      const L dx = shells.x_m[c] - px, dy = shells.y_m[c] - py;
+      const L dx = shells.centres[c].x_m - px, dy = shells.centres[c].y_m - py;
       const L along = ux * dx + uy * dy, across = ux * dy - uy * dx;
       const L inside = radius2 - across * across;
       L t = zero - root_minus_where_negative(zero - inside, inside, along);
@@ -282,12 +282,10 @@ void KinematicSimulator::read_sensors(const Pose2& pose, Rng& rng, ProximityRead
   if (!others.empty()) require_shell_reflectance();
   const std::size_t n = others.size();
   std::vector<double> x(n), y(n);
-  std::vector<Lanes<1>> lane_x(n), lane_y(n);
-  for (std::size_t c = 0; c < n; ++c) {
-    x[c] = others[c].x_m, y[c] = others[c].y_m;
-    lane_x[c] = Lanes<1>(x[c]), lane_y[c] = Lanes<1>(y[c]);
-  }
-  const ShellLanes<1> shells{lane_x.data(), lane_y.data(), static_cast<int>(n), x.data(), y.data()};
+  std::vector<ShellCentre<1>> centres(n);
+  for (std::size_t c = 0; c < n; ++c)
+    centres[c] = {Lanes<1>(others[c].x_m), Lanes<1>(others[c].y_m)};
+  const ShellLanes<1> shells{centres.data(), static_cast<int>(n), x.data(), y.data()};
   if (rays_) {
     read_ray_sensors<1>(pose, 0, &shells, rng, out, nullptr);
     return;
@@ -312,7 +310,7 @@ void KinematicSimulator::read_ray_sensors(const Pose2& pose, int r, const ShellL
     // Only the shells within the sensors' reach in this lane.
     const double see2 = rays_see_m_ * rays_see_m_;
     for (int c = 0; c < shells->count; ++c) {
-      const double x = shells->x_m[c][r], y = shells->y_m[c][r];
+      const double x = shells->centres[c].x_m[r], y = shells->centres[c].y_m[r];
       const double dx = x - pose.x_m, dy = y - pose.y_m;
       if (!(dx * dx + dy * dy < see2)) continue;
       shells->lane_x_m[n] = x;
@@ -393,8 +391,9 @@ std::array<Lanes<N>, kIrSensorCount> lane_ir_gains(const std::array<RolloutDraw,
 }
 }  // namespace
 
+// Aligned for AVX (see ShellCentre): a swarm keeps its robots' lanes on the heap.
 template <int N>
-struct KinematicSimulator::Rollouts {
+struct alignas(32) KinematicSimulator::Rollouts {
   /// Lane r is stream first_stream + r of `seed`, starting where it draws from `start`, with
   /// the faults of `schedule`.
   Rollouts(const KinematicSimulator& sim, const StartPose& start, std::uint64_t seed,
@@ -627,8 +626,7 @@ struct KinematicSimulator::Swarm {
           sim, start.robots[j], seed, first_stream + std::uint64_t(j) * kRobotStreamStride,
           sim.faults_of(j)));
     const std::size_t bodies = robots.size() + replayed.size();
-    shell_x.resize(bodies);
-    shell_y.resize(bodies);
+    shells.resize(bodies);
     lane_x.resize(bodies);
     lane_y.resize(bodies);
     fixed_x_m.resize(replayed.size());
@@ -658,7 +656,7 @@ struct KinematicSimulator::Swarm {
 
   std::vector<std::unique_ptr<Rollouts<N>>> robots;
   const std::vector<ReplayedRobot>& replayed;
-  std::vector<Lanes<N>> shell_x, shell_y;    // the shells in view of one robot
+  std::vector<ShellCentre<N>> shells;        // the shells in view of one robot
   std::vector<double> lane_x, lane_y;        // those of one lane (the ray model)
   std::vector<double> fixed_x_m, fixed_y_m;  // the replayed robots' centres now
   ContactLane contact;                       // one lane's contacts
@@ -702,8 +700,7 @@ KinematicSimulator::ShellLanes<N> KinematicSimulator::shells_in_reach(Swarm<N>& 
   const auto consider = [&](const L& x, const L& y) {
     const L dx = x - me.x_m, dy = y - me.y_m;
     if (bits(dx * dx + dy * dy < see2) == 0) return;
-    swarm.shell_x[std::size_t(n)] = x;
-    swarm.shell_y[std::size_t(n)] = y;
+    swarm.shells[std::size_t(n)] = {x, y};
     ++n;
   };
   for (std::size_t i = 0; i < swarm.robots.size(); ++i)
@@ -712,7 +709,7 @@ KinematicSimulator::ShellLanes<N> KinematicSimulator::shells_in_reach(Swarm<N>& 
     const Pose2& p = pose_of_replayed(q, k);
     consider(L(p.x_m), L(p.y_m));
   }
-  return {swarm.shell_x.data(), swarm.shell_y.data(), n, swarm.lane_x.data(), swarm.lane_y.data()};
+  return {swarm.shells.data(), n, swarm.lane_x.data(), swarm.lane_y.data()};
 }
 
 void KinematicSimulator::resolve_lane_contacts(ContactLane& lane,

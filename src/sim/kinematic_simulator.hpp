@@ -106,12 +106,17 @@ class KinematicSimulator final : public Simulator {
   /// Everything N rollouts that run side by side (the lanes) change as they run.
   template <int N>
   struct Rollouts;
-  /// The centres of the shells one robot's sensors may see, lane by lane (count of them), and
-  /// room for `count` centres of one lane (the ray model's).
+  /// The centre of a shell, lane by lane. Aligned for AVX: heap storage of Lanes is only
+  /// 16-byte aligned by default, and AVX2 code loads them with aligned instructions.
+  template <int N>
+  struct alignas(32) ShellCentre {
+    Lanes<N> x_m, y_m;
+  };
+  /// The centres of the shells one robot's sensors may see (count of them), and room for
+  /// `count` centres of one lane (the ray model's).
   template <int N>
   struct ShellLanes {
-    const Lanes<N>* x_m = nullptr;
-    const Lanes<N>* y_m = nullptr;
+    const ShellCentre<N>* centres = nullptr;
     int count = 0;
     double* lane_x_m = nullptr;
     double* lane_y_m = nullptr;
@@ -135,7 +140,7 @@ class KinematicSimulator final : public Simulator {
   /// robot j in lane r.
   template <int N>
   void swarm_step(Swarm<N>& swarm, std::int64_t k, WheelCommand* commands) const;
-  /// The shells robot j's sensors may see at step k (in swarm.shell_x, shell_y).
+  /// The shells robot j's sensors may see at step k (in swarm.shells).
   template <int N>
   ShellLanes<N> shells_in_reach(Swarm<N>& swarm, std::size_t j, std::int64_t k) const;
   /// Resolves the contacts of the swarm's robots with each other and with the replayed ones,
