@@ -16,6 +16,7 @@
 #include "foresight/core/pose.hpp"
 #include "foresight/detect/detector.hpp"
 #include "foresight/predict/forecast_score.hpp"
+#include "foresight/predict/predictor.hpp"
 #include "foresight/rollout/simulator.hpp"
 
 namespace foresight {
@@ -26,11 +27,16 @@ nlohmann::json optional_json(const std::optional<double>& v);
 /// [x, y, theta] of a pose (metres, metres, radians).
 nlohmann::json pose_json(const Pose2& p);
 
+/// A predicted pose distribution's summary: mean_m [x, y], cov_m2 [[..], [..]] and
+/// mean_theta_rad (its endpoints are not in it).
+nlohmann::json pose_distribution_json(const PoseDistribution& d);
+
 /// A forecast summary's fields (coverage_50/90/99, mean scores, Mahalanobis median and max).
 nlohmann::json forecast_summary_json(const ForecastSummary& summary);
 
 /// The faults as a run's settings record them (`fault`): their text, each fault's kind, target,
-/// value and onset, and the wheels' scales once every fault has begun (left_scale, right_scale).
+/// value, onset and robot (when it names one), and the wheels' scales once every fault has begun
+/// (left_scale, right_scale; in a swarm the first robot's).
 nlohmann::json faults_json(const Faults& faults);
 
 /// Sets the keys every detection result records about its score: score_name, threshold,
