@@ -1,6 +1,9 @@
 // Micro-benchmarks of the minimal model: the controller, the sensor geometry, and a whole
-// prediction (100 rollouts x 10 s). Run: build/bench/foresight_bench
+// prediction (100 rollouts x 10 s) of one robot and of a swarm. Run: build/bench/foresight_bench
 #include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <vector>
 
 #include "core/rng.hpp"
 #include "foresight/control/controller.hpp"
@@ -44,5 +47,41 @@ void BM_PredictMinimal(benchmark::State& state) {
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_PredictMinimal)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Issue 30's cost target: a robot-step of an 8-robot `minimal` swarm at most 2x that of one
+// robot. Eight robots scattered over the arena (on a circle of 0.2 m, each heading off the
+// tangent), 100 rollouts x 10 s on one thread: predicted together (/8/1: one swarm
+// prediction) or each alone in turn (/8/0: eight predictions of one robot, rollouts()); the
+// counter is CPU time per robot-step.
+void BM_PredictMinimalSwarm(benchmark::State& state) {
+  const auto sim = make_simulator(minimal_scene());
+  const int robots = static_cast<int>(state.range(0));
+  const bool together = state.range(1) != 0;
+  std::vector<Pose2> starts;
+  for (int j = 0; j < robots; ++j) {
+    const double a = 2.0 * M_PI * j / robots;
+    starts.push_back({0.2 * std::cos(a), 0.2 * std::sin(a), a + 2.0});
+  }
+  PredictionRequest request;
+  request.horizon_s = 10.0;
+  request.samples = 100;
+  request.threads = 1;
+  for (auto _ : state) {
+    if (together) {
+      request.start = starts[0];
+      request.others.assign(starts.begin() + 1, starts.end());
+      benchmark::DoNotOptimize(predict(*sim, request));
+    } else {
+      for (const Pose2& start : starts) {
+        request.start = start;
+        benchmark::DoNotOptimize(predict(*sim, request));
+      }
+    }
+  }
+  state.counters["time_per_robot_step"] =
+      benchmark::Counter(100.0 * 1000.0 * robots * double(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_PredictMinimalSwarm)->Args({8, 0})->Args({8, 1})->Unit(benchmark::kMillisecond);
 
 }  // namespace
