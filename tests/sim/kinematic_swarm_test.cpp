@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -48,14 +49,9 @@ double closest_approach_m(const std::vector<std::vector<TraceRow>>& traces) {
 }
 
 /// Checks that `f` throws InputError whose message contains `fragment`.
-template <class F>
-void expect_refusal(F f, const std::string& fragment) {
-  try {
-    f();
-    ADD_FAILURE() << "no InputError, expected: " << fragment;
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-  }
+void expect_refusal(const std::function<void()>& f, const std::string& fragment) {
+  const std::string message = test::error_of(f);
+  EXPECT_NE(message.find(fragment), std::string::npos) << "'" << message << "'";
 }
 
 const char* const kFidelities[] = {"minimal", "raycast"};
