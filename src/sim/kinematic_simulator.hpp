@@ -41,7 +41,11 @@
 //   indices, then puts each pushed robot back inside the wall and out of the obstacles; passes
 //   repeat while robots overlap, at most kContactPasses. A replayed robot's centre during the
 //   sub-steps of control step k runs linearly from its path's pose k to pose k + 1 (held past
-//   the end). The drawn starts are resolved the same way before the first step.
+//   the end). The drawn starts are resolved the same way before the first step. Centres that
+//   coincide part along x (the lower index towards -x). A robot pressed against the wall or an
+//   obstacle by a replayed robot keeps what overlap the passes cannot remove (the path goes
+//   where it goes). Every pair is tested (a distance test in lanes, each step): cheap for the
+//   swarms of the recorded runs (5 to 8 robots), though not a grid for large swarms.
 #include <array>
 #include <memory>
 #include <utility>

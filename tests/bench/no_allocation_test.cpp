@@ -8,8 +8,10 @@
 
 #include <atomic>
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <new>
+#include <vector>
 
 #include "foresight/model/scene.hpp"
 #include "foresight/rollout/simulator.hpp"
@@ -156,6 +158,30 @@ TEST(NoAllocation, DynamicStepsAllocateNothing) {
   const long long_run = allocations_of_rollout(*sim, 1200);
   RecordProperty("setup_allocations", int(short_run));
   EXPECT_EQ(long_run, short_run) << "steps 300..1200 of a dynamic rollout allocated";
+}
+
+/// Allocations made by eight swarm rollouts side by side (lanes) and one alone, of `steps`
+/// control steps: five robots close together (they see and push each other) and a replayed one.
+long allocations_of_swarm(const Simulator& sim, std::int64_t steps) {
+  SwarmStart swarm;
+  for (int j = 0; j < 5; ++j)
+    swarm.robots.emplace_back(Pose2{0.09 * std::cos(1.2 * j), 0.09 * std::sin(1.2 * j), 2.0 * j});
+  swarm.replayed.push_back({{{0.25, 0.0, 0.0}, {0.2, 0.05, 0.0}}});
+  std::vector<Pose2> out(9 * 5);
+  const long before = g_allocations.load();
+  sim.swarm_rollouts(swarm, steps, 7, 3, 9, out.data());
+  const long after = g_allocations.load();
+  EXPECT_TRUE(std::isfinite(out.back().x_m));
+  return after - before;
+}
+
+// A swarm's rollouts allocate while they set up (each robot's lanes) and not in their steps.
+TEST(NoAllocation, KinematicSwarmStepsAllocateNothing) {
+  for (const char* fidelity : {"minimal", "raycast"}) {
+    const auto sim = make_simulator(scene_at(fidelity));
+    allocations_of_swarm(*sim, 10);
+    EXPECT_EQ(allocations_of_swarm(*sim, 1200), allocations_of_swarm(*sim, 300)) << fidelity;
+  }
 }
 
 }  // namespace
