@@ -256,6 +256,78 @@ DetectionRun detect(const Simulator& simulator, TrackStream& stream,
 FORESIGHT_API DetectionRun detect(const Simulator& simulator, const RobotTrack& track,
                                   const DetectorSettings& settings);
 
+/// How a swarm's detector (detect_swarm) predicts the robots other than the one a window scores.
+enum class NeighbourModel {
+  /// The others move along their tracked paths through the window (ReplayedRobot: poses[k] the
+  /// tracked pose at t0 + k control steps, interpolated as pose_at does): one prediction per
+  /// robot, which needs the window's end before it can start. A faulty neighbour cannot make a
+  /// healthy robot look faulty.
+  replayed,
+  /// The others are simulated too, each from its tracked pose at t0: one prediction of the whole
+  /// swarm per window gives every robot's distribution at once (usable where only the start is
+  /// known).
+  simulated,
+};
+
+/// The neighbour model `detect --swarm` uses unless told otherwise.
+inline constexpr NeighbourModel kDefaultNeighbourModel = NeighbourModel::replayed;
+
+/// "replayed", "simulated".
+FORESIGHT_API std::string to_string(NeighbourModel model);
+/// Parses the names of to_string; throws FieldError (neighbours) otherwise.
+FORESIGHT_API NeighbourModel parse_neighbour_model(const std::string& text);
+
+/// The seed of robot `robot`'s window `index` in a swarm (0-based robot in the order of the
+/// bodies): the first output of random stream index + robot * kRobotStreamStride of `seed`, so
+/// each robot's windows draw their own streams, and robot 0's is window_seed(seed, index) (a
+/// swarm of one gives the windows of detect()). With NeighbourModel::replayed it is the seed of
+/// robot `robot`'s own prediction; with NeighbourModel::simulated the window's one swarm
+/// prediction has robot 0's seed (robot j drawing its streams s + j * kRobotStreamStride of it,
+/// SwarmStart), and robot `robot`'s seed draws only the observation noise of its p-value. It is
+/// DetectionWindow::seed of that robot's window.
+FORESIGHT_API std::uint64_t swarm_window_seed(std::uint64_t seed, int index, int robot);
+
+/// A detection run over a tracked swarm: the windows of each robot, scored per robot as
+/// detect() scores one (forecast_score, p-value, threshold, smoothing, first alarm).
+struct SwarmDetectionRun {
+  std::string source;  ///< the tracking file
+  DetectorSettings settings;
+  NeighbourModel neighbours = kDefaultNeighbourModel;
+  double horizon_s = 0.0;           ///< the horizon actually predicted (whole control steps)
+  std::vector<std::string> bodies;  ///< the robots' names, in order
+  /// One run a body, in the order of `bodies` (source: the tracking file; windows i of every
+  /// robot share t0 and t1).
+  std::vector<DetectionRun> robots;
+};
+
+/// Runs the detector over a swarm's tracks (`tracks[j]` robot j, named `bodies[j]`; robot
+/// centre poses on one clock): windows i = 0, 1, ... with t0 = start + i P (start: settings'
+/// start_s, else the first frame of any robot) while t1 <= the last frame of any robot. In
+/// window i every robot starts from its tracked pose at t0 (pose_at with settings.max_gap_s),
+/// and robot j's prediction accounts for the others as `neighbours` says. A robot without a
+/// pose at t0 or t1 (lost by the tracker) has its window skipped ("lost: no pose at ..."),
+/// and the others' predictions take it as a replayed robot held at its last known pose before
+/// t1 (replayed) or t0 (simulated), when it has one. A window whose swarm start the simulator
+/// refuses (Simulator::check_swarm_start: robots overlapping, outside the arena) is skipped for
+/// the robots it concerns with the simulator's reason. The windows are those the streaming form
+/// (detect/swarm_detector.hpp) gives on the same frames, bit for bit, and with one robot those
+/// of detect(). Throws InputError for bad settings, no robot, two robots of one name, tracks
+/// and bodies of different counts, a run shorter than one period, or every window of every
+/// robot skipped.
+FORESIGHT_API SwarmDetectionRun detect_swarm(const Simulator& simulator,
+                                             const std::vector<RobotTrack>& tracks,
+                                             const std::vector<std::string>& bodies,
+                                             const DetectorSettings& settings,
+                                             NeighbourModel neighbours);
+
+/// The replayed path of a tracked robot through a window: poses[k] = pose_at(track, t0_s + k *
+/// kControlPeriodS, max_gap_s) for k = 0 .. control_steps (the window's start to its end), each
+/// pose that is unavailable replaced by the one before it (held); poses[0], when the pose at t0
+/// is unavailable, is the last tracked frame before t0 (its last known pose). Empty when there is
+/// none (nothing is known of the robot at t0).
+FORESIGHT_API ReplayedRobot replayed_path(const RobotTrack& track, double t0_s,
+                                          std::int64_t control_steps, double max_gap_s);
+
 /// The value of `score` for a scored window.
 FORESIGHT_API double window_score(const DetectionWindow& window, DetectionScore score);
 
