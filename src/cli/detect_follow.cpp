@@ -10,6 +10,7 @@
 
 #include "core/checks.hpp"
 #include "detect/live_monitor.hpp"
+#include "detect/swarm_detector.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/detect/alarms.hpp"
 #include "foresight/sim/make_simulator.hpp"
@@ -171,8 +172,8 @@ class FollowReport {
 /// The summary record of a live run.
 nlohmann::json follow_summary(const FollowRun& r, const Scene& scene,
                               const DetectorSettings& settings, const BodyStream& stream,
-                              const LiveMonitor& monitor, const FollowReport& report,
-                              bool signalled) {
+                              const std::vector<LiveBodySummary>& summaries,
+                              const FollowReport& report, bool signalled) {
   nlohmann::json s = settings_json(r.common, scene);
   s["event"] = "summary";
   s["tracking"] = stream.source();
@@ -187,8 +188,11 @@ nlohmann::json follow_summary(const FollowRun& r, const Scene& scene,
   s["dropped_frames"] = stream.problems().dropped_frames;
   s["skipped_body_frames"] = stream.problems().skipped_bodies;
   s["onset_s"] = optional_json(r.onset_s);
+  if (r.swarm) {
+    s["swarm"] = true;
+    s["neighbours"] = to_string(r.neighbours);
+  }
   s["bodies"] = nlohmann::json::array();
-  const std::vector<LiveBodySummary> summaries = monitor.summary(stream);
   for (std::size_t k = 0; k < summaries.size(); ++k) {
     s["bodies"].push_back(live_body_json(summaries[k], report.latency_s(k)));
   }
@@ -212,11 +216,111 @@ void print_summary_text(const nlohmann::json& s, const BodyStream& stream, doubl
   std::fflush(stdout);
 }
 
+/// Each robot of a followed swarm at the end of the run.
+std::vector<LiveBodySummary> swarm_summary(const LiveSwarmDetector& d,
+                                           const std::vector<std::string>& bodies,
+                                           const std::vector<bool>& lost) {
+  std::vector<LiveBodySummary> out;
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    LiveBodySummary b;
+    b.name = bodies[k];
+    b.frames = d.frames(k);
+    b.windows = d.windows();
+    b.skipped_windows = d.skipped_windows(k);
+    b.fault_windows = d.fault_windows(k);
+    b.first_alarm_s = d.first_alarm_s(k);
+    b.lost = lost[k];
+    b.last_frame_s = d.last_frame_s(k);
+    b.tracking_noise = d.tracking_noise(k);
+    out.push_back(std::move(b));
+  }
+  return out;
+}
+
+/// detect --follow --swarm: the named bodies as one swarm; each window's records robot by robot
+/// as the window closes, and robots lost and found as LiveMonitor reports them.
+void run_swarm_follow(const FollowRun& r) {
+  require_swarm_bodies(r.bodies);
+  if (r.bodies[0] == "all") {
+    throw InputError(
+        "--body all: --follow --swarm needs its robots named (a live stream cannot tell a "
+        "static body from a robot that has not moved yet)");
+  }
+  require_in_open_closed("lost_after_s", r.follow.lost_after_s, 0.0, kMaxLostAfterS, "s");
+  const Scene scene = load_scene(r.common);
+  warn_without_process_noise(scene);
+  const DetectorSettings settings = follow_settings(r, scene);
+  const auto simulator = make_simulator(scene);
+  std::atomic<bool> stop{false};
+  stop_on_interrupt(&stop);
+  struct Unregister {
+    ~Unregister() { stop_on_interrupt(nullptr); }
+  } unregister;
+  const std::unique_ptr<BodyStream> stream = open_followed(r, scene, stop);
+  if (stream->format() == "poses" && r.bodies.size() > 1) {
+    throw InputError::in_file(stream->source(), "--swarm: a pose CSV holds one body, not the " +
+                                                    std::to_string(r.bodies.size()) + " of --body");
+  }
+  LiveSwarmDetector detector(*simulator, settings, r.neighbours, r.bodies.size(), stream->source());
+  const auto t0 = std::chrono::steady_clock::now();
+  FollowReport report(*stream, settings, r.onset_s, r.common.json);
+  report.header(scene);
+  // The stream's bodies are the named ones, in order (open_followed asks for them): robot k is
+  // the stream's body k.
+  std::vector<bool> lost(r.bodies.size(), false);
+  std::vector<double> lost_at(r.bodies.size(), 0.0);
+  LiveEvent e;
+  SwarmStreamObserver observer;
+  observer.on_read = [&] { e.read_at = std::chrono::steady_clock::now(); };
+  observer.on_window = [&](const SwarmWindow& w) {
+    e.kind = LiveEvent::Kind::window;
+    e.body = w.robot;
+    e.window = &w.window;
+    e.stream_s = detector.clock_s();
+    report.event(e);
+  };
+  observer.on_row = [&] {
+    e.stream_s = stream->clock_s();
+    e.window = nullptr;
+    for (std::size_t k = 0; k < lost.size(); ++k) {
+      e.body = k;
+      if (lost[k] && detector.last_frame_s(k) > lost_at[k]) {
+        lost[k] = false;
+        e.kind = LiveEvent::Kind::found;
+        e.last_frame_s = lost_at[k];
+        report.event(e);
+      }
+      if (lost[k] || detector.frames(k) == 0) continue;
+      if (!(e.stream_s - detector.last_frame_s(k) > r.follow.lost_after_s)) continue;
+      lost[k] = true;
+      lost_at[k] = detector.last_frame_s(k);
+      e.kind = LiveEvent::Kind::lost;
+      e.last_frame_s = lost_at[k];
+      report.event(e);
+    }
+  };
+  run_swarm_stream(detector, *stream, r.bodies, observer);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  nlohmann::json s = follow_summary(r, scene, settings, *stream,
+                                    swarm_summary(detector, r.bodies, lost), report, stop.load());
+  s["wall_time_s"] = wall_s;
+  if (r.common.json) {
+    write_record(s.dump());
+    return;
+  }
+  print_summary_text(s, *stream, wall_s);
+}
+
 }  // namespace
 
 void run_follow(const FollowRun& r) {
   require_in_open_closed("quiet_s", r.follow.quiet_s, 0.0, kMaxQuietS, "s");
   if (r.onset_s && !std::isfinite(*r.onset_s)) throw InputError("--onset: must be finite");
+  if (r.swarm) {
+    run_swarm_follow(r);
+    return;
+  }
   selection(r.bodies);  // refused before the model loads
   const Scene scene = load_scene(r.common);
   warn_without_process_noise(scene);
@@ -238,7 +342,8 @@ void run_follow(const FollowRun& r) {
   monitor.run(*stream, [&](const LiveEvent& e) { report.event(e); });
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  nlohmann::json s = follow_summary(r, scene, settings, *stream, monitor, report, stop.load());
+  nlohmann::json s =
+      follow_summary(r, scene, settings, *stream, monitor.summary(*stream), report, stop.load());
   s["wall_time_s"] = wall_s;
   if (r.common.json) {
     write_record(s.dump());

@@ -30,12 +30,15 @@ struct FollowRun {
   std::optional<double> start_s;
   std::optional<double> onset_s;
   FollowFlags follow;
+  bool swarm = false;  ///< the bodies are the robots of one swarm (detect_swarm)
+  NeighbourModel neighbours = kDefaultNeighbourModel;
 };
 
 /// Runs detect --follow: reads the stream until its end, a quiet time (a file) or SIGINT /
 /// SIGTERM, printing each window as it closes, bodies lost and found, and a summary. Throws
 /// InputError for bad flags or a stream it cannot read (its header, or too many bad lines in a
-/// row); a bad line is reported on stderr and skipped.
+/// row); a bad line is reported on stderr and skipped. With `swarm`, the named bodies are one
+/// swarm's robots (LiveSwarmDetector): the windows of detect --swarm on the same frames.
 void run_follow(const FollowRun& run);
 
 }  // namespace foresight::cli

@@ -50,6 +50,42 @@ void add_tracking_flags(CLI::App& cmd, DetectorFlags& f, std::vector<std::string
   add_int_option(cmd, "--samples", f.choices.samples, "rollouts per prediction");
 }
 
+void add_swarm_flags(CLI::App& cmd, SwarmFlags& f) {
+  cmd.add_flag("--swarm", f.swarm,
+               "the --body bodies are the robots of one swarm: each window predicts every robot "
+               "from its tracked pose at the window's start, accounting for the others (see "
+               "--neighbours); the table and CSV gain a body column. One --body is a swarm of "
+               "one (the windows of detect). --body all (not with --follow): every rigid body "
+               "whose tracked positions span at least 5 cm over the run, so that a static "
+               "marker set such as 'arena' is not taken for a robot; name the robots with "
+               "--body to choose otherwise. A robot lost by the tracker has its windows "
+               "skipped (lost), the others taking it as an obstacle at its last known pose");
+  cmd.add_option("--neighbours", f.neighbours,
+                 "with --swarm: how a robot's prediction sees the others: replayed (they move "
+                 "along their tracked paths through the window; the default) or simulated "
+                 "(simulated too, from their tracked poses at its start)");
+}
+
+NeighbourModel neighbour_model(const SwarmFlags& f) {
+  if (f.neighbours.empty()) return kDefaultNeighbourModel;
+  if (!f.swarm) throw InputError("--neighbours: is for a swarm (--swarm)");
+  try {
+    return parse_neighbour_model(f.neighbours);
+  } catch (const FieldError&) {
+    throw InputError("--neighbours: must be replayed or simulated, got '" + f.neighbours + "'");
+  }
+}
+
+void require_swarm_bodies(const std::vector<std::string>& bodies) {
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    if (bodies[i] == "all" && bodies.size() > 1)
+      throw InputError("--body all: takes every robot; name no other");
+    if (bodies[i].empty()) throw InputError("--body: a body name is empty");
+    for (std::size_t k = 0; k < i; ++k)
+      if (bodies[k] == bodies[i]) throw InputError("--body: '" + bodies[i] + "' is named twice");
+  }
+}
+
 void add_window_flags(CLI::App& cmd, DetectorFlags& f) {
   add_int_option(cmd, "--smooth", f.choices.smooth_windows,
                  "windows in the moving average of the distance");

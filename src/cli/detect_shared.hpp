@@ -29,6 +29,23 @@ struct DetectorFlags {
 /// --body is repeatable and fills it (its default: flags.body).
 void add_tracking_flags(CLI::App& cmd, DetectorFlags& flags,
                         std::vector<std::string>* bodies = nullptr);
+/// The swarm flags of detect (and detect --follow) as typed.
+struct SwarmFlags {
+  bool swarm = false;
+  std::string neighbours;  ///< empty: not given (kDefaultNeighbourModel)
+};
+
+/// Adds --swarm and --neighbours to `cmd`.
+void add_swarm_flags(CLI::App& cmd, SwarmFlags& flags);
+
+/// The neighbour model of `flags`; throws InputError (naming --neighbours) for a bad value or
+/// --neighbours without --swarm.
+NeighbourModel neighbour_model(const SwarmFlags& flags);
+
+/// Throws InputError (naming --body) unless the swarm's bodies are named once each, or are
+/// {"all"} alone.
+void require_swarm_bodies(const std::vector<std::string>& bodies);
+
 /// Adds --smooth, --score, --threshold and --false-alarm-rate to `cmd` (each verb adds its own
 /// --period).
 void add_window_flags(CLI::App& cmd, DetectorFlags& flags);

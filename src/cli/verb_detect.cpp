@@ -12,6 +12,7 @@
 #include "cli/detect_follow.hpp"
 #include "cli/detect_shared.hpp"
 #include "cli/verbs.hpp"
+#include "detect/swarm_detector.hpp"
 #include "detect/window_fields.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/detect/alarms.hpp"
@@ -35,6 +36,7 @@ struct DetectOptions {
   std::string figures_dir;
   std::vector<std::string> bodies;
   FollowFlags follow;
+  SwarmFlags swarm;
 };
 
 nlohmann::json result_json(const DetectOptions& o, const Scene& scene, const DetectionRun& run,
@@ -54,13 +56,9 @@ std::string seconds(double t) {
   return b;
 }
 
-void print_text(const DetectionRun& run, const nlohmann::json& j, const Scene& scene,
-                double wall_s) {
-  const DetectorSettings& s = run.settings;
+/// The line that says when a window is flagged.
+void print_fault_rule(const DetectorSettings& s) {
   const bool metres = score_in_metres(s.score);
-  std::printf("%s: %zu windows of %.3g s, %d rollouts each (fidelity %s, seed %llu)\n",
-              run.source.c_str(), run.windows.size(), s.period_s, s.samples,
-              scene.fidelity.name.c_str(), static_cast<unsigned long long>(s.seed));
   const std::string what =
       s.score == DetectionScore::distance ? "the distance to the predicted mean"
       : s.score == DetectionScore::smoothed
@@ -70,7 +68,17 @@ void print_text(const DetectionRun& run, const nlohmann::json& j, const Scene& s
   std::printf("fault flag: %s >= %.4g%s", what.c_str(), s.threshold, metres ? " m" : "");
   if (s.score == DetectionScore::surprise)
     std::printf(" (p-value <= %.3g)", std::pow(10.0, -s.threshold));
-  std::printf("\n%s\n", window_text_header(nullptr).c_str());
+  std::printf("\n");
+}
+
+void print_text(const DetectionRun& run, const nlohmann::json& j, const Scene& scene,
+                double wall_s) {
+  const DetectorSettings& s = run.settings;
+  std::printf("%s: %zu windows of %.3g s, %d rollouts each (fidelity %s, seed %llu)\n",
+              run.source.c_str(), run.windows.size(), s.period_s, s.samples,
+              scene.fidelity.name.c_str(), static_cast<unsigned long long>(s.seed));
+  print_fault_rule(s);
+  std::printf("%s\n", window_text_header(nullptr).c_str());
   for (const DetectionWindow& w : run.windows)
     std::printf("%s\n", window_text_row(w, nullptr).c_str());
   if (run.first_alarm_s) {
@@ -119,17 +127,119 @@ class Progress {
   std::chrono::steady_clock::time_point last_;
 };
 
+void print_swarm_text(const SwarmDetectionRun& run, const Scene& scene, double wall_s) {
+  const DetectorSettings& s = run.settings;
+  std::printf(
+      "%s: a swarm of %zu robots, %zu windows of %.3g s, %d rollouts each, neighbours %s "
+      "(fidelity %s, seed %llu)\n",
+      run.source.c_str(), run.bodies.size(), run.robots[0].windows.size(), s.period_s, s.samples,
+      to_string(run.neighbours).c_str(), scene.fidelity.name.c_str(),
+      static_cast<unsigned long long>(s.seed));
+  print_fault_rule(s);
+  const std::string body_column = kBodyColumn;
+  std::printf("%s\n", window_text_header(&body_column).c_str());
+  for (std::size_t i = 0; i < run.robots[0].windows.size(); ++i)
+    for (std::size_t k = 0; k < run.robots.size(); ++k)
+      std::printf("%s\n", window_text_row(run.robots[k].windows[i], &run.bodies[k]).c_str());
+  for (std::size_t k = 0; k < run.robots.size(); ++k) {
+    const std::optional<double>& alarm = run.robots[k].first_alarm_s;
+    std::printf("%s: %s\n", run.bodies[k].c_str(),
+                alarm ? ("fault detected at t = " + seconds(*alarm)).c_str() : "no fault detected");
+  }
+  std::printf("detection took %.2f s\n", wall_s);
+}
+
+/// The robots of `--body all` in a swarm: the bodies of `path` whose tracked positions span at
+/// least kStaticBodySpanM (the others are named on stderr as static).
+std::vector<std::string> moving_bodies(const std::string& path, BodyStreamOptions options) {
+  if (path == "-") {
+    throw InputError(
+        "--body all: with --swarm reads the tracking twice (to tell robots from static bodies): "
+        "give a file, not '-', or name the robots");
+  }
+  options.bodies.clear();
+  const std::unique_ptr<BodyStream> stream = open_body_stream(path, options);
+  const std::vector<double> spans = body_spans(*stream);
+  std::vector<std::string> robots;
+  for (std::size_t i = 0; i < spans.size(); ++i) {
+    if (spans[i] >= kStaticBodySpanM) {
+      robots.push_back(stream->bodies()[i]);
+      continue;
+    }
+    std::fprintf(stderr,
+                 "detect: --body all: '%s' is left out: its tracked positions span %.1f mm, less "
+                 "than the %.0f mm of a robot that moves (a static body)\n",
+                 stream->bodies()[i].c_str(), spans[i] * 1e3, kStaticBodySpanM * 1e3);
+  }
+  if (robots.empty()) {
+    throw InputError::in_file(
+        path, "--body all: no body moves " + number_text(kStaticBodySpanM * 1e3) + " mm or more");
+  }
+  return robots;
+}
+
+/// detect --swarm on a recorded run.
+void run_swarm_detect(const DetectOptions& o, NeighbourModel neighbours) {
+  require_swarm_bodies(o.bodies);
+  if (!o.figures_dir.empty())
+    throw InputError("--figures: not drawn for a swarm (--swarm) in this version");
+  if (!o.out_csv.empty()) require_writable(o.out_csv);
+  if (o.onset_s && !std::isfinite(*o.onset_s)) throw InputError("--onset: must be finite");
+  const Scene scene = load_scene(o.common);
+  warn_without_process_noise(scene);
+  DetectorSettings settings =
+      detector_settings(o.detector, o.common.seed, o.common.threads, scene.calibration);
+  settings.start_s = o.start_s;
+  settings.keep_endpoints = false;
+  validate(settings);
+  warn_about_threshold(o.detector, settings, scene.fidelity);
+  const auto simulator = make_simulator(scene);
+  BodyStreamOptions options;
+  options.up = parse_up_axis(o.detector.up);
+  options.pivot = scene.calibration.tracking;
+  options.bodies = o.bodies[0] == "all" ? moving_bodies(o.tracking, options) : o.bodies;
+  const std::unique_ptr<BodyStream> stream = open_body_stream(o.tracking, options);
+  if (stream->format() == "poses" && options.bodies.size() > 1) {
+    throw InputError::in_file(stream->source(), "--swarm: a pose CSV holds one body, not the " +
+                                                    std::to_string(options.bodies.size()) +
+                                                    " of --body");
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const SwarmDetectionRun run =
+      detect_swarm(*simulator, *stream, options.bodies, settings, neighbours);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  nlohmann::json j = settings_json(o.common, scene);
+  j["tracking"] = run.source;
+  j["swarm"] = true;
+  j["pivot_m"] = {scene.calibration.tracking.pivot_x_m, scene.calibration.tracking.pivot_y_m};
+  j["fidelity"] = scene.fidelity.name;
+  add_swarm_run_json(j, run, false, o.onset_s);
+  j["wall_time_s"] = wall_s;
+  const std::vector<std::string> written = write_outputs(
+      "detect", "", nullptr, o.out_csv, [&] { return swarm_windows_csv(run); }, j);
+  print_outcome(
+      o.common.json, j, [&] { print_swarm_text(run, scene, wall_s); }, written);
+}
+
 void run_detect(DetectOptions o) {
+  const NeighbourModel neighbours = neighbour_model(o.swarm);
   if (o.follow.follow) {
     if (!o.out_csv.empty() || !o.figures_dir.empty())
       throw InputError(
           "--follow prints each window as it closes: --out and --figures are for a recorded "
           "run (detect without --follow)");
-    run_follow({o.common, o.detector, o.bodies, o.tracking, o.start_s, o.onset_s, o.follow});
+    run_follow({o.common, o.detector, o.bodies, o.tracking, o.start_s, o.onset_s, o.follow,
+                o.swarm.swarm, neighbours});
+    return;
+  }
+  if (o.swarm.swarm) {
+    run_swarm_detect(o, neighbours);
     return;
   }
   if (o.bodies.size() != 1 || o.bodies[0] == "all")
-    throw InputError("--body: detect watches one body of a recording; --follow watches several");
+    throw InputError(
+        "--body: detect watches one body of a recording; --swarm or --follow watch several");
   o.detector.body = o.bodies[0];
   if (!o.out_csv.empty()) require_writable(o.out_csv);
   if (!o.figures_dir.empty()) require_figures_possible(o.figures_dir);
@@ -189,6 +299,7 @@ void add_detect_verb(CLI::App& app) {
       ->required();
   add_tracking_flags(*cmd, o->detector, &o->bodies);
   add_follow_flags(*cmd, o->follow);
+  add_swarm_flags(*cmd, o->swarm);
   cmd->add_option("--period", o->detector.choices.period_s,
                   "re-initialisation period and prediction horizon (s)")
       ->capture_default_str();

@@ -18,16 +18,8 @@ constexpr double kSmallestPValue = 1e-300;
 /// XORed into a window's seed for the observation noise its p-value draws.
 constexpr std::uint64_t kObservationSeedMask = 0x6F62736572766564ULL;  // "observed"
 
-/// Slack on a window's ends, so that a run of exactly k periods has k windows although its
-/// times are rounded to the microsecond (pose_at counts times within 1 us of a frame as the
-/// frame, so a frame beyond t + kEndToleranceS means every frame pose_at(t) may use is in).
-constexpr double kEndToleranceS = 1e-6;
+}  // namespace
 
-/// The buffer is pruned when it holds more frames than this.
-constexpr std::size_t kPruneAbove = 64;
-
-/// Removes the frames of `buffer` that no pose_at(buffer, t, ...) with t >= `from_s` needs: all
-/// but the last frame that lies before from_s (beyond the time tolerance).
 void drop_frames_before(RobotTrack& buffer, double from_s) {
   const double before = from_s - 2.0 * kEndToleranceS;
   const auto first_needed =
@@ -39,8 +31,7 @@ void drop_frames_before(RobotTrack& buffer, double from_s) {
   buffer.pose.erase(buffer.pose.begin(), buffer.pose.begin() + std::ptrdiff_t(keep_from));
 }
 
-/// Fills the scores of `w` (its start, observed pose and seed set) from prediction `p`.
-void score_prediction(Prediction p, double position_noise_m, DetectionWindow& w) {
+void score_prediction(PoseDistribution p, double position_noise_m, DetectionWindow& w) {
   w.predicted_mean_m = p.mean_m;
   w.predicted_cov_m2 = p.cov_m2;
   const std::array<double, 2> o{w.observed.x_m, w.observed.y_m};
@@ -56,8 +47,6 @@ void score_prediction(Prediction p, double position_noise_m, DetectionWindow& w)
   w.log_score = f.log_score;
   w.energy_score_m = f.energy_score_m;
 }
-
-}  // namespace
 
 LiveDetector::LiveDetector(const Simulator& simulator, const DetectorSettings& settings,
                            std::string source)

@@ -19,6 +19,23 @@
 
 namespace foresight {
 
+/// Slack on a window's ends, so that a run of exactly k periods has k windows although its
+/// times are rounded to the microsecond (pose_at counts times within 1 us of a frame as the
+/// frame, so a frame beyond t + kEndToleranceS means every frame pose_at(t) may use is in).
+inline constexpr double kEndToleranceS = 1e-6;
+
+/// A live detector's frame buffer is pruned when it holds more frames than this.
+inline constexpr std::size_t kPruneAbove = 64;
+
+/// Removes the frames of `buffer` that no pose_at(buffer, t, ...) with t >= `from_s` needs: all
+/// but the last frame that lies before from_s (beyond the time tolerance).
+void drop_frames_before(RobotTrack& buffer, double from_s);
+
+/// Fills the scores of window `w` (its start, observed pose and seed set) from its predicted
+/// distribution `p`, as detect() scores every window (forecast_score.hpp; the p-value's
+/// observation noise drawn from w.seed).
+void score_prediction(PoseDistribution p, double position_noise_m, DetectionWindow& w);
+
 class LiveDetector {
  public:
   /// `simulator` must outlive the detector. Throws FieldError for bad settings (validate()).

@@ -94,6 +94,13 @@ class LiveSwarmDetector {
   double windows_up_to(double t_s) const;
   /// Launches the current window's predictions (the starts taken from the tracks).
   void launch();
+  /// The predictions of the current window, robot by robot (replayed: robot j's own; simulated:
+  /// the swarm's, for every robot whose start is known), or why none.
+  struct WindowPredictions {
+    std::vector<std::optional<Prediction>> replayed;  ///< replayed: robot j's, when made
+    std::optional<Prediction> swarm;                  ///< simulated
+  };
+  WindowPredictions predict_window() const;
 
   const Simulator& simulator_;
   DetectorSettings settings_;
@@ -110,29 +117,43 @@ class LiveSwarmDetector {
   std::optional<double> start_s_;
   int next_index_ = 0;
   bool started_ = false;
-  /// The current window, once started: each robot's start (or why it has none) and, per robot,
-  /// its prediction (replayed) or the swarm's (simulated), or why it could not be made.
+  /// The current window, once started: each robot's start (or why it has none), why the model
+  /// refuses its prediction's start (empty: it does not), its index in the swarm prediction
+  /// (simulated; -1: not simulated), and the requests.
   std::vector<PoseAtTime> starts_;
   std::vector<std::string> refused_;
-  std::vector<int> simulated_index_;  ///< simulated: robot j's index in the swarm prediction (-1)
-  std::vector<std::future<Prediction>> predictions_;
+  std::vector<int> simulated_index_;
+  std::vector<std::optional<PredictionRequest>> requests_;  ///< replayed: robot j's
+  std::optional<PredictionRequest> swarm_request_;          ///< simulated
+  std::future<WindowPredictions> predictions_;
   std::vector<WindowScorer> scorers_;
   std::vector<int> skipped_;
   std::vector<int> faults_;
 };
 
-/// What a caller may watch while detect_swarm reads a stream.
-struct SwarmDetectionObserver {
-  /// Every window of every robot, once scored, with the fraction of the input read (when known).
+/// What a caller may watch while a swarm detector reads a stream (each optional).
+struct SwarmStreamObserver {
+  /// Each data row, as soon as it is read (before its frames are added).
+  std::function<void()> on_read;
+  /// Every window of every robot, once scored.
   std::function<void(const SwarmWindow& window)> on_window;
+  /// Each data row read, after its frames are added (the robots' frames in it).
+  std::function<void()> on_row;
 };
 
-/// detect_swarm (detector.hpp) over a stream of the bodies' frames (`stream`'s bodies() are the
-/// robots, in order): a loop over a LiveSwarmDetector. Throws as detect_swarm does, and for a bad
-/// frame anywhere in the stream.
+/// Feeds `detector` the frames of `stream` to its end (the frames of robot j: those of the
+/// stream's body named bodies[j]; other bodies' are left out), then finish(). A frame the
+/// detector refuses is dropped (BodyStream::drop_frame: reported when live, else thrown).
+void run_swarm_stream(LiveSwarmDetector& detector, BodyStream& stream,
+                      const std::vector<std::string>& bodies, const SwarmStreamObserver& observer);
+
+/// detect_swarm (detector.hpp) over a stream holding the bodies' frames: run_swarm_stream, then
+/// the run of each robot. Throws as detect_swarm does, for a body without a frame in the stream
+/// (InputError naming --body), and for a bad frame anywhere in the stream.
 SwarmDetectionRun detect_swarm(const Simulator& simulator, BodyStream& stream,
+                               const std::vector<std::string>& bodies,
                                const DetectorSettings& settings, NeighbourModel neighbours,
-                               const SwarmDetectionObserver& observer = {});
+                               const SwarmStreamObserver& observer = {});
 
 /// The span of a body's tracked positions (the diagonal of their bounding box, metres), body by
 /// body of `stream` read to its end: what `--body all` tells a robot from a static rigid body

@@ -1,6 +1,7 @@
 // The fields of a detection window (see detect/window_fields.hpp).
 #include "detect/window_fields.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -106,42 +107,75 @@ std::vector<std::string> window_columns(unsigned writer) {
   return names;
 }
 
-std::string windows_csv(const std::vector<DetectionWindow>& windows) {
-  std::ostringstream s;
-  s.precision(17);
+namespace {
+
+/// The CSV header: `first` (a column before the window's, when not null) and the window columns.
+void write_csv_header(std::ostringstream& s, const char* first) {
   const char* comma = "";
+  if (first != nullptr) {
+    s << first;
+    comma = ",";
+  }
   for (const std::string& name : window_columns(kWindowCsv)) {
     s << comma << name;
     comma = ",";
   }
   s << "\n";
-  for (const DetectionWindow& w : windows) {
-    comma = "";
-    for (const WindowField& f : window_fields()) {
-      if ((f.writers & kWindowCsv) == 0) continue;
-      s << comma;
-      comma = ",";
-      if (w.skipped && f.defined == WindowFieldDefined::scored) continue;
-      switch (f.type) {
-        case WindowFieldType::integer:
-          s << static_cast<std::int64_t>(f.value(w));
-          break;
-        case WindowFieldType::unsigned_integer:
-          s << unsigned_value(f, w);
-          break;
-        case WindowFieldType::flag:
-          s << (f.value(w) != 0.0 ? 1 : 0);
-          break;
-        case WindowFieldType::number:
-          s << f.value(w);
-          break;
-        case WindowFieldType::text:
-          s << text_value(f, w);
-          break;
-      }
-    }
-    s << "\n";
+}
+
+/// One window's CSV row, after `first` (a cell before the window's, when not null).
+void write_csv_row(std::ostringstream& s, const DetectionWindow& w, const std::string* first) {
+  const char* comma = "";
+  if (first != nullptr) {
+    s << *first;
+    comma = ",";
   }
+  for (const WindowField& f : window_fields()) {
+    if ((f.writers & kWindowCsv) == 0) continue;
+    s << comma;
+    comma = ",";
+    if (w.skipped && f.defined == WindowFieldDefined::scored) continue;
+    switch (f.type) {
+      case WindowFieldType::integer:
+        s << static_cast<std::int64_t>(f.value(w));
+        break;
+      case WindowFieldType::unsigned_integer:
+        s << unsigned_value(f, w);
+        break;
+      case WindowFieldType::flag:
+        s << (f.value(w) != 0.0 ? 1 : 0);
+        break;
+      case WindowFieldType::number:
+        s << f.value(w);
+        break;
+      case WindowFieldType::text:
+        s << text_value(f, w);
+        break;
+    }
+  }
+  s << "\n";
+}
+
+}  // namespace
+
+std::string windows_csv(const std::vector<DetectionWindow>& windows) {
+  std::ostringstream s;
+  s.precision(17);
+  write_csv_header(s, nullptr);
+  for (const DetectionWindow& w : windows) write_csv_row(s, w, nullptr);
+  return s.str();
+}
+
+std::string swarm_windows_csv(const SwarmDetectionRun& run) {
+  std::ostringstream s;
+  s.precision(17);
+  write_csv_header(s, kBodyColumn);
+  std::size_t most = 0;
+  for (const DetectionRun& r : run.robots) most = std::max(most, r.windows.size());
+  for (std::size_t i = 0; i < most; ++i)
+    for (std::size_t j = 0; j < run.robots.size(); ++j)
+      if (i < run.robots[j].windows.size())
+        write_csv_row(s, run.robots[j].windows[i], &run.bodies[j]);
   return s.str();
 }
 

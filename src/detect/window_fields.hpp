@@ -73,6 +73,16 @@ std::vector<std::string> window_columns(unsigned writer);
 /// 17 significant digits, flags as 1 or 0, scored fields blank for a skipped window.
 std::string windows_csv(const std::vector<DetectionWindow>& windows);
 
+/// The column a swarm's windows (detect --swarm: the CSV, the text table) put before a window's
+/// fields: the name of the robot's rigid body (text; a JSON window record of a swarm holds it
+/// as the key `body`).
+inline constexpr const char* kBodyColumn = "body";
+
+/// A swarm's windows as CSV: a header of kBodyColumn then window_columns(kWindowCsv), one row a
+/// window of a robot (its body's name, then the cells of windows_csv), window by window index,
+/// the robots in order within each.
+std::string swarm_windows_csv(const SwarmDetectionRun& run);
+
 /// One field of a sweep's job result (a window reduced to what merge_sweep reads).
 struct SweepWindowField {
   const char* key;     ///< the result's JSON key

@@ -98,6 +98,28 @@ void add_detection_run_json(nlohmann::json& j, const DetectionRun& run, bool end
   }
 }
 
+void add_swarm_run_json(nlohmann::json& j, const SwarmDetectionRun& run, bool endpoints,
+                        const std::optional<double>& onset_s) {
+  const DetectorSettings& s = run.settings;
+  j["period_s"] = s.period_s;
+  j["horizon_s"] = run.horizon_s;
+  j["samples"] = s.samples;
+  j["smooth_windows"] = s.smooth_windows;
+  add_scoring_json(j, s.score, s.threshold, s.max_gap_s, s.position_noise_m);
+  j["onset_s"] = optional_json(onset_s);
+  j["neighbours"] = to_string(run.neighbours);
+  j["bodies"] = nlohmann::json::array();
+  for (std::size_t k = 0; k < run.robots.size(); ++k) {
+    nlohmann::json b;
+    add_detection_run_json(b, run.robots[k], endpoints, onset_s);
+    nlohmann::json body{{"body", run.bodies[k]}};  // the settings are the run's, given once
+    for (const char* key :
+         {"windows", "windows_skipped", "first_alarm_s", "latency_s", "false_alarms_before_onset"})
+      body[key] = std::move(b[key]);
+    j["bodies"].push_back(std::move(body));
+  }
+}
+
 void ObservedPath::add(double t_s, const Pose2& p) {
   if (!path_.empty() && t_s + 1e-9 < next_t_s_) return;
   path_.push_back({t_s, p.x_m, p.y_m});

@@ -50,6 +50,13 @@ nlohmann::json window_json(const DetectionWindow& w, bool endpoints);
 void add_detection_run_json(nlohmann::json& j, const DetectionRun& run, bool endpoints,
                             const std::optional<double>& onset_s);
 
+/// Sets what a swarm's detection run records into `j`: its settings as add_detection_run_json
+/// sets them, `neighbours`, and `bodies` [{`body`, and what add_detection_run_json sets of that
+/// robot's run but its settings: `windows`, `windows_skipped`, `first_alarm_s`, and with a known
+/// `onset_s` `latency_s` and `false_alarms_before_onset`}], in the order of the run's bodies.
+void add_swarm_run_json(nlohmann::json& j, const SwarmDetectionRun& run, bool endpoints,
+                        const std::optional<double>& onset_s);
+
 /// Sampling step of the trajectories drawn in the detection figures (s).
 inline constexpr double kFigureStepS = 0.1;
 
