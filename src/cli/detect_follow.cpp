@@ -65,13 +65,8 @@ namespace {
 
 /// The settings of a live run (its windows keep no endpoints), validated, with its warnings.
 DetectorSettings follow_settings(const FollowRun& r, const Scene& scene) {
-  DetectorSettings settings =
-      detector_settings(r.detector, r.common.seed, r.common.threads, scene.calibration);
-  settings.start_s = r.start_s;
-  settings.keep_endpoints = false;
-  validate(settings);
-  warn_about_threshold(r.detector, settings, scene.fidelity);
-  return settings;
+  return run_detector_settings(r.detector, r.common.seed, r.common.threads, scene, r.start_s,
+                               false);
 }
 
 /// The stream of `r`, followed; `stop` ends it.
@@ -88,6 +83,32 @@ std::unique_ptr<BodyStream> open_followed(const FollowRun& r, const Scene& scene
   };
   return open_body_stream(r.tracking, options);
 }
+
+/// The stream of a live run (open_followed), which the first SIGINT, SIGTERM or SIGHUP ends (and
+/// the run with it, with its summary).
+class InterruptibleStream {
+ public:
+  InterruptibleStream(const FollowRun& r, const Scene& scene) {
+    stop_on_interrupt(&stop_);
+    try {
+      stream_ = open_followed(r, scene, stop_);
+    } catch (...) {
+      stop_on_interrupt(nullptr);
+      throw;
+    }
+  }
+  ~InterruptibleStream() { stop_on_interrupt(nullptr); }
+  InterruptibleStream(const InterruptibleStream&) = delete;
+  InterruptibleStream& operator=(const InterruptibleStream&) = delete;
+  BodyStream& operator*() const { return *stream_; }
+  BodyStream* operator->() const { return stream_.get(); }
+  /// Whether a signal ended it.
+  bool signalled() const { return stop_.load(); }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::unique_ptr<BodyStream> stream_;
+};
 
 /// Reports each event of a live run as it comes (a JSON record or a line of text, and stderr
 /// for bodies lost and found, skipped windows and alarms), counting each body's alarms as
@@ -251,12 +272,7 @@ void run_swarm_follow(const FollowRun& r) {
   warn_without_process_noise(scene);
   const DetectorSettings settings = follow_settings(r, scene);
   const auto simulator = make_simulator(scene);
-  std::atomic<bool> stop{false};
-  stop_on_interrupt(&stop);
-  struct Unregister {
-    ~Unregister() { stop_on_interrupt(nullptr); }
-  } unregister;
-  const std::unique_ptr<BodyStream> stream = open_followed(r, scene, stop);
+  const InterruptibleStream stream(r, scene);
   if (stream->format() == "poses" && r.bodies.size() > 1) {
     throw InputError::in_file(stream->source(), "--swarm: a pose CSV holds one body, not the " +
                                                     std::to_string(r.bodies.size()) + " of --body");
@@ -302,8 +318,9 @@ void run_swarm_follow(const FollowRun& r) {
   run_swarm_stream(detector, *stream, r.bodies, observer);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  nlohmann::json s = follow_summary(r, scene, settings, *stream,
-                                    swarm_summary(detector, r.bodies, lost), report, stop.load());
+  nlohmann::json s =
+      follow_summary(r, scene, settings, *stream, swarm_summary(detector, r.bodies, lost), report,
+                     stream.signalled());
   s["wall_time_s"] = wall_s;
   if (r.common.json) {
     write_record(s.dump());
@@ -328,13 +345,7 @@ void run_follow(const FollowRun& r) {
   const auto simulator = make_simulator(scene);
   LiveMonitor monitor(*simulator, settings, r.follow.lost_after_s);
 
-  // The first SIGINT, SIGTERM or SIGHUP ends the input (and the run, with its summary).
-  std::atomic<bool> stop{false};
-  stop_on_interrupt(&stop);
-  struct Unregister {
-    ~Unregister() { stop_on_interrupt(nullptr); }
-  } unregister;
-  const std::unique_ptr<BodyStream> stream = open_followed(r, scene, stop);
+  const InterruptibleStream stream(r, scene);
 
   const auto t0 = std::chrono::steady_clock::now();
   FollowReport report(*stream, settings, r.onset_s, r.common.json);
@@ -342,8 +353,8 @@ void run_follow(const FollowRun& r) {
   monitor.run(*stream, [&](const LiveEvent& e) { report.event(e); });
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  nlohmann::json s =
-      follow_summary(r, scene, settings, *stream, monitor.summary(*stream), report, stop.load());
+  nlohmann::json s = follow_summary(r, scene, settings, *stream, monitor.summary(*stream), report,
+                                    stream.signalled());
   s["wall_time_s"] = wall_s;
   if (r.common.json) {
     write_record(s.dump());

@@ -113,6 +113,17 @@ DetectorSettings detector_settings(const DetectorFlags& f, std::uint64_t seed, i
   return foresight::detector_settings(c, calibration.spread);
 }
 
+DetectorSettings run_detector_settings(const DetectorFlags& flags, std::uint64_t seed, int threads,
+                                       const Scene& scene, const std::optional<double>& start_s,
+                                       bool keep_endpoints) {
+  DetectorSettings settings = detector_settings(flags, seed, threads, scene.calibration);
+  settings.start_s = start_s;
+  settings.keep_endpoints = keep_endpoints;
+  validate(settings);
+  warn_about_threshold(flags, settings, scene.fidelity);
+  return settings;
+}
+
 void warn_about_threshold(const DetectorFlags& f, const DetectorSettings& s,
                           const Fidelity& fidelity) {
   const std::string caveat =

@@ -56,6 +56,13 @@ void add_window_flags(CLI::App& cmd, DetectorFlags& flags);
 DetectorSettings detector_settings(const DetectorFlags& flags, std::uint64_t seed, int threads,
                                    const Calibration& calibration);
 
+/// The settings of one detection run of `flags` (detect, detect --swarm, --follow): those of
+/// detector_settings with the run's first window at `start_s` (unset: its first frame) and
+/// `keep_endpoints`, validated, with warn_about_threshold's warning for `fidelity`.
+DetectorSettings run_detector_settings(const DetectorFlags& flags, std::uint64_t seed, int threads,
+                                       const Scene& scene, const std::optional<double>& start_s,
+                                       bool keep_endpoints);
+
 /// Warns on stderr when a fixed default threshold (distance, smoothed, mahalanobis) is applied
 /// outside what it was measured for (the minimal fidelity at a 10 s period).
 void warn_about_threshold(const DetectorFlags& flags, const DetectorSettings& settings,

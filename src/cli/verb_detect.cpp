@@ -187,12 +187,8 @@ void run_swarm_detect(const DetectOptions& o, NeighbourModel neighbours) {
   if (o.onset_s && !std::isfinite(*o.onset_s)) throw InputError("--onset: must be finite");
   const Scene scene = load_scene(o.common);
   warn_without_process_noise(scene);
-  DetectorSettings settings =
-      detector_settings(o.detector, o.common.seed, o.common.threads, scene.calibration);
-  settings.start_s = o.start_s;
-  settings.keep_endpoints = false;
-  validate(settings);
-  warn_about_threshold(o.detector, settings, scene.fidelity);
+  const DetectorSettings settings =
+      run_detector_settings(o.detector, o.common.seed, o.common.threads, scene, o.start_s, false);
   const auto simulator = make_simulator(scene);
   BodyStreamOptions options;
   options.up = parse_up_axis(o.detector.up);
@@ -246,17 +242,13 @@ void run_detect(DetectOptions o) {
   if (o.onset_s && !std::isfinite(*o.onset_s)) throw InputError("--onset: must be finite");
   const Scene scene = load_scene(o.common);
   warn_without_process_noise(scene);
-  DetectorSettings settings =
-      detector_settings(o.detector, o.common.seed, o.common.threads, scene.calibration);
-  settings.start_s = o.start_s;
-  validate(settings);
-  warn_about_threshold(o.detector, settings, scene.fidelity);
+  // The run is read frame by frame; only what the outputs need is kept: the windows, and for
+  // the figures the sampled observed path and the predicted endpoints.
+  const DetectorSettings settings = run_detector_settings(
+      o.detector, o.common.seed, o.common.threads, scene, o.start_s, !o.figures_dir.empty());
   const auto simulator = make_simulator(scene);
   const std::unique_ptr<TrackStream> track = open_track_stream(
       o.tracking, o.detector.body, parse_up_axis(o.detector.up), scene.calibration.tracking);
-  // The run is read frame by frame; only what the outputs need is kept: the windows, and for
-  // the figures the sampled observed path and the predicted endpoints.
-  settings.keep_endpoints = !o.figures_dir.empty();
   ObservedPath observed;
   DetectionObserver observer;
   if (!o.figures_dir.empty())

@@ -78,15 +78,19 @@ double LiveDetector::windows_up_to(double t_s) const {
   return std::max(0.0, (t_s - start) / settings_.period_s);
 }
 
-std::optional<std::string> LiveDetector::refusal(double t_s) const {
-  if (frames_ == 0) return std::nullopt;
-  const double windows = windows_up_to(t_s);
-  const std::size_t most = max_windows(frames_ + 1);
+std::optional<std::string> frame_refusal(double t_s, double windows, std::size_t frames,
+                                         double start_s, double last_s) {
+  const std::size_t most = LiveDetector::max_windows(frames + 1);
   if (windows <= double(most)) return std::nullopt;
   return "frame at t = " + number_text(t_s) + " s is " + number_text(std::floor(windows)) +
-         " windows after the start (t = " + number_text(*start_s_) + " s): a run of " +
-         std::to_string(frames_ + 1) + " frames has at most " + std::to_string(most) +
-         " (its last frame before it at t = " + number_text(buffer_.t_s.back()) + " s)";
+         " windows after the start (t = " + number_text(start_s) + " s): a run of " +
+         std::to_string(frames + 1) + " frames has at most " + std::to_string(most) +
+         " (its last frame before it at t = " + number_text(last_s) + " s)";
+}
+
+std::optional<std::string> LiveDetector::refusal(double t_s) const {
+  if (frames_ == 0) return std::nullopt;
+  return frame_refusal(t_s, windows_up_to(t_s), frames_, *start_s_, buffer_.t_s.back());
 }
 
 void LiveDetector::add_frame(double t_s, const Pose2& pose, std::vector<DetectionWindow>& closed) {

@@ -36,6 +36,12 @@ void drop_frames_before(RobotTrack& buffer, double from_s);
 /// observation noise drawn from w.seed).
 void score_prediction(PoseDistribution p, double position_noise_m, DetectionWindow& w);
 
+/// LiveDetector::refusal's reason for a frame at `t_s` that lies `windows` periods after the
+/// start `start_s`, in a run of `frames` frames before it (the last at `last_s`): the windows up to
+/// it outnumber LiveDetector::max_windows(frames + 1). Nothing when they do not.
+std::optional<std::string> frame_refusal(double t_s, double windows, std::size_t frames,
+                                         double start_s, double last_s);
+
 class LiveDetector {
  public:
   /// `simulator` must outlive the detector. Throws FieldError for bad settings (validate()).

@@ -86,13 +86,7 @@ double LiveSwarmDetector::windows_up_to(double t_s) const {
 
 std::optional<std::string> LiveSwarmDetector::refusal(double t_s) const {
   if (frames_ == 0) return std::nullopt;
-  const double windows = windows_up_to(t_s);
-  const std::size_t most = LiveDetector::max_windows(frames_ + 1);
-  if (windows <= double(most)) return std::nullopt;
-  return "frame at t = " + number_text(t_s) + " s is " + number_text(std::floor(windows)) +
-         " windows after the start (t = " + number_text(*start_s_) + " s): a run of " +
-         std::to_string(frames_ + 1) + " frames has at most " + std::to_string(most) +
-         " (the latest frame before it at t = " + number_text(clock_s_) + " s)";
+  return frame_refusal(t_s, windows_up_to(t_s), frames_, *start_s_, clock_s_);
 }
 
 void LiveSwarmDetector::add_frame(std::size_t robot, double t_s, const Pose2& pose,

@@ -72,14 +72,21 @@ nlohmann::json window_json(const DetectionWindow& w, bool endpoints) {
   return j;
 }
 
-void add_detection_run_json(nlohmann::json& j, const DetectionRun& run, bool endpoints,
-                            const std::optional<double>& onset_s) {
-  const DetectorSettings& s = run.settings;
+namespace {
+/// The settings a detection run records: period_s, horizon_s, samples, smooth_windows and the
+/// scoring keys.
+void add_run_settings_json(nlohmann::json& j, const DetectorSettings& s, double horizon_s) {
   j["period_s"] = s.period_s;
-  j["horizon_s"] = run.horizon_s;
+  j["horizon_s"] = horizon_s;
   j["samples"] = s.samples;
   j["smooth_windows"] = s.smooth_windows;
   add_scoring_json(j, s.score, s.threshold, s.max_gap_s, s.position_noise_m);
+}
+}  // namespace
+
+void add_detection_run_json(nlohmann::json& j, const DetectionRun& run, bool endpoints,
+                            const std::optional<double>& onset_s) {
+  add_run_settings_json(j, run.settings, run.horizon_s);
   j["windows"] = nlohmann::json::array();
   int skipped = 0;
   for (const DetectionWindow& w : run.windows) {
@@ -100,12 +107,7 @@ void add_detection_run_json(nlohmann::json& j, const DetectionRun& run, bool end
 
 void add_swarm_run_json(nlohmann::json& j, const SwarmDetectionRun& run, bool endpoints,
                         const std::optional<double>& onset_s) {
-  const DetectorSettings& s = run.settings;
-  j["period_s"] = s.period_s;
-  j["horizon_s"] = run.horizon_s;
-  j["samples"] = s.samples;
-  j["smooth_windows"] = s.smooth_windows;
-  add_scoring_json(j, s.score, s.threshold, s.max_gap_s, s.position_noise_m);
+  add_run_settings_json(j, run.settings, run.horizon_s);
   j["onset_s"] = optional_json(onset_s);
   j["neighbours"] = to_string(run.neighbours);
   j["bodies"] = nlohmann::json::array();
