@@ -16,6 +16,8 @@
 
 namespace foresight {
 namespace {
+// Its own names: the test files are compiled together (unity build).
+namespace swarm_detect_cli_test {
 
 using nlohmann::json;
 using test::BadCase;
@@ -160,5 +162,6 @@ TEST(SwarmDetectCli, FollowStreamsTheWindowsOfTheRecordedSwarmBitForBit) {
   }
 }
 
+}  // namespace swarm_detect_cli_test
 }  // namespace
 }  // namespace foresight

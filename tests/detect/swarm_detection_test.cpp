@@ -24,6 +24,8 @@
 
 namespace foresight {
 namespace {
+// Its own names: the test files are compiled together (unity build).
+namespace swarm_detection_test {
 
 bool same_bits(const Pose2& a, const Pose2& b) {
   return std::memcmp(&a.x_m, &b.x_m, sizeof(double)) == 0 &&
@@ -391,5 +393,6 @@ TEST(SwarmDetection, TellsAStaticBodyFromARobotByTheSpanOfItsPositions) {
   EXPECT_GE(spans[1], kStaticBodySpanM);
 }
 
+}  // namespace swarm_detection_test
 }  // namespace
 }  // namespace foresight
