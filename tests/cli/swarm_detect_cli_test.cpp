@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -160,6 +161,45 @@ TEST(SwarmDetectCli, FollowStreamsTheWindowsOfTheRecordedSwarmBitForBit) {
     }
     EXPECT_GT(scored, 100);  // 5 robots, 23 windows each: nearly all scored
   }
+}
+
+TEST(SwarmDetectCli, ARobotLostByTheTrackerIsReportedLostAndTheOtherGoesOnLiveAsInBatch) {
+  test::ScratchDir dir;
+  // r2 sends no frame from 8 s to 12 s: lost at 10 s, the end of window 1 and start of window 2.
+  std::string cut;
+  {
+    std::istringstream in(two_robots_and_a_marker());
+    for (std::string line; std::getline(in, line);) {
+      const double t = std::atof(line.c_str());
+      if (line.find(",r2,") != std::string::npos && t > 8.0 && t < 12.0) continue;
+      cut += line + "\n";
+    }
+  }
+  const std::string path = dir.write("lost.csv", cut);
+  const std::string flags = " --swarm --body r1 --body r2 --samples 10 --period 5 --json";
+  const test::CommandResult batch =
+      test::run_foresight("detect --tracking " + quoted(path) + flags);
+  ASSERT_EQ(batch.exit_code, 0) << batch.err;
+  const test::CommandResult live =
+      test::run_foresight_fed("cat " + quoted(path), "detect --follow --tracking -" + flags);
+  ASSERT_EQ(live.exit_code, 0) << live.err;
+  const json b = json::parse(batch.out);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const json& windows = b["bodies"][k]["windows"];
+    const std::vector<json> w = window_records(live.out, b["bodies"][k]["body"]);
+    ASSERT_EQ(windows.size(), 4u);
+    ASSERT_EQ(w.size(), 4u);
+    for (std::size_t i = 0; i < 4; ++i) {
+      const bool lost = k == 1 && (i == 1 || i == 2);
+      EXPECT_EQ(windows[i]["skipped"].get<bool>(), lost) << k << " " << i;
+      if (lost) EXPECT_EQ(windows[i]["skip_reason"].get<std::string>().rfind("lost: ", 0), 0u);
+      for (const auto& [key, value] : windows[i].items()) EXPECT_EQ(w[i].at(key), value) << key;
+    }
+  }
+  // Live, the stream also says when r2 was lost (no frame for 2 s) and found.
+  EXPECT_NE(live.out.find("\"event\":\"lost\""), std::string::npos);
+  EXPECT_NE(live.out.find("\"event\":\"found\""), std::string::npos);
+  EXPECT_NE(live.err.find("body 'r2' lost"), std::string::npos) << live.err;
 }
 
 }  // namespace swarm_detect_cli_test
