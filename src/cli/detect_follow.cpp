@@ -237,6 +237,23 @@ void print_summary_text(const nlohmann::json& s, const BodyStream& stream, doubl
   std::fflush(stdout);
 }
 
+/// The end of a live run started at `t0`: its summary record (or text), with each body's
+/// `summaries` and the wall time.
+void end_follow(const FollowRun& r, const Scene& scene, const DetectorSettings& settings,
+                const InterruptibleStream& stream, const std::vector<LiveBodySummary>& summaries,
+                const FollowReport& report, std::chrono::steady_clock::time_point t0) {
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  nlohmann::json s =
+      follow_summary(r, scene, settings, *stream, summaries, report, stream.signalled());
+  s["wall_time_s"] = wall_s;
+  if (r.common.json) {
+    write_record(s.dump());
+    return;
+  }
+  print_summary_text(s, *stream, wall_s);
+}
+
 /// Each robot of a followed swarm at the end of the run.
 std::vector<LiveBodySummary> swarm_summary(const LiveSwarmDetector& d,
                                            const std::vector<std::string>& bodies,
@@ -316,17 +333,7 @@ void run_swarm_follow(const FollowRun& r) {
     }
   };
   run_swarm_stream(detector, *stream, r.bodies, observer);
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  nlohmann::json s =
-      follow_summary(r, scene, settings, *stream, swarm_summary(detector, r.bodies, lost), report,
-                     stream.signalled());
-  s["wall_time_s"] = wall_s;
-  if (r.common.json) {
-    write_record(s.dump());
-    return;
-  }
-  print_summary_text(s, *stream, wall_s);
+  end_follow(r, scene, settings, stream, swarm_summary(detector, r.bodies, lost), report, t0);
 }
 
 }  // namespace
@@ -351,16 +358,7 @@ void run_follow(const FollowRun& r) {
   FollowReport report(*stream, settings, r.onset_s, r.common.json);
   report.header(scene);
   monitor.run(*stream, [&](const LiveEvent& e) { report.event(e); });
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  nlohmann::json s = follow_summary(r, scene, settings, *stream, monitor.summary(*stream), report,
-                                    stream.signalled());
-  s["wall_time_s"] = wall_s;
-  if (r.common.json) {
-    write_record(s.dump());
-    return;
-  }
-  print_summary_text(s, *stream, wall_s);
+  end_follow(r, scene, settings, stream, monitor.summary(*stream), report, t0);
 }
 
 }  // namespace foresight::cli
