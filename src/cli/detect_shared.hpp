@@ -29,6 +29,23 @@ struct DetectorFlags {
 /// --body is repeatable and fills it (its default: flags.body).
 void add_tracking_flags(CLI::App& cmd, DetectorFlags& flags,
                         std::vector<std::string>* bodies = nullptr);
+/// The swarm flags of detect (and detect --follow) as typed.
+struct SwarmFlags {
+  bool swarm = false;
+  std::string neighbours;  ///< empty: not given (kDefaultNeighbourModel)
+};
+
+/// Adds --swarm and --neighbours to `cmd`.
+void add_swarm_flags(CLI::App& cmd, SwarmFlags& flags);
+
+/// The neighbour model of `flags`; throws InputError (naming --neighbours) for a bad value or
+/// --neighbours without --swarm.
+NeighbourModel neighbour_model(const SwarmFlags& flags);
+
+/// Throws InputError (naming --body) unless the swarm's bodies are named once each, or are
+/// {"all"} alone.
+void require_swarm_bodies(const std::vector<std::string>& bodies);
+
 /// Adds --smooth, --score, --threshold and --false-alarm-rate to `cmd` (each verb adds its own
 /// --period).
 void add_window_flags(CLI::App& cmd, DetectorFlags& flags);
@@ -38,6 +55,13 @@ void add_window_flags(CLI::App& cmd, DetectorFlags& flags);
 /// Throws InputError for a bad value, or a false-alarm rate with a fixed-threshold score.
 DetectorSettings detector_settings(const DetectorFlags& flags, std::uint64_t seed, int threads,
                                    const Calibration& calibration);
+
+/// The settings of one detection run of `flags` (detect, detect --swarm, --follow): those of
+/// detector_settings with the run's first window at `start_s` (unset: its first frame) and
+/// `keep_endpoints`, validated, with warn_about_threshold's warning for `fidelity`.
+DetectorSettings run_detector_settings(const DetectorFlags& flags, std::uint64_t seed, int threads,
+                                       const Scene& scene, const std::optional<double>& start_s,
+                                       bool keep_endpoints);
 
 /// Warns on stderr when a fixed default threshold (distance, smoothed, mahalanobis) is applied
 /// outside what it was measured for (the minimal fidelity at a 10 s period).

@@ -18,16 +18,8 @@ constexpr double kSmallestPValue = 1e-300;
 /// XORed into a window's seed for the observation noise its p-value draws.
 constexpr std::uint64_t kObservationSeedMask = 0x6F62736572766564ULL;  // "observed"
 
-/// Slack on a window's ends, so that a run of exactly k periods has k windows although its
-/// times are rounded to the microsecond (pose_at counts times within 1 us of a frame as the
-/// frame, so a frame beyond t + kEndToleranceS means every frame pose_at(t) may use is in).
-constexpr double kEndToleranceS = 1e-6;
+}  // namespace
 
-/// The buffer is pruned when it holds more frames than this.
-constexpr std::size_t kPruneAbove = 64;
-
-/// Removes the frames of `buffer` that no pose_at(buffer, t, ...) with t >= `from_s` needs: all
-/// but the last frame that lies before from_s (beyond the time tolerance).
 void drop_frames_before(RobotTrack& buffer, double from_s) {
   const double before = from_s - 2.0 * kEndToleranceS;
   const auto first_needed =
@@ -39,8 +31,7 @@ void drop_frames_before(RobotTrack& buffer, double from_s) {
   buffer.pose.erase(buffer.pose.begin(), buffer.pose.begin() + std::ptrdiff_t(keep_from));
 }
 
-/// Fills the scores of `w` (its start, observed pose and seed set) from prediction `p`.
-void score_prediction(Prediction p, double position_noise_m, DetectionWindow& w) {
+void score_prediction(PoseDistribution p, double position_noise_m, DetectionWindow& w) {
   w.predicted_mean_m = p.mean_m;
   w.predicted_cov_m2 = p.cov_m2;
   const std::array<double, 2> o{w.observed.x_m, w.observed.y_m};
@@ -56,8 +47,6 @@ void score_prediction(Prediction p, double position_noise_m, DetectionWindow& w)
   w.log_score = f.log_score;
   w.energy_score_m = f.energy_score_m;
 }
-
-}  // namespace
 
 LiveDetector::LiveDetector(const Simulator& simulator, const DetectorSettings& settings,
                            std::string source)
@@ -89,15 +78,19 @@ double LiveDetector::windows_up_to(double t_s) const {
   return std::max(0.0, (t_s - start) / settings_.period_s);
 }
 
-std::optional<std::string> LiveDetector::refusal(double t_s) const {
-  if (frames_ == 0) return std::nullopt;
-  const double windows = windows_up_to(t_s);
-  const std::size_t most = max_windows(frames_ + 1);
+std::optional<std::string> frame_refusal(double t_s, double windows, std::size_t frames,
+                                         double start_s, double last_s) {
+  const std::size_t most = LiveDetector::max_windows(frames + 1);
   if (windows <= double(most)) return std::nullopt;
   return "frame at t = " + number_text(t_s) + " s is " + number_text(std::floor(windows)) +
-         " windows after the start (t = " + number_text(*start_s_) + " s): a run of " +
-         std::to_string(frames_ + 1) + " frames has at most " + std::to_string(most) +
-         " (its last frame before it at t = " + number_text(buffer_.t_s.back()) + " s)";
+         " windows after the start (t = " + number_text(start_s) + " s): a run of " +
+         std::to_string(frames + 1) + " frames has at most " + std::to_string(most) +
+         " (its last frame before it at t = " + number_text(last_s) + " s)";
+}
+
+std::optional<std::string> LiveDetector::refusal(double t_s) const {
+  if (frames_ == 0) return std::nullopt;
+  return frame_refusal(t_s, windows_up_to(t_s), frames_, *start_s_, buffer_.t_s.back());
 }
 
 void LiveDetector::add_frame(double t_s, const Pose2& pose, std::vector<DetectionWindow>& closed) {
