@@ -36,7 +36,7 @@ ir_ray:
   max_range_m: 0.12
   reflectance:
     arena_wall: 1
-    epuck_shell: 0.5945752209
+    epuck_shell: 0.5698360836
     grey_panel: 0.4205603083
   sensors:
     - {gain_counts: 296677.8139, offset_counts: 57.43550059, falloff_distance_m: 0.03797873628, falloff_exponent: 4.830942324, falloff_shape: 0.4262290213, angle_exponent: 1.164298519, angle_knee_exponent: 1.036805178, beam_sd_rad: 0.1386061138, mounting_error_rad: 0.03739253748, noise_floor_counts: 5.748283577, noise_fraction: 0.03002526439}

@@ -36,9 +36,9 @@ double flat_sheet_mean_reading(const IrRayParameters& p, const RayFan& fan, doub
 std::vector<RayHit> shell_hits(const RayFan& fan, double distance_m, double bearing_rad,
                                double radius_m, double reflectance, double max_range_m) {
   std::vector<RayHit> hits(fan.angle_rad.size());
-  const double centre_m = distance_m + radius_m;
+  const double centre_m = distance_m * std::cos(bearing_rad) + radius_m;
   for (std::size_t j = 0; j < hits.size(); ++j) {
-    const double off = fan.angle_rad[j] - bearing_rad;
+    const double off = fan.angle_rad[j] + bearing_rad;
     const ray_circle::Hit<double> h =
         ray_circle::hit_in_ray_frame(centre_m * std::cos(off), -centre_m * std::sin(off), radius_m);
     if (!h.hit || h.distance_m > max_range_m) continue;

@@ -39,12 +39,20 @@ std::vector<RayHit> flat_sheet_hits(const RayFan& fan, double distance_m, double
 std::vector<RayHit> flat_sheet_hits(const IrRayParameters& p, const RayFan& fan, double distance_m,
                                     double sheet_angle_rad, double reflectance, double max_range_m);
 
-/// The hits of every ray of `fan` on a vertical cylinder of radius `radius_m` (> 0) whose nearest
-/// point lies `distance_m` (>= 0) from the sensor and whose centre lies at bearing `bearing_rad`
-/// off the nominal axis (CCW positive), so at (d + r)(cos b, sin b) in the sensor's frame; made of
-/// a material of `reflectance`. Each ray at fan angle theta meets it as src/sensor/ray_circle.hpp
-/// says, with the centre (d + r) cos(theta - b) ahead of it and -(d + r) sin(theta - b) to its
-/// left; rays that miss it or reach it beyond `max_range_m` see nothing. One RayHit per fan ray.
+/// The hits of every ray of `fan` on a vertical cylinder of radius `radius_m` (> 0) placed as a
+/// shell sweep's cell at (`distance_m` d >= 0, `bearing_rad` b, |b| < pi/2) is (the recorded
+/// sweep's placement, ../shared/data/recorded/README.md, read as its readings show it): the
+/// shell stands where the flat sheet of flat_sheet_hits at (d, -b) would stand, touching that
+/// sheet's plane at the plane's point nearest the sensor. So its nearest point lies d cos(b) from
+/// the sensor and its centre (d cos(b) + r)(cos b, -sin b) in the sensor's frame: the line
+/// tangent to the shell at its nearest point crosses the nominal axis at d, and the bearing is
+/// positive CLOCKWISE in the sensors' convention (the mounting errors fitted on the sheets,
+/// whose angles are counter-clockwise). The README's words (nearest point at d, centre at
+/// bearing b counter-clockwise) fit the recorded shell sweep at 9.0x its noise floor, this
+/// placement at 1.3x (calibration/README.md). Each ray at fan angle theta meets the cylinder as
+/// src/sensor/ray_circle.hpp says, with the centre D cos(theta + b) ahead of it and
+/// -D sin(theta + b) to its left (D = d cos(b) + r); rays that miss it or reach it beyond
+/// `max_range_m` see nothing. Made of a material of `reflectance`. One RayHit per fan ray.
 std::vector<RayHit> shell_hits(const RayFan& fan, double distance_m, double bearing_rad,
                                double radius_m, double reflectance, double max_range_m);
 

@@ -59,6 +59,47 @@ TEST(SweepGeometry, FlatSheetHitsAgreeWithALineIntersection) {
   EXPECT_TRUE(flat_sheet_hits(one, 0.11, 0.0, 1.0, 0.12)[0].hit);
 }
 
+TEST(SweepGeometry, TheShellStandsInTheMirroredSheetsPlaceTouchingItsPlane) {
+  const double d = 0.02, r = kEpuckShellRadiusM;
+  for (double b_deg : {-60.0, -30.0, 0.0, 15.0, 45.0, 60.0}) {
+    const double b = b_deg * kDeg;
+    // The ray towards the shell's centre, at -b, meets it face-on at its nearest point, the
+    // foot of the perpendicular from the sensor onto the sheet at (d, -b)'s plane.
+    RayFan one{{-b}, {1.0}};
+    const RayHit h = shell_hits(one, d, b, r, 0.6, 0.12)[0];
+    ASSERT_TRUE(h.hit) << b_deg;
+    EXPECT_NEAR(h.distance_m, flat_sheet_hits(one, d, -b, 1.0, 0.12)[0].distance_m, 1e-12);
+    EXPECT_NEAR(h.distance_m, d * std::cos(b), 1e-12);
+    EXPECT_NEAR(h.cos_incidence, 1.0, 1e-12);
+    EXPECT_EQ(h.reflectance, 0.6);
+    // Every other ray meets it no nearer, and hits it where the sheet's plane is not crossed.
+    IrRayParameters p;
+    p.beam_sd_rad = 0.3;
+    p.mounting_error_rad = 0.04;
+    const RayFan fan = make_ray_fan(p, 9);
+    const std::vector<RayHit> hits = shell_hits(fan, d, b, r, 1.0, 0.12);
+    const std::vector<RayHit> sheet = flat_sheet_hits(fan, d, -b, 1.0, 0.12);
+    for (std::size_t j = 0; j < hits.size(); ++j) {
+      if (!hits[j].hit) continue;
+      EXPECT_GE(hits[j].distance_m, d * std::cos(b) - 1e-12);
+      ASSERT_TRUE(sheet[j].hit);
+      EXPECT_GE(hits[j].distance_m, sheet[j].distance_m - 1e-12);
+    }
+  }
+  // The placement is mirrored in the bearing: a fan mirrored with it sees the same.
+  IrRayParameters p;
+  p.beam_sd_rad = 0.15;
+  p.mounting_error_rad = 0.05;
+  IrRayParameters q = p;
+  q.mounting_error_rad = -0.05;
+  const double at = shell_mean_reading(p, make_ray_fan(p, 7), 0.01, 30 * kDeg, r, 1.0, 0.12);
+  EXPECT_NEAR(at, shell_mean_reading(q, make_ray_fan(q, 7), 0.01, -30 * kDeg, r, 1.0, 0.12),
+              1e-12 * at);
+  // A fan turned clockwise sees a shell at a positive bearing more than one turned
+  // counter-clockwise does.
+  EXPECT_GT(shell_mean_reading(q, make_ray_fan(q, 7), 0.01, 30 * kDeg, r, 1.0, 0.12), at);
+}
+
 TEST(IrRayModel, ExpectedReadingIsTheMeanOfTheClampedNoisyReading) {
   IrRayParameters p;
   p.noise_floor_counts = 6.0;
