@@ -112,12 +112,12 @@ nlohmann::json spread_refit_json(const SpreadRefit& refit, const Fidelity& fidel
   const SpreadCalibration& spread = refit.calibration.spread;
   nlohmann::json trials = nlohmann::json::array();
   for (const SpreadEvaluation& e : fit.tried) {
-    trials.push_back({{"wheel_gain_sd", e.noise.wheel_gain_sd},
-                      {"ir_gain_sd", e.noise.ir_gain_sd},
-                      {"mean_log_score", e.mean_log_score},
-                      {"mean_energy_score_m", e.summary.mean_energy_score_m},
-                      {"coverage_50", e.summary.coverage[0]},
-                      {"coverage_90", e.summary.coverage[1]}});
+    nlohmann::json trial =
+        forecast_summary_json(e.summary, {"mean_energy_score_m", "coverage_50", "coverage_90"});
+    trial["wheel_gain_sd"] = e.noise.wheel_gain_sd;
+    trial["ir_gain_sd"] = e.noise.ir_gain_sd;
+    trial["mean_log_score"] = e.mean_log_score;
+    trials.push_back(trial);
   }
   nlohmann::json tails = nlohmann::json::array();
   for (const TailTrial& t : refit.fit.tails) {

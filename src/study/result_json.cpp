@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -18,17 +19,39 @@ nlohmann::json optional_json(const std::optional<double>& v) {
 
 nlohmann::json pose_json(const Pose2& p) { return {p.x_m, p.y_m, p.theta_rad}; }
 
+const std::array<ForecastSummaryField, 10> kForecastSummaryFields{{
+    {"windows", [](const ForecastSummary& s) { return nlohmann::json(s.count); }},
+    {"coverage_50", [](const ForecastSummary& s) { return nlohmann::json(s.coverage[0]); }},
+    {"coverage_90", [](const ForecastSummary& s) { return nlohmann::json(s.coverage[1]); }},
+    {"coverage_99", [](const ForecastSummary& s) { return nlohmann::json(s.coverage[2]); }},
+    {"mean_log_score", [](const ForecastSummary& s) { return nlohmann::json(s.mean_log_score); }},
+    {"mean_energy_score_m",
+     [](const ForecastSummary& s) { return nlohmann::json(s.mean_energy_score_m); }},
+    {"mean_error_m", [](const ForecastSummary& s) { return nlohmann::json(s.mean_error_m); }},
+    {"median_mahalanobis",
+     [](const ForecastSummary& s) { return nlohmann::json(s.median_mahalanobis); }},
+    {"max_mahalanobis", [](const ForecastSummary& s) { return nlohmann::json(s.max_mahalanobis); }},
+    {"p_value_cramer_von_mises",
+     [](const ForecastSummary& s) { return nlohmann::json(s.p_value_cramer_von_mises); }},
+}};
+
 nlohmann::json forecast_summary_json(const ForecastSummary& s) {
-  return {{"windows", s.count},
-          {"coverage_50", s.coverage[0]},
-          {"coverage_90", s.coverage[1]},
-          {"coverage_99", s.coverage[2]},
-          {"mean_log_score", s.mean_log_score},
-          {"mean_energy_score_m", s.mean_energy_score_m},
-          {"mean_error_m", s.mean_error_m},
-          {"median_mahalanobis", s.median_mahalanobis},
-          {"max_mahalanobis", s.max_mahalanobis},
-          {"p_value_cramer_von_mises", s.p_value_cramer_von_mises}};
+  nlohmann::json j = nlohmann::json::object();
+  for (const ForecastSummaryField& f : kForecastSummaryFields) j[f.key] = f.value(s);
+  return j;
+}
+
+nlohmann::json forecast_summary_json(const ForecastSummary& s,
+                                     const std::vector<std::string>& keys) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const std::string& key : keys) {
+    const auto f = std::find_if(kForecastSummaryFields.begin(), kForecastSummaryFields.end(),
+                                [&](const ForecastSummaryField& g) { return key == g.key; });
+    if (f == kForecastSummaryFields.end())
+      throw std::out_of_range("not a forecast summary field: " + key);
+    j[key] = f->value(s);
+  }
+  return j;
 }
 
 nlohmann::json faults_json(const Faults& faults) {

@@ -4,9 +4,11 @@
 // a detection run and its figure paths, the curves of a ROC period, a repeats analysis and its
 // figure data, a live body's summary. One description per record; the front ends add their
 // own settings (files, flags) beside it.
+#include <array>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "detect/live_monitor.hpp"
@@ -26,8 +28,24 @@ nlohmann::json optional_json(const std::optional<double>& v);
 /// [x, y, theta] of a pose (metres, metres, radians).
 nlohmann::json pose_json(const Pose2& p);
 
-/// A forecast summary's fields (coverage_50/90/99, mean scores, Mahalanobis median and max).
+/// One field of a forecast summary's record: its JSON key and its value.
+struct ForecastSummaryField {
+  const char* key;
+  nlohmann::json (*value)(const ForecastSummary&);
+};
+
+/// The fields of a forecast summary's record, described once: windows, coverage_50/90/99,
+/// mean_log_score, mean_energy_score_m, mean_error_m, median_mahalanobis, max_mahalanobis,
+/// p_value_cramer_von_mises (ForecastSummary's members, in its units).
+extern const std::array<ForecastSummaryField, 10> kForecastSummaryFields;
+
+/// A forecast summary's record: every field of kForecastSummaryFields.
 nlohmann::json forecast_summary_json(const ForecastSummary& summary);
+
+/// The fields of kForecastSummaryFields named in `keys` (each must be one of theirs: another is a
+/// programming error, std::out_of_range).
+nlohmann::json forecast_summary_json(const ForecastSummary& summary,
+                                     const std::vector<std::string>& keys);
 
 /// The faults as a run's settings record them (`fault`): their text, each fault's kind, target,
 /// value and onset, and the wheels' scales once every fault has begun (left_scale, right_scale).
