@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Draws the figures of foresight's fault-detection verbs from the data they write.
 
-usage: plot_figures.py KIND DATA.json OUT_DIR      KIND: detect, repeats or roc
+usage: plot_figures.py KIND DATA.json OUT_DIR      KIND: detect, detect_swarm, repeats, roc
+                                                   or sweep
 
-`foresight detect|repeats|roc --figures DIR` runs this script (with Debian's python3-matplotlib)
+`foresight detect [--swarm]|repeats|roc --figures DIR` runs this script (with Debian's python3-matplotlib)
 on the data it computed, and `foresight figures --data DIR/KIND_data.json --out DIR` runs it
 again on saved data. Every figure is written as OUT_DIR/NAME.png and OUT_DIR/NAME.svg. Units:
 metres and seconds, as in the data.
@@ -535,8 +536,86 @@ def sweep_summary(d, out_dir):
     save(fig, out_dir, "sweep_summary")
 
 
+# ---------------------------------------------------------------------------- detect --swarm
+def robot_colour(k):
+    """Robot k's colour, from a palette without the flag's red."""
+    palette = ["tab:blue", "tab:green", "tab:purple", "tab:orange", "tab:brown", "tab:pink",
+               "tab:olive", "tab:cyan", "tab:gray"]
+    return palette[k % len(palette)]
+
+
+def flagged_windows(body):
+    return [w for w in body["windows"] if not w["skipped"] and w["fault"]]
+
+
+def swarm_tracks(d, out_dir):
+    """Every robot's track; the flagged robots' predicted clouds at their flagged windows."""
+    fig_ctx = d["figure"]
+    fig, ax = plt.subplots(figsize=(11, 8))
+    draw_arena(ax, fig_ctx["arena_radius_m"])
+    for k, b in enumerate(d["bodies"]):
+        colour = robot_colour(k)
+        path = b["observed_path"]
+        name = shown(b["body"])
+        ax.plot([p[1] for p in path], [p[2] for p in path], color=colour,
+                lw=1.8 if b["flagged"] else 0.8, zorder=3,
+                label=f"{name} (flagged)" if b["flagged"] else name)
+        if path:
+            ax.plot(path[0][1], path[0][2], "o", ms=5, mfc="white", mec=colour, zorder=4)
+        for w in flagged_windows(b):
+            if "endpoints_m" not in w:
+                continue
+            ax.plot([e[0] for e in w["endpoints_m"]], [e[1] for e in w["endpoints_m"]], ".",
+                    ms=2, color=colour, alpha=0.5, zorder=2,
+                    label="predicted endpoints of a flagged window")
+            ax.add_patch(covariance_ellipse(w["predicted_mean_m"], w["predicted_cov_m2"],
+                                            d["position_noise_m"], fig_ctx["ellipse_threshold"],
+                                            color=colour, lw=0.8, zorder=2))
+            ax.plot(*w["observed_m"], "x", ms=7, mew=2, color=FAULTY, zorder=5,
+                    label="observed at the end of a flagged window")
+            ax.annotate(f"{name} {w['t1_s']:g}", w["observed_m"], textcoords="offset points",
+                        xytext=(5, 5), fontsize=7)
+    robots = f"{len(d['bodies'])} robot" + ("" if len(d["bodies"]) == 1 else "s")
+    ax.set_title(f"{run_name(d)}: a swarm of {robots}, windows of "
+                 f"{d['period_s']:g} s\n({d['samples']} rollouts each, neighbours "
+                 f"{shown(d['neighbours'])}, fidelity {fidelity_name(d)}; open circles: starts; "
+                 "labels: robot and window end t1 in s)")
+    unique_legend(ax, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8)
+    save(fig, out_dir, "detect_swarm_tracks")
+
+
+def swarm_p_values(d, out_dir):
+    """Each robot's p-value against the window end, with the threshold when it is on p."""
+    fig, ax = plt.subplots(figsize=(10, 5.5))
+    floor = 1e-12
+    for k, b in enumerate(d["bodies"]):
+        ws = [w for w in b["windows"] if not w["skipped"]]
+        ax.semilogy([w["t1_s"] for w in ws], [max(w["p_value"], floor) for w in ws], "o-",
+                    ms=3, lw=1.0, color=robot_colour(k), label=shown(b["body"]))
+        flags = flagged_windows(b)
+        ax.plot([w["t1_s"] for w in flags], [max(w["p_value"], floor) for w in flags], "x",
+                ms=8, mew=2, color=FAULTY, label="fault flag raised")
+    if d["score_name"] == "surprise":
+        ax.axhline(10 ** -d["threshold"], color="k", ls="--", lw=1,
+                   label=f"threshold p = {10 ** -d['threshold']:.2g} (applied)")
+        rule = "p-value at or below the threshold"
+    else:
+        rule = f"score '{d['score_name']}' (not the p-value) over its threshold"
+    if d.get("onset_s") is not None:
+        ax.axvline(d["onset_s"], color=FAULTY, lw=1.2, ls=":",
+                   label=f"fault onset {d['onset_s']:g} s")
+    ax.set_xlabel("window end t1 (s)")
+    ax.set_ylabel(f"p-value of the observed endpoint (below {floor:g}: at {floor:g})")
+    ax.set_title(f"{run_name(d)}: each robot's p-value per {d['period_s']:g} s window\n"
+                 f"(the flag: {rule})")
+    ax.grid(True, alpha=0.3)
+    unique_legend(ax, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8)
+    save(fig, out_dir, "detect_swarm_p_values")
+
+
 FIGURES = {
     "detect": [detect_trajectory, detect_windows, detect_scores, detect_reliability],
+    "detect_swarm": [swarm_tracks, swarm_p_values],
     "repeats": [repeats_endpoints, repeats_rates, repeats_reliability],
     "roc": [roc_curves, roc_scores],
     "sweep": [sweep_summary],

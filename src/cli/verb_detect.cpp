@@ -21,6 +21,7 @@
 #include "foresight/track/floor_track.hpp"
 #include "foresight/track/track_stream.hpp"
 #include "io/atomic_file.hpp"
+#include "study/swarm_figure_data.hpp"
 
 namespace foresight::cli {
 namespace {
@@ -127,6 +128,37 @@ class Progress {
   std::chrono::steady_clock::time_point last_;
 };
 
+/// The scene and the settings of a detection run.
+struct DetectSetup {
+  Scene scene;
+  DetectorSettings settings;
+};
+
+/// What detect and detect --swarm check and make alike before reading the run: the outputs
+/// writable, the onset finite, the scene, and the settings validated (the predicted endpoints
+/// kept only for the figures), with the warnings the scene and the settings call for on stderr.
+DetectSetup detect_setup(const DetectOptions& o) {
+  if (!o.out_csv.empty()) require_writable(o.out_csv);
+  if (!o.figures_dir.empty()) require_figures_possible(o.figures_dir);
+  if (o.onset_s && !std::isfinite(*o.onset_s)) throw InputError("--onset: must be finite");
+  DetectSetup s{load_scene(o.common), {}};
+  warn_without_process_noise(s.scene);
+  s.settings = detector_settings(o.detector, o.common.seed, o.common.threads, s.scene.calibration);
+  s.settings.start_s = o.start_s;
+  s.settings.keep_endpoints = !o.figures_dir.empty();
+  validate(s.settings);
+  warn_about_threshold(o.detector, s.settings, s.scene.fidelity);
+  return s;
+}
+
+/// What detect's figures draw their decision region with: the circle and ellipse at the
+/// threshold applied, or at the default of the other kind.
+nlohmann::json detect_figure_context(const Scene& scene, const DetectorSettings& settings) {
+  return figure_context(scene.arena.radius_m,
+                        decision_region(settings.score, settings.threshold,
+                                        kDefaultDistanceThresholdM, kDefaultMahalanobisThreshold));
+}
+
 void print_swarm_text(const SwarmDetectionRun& run, const Scene& scene, double wall_s) {
   const DetectorSettings& s = run.settings;
   std::printf(
@@ -181,18 +213,9 @@ std::vector<std::string> moving_bodies(const std::string& path, BodyStreamOption
 /// detect --swarm on a recorded run.
 void run_swarm_detect(const DetectOptions& o, NeighbourModel neighbours) {
   require_swarm_bodies(o.bodies);
-  if (!o.figures_dir.empty())
-    throw InputError("--figures: not drawn for a swarm (--swarm) in this version");
-  if (!o.out_csv.empty()) require_writable(o.out_csv);
-  if (o.onset_s && !std::isfinite(*o.onset_s)) throw InputError("--onset: must be finite");
-  const Scene scene = load_scene(o.common);
-  warn_without_process_noise(scene);
-  DetectorSettings settings =
-      detector_settings(o.detector, o.common.seed, o.common.threads, scene.calibration);
-  settings.start_s = o.start_s;
-  settings.keep_endpoints = false;
-  validate(settings);
-  warn_about_threshold(o.detector, settings, scene.fidelity);
+  const DetectSetup setup = detect_setup(o);
+  const Scene& scene = setup.scene;
+  const DetectorSettings& settings = setup.settings;
   const auto simulator = make_simulator(scene);
   BodyStreamOptions options;
   options.up = parse_up_axis(o.detector.up);
@@ -204,9 +227,16 @@ void run_swarm_detect(const DetectOptions& o, NeighbourModel neighbours) {
                                                     std::to_string(options.bodies.size()) +
                                                     " of --body");
   }
+  // For the figures, each robot's observed path, sampled as its frames stream past.
+  std::vector<ObservedPath> observed(options.bodies.size());
+  SwarmStreamObserver observer;
+  if (!o.figures_dir.empty())
+    observer.on_frame = [&](std::size_t robot, double t, const Pose2& p) {
+      observed[robot].add(t, p);
+    };
   const auto t0 = std::chrono::steady_clock::now();
   const SwarmDetectionRun run =
-      detect_swarm(*simulator, *stream, options.bodies, settings, neighbours);
+      detect_swarm(*simulator, *stream, options.bodies, settings, neighbours, observer);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json j = settings_json(o.common, scene);
@@ -216,8 +246,16 @@ void run_swarm_detect(const DetectOptions& o, NeighbourModel neighbours) {
   j["fidelity"] = scene.fidelity.name;
   add_swarm_run_json(j, run, false, o.onset_s);
   j["wall_time_s"] = wall_s;
+  const auto figure_data = [&] {
+    nlohmann::json data = j;
+    std::vector<nlohmann::json> paths;
+    for (ObservedPath& path : observed) paths.push_back(path.take());
+    add_swarm_figure_data(data, run, std::move(paths), detect_figure_context(scene, settings));
+    return data;
+  };
   const std::vector<std::string> written = write_outputs(
-      "detect", "", nullptr, o.out_csv, [&] { return swarm_windows_csv(run); }, j);
+      "detect_swarm", o.figures_dir, figure_data, o.out_csv, [&] { return swarm_windows_csv(run); },
+      j);
   print_outcome(
       o.common.json, j, [&] { print_swarm_text(run, scene, wall_s); }, written);
 }
@@ -241,22 +279,14 @@ void run_detect(DetectOptions o) {
     throw InputError(
         "--body: detect watches one body of a recording; --swarm or --follow watch several");
   o.detector.body = o.bodies[0];
-  if (!o.out_csv.empty()) require_writable(o.out_csv);
-  if (!o.figures_dir.empty()) require_figures_possible(o.figures_dir);
-  if (o.onset_s && !std::isfinite(*o.onset_s)) throw InputError("--onset: must be finite");
-  const Scene scene = load_scene(o.common);
-  warn_without_process_noise(scene);
-  DetectorSettings settings =
-      detector_settings(o.detector, o.common.seed, o.common.threads, scene.calibration);
-  settings.start_s = o.start_s;
-  validate(settings);
-  warn_about_threshold(o.detector, settings, scene.fidelity);
+  const DetectSetup setup = detect_setup(o);
+  const Scene& scene = setup.scene;
+  const DetectorSettings& settings = setup.settings;
   const auto simulator = make_simulator(scene);
   const std::unique_ptr<TrackStream> track = open_track_stream(
       o.tracking, o.detector.body, parse_up_axis(o.detector.up), scene.calibration.tracking);
   // The run is read frame by frame; only what the outputs need is kept: the windows, and for
-  // the figures the sampled observed path and the predicted endpoints.
-  settings.keep_endpoints = !o.figures_dir.empty();
+  // the figures the sampled observed path and the predicted endpoints (detect_setup).
   ObservedPath observed;
   DetectionObserver observer;
   if (!o.figures_dir.empty())
@@ -277,11 +307,7 @@ void run_detect(DetectOptions o) {
     nlohmann::json data = result_json(o, scene, run, true);
     data["observed_path"] = observed.take();
     add_predicted_paths(data, *simulator, run);
-    // The circle and ellipse at the threshold applied, or at the default of the other kind.
-    data["figure"] =
-        figure_context(scene.arena.radius_m,
-                       decision_region(settings.score, settings.threshold,
-                                       kDefaultDistanceThresholdM, kDefaultMahalanobisThreshold));
+    data["figure"] = detect_figure_context(scene, settings);
     return data;
   };
   const std::vector<std::string> figures = write_outputs(

@@ -363,6 +363,7 @@ void run_swarm_stream(LiveSwarmDetector& detector, BodyStream& stream,
         continue;
       }
       detector.add_frame(std::size_t(robot), f.t_s, f.pose, closed);
+      if (observer.on_frame) observer.on_frame(std::size_t(robot), f.t_s, f.pose);
       report();
     }
     if (observer.on_row) observer.on_row();

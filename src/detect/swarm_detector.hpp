@@ -139,6 +139,8 @@ struct SwarmStreamObserver {
   std::function<void(const SwarmWindow& window)> on_window;
   /// Each data row read, after its frames are added (the robots' frames in it).
   std::function<void()> on_row;
+  /// Each frame the detector takes, once added: robot `robot`'s centre pose at `t_s`.
+  std::function<void(std::size_t robot, double t_s, const Pose2& pose)> on_frame;
 };
 
 /// Feeds `detector` the frames of `stream` to its end (the frames of robot j: those of the

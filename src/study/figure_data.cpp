@@ -202,22 +202,31 @@ void window_scalar(const Check& c, const json& x, const Where& w, const char* na
   c.number_at(x, w[f.json_key], std::max(f.low, -drawable), std::min(f.high, drawable));
 }
 
-void check_detect(const Check& c, const json& d) {
-  const Where top;
+/// An observed path [[t_s, x_m, y_m]...], the member `w.key` of `o`.
+void observed_path(const Check& c, const json& o, const Where& w) {
+  const json& p = c.array_at(o, w, 0, kMaxFigurePathPoints);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    c.array(p[i], w[i], 3, 3);
+    c.number(p[i][0], w[i][std::size_t{0}], -kTimeS, kTimeS);
+    for (std::size_t k = 1; k < 3; ++k) c.number(p[i][k], w[i][k], -kCoordinateM, kCoordinateM);
+  }
+}
+
+/// The settings that every detection figure shows.
+void detection_settings(const Check& c, const json& d, const Where& top) {
   c.figure_context(d, top);
   c.scoring(d, top);
   c.text_at(d, top["tracking"]);
   c.number_at(d, top["period_s"], 0.0, kTimeS);
   c.number_at(d, top["smooth_windows"], 0.0, kValue);
   c.optional_number_at(d, top["onset_s"], -kTimeS, kTimeS);
+}
+
+void check_detect(const Check& c, const json& d) {
+  const Where top;
+  detection_settings(c, d, top);
   c.optional_number_at(d, top["first_alarm_s"], -kTimeS, kTimeS);
-  const Where path = top["observed_path"];
-  const json& p = c.array_at(d, path, 0, kMaxFigurePathPoints);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    c.array(p[i], path[i], 3, 3);
-    c.number(p[i][0], path[i][std::size_t{0}], -kTimeS, kTimeS);
-    for (std::size_t k = 1; k < 3; ++k) c.number(p[i][k], path[i][k], -kCoordinateM, kCoordinateM);
-  }
+  observed_path(c, d, top["observed_path"]);
   const Where windows = top["windows"];
   const json& ws = c.array_at(d, windows, 1, kMaxFigureWindows);
   for (std::size_t k = 0; k < ws.size(); ++k) {
@@ -246,6 +255,29 @@ void check_detect(const Check& c, const json& d) {
          {"fault", "distance_m", "smoothed_m", "mahalanobis", "p_value", "surprise"})
       window_scalar(c, x, w, name);
   }
+}
+
+void check_detect_swarm(const Check& c, const json& d) {
+  const Where top;
+  detection_settings(c, d, top);
+  c.text_at(d, top["neighbours"]);
+  c.each_object_at(d, top["bodies"], 1, kMaxFigureRuns, [&](const json& b, const Where& bw) {
+    c.text_at(b, bw["body"]);
+    c.boolean_at(b, bw["flagged"]);
+    c.optional_number_at(b, bw["first_alarm_s"], -kTimeS, kTimeS);
+    observed_path(c, b, bw["observed_path"]);
+    c.each_object_at(b, bw["windows"], 0, kMaxFigureWindows, [&](const json& x, const Where& w) {
+      for (const char* name : {"skipped", "t0_s", "t1_s"}) window_scalar(c, x, w, name);
+      if (x["skipped"].get<bool>()) return;
+      for (const char* name : {"fault", "distance_m", "mahalanobis", "p_value", "surprise"})
+        window_scalar(c, x, w, name);
+      if (!Check::given(x, "endpoints_m")) return;
+      c.points(x["endpoints_m"], w["endpoints_m"], 0, kMaxFigureCloudPoints);
+      c.point(c.field(x, w["observed_m"]), w["observed_m"]);
+      c.point(c.field(x, w["predicted_mean_m"]), w["predicted_mean_m"]);
+      c.covariance(c.field(x, w["predicted_cov_m2"]), w["predicted_cov_m2"]);
+    });
+  });
 }
 
 void check_repeats(const Check& c, const json& d) {
@@ -402,6 +434,8 @@ nlohmann::json read_figure_data(const std::string& path) {
   const Check check(path);
   if (k == "detect") {
     check_detect(check, j);
+  } else if (k == "detect_swarm") {
+    check_detect_swarm(check, j);
   } else if (k == "repeats") {
     check_repeats(check, j);
   } else if (k == "roc") {

@@ -1,8 +1,8 @@
 #pragma once
-// Reading a KIND_data.json that `detect|repeats|roc --figures` wrote, for `foresight figures`:
-// bounded in size and nesting, and checked against what scripts/plot_figures.py draws for its
-// kind, so that a hostile or damaged file is refused with one line instead of crashing the
-// JSON parser, exhausting memory or ending in a Python traceback.
+// Reading a KIND_data.json that `detect [--swarm]|repeats|roc --figures` wrote, for
+// `foresight figures`: bounded in size and nesting, and checked against what
+// scripts/plot_figures.py draws for its kind, so that a hostile or damaged file is refused with one
+// line instead of crashing the JSON parser, exhausting memory or ending in a Python traceback.
 #include <cstddef>
 #include <cstdint>
 #include <nlohmann/json.hpp>
@@ -28,7 +28,7 @@ inline constexpr std::size_t kMaxFigureRolloutPaths = 100;
 inline constexpr std::size_t kMaxFigureTimes = 360001;
 /// Most endpoint panels of repeats (it draws 3).
 inline constexpr std::size_t kMaxFigurePanels = 16;
-/// Most runs of repeats, or of one ROC curve.
+/// Most runs of repeats, of one ROC curve, or robots of a swarm's detection (detect_swarm).
 inline constexpr std::size_t kMaxFigureRuns = 1000;
 /// Most windows of one run of an ROC curve.
 inline constexpr std::size_t kMaxFigureRunWindows = 100000;
@@ -39,9 +39,10 @@ inline constexpr std::size_t kMaxFigureRocPoints = 100000;
 /// Longest text drawn in a title or label (a file name).
 inline constexpr std::size_t kMaxFigureTextBytes = 4096;
 
-/// Reads the data file `path` and checks it for its figure_kind (detect, repeats or roc): every
-/// key the figures draw present with its type, arrays no longer than the maxima above and of
-/// consistent lengths, numbers finite and in range. Throws InputError `path: not a JSON object
+/// Reads the data file `path` and checks it for its figure_kind (detect, detect_swarm, repeats or
+/// roc): every key the figures draw present with its type, arrays no longer than the maxima above
+/// and of consistent lengths, numbers finite and in range. Throws InputError `path: not a JSON
+/// object
 /// (...): line L: ...` for bad JSON, `path: JSON nested deeper than 32 levels`, `path: file is
 /// larger than 32 MiB ...`, and `path: 'windows[3].endpoints_m' ...` naming the key at fault.
 nlohmann::json read_figure_data(const std::string& path);
