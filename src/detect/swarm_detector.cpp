@@ -328,14 +328,14 @@ SwarmDetectionRun swarm_run(const LiveSwarmDetector& detector, std::vector<Swarm
   return run;
 }
 
-void require_bodies(const std::vector<std::string>& bodies) {
+}  // namespace
+
+void check_swarm_bodies(const std::vector<std::string>& bodies) {
   if (bodies.empty()) throw FieldError("bodies", "a swarm needs at least one robot");
   for (std::size_t i = 0; i < bodies.size(); ++i)
     for (std::size_t k = 0; k < i; ++k)
       if (bodies[i] == bodies[k]) throw FieldError("bodies", "'" + bodies[i] + "' is named twice");
 }
-
-}  // namespace
 
 void run_swarm_stream(LiveSwarmDetector& detector, BodyStream& stream,
                       const std::vector<std::string>& bodies, const SwarmStreamObserver& observer) {
@@ -376,7 +376,7 @@ SwarmDetectionRun detect_swarm(const Simulator& simulator, BodyStream& stream,
                                const std::vector<std::string>& bodies,
                                const DetectorSettings& settings, NeighbourModel neighbours,
                                const SwarmStreamObserver& observer) {
-  require_bodies(bodies);
+  check_swarm_bodies(bodies);
   LiveSwarmDetector detector(simulator, settings, neighbours, bodies.size(), stream.source());
   std::vector<SwarmWindow> windows;
   SwarmStreamObserver keep = observer;
@@ -395,7 +395,7 @@ SwarmDetectionRun detect_swarm(const Simulator& simulator, BodyStream& stream,
 SwarmDetectionRun detect_swarm(const Simulator& simulator, const std::vector<RobotTrack>& tracks,
                                const std::vector<std::string>& bodies,
                                const DetectorSettings& settings, NeighbourModel neighbours) {
-  require_bodies(bodies);
+  check_swarm_bodies(bodies);
   if (tracks.size() != bodies.size()) {
     throw FieldError("tracks", std::to_string(tracks.size()) + " tracks for " +
                                    std::to_string(bodies.size()) + " bodies");

@@ -143,6 +143,10 @@ struct SwarmStreamObserver {
   std::function<void(std::size_t robot, double t_s, const Pose2& pose)> on_frame;
 };
 
+/// Throws FieldError (bodies) for no body, or one named twice: the robots a swarm detector
+/// takes (detect_swarm checks them; a caller may before it opens their stream).
+void check_swarm_bodies(const std::vector<std::string>& bodies);
+
 /// Feeds `detector` the frames of `stream` to its end (the frames of robot j: those of the
 /// stream's body named bodies[j]; other bodies' are left out), then finish(). A frame the
 /// detector refuses is dropped (BodyStream::drop_frame: reported when live, else thrown).

@@ -23,6 +23,7 @@
 
 #include "control/controllers.hpp"
 #include "detect/run_manifest.hpp"
+#include "detect/swarm_detector.hpp"
 #include "detect/window_fields.hpp"
 #include "foresight/calibrate/ir_sweep.hpp"
 #include "foresight/calibrate/refit.hpp"
@@ -40,6 +41,7 @@
 #include "foresight/track/track_stream.hpp"
 #include "foresight/track/tracked_pose.hpp"
 #include "io/shipped_files.hpp"
+#include "track/body_stream.hpp"
 
 namespace py = pybind11;
 
@@ -172,6 +174,19 @@ std::string path_argument(const py::handle& value, const std::string& argument) 
     if (py::isinstance<py::str>(path)) return path.cast<std::string>();
   }
   bad_argument(argument, "expected a file name (str or os.PathLike) or None");
+}
+
+/// A list of names: a sequence of str (not one str, which would be a sequence of letters).
+std::vector<std::string> names_argument(const py::handle& value, const std::string& argument) {
+  if (py::isinstance<py::str>(value) || !py::isinstance<py::sequence>(value))
+    bad_argument(argument, "expected a list of body names (str)");
+  std::vector<std::string> names;
+  for (const py::handle item : py::reinterpret_borrow<py::sequence>(value)) {
+    if (!py::isinstance<py::str>(item))
+      bad_argument(argument, "expected a list of body names (str)");
+    names.push_back(item.cast<std::string>());
+  }
+  return names;
 }
 
 /// A list of paths: a sequence of them, or one.
@@ -408,21 +423,9 @@ class PyScene {
                   std::optional<double> position_noise_m, std::optional<double> start_s,
                   const py::handle& seed, const py::handle& threads, const std::string& body,
                   const std::string& up, bool endpoints) const {
-    DetectorChoices c;
-    c.period_s = period_s;
-    c.samples = integer_argument<int>(samples, "samples");
-    c.smooth_windows = integer_argument<int>(smooth_windows, "smooth_windows");
-    c.score = parse_detection_score(score);
-    c.threshold = threshold;
-    c.false_alarm_rate_per_h = false_alarm_rate_per_h;
-    c.max_gap_s = max_gap_s;
-    c.position_noise_m = position_noise_m;
-    c.seed = integer_argument<std::uint64_t>(seed, "seed");
-    c.threads = integer_argument<int>(threads, "threads");
-    DetectorSettings s = detector_settings(c, scene_->calibration.spread);
-    s.start_s = start_s;
-    s.keep_endpoints = endpoints;
-    validate(s);
+    const DetectorSettings s =
+        settings_of({period_s, samples, smooth_windows, score, threshold, false_alarm_rate_per_h,
+                     max_gap_s, position_noise_m, start_s, seed, threads, endpoints});
     const bool from_file = !tracking.is_none();
     if (from_file == (!t_s.is_none() || !poses.is_none()))
       bad_argument("tracking", "give a tracking file, or the arrays t_s and poses, not both");
@@ -448,7 +451,73 @@ class PyScene {
     return windows_dict(run, endpoints);
   }
 
+  py::dict detect_swarm(const py::handle& tracking, const py::handle& bodies,
+                        const std::string& neighbours, double period_s, const py::handle& samples,
+                        const py::handle& smooth_windows, const std::string& score,
+                        std::optional<double> threshold,
+                        std::optional<double> false_alarm_rate_per_h, double max_gap_s,
+                        std::optional<double> position_noise_m, std::optional<double> start_s,
+                        const py::handle& seed, const py::handle& threads, const std::string& up,
+                        bool endpoints) const {
+    const DetectorSettings s =
+        settings_of({period_s, samples, smooth_windows, score, threshold, false_alarm_rate_per_h,
+                     max_gap_s, position_noise_m, start_s, seed, threads, endpoints});
+    const NeighbourModel model = parse_neighbour_model(neighbours);
+    const std::string path = path_argument(tracking, "tracking");
+    if (path.empty()) bad_argument("tracking", "expected a tracking file");
+    BodyStreamOptions options;
+    options.bodies = names_argument(bodies, "bodies");
+    check_swarm_bodies(options.bodies);  // before the stream's own checks, which name --body
+    options.up = parse_up_axis(up);
+    options.pivot = scene_->calibration.tracking;
+    const SwarmDetectionRun run = interruptible([&](const std::atomic<bool>* cancel) {
+      DetectorSettings settings = s;
+      settings.cancel = cancel;
+      const std::unique_ptr<BodyStream> stream = open_body_stream(path, options);
+      return foresight::detect_swarm(*healthy_, *stream, options.bodies, settings, model);
+    });
+    py::dict out;
+    for (std::size_t k = 0; k < run.bodies.size(); ++k)
+      out[py::str(run.bodies[k])] = windows_dict(run.robots[k], endpoints);
+    return out;
+  }
+
  private:
+  /// The detector's arguments of detect and detect_swarm, as Python gave them.
+  struct DetectArguments {
+    double period_s;
+    const py::handle& samples;
+    const py::handle& smooth_windows;
+    const std::string& score;
+    std::optional<double> threshold, false_alarm_rate_per_h;
+    double max_gap_s;
+    std::optional<double> position_noise_m, start_s;
+    const py::handle& seed;
+    const py::handle& threads;
+    bool endpoints;
+  };
+
+  /// The validated settings of `a` with the scene's calibration (ValueError naming the argument
+  /// at fault).
+  DetectorSettings settings_of(const DetectArguments& a) const {
+    DetectorChoices c;
+    c.period_s = a.period_s;
+    c.samples = integer_argument<int>(a.samples, "samples");
+    c.smooth_windows = integer_argument<int>(a.smooth_windows, "smooth_windows");
+    c.score = parse_detection_score(a.score);
+    c.threshold = a.threshold;
+    c.false_alarm_rate_per_h = a.false_alarm_rate_per_h;
+    c.max_gap_s = a.max_gap_s;
+    c.position_noise_m = a.position_noise_m;
+    c.seed = integer_argument<std::uint64_t>(a.seed, "seed");
+    c.threads = integer_argument<int>(a.threads, "threads");
+    DetectorSettings s = detector_settings(c, scene_->calibration.spread);
+    s.start_s = a.start_s;
+    s.keep_endpoints = a.endpoints;
+    validate(s);
+    return s;
+  }
+
   /// The faults of a `fault` argument: one text of the `--fault` grammar, or a sequence of
   /// them (as `--fault` repeated).
   static Faults faults_argument(const py::handle& fault) {
@@ -741,7 +810,21 @@ void add_scene_class(py::module_& m) {
            "windows, one "
            "array per field of `foresight detect --out` (NaN where a window is skipped), with "
            "first_alarm_s, threshold and score_name; endpoints=True adds the predicted "
-           "endpoints (windows, samples, 3).");
+           "endpoints (windows, samples, 3).")
+      .def("detect_swarm", &PyScene::detect_swarm, py::arg("tracking"), py::kw_only(),
+           py::arg("bodies"), py::arg("neighbours") = to_string(kDefaultNeighbourModel),
+           py::arg("period_s") = 10.0, py::arg("samples") = 100, py::arg("smooth_windows") = 3,
+           py::arg("score") = "surprise", py::arg("threshold") = py::none(),
+           py::arg("false_alarm_rate_per_h") = py::none(), py::arg("max_gap_s") = 0.2,
+           py::arg("position_noise_m") = py::none(), py::arg("start_s") = py::none(),
+           py::arg("seed") = 1, py::arg("threads") = 0, py::arg("up") = "y",
+           py::arg("endpoints") = false,
+           "Fault detection over a tracked swarm (`foresight detect --swarm`): the robots named "
+           "in bodies (a list of the tracking file's bodies), each window's prediction of a robot "
+           "accounting for the others as neighbours says ('replayed': they follow their tracked "
+           "paths through the window; 'simulated': they are simulated too). A dict of the "
+           "bodies in their order, each the dict of detect for that robot (its windows, "
+           "first_alarm_s, threshold, score_name; endpoints=True adds its predicted endpoints).");
 }
 
 /// The module-level calls of the contract: predict and simulate with the shipped robot and

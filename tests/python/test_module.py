@@ -201,6 +201,49 @@ def test_detect_over_arrays_is_detect_over_the_file(tmp_path, minimal):
     assert from_arrays["endpoints"].shape == (len(from_arrays["t0_s"]), 20, 3)
 
 
+def test_detect_swarm_is_the_commands_swarm_windows(tmp_path, minimal):
+    # The sample run as a swarm of its one robot (robot 0 of a swarm draws the streams of a
+    # robot alone), with each neighbour model: per body the dict of detect, with its values.
+    for neighbours in ("replayed", "simulated"):
+        _, text, _ = run_cli("detect", "--tracking", LONG_RUN, "--swarm", "--body", "epuck",
+                             "--neighbours", neighbours, "--samples", "20", "--period", "10",
+                             "--seed", "9", "--json")
+        cli = json.loads(text)
+        swarm = minimal.detect_swarm(LONG_RUN, bodies=["epuck"], neighbours=neighbours,
+                                     samples=20, period_s=10.0, seed=9, endpoints=True)
+        assert list(swarm) == ["epuck"]
+        w = swarm["epuck"]
+        body = cli["bodies"][0]
+        assert body["body"] == "epuck"
+        assert w["first_alarm_s"] == body["first_alarm_s"]
+        assert w["threshold"] == cli["threshold"]
+        for name in ("t0_s", "t1_s", "distance_m", "mahalanobis", "p_value", "surprise"):
+            assert w[name].tolist() == [x[name] for x in body["windows"]], (neighbours, name)
+        assert w["fault"].tolist() == [x["fault"] for x in body["windows"]]
+        assert w["endpoints"].shape == (len(w["t0_s"]), 20, 3)
+        assert w["fault"].any()  # the run's fault (60 s) is found
+        # A swarm of one is the robot alone.
+        assert_windows_equal(w, minimal.detect(LONG_RUN, samples=20, period_s=10.0, seed=9))
+
+
+def test_detect_swarm_refuses_bad_bodies_and_neighbours(minimal):
+    cases = [
+        (lambda: minimal.detect_swarm(LONG_RUN, bodies=[]), "bodies: a swarm needs"),
+        (lambda: minimal.detect_swarm(LONG_RUN, bodies="epuck"), "bodies: expected a list"),
+        (lambda: minimal.detect_swarm(LONG_RUN, bodies=["epuck", 3]), "bodies: expected a list"),
+        (lambda: minimal.detect_swarm(LONG_RUN, bodies=["epuck", "epuck"]),
+         "bodies: 'epuck' is named twice"),
+        (lambda: minimal.detect_swarm(LONG_RUN, bodies=["epuck"], neighbours="none"),
+         "neighbours:"),
+        (lambda: minimal.detect_swarm(LONG_RUN, bodies=["epuck"], samples=0), "samples:"),
+        (lambda: minimal.detect_swarm(None, bodies=["epuck"]), "tracking:"),
+    ]
+    for call, start in cases:
+        with pytest.raises(ValueError) as caught:
+            call()
+        assert str(caught.value).startswith(start), (start, str(caught.value))
+
+
 def test_calibrate_ir_returns_the_commands_calibration(tmp_path):
     out = tmp_path / "ir.yaml"
     sweep = os.path.join(SAMPLE, "ir_sweep.csv")
