@@ -143,11 +143,8 @@ DetectSetup detect_setup(const DetectOptions& o) {
   if (o.onset_s && !std::isfinite(*o.onset_s)) throw InputError("--onset: must be finite");
   DetectSetup s{load_scene(o.common), {}};
   warn_without_process_noise(s.scene);
-  s.settings = detector_settings(o.detector, o.common.seed, o.common.threads, s.scene.calibration);
-  s.settings.start_s = o.start_s;
-  s.settings.keep_endpoints = !o.figures_dir.empty();
-  validate(s.settings);
-  warn_about_threshold(o.detector, s.settings, s.scene.fidelity);
+  s.settings = run_detector_settings(o.detector, o.common.seed, o.common.threads, s.scene,
+                                     o.start_s, !o.figures_dir.empty());
   return s;
 }
 
