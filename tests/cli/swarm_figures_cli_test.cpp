@@ -1,7 +1,6 @@
 // detect --swarm --figures: the figures and their data are written, the data holds a record per
 // body (its track, windows and the clouds of its flagged windows), `foresight figures` redraws
-// them, and a damaged data file is refused naming the key. On a swarm of one robot, which every
-// simulator takes (tests/study/swarm_figure_data_test.cpp draws several).
+// them, and a damaged data file is refused naming the key.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,9 +21,10 @@ namespace {
 using nlohmann::json;
 using test::quoted;
 
-/// The sample's faulty long run up to `until_s` as frame lines of body `near`, and of a static
-/// marker set `marker` that --body leaves out.
-std::string tracked_run(double until_s, int& frames) {
+/// The sample's faulty long run up to `until_s` as frame lines of two robots: `near`, the
+/// tracked e-puck, and `far`, the same run turned by half a turn about the arena's centre (a
+/// robot that mirrors it), and of a static marker set `marker` that --body leaves out.
+std::string mirrored_pair(double until_s, int& frames) {
   const MotiveTake take =
       read_motive_csv(test::repo_path("data/sample/long/fault_at_60s_a.tracking.csv"));
   std::string s = std::string(kFrameLinesHeader) + "\n";
@@ -32,9 +32,13 @@ std::string tracked_run(double until_s, int& frames) {
   for (const TrackedSample& sample : find_body(take, "epuck").samples) {
     Pose2 p;
     if (sample.t_s > until_s || !floor_pose(sample, UpAxis::y, p)) continue;
-    char b[300];
-    std::snprintf(b, sizeof b, "%.17g,near,%.17g,%.17g,%.17g\n%.17g,marker,0.3,0,0\n", sample.t_s,
-                  p.x_m, p.y_m, p.theta_rad, sample.t_s);
+    const double turned = p.theta_rad > 0.0 ? p.theta_rad - M_PI : p.theta_rad + M_PI;
+    char b[400];
+    std::snprintf(b, sizeof b,
+                  "%.17g,near,%.17g,%.17g,%.17g\n%.17g,far,%.17g,%.17g,%.17g\n"
+                  "%.17g,marker,0.3,0,0\n",
+                  sample.t_s, p.x_m, p.y_m, p.theta_rad, sample.t_s, -p.x_m, -p.y_m, turned,
+                  sample.t_s);
     s += b;
     ++frames;
   }
@@ -44,12 +48,12 @@ std::string tracked_run(double until_s, int& frames) {
 TEST(SwarmFiguresCli, DrawsEveryRobotsTrackAndPValuesAndTheCloudsOfItsFlaggedWindows) {
   test::ScratchDir dir;
   int frames = 0;
-  const std::string run = dir.write("pair.csv", tracked_run(40.0, frames));
+  const std::string run = dir.write("pair.csv", mirrored_pair(40.0, frames));
   ASSERT_GT(frames, 1000);
   const std::string figures = dir.file("figures");
   const test::CommandResult r = test::run_foresight(
       "detect --tracking " + quoted(run) +
-      " --swarm --body near --samples 10 --period 10 --score distance --threshold "
+      " --swarm --body near --body far --samples 10 --period 10 --score distance --threshold "
       "0.002 --figures " +
       quoted(figures) + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -70,13 +74,13 @@ TEST(SwarmFiguresCli, DrawsEveryRobotsTrackAndPValuesAndTheCloudsOfItsFlaggedWin
   // body's track sampled every 0.1 s, and the endpoints of exactly its flagged windows.
   const json data = json::parse(test::read_file(figures + "/detect_swarm_data.json"));
   EXPECT_EQ(data.at("figure_kind"), "detect_swarm");
-  ASSERT_EQ(data.at("bodies").size(), 1u);
+  ASSERT_EQ(data.at("bodies").size(), 2u);
   int flagged = 0, clear = 0;
-  for (std::size_t k = 0; k < 1; ++k) {
+  for (std::size_t k = 0; k < 2; ++k) {
     const json& b = data["bodies"][k];
     SCOPED_TRACE(b.at("body").get<std::string>());
     EXPECT_EQ(b["body"], out["bodies"][k]["body"]);
-    EXPECT_EQ(b["body"], "near");
+    EXPECT_EQ(b["body"], k == 0 ? "near" : "far");
     const json& path = b.at("observed_path");
     EXPECT_NEAR(double(path.size()), 40.0 / 0.1 + 1.0, 3.0);
     EXPECT_LE(path.back()[0].get<double>(), 40.0);
@@ -106,12 +110,12 @@ TEST(SwarmFiguresCli, DrawsEveryRobotsTrackAndPValuesAndTheCloudsOfItsFlaggedWin
 
   // A damaged data file is refused naming the key at fault, and nothing is drawn.
   json broken = data;
-  broken["bodies"][0]["observed_path"][3] = {1.0, 2.0};
+  broken["bodies"][1]["observed_path"][3] = {1.0, 2.0};
   const std::string bad = dir.write("broken.json", broken.dump());
   const std::string none = dir.file("none");
   test::expect_refused(
       test::run_foresight("figures --data " + quoted(bad) + " --out " + quoted(none)),
-      "'bodies[0].observed_path[3]' must hold 3 elements, not 2");
+      "'bodies[1].observed_path[3]' must hold 3 elements, not 2");
   EXPECT_FALSE(std::filesystem::exists(none));
 }
 
