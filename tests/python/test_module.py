@@ -55,6 +55,14 @@ def read_csv(path):
     return {name: table[:, k] for k, name in enumerate(header)}
 
 
+def assert_value_errors(cases):
+    """Each (call, start) of `cases`: the call raises ValueError, its message beginning `start`."""
+    for call, start in cases:
+        with pytest.raises(ValueError) as caught:
+            call()
+        assert str(caught.value).startswith(start), (start, str(caught.value))
+
+
 @pytest.fixture(scope="module")
 def minimal():
     return foresight.Scene()
@@ -238,10 +246,7 @@ def test_detect_swarm_refuses_bad_bodies_and_neighbours(minimal):
         (lambda: minimal.detect_swarm(LONG_RUN, bodies=["epuck"], samples=0), "samples:"),
         (lambda: minimal.detect_swarm(None, bodies=["epuck"]), "tracking:"),
     ]
-    for call, start in cases:
-        with pytest.raises(ValueError) as caught:
-            call()
-        assert str(caught.value).startswith(start), (start, str(caught.value))
+    assert_value_errors(cases)
 
 
 def test_calibrate_ir_returns_the_commands_calibration(tmp_path):
@@ -331,10 +336,7 @@ def test_bad_input_raises_value_error_naming_the_argument(minimal):
         (lambda: foresight.calibrate_ir(os.path.join(SAMPLE, "ir_sweep.csv"), model="all"),
          "model:"),
     ]
-    for call, start in cases:
-        with pytest.raises(ValueError) as caught:
-            call()
-        assert str(caught.value).startswith(start), (start, str(caught.value))
+    assert_value_errors(cases)
 
 
 def test_file_errors_are_the_commands_messages(tmp_path):

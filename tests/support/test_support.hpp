@@ -187,6 +187,23 @@ class ScratchDir {
   std::string path_;
 };
 
+/// The refusals every CSV reader shares, each file written as `name` into `dir` and read by
+/// `read(path)`: an empty file ("PATH: file is empty"), the bytes `binary` (line 1, "binary") and
+/// a file of `wrong_header` (line 1, `header_fragment`).
+template <typename Read>
+void expect_empty_binary_and_wrong_header_refused(const ScratchDir& dir, const std::string& name,
+                                                  Read read, const std::string& binary,
+                                                  const std::string& wrong_header,
+                                                  const std::string& header_fragment) {
+  const std::string p = dir.file(name);
+  dir.write(name, "");
+  expect_input_error_message([&] { read(p); }, p + ": file is empty");
+  dir.write(name, binary);
+  expect_input_error([&] { read(p); }, p, 1, "binary");
+  dir.write(name, wrong_header);
+  expect_input_error([&] { read(p); }, p, 1, header_fragment);
+}
+
 struct CommandResult {
   int exit_code = -1;
   std::string out;  ///< stdout

@@ -83,22 +83,13 @@ class BrokenOnboardLog : public ::testing::Test {
   }
 };
 
-TEST_F(BrokenOnboardLog, Empty) {
-  const std::string p = write("");
-  test::expect_input_error_message([&] { read_onboard_log(p); }, p + ": file is empty");
-}
-
-TEST_F(BrokenOnboardLog, Binary) {
-  const std::string p =
-      write(std::string("\x7f"
-                        "ELF\x02\x01\x01\0\0\0",
-                        10));
-  expect_input_error([&] { read_onboard_log(p); }, p, 1, "binary");
-}
-
-TEST_F(BrokenOnboardLog, WrongHeader) {
-  const std::string p = write("time_s,ir0,ir1,ir2,ir3,ir4,ir5,ir6,ir7,left,right\n");
-  expect_input_error([&] { read_onboard_log(p); }, p, 1, "expected 'time_s,ir0,");
+TEST_F(BrokenOnboardLog, EmptyBinaryOrWrongHeader) {
+  test::expect_empty_binary_and_wrong_header_refused(
+      dir, "bad.onboard.csv", [](const std::string& p) { read_onboard_log(p); },
+      std::string("\x7f"
+                  "ELF\x02\x01\x01\0\0\0",
+                  10),
+      "time_s,ir0,ir1,ir2,ir3,ir4,ir5,ir6,ir7,left,right\n", "expected 'time_s,ir0,");
 }
 
 TEST_F(BrokenOnboardLog, HeaderOnly) {

@@ -80,19 +80,11 @@ class BrokenPoseCsv : public ::testing::Test {
   static constexpr const char* kHead = "t_s,x_m,y_m,theta_rad\n";
 };
 
-TEST_F(BrokenPoseCsv, Empty) {
-  const std::string p = write("");
-  test::expect_input_error_message([&] { read_pose_csv(p); }, p + ": file is empty");
-}
-
-TEST_F(BrokenPoseCsv, Binary) {
-  const std::string p = write(std::string("t_s\0\x01\x02", 6));
-  expect_input_error([&] { read_pose_csv(p); }, p, 1, "binary");
-}
-
-TEST_F(BrokenPoseCsv, WrongHeader) {
-  const std::string p = write("t,x,y,theta\n0,0,0,0\n");
-  expect_input_error([&] { read_pose_csv(p); }, p, 1, "expected 't_s,x_m,y_m,theta_rad'");
+TEST_F(BrokenPoseCsv, EmptyBinaryOrWrongHeader) {
+  test::expect_empty_binary_and_wrong_header_refused(
+      dir, "bad.csv", [](const std::string& p) { read_pose_csv(p); },
+      std::string("t_s\0\x01\x02", 6), "t,x,y,theta\n0,0,0,0\n",
+      "expected 't_s,x_m,y_m,theta_rad'");
 }
 
 /// Rows after the header (BrokenInput::input) that are refused.
