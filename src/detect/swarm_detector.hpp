@@ -139,7 +139,13 @@ struct SwarmStreamObserver {
   std::function<void(const SwarmWindow& window)> on_window;
   /// Each data row read, after its frames are added (the robots' frames in it).
   std::function<void()> on_row;
+  /// Each frame the detector takes, once added: robot `robot`'s centre pose at `t_s`.
+  std::function<void(std::size_t robot, double t_s, const Pose2& pose)> on_frame;
 };
+
+/// Throws FieldError (bodies) for no body, or one named twice: the robots a swarm detector
+/// takes (detect_swarm checks them; a caller may before it opens their stream).
+void check_swarm_bodies(const std::vector<std::string>& bodies);
 
 /// Feeds `detector` the frames of `stream` to its end (the frames of robot j: those of the
 /// stream's body named bodies[j]; other bodies' are left out), then finish(). A frame the
