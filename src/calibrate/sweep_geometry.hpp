@@ -14,15 +14,9 @@
 #include <vector>
 
 #include "foresight/sensor/ir_ray_model.hpp"
+#include "sensor/epuck_shell.hpp"  // kEpuckShellSurface, kEpuckShellRadiusM
 
 namespace foresight {
-
-/// The surface name of a sweep's cells against another e-puck's shell rather than a flat sheet.
-inline constexpr const char* kEpuckShellSurface = "epuck_shell";
-
-/// Radius (m) of the shell of the shell sweep: a vertical cylinder of 35.5 mm, the set-up that
-/// ../shared/data/recorded/README.md describes (a fact of the measurement, not a fitted value).
-inline constexpr double kEpuckShellRadiusM = 0.0355;
 
 /// Whether cells on `surface` are measured against the shell (the cylinder geometry below).
 inline bool is_shell_surface(const std::string& surface) { return surface == kEpuckShellSurface; }

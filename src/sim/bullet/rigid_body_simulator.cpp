@@ -14,18 +14,24 @@
 #include "rollout/arena_geometry.hpp"
 #include "rollout/ir_sensors.hpp"
 #include "rollout/planar_motion.hpp"
+#include "rollout/robot_shells.hpp"
 #include "rollout/rollout_draw.hpp"
+#include "rollout/swarm_start.hpp"
+#include "sensor/epuck_shell.hpp"
 #include "sim/bullet/scenery_impl.hpp"
 
 namespace foresight {
 namespace {
 
-// Collision groups: the robot's parts meet the floor and the scenery, not each other.
+// Collision groups: a robot's parts meet the floor and the scenery, not each other; in a swarm
+// its chassis meets the other robots' chassis and the replayed robots' bodies too.
 constexpr int kSceneryGroup = 1 << 6;
 constexpr int kFloorGroup = 1 << 7;
 constexpr int kChassisGroup = 1 << 8;
 constexpr int kWheelGroup = 1 << 9;
+constexpr int kReplayedGroup = 1 << 10;
 constexpr int kRobotGroups = kChassisGroup | kWheelGroup;
+constexpr int kShellGroups = kChassisGroup | kReplayedGroup;
 
 /// The steppers' position loop: the fraction of a wheel's angle error corrected per physics
 /// step, and the error beyond which the motor skips steps (two steps of a 1000-step turn).
@@ -43,13 +49,29 @@ constexpr int kWarmupIterations = 50;
 /// along the axle.
 constexpr int kTyreTag = 0x7e7e;
 
+/// Tags a robot's body (user index 2) in a swarm: a chassis, or a replayed robot's body.
+constexpr int kShellTag = 0x5e11;
+
+/// Tags `body` as a robot's body that other robots meet (kShellTag), with its contacts passed
+/// to align_tyre_friction.
+void mark_shell(btCollisionObject& body) {
+  body.setUserIndex2(kShellTag);
+  body.setCollisionFlags(body.getCollisionFlags() | btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
+}
+
 /// Bullet's contact-added callback: a tyre's friction acts along its rolling direction and its
 /// axle, not along directions fixed in the world. (Sequential impulses converge slowly on a
 /// light wheel between a heavy body and the floor when its two friction rows are coupled, and at
-/// 10 iterations a robot heading 45 degrees from the world axes then starts to spin.) It only
-/// writes the contact point it is given.
+/// 10 iterations a robot heading 45 degrees from the world axes then starts to spin.) Two robots'
+/// bodies meet with the friction of plastic on plastic, kBodyFriction (Bullet's product rule
+/// would give its square). It only writes the contact point it is given.
 bool align_tyre_friction(btManifoldPoint& cp, const btCollisionObjectWrapper* a, int, int,
                          const btCollisionObjectWrapper* b, int, int) {
+  if (a->getCollisionObject()->getUserIndex2() == kShellTag &&
+      b->getCollisionObject()->getUserIndex2() == kShellTag) {
+    cp.m_combinedFriction = kBodyFriction;
+    return false;
+  }
   const btCollisionObject* tyre = a->getCollisionObject();
   if (tyre->getUserIndex2() != kTyreTag) tyre = b->getCollisionObject();
   if (tyre->getUserIndex2() != kTyreTag) return false;
@@ -192,69 +214,78 @@ double rest_pitch(const RobotModel& robot, const BodyFrame& chassis, const btCon
   return hi;
 }
 
-/// Room for the contacts, manifolds and constraint rows of one robot among walls and obstacles,
-/// reserved when a rollout's world is built: Bullet grows these arrays when a step needs more
-/// than any step before it did, and steps must not allocate.
+/// Room for the contacts, manifolds and constraint rows of each robot among walls, obstacles and
+/// other robots, reserved when a rollout's world is built: Bullet grows these arrays when a step
+/// needs more than any step before it did, and steps must not allocate.
 constexpr int kReservedManifolds = 64;
 constexpr int kReservedContactRows = 256;
 
-/// Bullet's collision dispatcher with its manifold list reserved.
+/// Bullet's collision dispatcher with its manifold list reserved for `robots` robots.
 class ReservedDispatcher final : public btCollisionDispatcher {
  public:
-  explicit ReservedDispatcher(btCollisionConfiguration* config) : btCollisionDispatcher(config) {
-    m_manifoldsPtr.reserve(kReservedManifolds);
+  ReservedDispatcher(btCollisionConfiguration* config, int robots) : btCollisionDispatcher(config) {
+    m_manifoldsPtr.reserve(kReservedManifolds * robots);
   }
 };
 
-/// Bullet's sequential-impulse solver with its work arrays reserved.
+/// Bullet's sequential-impulse solver with its work arrays reserved for `robots` robots.
 class ReservedSolver final : public btSequentialImpulseConstraintSolver {
  public:
-  ReservedSolver() {
-    m_tmpSolverBodyPool.reserve(16);
-    m_tmpSolverContactConstraintPool.reserve(kReservedContactRows);
-    m_tmpSolverNonContactConstraintPool.reserve(kReservedContactRows);
-    m_tmpSolverContactFrictionConstraintPool.reserve(2 * kReservedContactRows);
-    m_tmpSolverContactRollingFrictionConstraintPool.reserve(kReservedContactRows);
-    m_orderTmpConstraintPool.reserve(kReservedContactRows);
-    m_orderNonContactConstraintPool.reserve(kReservedContactRows);
-    m_orderFrictionConstraintPool.reserve(2 * kReservedContactRows);
-    m_tmpConstraintSizesPool.reserve(16);
+  explicit ReservedSolver(int robots) {
+    const int rows = kReservedContactRows * robots;
+    m_tmpSolverBodyPool.reserve(16 * robots);
+    m_tmpSolverContactConstraintPool.reserve(rows);
+    m_tmpSolverNonContactConstraintPool.reserve(rows);
+    m_tmpSolverContactFrictionConstraintPool.reserve(2 * rows);
+    m_tmpSolverContactRollingFrictionConstraintPool.reserve(rows);
+    m_orderTmpConstraintPool.reserve(rows);
+    m_orderNonContactConstraintPool.reserve(rows);
+    m_orderFrictionConstraintPool.reserve(2 * rows);
+    m_tmpConstraintSizesPool.reserve(16 * robots);
   }
 };
 
-/// One rollout's Bullet world: built from the immutable model, owned by the rollout alone.
-class RolloutWorld {
+/// A rigid body of `frame` and `shape` at X_WB * frame.X_B, never deactivated.
+std::unique_ptr<btRigidBody> make_body(const BodyFrame& frame, const btCollisionShape& shape,
+                                       const btTransform& X_WB, double friction) {
+  btRigidBody::btRigidBodyConstructionInfo info(
+      frame.mass_kg, nullptr, const_cast<btCollisionShape*>(&shape), frame.principal_moments);
+  info.m_startWorldTransform = X_WB * frame.X_B;
+  info.m_friction = friction;
+  info.m_restitution = 0.0;
+  // btRigidBody's constructor numbers bodies from a static counter (a debugging id, not
+  // used in simulation): build bodies one thread at a time so that it is no data race.
+  static std::mutex numbering;
+  std::unique_ptr<btRigidBody> body;
+  {
+    const std::lock_guard<std::mutex> lock(numbering);
+    body = std::make_unique<btRigidBody>(info);
+  }
+  body->setActivationState(DISABLE_DEACTIVATION);
+  return body;
+}
+
+/// One simulated robot's parts in a rollout's world: the chassis and its two wheels on hinges,
+/// driven by steppers. Adds them to `world` (chassis, left wheel and hinge, right wheel and
+/// hinge) and takes them out again when destroyed.
+class RobotBodies {
  public:
-  RolloutWorld(const RigidBodySimulator::Model& model, const Scenery::Impl& scenery,
-               const btTransform& X_WB)
-      : config_(construction_info()),
-        dispatcher_(&config_),
-        world_(&dispatcher_, &broadphase_, &solver_, &config_),
-        model_(model) {
-    world_.setGravity(btVector3(0, 0, -kGravityMps2));
-    world_.setForceUpdateAllAabbs(false);  // only the robot's parts move
-    // The robot is one island: solve it whole, without Bullet's per-step island lists.
-    world_.getSimulationIslandManager()->setSplitIslands(false);
-    btContactSolverInfo& info = world_.getSolverInfo();
-    info.m_splitImpulse = 1;
-    info.m_splitImpulsePenetrationThreshold = -0.0001;  // Bullet's -4 cm default is robot-sized
-    // Two friction directions per contact; the tyres' are theirs (align_tyre_friction).
-    info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD | SOLVER_USE_2_FRICTION_DIRECTIONS |
-                        SOLVER_ENABLE_FRICTION_DIRECTION_CACHING;
-    info.m_numIterations = model.solver_iterations;
-    add_static(scenery.floor, btTransform(btQuaternion(0, 0, 0, 1)), kFloorGroup, kFloorFriction);
-    for (const SceneryObject& o : scenery.walls)
-      add_static(o.contact_shape(), o.contact_pose(), kSceneryGroup, kSceneryFriction);
-    for (const SceneryObject& o : scenery.obstacles)
-      add_static(o.contact_shape(), o.contact_pose(), kSceneryGroup, kSceneryFriction);
-    chassis_ = add_body(model.chassis, *model.chassis_shape, X_WB, kChassisGroup, kBodyFriction);
+  /// `swarm`: the chassis meets other robots (simulated and replayed) too, with the friction of
+  /// body on body.
+  RobotBodies(btDiscreteDynamicsWorld& world, const RigidBodySimulator::Model& model,
+              const btTransform& X_WB, bool swarm)
+      : world_(world), model_(model) {
+    chassis_ = make_body(model.chassis, *model.chassis_shape, X_WB, kBodyFriction);
+    if (swarm) mark_shell(*chassis_);
+    world_.addRigidBody(chassis_.get(), kChassisGroup,
+                        kFloorGroup | kSceneryGroup | (swarm ? kShellGroups : 0));
     for (int k = 0; k < 2; ++k) {
-      wheel_[k] = add_body(model.wheel[k], *model.wheel_shape[k], X_WB, kWheelGroup, kTyreFriction,
-                           kFloorGroup);
+      wheel_[k] = make_body(model.wheel[k], *model.wheel_shape[k], X_WB, kTyreFriction);
       wheel_[k]->setUserIndex(model.wheel_axle_axis[k]);
       wheel_[k]->setUserIndex2(kTyreTag);
       wheel_[k]->setCollisionFlags(wheel_[k]->getCollisionFlags() |
                                    btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
+      world_.addRigidBody(wheel_[k].get(), kWheelGroup, kFloorGroup);
       const btVector3 axle(0, 1, 0);
       hinge_[k] = std::make_unique<btHingeConstraint>(
           *chassis_, *wheel_[k], model.chassis.X_B.inverse() * model.pivot_B[k],
@@ -266,21 +297,20 @@ class RolloutWorld {
     }
   }
 
-  ~RolloutWorld() {
+  ~RobotBodies() {
     for (auto& h : hinge_) world_.removeConstraint(h.get());
     for (auto& w : wheel_) world_.removeRigidBody(w.get());
     world_.removeRigidBody(chassis_.get());
-    for (auto& o : statics_) world_.removeCollisionObject(o.get());
   }
-  RolloutWorld(const RolloutWorld&) = delete;
-  RolloutWorld& operator=(const RolloutWorld&) = delete;
+  RobotBodies(const RobotBodies&) = delete;
+  RobotBodies& operator=(const RobotBodies&) = delete;
 
-  /// One physics step of h with the wheels driven at (left, right) rad/s relative to the body.
+  /// Drives the wheels at (left, right) rad/s relative to the body for the next physics step.
   /// The motors are steppers: each wheel's angle follows the integral of its speed (the step
   /// count), the hinge motor's target speed being the commanded speed plus the correction of a
   /// fraction kStepperGain of the angle error per step, within the torque limit. An error beyond
   /// kStepperSlipRad (the load overcame the motor) is forgotten: the stepper skips steps.
-  void step(double left_rad_s, double right_rad_s) {
+  void drive(double left_rad_s, double right_rad_s) {
     const double h = model_.physics_step_s;
     const double impulse = kWheelTorqueLimitNm * h;
     const double speed[2] = {left_rad_s, right_rad_s};
@@ -296,14 +326,6 @@ class RolloutWorld {
       const double target = speed[k] + kStepperGain * (s.reference - s.turned) / h;
       hinge_[k]->enableAngularMotor(true, -target, impulse);
     }
-    // The solver starts cold (no impulses carried over from a previous step): the first steps
-    // iterate longer, so that contacts and hinges carry the robot's weight at once instead of
-    // letting the chassis sag and rock for a fifth of a second.
-    world_.getSolverInfo().m_numIterations =
-        steps_ < kWarmupSteps ? std::max(kWarmupIterations, model_.solver_iterations)
-                              : model_.solver_iterations;
-    ++steps_;
-    world_.stepSimulation(h, 0, h);
   }
 
   /// Sets the robot rolling on the floor at speed v (m/s, along its heading) and turn rate w
@@ -335,6 +357,106 @@ class RolloutWorld {
   }
 
  private:
+  btDiscreteDynamicsWorld& world_;
+  const RigidBodySimulator::Model& model_;
+  std::unique_ptr<btRigidBody> chassis_;
+  std::array<std::unique_ptr<btRigidBody>, 2> wheel_;
+  std::array<std::unique_ptr<btHingeConstraint>, 2> hinge_;
+  struct Stepper {
+    double last_angle = 0.0;  // hinge angle at the last step (rad, in (-pi, pi])
+    double turned = 0.0;      // how far the wheel has turned relative to the chassis
+    double reference = 0.0;   // how far the steps say it should have
+  };
+  std::array<Stepper, 2> stepper_{};
+};
+
+/// One rollout's Bullet world: built from the immutable model, owned by the rollout alone. The
+/// floor, walls and obstacles first, then the simulated robots in index order, then the
+/// replayed robots in theirs.
+///
+/// Order: Bullet's sequential-impulse solver visits contacts and constraints in the order the
+/// bodies and their contact manifolds came into the world, and a Gauss-Seidel solver's result
+/// depends on that order (at the solver's tolerance, not beyond). So a robot's bits depend on
+/// the robots' indices, never on anything else: the same start, index for index, gives the same
+/// bits whatever the thread, the memory or the rollout.
+class RolloutWorld {
+ public:
+  /// The scenery, with room for `bodies` robots' contacts; `swarm`: robots meet one another.
+  RolloutWorld(const RigidBodySimulator::Model& model, const Scenery::Impl& scenery, int bodies,
+               bool swarm)
+      : config_(construction_info()),
+        dispatcher_(&config_, bodies),
+        solver_(bodies),
+        world_(&dispatcher_, &broadphase_, &solver_, &config_),
+        model_(model),
+        swarm_(swarm) {
+    world_.setGravity(btVector3(0, 0, -kGravityMps2));
+    world_.setForceUpdateAllAabbs(false);  // only the robots' parts move
+    // The robots are one island: solve it whole, without Bullet's per-step island lists.
+    world_.getSimulationIslandManager()->setSplitIslands(false);
+    btContactSolverInfo& info = world_.getSolverInfo();
+    info.m_splitImpulse = 1;
+    info.m_splitImpulsePenetrationThreshold = -0.0001;  // Bullet's -4 cm default is robot-sized
+    // Two friction directions per contact; the tyres' are theirs (align_tyre_friction).
+    info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD | SOLVER_USE_2_FRICTION_DIRECTIONS |
+                        SOLVER_ENABLE_FRICTION_DIRECTION_CACHING;
+    info.m_numIterations = model.solver_iterations;
+    add_static(scenery.floor, btTransform(btQuaternion(0, 0, 0, 1)), kFloorGroup, kFloorFriction);
+    for (const SceneryObject& o : scenery.walls)
+      add_static(o.contact_shape(), o.contact_pose(), kSceneryGroup, kSceneryFriction);
+    for (const SceneryObject& o : scenery.obstacles)
+      add_static(o.contact_shape(), o.contact_pose(), kSceneryGroup, kSceneryFriction);
+  }
+
+  ~RolloutWorld() {
+    for (auto& r : replayed_) world_.removeRigidBody(r.get());
+    replayed_.clear();
+    robots_.clear();
+    for (auto& o : statics_) world_.removeCollisionObject(o.get());
+  }
+  RolloutWorld(const RolloutWorld&) = delete;
+  RolloutWorld& operator=(const RolloutWorld&) = delete;
+
+  /// Adds the next simulated robot, its robot frame at X_WB.
+  RobotBodies& add_robot(const btTransform& X_WB) {
+    robots_.push_back(std::make_unique<RobotBodies>(world_, model_, X_WB, swarm_));
+    return *robots_.back();
+  }
+  RobotBodies& robot(std::size_t j) { return *robots_[j]; }
+
+  /// Adds the next replayed robot: the chassis hull, kinematic (moved, not pushed: its motion
+  /// pushes the others), its robot frame at X_WB.
+  void add_replayed(const btTransform& X_WB) {
+    BodyFrame frame = model_.chassis;
+    frame.mass_kg = 0.0;
+    frame.principal_moments = btVector3(0, 0, 0);
+    auto body = make_body(frame, *model_.chassis_shape, X_WB, kBodyFriction);
+    body->setCollisionFlags((body->getCollisionFlags() & ~btCollisionObject::CF_STATIC_OBJECT) |
+                            btCollisionObject::CF_KINEMATIC_OBJECT);
+    mark_shell(*body);
+    world_.addRigidBody(body.get(), kReplayedGroup, kChassisGroup);
+    replayed_.push_back(std::move(body));
+  }
+  /// Puts replayed robot `i`'s robot frame at X_WB for the next step (Bullet gives it the
+  /// velocity of that move over the step).
+  void move_replayed(std::size_t i, const btTransform& X_WB) {
+    replayed_[i]->setWorldTransform(X_WB * model_.chassis.X_B);
+  }
+
+  /// One physics step of h, the robots driven as last told (RobotBodies::drive).
+  void step() {
+    const double h = model_.physics_step_s;
+    // The solver starts cold (no impulses carried over from a previous step): the first steps
+    // iterate longer, so that contacts and hinges carry the robot's weight at once instead of
+    // letting the chassis sag and rock for a fifth of a second.
+    world_.getSolverInfo().m_numIterations =
+        steps_ < kWarmupSteps ? std::max(kWarmupIterations, model_.solver_iterations)
+                              : model_.solver_iterations;
+    ++steps_;
+    world_.stepSimulation(h, 0, h);
+  }
+
+ private:
   static btDefaultCollisionConstructionInfo construction_info() {
     btDefaultCollisionConstructionInfo info;
     info.m_defaultMaxPersistentManifoldPoolSize = 64;  // a robot's few contacts, not 4096
@@ -358,43 +480,16 @@ class RolloutWorld {
     statics_.push_back(std::move(o));
   }
 
-  std::unique_ptr<btRigidBody> add_body(const BodyFrame& frame, const btCollisionShape& shape,
-                                        const btTransform& X_WB, int group, double friction,
-                                        int collides_with = kFloorGroup | kSceneryGroup) {
-    btRigidBody::btRigidBodyConstructionInfo info(
-        frame.mass_kg, nullptr, const_cast<btCollisionShape*>(&shape), frame.principal_moments);
-    info.m_startWorldTransform = X_WB * frame.X_B;
-    info.m_friction = friction;
-    info.m_restitution = 0.0;
-    // btRigidBody's constructor numbers bodies from a static counter (a debugging id, not
-    // used in simulation): build bodies one thread at a time so that it is no data race.
-    static std::mutex numbering;
-    std::unique_ptr<btRigidBody> body;
-    {
-      const std::lock_guard<std::mutex> lock(numbering);
-      body = std::make_unique<btRigidBody>(info);
-    }
-    body->setActivationState(DISABLE_DEACTIVATION);
-    world_.addRigidBody(body.get(), group, collides_with);
-    return body;
-  }
-
   btDefaultCollisionConfiguration config_;
   ReservedDispatcher dispatcher_;
   btDbvtBroadphase broadphase_;
   ReservedSolver solver_;
   btDiscreteDynamicsWorld world_;
   const RigidBodySimulator::Model& model_;
+  bool swarm_;
   std::vector<std::unique_ptr<btCollisionObject>> statics_;
-  std::unique_ptr<btRigidBody> chassis_;
-  std::array<std::unique_ptr<btRigidBody>, 2> wheel_;
-  std::array<std::unique_ptr<btHingeConstraint>, 2> hinge_;
-  struct Stepper {
-    double last_angle = 0.0;  // hinge angle at the last step (rad, in (-pi, pi])
-    double turned = 0.0;      // how far the wheel has turned relative to the chassis
-    double reference = 0.0;   // how far the steps say it should have
-  };
-  std::array<Stepper, 2> stepper_{};
+  std::vector<std::unique_ptr<RobotBodies>> robots_;
+  std::vector<std::unique_ptr<btRigidBody>> replayed_;
   int steps_ = 0;  // physics steps taken
 };
 
@@ -405,6 +500,78 @@ Pose2 planar_pose(const btTransform& X_WB, double axle_height_m) {
   return {axle.x(), axle.y(), std::atan2(forward.y(), forward.x())};
 }
 
+/// A replayed robot's pose a fraction `f` (0 .. 1) through control step `k`: from poses[k]
+/// towards poses[k + 1] (held past the last), the heading the short way round.
+Pose2 replayed_pose(const ReplayedRobot& r, std::int64_t k, double f) {
+  const std::size_t last = r.poses.size() - 1;
+  const Pose2& a = r.poses[std::min<std::size_t>(static_cast<std::size_t>(k), last)];
+  const Pose2& b = r.poses[std::min<std::size_t>(static_cast<std::size_t>(k) + 1, last)];
+  return {a.x_m + f * (b.x_m - a.x_m), a.y_m + f * (b.y_m - a.y_m),
+          a.theta_rad + f * std::remainder(b.theta_rad - a.theta_rad, 2.0 * M_PI)};
+}
+
+/// One simulated robot's rollout state besides its bodies: its controller, its noise streams
+/// (rollout stream `stream` as a robot alone draws them), its motors, its sensors' refresh and
+/// its faults.
+struct RobotRun {
+  RobotRun(const Scene& scene, const ProcessNoise& noise, const FaultSchedule& schedule,
+           const StartPose& from, std::uint64_t seed, std::uint64_t stream, double physics_step_s)
+      : controller(scene.controller->start()),
+        draw(draw_rollout(from, noise, seed, stream)),
+        ir_gains(noise.ir_gain_sd > 0.0 ? &draw.ir_gain : nullptr),
+        rng(seed, stream),
+        motor(scene.calibration.motor, scene.fidelity.wheel_noise, physics_step_s),
+        drift(draw, noise, seed, stream),
+        left_gain(draw.left_gain),
+        right_gain(draw.right_gain),
+        refresh(scene.fidelity.sensor_refresh_hz),
+        faults(schedule, from.t0_s),
+        fault_rng(seed, stream + kFaultStreamOffset),
+        pose(draw.start),
+        moving(from.moving) {
+    motor.set_gains(draw.left_gain, draw.right_gain);
+  }
+  RobotRun(const RobotRun&) = delete;  // ir_gains points into draw
+  RobotRun& operator=(const RobotRun&) = delete;
+
+  std::unique_ptr<ControllerRun> controller;
+  RolloutDraw draw;
+  const std::array<double, kIrSensorCount>* ir_gains;  // &draw.ir_gain, or none
+  Rng rng;
+  MotorResponse motor;
+  WheelGainDrift drift;
+  double left_gain, right_gain;
+  ProximityReadings ir{};
+  SensorRefresh refresh;
+  FaultTimeline faults;
+  Rng fault_rng;
+  Pose2 pose;  // now: the drawn start, then after each control step
+  bool moving;
+  WheelCommand command{};
+};
+
+/// Control step `k` of robot `r` (its bodies `bodies`): its sensors read (when they refresh)
+/// through `sensors`, its faults, its wheel gains' drift, its controller's command; at k = 0 a
+/// moving start sets its bodies rolling.
+void control_step(RobotRun& r, RobotBodies& bodies, const IrSensors& sensors, const Scene& scene,
+                  std::int64_t k) {
+  const FaultEffect& effect = r.faults.at(k);
+  r.refresh.at_step(k, effect, r.fault_rng, r.ir, [&](ProximityReadings& readings) {
+    sensors.read(to_rigid(bodies.body_pose()), r.rng, readings, r.ir_gains);
+  });
+  if (r.drift.advance(k, r.left_gain, r.right_gain)) r.motor.set_gains(r.left_gain, r.right_gain);
+  r.command = r.motor.set_faulty_command(
+      effect, r.controller->step(r.ir, double(k) * kControlPeriodS), r.rng);
+  if (k == 0 && r.moving) {
+    r.motor.settle();
+    const WheelGeometry g = effective_wheels(scene.robot, scene.calibration);
+    const double left = g.left_radius_m * r.motor.left_rad_s();
+    const double right = g.right_radius_m * r.motor.right_rad_s();
+    bodies.set_motion(0.5 * (left + right), (right - left) / g.separation_m, r.motor.left_rad_s(),
+                      r.motor.right_rad_s());
+  }
+}
+
 }  // namespace
 
 RigidBodySimulator::RigidBodySimulator(const Scene& scene)
@@ -413,8 +580,11 @@ RigidBodySimulator::RigidBodySimulator(const Scene& scene)
 RigidBodySimulator::RigidBodySimulator(std::shared_ptr<const Scene> shared_scene)
     : scene_(std::move(shared_scene)),
       noise_(scene_->calibration.spread.process_for(scene_->fidelity.preset)),
-      faults_(scene_->faults) {
+      every_robot_faults_(scene_->faults.of_robot(kEveryRobot)) {
   const Scene& scene = *scene_;
+  for (const Fault& f : scene.faults.list)
+    if (f.robot != kEveryRobot && robot_faults_.count(f.robot) == 0)
+      robot_faults_.emplace(f.robot, FaultSchedule(scene.faults.of_robot(f.robot)));
   const Fidelity& f = scene.fidelity;
   require_dynamics(f, Dynamics::rigid_body);
   require_ray_calibration(scene);
@@ -495,50 +665,105 @@ void RigidBodySimulator::check_start(const Pose2& pose) const {
 Pose2 RigidBodySimulator::rollout(const StartPose& from, std::int64_t control_steps,
                                   std::uint64_t seed, std::uint64_t stream,
                                   std::vector<TraceRow>* trace) const {
-  const Model& m = *model_;
-  const std::unique_ptr<ControllerRun> controller = scene_->controller->start();
-  const double refresh_hz = scene_->fidelity.sensor_refresh_hz;
-  const RolloutDraw draw = draw_rollout(from, noise_, seed, stream);
-  const Pose2& start = draw.start;
-  const std::array<double, kIrSensorCount>* ir_gains =
-      noise_.ir_gain_sd > 0.0 ? &draw.ir_gain : nullptr;
-  Rng rng(seed, stream);
-  MotorResponse motor(scene_->calibration.motor, scene_->fidelity.wheel_noise, m.physics_step_s);
-  motor.set_gains(draw.left_gain, draw.right_gain);
-  WheelGainDrift drift(draw, noise_, seed, stream);
-  double left_gain = draw.left_gain, right_gain = draw.right_gain;
-  RolloutWorld world(m, scenery_->impl(),
-                     body_pose(start, m.lift_m, m.rest_pitch_rad, m.axle_height_m));
-  const int physics_steps = m.steps_per_control * m.substeps;
-  ProximityReadings ir{};
-  SensorRefresh refresh(refresh_hz);
-  Pose2 pose = start;
-  FaultTimeline faults(faults_, from.t0_s);
-  Rng fault_rng(seed, stream + kFaultStreamOffset);
-  for (std::int64_t k = 0; k < control_steps; ++k) {
-    const FaultEffect& effect = faults.at(k);
-    refresh.at_step(k, effect, fault_rng, ir, [&](ProximityReadings& out) {
-      sensors_->read(to_rigid(world.body_pose()), rng, out, ir_gains);
-    });
-    if (drift.advance(k, left_gain, right_gain)) motor.set_gains(left_gain, right_gain);
-    const WheelCommand cmd =
-        motor.set_faulty_command(effect, controller->step(ir, double(k) * kControlPeriodS), rng);
-    if (k == 0 && from.moving) {
-      motor.settle();
-      const WheelGeometry g = effective_wheels(scene_->robot, scene_->calibration);
-      const double left = g.left_radius_m * motor.left_rad_s();
-      const double right = g.right_radius_m * motor.right_rad_s();
-      world.set_motion(0.5 * (left + right), (right - left) / g.separation_m, motor.left_rad_s(),
-                       motor.right_rad_s());
-    }
-    for (int j = 0; j < physics_steps; ++j) {
-      motor.advance();
-      world.step(motor.left_rad_s(), motor.right_rad_s());
-    }
-    pose = planar_pose(world.body_pose(), m.axle_height_m);
-    if (trace != nullptr) trace->push_back({k + 1, pose, ir, cmd});
+  const SwarmStart alone{{from}, {}};
+  Pose2 end;
+  simulate(alone, control_steps, seed, stream, &end, trace != nullptr ? &trace : nullptr);
+  return end;
+}
+
+void RigidBodySimulator::swarm_rollout(const SwarmStart& start, std::int64_t control_steps,
+                                       std::uint64_t seed, std::uint64_t stream, Pose2* out,
+                                       std::vector<std::vector<TraceRow>>* traces) const {
+  if (start.robots.empty()) throw InputError("a swarm needs at least one robot");
+  std::vector<std::vector<TraceRow>*> rows;
+  if (traces != nullptr) {
+    traces->assign(start.robots.size(), {});
+    for (auto& t : *traces) rows.push_back(&t);
   }
-  return pose;
+  simulate(start, control_steps, seed, stream, out, traces != nullptr ? rows.data() : nullptr);
+}
+
+void RigidBodySimulator::check_swarm_start(const SwarmStart& start) const {
+  require_swarm_layout(*this, start, scene_->robot.body_radius_m);
+  if (start.robots.size() > 1 || !start.replayed.empty()) shell_reflectance();
+}
+
+const FaultSchedule& RigidBodySimulator::faults_of(std::size_t robot) const {
+  const auto named = robot_faults_.find(static_cast<int>(robot));
+  return named != robot_faults_.end() ? named->second : every_robot_faults_;
+}
+
+double RigidBodySimulator::shell_reflectance() const {
+  const Scene& scene = *scene_;
+  return surface_reflectance(
+      scene.fidelity.sensor == SensorModel::ray ? &scene.calibration.ir_ray : nullptr,
+      kEpuckShellSurface, "another robot's shell", "a swarm", scene.calibration.source);
+}
+
+// The control steps of every robot together: all read their sensors at the step's start (the
+// others' shells where they are then), set their commands, then the world takes the step's
+// physics steps, each with every robot's motors and the replayed robots' moves. Robots are
+// visited in index order throughout (see RolloutWorld on Bullet's order).
+void RigidBodySimulator::simulate(const SwarmStart& start, std::int64_t control_steps,
+                                  std::uint64_t seed, std::uint64_t stream, Pose2* out,
+                                  std::vector<TraceRow>* const* traces) const {
+  const Model& m = *model_;
+  const std::size_t robots = start.robots.size(), replayed = start.replayed.size();
+  const bool swarm = robots > 1 || replayed > 0;
+  std::vector<std::unique_ptr<RobotRun>> runs;
+  for (std::size_t j = 0; j < robots; ++j)
+    runs.push_back(std::make_unique<RobotRun>(*scene_, noise_, faults_of(j), start.robots[j], seed,
+                                              stream + std::uint64_t(j) * kRobotStreamStride,
+                                              m.physics_step_s));
+  RolloutWorld world(m, scenery_->impl(), static_cast<int>(robots + replayed), swarm);
+  const auto X_WB = [&](const Pose2& pose) {
+    return body_pose(pose, m.lift_m, m.rest_pitch_rad, m.axle_height_m);
+  };
+  for (const auto& r : runs) world.add_robot(X_WB(r->pose));
+  for (const ReplayedRobot& r : start.replayed) world.add_replayed(X_WB(r.poses.front()));
+  // A swarm's sensors see the others' shells; a robot alone's see the scenery only.
+  std::unique_ptr<RobotShells> shells;
+  std::unique_ptr<IrSensors> swarm_sensors;
+  if (swarm) {
+    shells = std::make_unique<RobotShells>(*scenery_, static_cast<int>(robots + replayed),
+                                           scene_->robot.body_height_m, shell_reflectance());
+    swarm_sensors = std::make_unique<IrSensors>(
+        *scene_, std::shared_ptr<const RayCaster>(std::shared_ptr<void>(), shells.get()));
+  }
+  const IrSensors& sensors = swarm ? *swarm_sensors : *sensors_;
+  const int physics_steps = m.steps_per_control * m.substeps;
+  for (std::int64_t k = 0; k < control_steps; ++k) {
+    if (shells) {
+      for (std::size_t j = 0; j < robots; ++j)
+        shells->move(static_cast<int>(j), runs[j]->pose.x_m, runs[j]->pose.y_m);
+      for (std::size_t i = 0; i < replayed; ++i) {
+        const Pose2 p = replayed_pose(start.replayed[i], k, 0.0);
+        shells->move(static_cast<int>(robots + i), p.x_m, p.y_m);
+      }
+    }
+    for (std::size_t j = 0; j < robots; ++j) {
+      if (shells) shells->set_reader(static_cast<int>(j));
+      control_step(*runs[j], world.robot(j), sensors, *scene_, k);
+    }
+    for (int p = 0; p < physics_steps; ++p) {
+      for (std::size_t j = 0; j < robots; ++j) {
+        MotorResponse& motor = runs[j]->motor;
+        motor.advance();
+        world.robot(j).drive(motor.left_rad_s(), motor.right_rad_s());
+      }
+      for (std::size_t i = 0; i < replayed; ++i)
+        world.move_replayed(
+            i, X_WB(replayed_pose(start.replayed[i], k, double(p + 1) / double(physics_steps))));
+      world.step();
+    }
+    for (std::size_t j = 0; j < robots; ++j) {
+      RobotRun& r = *runs[j];
+      r.pose = planar_pose(world.robot(j).body_pose(), m.axle_height_m);
+      if (traces != nullptr && traces[j] != nullptr)
+        traces[j]->push_back({k + 1, r.pose, r.ir, r.command});
+    }
+  }
+  for (std::size_t j = 0; j < robots; ++j) out[j] = runs[j]->pose;
 }
 
 }  // namespace foresight

@@ -37,10 +37,21 @@
 // when it is ahead of it. Pose reported: the axle midpoint's horizontal position and the heading
 // of the chassis' x axis on the floor.
 //
+// Swarms (swarm_rollout): one world per rollout holds every robot, each its own chassis and
+// wheels as above, added in index order, then the replayed robots: each a kinematic body of the
+// chassis hull, moved along its path (its pose interpolated over each control step), that
+// pushes and is not pushed. Chassis meet chassis and replayed bodies with friction
+// kBodyFriction. Robot j draws from stream s + j kRobotStreamStride what a robot alone draws
+// from s, and has the scene's faults that name it or none. Every robot reads its sensors at the
+// start of a control step; its rays see the walls, the obstacles and the other robots' shells
+// (rollout/robot_shells.hpp: the calibrated shell's cylinder, at the others' poses then), never
+// its own body.
+//
 // Precision: Bullet runs in double (the Debian -float64 libraries): contacts of a 7 cm robot
 // resolved to fractions of a millimetre, 0.5 mm margins, an 0.8 m arena, thousands of steps per
 // rollout and the 1 mm agreement with the kinematic model over 10 s want the 16 digits; at three
 // bodies the double build's cost is small.
+#include <map>
 #include <memory>
 
 #include "control/fault_runtime.hpp"
@@ -81,6 +92,15 @@ class RigidBodySimulator final : public Simulator {
   /// Throws InputError unless the pose is finite, the body there touches no wall or obstacle,
   /// and walls enclose it (a horizontal ray in each of 16 directions meets a wall).
   void check_start(const Pose2& pose) const override;
+  /// Simulator::swarm_rollout: the robots together in one world (see above). Throws InputError
+  /// for no robot, or for a swarm with the ray sensor model whose calibration has no
+  /// reflectance for surface epuck_shell.
+  void swarm_rollout(const SwarmStart& start, std::int64_t control_steps, std::uint64_t seed,
+                     std::uint64_t stream, Pose2* out,
+                     std::vector<std::vector<TraceRow>>* traces) const override;
+  /// Simulator::check_swarm_start (require_swarm_layout with the body's radius), and for a
+  /// swarm with the ray sensor model a reflectance for the shell in the calibration.
+  void check_swarm_start(const SwarmStart& start) const override;
 
   /// The chassis' rest pitch about the axle (rad, positive nose down) that starts use.
   double rest_pitch_rad() const;
@@ -88,9 +108,20 @@ class RigidBodySimulator final : public Simulator {
   struct Model;
 
  private:
-  std::shared_ptr<const Scene> scene_;  // everything the rollouts read; they own it together
-  ProcessNoise noise_;                  // what each rollout draws once (rollout_draw.hpp)
-  FaultSchedule faults_;                // the scene's faults, by run time
+  /// The rollout of `start`'s robots (swarm_rollout), robot j's trace into *traces[j] when
+  /// traces and traces[j] are not null.
+  void simulate(const SwarmStart& start, std::int64_t control_steps, std::uint64_t seed,
+                std::uint64_t stream, Pose2* out, std::vector<TraceRow>* const* traces) const;
+  /// The schedule of the faults that hit robot `robot` (0-based).
+  const FaultSchedule& faults_of(std::size_t robot) const;
+  /// The calibrated reflectance of the others' shells (1 for the lookup sensor model); throws
+  /// InputError naming the calibration when it has none.
+  double shell_reflectance() const;
+
+  std::shared_ptr<const Scene> scene_;         // everything the rollouts read; they own it together
+  ProcessNoise noise_;                         // what each rollout draws once (rollout_draw.hpp)
+  std::map<int, FaultSchedule> robot_faults_;  // the faults of each robot a fault names
+  FaultSchedule every_robot_faults_;           // of every other robot: those naming none
   std::shared_ptr<const Scenery> scenery_;
   std::unique_ptr<const IrSensors> sensors_;
   std::unique_ptr<const Model> model_;
