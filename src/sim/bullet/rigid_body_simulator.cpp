@@ -384,7 +384,7 @@ class RolloutWorld {
   /// The scenery, with room for `bodies` robots' contacts; `swarm`: robots meet one another.
   RolloutWorld(const RigidBodySimulator::Model& model, const Scenery::Impl& scenery, int bodies,
                bool swarm)
-      : config_(construction_info()),
+      : config_(construction_info(bodies)),
         dispatcher_(&config_, bodies),
         solver_(bodies),
         world_(&dispatcher_, &broadphase_, &solver_, &config_),
@@ -457,10 +457,11 @@ class RolloutWorld {
   }
 
  private:
-  static btDefaultCollisionConstructionInfo construction_info() {
+  /// Pools for `bodies` robots' few contacts each (Bullet's default is 4096 manifolds).
+  static btDefaultCollisionConstructionInfo construction_info(int bodies) {
     btDefaultCollisionConstructionInfo info;
-    info.m_defaultMaxPersistentManifoldPoolSize = 64;  // a robot's few contacts, not 4096
-    info.m_defaultMaxCollisionAlgorithmPoolSize = 128;
+    info.m_defaultMaxPersistentManifoldPoolSize = 64 * bodies;
+    info.m_defaultMaxCollisionAlgorithmPoolSize = 128 * bodies;
     return info;
   }
 
