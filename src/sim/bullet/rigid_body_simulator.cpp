@@ -8,6 +8,8 @@
 #include <cmath>
 #include <mutex>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "core/rng.hpp"
 #include "foresight/core/error.hpp"
@@ -228,10 +230,32 @@ class ReservedDispatcher final : public btCollisionDispatcher {
   }
 };
 
+/// The key of a swarm's body (user index 3) and hinge (user constraint id) that orders its
+/// contacts and constraints for the solver (ReservedSolver): a static object's is its index, the
+/// parts of robot j (simulated, then replayed) are kPartKeyBase + 4 j + part (0 the chassis,
+/// 1 and 2 the wheels or their hinges).
+constexpr int kPartKeyBase = 1 << 20;
+int part_key(int robot, int part) { return kPartKeyBase + 4 * robot + part; }
+
+/// A contact manifold's place in the solver's order: its two bodies' keys, the larger first, so
+/// that a robot's contacts with the scenery keep their order whatever the other robots.
+std::pair<int, int> manifold_key(const btPersistentManifold* m) {
+  const int a = m->getBody0()->getUserIndex3(), b = m->getBody1()->getUserIndex3();
+  return {std::max(a, b), std::min(a, b)};
+}
+
 /// Bullet's sequential-impulse solver with its work arrays reserved for `robots` robots.
+///
+/// In a swarm (`canonical`) it solves the contacts and constraints in the order of their keys
+/// (part_key), not in Bullet's: the world hands them over in the order of its pair cache and
+/// manifold pool (hashed, swapped on removal) and of an unstable sort by island, which all
+/// depend on every body in the world. Sequential impulses on bodies that do not touch never mix
+/// (a row changes only its own two bodies; the scenery's are fixed), so in the keys' order a
+/// robot that touches no other robot takes the same steps whatever the others: its bits do not
+/// depend on them nor on their order. (A robot alone keeps Bullet's order: today's bits.)
 class ReservedSolver final : public btSequentialImpulseConstraintSolver {
  public:
-  explicit ReservedSolver(int robots) {
+  ReservedSolver(int robots, bool canonical) : canonical_(canonical) {
     const int rows = kReservedContactRows * robots;
     m_tmpSolverBodyPool.reserve(16 * robots);
     m_tmpSolverContactConstraintPool.reserve(rows);
@@ -242,7 +266,39 @@ class ReservedSolver final : public btSequentialImpulseConstraintSolver {
     m_orderNonContactConstraintPool.reserve(rows);
     m_orderFrictionConstraintPool.reserve(2 * rows);
     m_tmpConstraintSizesPool.reserve(16 * robots);
+    if (canonical_) {
+      manifolds_.reserve(std::size_t(kReservedManifolds) * std::size_t(robots));
+      constraints_.reserve(4 * std::size_t(robots));
+    }
   }
+
+  btScalar solveGroup(btCollisionObject** bodies, int body_count, btPersistentManifold** manifolds,
+                      int manifold_count, btTypedConstraint** constraints, int constraint_count,
+                      const btContactSolverInfo& info, btIDebugDraw* draw,
+                      btDispatcher* dispatcher) override {
+    if (!canonical_)
+      return btSequentialImpulseConstraintSolver::solveGroup(
+          bodies, body_count, manifolds, manifold_count, constraints, constraint_count, info, draw,
+          dispatcher);
+    manifolds_.assign(manifolds, manifolds + manifold_count);
+    std::sort(manifolds_.begin(), manifolds_.end(),
+              [](const btPersistentManifold* a, const btPersistentManifold* b) {
+                return manifold_key(a) < manifold_key(b);
+              });
+    constraints_.assign(constraints, constraints + constraint_count);
+    std::sort(constraints_.begin(), constraints_.end(),
+              [](const btTypedConstraint* a, const btTypedConstraint* b) {
+                return a->getUserConstraintId() < b->getUserConstraintId();
+              });
+    return btSequentialImpulseConstraintSolver::solveGroup(
+        bodies, body_count, manifolds_.data(), manifold_count, constraints_.data(),
+        constraint_count, info, draw, dispatcher);
+  }
+
+ private:
+  bool canonical_;
+  std::vector<btPersistentManifold*> manifolds_;  // this step's, in key order
+  std::vector<btTypedConstraint*> constraints_;
 };
 
 /// A rigid body of `frame` and `shape` at X_WB * frame.X_B, never deactivated.
@@ -271,16 +327,18 @@ std::unique_ptr<btRigidBody> make_body(const BodyFrame& frame, const btCollision
 class RobotBodies {
  public:
   /// `swarm`: the chassis meets other robots (simulated and replayed) too, with the friction of
-  /// body on body.
+  /// body on body. `index`: the robot's, for its parts' keys (part_key).
   RobotBodies(btDiscreteDynamicsWorld& world, const RigidBodySimulator::Model& model,
-              const btTransform& X_WB, bool swarm)
+              const btTransform& X_WB, bool swarm, int index)
       : world_(world), model_(model) {
     chassis_ = make_body(model.chassis, *model.chassis_shape, X_WB, kBodyFriction);
+    chassis_->setUserIndex3(part_key(index, 0));
     if (swarm) mark_shell(*chassis_);
     world_.addRigidBody(chassis_.get(), kChassisGroup,
                         kFloorGroup | kSceneryGroup | (swarm ? kShellGroups : 0));
     for (int k = 0; k < 2; ++k) {
       wheel_[k] = make_body(model.wheel[k], *model.wheel_shape[k], X_WB, kTyreFriction);
+      wheel_[k]->setUserIndex3(part_key(index, 1 + k));
       wheel_[k]->setUserIndex(model.wheel_axle_axis[k]);
       wheel_[k]->setUserIndex2(kTyreTag);
       wheel_[k]->setCollisionFlags(wheel_[k]->getCollisionFlags() |
@@ -292,6 +350,7 @@ class RobotBodies {
           model.wheel[k].X_B.inverse() * model.pivot_B[k],
           model.chassis.X_B.getBasis().transpose() * axle,
           model.wheel[k].X_B.getBasis().transpose() * axle);
+      hinge_[k]->setUserConstraintId(part_key(index, 1 + k));
       world_.addConstraint(hinge_[k].get(), true);
       stepper_[k].last_angle = -hinge_[k]->getHingeAngle();
     }
@@ -374,11 +433,13 @@ class RobotBodies {
 /// floor, walls and obstacles first, then the simulated robots in index order, then the
 /// replayed robots in theirs.
 ///
-/// Order: Bullet's sequential-impulse solver visits contacts and constraints in the order the
-/// bodies and their contact manifolds came into the world, and a Gauss-Seidel solver's result
-/// depends on that order (at the solver's tolerance, not beyond). So a robot's bits depend on
-/// the robots' indices, never on anything else: the same start, index for index, gives the same
-/// bits whatever the thread, the memory or the rollout.
+/// Order: a swarm's solver visits contacts and constraints in the order of the bodies' keys,
+/// robot by robot in index order (ReservedSolver). Where robots touch, a Gauss-Seidel solver's
+/// result depends on that order (at the solver's tolerance: measured, two robots pushing each
+/// other for 3 s end 1.5 um apart between the two orders), so robots in contact have bits that
+/// depend on their indices, and never on anything else; a robot that touches no other has the
+/// same bits whatever the others and their order. The same start, index for index, gives the
+/// same bits whatever the thread, the memory or the rollout.
 class RolloutWorld {
  public:
   /// The scenery, with room for `bodies` robots' contacts; `swarm`: robots meet one another.
@@ -386,7 +447,7 @@ class RolloutWorld {
                bool swarm)
       : config_(construction_info(bodies)),
         dispatcher_(&config_, bodies),
-        solver_(bodies),
+        solver_(bodies, swarm),
         world_(&dispatcher_, &broadphase_, &solver_, &config_),
         model_(model),
         swarm_(swarm) {
@@ -419,7 +480,8 @@ class RolloutWorld {
 
   /// Adds the next simulated robot, its robot frame at X_WB.
   RobotBodies& add_robot(const btTransform& X_WB) {
-    robots_.push_back(std::make_unique<RobotBodies>(world_, model_, X_WB, swarm_));
+    robots_.push_back(std::make_unique<RobotBodies>(world_, model_, X_WB, swarm_,
+                                                    static_cast<int>(robots_.size())));
     return *robots_.back();
   }
   RobotBodies& robot(std::size_t j) { return *robots_[j]; }
@@ -434,6 +496,7 @@ class RolloutWorld {
     body->setCollisionFlags((body->getCollisionFlags() & ~btCollisionObject::CF_STATIC_OBJECT) |
                             btCollisionObject::CF_KINEMATIC_OBJECT);
     mark_shell(*body);
+    body->setUserIndex3(part_key(static_cast<int>(robots_.size() + replayed_.size()), 0));
     world_.addRigidBody(body.get(), kReplayedGroup, kChassisGroup);
     replayed_.push_back(std::move(body));
   }
@@ -477,6 +540,7 @@ class RolloutWorld {
     // Never active: with setForceUpdateAllAabbs(false) its bounding box is not recomputed and
     // re-inserted into the broadphase every step.
     o->setActivationState(FIXED_BASE_MULTI_BODY);
+    o->setUserIndex3(static_cast<int>(statics_.size()));
     world_.addCollisionObject(o.get(), group, kRobotGroups);
     statics_.push_back(std::move(o));
   }

@@ -114,27 +114,64 @@ TEST(RigidBodySwarm, OneRobotGivesTheBitsOfARobotAlone) {
   EXPECT_TRUE(same_bits(a, b));
 }
 
-TEST(RigidBodySwarm, ARobotFarFromTheOthersHasItsOwnStreamsBits) {
-  // Two robots far beyond each other's sensors' range, with the shipped noise: each has the bits
-  // of a robot alone on its own stream (robot 1: stream s + kRobotStreamStride) and with its
-  // own faults (epuck2's fault hits robot 1 only), for the first 3 s (before they could meet).
+TEST(RigidBodySwarm, EachRobotDrawsFromItsOwnStreamsWithItsOwnFaults) {
+  // With the shipped noise, a start uncertainty and faults: robot 1 of a swarm (near the wall,
+  // far from robot 0) reads at its first step what a robot alone reads on stream
+  // s + kRobotStreamStride with epuck2's faults (its drawn start, sensor gains and reading
+  // noise, and the noisy sensor's fault stream). Its motion is its own too: its whole trace is
+  // the same whichever robot 0 is (the solver's order, ReservedSolver).
   Scene scene = dynamic_scene();
-  scene.faults = parse_faults("epuck2:right=0.7");
+  scene.faults = parse_faults("epuck2:ir3=noisy:200,epuck2:right=0.7");
   const RigidBodySimulator sim(scene);
   Scene faulty = scene;
-  faulty.faults = parse_faults("right=0.7");
+  faulty.faults = parse_faults("ir3=noisy:200,right=0.7");
   const RigidBodySimulator alone_faulty(faulty);
-  const SwarmStart start = swarm_of({{-0.2, 0.0, M_PI}, {0.2, 0.0, 0.0}});
-  Pose2 out[2];
-  std::vector<std::vector<TraceRow>> traces;
-  sim.swarm_rollout(start, 300, 3, 4, out, &traces);
-  std::vector<TraceRow> zero, one;
-  sim.rollout(start.robots[0], 300, 3, 4, &zero);
-  alone_faulty.rollout(start.robots[1], 300, 3, 4 + kRobotStreamStride, &one);
-  expect_same_trace(zero, traces[0], "robot 0");
-  expect_same_trace(one, traces[1], "robot 1");
-  // And robot 1 did draw other noise than robot 0 (its own stream).
-  EXPECT_NE(wrap_angle(zero.back().pose.theta_rad - M_PI), wrap_angle(one.back().pose.theta_rad));
+  const StartPose near_wall{Pose2{0.35, 0.0, 0.0}, 0.005, 0.1};
+  std::vector<TraceRow> alone;
+  alone_faulty.rollout(near_wall, 1, 3, 4 + kRobotStreamStride, &alone);
+  std::vector<std::vector<TraceRow>> first, second;
+  for (const Pose2& zero : {Pose2{-0.2, 0.0, M_PI}, Pose2{-0.1, -0.2, 1.0}}) {
+    SwarmStart start;
+    start.robots = {StartPose{zero, 0.01, 0.1}, near_wall};
+    Pose2 out[2];
+    std::vector<std::vector<TraceRow>>& traces = first.empty() ? first : second;
+    sim.swarm_rollout(start, 300, 3, 4, out, &traces);
+  }
+  EXPECT_EQ(first[1][0].ir, alone[0].ir);
+  EXPECT_GT(first[1][0].ir[0], 150);  // it sees the wall (nothing in range reads about 60)
+  EXPECT_NE(first[0][0].ir, alone[0].ir);
+  expect_same_trace(first[1], second[1], "robot 1 beside another robot 0");
+  // epuck2's right wheel at 0.7: robot 1 turns right (clockwise) where the healthy robot 0
+  // drives on.
+  EXPECT_NE(first[1][10].command.right_steps_s, first[1][10].command.left_steps_s);
+}
+
+TEST(RigidBodySwarm, RobotsThatNeverTouchHaveTheSameBitsInAnyOrder) {
+  // Without noise (so that a robot's streams, which go with its index, do not matter), three
+  // robots that never touch: each ends with the same bits whichever index it has. (Robots in
+  // contact do depend on the order by the solver's tolerance: Bullet's sequential impulses visit
+  // the contacts in the order the bodies came into the world; measured, two robots pushing each
+  // other for 3 s end 1.5 um apart between the two orders.)
+  const Scene scene = constant_scene({300, 300});
+  const RigidBodySimulator sim(scene);
+  const Pose2 poses[3] = {{-0.1, 0.0, 0.0}, {0.0, 0.2, 0.0}, {0.1, -0.2, 2.0}};
+  const int orders[2][3] = {{0, 1, 2}, {2, 0, 1}};
+  Pose2 ends[2][3];
+  for (int o = 0; o < 2; ++o) {
+    SwarmStart start;
+    for (int j : orders[o]) start.robots.push_back(StartPose{poses[j]});
+    Pose2 out[3];
+    std::vector<std::vector<TraceRow>> traces;
+    sim.swarm_rollout(start, 300, 1, 0, out, &traces);
+    for (int j = 0; j < 3; ++j) ends[o][orders[o][j]] = out[j];
+    for (std::size_t k = 0; k < traces[0].size(); ++k)
+      for (int i = 0; i < 3; ++i)
+        for (int j = i + 1; j < 3; ++j)
+          ASSERT_GT(distance_m(traces[i][k].pose, traces[j][k].pose),
+                    2 * scene.robot.body_radius_m + kFaceToFaceM + 5e-3)
+              << "they never touch";
+  }
+  for (int j = 0; j < 3; ++j) EXPECT_TRUE(same_bits(ends[0][j], ends[1][j])) << "robot " << j;
 }
 
 TEST(RigidBodySwarm, TwoRobotsFacingEachOtherTurnAwayAndNeverOverlap) {
