@@ -45,7 +45,9 @@
 // from s, and has the scene's faults that name it or none. Every robot reads its sensors at the
 // start of a control step; its rays see the walls, the obstacles and the other robots' shells
 // (rollout/robot_shells.hpp: the calibrated shell's cylinder, at the others' poses then), never
-// its own body.
+// its own body. The solver takes a swarm's contacts and hinges robot by robot in index order:
+// a robot that touches no other has the same bits whatever the others and their order; robots
+// in contact depend on their indices too (at the solver's tolerance), on nothing else.
 //
 // Precision: Bullet runs in double (the Debian -float64 libraries): contacts of a 7 cm robot
 // resolved to fractions of a millimetre, 0.5 mm margins, an 0.8 m arena, thousands of steps per
