@@ -55,7 +55,7 @@ constexpr int kTyreTag = 0x7e7e;
 constexpr int kShellTag = 0x5e11;
 
 /// Tags `body` as a robot's body that other robots meet (kShellTag), with its contacts passed
-/// to align_tyre_friction.
+/// to contact_friction.
 void mark_shell(btCollisionObject& body) {
   body.setUserIndex2(kShellTag);
   body.setCollisionFlags(body.getCollisionFlags() | btCollisionObject::CF_CUSTOM_MATERIAL_CALLBACK);
@@ -67,8 +67,8 @@ void mark_shell(btCollisionObject& body) {
 /// 10 iterations a robot heading 45 degrees from the world axes then starts to spin.) Two robots'
 /// bodies meet with the friction of plastic on plastic, kBodyFriction (Bullet's product rule
 /// would give its square). It only writes the contact point it is given.
-bool align_tyre_friction(btManifoldPoint& cp, const btCollisionObjectWrapper* a, int, int,
-                         const btCollisionObjectWrapper* b, int, int) {
+bool contact_friction(btManifoldPoint& cp, const btCollisionObjectWrapper* a, int, int,
+                      const btCollisionObjectWrapper* b, int, int) {
   if (a->getCollisionObject()->getUserIndex2() == kShellTag &&
       b->getCollisionObject()->getUserIndex2() == kShellTag) {
     cp.m_combinedFriction = kBodyFriction;
@@ -458,7 +458,7 @@ class RolloutWorld {
     btContactSolverInfo& info = world_.getSolverInfo();
     info.m_splitImpulse = 1;
     info.m_splitImpulsePenetrationThreshold = -0.0001;  // Bullet's -4 cm default is robot-sized
-    // Two friction directions per contact; the tyres' are theirs (align_tyre_friction).
+    // Two friction directions per contact; the tyres' are theirs (contact_friction).
     info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD | SOLVER_USE_2_FRICTION_DIRECTIONS |
                         SOLVER_ENABLE_FRICTION_DIRECTION_CACHING;
     info.m_numIterations = model.solver_iterations;
@@ -688,7 +688,7 @@ RigidBodySimulator::RigidBodySimulator(std::shared_ptr<const Scene> shared_scene
   // Bullet's contact callback is one global; every rigid-body simulator sets the same function,
   // once, before any rollout runs.
   static std::once_flag callback_set;
-  std::call_once(callback_set, [] { gContactAddedCallback = align_tyre_friction; });
+  std::call_once(callback_set, [] { gContactAddedCallback = contact_friction; });
 
   scenery_ = std::make_shared<Scenery>(
       scene.arena, f.sensor == SensorModel::ray ? &scene.calibration.ir_ray : nullptr,
