@@ -234,6 +234,34 @@ TEST(RigidBodySwarm, TwoRobotsPushedIntoContactDoNotInterpenetrate) {
   }
 }
 
+TEST(RigidBodySwarm, FiveRobotsInTheArenaNeverOverlap) {
+  // Five robots as in the recorded swarm runs (scattered starts, the shipped noise and
+  // controller), 20 s: however they meet, jam or push, no two bodies overlap at any step.
+  const Scene scene = dynamic_scene();
+  const RigidBodySimulator sim(scene);
+  const SwarmStart start = swarm_of({{0.2, -0.2, M_PI / 4},
+                                     {-0.2, 0.2, -M_PI / 2},
+                                     {0.2, 0.2, M_PI},
+                                     {-0.2, -0.2, 0.0},
+                                     {0.0, 0.0, M_PI / 2}});
+  ASSERT_NO_THROW(sim.check_swarm_start(start));
+  const double r = scene.robot.body_radius_m;
+  double closest = INFINITY;
+  for (std::uint64_t stream : {0u, 1u}) {
+    Pose2 out[5];
+    std::vector<std::vector<TraceRow>> traces;
+    sim.swarm_rollout(start, 2000, 2, stream, out, &traces);
+    for (std::size_t k = 0; k < traces[0].size(); ++k)
+      for (int i = 0; i < 5; ++i)
+        for (int j = i + 1; j < 5; ++j) {
+          const double d = distance_m(traces[i][k].pose, traces[j][k].pose);
+          closest = std::min(closest, d);
+          ASSERT_GT(d, 2 * r - kContactSlopM) << "robots " << i << ", " << j << ", step " << k;
+        }
+  }
+  EXPECT_LT(closest, 2 * r + 0.02);  // and some did come close
+}
+
 /// A replayed robot standing at `pose` for the whole rollout.
 ReplayedRobot standing(const Pose2& pose) { return ReplayedRobot{{pose}}; }
 
