@@ -74,6 +74,15 @@ def measure(foresight, stream, fidelity):
     return lat
 
 
+def summary_ms(latencies_s):
+    """{windows, median_ms, p95_ms, max_ms} of delays given in seconds (p95: the value below
+    which 95 % of them lie, the nearest rank)."""
+    lat_ms = sorted(1000.0 * x for x in latencies_s)
+    return {"windows": len(lat_ms), "median_ms": statistics.median(lat_ms),
+            "p95_ms": lat_ms[min(len(lat_ms) - 1, int(0.95 * len(lat_ms)))],
+            "max_ms": lat_ms[-1]}
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--foresight", default=os.path.join(ROOT, "build/foresight"))
@@ -89,11 +98,7 @@ def main():
         for fidelity in ("minimal", "raycast"):
             for bodies in (1, 4):
                 lat = measure(a.foresight, streams[bodies], fidelity)
-                lat_ms = sorted(1000.0 * x for x in lat)
-                r = {"fidelity": fidelity, "bodies": bodies, "windows": len(lat_ms),
-                     "median_ms": statistics.median(lat_ms),
-                     "p95_ms": lat_ms[min(len(lat_ms) - 1, int(0.95 * len(lat_ms)))],
-                     "max_ms": lat_ms[-1]}
+                r = {"fidelity": fidelity, "bodies": bodies, **summary_ms(lat)}
                 results.append(r)
                 print(json.dumps(r), flush=True)
     os.makedirs(os.path.join(ROOT, "bench/results"), exist_ok=True)
