@@ -134,12 +134,16 @@ class WindowCloser:
 
 
 def rss_kib(pid):
-    """(VmRSS, VmHWM) of process pid in KiB, or None once it has gone."""
+    """(VmRSS KiB, VmHWM KiB, CPU time s: user + system) of process pid, or None once it has
+    gone."""
     try:
         with open(f"/proc/{pid}/status") as f:
             fields = dict(l.split(":", 1) for l in f if ":" in l)
-        return int(fields["VmRSS"].split()[0]), int(fields["VmHWM"].split()[0])
-    except (OSError, KeyError):
+        with open(f"/proc/{pid}/stat") as f:
+            ticks = f.read().rsplit(")", 1)[1].split()[11:13]  # utime, stime
+        return (int(fields["VmRSS"].split()[0]), int(fields["VmHWM"].split()[0]),
+                sum(int(t) for t in ticks) / os.sysconf("SC_CLK_TCK"))
+    except (OSError, KeyError, IndexError):
         return None
 
 
@@ -154,7 +158,7 @@ def run(foresight, stream, neighbours, rate, stream_seconds):
                               stdout=subprocess.PIPE)
     written = {}     # window index -> monotonic time its closing frame went to the detector
     records = []     # (monotonic time read, record)
-    memory = []      # (stream time s, VmRSS KiB, VmHWM KiB)
+    memory = []      # (stream time s, VmRSS KiB, VmHWM KiB, CPU s)
     clock = [0.0]    # the stream time of the latest frame forwarded
     done = threading.Event()
 
@@ -215,8 +219,11 @@ def run(foresight, stream, neighbours, rate, stream_seconds):
         if rec["index"] in written:  # not a window closed by the end of the input
             own.append(rec["verdict_latency_s"])
             delay.append(read_at - written[rec["index"]])
+    cpu_s = memory[-1][3]  # the detector's CPU time up to the stream's end
     return {"neighbours": neighbours, "rate": rate, "stream_s": stream_seconds,
-            "verdicts": windows, "flagged": alarms, "delay": summary_ms(delay),
+            "verdicts": windows, "flagged": alarms, "cpu_s": cpu_s,
+            "cpu_ms_per_window": 1000.0 * cpu_s / max(1, windows // len(STARTS)),
+            "delay": summary_ms(delay),
             "detector_latency": summary_ms(own), "memory": memory_summary(memory, stream_seconds)}
 
 
@@ -273,11 +280,13 @@ def write_markdown(path, doc):
                 "the detector's own `verdict_latency_s` (from reading that frame to writing the "
                 "record) beside it.\n\n")
         f.write(f"## Verdict delay at --rate 1 ({doc['latency_seconds']:g} s of stream)\n\n"
-                "| neighbours | verdicts | flagged | delay median / p95 / max ms | detector's "
-                "own median / p95 / max ms |\n|---|---:|---:|---|---|\n")
+                "| neighbours | verdicts | flagged | detector CPU ms a window (8 robots) | "
+                "delay median / p95 / max ms | detector's own median / p95 / max ms |\n"
+                "|---|---:|---:|---:|---|---|\n")
         for r in lat:
             d, o = r["delay"], r["detector_latency"]
             f.write(f"| {r['neighbours']} | {r['verdicts']} | {r['flagged']} | "
+                    f"{r['cpu_ms_per_window']:.0f} | "
                     f"{d['median_ms']:.1f} / {d['p95_ms']:.1f} / {d['max_ms']:.1f} | "
                     f"{o['median_ms']:.1f} / {o['p95_ms']:.1f} / {o['max_ms']:.1f} |\n")
         f.write(f"\n## Memory over the hour (--rate {doc['hour_rate']:g}, "
