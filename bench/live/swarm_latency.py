@@ -261,6 +261,11 @@ def commit():
     return head + (" (with uncommitted changes)" if dirty else "")
 
 
+def three(d):
+    """A summary_ms as `median / p95 / max`."""
+    return f"{d['median_ms']:.1f} / {d['p95_ms']:.1f} / {d['max_ms']:.1f}"
+
+
 def write_markdown(path, doc):
     lat, hour = doc["latency_runs"], doc["hour_runs"]
     with open(path, "w") as f:
@@ -284,23 +289,20 @@ def write_markdown(path, doc):
                 "delay median / p95 / max ms | detector's own median / p95 / max ms |\n"
                 "|---|---:|---:|---:|---|---|\n")
         for r in lat:
-            d, o = r["delay"], r["detector_latency"]
             f.write(f"| {r['neighbours']} | {r['verdicts']} | {r['flagged']} | "
-                    f"{r['cpu_ms_per_window']:.0f} | "
-                    f"{d['median_ms']:.1f} / {d['p95_ms']:.1f} / {d['max_ms']:.1f} | "
-                    f"{o['median_ms']:.1f} / {o['p95_ms']:.1f} / {o['max_ms']:.1f} |\n")
+                    f"{r['cpu_ms_per_window']:.0f} | {three(r['delay'])} | "
+                    f"{three(r['detector_latency'])} |\n")
         f.write(f"\n## Memory over the hour (--rate {doc['hour_rate']:g}, "
                 f"{doc['hour_seconds']:g} s of stream)\n\n"
                 "| neighbours | verdicts | VmRSS at 10 % / 50 % / 100 % MiB | least / most from "
                 "10 % MiB | peak (VmHWM) MiB | delay median / p95 / max ms at this rate |\n"
                 "|---|---:|---|---|---:|---|\n")
         for r in hour:
-            m, d = r["memory"], r["delay"]
-            f.write(f"| {r['neighbours']} | {r['verdicts']} | {m['at_10']['rss_kib'] / 1024:.1f}"
-                    f" / {m['at_50']['rss_kib'] / 1024:.1f} / "
-                    f"{m['at_100']['rss_kib'] / 1024:.1f} | {m['min_from_10_kib'] / 1024:.1f} / "
-                    f"{m['max_from_10_kib'] / 1024:.1f} | {m['peak_kib'] / 1024:.1f} | "
-                    f"{d['median_ms']:.1f} / {d['p95_ms']:.1f} / {d['max_ms']:.1f} |\n")
+            m = r["memory"]
+            rss = " / ".join(f"{m[k]['rss_kib'] / 1024:.1f}" for k in ("at_10", "at_50", "at_100"))
+            f.write(f"| {r['neighbours']} | {r['verdicts']} | {rss} | "
+                    f"{m['min_from_10_kib'] / 1024:.1f} / {m['max_from_10_kib'] / 1024:.1f} | "
+                    f"{m['peak_kib'] / 1024:.1f} | {three(r['delay'])} |\n")
 
 
 def main():
