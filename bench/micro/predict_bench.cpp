@@ -1,5 +1,6 @@
 // Micro-benchmarks of the minimal model: the controller, the sensor geometry, and a whole
-// prediction (100 rollouts x 10 s) of one robot and of a swarm. Run: build/bench/foresight_bench
+// prediction (100 rollouts x 10 s) of one robot and of a swarm (minimal, and raycast: the ray
+// model's view of the shells). Run: build/bench/foresight_bench
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -18,6 +19,15 @@ using namespace foresight;
 
 const Scene& minimal_scene() {
   static const Scene scene = load_scene(SceneFiles{});
+  return scene;
+}
+
+const Scene& raycast_scene() {
+  static const Scene scene = [] {
+    SceneFiles files;
+    files.fidelity = "raycast";
+    return load_scene(files);
+  }();
   return scene;
 }
 
@@ -52,9 +62,9 @@ BENCHMARK(BM_PredictMinimal)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Use
 // robot. Eight robots scattered over the arena (on a circle of 0.2 m, each heading off the
 // tangent), 100 rollouts x 10 s on one thread: predicted together (/8/1: one swarm
 // prediction) or each alone in turn (/8/0: eight predictions of one robot, rollouts()); the
-// counter is CPU time per robot-step.
+// counter is CPU time per robot-step. A third argument 1 runs the `raycast` fidelity instead.
 void BM_PredictMinimalSwarm(benchmark::State& state) {
-  const auto sim = make_simulator(minimal_scene());
+  const auto sim = make_simulator(state.range(2) != 0 ? raycast_scene() : minimal_scene());
   const int robots = static_cast<int>(state.range(0));
   const bool together = state.range(1) != 0;
   std::vector<Pose2> starts;
@@ -82,6 +92,11 @@ void BM_PredictMinimalSwarm(benchmark::State& state) {
       benchmark::Counter(100.0 * 1000.0 * robots * double(state.iterations()),
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_PredictMinimalSwarm)->Args({8, 0})->Args({8, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PredictMinimalSwarm)
+    ->Args({8, 0, 0})
+    ->Args({8, 1, 0})
+    ->Args({8, 0, 1})
+    ->Args({8, 1, 1})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
