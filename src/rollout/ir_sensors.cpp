@@ -5,7 +5,6 @@
 
 #include "core/rng.hpp"
 #include "foresight/core/error.hpp"
-#include "sensor/ray_circle.hpp"
 
 namespace foresight {
 
@@ -62,31 +61,8 @@ IrSensors::IrSensors(const Scene& scene, std::shared_ptr<const RayCaster> scener
   }
 }
 
-namespace {
-/// Where the rays of a fan from `from` along `directions` meet the shells nearer than what
-/// they hit (hits, changed), within `range_m`.
-void see_shells(const ShellCircles& shells, const Vec3& from, const Vec3* directions, int count,
-                double range_m, RayHit* hits) {
-  // A shell whose centre lies farther than range + radius from the sensor is out of every ray's
-  // reach: one distance test a shell before any ray.
-  const double sees_m = range_m + shells.radius_m;
-  for (int c = 0; c < shells.count; ++c) {
-    const double dx = shells.x_m[c] - from[0], dy = shells.y_m[c] - from[1];
-    if (dx * dx + dy * dy >= sees_m * sees_m) continue;
-    for (int j = 0; j < count; ++j) {
-      const ray_circle::Hit<double> h =
-          ray_circle::hit(from[0], from[1], directions[j][0], directions[j][1], shells.x_m[c],
-                          shells.y_m[c], shells.radius_m);
-      if (!h.hit || h.distance_m > range_m) continue;
-      if (hits[j].hit && !(h.distance_m < hits[j].distance_m)) continue;
-      hits[j] = {true, h.distance_m, h.cos_incidence, shells.reflectance};
-    }
-  }
-}
-}  // namespace
-
-void IrSensors::cast_rays(const RigidTransform& X_WB, int i, RayHit* hits,
-                          const ShellCircles* shells) const {
+std::uint64_t IrSensors::cast_rays(const RigidTransform& X_WB, int i, RayHit* hits,
+                                   const ShellCircles* shells) const {
   const Sensor& s = sensors_[i];
   const double range = lookup_ ? s.table.max_distance_m() : range_m_;
   const Vec3 from = X_WB.apply(s.position_m);
@@ -108,7 +84,8 @@ void IrSensors::cast_rays(const RigidTransform& X_WB, int i, RayHit* hits,
   } else {
     for (int j = 0; j < n; ++j) hits[j] = scenery_->cast(from, directions[j], range);
   }
-  if (shells != nullptr && planar_) see_shells(*shells, from, directions.data(), n, range, hits);
+  if (shells == nullptr) return 0;
+  return see_shells(*shells, from, directions.data(), n, range, planar_, hits);
 }
 
 double IrSensors::mean_reading(const RigidTransform& X_WB, int i) const {
@@ -136,12 +113,18 @@ void IrSensors::read(const RigidTransform& X_WB, Rng& rng, ProximityReadings& ou
   };
   for (int i = 0; i < kIrSensorCount; ++i) {
     const Sensor& s = sensors_[i];
-    cast_rays(X_WB, i, hits.data(), shells);
+    const std::uint64_t on_shell = cast_rays(X_WB, i, hits.data(), shells);
     if (lookup_) {
-      // As the minimal model: the table at the distance, uniform noise of the table's width.
+      // As the minimal model: the table at the distance (a shell's through
+      // shell_lookup_reading), uniform noise of the table's width.
       const double d = hits[0].hit ? hits[0].distance_m : s.table.max_distance_m();
-      double r = scaled(i, s.table.reading_at(d), s.table.reading_at(s.table.max_distance_m()));
-      if (noise_) r += rng.uniform_symmetric(s.table.noise_at(d));
+      const double far = s.table.reading_at(s.table.max_distance_m());
+      double mean = s.table.reading_at(d), half_width = s.table.noise_at(d);
+      if (on_shell != 0)
+        shell_lookup_reading(hits[0].reflectance, far, s.table.noise_at(s.table.max_distance_m()),
+                             mean, half_width);
+      double r = scaled(i, mean, far);
+      if (noise_) r += rng.uniform_symmetric(half_width);
       out[i] = std::clamp(static_cast<int>(std::lround(r)), 0, kIrMaxReading);
     } else {
       const double mean =

@@ -11,8 +11,11 @@
 //   distance d_n; the reading is the lookup table of foresight/sensor/ir_lookup.hpp at the hit
 //   distance (d_n when nothing is hit), so that obstacles and any wall shape are seen.
 // A sensor whose rays can reach nothing (RayCaster::cast_fan) casts none of them: they would all
-// miss, so the reading is the same.
+// miss, so the reading is the same. A swarm's sensors also see the other robots' shells
+// (rollout/robot_shells.hpp: the calibrated 35.5 mm cylinder, in planar and rigid-body motion);
+// the lookup model reads a shell's hit through shell_lookup_reading.
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -20,6 +23,7 @@
 #include "foresight/control/controller.hpp"
 #include "foresight/model/scene.hpp"
 #include "rollout/ray_caster.hpp"
+#include "rollout/robot_shells.hpp"
 
 namespace foresight {
 
@@ -37,20 +41,6 @@ RayOrigins ray_origins(const RobotModel& robot, Dynamics dynamics);
 /// calibration: it must hold an `ir_ray` section (the defaults of IrRayModel are no robot's).
 void require_ray_calibration(const Scene& scene);
 
-/// The surface name of a robot's shell among the calibration's reflectances (ir_ray).
-inline constexpr const char* kShellSurface = "epuck_shell";
-
-/// Other robots' shells that horizontal rays see besides the scenery (a swarm in planar
-/// motion): vertical circles of one radius and reflectance (relative to the white wall) about
-/// the centres (x_m[c], y_m[c]) in the world's floor plane, met as sensor/ray_circle.hpp says.
-struct ShellCircles {
-  const double* x_m = nullptr;
-  const double* y_m = nullptr;
-  int count = 0;
-  double radius_m = 0.0;
-  double reflectance = 1.0;
-};
-
 class IrSensors {
  public:
   /// The sensors of `scene.robot` with the scene fidelity's sensor model and ray count, casting
@@ -62,8 +52,8 @@ class IrSensors {
   /// number per sensor; lookup: one uniform number per sensor), when the fidelity has reading
   /// noise. With `gains` (a rollout's drawn sensor gains, rollout_draw.hpp), each reading's
   /// reflected part (above its nothing-in-range value) is scaled by the sensor's gain. With
-  /// `shells` (planar motion only), the rays see them too. The hot path: no allocation, no
-  /// exception.
+  /// `shells`, the rays see them too (their reflectance for this sensor model:
+  /// shell_reflectance). The hot path: no allocation, no exception.
   void read(const RigidTransform& X_WB, Rng& rng, ProximityReadings& out,
             const std::array<double, kIrSensorCount>* gains = nullptr,
             const ShellCircles* shells = nullptr) const;
@@ -71,10 +61,11 @@ class IrSensors {
   /// Noise-free mean readings (counts, before rounding and clamping) at X_WB.
   void mean_readings(const RigidTransform& X_WB, std::array<double, kIrSensorCount>& out) const;
 
-  /// What the rays of sensor `i` see at X_WB: fills `hits[0 .. rays(i) - 1]`; with `shells`
-  /// (planar motion only), the nearest of the scenery and the shells.
-  void cast_rays(const RigidTransform& X_WB, int i, RayHit* hits,
-                 const ShellCircles* shells = nullptr) const;
+  /// What the rays of sensor `i` see at X_WB: fills `hits[0 .. rays(i) - 1]`; with `shells`,
+  /// the nearest of the scenery and the shells. Returns the rays whose hit is a shell's (bit j:
+  /// ray j; see_shells).
+  std::uint64_t cast_rays(const RigidTransform& X_WB, int i, RayHit* hits,
+                          const ShellCircles* shells = nullptr) const;
 
   /// Number of rays of each sensor.
   int rays() const { return rays_; }

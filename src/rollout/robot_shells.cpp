@@ -1,65 +1,70 @@
 #include "rollout/robot_shells.hpp"
 
 #include <cmath>
+#include <string>
 
+#include "foresight/core/error.hpp"
 #include "sensor/epuck_shell.hpp"
 #include "sensor/ray_circle.hpp"
 
 namespace foresight {
 
-RobotShells::RobotShells(const RayCaster& scenery, int robots, double height_m, double reflectance)
-    : scenery_(scenery),
-      height_m_(height_m),
-      reflectance_(reflectance),
-      centres_(static_cast<std::size_t>(robots), std::array<double, 2>{0.0, 0.0}) {
-  near_.reserve(centres_.size());
-}
-
-void RobotShells::gather_near(const Vec3& from_m, double length_m) const {
-  near_.clear();
-  const double reach = length_m + kEpuckShellRadiusM;
-  for (std::size_t j = 0; j < centres_.size(); ++j) {
-    if (static_cast<int>(j) == reader_) continue;
-    const double dx = centres_[j][0] - from_m[0], dy = centres_[j][1] - from_m[1];
-    if (dx * dx + dy * dy <= reach * reach) near_.push_back(static_cast<int>(j));
+namespace {
+/// see_shells with the rays' horizontality known at compile time: a horizontal ray's d_h is 1
+/// exactly, so that its divisions and its height's product drop out (planar motion's hot path).
+template <bool kHorizontal>
+std::uint64_t see_shells_of(const ShellCircles& shells, const Vec3& from_m, const Vec3* directions,
+                            int count, double length_m, RayHit* hits) {
+  std::uint64_t seen = 0;
+  // A shell whose centre lies farther than length + radius from the rays' origin is out of
+  // every ray's reach: one distance test a shell before any ray.
+  const double reach_m = length_m + kEpuckShellRadiusM;
+  for (int c = 0; c < shells.count; ++c) {
+    const double dx = shells.x_m[c] - from_m[0], dy = shells.y_m[c] - from_m[1];
+    if (!(dx * dx + dy * dy <= reach_m * reach_m)) continue;
+    for (int j = 0; j < count; ++j) {
+      const Vec3& d = directions[j];
+      const double d_h = kHorizontal ? 1.0 : std::hypot(d[0], d[1]);
+      if (!kHorizontal && !(d_h > 1e-9)) continue;  // a vertical ray runs along the shells
+      const ray_circle::Hit<double> h =
+          ray_circle::hit(from_m[0], from_m[1], d[0] / d_h, d[1] / d_h, shells.x_m[c],
+                          shells.y_m[c], kEpuckShellRadiusM);
+      if (!h.hit) continue;
+      const double t = h.distance_m / d_h;
+      const double z = kHorizontal ? from_m[2] : from_m[2] + t * d[2];
+      if (t > length_m || z < 0.0 || z > shells.height_m) continue;
+      if (hits[j].hit && !(t < hits[j].distance_m)) continue;
+      hits[j] = {true, t, d_h * h.cos_incidence, shells.reflectance};
+      seen |= std::uint64_t(1) << j;
+    }
   }
+  return seen;
+}
+}  // namespace
+
+std::uint64_t see_shells(const ShellCircles& shells, const Vec3& from_m, const Vec3* directions,
+                         int count, double length_m, bool horizontal, RayHit* hits) {
+  return horizontal ? see_shells_of<true>(shells, from_m, directions, count, length_m, hits)
+                    : see_shells_of<false>(shells, from_m, directions, count, length_m, hits);
 }
 
-void RobotShells::nearer_shell(const Vec3& from_m, const Vec3& direction, double length_m,
-                               RayHit& hit) const {
-  const double d_h = std::hypot(direction[0], direction[1]);
-  if (!(d_h > 1e-9)) return;  // a vertical ray runs along the shells
-  const double ux = direction[0] / d_h, uy = direction[1] / d_h;
-  for (int j : near_) {
-    const auto h = ray_circle::hit(from_m[0], from_m[1], ux, uy, centres_[j][0], centres_[j][1],
-                                   kEpuckShellRadiusM);
-    if (!h.hit) continue;
-    const double t = h.distance_m / d_h;
-    const double z = from_m[2] + t * direction[2];
-    if (t > length_m || z < 0.0 || z > height_m_) continue;
-    if (hit.hit && !(t < hit.distance_m)) continue;
-    hit.hit = true;
-    hit.distance_m = t;
-    hit.cos_incidence = d_h * h.cos_incidence;
-    hit.reflectance = reflectance_;
-  }
-}
-
-RayHit RobotShells::cast(const Vec3& from_m, const Vec3& direction, double length_m,
-                         bool walls_only) const {
-  RayHit hit = scenery_.cast(from_m, direction, length_m, walls_only);
-  if (walls_only) return hit;
-  gather_near(from_m, length_m);
-  nearer_shell(from_m, direction, length_m, hit);
-  return hit;
-}
-
-void RobotShells::cast_fan(const Vec3& from_m, const Vec3* directions, int count, double length_m,
-                           RayHit* hits) const {
-  scenery_.cast_fan(from_m, directions, count, length_m, hits);
-  gather_near(from_m, length_m);
-  if (near_.empty()) return;
-  for (int j = 0; j < count; ++j) nearer_shell(from_m, directions[j], length_m, hits[j]);
+double shell_reflectance(const Calibration& calibration, SensorModel sensor) {
+  const std::map<std::string, double>& reflectance = calibration.ir_ray.reflectance;
+  const auto shell = reflectance.find(kEpuckShellSurface);
+  const bool lookup = sensor == SensorModel::lookup;
+  const auto table = reflectance.find(calibration.ir_lookup.surface);
+  const bool has_shell = calibration.has_ir_ray && shell != reflectance.end();
+  if (has_shell && !lookup) return shell->second;
+  if (has_shell && table != reflectance.end() && table->second > 0.0)
+    return shell->second / table->second;
+  throw InputError::in_file(
+      calibration.source,
+      std::string("surface '") + kEpuckShellSurface +
+          "' (another robot's shell, which a swarm's sensors see) has no reflectance in "
+          "ir_ray.reflectance" +
+          (lookup ? " (nor '" + calibration.ir_lookup.surface + "', the lookup table's surface)"
+                  : std::string()) +
+          " (fit it with `foresight calibrate ir` on a shell sweep)");
 }
 
 }  // namespace foresight

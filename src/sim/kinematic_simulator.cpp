@@ -13,8 +13,10 @@
 #include "foresight/core/error.hpp"
 #include "rollout/ir_sensors.hpp"
 #include "rollout/planar_scenery.hpp"
+#include "rollout/robot_shells.hpp"
 #include "rollout/rollout_draw.hpp"
 #include "rollout/swarm_start.hpp"
+#include "sensor/epuck_shell.hpp"
 #include "sensor/ir_lookup_lanes.hpp"
 
 namespace foresight {
@@ -84,20 +86,16 @@ KinematicSimulator::KinematicSimulator(std::shared_ptr<const Scene> shared_scene
   if (inner_m > 0.0) reach_.all_beyond_radius2_m2 = inner_m * inner_m;
   // A shell is out of sight when no point of any sensor's ray (from its mount to the end of its
   // reach: within max(|m|, |w|) of the centre, or |m| + the rays' range) comes within its radius.
-  shell_radius_m_ = scene.robot.body_radius_m;
   double mount_m = 0.0;
   for (const IrMount& m : scene.robot.ir) mount_m = std::max(mount_m, std::hypot(m.x_m, m.y_m));
-  lookup_sees_m_ = std::max(mount_m, reach_radius_m) + shell_radius_m_ + 1e-6;
-  rays_see_m_ = mount_m + scene.calibration.ir_ray.max_range_m + shell_radius_m_ + 1e-6;
-  const std::map<std::string, double>& reflectance = scene.calibration.ir_ray.reflectance;
-  const auto shell = reflectance.find(kShellSurface);
-  const auto table_surface = reflectance.find(scene.calibration.ir_lookup.surface);
-  has_shell_reflectance_ = scene.calibration.has_ir_ray && shell != reflectance.end() &&
-                           (f.sensor == SensorModel::ray ||
-                            (table_surface != reflectance.end() && table_surface->second > 0.0));
-  if (has_shell_reflectance_) {
-    shell_reflectance_ = shell->second;
-    if (f.sensor == SensorModel::lookup) shell_ratio_ = shell->second / table_surface->second;
+  lookup_sees_m_ = std::max(mount_m, reach_radius_m) + kEpuckShellRadiusM + 1e-6;
+  rays_see_m_ = mount_m + scene.calibration.ir_ray.max_range_m + kEpuckShellRadiusM + 1e-6;
+  // A calibration without the shell's reflectance runs robots alone (require_shell_reflectance).
+  try {
+    shell_reflectance_ = shell_reflectance(scene.calibration, f.sensor);
+    has_shell_reflectance_ = true;
+  } catch (const InputError&) {
+    has_shell_reflectance_ = false;
   }
   steps_per_control_ = steps_per_control_period(f);
 #if FORESIGHT_HAS_AVX2_LANES
@@ -235,7 +233,8 @@ void KinematicSimulator::see_shells(const PlanarLanes<N>& poses, const ShellLane
                                     const SensorLanes<N>& wall_m, SensorLanes<N>& reading,
                                     SensorLanes<N>& amplitude) const {
   using L = Lanes<N>;
-  const L zero(0.0), inf(INFINITY), radius2(shell_radius_m_ * shell_radius_m_), rho(shell_ratio_);
+  const L zero(0.0), inf(INFINITY), radius2(kEpuckShellRadiusM * kEpuckShellRadiusM),
+      rho(shell_reflectance_);
   const L &hc = poses.c, &hs = poses.s;
   for (int i = 0; i < kIrSensorCount; ++i) {
     const LookupSensor& l = lookup_[i];
@@ -271,9 +270,9 @@ void KinematicSimulator::see_shells(const PlanarLanes<N>& poses, const ShellLane
       mean = L::of(m);
       half_width = L::of(h);
     }
-    const L far(reach_.far_reading[i]), far_noise(reach_.far_noise[i]);
-    reading[i] = select(nearer, far + rho * (mean - far), reading[i]);
-    amplitude[i] = select(nearer, far_noise + rho * (half_width - far_noise), amplitude[i]);
+    shell_lookup_reading(rho, L(reach_.far_reading[i]), L(reach_.far_noise[i]), mean, half_width);
+    reading[i] = select(nearer, mean, reading[i]);
+    amplitude[i] = select(nearer, half_width, amplitude[i]);
   }
 }
 
@@ -322,7 +321,7 @@ void KinematicSimulator::read_ray_sensors(const Pose2& pose, int r, const ShellL
     rays_->read(X_WB, rng, out, gains);
     return;
   }
-  const ShellCircles circles{shells->lane_x_m, shells->lane_y_m, n, shell_radius_m_,
+  const ShellCircles circles{shells->lane_x_m, shells->lane_y_m, n, scene_->robot.body_height_m,
                              shell_reflectance_};
   rays_->read(X_WB, rng, out, gains, &circles);
 }
@@ -670,16 +669,7 @@ const FaultSchedule& KinematicSimulator::faults_of(std::size_t j) const {
 }
 
 void KinematicSimulator::require_shell_reflectance() const {
-  if (has_shell_reflectance_) return;
-  const Calibration& c = scene_->calibration;
-  throw InputError::in_file(
-      c.source, std::string("a swarm's sensors see the other robots' shells, but this "
-                            "calibration has no ir_ray reflectance for '") +
-                    kShellSurface + "'" +
-                    (scene_->fidelity.sensor == SensorModel::lookup
-                         ? " (and '" + c.ir_lookup.surface + "', the lookup table's surface)"
-                         : std::string()) +
-                    " (fit it with `foresight calibrate ir` on a shell sweep)");
+  if (!has_shell_reflectance_) shell_reflectance(scene_->calibration, scene_->fidelity.sensor);
 }
 
 void KinematicSimulator::check_swarm_start(const SwarmStart& start) const {
@@ -715,7 +705,7 @@ KinematicSimulator::ShellLanes<N> KinematicSimulator::shells_in_reach(Swarm<N>& 
 void KinematicSimulator::resolve_lane_contacts(ContactLane& lane,
                                                const std::vector<double>& fixed_x_m,
                                                const std::vector<double>& fixed_y_m) const {
-  const double apart_m = 2.0 * shell_radius_m_, apart2 = apart_m * apart_m;
+  const double apart_m = 2.0 * scene_->robot.body_radius_m, apart2 = apart_m * apart_m;
   const std::size_t robots = lane.x.size();
   for (int pass = 0; pass < kContactPasses; ++pass) {
     bool any = false;
@@ -755,7 +745,7 @@ void KinematicSimulator::resolve_lane_contacts(ContactLane& lane,
 template <int N>
 void KinematicSimulator::resolve_contacts(Swarm<N>& swarm) const {
   using L = Lanes<N>;
-  const L apart2(4.0 * shell_radius_m_ * shell_radius_m_);
+  const L apart2(4.0 * scene_->robot.body_radius_m * scene_->robot.body_radius_m);
   const std::size_t robots = swarm.robots.size();
   // The lanes in which two bodies overlap (the same test as resolve_lane_contacts').
   int touching = 0;

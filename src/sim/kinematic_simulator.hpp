@@ -20,19 +20,19 @@
 // robot alone draws from s) and its own faults (Faults::of_robot(j)). A control step senses
 // every robot at the poses where the step starts, then commands every robot, then runs the
 // physics sub-steps, each of them moving every robot and then resolving the contacts.
-// - Shells: each robot is a vertical circle of radius r = the robot model's body_radius_m (the
-//   model has no separate shell). A sensor sees the nearest of the wall, the obstacles and the
-//   shells of the other robots (simulated at their poses, replayed at their paths' pose of the
-//   step). The lookup model takes the ray along the sensor's axis (the hit of
-//   sensor/ray_circle.hpp); when a shell is the nearest hit, at distance d within the table's
-//   reach, the sensor reads
-//       mean = far + rho (table(d) - far),   half-width = far_noise + rho (noise(d) - far_noise)
-//   with far, far_noise the table's values beyond its reach and rho = reflectance(epuck_shell) /
-//   reflectance(the table's surface) from the calibration's ir_ray reflectances (the table was
-//   measured on the wall, face-on, and has no notion of reflectance or incidence). The ray model
-//   casts its rays at the shells too (IrSensors, ShellCircles), each hit with the shell's
-//   reflectance and its incidence angle, through the wall's response. A robot whose sensors
-//   cannot reach a shell (centres farther apart than the sensors' reach plus r) does not test it.
+// - Shells (sensing): each other robot is the calibrated shell of rollout/robot_shells.hpp, a
+//   vertical circle of radius kEpuckShellRadiusM (35.5 mm, sensor/epuck_shell.hpp), the same
+//   in every fidelity; contacts below keep the body's radius r = body_radius_m (35.0 mm). A
+//   sensor sees the nearest of the wall, the obstacles and the shells of the other robots
+//   (simulated at their poses, replayed at their paths' pose of the step). The lookup model
+//   takes the ray along the sensor's axis (the hit of sensor/ray_circle.hpp, in lanes); when a
+//   shell is the nearest hit, at distance d within the table's reach, the sensor reads the
+//   table at d through shell_lookup_reading (rollout/robot_shells.hpp: the reflected part scaled
+//   by rho = reflectance(epuck_shell) / reflectance(the table's surface), the rule IrSensors'
+//   lookup model follows too). The ray model casts its rays at the shells too (IrSensors,
+//   ShellCircles: see_shells), each hit with the shell's reflectance and its incidence angle,
+//   through the wall's response. A robot whose sensors cannot reach a shell (centres farther
+//   apart than the sensors' reach plus the shell's radius) does not test it.
 // - Contacts (kinematic: positions only, headings unchanged): after each physics sub-step, every
 //   pair of robots whose centres are closer than 2 r, at distance d along the unit vector n from
 //   one to the other, is pushed apart along n by (2 r - d) / 2 each; a replayed robot is not
@@ -245,10 +245,8 @@ class KinematicSimulator final : public Simulator {
   std::array<LookupSensor, kIrSensorCount> lookup_{};
   LookupReach reach_;
   std::array<double, kIrSensorCount> lookup_reach_m_{};  // each table's last distance
-  double shell_radius_m_;                                // a robot's shell and body (body_radius_m)
   bool has_shell_reflectance_;    // the calibration holds the shell's reflectance
-  double shell_reflectance_ = 1;  // relative to the white wall (ir_ray)
-  double shell_ratio_ = 1;        // rho of the lookup model (see above)
+  double shell_reflectance_ = 1;  // the sensor model's (shell_reflectance: ray, or lookup's rho)
   double lookup_sees_m_ = 0;      // a shell farther than this from the centre is out of sight
   double rays_see_m_ = 0;         // the same for the ray model
   int steps_per_control_;

@@ -6,12 +6,16 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/rng.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/predict/predictor.hpp"
+#include "rollout/ir_sensors.hpp"
+#include "rollout/planar_scenery.hpp"
+#include "rollout/robot_shells.hpp"
 #include "sim/kinematic_simulator.hpp"
 #include "support/test_support.hpp"
 
@@ -283,6 +287,38 @@ TEST(KinematicSwarm, ReplayedNeighboursAreSeenWhereTheirPathsSay) {
     const Pose2 alone = sim.rollout(swarm.robots[0], 300, 1, 0, nullptr);
     EXPECT_LT(std::abs(alone.theta_rad), 0.05) << fidelity;  // it drives nearly straight
   }
+}
+
+// The lookup model reads another robot's shell by one rule in every fidelity
+// (shell_lookup_reading): the minimal simulator's lanes and IrSensors' lookup mode (that of a
+// rigid-body fidelity with sensor = lookup) agree, reading by reading, with a robot 40 to 80 mm
+// ahead of the sensors; and the rule scales the reflected part by the shell's ratio.
+TEST(KinematicSwarm, TheLookupModelReadsAShellAsIrSensorsDo) {
+  const Scene scene = quiet_swarm_scene("minimal");
+  const KinematicSimulator sim(scene);
+  std::vector<double> heights_m;
+  for (const IrMount& m : scene.robot.ir) heights_m.push_back(m.z_m);
+  const IrSensors sensors(scene, std::make_shared<PlanarScenery>(
+                                     scene.arena, nullptr, scene.calibration.source, heights_m));
+  const double rho = shell_reflectance(scene.calibration, SensorModel::lookup);
+  ASSERT_LT(rho, 0.9);  // a shell darker than the table's surface: the rule shows
+  int scaled = 0;
+  for (double ahead_m = 0.075; ahead_m <= 0.115; ahead_m += 0.01) {
+    const Pose2 at{0.0, 0.0, 0.0}, other{ahead_m, 0.005, 0.0};
+    Rng rng(1, 0);
+    ProximityReadings by_lanes, by_sensors, unscaled;
+    sim.read_sensors(at, rng, by_lanes, {other});
+    const double x[] = {other.x_m}, y[] = {other.y_m};
+    const ShellCircles shells{x, y, 1, scene.robot.body_height_m, rho};
+    sensors.read(RigidTransform::planar(at), rng, by_sensors, nullptr, &shells);
+    const ShellCircles white{x, y, 1, scene.robot.body_height_m, 1.0};
+    sensors.read(RigidTransform::planar(at), rng, unscaled, nullptr, &white);
+    for (int i = 0; i < kIrSensorCount; ++i) {
+      EXPECT_LE(std::abs(by_lanes[i] - by_sensors[i]), 1) << ahead_m << " sensor " << i;
+      scaled += by_sensors[i] < unscaled[i];
+    }
+  }
+  EXPECT_GT(scaled, 4);
 }
 
 // A replayed robot pushes a simulated one (standing still) along the line of their centres and

@@ -19,7 +19,6 @@
 #include "rollout/robot_shells.hpp"
 #include "rollout/rollout_draw.hpp"
 #include "rollout/swarm_start.hpp"
-#include "sensor/epuck_shell.hpp"
 #include "sim/bullet/scenery_impl.hpp"
 
 namespace foresight {
@@ -619,10 +618,10 @@ struct RobotRun {
 /// through `sensors`, its faults, its wheel gains' drift, its controller's command; at k = 0 a
 /// moving start sets its bodies rolling.
 void control_step(RobotRun& r, RobotBodies& bodies, const IrSensors& sensors, const Scene& scene,
-                  std::int64_t k) {
+                  std::int64_t k, const ShellCircles* shells) {
   const FaultEffect& effect = r.faults.at(k);
   r.refresh.at_step(k, effect, r.fault_rng, r.ir, [&](ProximityReadings& readings) {
-    sensors.read(to_rigid(bodies.body_pose()), r.rng, readings, r.ir_gains);
+    sensors.read(to_rigid(bodies.body_pose()), r.rng, readings, r.ir_gains, shells);
   });
   if (r.drift.advance(k, r.left_gain, r.right_gain)) r.motor.set_gains(r.left_gain, r.right_gain);
   r.command = r.motor.set_faulty_command(
@@ -750,19 +749,13 @@ void RigidBodySimulator::swarm_rollout(const SwarmStart& start, std::int64_t con
 
 void RigidBodySimulator::check_swarm_start(const SwarmStart& start) const {
   require_swarm_layout(*this, start, scene_->robot.body_radius_m);
-  if (start.robots.size() > 1 || !start.replayed.empty()) shell_reflectance();
+  if (start.robots.size() > 1 || !start.replayed.empty())
+    shell_reflectance(scene_->calibration, scene_->fidelity.sensor);
 }
 
 const FaultSchedule& RigidBodySimulator::faults_of(std::size_t robot) const {
   const auto named = robot_faults_.find(static_cast<int>(robot));
   return named != robot_faults_.end() ? named->second : every_robot_faults_;
-}
-
-double RigidBodySimulator::shell_reflectance() const {
-  const Scene& scene = *scene_;
-  return surface_reflectance(
-      scene.fidelity.sensor == SensorModel::ray ? &scene.calibration.ir_ray : nullptr,
-      kEpuckShellSurface, "another robot's shell", "a swarm", scene.calibration.source);
 }
 
 // The control steps of every robot together: all read their sensors at the step's start (the
@@ -786,29 +779,34 @@ void RigidBodySimulator::simulate(const SwarmStart& start, std::int64_t control_
   };
   for (const auto& r : runs) world.add_robot(X_WB(r->pose));
   for (const ReplayedRobot& r : start.replayed) world.add_replayed(X_WB(r.poses.front()));
-  // A swarm's sensors see the others' shells; a robot alone's see the scenery only.
-  std::unique_ptr<RobotShells> shells;
-  std::unique_ptr<IrSensors> swarm_sensors;
-  if (swarm) {
-    shells = std::make_unique<RobotShells>(*scenery_, static_cast<int>(robots + replayed),
-                                           scene_->robot.body_height_m, shell_reflectance());
-    swarm_sensors = std::make_unique<IrSensors>(
-        *scene_, std::shared_ptr<const RayCaster>(std::shared_ptr<void>(), shells.get()));
-  }
-  const IrSensors& sensors = swarm ? *swarm_sensors : *sensors_;
+  // A swarm's sensors see the others' shells where they are at the step's start; a robot
+  // alone's see the scenery only.
+  const double rho = swarm ? shell_reflectance(scene_->calibration, scene_->fidelity.sensor) : 1.0;
+  std::vector<double> shell_x(robots + replayed), shell_y(robots + replayed);
+  std::vector<double> view_x(robots + replayed), view_y(robots + replayed);
   const int physics_steps = m.steps_per_control * m.substeps;
   for (std::int64_t k = 0; k < control_steps; ++k) {
-    if (shells) {
-      for (std::size_t j = 0; j < robots; ++j)
-        shells->move(static_cast<int>(j), runs[j]->pose.x_m, runs[j]->pose.y_m);
-      for (std::size_t i = 0; i < replayed; ++i) {
-        const Pose2 p = replayed_pose(start.replayed[i], k, 0.0);
-        shells->move(static_cast<int>(robots + i), p.x_m, p.y_m);
-      }
+    for (std::size_t j = 0; j < robots; ++j) {
+      shell_x[j] = runs[j]->pose.x_m;
+      shell_y[j] = runs[j]->pose.y_m;
+    }
+    for (std::size_t i = 0; i < replayed; ++i) {
+      const Pose2 p = replayed_pose(start.replayed[i], k, 0.0);
+      shell_x[robots + i] = p.x_m;
+      shell_y[robots + i] = p.y_m;
     }
     for (std::size_t j = 0; j < robots; ++j) {
-      if (shells) shells->set_reader(static_cast<int>(j));
-      control_step(*runs[j], world.robot(j), sensors, *scene_, k);
+      // Robot j's view: the others' shells in index order, its own left out.
+      std::size_t n = 0;
+      for (std::size_t c = 0; c < robots + replayed; ++c) {
+        if (c == j) continue;
+        view_x[n] = shell_x[c];
+        view_y[n] = shell_y[c];
+        ++n;
+      }
+      const ShellCircles others{view_x.data(), view_y.data(), static_cast<int>(n),
+                                scene_->robot.body_height_m, rho};
+      control_step(*runs[j], world.robot(j), *sensors_, *scene_, k, swarm ? &others : nullptr);
     }
     for (int p = 0; p < physics_steps; ++p) {
       for (std::size_t j = 0; j < robots; ++j) {

@@ -44,10 +44,11 @@
 // kBodyFriction. Robot j draws from stream s + j kRobotStreamStride what a robot alone draws
 // from s, and has the scene's faults that name it or none. Every robot reads its sensors at the
 // start of a control step; its rays see the walls, the obstacles and the other robots' shells
-// (rollout/robot_shells.hpp: the calibrated shell's cylinder, at the others' poses then), never
-// its own body. The solver takes a swarm's contacts and hinges robot by robot in index order:
-// a robot that touches no other has the same bits whatever the others and their order; robots
-// in contact depend on their indices too (at the solver's tolerance), on nothing else.
+// (rollout/robot_shells.hpp through IrSensors: the calibrated shell's cylinder of 35.5 mm, as in
+// every fidelity, at the others' poses then; contacts are the chassis'), never its own body. The
+// solver takes a swarm's contacts and hinges robot by robot in index order: a robot that touches no
+// other has the same bits whatever the others and their order; robots in contact depend on their
+// indices too (at the solver's tolerance), on nothing else.
 //
 // Precision: Bullet runs in double (the Debian -float64 libraries): contacts of a 7 cm robot
 // resolved to fractions of a millimetre, 0.5 mm margins, an 0.8 m arena, thousands of steps per
@@ -95,13 +96,13 @@ class RigidBodySimulator final : public Simulator {
   /// and walls enclose it (a horizontal ray in each of 16 directions meets a wall).
   void check_start(const Pose2& pose) const override;
   /// Simulator::swarm_rollout: the robots together in one world (see above). Throws InputError
-  /// for no robot, or for a swarm with the ray sensor model whose calibration has no
-  /// reflectance for surface epuck_shell.
+  /// for no robot, or for a swarm whose calibration has no reflectance for the shell
+  /// (shell_reflectance, rollout/robot_shells.hpp).
   void swarm_rollout(const SwarmStart& start, std::int64_t control_steps, std::uint64_t seed,
                      std::uint64_t stream, Pose2* out,
                      std::vector<std::vector<TraceRow>>* traces) const override;
   /// Simulator::check_swarm_start (require_swarm_layout with the body's radius), and for a
-  /// swarm with the ray sensor model a reflectance for the shell in the calibration.
+  /// swarm a reflectance for the shell in the calibration (shell_reflectance).
   void check_swarm_start(const SwarmStart& start) const override;
 
   /// The chassis' rest pitch about the axle (rad, positive nose down) that starts use.
@@ -116,9 +117,6 @@ class RigidBodySimulator final : public Simulator {
                 std::uint64_t stream, Pose2* out, std::vector<TraceRow>* const* traces) const;
   /// The schedule of the faults that hit robot `robot` (0-based).
   const FaultSchedule& faults_of(std::size_t robot) const;
-  /// The calibrated reflectance of the others' shells (1 for the lookup sensor model); throws
-  /// InputError naming the calibration when it has none.
-  double shell_reflectance() const;
 
   std::shared_ptr<const Scene> scene_;         // everything the rollouts read; they own it together
   ProcessNoise noise_;                         // what each rollout draws once (rollout_draw.hpp)
