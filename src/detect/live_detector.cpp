@@ -112,10 +112,7 @@ void LiveDetector::add_frame(double t_s, const Pose2& pose, std::vector<Detectio
   if (!start_s_) start_s_ = t_s;
   // Windows start once the run has two frames (a run of one frame has none).
   if (frames_ < 2) return;
-  for (;;) {
-    try_start(false);
-    if (!try_close(false, closed)) break;
-  }
+  advance_windows([&] { try_start(false); }, [&] { return try_close(false, closed); });
   if (buffer_.size() > kPruneAbove) {
     // What is still needed: the frames around the current window's start, or once it has
     // started, around its end.
@@ -126,10 +123,7 @@ void LiveDetector::add_frame(double t_s, const Pose2& pose, std::vector<Detectio
 
 void LiveDetector::finish(std::vector<DetectionWindow>& closed) {
   if (frames_ < 2) return;
-  for (;;) {
-    try_start(true);
-    if (!try_close(true, closed)) break;
-  }
+  advance_windows([&] { try_start(true); }, [&] { return try_close(true, closed); });
   if (prediction_.valid()) prediction_.wait();
 }
 

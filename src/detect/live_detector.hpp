@@ -19,6 +19,16 @@
 
 namespace foresight {
 
+/// The windows' loop of a live detector (LiveDetector, LiveSwarmDetector): `start()` starts the
+/// current window's prediction when it can, `close()` closes the window when it can and says
+/// whether it did; both again while a window closes.
+template <class Start, class Close>
+void advance_windows(const Start& start, const Close& close) {
+  do {
+    start();
+  } while (close());
+}
+
 /// Slack on a window's ends, so that a run of exactly k periods has k windows although its
 /// times are rounded to the microsecond (pose_at counts times within 1 us of a frame as the
 /// frame, so a frame beyond t + kEndToleranceS means every frame pose_at(t) may use is in).

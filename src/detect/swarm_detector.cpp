@@ -113,10 +113,7 @@ void LiveSwarmDetector::add_frame(std::size_t robot, double t_s, const Pose2& po
   ++frames_;
   if (!start_s_) start_s_ = t_s;
   if (frames_ < 2) return;  // as LiveDetector: windows start once the run has two frames
-  for (;;) {
-    try_start(false);
-    if (!try_close(false, closed)) break;
-  }
+  advance_windows([&] { try_start(false); }, [&] { return try_close(false, closed); });
   if (track.size() > kPruneAbove) {
     // Needed: the frames from the current window's start (its replayed paths, and the last known
     // pose before it), or once its simulated prediction has started, from its end.
@@ -128,10 +125,7 @@ void LiveSwarmDetector::add_frame(std::size_t robot, double t_s, const Pose2& po
 
 void LiveSwarmDetector::finish(std::vector<SwarmWindow>& closed) {
   if (frames_ < 2) return;
-  for (;;) {
-    try_start(true);
-    if (!try_close(true, closed)) break;
-  }
+  advance_windows([&] { try_start(true); }, [&] { return try_close(true, closed); });
   if (predictions_.valid()) predictions_.wait();
 }
 

@@ -32,25 +32,10 @@ Scene quiet_swarm_scene(const std::string& fidelity) {
   return scene;
 }
 
-SwarmStart swarm_of(const std::vector<Pose2>& poses) {
-  SwarmStart s;
-  for (const Pose2& p : poses) s.robots.emplace_back(p);
-  return s;
-}
-
-bool same_bits(const Pose2& a, const Pose2& b) { return std::memcmp(&a, &b, sizeof(Pose2)) == 0; }
-
-double apart_m(const Pose2& a, const Pose2& b) { return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m); }
-
-/// The smallest distance between any two robots at any row of `traces`.
-double closest_approach_m(const std::vector<std::vector<TraceRow>>& traces) {
-  double closest = INFINITY;
-  for (std::size_t k = 0; k < traces[0].size(); ++k)
-    for (std::size_t i = 0; i < traces.size(); ++i)
-      for (std::size_t j = i + 1; j < traces.size(); ++j)
-        closest = std::min(closest, apart_m(traces[i][k].pose, traces[j][k].pose));
-  return closest;
-}
+using test::apart_m;
+using test::closest_approach_m;
+using test::same_bits;
+using test::swarm_of;
 
 /// Checks that `f` throws InputError whose message contains `fragment`.
 void expect_refusal(const std::function<void()>& f, const std::string& fragment) {

@@ -4,6 +4,7 @@
 // the bits of a double.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -98,6 +99,34 @@ inline std::uint64_t double_bits(double v) {
   std::uint64_t b;
   std::memcpy(&b, &v, sizeof b);
   return b;
+}
+
+/// Whether poses `a` and `b` are the same, bit for bit.
+inline bool same_bits(const Pose2& a, const Pose2& b) {
+  return double_bits(a.x_m) == double_bits(b.x_m) && double_bits(a.y_m) == double_bits(b.y_m) &&
+         double_bits(a.theta_rad) == double_bits(b.theta_rad);
+}
+
+/// The distance (m) between the centres of poses `a` and `b`.
+inline double apart_m(const Pose2& a, const Pose2& b) {
+  return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m);
+}
+
+/// The swarm of robots starting at `poses` (robot j at poses[j]), none replayed.
+inline SwarmStart swarm_of(const std::vector<Pose2>& poses) {
+  SwarmStart s;
+  for (const Pose2& p : poses) s.robots.push_back(StartPose{p});
+  return s;
+}
+
+/// The smallest distance (m) between any two robots at any row of `traces` (one a robot).
+inline double closest_approach_m(const std::vector<std::vector<TraceRow>>& traces) {
+  double closest = INFINITY;
+  for (std::size_t k = 0; k < traces[0].size(); ++k)
+    for (std::size_t i = 0; i < traces.size(); ++i)
+      for (std::size_t j = i + 1; j < traces.size(); ++j)
+        closest = std::min(closest, apart_m(traces[i][k].pose, traces[j][k].pose));
+  return closest;
 }
 
 /// Distance along a ray from (px, py), direction (ux, uy) (unit length), to the circle of

@@ -18,16 +18,10 @@
 namespace foresight::rigid_body_swarm_test {
 namespace {
 
-using test::double_bits;
-
-double distance_m(const Pose2& a, const Pose2& b) {
-  return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m);
-}
-
-bool same_bits(const Pose2& a, const Pose2& b) {
-  return double_bits(a.x_m) == double_bits(b.x_m) && double_bits(a.y_m) == double_bits(b.y_m) &&
-         double_bits(a.theta_rad) == double_bits(b.theta_rad);
-}
+using test::apart_m;
+using test::closest_approach_m;
+using test::same_bits;
+using test::swarm_of;
 
 void expect_same_trace(const std::vector<TraceRow>& a, const std::vector<TraceRow>& b,
                        const std::string& what) {
@@ -55,20 +49,6 @@ Scene constant_scene(WheelCommand command) {
   s.calibration.spread.process.clear();
   s.controller = std::make_shared<test::ConstantController>(command);
   return s;
-}
-
-SwarmStart swarm_of(std::initializer_list<Pose2> poses) {
-  SwarmStart s;
-  for (const Pose2& p : poses) s.robots.push_back(StartPose{p});
-  return s;
-}
-
-/// The smallest distance between the two robots' centres over their traces.
-double closest_m(const std::vector<std::vector<TraceRow>>& traces) {
-  double closest = INFINITY;
-  for (std::size_t k = 0; k < traces[0].size(); ++k)
-    closest = std::min(closest, distance_m(traces[0][k].pose, traces[1][k].pose));
-  return closest;
 }
 
 // Two bodies touch when their centres are 2 body radii apart. The bound below lets them come
@@ -167,7 +147,7 @@ TEST(RigidBodySwarm, RobotsThatNeverTouchHaveTheSameBitsInAnyOrder) {
     for (std::size_t k = 0; k < traces[0].size(); ++k)
       for (int i = 0; i < 3; ++i)
         for (int j = i + 1; j < 3; ++j)
-          ASSERT_GT(distance_m(traces[i][k].pose, traces[j][k].pose),
+          ASSERT_GT(apart_m(traces[i][k].pose, traces[j][k].pose),
                     2 * scene.robot.body_radius_m + kFaceToFaceM + 5e-3)
               << "they never touch";
   }
@@ -191,7 +171,7 @@ TEST(RigidBodySwarm, TwoRobotsFacingEachOtherTurnAwayAndNeverOverlap) {
     ASSERT_EQ(traces.size(), 2u);
     ASSERT_EQ(traces[0].size(), 400u);
     for (std::size_t k = 0; k < traces[0].size(); ++k)
-      ASSERT_GT(distance_m(traces[0][k].pose, traces[1][k].pose), 2 * r - kContactSlopM)
+      ASSERT_GT(apart_m(traces[0][k].pose, traces[1][k].pose), 2 * r - kContactSlopM)
           << "stream " << stream << ", step " << k;
     std::vector<TraceRow> alone;
     sim.rollout(start.robots[0], 250, 9, stream, &alone);
@@ -206,7 +186,7 @@ TEST(RigidBodySwarm, TwoRobotsFacingEachOtherTurnAwayAndNeverOverlap) {
     }
     EXPECT_LT(std::abs(wrap_angle(alone.back().pose.theta_rad)), 0.1) << "stream " << stream;
     // They moved apart again.
-    EXPECT_GT(distance_m(out[0], out[1]), closest_m(traces) + 0.02) << "stream " << stream;
+    EXPECT_GT(apart_m(out[0], out[1]), closest_approach_m(traces) + 0.02) << "stream " << stream;
   }
 }
 
@@ -225,9 +205,9 @@ TEST(RigidBodySwarm, TwoRobotsPushedIntoContactDoNotInterpenetrate) {
       std::vector<std::vector<TraceRow>> traces;
       sim.swarm_rollout(start, 500, 1, 0, out, &traces);
       for (std::size_t k = 0; k < traces[0].size(); ++k)
-        ASSERT_GT(distance_m(traces[0][k].pose, traces[1][k].pose), 2 * r - kContactSlopM)
+        ASSERT_GT(apart_m(traces[0][k].pose, traces[1][k].pose), 2 * r - kContactSlopM)
             << "step " << k << ", heading " << heading;
-      EXPECT_LT(distance_m(out[0], out[1]), 2 * r + kFaceToFaceM) << "they met and stayed there";
+      EXPECT_LT(apart_m(out[0], out[1]), 2 * r + kFaceToFaceM) << "they met and stayed there";
       // Pushing as hard as each other, they stay about where they met (within 1 cm).
       EXPECT_LT(std::hypot(out[0].x_m + out[1].x_m, out[0].y_m + out[1].y_m) / 2, 0.01);
     }
@@ -254,7 +234,7 @@ TEST(RigidBodySwarm, FiveRobotsInTheArenaNeverOverlap) {
     for (std::size_t k = 0; k < traces[0].size(); ++k)
       for (int i = 0; i < 5; ++i)
         for (int j = i + 1; j < 5; ++j) {
-          const double d = distance_m(traces[i][k].pose, traces[j][k].pose);
+          const double d = apart_m(traces[i][k].pose, traces[j][k].pose);
           closest = std::min(closest, d);
           ASSERT_GT(d, 2 * r - kContactSlopM) << "robots " << i << ", " << j << ", step " << k;
         }
@@ -282,7 +262,7 @@ TEST(RigidBodySwarm, AReplayedRobotIsSeenAndTurnedFrom) {
   double closest = INFINITY;
   for (const TraceRow& t : traces[0]) {
     front = std::max({front, t.ir[0], t.ir[7]});
-    closest = std::min(closest, distance_m(t.pose, parked));
+    closest = std::min(closest, apart_m(t.pose, parked));
   }
   EXPECT_GT(front, 1000);
   EXPECT_GT(closest, 2 * scene.robot.body_radius_m - kContactSlopM);
@@ -305,9 +285,9 @@ TEST(RigidBodySwarm, AReplayedRobotIsNotPushed) {
   std::vector<std::vector<TraceRow>> traces;
   sim.swarm_rollout(start, 400, 1, 0, &out, &traces);
   double closest = INFINITY;
-  for (const TraceRow& t : traces[0]) closest = std::min(closest, distance_m(t.pose, parked));
+  for (const TraceRow& t : traces[0]) closest = std::min(closest, apart_m(t.pose, parked));
   EXPECT_GT(closest, 2 * r - kContactSlopM);
-  EXPECT_LT(distance_m(out, parked), 2 * r + kFaceToFaceM);  // still against it after 4 s
+  EXPECT_LT(apart_m(out, parked), 2 * r + kFaceToFaceM);  // still against it after 4 s
 }
 
 TEST(RigidBodySwarm, AReplayedRobotMovingAlongItsPathPushesTheOthers) {
@@ -325,7 +305,7 @@ TEST(RigidBodySwarm, AReplayedRobotMovingAlongItsPathPushesTheOthers) {
   sim.swarm_rollout(start, 300, 1, 0, &out, &traces);
   for (std::size_t k = 0; k < traces[0].size(); ++k) {
     const Pose2& at = mover.poses[std::min<std::size_t>(k + 1, mover.poses.size() - 1)];
-    ASSERT_GT(distance_m(traces[0][k].pose, at), 2 * r - kContactSlopM) << "step " << k;
+    ASSERT_GT(apart_m(traces[0][k].pose, at), 2 * r - kContactSlopM) << "step " << k;
   }
   EXPECT_GT(out.x_m, 0.02);  // pushed along +x, ahead of the path's end (0.05, 0.01)
 }
