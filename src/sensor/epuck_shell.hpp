@@ -12,6 +12,8 @@ inline constexpr const char* kEpuckShellSurface = "epuck_shell";
 
 /// Radius (m) of the shell: a vertical cylinder of 35.5 mm, the set-up of the shell sweep that
 /// ../shared/data/recorded/README.md describes (a fact of the measurement, not a fitted value).
+/// Every fidelity's sensors see another robot as this cylinder (rollout/robot_shells.hpp);
+/// contacts keep the robot model's body radius (body_radius_m, 35.0 mm).
 inline constexpr double kEpuckShellRadiusM = 0.0355;
 
 }  // namespace foresight
