@@ -123,14 +123,14 @@ target_link_libraries(foresight_internal
 # file is compiled as part of a unity batch, so it is compiled alone.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/sim/bullet/rigid_body_simulator.cpp
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-# Where the shipped files (models, calibration, scripts, sample data) are: DATADIR/foresight in
-# the nearest folder above the library or program that holds the library's code (PREFIX for
-# PREFIX/lib/libforesight.so, PREFIX/bin/foresight and the installed Python module alike). The
-# build tree mirrors the installed layout with links to the source folders, so the same
-# relative path serves both.
+# Where the shipped files (models, calibration, scripts, sample data, the live page in web/) are:
+# DATADIR/foresight in the nearest folder above the library or program that holds the library's
+# code (PREFIX for PREFIX/lib/libforesight.so, PREFIX/bin/foresight and the installed Python
+# module alike). The build tree mirrors the installed layout with links to the source folders,
+# so the same relative path serves both.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/io/shipped_files.cpp PROPERTIES
   COMPILE_DEFINITIONS FORESIGHT_DATA_DIR="${CMAKE_INSTALL_DATADIR}/foresight")
-set(FORESIGHT_SHIPPED_FOLDERS models calibration scripts data)
+set(FORESIGHT_SHIPPED_FOLDERS models calibration scripts data web)
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/foresight)
 foreach(folder ${FORESIGHT_SHIPPED_FOLDERS})
   file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${folder}
@@ -164,6 +164,14 @@ target_include_directories(foresight_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
 target_compile_options(foresight_cli PRIVATE ${FORESIGHT_WARNINGS})
 target_link_libraries(foresight_cli PRIVATE foresight_internal CLI11::CLI11
   $<$<BOOL:${FORESIGHT_BUILD_BENCH}>:foresight_bench_suite>)
+# detect --follow --serve's HTTP server (src/cli/live_server.cpp, the one file that includes
+# it): Debian's libcpp-httplib-dev, a compiled library found through pkg-config. That file is
+# compiled alone, so httplib's header stays out of the command's unity batch.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPPHTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib>=0.11)
+target_link_libraries(foresight_cli PRIVATE PkgConfig::CPPHTTPLIB)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/cli/live_server.cpp
+  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # The Python module (src/python/module.cpp): built whenever pybind11 and Python's development
 # files are found (Debian: pybind11-dev, python3-dev; at run time python3-numpy and python3-yaml)
@@ -197,8 +205,8 @@ if(FORESIGHT_BUILD_PYTHON AND NOT FORESIGHT_SANITIZE)
 endif()
 
 # Installed: cmake --install build --prefix P gives P/bin/foresight, the library, its public
-# headers, P/share/foresight (models, calibration, plotting scripts, sample data), the CMake
-# package foresight::foresight (find_package(foresight)) and foresight.pc.
+# headers, P/share/foresight (models, calibration, plotting scripts, sample data, the live page),
+# the CMake package foresight::foresight (find_package(foresight)) and foresight.pc.
 install(TARGETS foresight EXPORT foresightTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
@@ -206,7 +214,7 @@ install(TARGETS foresight_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The public headers only (the internal ones are in src/), and the generated export macro.
 install(DIRECTORY include/foresight ${CMAKE_BINARY_DIR}/include/foresight
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY models calibration DESTINATION ${CMAKE_INSTALL_DATADIR}/foresight)
+install(DIRECTORY models calibration web DESTINATION ${CMAKE_INSTALL_DATADIR}/foresight)
 install(DIRECTORY data/sample DESTINATION ${CMAKE_INSTALL_DATADIR}/foresight/data)
 install(FILES scripts/plot_figures.py scripts/plot_bench.py
   DESTINATION ${CMAKE_INSTALL_DATADIR}/foresight/scripts)

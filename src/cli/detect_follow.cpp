@@ -5,9 +5,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli/live_server.hpp"
 #include "core/checks.hpp"
 #include "detect/live_monitor.hpp"
 #include "detect/swarm_detector.hpp"
@@ -59,6 +61,10 @@ void add_follow_flags(CLI::App& cmd, FollowFlags& f) {
                  "with --follow: a body with no frame for this long of the stream's time is "
                  "reported lost (s)")
       ->capture_default_str();
+  cmd.add_option("--serve", f.serve,
+                 "with --follow: serve a live page of the run at http://HOST:PORT/ (e.g. "
+                 "127.0.0.1:8080; ':PORT' is 127.0.0.1): the arena, each robot's track, "
+                 "predictions and p-values, and its records as Server-Sent Events at /events");
 }
 
 namespace {
@@ -116,8 +122,18 @@ class InterruptibleStream {
 class FollowReport {
  public:
   FollowReport(const BodyStream& stream, const DetectorSettings& settings,
-               std::optional<double> onset_s, bool json)
-      : stream_(stream), settings_(settings), onset_s_(onset_s), json_(json) {}
+               std::optional<double> onset_s, bool json, LiveServer* server)
+      : stream_(stream), settings_(settings), onset_s_(onset_s), json_(json), server_(server) {}
+
+  /// Whether the run's records are made (printed with --json, served with --serve).
+  bool records() const { return json_ || server_ != nullptr; }
+
+  /// One record: printed with --json, handed to the live page with --serve.
+  void record(const nlohmann::json& j) const {
+    const std::string line = j.dump();
+    if (json_) write_record(line);
+    if (server_ != nullptr) server_->publish(line);
+  }
 
   void header(const Scene& scene) const {
     if (json_) return;
@@ -140,7 +156,7 @@ class FollowReport {
     const DetectionWindow& w = *e.window;
     while (alarms_.size() <= e.body) alarms_.emplace_back(onset_s_);
     alarms_[e.body].add(w.t0_s, w.t1_s, w.skipped, w.fault);
-    if (json_) {
+    if (records()) {
       nlohmann::json j = window_json(w, false);
       j["event"] = "window";
       j["body"] = name;
@@ -148,10 +164,9 @@ class FollowReport {
       // From reading the frame that closed the window to this record.
       j["verdict_latency_s"] =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - e.read_at).count();
-      write_record(j.dump());
-    } else {
-      write_record(window_text_row(w, &name));
+      record(j);
     }
+    if (!json_) write_record(window_text_row(w, &name));
     if (w.skipped) {  // a gap in the tracking (or a start the model refuses)
       std::fprintf(stderr, "detect: body '%s', window %d (t = %.2f to %.2f s) skipped: %s\n",
                    name.c_str(), w.index, w.t0_s, w.t1_s, w.skip_reason.c_str());
@@ -164,6 +179,13 @@ class FollowReport {
     }
   }
 
+  /// Says on stderr how many records the live page did not get (its hand-over queue was full).
+  void say_what_was_not_served() const {
+    if (server_ == nullptr || server_->dropped() == 0) return;
+    std::fprintf(stderr, "detect: --serve: %zu record(s) were not served (the page fell behind)\n",
+                 server_->dropped());
+  }
+
   /// The latency of body `index` (run_alarms' rule); unset without an alarm after the onset.
   std::optional<double> latency_s(std::size_t index) const {
     return index < alarms_.size() ? alarms_[index].alarms().latency_s : std::nullopt;
@@ -174,29 +196,26 @@ class FollowReport {
     const bool lost = e.kind == LiveEvent::Kind::lost;
     std::fprintf(stderr, "detect: body '%s' %s (its last frame at t = %.3f s; stream at %.3f s)\n",
                  name.c_str(), lost ? "lost" : "tracked again", e.last_frame_s, e.stream_s);
-    if (!json_) return;
-    write_record(nlohmann::json{{"event", lost ? "lost" : "found"},
-                                {"body", name},
-                                {"last_frame_s", e.last_frame_s},
-                                {"stream_s", e.stream_s},
-                                {"decided_at_s", unix_time_s()}}
-                     .dump());
+    if (!records()) return;
+    record(nlohmann::json{{"event", lost ? "lost" : "found"},
+                          {"body", name},
+                          {"last_frame_s", e.last_frame_s},
+                          {"stream_s", e.stream_s},
+                          {"decided_at_s", unix_time_s()}});
   }
 
   const BodyStream& stream_;
   const DetectorSettings& settings_;
   std::optional<double> onset_s_;
   bool json_;
+  LiveServer* server_;
   std::vector<AlarmTally> alarms_;
 };
 
-/// The summary record of a live run.
-nlohmann::json follow_summary(const FollowRun& r, const Scene& scene,
-                              const DetectorSettings& settings, const BodyStream& stream,
-                              const std::vector<LiveBodySummary>& summaries,
-                              const FollowReport& report, bool signalled) {
+/// What a live run's first and last records both say of it: its settings, stream and onset.
+nlohmann::json follow_settings_json(const FollowRun& r, const Scene& scene,
+                                    const DetectorSettings& settings, const BodyStream& stream) {
   nlohmann::json s = settings_json(r.common, scene);
-  s["event"] = "summary";
   s["tracking"] = stream.source();
   s["format"] = stream.format();
   s["period_s"] = settings.period_s;
@@ -204,15 +223,45 @@ nlohmann::json follow_summary(const FollowRun& r, const Scene& scene,
   s["smooth_windows"] = settings.smooth_windows;
   add_scoring_json(s, settings.score, settings.threshold, settings.max_gap_s,
                    settings.position_noise_m);
-  s["ended_by"] = signalled ? "signal" : "end of input";
-  s["bad_lines"] = stream.problems().bad_lines;
-  s["dropped_frames"] = stream.problems().dropped_frames;
-  s["skipped_body_frames"] = stream.problems().skipped_bodies;
   s["onset_s"] = optional_json(r.onset_s);
   if (r.swarm) {
     s["swarm"] = true;
     s["neighbours"] = to_string(r.neighbours);
   }
+  return s;
+}
+
+/// The live page of a run (--serve), bound before its stream is opened; none without --serve.
+std::unique_ptr<LiveServer> open_live_page(const FollowRun& r) {
+  if (r.follow.serve.empty()) return nullptr;
+  auto server = std::make_unique<LiveServer>(parse_serve_address(r.follow.serve));
+  std::fprintf(stderr, "detect: the live page is at %s\n", server->url().c_str());
+  return server;
+}
+
+/// Hands the live page its first record, which only the page gets (it is not among the JSON
+/// Lines): the settings, the stream's bodies and the arena's radius, to draw it to scale.
+void publish_live_settings(LiveServer* page, const FollowRun& r, const Scene& scene,
+                           const DetectorSettings& settings, const BodyStream& stream) {
+  if (page == nullptr) return;
+  nlohmann::json s = follow_settings_json(r, scene, settings, stream);
+  s["event"] = "settings";
+  s["bodies"] = stream.bodies();
+  s["arena_radius_m"] = scene.arena.radius_m;
+  page->publish(s.dump());
+}
+
+/// The summary record of a live run.
+nlohmann::json follow_summary(const FollowRun& r, const Scene& scene,
+                              const DetectorSettings& settings, const BodyStream& stream,
+                              const std::vector<LiveBodySummary>& summaries,
+                              const FollowReport& report, bool signalled) {
+  nlohmann::json s = follow_settings_json(r, scene, settings, stream);
+  s["event"] = "summary";
+  s["ended_by"] = signalled ? "signal" : "end of input";
+  s["bad_lines"] = stream.problems().bad_lines;
+  s["dropped_frames"] = stream.problems().dropped_frames;
+  s["skipped_body_frames"] = stream.problems().skipped_bodies;
   s["bodies"] = nlohmann::json::array();
   for (std::size_t k = 0; k < summaries.size(); ++k) {
     s["bodies"].push_back(live_body_json(summaries[k], report.latency_s(k)));
@@ -247,11 +296,9 @@ void end_follow(const FollowRun& r, const Scene& scene, const DetectorSettings& 
   nlohmann::json s =
       follow_summary(r, scene, settings, *stream, summaries, report, stream.signalled());
   s["wall_time_s"] = wall_s;
-  if (r.common.json) {
-    write_record(s.dump());
-    return;
-  }
-  print_summary_text(s, *stream, wall_s);
+  if (report.records()) report.record(s);
+  if (!r.common.json) print_summary_text(s, *stream, wall_s);
+  report.say_what_was_not_served();
 }
 
 /// Each robot of a followed swarm at the end of the run.
@@ -289,6 +336,7 @@ void run_swarm_follow(const FollowRun& r) {
   warn_without_process_noise(scene);
   const DetectorSettings settings = follow_settings(r, scene);
   const auto simulator = make_simulator(scene);
+  const std::unique_ptr<LiveServer> page = open_live_page(r);
   const InterruptibleStream stream(r, scene);
   if (stream->format() == "poses" && r.bodies.size() > 1) {
     throw InputError::in_file(stream->source(), "--swarm: a pose CSV holds one body, not the " +
@@ -296,8 +344,9 @@ void run_swarm_follow(const FollowRun& r) {
   }
   LiveSwarmDetector detector(*simulator, settings, r.neighbours, r.bodies.size(), stream->source());
   const auto t0 = std::chrono::steady_clock::now();
-  FollowReport report(*stream, settings, r.onset_s, r.common.json);
+  FollowReport report(*stream, settings, r.onset_s, r.common.json, page.get());
   report.header(scene);
+  publish_live_settings(page.get(), r, scene, settings, *stream);
   // The stream's bodies are the named ones, in order (open_followed asks for them): robot k is
   // the stream's body k.
   std::vector<bool> lost(r.bodies.size(), false);
@@ -341,6 +390,7 @@ void run_swarm_follow(const FollowRun& r) {
 void run_follow(const FollowRun& r) {
   require_in_open_closed("quiet_s", r.follow.quiet_s, 0.0, kMaxQuietS, "s");
   if (r.onset_s && !std::isfinite(*r.onset_s)) throw InputError("--onset: must be finite");
+  if (!r.follow.serve.empty()) parse_serve_address(r.follow.serve);  // refused before the model
   if (r.swarm) {
     run_swarm_follow(r);
     return;
@@ -352,11 +402,13 @@ void run_follow(const FollowRun& r) {
   const auto simulator = make_simulator(scene);
   LiveMonitor monitor(*simulator, settings, r.follow.lost_after_s);
 
+  const std::unique_ptr<LiveServer> page = open_live_page(r);
   const InterruptibleStream stream(r, scene);
 
   const auto t0 = std::chrono::steady_clock::now();
-  FollowReport report(*stream, settings, r.onset_s, r.common.json);
+  FollowReport report(*stream, settings, r.onset_s, r.common.json, page.get());
   report.header(scene);
+  publish_live_settings(page.get(), r, scene, settings, *stream);
   monitor.run(*stream, [&](const LiveEvent& e) { report.event(e); });
   end_follow(r, scene, settings, stream, monitor.summary(*stream), report, t0);
 }

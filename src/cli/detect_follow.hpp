@@ -16,9 +16,10 @@ struct FollowFlags {
   bool follow = false;
   double quiet_s = 5.0;       ///< a followed file ends after this long without growing
   double lost_after_s = 2.0;  ///< a body is lost after this long without a frame
+  std::string serve;          ///< HOST:PORT of the live page (--serve); "" serves none
 };
 
-/// Adds --follow, --quiet and --lost-after to `cmd`.
+/// Adds --follow, --quiet, --lost-after and --serve to `cmd`.
 void add_follow_flags(CLI::App& cmd, FollowFlags& flags);
 
 /// What a live run is asked.
@@ -38,7 +39,9 @@ struct FollowRun {
 /// SIGTERM, printing each window as it closes, bodies lost and found, and a summary. Throws
 /// InputError for bad flags or a stream it cannot read (its header, or too many bad lines in a
 /// row); a bad line is reported on stderr and skipped. With `swarm`, the named bodies are one
-/// swarm's robots (LiveSwarmDetector): the windows of detect --swarm on the same frames.
+/// swarm's robots (LiveSwarmDetector): the windows of detect --swarm on the same frames. With
+/// `follow.serve`, the records also go to a live page (LiveServer), bound before the stream is
+/// opened; a bad address or one that cannot be bound is an InputError naming --serve.
 void run_follow(const FollowRun& run);
 
 }  // namespace foresight::cli
