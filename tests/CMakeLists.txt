@@ -98,3 +98,18 @@ if(NOT FORESIGHT_SANITIZE)
   set_tests_properties(Engines.GnuParallelGivesTheSerialRunsBits Engines.SlurmArrayGivesTheSerialRunsBits
     PROPERTIES COST 1000)
 endif()
+
+# The live page (detect --follow --serve, tests/live): the server's refusals, and the page in
+# headless Chromium showing what the run's records say. Debian's Python runs it, where Debian's
+# python3-selenium is (with chromium and chromium-driver, from scripts/setup).
+if(EXISTS /usr/bin/python3)
+  set(FORESIGHT_DEBIAN_PYTHON /usr/bin/python3)
+else()
+  set(FORESIGHT_DEBIAN_PYTHON ${Python3_EXECUTABLE})
+endif()
+add_test(NAME Live.ThePageShowsWhatTheRecordsSayAndTheServerRefusesTheRest
+         COMMAND ${FORESIGHT_DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider -rs
+                 ${CMAKE_CURRENT_SOURCE_DIR}/live)
+set_tests_properties(Live.ThePageShowsWhatTheRecordsSayAndTheServerRefusesTheRest PROPERTIES
+  ENVIRONMENT "FORESIGHT_CLI=$<TARGET_FILE:foresight_cli>;FORESIGHT_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared;FORESIGHT_BUILD_DIR=${CMAKE_BINARY_DIR};FORESIGHT_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mesh-cache"
+  TIMEOUT 120)
