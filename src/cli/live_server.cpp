@@ -93,6 +93,7 @@ struct LiveServer::Impl {
   bool closing = false;  ///< no record will follow: streams end once they have sent all
 
   std::atomic<int> streams{0};
+  std::atomic<bool> listened{false};  ///< the listener has returned
   std::thread distributor, listener;
 
   void distribute() {
@@ -210,7 +211,13 @@ LiveServer::LiveServer(const ServeAddress& address, const LiveServerLimits& limi
                      (e != 0 ? std::strerror(e) : "the address cannot be bound"));
   }
   s.distributor = std::thread([&s] { s.distribute(); });
-  s.listener = std::thread([&s] { s.server.listen_after_bind(); });
+  s.listener = std::thread([&s] {
+    s.server.listen_after_bind();
+    s.listened = true;
+  });
+  // Until it runs, httplib's stop() would not end it (and the destructor would wait forever).
+  while (!s.server.is_running() && !s.listened)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
 }
 
 LiveServer::~LiveServer() {
