@@ -8,7 +8,8 @@
 //
 // The contract scripts and tests read (../shared/spec/cli.md): each robot's marker is an element
 // with data-body="NAME", data-alarm ("true" once the robot has been flagged in the run, latched;
-// "false" until then) and data-p-value (its latest window's p-value; "" before its first one).
+// "false" until then) and data-p-value (the p-value of its latest scored window; "" before its
+// first; a skipped window has none).
 "use strict";
 
 /// Recent track: how many window ends each robot's line keeps.

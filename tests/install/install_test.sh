@@ -15,9 +15,15 @@ cmake --install "$build" --prefix "$tmp/installed" >/dev/null
 mv "$tmp/installed" "$tmp/moved"
 prefix=$tmp/moved
 for f in bin/foresight include/foresight/predict/predictor.hpp share/foresight/models/epuck/epuck.urdf \
-  share/foresight/calibration/epuck.yaml share/foresight/scripts/plot_figures.py; do
+  share/foresight/calibration/epuck.yaml share/foresight/scripts/plot_figures.py \
+  share/foresight/web/live.html share/foresight/web/live.js share/foresight/web/live.css; do
   [ -e "$prefix/$f" ] || fail "$f is not installed"
 done
+# The moved command finds its live page's files (detect --follow --serve reads them at start).
+port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+printf 't_s,body,x_m,y_m,heading_rad\n' |
+  "$prefix/bin/foresight" detect --follow --tracking - --body all --serve "127.0.0.1:$port" \
+    >/dev/null 2>"$tmp/serve.err" || fail "the moved command cannot serve its page: $(cat "$tmp/serve.err")"
 # Only the public API is installed: no process plumbing (io/), no simulator internals; and each
 # header compiles alone against the installed tree (it includes only public headers and std).
 for internal in io core/rng.hpp control/fault_runtime.hpp; do  # a folder and two headers of src/
