@@ -5,15 +5,25 @@ and 4 bodies, with the minimal and raycast presets at 100 rollouts. Each window 
 verdict_latency_s is the time from reading the frame that closed the window to writing the
 record. Writes bench/results/live_latency.json and .md.
 
-usage: bench/live/latency.py [--foresight build/foresight] [--seconds 60]
+With --serve: the cost of `detect --follow --serve` instead, on the recorded swarm run
+(../shared/data/recorded/swarm/fault_epuck2_at_60s: 5 robots, `--swarm`, minimal, 100 rollouts,
+period 5 s, `replay --rate 4`): the verdict latency without --serve, with --serve and no client,
+and with --serve and a client reading /events the whole run, the three runs interleaved
+--repeats times. Writes bench/results/live_latency_serve.json and .md.
+
+usage: bench/live/latency.py [--foresight build/foresight] [--seconds 60] [--serve [--repeats 3]]
 """
 import argparse
+import http.client
 import json
 import os
+import socket
 import statistics
 import subprocess
 import sys
 import tempfile
+import threading
+import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
@@ -74,11 +84,90 @@ def measure(foresight, stream, fidelity):
     return lat
 
 
+SWARM = os.path.join(ROOT, "../shared/data/recorded/swarm/fault_epuck2_at_60s.tracking.csv")
+
+
+def read_events(port, stop, received):
+    """A client of /events that reads every record until the run ends."""
+    deadline = time.monotonic() + 10
+    while not stop.is_set() and time.monotonic() < deadline:
+        try:
+            c = http.client.HTTPConnection("127.0.0.1", port, timeout=30)
+            c.request("GET", "/events")
+            r = c.getresponse()
+            for line in r:
+                if line.startswith(b"data: "):
+                    received.append(line)
+            return
+        except OSError:
+            time.sleep(0.01)
+
+
+def measure_swarm(foresight, mode):
+    """Verdict latencies (s) of the swarm run: mode "off", "served" (no client) or "watched"."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    bodies = " ".join(f"--body epuck{k}" for k in range(1, 6))
+    serve = "" if mode == "off" else f" --serve 127.0.0.1:{port}"
+    cmd = (f"'{foresight}' replay --tracking '{SWARM}' --rate 4 | '{foresight}' detect --follow "
+           f"--swarm --tracking - {bodies} --samples 100 --period 5 --json{serve}")
+    stop, received = threading.Event(), []
+    client = None
+    if mode == "watched":
+        client = threading.Thread(target=read_events, args=(port, stop, received))
+        client.start()
+    out = subprocess.run(["/bin/sh", "-c", cmd], check=True, capture_output=True, text=True).stdout
+    stop.set()
+    if client:
+        client.join()
+        assert len(received) == len(out.splitlines()) + 1, "the client missed records"
+    recs = [json.loads(l) for l in out.splitlines()]
+    return [r["verdict_latency_s"] for r in recs if r.get("event") == "window"]
+
+
+def serve_main(a):
+    with open("/proc/loadavg") as f:
+        load = f.read().split()[0]
+    lat = {"off": [], "served": [], "watched": []}
+    for _ in range(a.repeats):
+        for mode in lat:
+            lat[mode] += measure_swarm(a.foresight, mode)
+    results = []
+    for mode, values in lat.items():
+        ms = sorted(1000.0 * x for x in values)
+        r = {"serve": mode, "windows": len(ms), "median_ms": statistics.median(ms),
+             "p95_ms": ms[min(len(ms) - 1, int(0.95 * len(ms)))], "max_ms": ms[-1]}
+        results.append(r)
+        print(json.dumps(r), flush=True)
+    doc = {"load_average_1min": float(load), "nproc": os.cpu_count(), "repeats": a.repeats,
+           "run": os.path.basename(SWARM), "results": results}
+    with open(os.path.join(ROOT, "bench/results/live_latency_serve.json"), "w") as f:
+        json.dump(doc, f, indent=1)
+    names = {"off": "without --serve", "served": "--serve, no client",
+             "watched": "--serve, a client reading /events"}
+    with open(os.path.join(ROOT, "bench/results/live_latency_serve.md"), "w") as f:
+        f.write(f"Verdict latency of `detect --follow --swarm` with and without `--serve` (the "
+                f"recorded swarm run {os.path.basename(SWARM)}, 5 robots, minimal, 100 rollouts, "
+                f"period 5 s, `replay --rate 4`, {a.repeats} runs of each interleaved; load "
+                f"average {load} at the start, {os.cpu_count()} cores). Made by "
+                f"`bench/live/latency.py --serve`.\n\n")
+        f.write("| serving | windows | median ms | p95 ms | max ms |\n|---|---|---|---|---|\n")
+        for r in results:
+            f.write(f"| {names[r['serve']]} | {r['windows']} | {r['median_ms']:.2f} | "
+                    f"{r['p95_ms']:.2f} | {r['max_ms']:.2f} |\n")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--foresight", default=os.path.join(ROOT, "build/foresight"))
     ap.add_argument("--seconds", type=float, default=60.0)
+    ap.add_argument("--serve", action="store_true",
+                    help="measure detect --follow --swarm with and without --serve instead")
+    ap.add_argument("--repeats", type=int, default=3)
     a = ap.parse_args()
+    if a.serve:
+        return serve_main(a)
     runs = recorded_runs()
     with open("/proc/loadavg") as f:
         load = f.read().split()[0]
