@@ -27,8 +27,9 @@ constexpr std::uint64_t kMaxAssetBytes = 4u << 20;
 /// How long an event stream waits for a record before it looks again (whether the client is
 /// still there, whether the run has ended).
 constexpr auto kStreamPoll = std::chrono::milliseconds(250);
-/// A stream with nothing to send for this long sends an SSE comment, which finds a client gone.
-constexpr auto kHeartbeat = std::chrono::seconds(10);
+/// A stream with nothing to send for this long sends an SSE comment (3 bytes): writing is how
+/// a client gone is found (its slot is free again a write or two later).
+constexpr auto kHeartbeat = std::chrono::seconds(1);
 /// How long the end of a run waits for its clients to receive the last records.
 constexpr auto kDrainTime = std::chrono::seconds(1);
 

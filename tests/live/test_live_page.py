@@ -134,7 +134,7 @@ def test_the_server_serves_its_page_files_and_stream_and_nothing_else(waiting_ru
     assert get(port, "/", "POST")[0] in (400, 404, 405)  # no other method is served
 
 
-def test_more_event_streams_than_it_serves_are_refused_and_a_silent_client_costs_nothing(
+def test_more_event_streams_than_it_serves_are_refused_and_slots_come_back_when_clients_go(
         waiting_run):
     port, p = waiting_run
     streams = []
@@ -225,7 +225,7 @@ def test_the_page_marks_the_faulty_robot_as_the_records_say_and_rebuilds_after_a
     driver = chromium()  # started before the run: the run does not wait for the browser
     try:
         port = free_port()
-        replay = subprocess.Popen([CLI, "replay", "--tracking", RUN, "--rate", "10"],
+        replay = subprocess.Popen([CLI, "replay", "--tracking", RUN, "--rate", "20"],
                                   stdout=subprocess.PIPE)
         detect = start_detect(f"127.0.0.1:{port}", replay.stdout)
         replay.stdout.close()
