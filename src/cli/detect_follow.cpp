@@ -233,8 +233,8 @@ nlohmann::json follow_settings_json(const FollowRun& r, const Scene& scene,
 
 /// The live page of a run (--serve), bound before its stream is opened; none without --serve.
 std::unique_ptr<LiveServer> open_live_page(const FollowRun& r) {
-  if (r.follow.serve.empty()) return nullptr;
-  auto server = std::make_unique<LiveServer>(parse_serve_address(r.follow.serve));
+  if (!r.follow.serve) return nullptr;
+  auto server = std::make_unique<LiveServer>(parse_serve_address(*r.follow.serve));
   std::fprintf(stderr, "detect: the live page is at %s\n", server->url().c_str());
   return server;
 }
@@ -390,7 +390,7 @@ void run_swarm_follow(const FollowRun& r) {
 void run_follow(const FollowRun& r) {
   require_in_open_closed("quiet_s", r.follow.quiet_s, 0.0, kMaxQuietS, "s");
   if (r.onset_s && !std::isfinite(*r.onset_s)) throw InputError("--onset: must be finite");
-  if (!r.follow.serve.empty()) parse_serve_address(r.follow.serve);  // refused before the model
+  if (r.follow.serve) parse_serve_address(*r.follow.serve);  // refused before the model
   if (r.swarm) {
     run_swarm_follow(r);
     return;

@@ -14,9 +14,9 @@ namespace foresight::cli {
 /// The flags of a live run.
 struct FollowFlags {
   bool follow = false;
-  double quiet_s = 5.0;       ///< a followed file ends after this long without growing
-  double lost_after_s = 2.0;  ///< a body is lost after this long without a frame
-  std::string serve;          ///< HOST:PORT of the live page (--serve); "" serves none
+  double quiet_s = 5.0;              ///< a followed file ends after this long without growing
+  double lost_after_s = 2.0;         ///< a body is lost after this long without a frame
+  std::optional<std::string> serve;  ///< HOST:PORT of the live page (--serve); unset: none
 };
 
 /// Adds --follow, --quiet, --lost-after and --serve to `cmd`.

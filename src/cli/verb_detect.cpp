@@ -259,7 +259,7 @@ void run_swarm_detect(const DetectOptions& o, NeighbourModel neighbours) {
 
 void run_detect(DetectOptions o) {
   const NeighbourModel neighbours = neighbour_model(o.swarm);
-  if (!o.follow.follow && !o.follow.serve.empty())
+  if (!o.follow.follow && o.follow.serve)
     throw InputError("--serve: serves a live run's page: it needs --follow");
   if (o.follow.follow) {
     if (!o.out_csv.empty() || !o.figures_dir.empty())

@@ -167,7 +167,7 @@ def refused(args, stdin=subprocess.DEVNULL):
 @pytest.mark.parametrize("value", [
     "8080", "127.0.0.1", "127.0.0.1:", "127.0.0.1:0", "127.0.0.1:65536", "127.0.0.1:+80",
     "127.0.0.1:080", "127.0.0.1:80 ", "256.0.0.1:80", "1.2.3:80", "01.2.3.4:80", "host:80",
-    "[::1]:80", "127.0.0.1:8x"])
+    "[::1]:80", "127.0.0.1:8x", ""])
 def test_a_bad_serve_value_is_refused_naming_the_flag(value):
     refused(shlex.split(DETECT) + ["--serve", value])
 
