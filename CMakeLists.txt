@@ -56,11 +56,12 @@ find_path(FORESIGHT_BULLET_INCLUDE_DIR btBulletDynamicsCommon.h PATH_SUFFIXES bu
 include(GNUInstallDirs)
 set(FORESIGHT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
-# The library: everything but the command's entry point. Sources are listed by directory so that
+# The library: everything but the front ends (the command, its live page's server, the Python
+# module). Sources are listed by directory so that
 # a new concept is one new file pair, not a CMake edit.
 file(GLOB_RECURSE FORESIGHT_LIB_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-list(FILTER FORESIGHT_LIB_SOURCES EXCLUDE REGEX "/src/(cli|python)/")
+list(FILTER FORESIGHT_LIB_SOURCES EXCLUDE REGEX "/src/(cli|python|serve)/")
 # Compiled once, into an object library that makes two libraries:
 # - foresight, shared and installed: what a program of the public API links. Its public headers
 #   (include/foresight/) show only the standard library, so such a program needs none of its
@@ -150,7 +151,9 @@ if(FORESIGHT_BUILD_BENCH)
 endif()
 
 # The command.
-file(GLOB FORESIGHT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
+# The command's verbs (src/cli) and the live page's server (src/serve, the layer under it).
+file(GLOB FORESIGHT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/serve/*.cpp)
 if(FORESIGHT_BUILD_BENCH)
   list(FILTER FORESIGHT_CLI_SOURCES EXCLUDE REGEX "/verb_bench_absent\\.cpp$")
 else()
@@ -164,13 +167,13 @@ target_include_directories(foresight_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
 target_compile_options(foresight_cli PRIVATE ${FORESIGHT_WARNINGS})
 target_link_libraries(foresight_cli PRIVATE foresight_internal CLI11::CLI11
   $<$<BOOL:${FORESIGHT_BUILD_BENCH}>:foresight_bench_suite>)
-# detect --follow --serve's HTTP server (src/cli/live_server.cpp, the one file that includes
+# detect --follow --serve's HTTP server (src/serve/live_server.cpp, the one file that includes
 # it): Debian's libcpp-httplib-dev, a compiled library found through pkg-config. That file is
 # compiled alone, so httplib's header stays out of the command's unity batch.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CPPHTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib>=0.11)
 target_link_libraries(foresight_cli PRIVATE PkgConfig::CPPHTTPLIB)
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/cli/live_server.cpp
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/serve/live_server.cpp
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # The Python module (src/python/module.cpp): built whenever pybind11 and Python's development

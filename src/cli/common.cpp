@@ -274,6 +274,7 @@ const FlagName kFlagNames[] = {
     {"start_heading_sd_rad", "--start-sigma"},
     {"start_s", "--start"},
     {"body", "--body"},
+    {"bodies", "--body"},
     {"healthy", "--healthy"},
     {"faulty", "--faulty"},
     {"horizons_s", "--horizons"},
@@ -298,6 +299,7 @@ const FlagName kFlagNames[] = {
     {"tracking", "--tracking"},
     {"onboard", "--onboard"},
     {"runs", "--runs"},
+    {"serve_address", "--serve"},
 };
 
 /// Where a verb's flag for a field is not the one above.

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "cli/live_server.hpp"
+#include "serve/live_server.hpp"
 #include "core/checks.hpp"
 #include "detect/live_monitor.hpp"
 #include "detect/swarm_detector.hpp"

@@ -7,6 +7,7 @@
 
 #include "cli/plotting.hpp"
 #include "cli/verbs.hpp"
+#include "detect/swarm_detector.hpp"
 #include "foresight/core/error.hpp"
 #include "foresight/model/scene.hpp"
 #include "foresight/track/floor_track.hpp"
@@ -77,13 +78,12 @@ NeighbourModel neighbour_model(const SwarmFlags& f) {
 }
 
 void require_swarm_bodies(const std::vector<std::string>& bodies) {
-  for (std::size_t i = 0; i < bodies.size(); ++i) {
-    if (bodies[i] == "all" && bodies.size() > 1)
+  for (const std::string& b : bodies) {
+    if (b == "all" && bodies.size() > 1)
       throw InputError("--body all: takes every robot; name no other");
-    if (bodies[i].empty()) throw InputError("--body: a body name is empty");
-    for (std::size_t k = 0; k < i; ++k)
-      if (bodies[k] == bodies[i]) throw InputError("--body: '" + bodies[i] + "' is named twice");
+    if (b.empty()) throw InputError("--body: a body name is empty");
   }
+  check_swarm_bodies(bodies);
 }
 
 void add_window_flags(CLI::App& cmd, DetectorFlags& f) {

@@ -57,28 +57,13 @@ std::string seconds(double t) {
   return b;
 }
 
-/// The line that says when a window is flagged.
-void print_fault_rule(const DetectorSettings& s) {
-  const bool metres = score_in_metres(s.score);
-  const std::string what =
-      s.score == DetectionScore::distance ? "the distance to the predicted mean"
-      : s.score == DetectionScore::smoothed
-          ? "the distance averaged over the last " + std::to_string(s.smooth_windows) + " windows"
-      : s.score == DetectionScore::mahalanobis ? "the Mahalanobis distance"
-                                               : "the surprise -log10(p-value)";
-  std::printf("fault flag: %s >= %.4g%s", what.c_str(), s.threshold, metres ? " m" : "");
-  if (s.score == DetectionScore::surprise)
-    std::printf(" (p-value <= %.3g)", std::pow(10.0, -s.threshold));
-  std::printf("\n");
-}
-
 void print_text(const DetectionRun& run, const nlohmann::json& j, const Scene& scene,
                 double wall_s) {
   const DetectorSettings& s = run.settings;
   std::printf("%s: %zu windows of %.3g s, %d rollouts each (fidelity %s, seed %llu)\n",
               run.source.c_str(), run.windows.size(), s.period_s, s.samples,
               scene.fidelity.name.c_str(), static_cast<unsigned long long>(s.seed));
-  print_fault_rule(s);
+  std::printf("%s\n", fault_rule_text(s).c_str());
   std::printf("%s\n", window_text_header(nullptr).c_str());
   for (const DetectionWindow& w : run.windows)
     std::printf("%s\n", window_text_row(w, nullptr).c_str());
@@ -164,7 +149,7 @@ void print_swarm_text(const SwarmDetectionRun& run, const Scene& scene, double w
       run.source.c_str(), run.bodies.size(), run.robots[0].windows.size(), s.period_s, s.samples,
       to_string(run.neighbours).c_str(), scene.fidelity.name.c_str(),
       static_cast<unsigned long long>(s.seed));
-  print_fault_rule(s);
+  std::printf("%s\n", fault_rule_text(s).c_str());
   const std::string body_column = kBodyColumn;
   std::printf("%s\n", window_text_header(&body_column).c_str());
   for (std::size_t i = 0; i < run.robots[0].windows.size(); ++i)
@@ -181,29 +166,19 @@ void print_swarm_text(const SwarmDetectionRun& run, const Scene& scene, double w
 /// The robots of `--body all` in a swarm: the bodies of `path` whose tracked positions span at
 /// least kStaticBodySpanM (the others are named on stderr as static).
 std::vector<std::string> moving_bodies(const std::string& path, BodyStreamOptions options) {
-  if (path == "-") {
+  if (path == "-")
     throw InputError(
         "--body all: with --swarm reads the tracking twice (to tell robots from static bodies): "
         "give a file, not '-', or name the robots");
-  }
   options.bodies.clear();
-  const std::unique_ptr<BodyStream> stream = open_body_stream(path, options);
-  const std::vector<double> spans = body_spans(*stream);
-  std::vector<std::string> robots;
-  for (std::size_t i = 0; i < spans.size(); ++i) {
-    if (spans[i] >= kStaticBodySpanM) {
-      robots.push_back(stream->bodies()[i]);
-      continue;
-    }
+  std::vector<StaticBody> left_out;
+  const std::vector<std::string> robots =
+      moving_bodies(*open_body_stream(path, options), &left_out);
+  for (const StaticBody& b : left_out)
     std::fprintf(stderr,
                  "detect: --body all: '%s' is left out: its tracked positions span %.1f mm, less "
                  "than the %.0f mm of a robot that moves (a static body)\n",
-                 stream->bodies()[i].c_str(), spans[i] * 1e3, kStaticBodySpanM * 1e3);
-  }
-  if (robots.empty()) {
-    throw InputError::in_file(
-        path, "--body all: no body moves " + number_text(kStaticBodySpanM * 1e3) + " mm or more");
-  }
+                 b.name.c_str(), b.span_m * 1e3, kStaticBodySpanM * 1e3);
   return robots;
 }
 

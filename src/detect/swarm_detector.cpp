@@ -437,4 +437,20 @@ std::vector<double> body_spans(BodyStream& stream) {
   return spans;
 }
 
+std::vector<std::string> moving_bodies(BodyStream& stream, std::vector<StaticBody>* left_out) {
+  const std::vector<double> spans = body_spans(stream);
+  std::vector<std::string> robots;
+  for (std::size_t i = 0; i < spans.size(); ++i) {
+    if (spans[i] >= kStaticBodySpanM)
+      robots.push_back(stream.bodies()[i]);
+    else if (left_out != nullptr)
+      left_out->push_back({stream.bodies()[i], spans[i]});
+  }
+  if (robots.empty())
+    throw InputError::in_file(stream.source(), "no body moves " +
+                                                   std::to_string(int(kStaticBodySpanM * 1e3)) +
+                                                   " mm or more: none is a robot");
+  return robots;
+}
+
 }  // namespace foresight

@@ -171,4 +171,15 @@ std::vector<double> body_spans(BodyStream& stream);
 /// crosses the arena; a static body's span is its tracking noise (well under 1 mm).
 inline constexpr double kStaticBodySpanM = 0.05;
 
+/// A body left out of a swarm's robots as static, and its span (m).
+struct StaticBody {
+  std::string name;
+  double span_m = 0.0;
+};
+
+/// The robots of `stream` read to its end: its bodies whose span (body_spans) is at least
+/// kStaticBodySpanM, in the stream's order; the others into `left_out` (when not null). Throws
+/// InputError (the stream's source) when no body moves that far.
+std::vector<std::string> moving_bodies(BodyStream& stream, std::vector<StaticBody>* left_out);
+
 }  // namespace foresight

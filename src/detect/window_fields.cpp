@@ -2,6 +2,8 @@
 #include "detect/window_fields.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -195,6 +197,24 @@ const char* sweep_window_key(const std::string& window_field) {
   for (const SweepWindowField& f : sweep_window_fields())
     if (window_field == f.window) return f.key;
   throw std::out_of_range("a sweep result holds no window field '" + window_field + "'");
+}
+
+std::string fault_rule_text(const DetectorSettings& s) {
+  const std::string what =
+      s.score == DetectionScore::distance ? "the distance to the predicted mean"
+      : s.score == DetectionScore::smoothed
+          ? "the distance averaged over the last " + std::to_string(s.smooth_windows) + " windows"
+      : s.score == DetectionScore::mahalanobis ? "the Mahalanobis distance"
+                                               : "the surprise -log10(p-value)";
+  char rule[160];
+  std::snprintf(rule, sizeof rule, "fault flag: %s >= %.4g%s", what.c_str(), s.threshold,
+                score_in_metres(s.score) ? " m" : "");
+  std::string text = rule;
+  if (s.score == DetectionScore::surprise) {
+    std::snprintf(rule, sizeof rule, " (p-value <= %.3g)", std::pow(10.0, -s.threshold));
+    text += rule;
+  }
+  return text;
 }
 
 }  // namespace foresight

@@ -97,4 +97,8 @@ const std::vector<SweepWindowField>& sweep_window_fields();
 /// when the result does not hold it.
 const char* sweep_window_key(const std::string& window_field);
 
+/// The rule that flags a window, in words, for a text report: "fault flag: the surprise
+/// -log10(p-value) >= 2.556 (p-value <= 0.00278)" (the score, its threshold in its unit).
+std::string fault_rule_text(const DetectorSettings& settings);
+
 }  // namespace foresight

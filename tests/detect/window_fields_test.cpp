@@ -132,5 +132,20 @@ TEST(WindowFields, NamesAreUniqueAndUnitsSayWhatTheyAre) {
   EXPECT_EQ(window_field("seed").type, WindowFieldType::unsigned_integer);
 }
 
+TEST(WindowFields, TheFaultRuleSaysTheScoreItsThresholdAndItsUnit) {
+  DetectorSettings s;
+  s.score = DetectionScore::surprise;
+  s.threshold = 2.0;
+  EXPECT_EQ(fault_rule_text(s), "fault flag: the surprise -log10(p-value) >= 2 (p-value <= 0.01)");
+  s.score = DetectionScore::smoothed;
+  s.smooth_windows = 5;
+  s.threshold = 0.04;
+  EXPECT_EQ(fault_rule_text(s),
+            "fault flag: the distance averaged over the last 5 windows >= 0.04 m");
+  s.score = DetectionScore::mahalanobis;
+  s.threshold = 40.0;
+  EXPECT_EQ(fault_rule_text(s), "fault flag: the Mahalanobis distance >= 40");
+}
+
 }  // namespace
 }  // namespace foresight

@@ -1,5 +1,5 @@
 // The live page's server (see live_server.hpp): cpp-httplib's Server, whose types stay here.
-#include "cli/live_server.hpp"
+#include "serve/live_server.hpp"
 
 #include <httplib.h>
 #include <sys/socket.h>
@@ -19,7 +19,7 @@
 #include "io/input_file.hpp"
 #include "io/shipped_files.hpp"
 
-namespace foresight::cli {
+namespace foresight {
 namespace {
 
 /// The most a page file may hold (bytes).
@@ -57,19 +57,20 @@ std::string page_file(const std::string& name) {
 }  // namespace
 
 ServeAddress parse_serve_address(const std::string& text) {
-  const std::string expect =
-      "--serve: expected HOST:PORT (e.g. 127.0.0.1:8080), got '" + text + "'";
   const std::size_t colon = text.rfind(':');
-  if (colon == std::string::npos) throw InputError(expect);
+  if (colon == std::string::npos)
+    throw FieldError("serve_address",
+                     "expected HOST:PORT (e.g. 127.0.0.1:8080), got '" + text + "'");
   ServeAddress a;
   a.host = colon == 0 ? "127.0.0.1" : text.substr(0, colon);
   if (a.host != "localhost" && !dotted_quad(a.host))
-    throw InputError("--serve: HOST must be an IPv4 address (e.g. 127.0.0.1) or localhost, got '" +
-                     text + "'");
+    throw FieldError(
+        "serve_address",
+        "HOST must be an IPv4 address (e.g. 127.0.0.1) or localhost, got '" + text + "'");
   const std::string port = text.substr(colon + 1);
   std::int64_t p = 0;
   if (port.empty() || port[0] == '0' || !io::parse_decimal_integer(port, 1, 65535, p))
-    throw InputError("--serve: PORT must be a number from 1 to 65535, got '" + text + "'");
+    throw FieldError("serve_address", "PORT must be a number from 1 to 65535, got '" + text + "'");
   a.port = static_cast<int>(p);
   return a;
 }
@@ -207,9 +208,9 @@ LiveServer::LiveServer(const ServeAddress& address, const LiveServerLimits& limi
   errno = 0;
   if (!s.server.bind_to_port(address.host, address.port)) {
     const int e = errno;
-    throw InputError("--serve: cannot listen on " + address.host + ":" +
-                     std::to_string(address.port) + ": " +
-                     (e != 0 ? std::strerror(e) : "the address cannot be bound"));
+    throw FieldError("serve_address",
+                     "cannot listen on " + address.host + ":" + std::to_string(address.port) +
+                         ": " + (e != 0 ? std::strerror(e) : "the address cannot be bound"));
   }
   s.distributor = std::thread([&s] { s.distribute(); });
   s.listener = std::thread([&s] {
@@ -255,4 +256,4 @@ std::string LiveServer::url() const {
   return "http://" + impl_->address.host + ":" + std::to_string(impl_->address.port) + "/";
 }
 
-}  // namespace foresight::cli
+}  // namespace foresight

@@ -1,21 +1,24 @@
 #pragma once
-// `detect --follow --serve HOST:PORT`: a small HTTP server (cpp-httplib, kept in
-// live_server.cpp) serving the live page of a run and a Server-Sent Events stream of its records.
+// The live page of a followed run (`detect --follow --serve HOST:PORT`): a small HTTP server
+// (cpp-httplib, kept in live_server.cpp) serving the page and a Server-Sent Events stream of the
+// run's records. A front end's component of its own (layer `serve`, under cli and python), so
+// that the command stays flags in, one call, formatting out; it speaks fields
+// (FieldError serve_address), not flags.
 #include <cstddef>
 #include <memory>
 #include <string>
 
-namespace foresight::cli {
+namespace foresight {
 
-/// Where --serve listens: a numeric IPv4 address (or "localhost") and a port.
+/// Where the server listens: a numeric IPv4 address (or "localhost") and a port.
 struct ServeAddress {
   std::string host;  ///< e.g. "127.0.0.1"
   int port = 0;      ///< 1 to 65535
 };
 
-/// Parses --serve's value, strictly: "HOST:PORT" with HOST a dotted IPv4 address (four numbers
+/// Parses an address, strictly: "HOST:PORT" with HOST a dotted IPv4 address (four numbers
 /// 0-255) or "localhost", PORT a decimal number 1-65535 (no sign, no spaces, no leading zero);
-/// ":PORT" means 127.0.0.1. Throws InputError naming --serve otherwise.
+/// ":PORT" means 127.0.0.1. Throws FieldError (serve_address) otherwise.
 ServeAddress parse_serve_address(const std::string& text);
 
 /// The bounds of a live server.
@@ -34,8 +37,9 @@ struct LiveServerLimits {
 /// a client whose socket accepts nothing for `write_timeout_s` is closed.
 class LiveServer {
  public:
-  /// Reads the page's files and binds `address`; throws InputError naming --serve when a file
-  /// is missing or the address cannot be bound (a port in use, an address not on this machine).
+  /// Reads the page's files and binds `address`; throws InputError naming the file when a file
+  /// is missing, FieldError (serve_address) when the address cannot be bound (a port in use, an
+  /// address not on this machine).
   explicit LiveServer(const ServeAddress& address, const LiveServerLimits& limits = {});
   /// Stops serving: clients get every record published before, for up to 1 s, then are closed.
   ~LiveServer();
@@ -58,4 +62,4 @@ class LiveServer {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace foresight::cli
+}  // namespace foresight
