@@ -113,10 +113,7 @@ void LiveSwarmDetector::add_frame(std::size_t robot, double t_s, const Pose2& po
   ++frames_;
   if (!start_s_) start_s_ = t_s;
   if (frames_ < 2) return;  // as LiveDetector: windows start once the run has two frames
-  for (;;) {
-    try_start(false);
-    if (!try_close(false, closed)) break;
-  }
+  advance_windows([&] { try_start(false); }, [&] { return try_close(false, closed); });
   if (track.size() > kPruneAbove) {
     // Needed: the frames from the current window's start (its replayed paths, and the last known
     // pose before it), or once its simulated prediction has started, from its end.
@@ -128,10 +125,7 @@ void LiveSwarmDetector::add_frame(std::size_t robot, double t_s, const Pose2& po
 
 void LiveSwarmDetector::finish(std::vector<SwarmWindow>& closed) {
   if (frames_ < 2) return;
-  for (;;) {
-    try_start(true);
-    if (!try_close(true, closed)) break;
-  }
+  advance_windows([&] { try_start(true); }, [&] { return try_close(true, closed); });
   if (predictions_.valid()) predictions_.wait();
 }
 
@@ -441,6 +435,22 @@ std::vector<double> body_spans(BodyStream& stream) {
   for (std::size_t i = 0; i < boxes.size() && i < spans.size(); ++i)
     spans[i] = std::hypot(boxes[i].x1 - boxes[i].x0, boxes[i].y1 - boxes[i].y0);
   return spans;
+}
+
+std::vector<std::string> moving_bodies(BodyStream& stream, std::vector<StaticBody>* left_out) {
+  const std::vector<double> spans = body_spans(stream);
+  std::vector<std::string> robots;
+  for (std::size_t i = 0; i < spans.size(); ++i) {
+    if (spans[i] >= kStaticBodySpanM)
+      robots.push_back(stream.bodies()[i]);
+    else if (left_out != nullptr)
+      left_out->push_back({stream.bodies()[i], spans[i]});
+  }
+  if (robots.empty())
+    throw InputError::in_file(stream.source(), "no body moves " +
+                                                   std::to_string(int(kStaticBodySpanM * 1e3)) +
+                                                   " mm or more: none is a robot");
+  return robots;
 }
 
 }  // namespace foresight
