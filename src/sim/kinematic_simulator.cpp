@@ -598,9 +598,11 @@ bool single_robot(const SwarmStart& start) {
   return start.robots.size() == 1 && start.replayed.empty();
 }
 
-/// A replayed robot's pose at the start of control step k (held past its path's end).
+/// A replayed robot's pose at the start of control step k (its first before it, held past its
+/// path's end).
 const Pose2& pose_of_replayed(const ReplayedRobot& robot, std::int64_t k) {
   const std::size_t last = robot.poses.size() - 1;
+  if (k <= 0) return robot.poses.front();
   return robot.poses[k < std::int64_t(last) ? std::size_t(k) : last];
 }
 
