@@ -179,16 +179,17 @@ void LiveSwarmDetector::launch() {
     return "";
   };
   if (neighbours_ == NeighbourModel::replayed) {
+    // Each robot's path through the window once: every other robot's prediction replays it.
+    std::vector<ReplayedRobot> paths(n);
+    for (std::size_t k = 0; k < n; ++k)
+      paths[k] = replayed_path(tracks_[k], t0, control_steps_, settings_.max_gap_s);
     for (std::size_t j = 0; j < n; ++j) {
       if (!starts_[j].available) continue;
       PredictionRequest r = base;
       r.start = starts_[j].pose;
       r.seed = swarm_window_seed(settings_.seed, next_index_, int(j));
-      for (std::size_t k = 0; k < n; ++k) {
-        if (k == j) continue;
-        ReplayedRobot path = replayed_path(tracks_[k], t0, control_steps_, settings_.max_gap_s);
-        if (!path.poses.empty()) r.replayed.push_back(std::move(path));
-      }
+      for (std::size_t k = 0; k < n; ++k)
+        if (k != j && !paths[k].poses.empty()) r.replayed.push_back(paths[k]);
       refused_[j] = refusal_of(r);
       if (refused_[j].empty()) requests_[j] = std::move(r);
     }
